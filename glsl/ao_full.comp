@@ -1,0 +1,48 @@
+#version 450
+// ao_full.comp — the non-separable reference: about k² taps per pixel.
+//
+// Input:  u_gbuffer (normal, linear depth), u_frames (per-cell directions).
+// Output: u_ao_raw = AO = 1 - OCC, unblurred.
+// Layout, per the technique (see estimator.glsl):
+//   grid (Crytek, VO): the k×k window of Eq. (1), taps q = p + s·(a·ex + b·ey), a, b ∈ [-h, h],
+//       all accumulated into one estimate:  AO(p) = 1 - est(∪ taps)
+//   star (HBAO): k lines through p at angles θ_c + jπ/k (dir_count = k), k-1 taps each:
+//       AO(p) = 1 - (1/k) Σ_j OCC_line(e_j)
+// Background pixels read AO = 1.
+#include "ao_common.glsl"
+#include "estimator.glsl"
+
+layout(set = 0, binding = 3, r32f) uniform writeonly image2D u_ao_raw;
+
+void on_tap(ivec2 q, Surface tap, int t) {}
+#include "line_walk.glsl"
+
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    if (!in_image(p)) return;
+    Surface c = fetch_surface(p);
+    if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); return; }
+
+    int s4 = tap_step(c.depth);
+    int h = pc.half_taps;
+    float occ;
+    if (EST_STAR_LAYOUT) {
+        float sum = 0.0;
+        for (int j = 0; j < pc.dir_count; ++j) {
+            sum += est_occlusion(walk_line(p, c, frame_dir(p, j), s4, h));
+        }
+        occ = sum / float(pc.dir_count);
+    } else {
+        ivec2 ex = s4 * frame_dir(p, 0);
+        ivec2 ey = perp(ex);
+        Acc acc = est_begin();
+        for (int b = -h; b <= h; ++b) {
+            for (int a = -h; a <= h; ++a) {
+                ivec2 q = tap_pixel(p, a * ex + b * ey);
+                est_tap(acc, c, q, fetch_surface(q), 0);
+            }
+        }
+        occ = est_occlusion(acc);
+    }
+    imageStore(u_ao_raw, p, vec4(1.0 - occ));
+}

@@ -1,0 +1,108 @@
+// ao_common.glsl — what every AO compute kernel shares: bindings, push constants, G-buffer
+// access, view-space reconstruction, the interleaved frames and the integer tap layout.
+//
+// Conventions (the same in the Rust CPU reference, src/reference/):
+//   * View space is right-handed: camera at the origin looking down -z, +y up.
+//   * Pixel (x, y) has y pointing down the image; its centre is (x + 0.5, y + 0.5).
+//   * G-buffer texel = (n.x, n.y, n.z, z): the unit view-space normal, turned to face the camera,
+//     and the linear view depth z = -P.z > 0. z = 0 marks background (no geometry).
+//   * f is the focal length in pixels, (cx, cy) the principal point; a pixel's view ray is
+//     D(x, y) = ((x + 0.5 - cx) / f, -(y + 0.5 - cy) / f, -1), so the surface point is P = z · D.
+//   * Occlusion OCC ∈ [0, 1] (1 = fully occluded); images named ao_* hold AO = 1 - OCC.
+//
+// Tap layout. A kernel of size k (odd) has h = (k - 1) / 2 steps per half-line. The k×k window
+// of the paper's Eq. (1) is scaled to the projected AO radius: the step between taps is
+//     s = r_px / h = (R · f / z_p) / h  pixels        (push constant step_scale = R · f / h),
+// so the window always spans the sphere of radius R around P, whatever its distance. To make
+// the GPU and the CPU reference land on exactly the same pixels, tap positions are integer
+// arithmetic: s is quantised to 1/4 px and capped at MAX_STEP_PX, frame directions are
+// quantised to 1/4096 (the frame table), and the tap at t steps along e is
+//     q = p + floor(t · s4 · e4096 / 2^14 + 1/2),      clamped to the image.
+
+#ifndef AO_COMMON_GLSL
+#define AO_COMMON_GLSL
+
+layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+
+layout(set = 0, binding = 0, rgba32f) uniform readonly image2D u_gbuffer;
+// Frame table: for pattern cell c and direction j, dir[c * dir_count + j] is a unit screen
+// direction in 1/4096 units. The local x axis is ex = dir[c * dir_count]; ey = perp(ex).
+layout(set = 0, binding = 1, std430) readonly buffer FrameTable { ivec2 dir[]; } u_frames;
+
+layout(push_constant) uniform AoPush {
+    ivec2 size;          // image size in pixels
+    vec2  principal;     // (cx, cy) in pixels
+    float inv_focal;     // 1 / f
+    float radius;        // R, AO radius in view-space units
+    float step_scale;    // R · f / h: tap step in pixels is step_scale / z_p
+    int   half_taps;     // h: steps per half-line
+    int   pattern;       // m: the interleaved pattern is m × m pixels
+    int   dir_count;     // directions per pattern cell in the frame table
+    int   mode;          // kernel-specific, see each kernel's header
+    float weight_sigma;  // geometric weight tolerance, as a fraction of R (transport and blur)
+} pc;
+
+const float MAX_STEP_PX = 1024.0;
+const int   DIR_ONE_SHIFT = 12;   // frame directions are in units of 2^-12
+const int   STEP_SUBPIXEL = 4;    // tap steps are in units of 1/4 px
+const int   TAP_SHIFT = 14;       // 12 + 2 fractional bits
+
+// One G-buffer sample: the surface point and its normal.
+struct Surface {
+    vec3  pos;     // view-space position P
+    vec3  normal;  // unit view-space normal n
+    float depth;   // linear depth z (0 = background)
+};
+
+bool in_image(ivec2 q) { return all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, pc.size)); }
+
+// The un-normalised view ray through pixel q's centre; its z component is -1, so a point at
+// linear depth z on it is z · view_ray(q).
+vec3 view_ray(ivec2 q) {
+    vec2 c = (vec2(q) + 0.5 - pc.principal) * pc.inv_focal;
+    return vec3(c.x, -c.y, -1.0);
+}
+
+Surface fetch_surface(ivec2 q) {
+    vec4 g = imageLoad(u_gbuffer, q);
+    Surface s;
+    s.depth = g.w;
+    s.normal = g.xyz;
+    s.pos = g.w * view_ray(q);
+    return s;
+}
+
+bool is_background(Surface s) { return !(s.depth > 0.0); }
+
+// Pattern cell of pixel p in the m × m interleaved pattern [KH01].
+int pattern_cell(ivec2 p) { return (p.x % pc.pattern) + pc.pattern * (p.y % pc.pattern); }
+
+ivec2 frame_dir(ivec2 p, int j) { return u_frames.dir[pattern_cell(p) * pc.dir_count + j]; }
+ivec2 perp(ivec2 e) { return ivec2(-e.y, e.x); }
+
+// Tap step s in 1/4 px for a centre at depth z: s = (R f / h) / z, capped.
+int tap_step(float depth) {
+    return int(min(pc.step_scale / depth, MAX_STEP_PX) * float(STEP_SUBPIXEL));
+}
+
+// The pixel t steps along direction e (1/4096 units) from p, for a step of s4 quarter-pixels.
+ivec2 tap_pixel(ivec2 p, ivec2 offset_fixed) {
+    ivec2 q = p + ((offset_fixed + (1 << (TAP_SHIFT - 1))) >> TAP_SHIFT);
+    return clamp(q, ivec2(0), pc.size - 1);
+}
+ivec2 line_tap(ivec2 p, int s4, ivec2 e, int t) { return tap_pixel(p, t * s4 * e); }
+
+// Geometric similarity of a neighbour q to the centre c, used to transport occlusion (pass 2)
+// and by the blur: a plane-distance weight and a normal weight, both continuous.
+//     w = max(0, 1 - (|(Q - P)·n_p| / (σ R))²) · max(0, n_p·n_q)^8
+float geometric_weight(Surface c, Surface q) {
+    if (is_background(q)) return 0.0;
+    float plane_dist = abs(dot(q.pos - c.pos, c.normal)) / (pc.weight_sigma * pc.radius);
+    float w_plane = max(0.0, 1.0 - plane_dist * plane_dist);
+    float cn = max(0.0, dot(c.normal, q.normal));
+    float cn2 = cn * cn;
+    float cn4 = cn2 * cn2;
+    return w_plane * (cn4 * cn4);
+}
+
+#endif

@@ -1,0 +1,31 @@
+// estimator_crytek.glsl — Crytek SSAO [Mit07], normal-oriented, with a linear depth comparison.
+//
+// Each tap stands for one sample point S in the hemisphere: the middle of its column's chord,
+// λ_S = (λ_enter + λ_exit) / 2 (the per-pixel randomised frames supply the jitter). The depth
+// buffer occludes S when its surface Q at the tap lies in front of S (Mittring's comparison,
+// made linear over a band of ε R so that it is continuous):
+//     occ_t = clamp((λ_S - z_q) / (ε R), 0, 1) · range_weight(|Q - P|)
+// Each sample is weighted by the volume it stands for, its chord length ℓ_t = λ_exit - λ_enter:
+//     OCC = Σ ℓ_t occ_t / Σ ℓ_t,        AO = 1 - OCC          (paper Eq. (1), k×k taps)
+#include "hemisphere_chord.glsl"
+
+const bool EST_CENTER_TAP = true;     // the centre pixel is a tap (a k-tap line)
+const bool EST_STAR_LAYOUT = false;   // the full form is a k×k grid
+const float CRYTEK_EPSILON = 0.1;     // width of the linear comparison, as a fraction of R
+
+struct Acc { float num; float den; };
+
+Acc est_begin() { return Acc(0.0, 0.0); }
+
+void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
+    vec2 chord = hemisphere_chord(c, view_ray(q));
+    float len = chord.y - chord.x;
+    if (!(len > 0.0)) return;
+    acc.den += len;
+    if (is_background(tap)) return;          // nothing in this column
+    float sample_depth = 0.5 * (chord.x + chord.y);
+    float in_front = clamp((sample_depth - tap.depth) / (CRYTEK_EPSILON * pc.radius), 0.0, 1.0);
+    acc.num += len * in_front * range_weight(distance(tap.pos, c.pos));
+}
+
+float est_occlusion(Acc acc) { return acc.den > 0.0 ? acc.num / acc.den : 0.0; }

@@ -1,0 +1,54 @@
+//! # sepao — Separable Approximation of Ambient Occlusion, on Vulkan
+//!
+//! A reference implementation of Huang, Boubekeur, Ritschel, Holländer and Eisemann,
+//! *Separable Approximation of Ambient Occlusion* (Eurographics 2011 short paper), for three
+//! screen-space AO techniques (Crytek SSAO, volumetric obscurance, HBAO), each in full (≈k²
+//! taps) and separable (≈2k taps) form, plus the paper's ablations.
+//!
+//! The layout follows the architecture:
+//! - [`vk`]: the thin Vulkan layer on `ash` and `gpu-allocator` (ownership rule in its docs);
+//! - [`scene`]: meshes (OBJ through `tobj`, or built in) and cameras;
+//! - [`render`]: the G-buffer pass and the AO passes of each variant's [`render::Plan`];
+//! - `glsl/`: the kernels themselves — the reference a reader copies (see docs/shaders.md);
+//! - [`reference`]: the CPU twin of every kernel, which the tests check the GPU against;
+//! - [`pattern`]: the interleaved frames shared by both;
+//! - [`output`] and [`bench`]: images, reports and the Table 1 benchmark.
+
+#![warn(unsafe_op_in_unsafe_fn)]
+
+pub mod bench;
+pub mod error;
+pub mod output;
+pub mod pattern;
+pub mod reference;
+pub mod render;
+pub mod scene;
+pub mod shaders;
+pub mod technique;
+pub mod vk;
+
+pub use error::{Error, Result};
+pub use technique::{AoParams, Technique, Variant};
+
+use std::sync::Arc;
+
+/// Opens an instance and a device in one step: what every command and test starts with.
+pub fn open_device(options: &vk::InstanceOptions, device: Option<&str>) -> Result<Arc<vk::Device>> {
+    let instance = vk::Instance::new(options)?;
+    vk::Device::new(instance, device)
+}
+
+/// Renders one frame of `params` and returns the renderer (to read images from) and its timings.
+pub fn render_once(
+    device: &Arc<vk::Device>,
+    scene: &scene::Scene,
+    width: u32,
+    height: u32,
+    params: &AoParams,
+) -> Result<(render::Renderer, render::FrameTimings)> {
+    params.validate()?;
+    let mut renderer = render::Renderer::new(device, scene, width, height)?;
+    renderer.record(params)?;
+    let timings = renderer.run()?;
+    Ok((renderer, timings))
+}

@@ -1,0 +1,87 @@
+//! Writing what a render produced: AO as 16-bit PNG and 32-bit EXR, the G-buffer as pictures,
+//! and a JSON report.
+
+use crate::error::{Error, Result};
+use crate::reference::GBuffer;
+use image::{ImageBuffer, Luma, Rgb};
+use std::path::Path;
+
+fn write_err(path: &Path) -> impl FnOnce(image::ImageError) -> Error + '_ {
+    move |source| Error::ImageWrite { path: path.to_path_buf(), source }
+}
+
+/// Refuses to write an image that holds a NaN or an infinity: that is a bug, not a picture.
+pub fn check_finite(what: &str, values: &[f32], width: u32) -> Result<()> {
+    if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+        return Err(Error::Other(format!(
+            "{what}: pixel ({}, {}) is {} — refusing to write a garbage image",
+            i as u32 % width,
+            i as u32 / width,
+            values[i]
+        )));
+    }
+    Ok(())
+}
+
+/// AO (1 = unoccluded) as a 16-bit grey PNG.
+pub fn write_ao_png(path: &Path, ao: &[f32], width: u32, height: u32) -> Result<()> {
+    check_finite("ao", ao, width)?;
+    let pixels: Vec<u16> = ao.iter().map(|v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16).collect();
+    let img: ImageBuffer<Luma<u16>, _> = ImageBuffer::from_raw(width, height, pixels).ok_or_else(|| Error::Other("ao size".into()))?;
+    img.save(path).map_err(write_err(path))
+}
+
+/// AO as a 32-bit float EXR (grey in all three channels).
+pub fn write_ao_exr(path: &Path, ao: &[f32], width: u32, height: u32) -> Result<()> {
+    check_finite("ao", ao, width)?;
+    let pixels: Vec<f32> = ao.iter().flat_map(|&v| [v, v, v]).collect();
+    let img: ImageBuffer<Rgb<f32>, _> = ImageBuffer::from_raw(width, height, pixels).ok_or_else(|| Error::Other("ao size".into()))?;
+    img.save(path).map_err(write_err(path))
+}
+
+/// Reads a single-channel float image back from an EXR written by [`write_ao_exr`].
+pub fn read_ao_exr(path: &Path) -> Result<(Vec<f32>, u32, u32)> {
+    let img = image::open(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })?.into_rgb32f();
+    let (w, h) = img.dimensions();
+    Ok((img.pixels().map(|p| p.0[0]).collect(), w, h))
+}
+
+/// View-space normals as an 8-bit RGB PNG (n · 0.5 + 0.5; background black).
+pub fn write_normals_png(path: &Path, g: &GBuffer) -> Result<()> {
+    let pixels: Vec<u8> = g
+        .texels
+        .iter()
+        .flat_map(|t| {
+            if t[3] > 0.0 {
+                [0, 1, 2].map(|i| ((t[i] * 0.5 + 0.5).clamp(0.0, 1.0) * 255.0).round() as u8)
+            } else {
+                [0, 0, 0]
+            }
+        })
+        .collect();
+    let img: ImageBuffer<Rgb<u8>, _> = ImageBuffer::from_raw(g.width, g.height, pixels).ok_or_else(|| Error::Other("normals size".into()))?;
+    img.save(path).map_err(write_err(path))
+}
+
+/// Linear depth as a 16-bit grey PNG: near white, far dark, background black.
+pub fn write_depth_png(path: &Path, g: &GBuffer) -> Result<()> {
+    let (lo, hi) = g.texels.iter().filter(|t| t[3] > 0.0).fold((f32::INFINITY, 0.0f32), |(lo, hi), t| (lo.min(t[3]), hi.max(t[3])));
+    let span = (hi - lo).max(f32::MIN_POSITIVE);
+    let pixels: Vec<u16> = g
+        .texels
+        .iter()
+        .map(|t| if t[3] > 0.0 { ((1.0 - (t[3] - lo) / span) * 60000.0 + 5535.0).round() as u16 } else { 0 })
+        .collect();
+    let img: ImageBuffer<Luma<u16>, _> = ImageBuffer::from_raw(g.width, g.height, pixels).ok_or_else(|| Error::Other("depth size".into()))?;
+    img.save(path).map_err(write_err(path))
+}
+
+/// Writes pretty JSON.
+pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<()> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| Error::Other(format!("{}: {e}", path.display())))?;
+    std::fs::write(path, text + "\n").map_err(|source| Error::Io { path: path.to_path_buf(), source })
+}
+
+pub fn create_dir(path: &Path) -> Result<()> {
+    std::fs::create_dir_all(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })
+}

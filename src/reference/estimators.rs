@@ -1,0 +1,158 @@
+//! The CPU twins of `glsl/include/estimator_*.glsl`; see those files for the math.
+
+use super::{KernelContext, Surface};
+use glam::{IVec2, Vec2};
+
+/// A technique's per-tap estimator (the interface of glsl/include/estimator.glsl).
+pub trait Estimator {
+    type Acc: Copy;
+    const CENTER_TAP: bool;
+    const STAR_LAYOUT: bool;
+    fn begin() -> Self::Acc;
+    fn tap(acc: &mut Self::Acc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, side: usize);
+    fn occlusion(acc: &Self::Acc) -> f32;
+}
+
+/// `hemisphere_chord` of hemisphere_chord.glsl: (λ_enter, λ_exit).
+fn hemisphere_chord(ctx: &KernelContext, c: &Surface, q: IVec2) -> Vec2 {
+    let ray = ctx.view_ray(q);
+    let a = ray.dot(ray);
+    let b = ray.dot(c.pos);
+    let r = ctx.push.radius;
+    let disc = b * b - a * (c.pos.dot(c.pos) - r * r);
+    if disc <= 0.0 {
+        return Vec2::ZERO;
+    }
+    let root = disc.sqrt();
+    let l0 = (b - root) / a;
+    let l1 = (b + root) / a;
+    let h0 = (l0 * ray - c.pos).dot(c.normal);
+    let h1 = (l1 * ray - c.pos).dot(c.normal);
+    if h0 <= 0.0 && h1 <= 0.0 {
+        return Vec2::ZERO;
+    }
+    if h0 >= 0.0 && h1 >= 0.0 {
+        return Vec2::new(l0, l1);
+    }
+    let cut = l0 + (l1 - l0) * (h0 / (h0 - h1));
+    if h0 > 0.0 {
+        Vec2::new(l0, cut)
+    } else {
+        Vec2::new(cut, l1)
+    }
+}
+
+fn range_weight(ctx: &KernelContext, d: f32) -> f32 {
+    (2.0 - 2.0 * d / ctx.push.radius).clamp(0.0, 1.0)
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RatioAcc {
+    num: f32,
+    den: f32,
+}
+
+pub struct Crytek;
+const CRYTEK_EPSILON: f32 = 0.1;
+
+impl Estimator for Crytek {
+    type Acc = RatioAcc;
+    const CENTER_TAP: bool = true;
+    const STAR_LAYOUT: bool = false;
+    fn begin() -> RatioAcc {
+        RatioAcc::default()
+    }
+    fn tap(acc: &mut RatioAcc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, _side: usize) {
+        let chord = hemisphere_chord(ctx, c, q);
+        let len = chord.y - chord.x;
+        if !(len > 0.0) {
+            return;
+        }
+        acc.den += len;
+        if tap.is_background() {
+            return;
+        }
+        let sample_depth = 0.5 * (chord.x + chord.y);
+        let in_front = ((sample_depth - tap.depth) / (CRYTEK_EPSILON * ctx.push.radius)).clamp(0.0, 1.0);
+        acc.num += len * in_front * range_weight(ctx, tap.pos.distance(c.pos));
+    }
+    fn occlusion(acc: &RatioAcc) -> f32 {
+        if acc.den > 0.0 {
+            acc.num / acc.den
+        } else {
+            0.0
+        }
+    }
+}
+
+pub struct Vo;
+
+impl Estimator for Vo {
+    type Acc = RatioAcc;
+    const CENTER_TAP: bool = true;
+    const STAR_LAYOUT: bool = false;
+    fn begin() -> RatioAcc {
+        RatioAcc::default()
+    }
+    fn tap(acc: &mut RatioAcc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, _side: usize) {
+        let chord = hemisphere_chord(ctx, c, q);
+        let len = chord.y - chord.x;
+        if !(len > 0.0) {
+            return;
+        }
+        acc.den += len;
+        if tap.is_background() {
+            return;
+        }
+        let occupied = (chord.y - chord.x.max(tap.depth)).max(0.0);
+        acc.num += occupied * range_weight(ctx, tap.pos.distance(c.pos));
+    }
+    fn occlusion(acc: &RatioAcc) -> f32 {
+        if acc.den > 0.0 {
+            acc.num / acc.den
+        } else {
+            0.0
+        }
+    }
+}
+
+pub struct Hbao;
+const HBAO_SIN_BIAS: f32 = 0.1;
+
+#[derive(Clone, Copy, Debug)]
+pub struct HorizonAcc {
+    sin_horizon: [f32; 2],
+    ao: [f32; 2],
+}
+
+impl Estimator for Hbao {
+    type Acc = HorizonAcc;
+    const CENTER_TAP: bool = false;
+    const STAR_LAYOUT: bool = true;
+    fn begin() -> HorizonAcc {
+        HorizonAcc { sin_horizon: [HBAO_SIN_BIAS; 2], ao: [0.0; 2] }
+    }
+    fn tap(acc: &mut HorizonAcc, ctx: &KernelContext, c: &Surface, _q: IVec2, tap: &Surface, side: usize) {
+        if tap.is_background() {
+            return;
+        }
+        let v = tap.pos - c.pos;
+        let r2 = v.dot(v);
+        if !(r2 > 0.0) {
+            return;
+        }
+        let r2_rel = r2 / (ctx.push.radius * ctx.push.radius);
+        if r2_rel >= 1.0 {
+            return;
+        }
+        let sin_h = v.dot(c.normal) / r2.sqrt();
+        let rise = sin_h - acc.sin_horizon[side];
+        if rise > 0.0 {
+            acc.ao[side] += (1.0 - r2_rel) * rise;
+            acc.sin_horizon[side] = sin_h;
+        }
+    }
+    fn occlusion(acc: &HorizonAcc) -> f32 {
+        0.5 * (acc.ao[0] + acc.ao[1]) / (1.0 - HBAO_SIN_BIAS)
+    }
+}

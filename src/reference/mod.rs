@@ -1,0 +1,282 @@
+//! The CPU reference: every AO kernel of `glsl/` written again in Rust, line for line, with the
+//! same G-buffer in, the same frame table and the same plan of passes. The tests check the GPU
+//! against it. The tap positions are integer arithmetic on both sides and every estimator is
+//! continuous in its inputs, so the two agree to float rounding (see ao_common.glsl).
+
+mod estimators;
+
+pub use estimators::{Crytek, Estimator, Hbao, Vo};
+
+use crate::pattern::FrameTable;
+use crate::render::{AoPush, Kernel, Plan, LINE_AXIS_Y, LINE_WRITES_AO, TRANSPORT_SEPARABLE};
+use crate::scene::Intrinsics;
+use crate::technique::Technique;
+use glam::{IVec2, Vec3};
+use rayon::prelude::*;
+
+/// A G-buffer as the GPU wrote it: (n.x, n.y, n.z, linear depth) per pixel, row-major.
+#[derive(Clone, Debug)]
+pub struct GBuffer {
+    pub width: u32,
+    pub height: u32,
+    pub intrinsics: Intrinsics,
+    pub texels: Vec<[f32; 4]>,
+}
+
+/// One G-buffer sample (`Surface` in ao_common.glsl).
+#[derive(Clone, Copy, Debug)]
+pub struct Surface {
+    pub pos: Vec3,
+    pub normal: Vec3,
+    pub depth: f32,
+}
+
+impl Surface {
+    pub fn is_background(&self) -> bool {
+        !(self.depth > 0.0)
+    }
+}
+
+const MAX_STEP_PX: f32 = 1024.0;
+const STEP_SUBPIXEL: f32 = 4.0;
+const TAP_SHIFT: i32 = 14;
+
+/// What every kernel reads: the G-buffer, the frame table and the pass's push constants.
+pub struct KernelContext<'a> {
+    pub gbuffer: &'a GBuffer,
+    pub frames: &'a FrameTable,
+    pub push: AoPush,
+}
+
+impl KernelContext<'_> {
+    fn size(&self) -> IVec2 {
+        IVec2::new(self.push.size[0], self.push.size[1])
+    }
+
+    pub fn view_ray(&self, q: IVec2) -> Vec3 {
+        let cx = ((q.x as f32 + 0.5) - self.push.principal[0]) * self.push.inv_focal;
+        let cy = ((q.y as f32 + 0.5) - self.push.principal[1]) * self.push.inv_focal;
+        Vec3::new(cx, -cy, -1.0)
+    }
+
+    pub fn fetch_surface(&self, q: IVec2) -> Surface {
+        let g = self.gbuffer.texels[(q.y * self.push.size[0] + q.x) as usize];
+        Surface { depth: g[3], normal: Vec3::new(g[0], g[1], g[2]), pos: g[3] * self.view_ray(q) }
+    }
+
+    fn pattern_cell(&self, p: IVec2) -> usize {
+        let m = self.push.pattern;
+        ((p.x % m) + m * (p.y % m)) as usize
+    }
+
+    fn frame_dir(&self, p: IVec2, j: i32) -> IVec2 {
+        let d = self.frames.dirs[self.pattern_cell(p) * self.push.dir_count as usize + j as usize];
+        IVec2::new(d[0], d[1])
+    }
+
+    fn tap_step(&self, depth: f32) -> i32 {
+        ((self.push.step_scale / depth).min(MAX_STEP_PX) * STEP_SUBPIXEL) as i32
+    }
+
+    fn tap_pixel(&self, p: IVec2, offset_fixed: IVec2) -> IVec2 {
+        let half = 1 << (TAP_SHIFT - 1);
+        let q = p + IVec2::new((offset_fixed.x + half) >> TAP_SHIFT, (offset_fixed.y + half) >> TAP_SHIFT);
+        q.clamp(IVec2::ZERO, self.size() - 1)
+    }
+
+    fn line_tap(&self, p: IVec2, s4: i32, e: IVec2, t: i32) -> IVec2 {
+        self.tap_pixel(p, e * (t * s4))
+    }
+
+    /// `geometric_weight` of ao_common.glsl.
+    pub fn geometric_weight(&self, c: &Surface, q: &Surface) -> f32 {
+        if q.is_background() {
+            return 0.0;
+        }
+        let plane_dist = (q.pos - c.pos).dot(c.normal).abs() / (self.push.weight_sigma * self.push.radius);
+        let w_plane = (1.0 - plane_dist * plane_dist).max(0.0);
+        let cn = c.normal.dot(q.normal).max(0.0);
+        let cn2 = cn * cn;
+        let cn4 = cn2 * cn2;
+        w_plane * (cn4 * cn4)
+    }
+
+    /// `walk_line` of line_walk.glsl, with `on_tap` as a closure.
+    fn walk_line<E: Estimator>(&self, p: IVec2, c: &Surface, e: IVec2, s4: i32, h: i32, mut on_tap: impl FnMut(IVec2, &Surface, i32)) -> E::Acc {
+        let mut acc = E::begin();
+        if E::CENTER_TAP {
+            E::tap(&mut acc, self, c, p, c, 0);
+            on_tap(p, c, 0);
+        }
+        for t in 1..=h {
+            let q_pos = self.line_tap(p, s4, e, t);
+            let s_pos = self.fetch_surface(q_pos);
+            E::tap(&mut acc, self, c, q_pos, &s_pos, 0);
+            on_tap(q_pos, &s_pos, t);
+            let q_neg = self.line_tap(p, s4, e, -t);
+            let s_neg = self.fetch_surface(q_neg);
+            E::tap(&mut acc, self, c, q_neg, &s_neg, 1);
+            on_tap(q_neg, &s_neg, -t);
+        }
+        acc
+    }
+}
+
+fn perp(e: IVec2) -> IVec2 {
+    IVec2::new(-e.y, e.x)
+}
+
+/// ao_full.comp at pixel p.
+fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
+    let c = ctx.fetch_surface(p);
+    if c.is_background() {
+        return 1.0;
+    }
+    let s4 = ctx.tap_step(c.depth);
+    let h = ctx.push.half_taps;
+    let occ = if E::STAR_LAYOUT {
+        let mut sum = 0.0;
+        for j in 0..ctx.push.dir_count {
+            sum += E::occlusion(&ctx.walk_line::<E>(p, &c, ctx.frame_dir(p, j), s4, h, |_, _, _| {}));
+        }
+        sum / ctx.push.dir_count as f32
+    } else {
+        let ex = ctx.frame_dir(p, 0) * s4;
+        let ey = perp(ex);
+        let mut acc = E::begin();
+        for b in -h..=h {
+            for a in -h..=h {
+                let q = ctx.tap_pixel(p, ex * a + ey * b);
+                E::tap(&mut acc, ctx, &c, q, &ctx.fetch_surface(q), 0);
+            }
+        }
+        E::occlusion(&acc)
+    };
+    1.0 - occ
+}
+
+/// ao_line.comp at pixel p: OCC of the line (or AO, with LINE_WRITES_AO).
+fn line_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
+    let c = ctx.fetch_surface(p);
+    let mut occ = 0.0;
+    if !c.is_background() {
+        let mut e = ctx.frame_dir(p, 0);
+        if ctx.push.mode & LINE_AXIS_Y != 0 {
+            e = perp(e);
+        }
+        occ = E::occlusion(&ctx.walk_line::<E>(p, &c, e, ctx.tap_step(c.depth), ctx.push.half_taps, |_, _, _| {}));
+    }
+    if ctx.push.mode & LINE_WRITES_AO != 0 {
+        1.0 - occ
+    } else {
+        occ
+    }
+}
+
+/// ao_transport.comp at pixel p.
+fn transport_pixel<E: Estimator>(ctx: &KernelContext, occ_line: &[f32], p: IVec2) -> f32 {
+    let c = ctx.fetch_surface(p);
+    if c.is_background() {
+        return 1.0;
+    }
+    let transport = ctx.push.mode == TRANSPORT_SEPARABLE;
+    let width = ctx.push.size[0];
+    let mut moved_occ = 0.0f32;
+    let mut moved_weight = 0.0f32;
+    let occ_x = occ_line[(p.y * width + p.x) as usize];
+    let ey = perp(ctx.frame_dir(p, 0));
+    let acc = ctx.walk_line::<E>(p, &c, ey, ctx.tap_step(c.depth), ctx.push.half_taps, |q, tap, t| {
+        if !transport || t == 0 {
+            return;
+        }
+        let w = ctx.geometric_weight(&c, tap);
+        if w > 0.0 {
+            moved_occ += w * occ_line[(q.y * width + q.x) as usize];
+            moved_weight += w;
+        }
+    });
+    let occ_y = E::occlusion(&acc);
+    let occ = (occ_x + occ_y + moved_occ) / (2.0 + moved_weight);
+    1.0 - occ
+}
+
+/// ao_blur.comp at pixel p.
+fn blur_pixel(ctx: &KernelContext, ao_raw: &[f32], p: IVec2) -> f32 {
+    let c = ctx.fetch_surface(p);
+    if c.is_background() {
+        return 1.0;
+    }
+    let r = ctx.push.pattern / 2;
+    let even = ctx.push.pattern % 2 == 0;
+    let box_weight = |o: i32| if even && o.abs() == r && r > 0 { 0.5 } else { 1.0 };
+    let size = ctx.size();
+    let (mut sum, mut weight) = (0.0f32, 0.0f32);
+    for dy in -r..=r {
+        for dx in -r..=r {
+            let q = p + IVec2::new(dx, dy);
+            if q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y {
+                continue;
+            }
+            let w = box_weight(dx) * box_weight(dy) * ctx.geometric_weight(&c, &ctx.fetch_surface(q));
+            sum += w * ao_raw[(q.y * size.x + q.x) as usize];
+            weight += w;
+        }
+    }
+    sum / weight
+}
+
+/// Every image the plan produced.
+#[derive(Clone, Debug, Default)]
+pub struct ReferenceOutput {
+    pub occ_line: Vec<f32>,
+    pub ao_raw: Vec<f32>,
+    /// The blurred AO (empty when the plan has no blur).
+    pub ao_blurred: Vec<f32>,
+}
+
+impl ReferenceOutput {
+    /// The plan's final AO image (blurred where it blurs).
+    pub fn ao(&self) -> &[f32] {
+        if self.ao_blurred.is_empty() {
+            &self.ao_raw
+        } else {
+            &self.ao_blurred
+        }
+    }
+}
+
+fn per_pixel(width: u32, height: u32, f: impl Fn(IVec2) -> f32 + Sync) -> Vec<f32> {
+    let f = &f;
+    (0..height as i32).into_par_iter().flat_map_iter(|y| (0..width as i32).map(move |x| f(IVec2::new(x, y)))).collect()
+}
+
+fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutput {
+    let (w, h) = (gbuffer.width, gbuffer.height);
+    let mut out = ReferenceOutput::default();
+    for pass in &plan.passes {
+        let ctx = KernelContext { gbuffer, frames: &plan.frames, push: pass.push };
+        match pass.kernel {
+            Kernel::Full => out.ao_raw = per_pixel(w, h, |p| full_pixel::<E>(&ctx, p)),
+            Kernel::Line if pass.push.mode & LINE_WRITES_AO != 0 => out.ao_raw = per_pixel(w, h, |p| line_pixel::<E>(&ctx, p)),
+            Kernel::Line => out.occ_line = per_pixel(w, h, |p| line_pixel::<E>(&ctx, p)),
+            Kernel::Transport => {
+                let occ_line = &out.occ_line;
+                out.ao_raw = per_pixel(w, h, |p| transport_pixel::<E>(&ctx, occ_line, p));
+            }
+            Kernel::Blur => {
+                let raw = &out.ao_raw;
+                out.ao_blurred = per_pixel(w, h, |p| blur_pixel(&ctx, raw, p));
+            }
+        }
+    }
+    out
+}
+
+/// Runs a plan on the CPU, for a technique, over a G-buffer the GPU produced.
+pub fn run_plan(gbuffer: &GBuffer, plan: &Plan, technique: Technique) -> ReferenceOutput {
+    match technique {
+        Technique::Crytek => run_plan_with::<Crytek>(gbuffer, plan),
+        Technique::Vo => run_plan_with::<Vo>(gbuffer, plan),
+        Technique::Hbao => run_plan_with::<Hbao>(gbuffer, plan),
+    }
+}

@@ -1,0 +1,185 @@
+//! Scenes generated in code, so that nothing needs downloading.
+
+use super::{Camera, Mesh, Scene};
+use glam::{Quat, Vec3};
+use std::f32::consts::{PI, TAU};
+
+/// A regular grid over the parallelogram `origin + u·s + v·t`, s, t ∈ [0, 1], facing `u × v`.
+pub fn grid(origin: Vec3, u: Vec3, v: Vec3, nu: u32, nv: u32) -> Mesh {
+    let normal = u.cross(v).normalize();
+    let mut mesh = Mesh::default();
+    for j in 0..=nv {
+        for i in 0..=nu {
+            mesh.positions.push(origin + u * (i as f32 / nu as f32) + v * (j as f32 / nv as f32));
+            mesh.normals.push(normal);
+        }
+    }
+    let row = nu + 1;
+    for j in 0..nv {
+        for i in 0..nu {
+            let a = j * row + i;
+            mesh.indices.extend_from_slice(&[a, a + 1, a + row + 1, a, a + row + 1, a + row]);
+        }
+    }
+    mesh
+}
+
+/// An axis-aligned box with flat-shaded faces, each an n × n grid.
+pub fn cuboid(centre: Vec3, half: Vec3, n: u32) -> Mesh {
+    let mut mesh = Mesh::default();
+    let faces = [
+        (Vec3::X, Vec3::Y, Vec3::Z),
+        (Vec3::NEG_X, Vec3::Z, Vec3::Y),
+        (Vec3::Y, Vec3::Z, Vec3::X),
+        (Vec3::NEG_Y, Vec3::X, Vec3::Z),
+        (Vec3::Z, Vec3::X, Vec3::Y),
+        (Vec3::NEG_Z, Vec3::Y, Vec3::X),
+    ];
+    for (normal, a, b) in faces {
+        let (a, b) = if a.cross(b).dot(normal) > 0.0 { (a, b) } else { (b, a) };
+        let (ha, hb, hn) = (a * half, b * half, normal * half);
+        mesh.append(&grid(centre + hn - ha - hb, ha * 2.0, hb * 2.0, n, n));
+    }
+    mesh
+}
+
+/// A UV sphere.
+pub fn sphere(centre: Vec3, radius: f32, segments: u32, rings: u32) -> Mesh {
+    let mut mesh = Mesh::default();
+    for j in 0..=rings {
+        let phi = PI * j as f32 / rings as f32;
+        for i in 0..=segments {
+            let theta = TAU * i as f32 / segments as f32;
+            let n = Vec3::new(phi.sin() * theta.cos(), phi.cos(), phi.sin() * theta.sin());
+            mesh.positions.push(centre + n * radius);
+            mesh.normals.push(n);
+        }
+    }
+    let row = segments + 1;
+    for j in 0..rings {
+        for i in 0..segments {
+            let a = j * row + i;
+            if j != 0 {
+                mesh.indices.extend_from_slice(&[a, a + 1, a + row + 1]);
+            }
+            if j != rings - 1 {
+                mesh.indices.extend_from_slice(&[a, a + row + 1, a + row]);
+            }
+        }
+    }
+    mesh
+}
+
+/// A torus around the y axis.
+pub fn torus(centre: Vec3, major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
+    let mut mesh = Mesh::default();
+    for j in 0..=segments {
+        let u = TAU * j as f32 / segments as f32;
+        let ring = Vec3::new(u.cos(), 0.0, u.sin());
+        for i in 0..=sides {
+            let v = TAU * i as f32 / sides as f32;
+            let n = ring * v.cos() + Vec3::Y * v.sin();
+            mesh.positions.push(centre + ring * major + n * minor);
+            mesh.normals.push(n);
+        }
+    }
+    let row = sides + 1;
+    for j in 0..segments {
+        for i in 0..sides {
+            let a = j * row + i;
+            mesh.indices.extend_from_slice(&[a, a + row, a + row + 1, a, a + row + 1, a + 1]);
+        }
+    }
+    mesh
+}
+
+/// An open vertical cylinder (a pillar or a leg) standing on y = base.
+pub fn cylinder(base: Vec3, radius: f32, height: f32, segments: u32, stacks: u32) -> Mesh {
+    let mut mesh = Mesh::default();
+    for j in 0..=stacks {
+        let y = height * j as f32 / stacks as f32;
+        for i in 0..=segments {
+            let a = TAU * i as f32 / segments as f32;
+            let n = Vec3::new(a.cos(), 0.0, a.sin());
+            mesh.positions.push(base + n * radius + Vec3::Y * y);
+            mesh.normals.push(n);
+        }
+    }
+    let row = segments + 1;
+    for j in 0..stacks {
+        for i in 0..segments {
+            let a = j * row + i;
+            mesh.indices.extend_from_slice(&[a, a + row, a + row + 1, a, a + row + 1, a + 1]);
+        }
+    }
+    mesh
+}
+
+/// The default scene (about 50k triangles): a floor in a room corner, spheres and a torus
+/// resting on it (contact areas), a staircase and the corner itself (concavities), a table
+/// (an overhang), a row of thin pillars (thin features), and a far wall behind everything, so
+/// that silhouettes stand against distant geometry.
+pub fn default_scene() -> Scene {
+    let mut m = Mesh::default();
+    // Floor, 12 × 12, and the two walls of the corner behind-left.
+    m.append(&grid(Vec3::new(-6.0, 0.0, 6.0), Vec3::X * 12.0, Vec3::NEG_Z * 12.0, 80, 80));
+    m.append(&grid(Vec3::new(-6.0, 0.0, -6.0), Vec3::X * 7.0, Vec3::Y * 3.5, 40, 20));
+    m.append(&grid(Vec3::new(-6.0, 0.0, 6.0), Vec3::NEG_Z * 12.0, Vec3::Y * 3.5, 40, 20));
+    // The far wall, well behind the floor's end.
+    m.append(&grid(Vec3::new(-20.0, -2.0, -16.0), Vec3::X * 40.0, Vec3::Y * 16.0, 20, 10));
+    // Spheres on the floor, one in the corner.
+    m.append(&sphere(Vec3::new(-1.0, 1.0, 0.5), 1.0, 64, 40));
+    m.append(&sphere(Vec3::new(1.6, 0.6, 2.2), 0.6, 64, 40));
+    m.append(&sphere(Vec3::new(-5.2, 0.8, -5.2), 0.8, 64, 40));
+    // A torus lying on the floor.
+    m.append(&torus(Vec3::new(2.6, 0.3, -0.6), 1.0, 0.3, 96, 48));
+    // A table: a slab on four legs.
+    m.append(&cuboid(Vec3::new(-3.0, 1.3, 3.0), Vec3::new(1.2, 0.06, 0.8), 4));
+    for (dx, dz) in [(-1.0, -0.65), (1.0, -0.65), (-1.0, 0.65), (1.0, 0.65)] {
+        m.append(&cylinder(Vec3::new(-3.0 + dx, 0.0, 3.0 + dz), 0.06, 1.24, 16, 4));
+    }
+    // Thin pillars in a row.
+    for i in 0..12 {
+        m.append(&cylinder(Vec3::new(-2.0 + i as f32 * 0.45, 0.0, -3.2), 0.03, 2.5, 24, 8));
+    }
+    // A staircase against the back wall.
+    for s in 0..8 {
+        let h = 0.25 * (s + 1) as f32;
+        m.append(&cuboid(Vec3::new(0.5 + s as f32 * 0.3, h * 0.5, -5.6), Vec3::new(0.15, h * 0.5, 0.4), 2));
+    }
+    let camera = Camera {
+        eye: [4.5, 4.2, 8.5],
+        target: [-0.5, 0.6, -1.0],
+        up: [0.0, 1.0, 0.0],
+        fov_y_deg: 50.0,
+        near: 0.1,
+        far: 60.0,
+    };
+    Scene { name: "default".into(), mesh: m, camera, suggested_radius: 0.5 }
+}
+
+/// An open square plane of side 2·half, seen at `angle_deg` from its normal (0 = face-on),
+/// filling the view: the first hard case (it must read unoccluded).
+pub fn plane_scene(angle_deg: f32) -> Scene {
+    let half = 1000.0;
+    let mesh = grid(Vec3::new(-half, 0.0, half), Vec3::X * 2.0 * half, Vec3::NEG_Z * 2.0 * half, 8, 8);
+    let angle = angle_deg.to_radians();
+    let distance = 5.0;
+    let eye = Quat::from_rotation_x(-angle) * Vec3::new(0.0, distance, 0.0);
+    let up = Quat::from_rotation_x(-angle) * Vec3::NEG_Z;
+    let camera = Camera { eye: eye.into(), target: [0.0, 0.0, 0.0], up: up.into(), fov_y_deg: 40.0, near: 0.05, far: 5000.0 };
+    Scene { name: format!("plane-{angle_deg}"), mesh, camera, suggested_radius: 0.5 }
+}
+
+pub fn builtin_names() -> Vec<&'static str> {
+    vec!["default", "plane"]
+}
+
+/// A built-in scene by name: `default`, `plane` (face-on) or `plane-<degrees>`.
+pub fn builtin_scene(name: &str) -> Option<Scene> {
+    match name {
+        "default" => Some(default_scene()),
+        "plane" => Some(plane_scene(0.0)),
+        _ => name.strip_prefix("plane-").and_then(|a| a.parse::<f32>().ok()).filter(|a| (0.0..90.0).contains(a)).map(plane_scene),
+    }
+}

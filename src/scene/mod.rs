@@ -1,0 +1,157 @@
+//! Scenes: triangle meshes (from OBJ files or generated in code) and a camera that frames them.
+
+mod builtin;
+mod obj;
+
+pub use builtin::{builtin_names, builtin_scene, default_scene, plane_scene};
+pub use obj::load_obj;
+
+use crate::error::{Error, Result};
+use glam::{Mat4, Vec3};
+use serde::Serialize;
+use std::path::Path;
+
+/// An indexed triangle mesh; every vertex has a position and a normal (world space).
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    pub normals: Vec<Vec3>,
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// Appends another mesh.
+    pub fn append(&mut self, other: &Mesh) {
+        let base = self.positions.len() as u32;
+        self.positions.extend_from_slice(&other.positions);
+        self.normals.extend_from_slice(&other.normals);
+        self.indices.extend(other.indices.iter().map(|i| i + base));
+    }
+
+    /// Axis-aligned bounds (min, max).
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for p in &self.positions {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        (lo, hi)
+    }
+
+    /// Interleaved position + normal, the G-buffer pipeline's vertex layout.
+    pub fn interleaved(&self) -> Vec<[f32; 6]> {
+        self.positions.iter().zip(&self.normals).map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z]).collect()
+    }
+
+    /// Area-weighted vertex normals, for meshes that have none. Degenerate triangles add
+    /// nothing; a vertex with no area around it keeps a zero normal, which the G-buffer pass
+    /// replaces by the face normal.
+    pub fn compute_normals(&mut self) {
+        self.normals = vec![Vec3::ZERO; self.positions.len()];
+        for tri in self.indices.chunks_exact(3) {
+            let [a, b, c] = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
+            let n = (self.positions[b] - self.positions[a]).cross(self.positions[c] - self.positions[a]);
+            if n.is_finite() {
+                for i in [a, b, c] {
+                    self.normals[i] += n;
+                }
+            }
+        }
+        for n in &mut self.normals {
+            *n = n.normalize_or_zero();
+        }
+    }
+}
+
+/// A pinhole camera.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Camera {
+    pub eye: [f32; 3],
+    pub target: [f32; 3],
+    pub up: [f32; 3],
+    /// Vertical field of view, degrees.
+    pub fov_y_deg: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
+impl Camera {
+    /// A camera looking at the mesh's bounding sphere from the front and a little above.
+    pub fn framing(mesh: &Mesh) -> Camera {
+        let (lo, hi) = mesh.bounds();
+        let centre = (lo + hi) * 0.5;
+        let radius = ((hi - lo).length() * 0.5).max(1e-6);
+        let fov_y_deg = 45.0f32;
+        let distance = radius / (fov_y_deg.to_radians() * 0.5).sin();
+        let dir = Vec3::new(0.35, 0.45, 1.0).normalize();
+        let eye = centre + dir * distance;
+        Camera {
+            eye: eye.into(),
+            target: centre.into(),
+            up: [0.0, 1.0, 0.0],
+            fov_y_deg,
+            near: (distance - radius).max(distance * 1e-3),
+            far: distance + radius * 1.01,
+        }
+    }
+
+    pub fn view(&self) -> Mat4 {
+        Mat4::look_at_rh(self.eye.into(), self.target.into(), self.up.into())
+    }
+
+    /// View → Vulkan clip space: depth 0 … 1, y pointing down the image.
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        let mut p = Mat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, self.near, self.far);
+        p.y_axis.y = -p.y_axis.y;
+        p
+    }
+
+    /// The intrinsics the AO kernels reconstruct positions with.
+    pub fn intrinsics(&self, width: u32, height: u32) -> Intrinsics {
+        let focal = height as f32 * 0.5 / (self.fov_y_deg.to_radians() * 0.5).tan();
+        Intrinsics { focal, principal: [width as f32 * 0.5, height as f32 * 0.5] }
+    }
+}
+
+/// Focal length and principal point, in pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Intrinsics {
+    pub focal: f32,
+    pub principal: [f32; 2],
+}
+
+/// A mesh with the camera to render it from.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub name: String,
+    pub mesh: Mesh,
+    pub camera: Camera,
+    /// A radius that suits the scene's scale (the `render` default).
+    pub suggested_radius: f32,
+}
+
+impl Scene {
+    /// `spec` is a built-in scene name or the path of an OBJ file.
+    pub fn load(spec: &str) -> Result<Scene> {
+        if let Some(scene) = builtin_scene(spec) {
+            return Ok(scene);
+        }
+        let path = Path::new(spec);
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) || path.exists() {
+            let mesh = load_obj(path)?;
+            let camera = Camera::framing(&mesh);
+            let (lo, hi) = mesh.bounds();
+            let suggested_radius = (hi - lo).length() * 0.04;
+            return Ok(Scene { name: spec.to_string(), mesh, camera, suggested_radius });
+        }
+        Err(Error::InvalidParameter(format!(
+            "scene {spec:?} is neither a built-in scene ({}) nor an OBJ file",
+            builtin_names().join(", ")
+        )))
+    }
+}

@@ -1,0 +1,102 @@
+//! OBJ meshes through `tobj`, with the checks that turn a bad file into an error naming the
+//! file and line instead of a garbage image.
+
+use super::Mesh;
+use crate::error::{Error, Result};
+use glam::Vec3;
+use std::path::Path;
+
+fn mesh_error(path: &Path, message: impl Into<String>) -> Error {
+    Error::Mesh { path: path.to_path_buf(), message: message.into() }
+}
+
+/// Checks the lines tobj would accept too leniently or report without a line number: vertex
+/// coordinates that are not finite numbers, face indices that are zero or out of range.
+fn check_lines(path: &Path, text: &str) -> Result<()> {
+    let mut vertex_count: i64 = 0;
+    for (number, line) in text.lines().enumerate() {
+        let line_no = number + 1;
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                let coords: Vec<&str> = words.collect();
+                if coords.len() < 3 {
+                    return Err(mesh_error(path, format!("line {line_no}: a vertex needs 3 coordinates, found {}", coords.len())));
+                }
+                for c in &coords[..3] {
+                    match c.parse::<f32>() {
+                        Ok(v) if v.is_finite() => {}
+                        Ok(_) => return Err(mesh_error(path, format!("line {line_no}: vertex coordinate {c:?} is not finite"))),
+                        Err(_) => return Err(mesh_error(path, format!("line {line_no}: vertex coordinate {c:?} is not a number"))),
+                    }
+                }
+                vertex_count += 1;
+            }
+            Some("f") => {
+                let corners: Vec<&str> = words.collect();
+                if corners.len() < 3 {
+                    return Err(mesh_error(path, format!("line {line_no}: a face needs at least 3 vertices, found {}", corners.len())));
+                }
+                for corner in corners {
+                    let index = corner.split('/').next().unwrap_or("");
+                    let i: i64 = index
+                        .parse()
+                        .map_err(|_| mesh_error(path, format!("line {line_no}: face index {index:?} is not an integer")))?;
+                    let resolved = if i < 0 { vertex_count + 1 + i } else { i };
+                    if i == 0 || resolved < 1 || resolved > vertex_count {
+                        return Err(mesh_error(
+                            path,
+                            format!("line {line_no}: face index {i} is out of range (vertices 1 … {vertex_count} so far; OBJ indices start at 1)"),
+                        ));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Loads an OBJ file as one mesh: all objects merged, faces triangulated, normals computed
+/// where the file has none.
+pub fn load_obj(path: &Path) -> Result<Mesh> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    let text = std::str::from_utf8(&bytes).map_err(|e| mesh_error(path, format!("not a text (UTF-8) OBJ file: {e}")))?;
+    check_lines(path, text)?;
+    let options = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
+    let mut reader = std::io::BufReader::new(text.as_bytes());
+    let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
+        .map_err(|e| mesh_error(path, format!("not a valid OBJ file: {e}")))?;
+
+    let mut mesh = Mesh::default();
+    let mut all_have_normals = true;
+    for model in &models {
+        let m = &model.mesh;
+        let part = Mesh {
+            positions: m.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])).collect(),
+            normals: if m.normals.len() == m.positions.len() {
+                m.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2])).collect()
+            } else {
+                all_have_normals = false;
+                vec![Vec3::ZERO; m.positions.len() / 3]
+            },
+            indices: m.indices.clone(),
+        };
+        if let Some(&bad) = part.indices.iter().find(|&&i| i as usize >= part.positions.len()) {
+            return Err(mesh_error(path, format!("object {:?}: index {bad} is out of range", model.name)));
+        }
+        mesh.append(&part);
+    }
+    if mesh.triangle_count() == 0 {
+        return Err(mesh_error(path, "the file has no faces"));
+    }
+    if !all_have_normals {
+        mesh.compute_normals();
+    }
+    for n in &mut mesh.normals {
+        if !n.is_finite() {
+            *n = Vec3::ZERO; // replaced by the face normal in the G-buffer pass
+        }
+    }
+    Ok(mesh)
+}

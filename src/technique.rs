@@ -1,0 +1,179 @@
+//! The AO techniques and the variants of the paper's experiments, and their parameters.
+
+use crate::error::{Error, Result};
+use serde::Serialize;
+use std::fmt;
+use std::str::FromStr;
+
+/// A screen-space AO technique: the per-tap estimator the machinery is parameterised by
+/// (`glsl/include/estimator_*.glsl`, and its CPU twin in `reference::estimators`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Technique {
+    /// Crytek SSAO [Mit07]: point samples, a depth comparison.
+    Crytek,
+    /// Volumetric obscurance [LS10]: line samples, the occupied fraction of each column.
+    Vo,
+    /// Horizon-based AO [BSD08]: horizon angles marched along screen directions.
+    Hbao,
+}
+
+impl Technique {
+    pub const ALL: [Technique; 3] = [Technique::Crytek, Technique::Vo, Technique::Hbao];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Technique::Crytek => "crytek",
+            Technique::Vo => "vo",
+            Technique::Hbao => "hbao",
+        }
+    }
+
+    /// The full form's layout: a star of k lines through P (horizon-based estimators need rays
+    /// from P) or the k×k grid of Eq. (1).
+    pub fn full_is_star(self) -> bool {
+        matches!(self, Technique::Hbao)
+    }
+}
+
+/// Which evaluation of the AO integral: the reference, the paper's method, or an ablation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Variant {
+    /// About k² taps in one pass: the reference.
+    Full,
+    /// Two 1D passes with transport, per-pixel randomised frames: the paper's method.
+    Separable,
+    /// As `Separable`, with one global x/y frame (Fig. 2).
+    SeparableGlobal,
+    /// The average of the pixel's own x and y lines, no transport (§3's "basic form").
+    SeparableNaive,
+    /// One line of k taps (Fig. 3, left).
+    SingleAxis,
+    /// One line of 2k taps, the separable form's cost (Fig. 3, middle).
+    SingleAxis2k,
+}
+
+impl Variant {
+    pub const ALL: [Variant; 6] = [
+        Variant::Full,
+        Variant::Separable,
+        Variant::SeparableGlobal,
+        Variant::SeparableNaive,
+        Variant::SingleAxis,
+        Variant::SingleAxis2k,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::Full => "full",
+            Variant::Separable => "separable",
+            Variant::SeparableGlobal => "separable-global",
+            Variant::SeparableNaive => "separable-naive",
+            Variant::SingleAxis => "single-axis",
+            Variant::SingleAxis2k => "single-axis-2k",
+        }
+    }
+
+    /// Whether the variant uses one global frame instead of the per-pixel interleaved ones.
+    pub fn global_frame(self) -> bool {
+        matches!(self, Variant::SeparableGlobal)
+    }
+}
+
+macro_rules! impl_name_traits {
+    ($ty:ty, $what:literal) => {
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+        impl FromStr for $ty {
+            type Err = Error;
+            fn from_str(s: &str) -> Result<Self> {
+                <$ty>::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| {
+                    let names: Vec<_> = <$ty>::ALL.iter().map(|v| v.name()).collect();
+                    Error::InvalidParameter(format!(
+                        concat!("unknown ", $what, " {:?}; expected one of: {}"),
+                        s,
+                        names.join(", ")
+                    ))
+                })
+            }
+        }
+    };
+}
+impl_name_traits!(Technique, "technique");
+impl_name_traits!(Variant, "variant");
+
+/// Largest kernel size: the full form then takes 63² = 3969 taps per pixel.
+pub const MAX_KERNEL_SIZE: u32 = 63;
+/// Interleaved pattern sides that are supported (Bayer orderings exist for powers of two).
+pub const PATTERN_SIZES: [u32; 4] = [1, 2, 4, 8];
+
+/// Everything that decides an AO image, given a G-buffer.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct AoParams {
+    pub technique: Technique,
+    pub variant: Variant,
+    /// k: odd, 3 … 63. The full form has about k² taps, the separable one about 2k.
+    pub size: u32,
+    /// R: the AO radius, in view-space (scene) units.
+    pub radius: f32,
+    /// m: the interleaved pattern is m × m pixels (m² frame directions); the blur covers it.
+    pub pattern: u32,
+    /// Whether the geometry-aware blur runs after the AO pass(es).
+    pub blur: bool,
+    /// Tolerance of the geometric weights (transport and blur), as a fraction of R.
+    pub weight_sigma: f32,
+}
+
+impl Default for AoParams {
+    fn default() -> Self {
+        AoParams {
+            technique: Technique::Crytek,
+            variant: Variant::Separable,
+            size: 11,
+            radius: 0.5,
+            pattern: 4,
+            blur: true,
+            weight_sigma: 0.5,
+        }
+    }
+}
+
+impl AoParams {
+    /// Checks every parameter, with a message that says what is wrong and what is allowed.
+    pub fn validate(&self) -> Result<()> {
+        let k = self.size;
+        if k % 2 == 0 || !(3..=MAX_KERNEL_SIZE).contains(&k) {
+            return Err(Error::InvalidParameter(format!(
+                "size {k}: the kernel size must be odd and between 3 and {MAX_KERNEL_SIZE}"
+            )));
+        }
+        if !(self.radius.is_finite() && self.radius > 0.0) {
+            return Err(Error::InvalidParameter(format!(
+                "radius {}: the AO radius must be a positive, finite number (scene units)",
+                self.radius
+            )));
+        }
+        if !PATTERN_SIZES.contains(&self.pattern) {
+            return Err(Error::InvalidParameter(format!(
+                "pattern {}: the interleaved pattern size must be one of {PATTERN_SIZES:?}",
+                self.pattern
+            )));
+        }
+        if !(self.weight_sigma.is_finite() && self.weight_sigma > 0.0) {
+            return Err(Error::InvalidParameter(format!(
+                "weight sigma {}: must be a positive, finite number",
+                self.weight_sigma
+            )));
+        }
+        Ok(())
+    }
+
+    /// h = (k - 1) / 2: steps per half-line.
+    pub fn half_taps(&self) -> u32 {
+        (self.size - 1) / 2
+    }
+}

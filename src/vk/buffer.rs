@@ -1,0 +1,101 @@
+//! Buffers with their memory, from gpu-allocator.
+
+use super::Device;
+use crate::error::{Error, Result, VkResultExt};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+pub struct Buffer {
+    device: Arc<Device>,
+    pub(crate) raw: vk::Buffer,
+    allocation: Option<Allocation>,
+    pub size: u64,
+}
+
+impl Buffer {
+    pub fn new(device: &Arc<Device>, name: &str, size: u64, usage: vk::BufferUsageFlags, location: MemoryLocation) -> Result<Buffer> {
+        let info = vk::BufferCreateInfo::default().size(size.max(4)).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // SAFETY: valid device and create info.
+        let raw = unsafe { device.raw.create_buffer(&info, None) }.call("vkCreateBuffer")?;
+        let mut buffer = Buffer { device: device.clone(), raw, allocation: None, size };
+        device.set_name(raw, name);
+        // SAFETY: `raw` is a live buffer of this device.
+        let requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
+        let allocation = device
+            .allocator
+            .lock()
+            .map_err(|_| Error::Other("allocator lock poisoned".into()))?
+            .allocate(&AllocationCreateDesc {
+                name,
+                requirements,
+                location,
+                linear: true,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            })
+            .map_err(|source| Error::Allocation { what: format!("buffer {name:?} ({size} bytes)"), source })?;
+        // SAFETY: the allocation satisfies the buffer's requirements and is not bound elsewhere.
+        unsafe { device.raw.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }.call("vkBindBufferMemory")?;
+        buffer.allocation = Some(allocation);
+        Ok(buffer)
+    }
+
+    /// A host-visible buffer filled with `data`.
+    pub fn with_data<T: Copy>(device: &Arc<Device>, name: &str, usage: vk::BufferUsageFlags, data: &[T]) -> Result<Buffer> {
+        let bytes = std::mem::size_of_val(data) as u64;
+        let mut buffer = Buffer::new(device, name, bytes, usage, MemoryLocation::CpuToGpu)?;
+        buffer.write(data)?;
+        Ok(buffer)
+    }
+
+    /// Copies `data` into the start of a host-visible buffer.
+    pub fn write<T: Copy>(&mut self, data: &[T]) -> Result<()> {
+        let bytes = std::mem::size_of_val(data);
+        let slice = self
+            .allocation
+            .as_mut()
+            .and_then(|a| a.mapped_slice_mut())
+            .ok_or_else(|| Error::Other("buffer is not host-visible".into()))?;
+        if bytes > slice.len() {
+            return Err(Error::Other(format!("write of {bytes} bytes into a buffer of {}", slice.len())));
+        }
+        // SAFETY: `data` is `bytes` long and plain-old-data; `slice` has room for it.
+        unsafe { std::ptr::copy_nonoverlapping(data.as_ptr().cast::<u8>(), slice.as_mut_ptr(), bytes) };
+        Ok(())
+    }
+
+    /// Reads the buffer's start as `count` values of `T` (host-visible buffers only).
+    pub fn read<T: Copy + Default>(&self, count: usize) -> Result<Vec<T>> {
+        let slice = self
+            .allocation
+            .as_ref()
+            .and_then(|a| a.mapped_slice())
+            .ok_or_else(|| Error::Other("buffer is not host-visible".into()))?;
+        let bytes = count * std::mem::size_of::<T>();
+        if bytes > slice.len() {
+            return Err(Error::Other(format!("read of {bytes} bytes from a buffer of {}", slice.len())));
+        }
+        let mut out = vec![T::default(); count];
+        // SAFETY: `out` has room for `bytes`; the GPU writes were made visible by a fence wait
+        // (and the memory is host-coherent or the allocator's mapping is).
+        unsafe { std::ptr::copy_nonoverlapping(slice.as_ptr(), out.as_mut_ptr().cast::<u8>(), bytes) };
+        Ok(out)
+    }
+
+    pub fn raw(&self) -> vk::Buffer {
+        self.raw
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        // SAFETY: no submission using the buffer is pending (every submission is waited for).
+        unsafe { self.device.raw.destroy_buffer(self.raw, None) };
+        if let Some(allocation) = self.allocation.take() {
+            if let Ok(mut allocator) = self.device.allocator.lock() {
+                let _ = allocator.free(allocation);
+            }
+        }
+    }
+}

@@ -1,0 +1,87 @@
+//! Command buffers, and the barriers the passes need between them.
+
+use super::Device;
+use crate::error::{Result, VkResultExt};
+use ash::vk;
+use std::sync::Arc;
+
+pub struct CommandBuffer {
+    device: Arc<Device>,
+    pub(crate) raw: vk::CommandBuffer,
+}
+
+impl CommandBuffer {
+    pub(crate) fn new(device: &Arc<Device>, name: &str) -> Result<CommandBuffer> {
+        let info = vk::CommandBufferAllocateInfo::default()
+            .command_pool(device.command_pool())
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        // SAFETY: the pool belongs to the device; access is single-threaded per pool here.
+        let raw = unsafe { device.raw.allocate_command_buffers(&info) }.call("vkAllocateCommandBuffers")?[0];
+        device.set_name(raw, name);
+        Ok(CommandBuffer { device: device.clone(), raw })
+    }
+
+    pub fn raw(&self) -> vk::CommandBuffer {
+        self.raw
+    }
+
+    /// Starts recording (implicitly resetting what was recorded before).
+    pub fn begin(&self) -> Result<()> {
+        let info = vk::CommandBufferBeginInfo::default();
+        // SAFETY: the buffer is not pending: every submission is waited for.
+        unsafe { self.device.raw.begin_command_buffer(self.raw, &info) }.call("vkBeginCommandBuffer")
+    }
+
+    pub fn end(&self) -> Result<()> {
+        // SAFETY: recording was begun.
+        unsafe { self.device.raw.end_command_buffer(self.raw) }.call("vkEndCommandBuffer")
+    }
+
+    /// A global memory barrier: `src` writes made visible to `dst` accesses.
+    pub fn memory_barrier(
+        &self,
+        src_stage: vk::PipelineStageFlags,
+        src_access: vk::AccessFlags,
+        dst_stage: vk::PipelineStageFlags,
+        dst_access: vk::AccessFlags,
+    ) {
+        let barrier = [vk::MemoryBarrier::default().src_access_mask(src_access).dst_access_mask(dst_access)];
+        // SAFETY: recording; the barrier references no resources.
+        unsafe {
+            self.device.raw.cmd_pipeline_barrier(self.raw, src_stage, dst_stage, vk::DependencyFlags::empty(), &barrier, &[], &[])
+        };
+    }
+
+    /// Compute writes → compute reads (between AO passes).
+    pub fn compute_to_compute(&self) {
+        self.memory_barrier(
+            vk::PipelineStageFlags::COMPUTE_SHADER,
+            vk::AccessFlags::SHADER_WRITE,
+            vk::PipelineStageFlags::COMPUTE_SHADER,
+            vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
+        );
+    }
+
+    /// A label around a pass, visible in debuggers.
+    pub fn begin_label(&self, name: &str) {
+        let Some(du) = &self.device.debug_utils else { return };
+        let Ok(name) = std::ffi::CString::new(name) else { return };
+        let label = vk::DebugUtilsLabelEXT::default().label_name(&name);
+        // SAFETY: recording.
+        unsafe { du.cmd_begin_debug_utils_label(self.raw, &label) };
+    }
+
+    pub fn end_label(&self) {
+        let Some(du) = &self.device.debug_utils else { return };
+        // SAFETY: recording, after a begin_label.
+        unsafe { du.cmd_end_debug_utils_label(self.raw) };
+    }
+}
+
+impl Drop for CommandBuffer {
+    fn drop(&mut self) {
+        // SAFETY: never pending (every submission is waited for); the pool outlives us.
+        unsafe { self.device.raw.free_command_buffers(self.device.command_pool(), &[self.raw]) };
+    }
+}

@@ -1,0 +1,250 @@
+//! Physical device selection, the logical device, its queue, the memory allocator and
+//! one-shot command submission.
+
+use super::instance::Instance;
+use super::commands::CommandBuffer;
+use crate::error::{Error, Result, VkResultExt};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use serde::Serialize;
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex};
+
+/// What a report needs to know about the device that ran it.
+#[derive(Clone, Debug, Serialize)]
+pub struct DeviceInfo {
+    pub index: usize,
+    pub name: String,
+    pub kind: String,
+    pub api_version: String,
+    pub driver_version: String,
+    /// Nanoseconds per timestamp tick.
+    pub timestamp_period_ns: f32,
+    /// Valid bits of a timestamp on the chosen queue (0: no timestamps).
+    pub timestamp_valid_bits: u32,
+    pub max_image_dimension_2d: u32,
+}
+
+pub struct Device {
+    pub(crate) instance: Arc<Instance>,
+    pub(crate) physical: vk::PhysicalDevice,
+    pub(crate) raw: ash::Device,
+    pub(crate) queue: vk::Queue,
+    pub(crate) queue_family: u32,
+    pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
+    pub(crate) debug_utils: Option<ash::ext::debug_utils::Device>,
+    command_pool: Mutex<vk::CommandPool>,
+    pub info: DeviceInfo,
+}
+
+fn device_kind(t: vk::PhysicalDeviceType) -> &'static str {
+    match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => "discrete GPU",
+        vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated GPU",
+        vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual GPU",
+        vk::PhysicalDeviceType::CPU => "CPU",
+        _ => "other",
+    }
+}
+
+fn kind_rank(t: vk::PhysicalDeviceType) -> u32 {
+    match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+fn version_string(v: u32) -> String {
+    format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
+}
+
+/// The driver version as its vendor encodes it (NVIDIA: 10.8.8.6 bits; Mesa: Vulkan style).
+fn driver_version_string(vendor: u32, v: u32) -> String {
+    if vendor == 0x10de {
+        format!("{}.{}.{}.{}", v >> 22, (v >> 14) & 0xff, (v >> 6) & 0xff, v & 0x3f)
+    } else {
+        version_string(v)
+    }
+}
+
+struct Candidate {
+    physical: vk::PhysicalDevice,
+    info: DeviceInfo,
+    queue_family: Option<u32>,
+    rank: u32,
+}
+
+fn candidates(instance: &Instance) -> Result<Vec<Candidate>> {
+    // SAFETY: queries on a live instance.
+    let physicals = unsafe { instance.raw.enumerate_physical_devices() }.call("vkEnumeratePhysicalDevices")?;
+    let mut out = Vec::new();
+    for (index, physical) in physicals.into_iter().enumerate() {
+        // SAFETY: `physical` came from this instance.
+        let props = unsafe { instance.raw.get_physical_device_properties(physical) };
+        // SAFETY: as above.
+        let families = unsafe { instance.raw.get_physical_device_queue_family_properties(physical) };
+        let wanted = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
+        let family = families.iter().position(|f| f.queue_flags.contains(wanted));
+        let info = DeviceInfo {
+            index,
+            name: props.device_name_as_c_str().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+            kind: device_kind(props.device_type).to_string(),
+            api_version: version_string(props.api_version),
+            driver_version: driver_version_string(props.vendor_id, props.driver_version),
+            timestamp_period_ns: props.limits.timestamp_period,
+            timestamp_valid_bits: family.map(|f| families[f].timestamp_valid_bits).unwrap_or(0),
+            max_image_dimension_2d: props.limits.max_image_dimension2_d,
+        };
+        out.push(Candidate { physical, info, queue_family: family.map(|f| f as u32), rank: kind_rank(props.device_type) });
+    }
+    Ok(out)
+}
+
+/// Lists the devices this instance sees (for `sepao info`).
+pub fn list_devices(instance: &Instance) -> Result<Vec<DeviceInfo>> {
+    Ok(candidates(instance)?.into_iter().map(|c| c.info).collect())
+}
+
+impl Device {
+    /// Picks a device: `wanted` is an index or a case-insensitive part of the name; without it,
+    /// a real GPU first (discrete, then integrated), else a CPU driver such as lavapipe.
+    pub fn new(instance: Arc<Instance>, wanted: Option<&str>) -> Result<Arc<Device>> {
+        let all = candidates(&instance)?;
+        if all.is_empty() {
+            return Err(Error::NoDevice);
+        }
+        let chosen = match wanted {
+            Some(w) => {
+                let by_index = w.parse::<usize>().ok().and_then(|i| all.iter().position(|c| c.info.index == i));
+                let by_name = || all.iter().position(|c| c.info.name.to_lowercase().contains(&w.to_lowercase()));
+                let found = by_index.or_else(by_name).ok_or_else(|| Error::DeviceNotFound {
+                    wanted: w.to_string(),
+                    available: all.iter().map(|c| format!("  {}: {} ({})", c.info.index, c.info.name, c.info.kind)).collect::<Vec<_>>().join("\n"),
+                })?;
+                &all[found]
+            }
+            None => all
+                .iter()
+                .filter(|c| c.queue_family.is_some())
+                .min_by_key(|c| (c.rank, c.info.index))
+                .unwrap_or(&all[0]),
+        };
+        let queue_family = chosen.queue_family.ok_or_else(|| Error::NoSuitableQueue(chosen.info.name.clone()))?;
+        let physical = chosen.physical;
+
+        let priorities = [1.0f32];
+        let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
+        let mut features13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true);
+        let create_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).push_next(&mut features13);
+        // SAFETY: physical belongs to instance; create_info points to locals alive across the call.
+        let raw = unsafe { instance.raw.create_device(physical, &create_info, None) }.call("vkCreateDevice")?;
+        // SAFETY: family and index 0 were requested above.
+        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
+
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.raw.clone(),
+            device: raw.clone(),
+            physical_device: physical,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(source) => {
+                // SAFETY: nothing was created from the device yet.
+                unsafe { raw.destroy_device(None) };
+                return Err(Error::Allocation { what: "the allocator".into(), source });
+            }
+        };
+        let debug_utils = instance.debug_utils.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance.raw, &raw));
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(queue_family)
+            .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER);
+        // SAFETY: a valid device and create info.
+        let pool = unsafe { raw.create_command_pool(&pool_info, None) };
+        let device = Device {
+            instance,
+            physical,
+            raw,
+            queue,
+            queue_family,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            debug_utils,
+            command_pool: Mutex::new(vk::CommandPool::null()),
+            info: chosen.info.clone(),
+        };
+        // From here on, Device::drop cleans up if anything fails.
+        let pool = pool.call("vkCreateCommandPool")?;
+        *device.command_pool.lock().map_err(|_| Error::Other("poisoned lock".into()))? = pool;
+        let device = Arc::new(device);
+        device.set_name(device.queue, "sepao queue");
+        device.set_name(pool, "sepao command pool");
+        Ok(device)
+    }
+
+    /// Gives a Vulkan object a debug name (shown by validation messages and debuggers).
+    pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        let Some(du) = &self.debug_utils else { return };
+        let Ok(name) = std::ffi::CString::new(name) else { return };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
+        // SAFETY: the handle belongs to this device; naming failures are not errors.
+        let _ = unsafe { du.set_debug_utils_object_name(&info) };
+    }
+
+    pub fn raw(&self) -> &ash::Device {
+        &self.raw
+    }
+
+    pub fn validation_log(&self) -> super::ValidationLog {
+        self.instance.validation_log()
+    }
+
+    pub(crate) fn command_pool(&self) -> vk::CommandPool {
+        self.command_pool.lock().map(|p| *p).unwrap_or(vk::CommandPool::null())
+    }
+
+    /// Allocates a primary command buffer from the device's pool.
+    pub fn command_buffer(self: &Arc<Self>, name: &str) -> Result<CommandBuffer> {
+        CommandBuffer::new(self, name)
+    }
+
+    /// Submits recorded work and waits for it with a fence.
+    pub fn submit_and_wait(&self, cmd: &CommandBuffer) -> Result<()> {
+        let fence_info = vk::FenceCreateInfo::default();
+        // SAFETY: a valid device.
+        let fence = unsafe { self.raw.create_fence(&fence_info, None) }.call("vkCreateFence")?;
+        let buffers = [cmd.raw];
+        let submit = [vk::SubmitInfo::default().command_buffers(&buffers)];
+        // SAFETY: the command buffer is recorded and not in use (we always wait below); the
+        // fence is destroyed after the wait, on every path.
+        let result = unsafe {
+            self.raw
+                .queue_submit(self.queue, &submit, fence)
+                .call("vkQueueSubmit")
+                .and_then(|_| self.raw.wait_for_fences(&[fence], true, u64::MAX).call("vkWaitForFences"))
+        };
+        // SAFETY: the fence is signalled or the submit failed; either way it is idle.
+        unsafe { self.raw.destroy_fence(fence, None) };
+        result
+    }
+}
+
+impl Drop for Device {
+    fn drop(&mut self) {
+        // SAFETY: every object made from this device holds an Arc<Device>, so all are gone;
+        // the allocator's memory must be released before the device itself.
+        unsafe {
+            let _ = self.raw.device_wait_idle();
+            let pool = self.command_pool();
+            if pool != vk::CommandPool::null() {
+                self.raw.destroy_command_pool(pool, None);
+            }
+            ManuallyDrop::drop(&mut self.allocator);
+            self.raw.destroy_device(None);
+        }
+    }
+}

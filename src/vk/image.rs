@@ -1,0 +1,155 @@
+//! 2D images with their memory and a view.
+
+use super::{Buffer, CommandBuffer, Device};
+use crate::error::{Error, Result, VkResultExt};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+pub struct Image {
+    device: Arc<Device>,
+    pub(crate) raw: vk::Image,
+    pub(crate) view: vk::ImageView,
+    allocation: Option<Allocation>,
+    pub format: vk::Format,
+    pub width: u32,
+    pub height: u32,
+    /// Bytes of device memory bound to the image.
+    pub memory_bytes: u64,
+}
+
+impl Image {
+    pub fn new(
+        device: &Arc<Device>,
+        name: &str,
+        width: u32,
+        height: u32,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+    ) -> Result<Image> {
+        let aspect = if format == vk::Format::D32_SFLOAT { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR };
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(format)
+            .extent(vk::Extent3D { width, height, depth: 1 })
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: valid device and create info.
+        let raw = unsafe { device.raw.create_image(&info, None) }.call("vkCreateImage")?;
+        let mut image = Image {
+            device: device.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            allocation: None,
+            format,
+            width,
+            height,
+            memory_bytes: 0,
+        };
+        device.set_name(raw, name);
+        // SAFETY: `raw` is a live image of this device.
+        let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
+        let allocation = device
+            .allocator
+            .lock()
+            .map_err(|_| Error::Other("allocator lock poisoned".into()))?
+            .allocate(&AllocationCreateDesc {
+                name,
+                requirements,
+                location: MemoryLocation::GpuOnly,
+                linear: false,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            })
+            .map_err(|source| Error::Allocation { what: format!("image {name:?} ({width}×{height})"), source })?;
+        image.memory_bytes = requirements.size;
+        // SAFETY: the allocation satisfies the image's requirements.
+        unsafe { device.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) }.call("vkBindImageMemory")?;
+        image.allocation = Some(allocation);
+        let view_info = vk::ImageViewCreateInfo::default()
+            .image(raw)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(format)
+            .subresource_range(subresource(aspect));
+        // SAFETY: the image is bound to memory.
+        image.view = unsafe { device.raw.create_image_view(&view_info, None) }.call("vkCreateImageView")?;
+        device.set_name(image.view, &format!("{name} view"));
+        Ok(image)
+    }
+
+    pub fn aspect(&self) -> vk::ImageAspectFlags {
+        if self.format == vk::Format::D32_SFLOAT { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR }
+    }
+
+    /// Records a layout transition with the given scopes.
+    #[allow(clippy::too_many_arguments)]
+    pub fn transition(
+        &self,
+        cmd: &CommandBuffer,
+        old: vk::ImageLayout,
+        new: vk::ImageLayout,
+        src_stage: vk::PipelineStageFlags,
+        src_access: vk::AccessFlags,
+        dst_stage: vk::PipelineStageFlags,
+        dst_access: vk::AccessFlags,
+    ) {
+        let barrier = [vk::ImageMemoryBarrier::default()
+            .old_layout(old)
+            .new_layout(new)
+            .src_access_mask(src_access)
+            .dst_access_mask(dst_access)
+            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+            .image(self.raw)
+            .subresource_range(subresource(self.aspect()))];
+        // SAFETY: recording; the image is alive for as long as the command buffer is used
+        // (owners keep images beside the command buffers that use them).
+        unsafe {
+            self.device.raw.cmd_pipeline_barrier(cmd.raw, src_stage, dst_stage, vk::DependencyFlags::empty(), &[], &[], &barrier)
+        };
+    }
+
+    /// Records a copy of the whole image (in `layout`) into `buffer`, tightly packed.
+    pub fn copy_to_buffer(&self, cmd: &CommandBuffer, layout: vk::ImageLayout, buffer: &Buffer) {
+        let region = [vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: self.aspect(),
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D { width: self.width, height: self.height, depth: 1 })];
+        // SAFETY: recording; the buffer is large enough (callers size it from the image).
+        unsafe { self.device.raw.cmd_copy_image_to_buffer(cmd.raw, self.raw, layout, buffer.raw, &region) };
+    }
+
+    pub fn view(&self) -> vk::ImageView {
+        self.view
+    }
+}
+
+pub(crate) fn subresource(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        // SAFETY: no pending submission uses the image (every submission is waited for).
+        unsafe {
+            if self.view != vk::ImageView::null() {
+                self.device.raw.destroy_image_view(self.view, None);
+            }
+            self.device.raw.destroy_image(self.raw, None);
+        }
+        if let Some(allocation) = self.allocation.take() {
+            if let Ok(mut allocator) = self.device.allocator.lock() {
+                let _ = allocator.free(allocation);
+            }
+        }
+    }
+}

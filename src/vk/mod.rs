@@ -1,0 +1,32 @@
+//! A thin Vulkan layer on `ash` 0.38 and `gpu-allocator`: just what the G-buffer pass and the
+//! AO compute kernels need, one concept per file.
+//!
+//! # Ownership rule
+//!
+//! Every Vulkan object is owned by one Rust value that destroys it in `Drop`, and that value
+//! holds an `Arc<Device>` (and a `Device` holds an `Arc<Instance>`). So nothing outlives what it
+//! was made from: the instance outlives the device, the device outlives every buffer, image and
+//! pipeline, and a value half-built when an error returns is cleaned up by the drops of the
+//! parts it already holds. `Device::drop` waits for the device to go idle, drops the allocator,
+//! then destroys the device; `Instance::drop` destroys the debug messenger last, so the
+//! validation layer still reports objects that were leaked.
+//!
+//! `unsafe` blocks are small and each carries a `SAFETY:` line; the invariant they lean on is
+//! nearly always this rule.
+
+mod buffer;
+mod commands;
+mod device;
+mod image;
+mod instance;
+mod pipeline;
+mod timestamps;
+
+pub use buffer::Buffer;
+pub use commands::CommandBuffer;
+pub use device::{Device, DeviceInfo};
+pub use image::Image;
+pub use instance::{Instance, InstanceOptions, ValidationLog};
+pub use pipeline::{Binding, ComputePipeline, DescriptorSet, DescriptorSetLayout, GraphicsPipeline, PipelineLayout};
+pub use device::list_devices;
+pub use timestamps::TimestampPool;
