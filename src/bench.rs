@@ -1,1 +1,408 @@
-pub fn placeholder(){}
+//! The paper's Table 1: GPU time of the full and the separable form, per technique and size,
+//! from timestamp queries. `sepao table1` and `cargo bench` both call [`table1`].
+//!
+//! Per configuration the pipelines are built and the frame is recorded once; then `warmup`
+//! frames run untimed and `frames` frames are timed. A frame's times come from timestamps
+//! written between its passes inside the command buffer, so nothing the host does (the
+//! submission, the fence wait, reading the queries) is inside a timed region.
+
+use crate::error::{Error, Result};
+use crate::output;
+use crate::reference::{Crytek, Estimator, Hbao, Vo};
+use crate::render::{FrameTimings, Kernel, Plan, Renderer};
+use crate::scene::Scene;
+use crate::technique::{AoParams, Technique, Variant};
+use crate::vk::{DeviceInfo, InstanceOptions};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Options of `sepao table1` (and `cargo bench`).
+#[derive(Clone, Debug, clap::Args)]
+pub struct Table1Options {
+    /// A built-in scene or an OBJ file.
+    #[arg(long, default_value = "default")]
+    pub scene: String,
+    #[arg(long, default_value_t = 1024)]
+    pub width: u32,
+    #[arg(long, default_value_t = 768)]
+    pub height: u32,
+    /// Kernel sizes, comma-separated (odd, 3 … 63).
+    #[arg(long, value_delimiter = ',', default_value = "5,11,21")]
+    pub sizes: Vec<u32>,
+    /// Techniques, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "crytek,vo,hbao")]
+    pub techniques: Vec<Technique>,
+    /// Variants, comma-separated (Table 1 compares full and separable).
+    #[arg(long, value_delimiter = ',', default_value = "full,separable")]
+    pub variants: Vec<Variant>,
+    /// Timed frames per configuration.
+    #[arg(long, default_value_t = 10)]
+    pub frames: u32,
+    /// Untimed warm-up frames per configuration (at least 3 unless --frames is 1).
+    #[arg(long, default_value_t = 3)]
+    pub warmup: u32,
+    /// AO radius (default: the scene's suggestion).
+    #[arg(long)]
+    pub radius: Option<f32>,
+    /// Interleaved pattern side.
+    #[arg(long, default_value_t = 4)]
+    pub pattern: u32,
+    /// Write table1.md, table1.csv and table1.json here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Vulkan device: an index or part of a name.
+    #[arg(long)]
+    pub device: Option<String>,
+    /// Run with the validation layer (slower; for tests).
+    #[arg(long)]
+    pub validation: bool,
+}
+
+impl Default for Table1Options {
+    fn default() -> Self {
+        Table1Options {
+            scene: "default".into(),
+            width: 1024,
+            height: 768,
+            sizes: vec![5, 11, 21],
+            techniques: Technique::ALL.to_vec(),
+            variants: vec![Variant::Full, Variant::Separable],
+            frames: 10,
+            warmup: 3,
+            radius: None,
+            pattern: 4,
+            out: None,
+            quiet: false,
+            device: None,
+            validation: false,
+        }
+    }
+}
+
+/// Median, min and max of a sample.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Spread {
+    pub median: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Spread {
+    pub fn of(values: &[f64]) -> Spread {
+        let mut v = values.to_vec();
+        v.sort_by(|a, b| a.total_cmp(b));
+        let n = v.len();
+        let median = if n == 0 { f64::NAN } else if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) };
+        Spread { median, min: v.first().copied().unwrap_or(f64::NAN), max: v.last().copied().unwrap_or(f64::NAN) }
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PassStats {
+    pub name: String,
+    pub ms: Spread,
+    /// Estimator taps per pixel of this pass (blur: its window).
+    pub taps_per_pixel: u64,
+    /// Median time per tap per pixel, in nanoseconds.
+    pub ns_per_tap: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ConfigResult {
+    pub technique: Technique,
+    pub variant: Variant,
+    pub size: u32,
+    /// The AO passes alone (no G-buffer, no blur).
+    pub ao_ms: Spread,
+    /// AO passes + blur.
+    pub ao_blur_ms: Spread,
+    /// The whole frame, G-buffer included.
+    pub frame_ms: Spread,
+    pub passes: Vec<PassStats>,
+    /// Device memory the AO passes use (their images and the frame table).
+    pub ao_memory_bytes: u64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Table1Report {
+    pub device: DeviceInfo,
+    pub scene: String,
+    pub width: u32,
+    pub height: u32,
+    pub triangles: usize,
+    pub radius: f32,
+    pub pattern: u32,
+    pub frames: u32,
+    pub warmup: u32,
+    pub results: Vec<ConfigResult>,
+    #[serde(skip)]
+    pub markdown: String,
+    #[serde(skip)]
+    pub csv: String,
+}
+
+/// The paper's GTX 480 figures (ms, 1024×768, ~50k triangles): (full, separable) per size.
+pub fn paper_ms(technique: Technique, variant: Variant, size: u32) -> Option<f64> {
+    let row = match (technique, size) {
+        (Technique::Crytek, 5) => (3.2, 3.4),
+        (Technique::Crytek, 11) => (13.9, 5.8),
+        (Technique::Crytek, 21) => (49.7, 9.9),
+        (Technique::Vo, 5) => (3.5, 3.6),
+        (Technique::Vo, 11) => (14.8, 5.9),
+        (Technique::Vo, 21) => (51.9, 9.9),
+        (Technique::Hbao, 5) => (3.6, 3.5),
+        (Technique::Hbao, 11) => (15.0, 6.0),
+        (Technique::Hbao, 21) => (51.9, 10.2),
+        _ => return None,
+    };
+    match variant {
+        Variant::Full => Some(row.0),
+        Variant::Separable => Some(row.1),
+        _ => None,
+    }
+}
+
+fn taps_of(technique: Technique) -> (bool, bool) {
+    match technique {
+        Technique::Crytek => (Crytek::CENTER_TAP, Crytek::STAR_LAYOUT),
+        Technique::Vo => (Vo::CENTER_TAP, Vo::STAR_LAYOUT),
+        Technique::Hbao => (Hbao::CENTER_TAP, Hbao::STAR_LAYOUT),
+    }
+}
+
+fn is_ao_pass(name: &str) -> bool {
+    name != "gbuffer" && name != "ao_blur"
+}
+
+/// Runs the benchmark.
+pub fn table1(options: &Table1Options) -> Result<Table1Report> {
+    if options.frames == 0 {
+        return Err(Error::InvalidParameter("--frames must be at least 1".into()));
+    }
+    if options.sizes.is_empty() || options.techniques.is_empty() || options.variants.is_empty() {
+        return Err(Error::InvalidParameter("nothing to run: give at least one size, technique and variant".into()));
+    }
+    let scene = Scene::load(&options.scene)?;
+    let radius = options.radius.unwrap_or(scene.suggested_radius);
+    let configs: Vec<AoParams> = options
+        .sizes
+        .iter()
+        .flat_map(|&size| {
+            options.techniques.iter().flat_map(move |&technique| {
+                options.variants.iter().map(move |&variant| AoParams {
+                    technique,
+                    variant,
+                    size,
+                    radius,
+                    pattern: options.pattern,
+                    blur: true,
+                    ..AoParams::default()
+                })
+            })
+        })
+        .collect();
+    for c in &configs {
+        c.validate()?;
+    }
+    let instance_options = InstanceOptions { validation: options.validation, sync_validation: false, print_messages: true };
+    let device = crate::open_device(&instance_options, options.device.as_deref())?;
+    let mut renderer = Renderer::new(&device, &scene, options.width, options.height)?;
+    if device.info.timestamp_valid_bits == 0 {
+        return Err(Error::Other(format!("device {:?} has no timestamps on its queue; Table 1 needs them", device.info.name)));
+    }
+
+    let total_frames = configs.len() as u64 * (options.warmup + options.frames) as u64;
+    let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(total_frames) };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} frames  {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let pixels = options.width as f64 * options.height as f64;
+    let mut results = Vec::new();
+    for params in &configs {
+        bar.set_message(format!("{} {} k={}", params.technique, params.variant, params.size));
+        renderer.prepare(params)?;
+        renderer.record(params)?;
+        for _ in 0..options.warmup {
+            renderer.run()?;
+            bar.inc(1);
+        }
+        let mut frames: Vec<FrameTimings> = Vec::with_capacity(options.frames as usize);
+        for _ in 0..options.frames {
+            frames.push(renderer.run()?);
+            bar.inc(1);
+        }
+        let series = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
+        let plan = Plan::new(params, renderer.intrinsics, options.width, options.height);
+        let (center, star) = taps_of(params.technique);
+        let mut passes = Vec::new();
+        for (i, name) in frames[0].passes.iter().map(|p| p.name.clone()).enumerate() {
+            let ms = Spread::of(&frames.iter().filter_map(|f| f.passes[i].gpu_ms).collect::<Vec<_>>());
+            let taps = if i == 0 { 0 } else { Plan::taps_per_pixel(&plan.passes[i - 1], center, star) };
+            let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
+            passes.push(PassStats { name, ms, taps_per_pixel: taps, ns_per_tap });
+        }
+        results.push(ConfigResult {
+            technique: params.technique,
+            variant: params.variant,
+            size: params.size,
+            ao_ms: Spread::of(&series(&is_ao_pass)),
+            ao_blur_ms: Spread::of(&series(&|n| n != "gbuffer")),
+            frame_ms: Spread::of(&series(&|_| true)),
+            passes,
+            ao_memory_bytes: renderer.ao_memory_bytes(params),
+        });
+    }
+    bar.finish_and_clear();
+    let _ = Kernel::Full; // (plans are built above through Plan::new)
+
+    let mut report = Table1Report {
+        device: device.info.clone(),
+        scene: scene.name.clone(),
+        width: options.width,
+        height: options.height,
+        triangles: renderer.triangle_count,
+        radius,
+        pattern: options.pattern,
+        frames: options.frames,
+        warmup: options.warmup,
+        results,
+        markdown: String::new(),
+        csv: String::new(),
+    };
+    report.markdown = markdown(&report, options);
+    report.csv = csv(&report);
+    drop(renderer);
+    if let Some(dir) = &options.out {
+        output::create_dir(dir)?;
+        let write = |name: &str, text: &str| {
+            let path = dir.join(name);
+            std::fs::write(&path, text).map_err(|source| Error::Io { path, source })
+        };
+        write("table1.md", &report.markdown)?;
+        write("table1.csv", &report.csv)?;
+        output::write_json(&dir.join("table1.json"), &report)?;
+    }
+    Ok(report)
+}
+
+fn find<'a>(r: &'a Table1Report, t: Technique, v: Variant, k: u32) -> Option<&'a ConfigResult> {
+    r.results.iter().find(|c| c.technique == t && c.variant == v && c.size == k)
+}
+
+fn markdown(r: &Table1Report, options: &Table1Options) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "## Table 1 — {} ({}, driver {})", r.device.name, r.device.kind, r.device.driver_version);
+    let _ = writeln!(
+        s,
+        "\n{}×{}, scene `{}` ({} triangles), radius {}, pattern {}×{}, median of {} frames after {} warm-up (min–max in brackets). \
+         Times are the AO passes alone; the paper's GTX 480 figures in parentheses.\n",
+        r.width, r.height, r.scene, r.triangles, r.radius, r.pattern, r.pattern, r.frames, r.warmup
+    );
+    let techniques = &options.techniques;
+    let _ = write!(s, "| Size | Samples / Separable |");
+    for t in techniques {
+        let _ = write!(s, " {} |", pretty(*t));
+    }
+    let _ = write!(s, "\n|---|---|");
+    for _ in techniques {
+        let _ = write!(s, "---|");
+    }
+    s.push('\n');
+    for &k in &options.sizes {
+        for &v in &options.variants {
+            let samples = match v {
+                Variant::Full => format!("{k}×{k} / no"),
+                Variant::Separable => format!("{k}×2 / yes"),
+                other => format!("{other}"),
+            };
+            let _ = write!(s, "| {k} | {samples} |");
+            for &t in techniques {
+                match find(r, t, v, k) {
+                    Some(c) => {
+                        let paper = paper_ms(t, v, k).map(|p| format!(" ({p} ms)")).unwrap_or_default();
+                        let _ = write!(s, " {:.1} ms [{:.1}–{:.1}]{paper} |", c.ao_ms.median, c.ao_ms.min, c.ao_ms.max);
+                    }
+                    None => s.push_str(" – |"),
+                }
+            }
+            s.push('\n');
+        }
+    }
+    if options.variants.contains(&Variant::Full) && options.variants.contains(&Variant::Separable) {
+        let _ = writeln!(s, "\n**Speed-up full / separable** (AO passes; AO + blur in brackets; the paper's in parentheses; the sample-count bound is k²/2k = k/2)\n");
+        let _ = write!(s, "| Size |");
+        for t in techniques {
+            let _ = write!(s, " {} |", pretty(*t));
+        }
+        let _ = write!(s, " bound |\n|---|");
+        for _ in techniques {
+            let _ = write!(s, "---|");
+        }
+        s.push_str("---|\n");
+        for &k in &options.sizes {
+            let _ = write!(s, "| {k} |");
+            for &t in techniques {
+                match (find(r, t, Variant::Full, k), find(r, t, Variant::Separable, k)) {
+                    (Some(f), Some(sep)) => {
+                        let paper = match (paper_ms(t, Variant::Full, k), paper_ms(t, Variant::Separable, k)) {
+                            (Some(a), Some(b)) => format!(" ({:.1}×)", a / b),
+                            _ => String::new(),
+                        };
+                        let _ = write!(
+                            s,
+                            " {:.1}× [{:.1}×]{paper} |",
+                            f.ao_ms.median / sep.ao_ms.median,
+                            f.ao_blur_ms.median / sep.ao_blur_ms.median
+                        );
+                    }
+                    _ => s.push_str(" – |"),
+                }
+            }
+            let _ = writeln!(s, " {:.1}× |", k as f64 / 2.0);
+        }
+    }
+    let _ = writeln!(s, "\n**Per pass**: median ms, and ns per tap per pixel (the full form's taps should cost no more than the separable passes')\n");
+    let _ = writeln!(s, "| technique | variant | k | pass | ms | taps/px | ns/tap | AO memory |\n|---|---|---|---|---|---|---|---|");
+    for c in &r.results {
+        for p in c.passes.iter().filter(|p| p.name != "gbuffer") {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {:.2} | {} | {:.3} | {:.1} MiB |",
+                c.technique,
+                c.variant,
+                c.size,
+                p.name,
+                p.ms.median,
+                p.taps_per_pixel,
+                p.ns_per_tap,
+                c.ao_memory_bytes as f64 / (1 << 20) as f64
+            );
+        }
+    }
+    s
+}
+
+fn pretty(t: Technique) -> &'static str {
+    match t {
+        Technique::Crytek => "Crytek [Mit07]",
+        Technique::Vo => "Vol. Obs. [LS10]",
+        Technique::Hbao => "HBAO [BSD08]",
+    }
+}
+
+fn csv(r: &Table1Report) -> String {
+    let mut s = String::from("technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,total_ms_median\n");
+    for c in &r.results {
+        let _ = writeln!(
+            s,
+            "{},{},{},{:.4},{:.4},{:.4},{:.4}",
+            c.technique, c.variant, c.size, c.ao_ms.median, c.ao_ms.min, c.ao_ms.max, c.ao_blur_ms.median
+        );
+    }
+    s
+}

@@ -359,13 +359,26 @@ impl Renderer {
     fn read_image_f32(&self, image: &Image, channels: usize) -> Result<Vec<f32>> {
         let cmd = self.device.command_buffer("readback")?;
         cmd.begin()?;
-        cmd.memory_barrier(
+        let to_transfer = |old, new, src_stage, src_access, dst_stage, dst_access| {
+            image.transition(&cmd, old, new, src_stage, src_access, dst_stage, dst_access)
+        };
+        to_transfer(
+            vk::ImageLayout::GENERAL,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
             vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
             vk::AccessFlags::SHADER_WRITE | vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
             vk::PipelineStageFlags::TRANSFER,
             vk::AccessFlags::TRANSFER_READ,
         );
-        image.copy_to_buffer(&cmd, vk::ImageLayout::GENERAL, &self.readback);
+        image.copy_to_buffer(&cmd, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, &self.readback);
+        to_transfer(
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            vk::ImageLayout::GENERAL,
+            vk::PipelineStageFlags::TRANSFER,
+            vk::AccessFlags::empty(),
+            vk::PipelineStageFlags::COMPUTE_SHADER,
+            vk::AccessFlags::SHADER_READ,
+        );
         cmd.memory_barrier(vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE, vk::PipelineStageFlags::HOST, vk::AccessFlags::HOST_READ);
         cmd.end()?;
         self.device.submit_and_wait(&cmd)?;

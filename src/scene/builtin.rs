@@ -155,7 +155,7 @@ pub fn default_scene() -> Scene {
         near: 0.1,
         far: 60.0,
     };
-    Scene { name: "default".into(), mesh: m, camera, suggested_radius: 0.5 }
+    Scene { name: "default".into(), mesh: m, camera, suggested_radius: 1.0 }
 }
 
 /// An open square plane of side 2·half, seen at `angle_deg` from its normal (0 = face-on),

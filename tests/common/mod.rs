@@ -1,0 +1,86 @@
+//! Shared by the Vulkan integration tests: a validated device, the GPU/CPU comparison, and
+//! the check that the validation layer said nothing — while running and at teardown.
+#![allow(dead_code)]
+
+use sepao::reference::{run_plan, GBuffer};
+use sepao::render::{Plan, Renderer};
+use sepao::scene::Scene;
+use sepao::vk::{Device, InstanceOptions, ValidationLog};
+use sepao::AoParams;
+use std::sync::Arc;
+
+/// A device with the Khronos validation layer and synchronisation validation on. Tests must
+/// end with [`finish`], which drops the device and fails on any message.
+pub fn validated_device() -> (Arc<Device>, ValidationLog) {
+    let options = InstanceOptions { validation: true, sync_validation: true, print_messages: true };
+    let device = sepao::open_device(&options, None).expect("a Vulkan device with the validation layer (see README)");
+    let log = device.validation_log();
+    (device, log)
+}
+
+/// Drops what the test held (device last) and asserts that validation reported nothing,
+/// including objects still alive at vkDestroyDevice.
+pub fn finish(device: Arc<Device>, log: ValidationLog) {
+    assert_eq!(Arc::strong_count(&device), 1, "something still holds the device");
+    drop(device);
+    let messages = log.messages();
+    assert!(messages.is_empty(), "validation layer reported {} message(s):\n{}", messages.len(), messages.join("\n"));
+}
+
+/// Maximum absolute per-pixel difference, and where.
+pub fn max_abs_diff(a: &[f32], b: &[f32], width: u32) -> (f32, (u32, u32)) {
+    assert_eq!(a.len(), b.len());
+    let mut worst = (0.0f32, (0, 0));
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        let d = (x - y).abs();
+        if !(d <= worst.0) {
+            worst = (if d.is_nan() { f32::INFINITY } else { d }, (i as u32 % width, i as u32 / width));
+        }
+    }
+    worst
+}
+
+pub fn assert_all_finite(what: &str, values: &[f32]) {
+    if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+        panic!("{what}: value {i} is {}", values[i]);
+    }
+}
+
+/// Renders `params` on the GPU and runs the same plan on the CPU over the GPU's own G-buffer.
+/// Returns (gpu raw, cpu raw, gpu final, cpu final, gbuffer).
+pub struct Compared {
+    pub gpu_raw: Vec<f32>,
+    pub cpu_raw: Vec<f32>,
+    pub gpu: Vec<f32>,
+    pub cpu: Vec<f32>,
+    pub gbuffer: GBuffer,
+}
+
+pub fn compare(renderer: &mut Renderer, params: &AoParams) -> Compared {
+    renderer.record(params).expect("record");
+    renderer.run().expect("run");
+    let gbuffer = renderer.read_gbuffer().expect("read gbuffer");
+    let gpu_raw = renderer.read_ao_raw().expect("read ao raw");
+    let gpu = renderer.read_ao().expect("read ao");
+    let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
+    let reference = run_plan(&gbuffer, &plan, params.technique);
+    Compared { gpu_raw, cpu_raw: reference.ao_raw.clone(), gpu, cpu: reference.ao().to_vec(), gbuffer }
+}
+
+/// Asserts GPU = CPU within `tol` per pixel, for the unblurred and the final image.
+pub fn assert_matches_reference(renderer: &mut Renderer, params: &AoParams, tol: f32) -> Compared {
+    let c = compare(renderer, params);
+    assert_all_finite("gpu ao", &c.gpu);
+    assert_all_finite("cpu ao", &c.cpu);
+    let w = renderer.width;
+    let (raw_diff, raw_at) = max_abs_diff(&c.gpu_raw, &c.cpu_raw, w);
+    let (diff, at) = max_abs_diff(&c.gpu, &c.cpu, w);
+    let label = format!("{} {} k={} at {}×{}", params.technique, params.variant, params.size, renderer.width, renderer.height);
+    assert!(raw_diff <= tol, "{label}: unblurred GPU and CPU differ by {raw_diff} at {raw_at:?}");
+    assert!(diff <= tol, "{label}: final GPU and CPU differ by {diff} at {at:?}");
+    c
+}
+
+pub fn default_scene() -> Scene {
+    Scene::load("default").expect("default scene")
+}

@@ -1,0 +1,84 @@
+//! The GPU kernels equal their CPU reference (same G-buffer, same plan) within 1e-3 per pixel.
+
+mod common;
+
+use common::*;
+use sepao::render::Renderer;
+use sepao::scene::Scene;
+use sepao::{AoParams, Technique, Variant};
+
+const TOLERANCE: f32 = 1e-3;
+
+#[test]
+fn every_technique_and_variant_matches_the_cpu_reference_on_the_default_scene() {
+    let (device, log) = validated_device();
+    let scene = default_scene();
+    let mut renderer = Renderer::new(&device, &scene, 96, 72).unwrap();
+    for technique in Technique::ALL {
+        for variant in Variant::ALL {
+            let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, ..AoParams::default() };
+            let c = assert_matches_reference(&mut renderer, &params, TOLERANCE);
+            // The comparison means something only if there is occlusion to get right.
+            let darkest = c.cpu.iter().copied().fold(1.0f32, f32::min);
+            assert!(darkest < 0.9, "{technique} {variant}: no occlusion in the default scene (min AO {darkest})");
+        }
+    }
+    drop(renderer);
+    finish(device, log);
+}
+
+#[test]
+fn an_obj_written_by_the_test_matches_the_cpu_reference() {
+    // A box standing on a floor, with no normals in the file (they are computed).
+    let dir = std::env::temp_dir().join(format!("sepao-test-obj-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("box_on_floor.obj");
+    let mut obj = String::from("# floor\nv -4 0 -4\nv 4 0 -4\nv 4 0 4\nv -4 0 4\nf 1 3 2\nf 1 4 3\n");
+    let corners = [(-1., 0., -1.), (1., 0., -1.), (1., 0., 1.), (-1., 0., 1.), (-1., 1.5, -1.), (1., 1.5, -1.), (1., 1.5, 1.), (-1., 1.5, 1.)];
+    for (x, y, z) in corners {
+        obj += &format!("v {x} {y} {z}\n");
+    }
+    for f in ["5 6 7 8", "5 9 10 6", "6 10 11 7", "7 11 12 8", "8 12 9 5", "9 12 11 10"] {
+        obj += "f";
+        for i in f.split(' ') {
+            obj += &format!(" {i}");
+        }
+        obj += "\n";
+    }
+    std::fs::write(&path, obj).unwrap();
+    let scene = Scene::load(path.to_str().unwrap()).unwrap();
+    assert_eq!(scene.mesh.triangle_count(), 2 + 6 * 2);
+
+    let (device, log) = validated_device();
+    let mut renderer = Renderer::new(&device, &scene, 80, 60).unwrap();
+    for variant in [Variant::Full, Variant::Separable] {
+        let params = AoParams { technique: Technique::Crytek, variant, size: 9, radius: 0.8, ..AoParams::default() };
+        let c = assert_matches_reference(&mut renderer, &params, TOLERANCE);
+        assert!(c.cpu.iter().any(|&a| a < 0.9), "{variant}: the box casts no contact occlusion");
+    }
+    drop(renderer);
+    finish(device, log);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn odd_resolutions_and_extreme_sizes_match_the_cpu_reference() {
+    let (device, log) = validated_device();
+    let scene = default_scene();
+    let mut renderer = Renderer::new(&device, &scene, 257, 131).unwrap();
+    for technique in Technique::ALL {
+        for (variant, size) in [(Variant::Full, 3), (Variant::Separable, 3), (Variant::Separable, 63), (Variant::SingleAxis2k, 63)] {
+            let params = AoParams { technique, variant, size, radius: scene.suggested_radius, ..AoParams::default() };
+            assert_matches_reference(&mut renderer, &params, TOLERANCE);
+        }
+    }
+    drop(renderer);
+    // The full form at k = 63 (3969 taps a pixel) on a smaller image, to keep the suite short.
+    let mut renderer = Renderer::new(&device, &scene, 67, 37).unwrap();
+    for technique in Technique::ALL {
+        let params = AoParams { technique, variant: Variant::Full, size: 63, radius: scene.suggested_radius, ..AoParams::default() };
+        assert_matches_reference(&mut renderer, &params, TOLERANCE);
+    }
+    drop(renderer);
+    finish(device, log);
+}

@@ -1,0 +1,39 @@
+//! The validation harness itself: it must see a real error (so a green suite means something),
+//! and a clean render must leave it silent, with nothing alive at teardown.
+
+mod common;
+
+use ash::vk;
+use common::*;
+use sepao::render::Renderer;
+use sepao::AoParams;
+
+#[test]
+fn the_validation_log_catches_an_invalid_call() {
+    let (device, log) = validated_device();
+    // A buffer with no usage flags is invalid (VUID-VkBufferCreateInfo-usage-requiredbitmask).
+    let info = vk::BufferCreateInfo::default().size(16).usage(vk::BufferUsageFlags::empty());
+    // SAFETY: deliberately invalid but harmless; the buffer (if any) is destroyed at once.
+    unsafe {
+        if let Ok(buffer) = device.raw().create_buffer(&info, None) {
+            device.raw().destroy_buffer(buffer, None);
+        }
+    }
+    let messages = log.messages();
+    assert!(messages.iter().any(|m| m.contains("usage")), "the validation layer said nothing: {messages:?}");
+}
+
+#[test]
+fn a_render_and_its_teardown_raise_no_validation_message() {
+    let (device, log) = validated_device();
+    let scene = default_scene();
+    let mut renderer = Renderer::new(&device, &scene, 48, 32).unwrap();
+    for variant in sepao::Variant::ALL {
+        renderer.record(&AoParams { variant, ..AoParams::default() }).unwrap();
+        renderer.run().unwrap();
+        renderer.run().unwrap(); // the same command buffer twice: cross-frame hazards
+        renderer.read_ao().unwrap();
+    }
+    drop(renderer);
+    finish(device, log);
+}
