@@ -9,7 +9,7 @@
 use crate::error::{Error, Result};
 use crate::output;
 use crate::reference::{Crytek, Estimator, Hbao, Vo};
-use crate::render::{FrameTimings, Kernel, Plan, Renderer};
+use crate::render::{FrameTimings, Plan, Renderer};
 use crate::scene::Scene;
 use crate::technique::{AoParams, Technique, Variant};
 use crate::vk::{DeviceInfo, InstanceOptions};
@@ -139,6 +139,8 @@ pub struct Table1Report {
     pub frames: u32,
     pub warmup: u32,
     pub results: Vec<ConfigResult>,
+    /// What the validation layer said (only with `--validation`; empty is the expectation).
+    pub validation_messages: Vec<String>,
     #[serde(skip)]
     pub markdown: String,
     #[serde(skip)]
@@ -258,7 +260,6 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         });
     }
     bar.finish_and_clear();
-    let _ = Kernel::Full; // (plans are built above through Plan::new)
 
     let mut report = Table1Report {
         device: device.info.clone(),
@@ -271,12 +272,16 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         frames: options.frames,
         warmup: options.warmup,
         results,
+        validation_messages: Vec::new(),
         markdown: String::new(),
         csv: String::new(),
     };
     report.markdown = markdown(&report, options);
     report.csv = csv(&report);
     drop(renderer);
+    let log = device.validation_log();
+    drop(device);
+    report.validation_messages = log.messages();
     if let Some(dir) = &options.out {
         output::create_dir(dir)?;
         let write = |name: &str, text: &str| {

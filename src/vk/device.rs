@@ -27,10 +27,8 @@ pub struct DeviceInfo {
 
 pub struct Device {
     pub(crate) instance: Arc<Instance>,
-    pub(crate) physical: vk::PhysicalDevice,
     pub(crate) raw: ash::Device,
     pub(crate) queue: vk::Queue,
-    pub(crate) queue_family: u32,
     pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) debug_utils: Option<ash::ext::debug_utils::Device>,
     command_pool: Mutex<vk::CommandPool>,
@@ -79,7 +77,11 @@ struct Candidate {
 
 fn candidates(instance: &Instance) -> Result<Vec<Candidate>> {
     // SAFETY: queries on a live instance.
-    let physicals = unsafe { instance.raw.enumerate_physical_devices() }.call("vkEnumeratePhysicalDevices")?;
+    let physicals = match unsafe { instance.raw.enumerate_physical_devices() } {
+        Ok(p) => p,
+        Err(vk::Result::ERROR_INITIALIZATION_FAILED) => return Err(Error::NoDevice),
+        Err(result) => return Err(Error::Vulkan { call: "vkEnumeratePhysicalDevices", result }),
+    };
     let mut out = Vec::new();
     for (index, physical) in physicals.into_iter().enumerate() {
         // SAFETY: `physical` came from this instance.
@@ -168,10 +170,8 @@ impl Device {
         let pool = unsafe { raw.create_command_pool(&pool_info, None) };
         let device = Device {
             instance,
-            physical,
             raw,
             queue,
-            queue_family,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             debug_utils,
             command_pool: Mutex::new(vk::CommandPool::null()),

@@ -34,7 +34,9 @@ pub struct InstanceOptions {
 
 pub struct Instance {
     // Field order is not drop order here: `Drop` below destroys explicitly.
-    pub(crate) entry: ash::Entry,
+    /// Keeps the Vulkan loader loaded for as long as the instance lives.
+    #[allow(dead_code)]
+    entry: ash::Entry,
     pub(crate) raw: ash::Instance,
     pub(crate) debug_utils: Option<ash::ext::debug_utils::Instance>,
     messenger: vk::DebugUtilsMessengerEXT,
@@ -110,7 +112,11 @@ impl Instance {
             Err(result) => {
                 // SAFETY: the sink was never handed to a live messenger.
                 drop(unsafe { Box::from_raw(sink) });
-                return Err(Error::Vulkan { call: "vkCreateInstance", result });
+                // The loader answers INCOMPATIBLE_DRIVER when it finds no driver at all.
+                return Err(match result {
+                    vk::Result::ERROR_INCOMPATIBLE_DRIVER => Error::NoDevice,
+                    result => Error::Vulkan { call: "vkCreateInstance", result },
+                });
             }
         };
         let debug_utils = has_debug_utils.then(|| ash::ext::debug_utils::Instance::new(&entry, &raw));

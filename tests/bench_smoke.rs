@@ -1,0 +1,45 @@
+//! The benchmark's code path at a tiny size and one frame, so that it cannot rot. (Timings are
+//! measured by the benchmark itself, never asserted here.)
+
+use sepao::bench::{table1, Table1Options};
+use sepao::{Technique, Variant};
+
+#[test]
+fn table1_runs_end_to_end_and_writes_its_three_files() {
+    let out = std::env::temp_dir().join(format!("sepao-bench-smoke-{}", std::process::id()));
+    let options = Table1Options {
+        width: 40,
+        height: 30,
+        sizes: vec![3, 5],
+        frames: 1,
+        warmup: 0,
+        out: Some(out.clone()),
+        quiet: true,
+        validation: true,
+        ..Table1Options::default()
+    };
+    let report = table1(&options).expect("table1");
+    assert_eq!(report.results.len(), 2 * 3 * 2);
+    assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
+    for r in &report.results {
+        assert!(r.ao_ms.median > 0.0 && r.ao_ms.min <= r.ao_ms.median && r.ao_ms.median <= r.ao_ms.max);
+        assert!(r.ao_blur_ms.median >= r.ao_ms.median);
+        assert!(r.ao_memory_bytes > 0);
+        let expected_passes = if r.variant == Variant::Full { 3 } else { 4 }; // gbuffer, AO pass(es), blur
+        assert_eq!(r.passes.len(), expected_passes, "{:?}", r.passes);
+    }
+    // The separable form needs the pass-1 image the full form does not.
+    let mem = |v| report.results.iter().find(|r| r.variant == v && r.technique == Technique::Crytek && r.size == 3).unwrap().ao_memory_bytes;
+    assert!(mem(Variant::Separable) > mem(Variant::Full));
+
+    let csv = std::fs::read_to_string(out.join("table1.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,total_ms_median"));
+    assert_eq!(lines.count(), 12);
+    let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
+    assert!(md.contains("| 5 | 5×5 / no |") && md.contains("| 5 | 5×2 / yes |") && md.contains("(3.2 ms)"), "{md}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("table1.json")).unwrap()).unwrap();
+    assert_eq!(json["results"].as_array().unwrap().len(), 12);
+    assert!(json["device"]["name"].is_string());
+    let _ = std::fs::remove_dir_all(out);
+}

@@ -1,0 +1,115 @@
+//! Bad input ends with a clear error and a non-zero exit status, never a panic; and the happy
+//! path of `sepao render` writes every file it promises.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn sepao(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sepao")).args(args).output().expect("run sepao")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sepao-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Asserts a failure whose stderr names every one of `expected`, with no panic.
+fn assert_fails_with(output: &Output, expected: &[&str]) {
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "expected a failure, got success; stderr:\n{stderr}");
+    assert!(!stderr.contains("panicked"), "panicked:\n{stderr}");
+    for e in expected {
+        assert!(stderr.contains(e), "stderr does not mention {e:?}:\n{stderr}");
+    }
+}
+
+#[test]
+fn a_missing_obj_is_a_clear_error() {
+    let out = sepao(&["render", "--scene", "/nonexistent/mesh.obj", "--width", "8", "--height", "8"]);
+    assert_fails_with(&out, &["/nonexistent/mesh.obj", "No such file"]);
+}
+
+#[test]
+fn malformed_objs_are_clear_errors_naming_file_and_line() {
+    let dir = scratch("malformed");
+    let cases: &[(&str, &str, &[&str])] = &[
+        ("not_a_number.obj", "v 0 0 0\nv 1 x 0\nv 0 1 0\nf 1 2 3\n", &["line 2", "not a number"]),
+        ("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n", &["line 3", "not finite"]),
+        ("index_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", &["line 4", "out of range"]),
+        ("index_zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", &["line 4", "start at 1"]),
+        ("no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", &["no faces"]),
+        ("binary.obj", "\u{0}\u{1}\u{2}\u{ff}garbage", &["binary.obj"]),
+    ];
+    for (name, text, expected) in cases {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let out = sepao(&["render", "--scene", path.to_str().unwrap(), "--width", "8", "--height", "8", "--out", dir.to_str().unwrap()]);
+        let mut all = vec![*name];
+        all.extend_from_slice(expected);
+        assert_fails_with(&out, &all);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn bad_parameters_are_clear_errors() {
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["--size", "4"], &["size 4", "odd"]),
+        (&["--size", "1"], &["size 1", "between 3 and 63"]),
+        (&["--size", "65"], &["size 65", "between 3 and 63"]),
+        (&["--radius", "0"], &["radius 0", "positive"]),
+        (&["--radius=-1"], &["radius -1", "positive"]),
+        (&["--radius", "NaN"], &["radius NaN", "positive"]),
+        (&["--width", "0"], &["width and height must be at least 1"]),
+        (&["--height", "0"], &["width and height must be at least 1"]),
+        (&["--width", "100000"], &["maxImageDimension2D"]),
+        (&["--technique", "ssao"], &["unknown technique", "crytek, vo, hbao"]),
+        (&["--variant", "fast"], &["unknown variant", "separable"]),
+        (&["--pattern", "3"], &["pattern 3"]),
+    ];
+    for (args, expected) in cases {
+        let mut all = vec!["render"];
+        all.extend_from_slice(args);
+        let out = sepao(&all);
+        assert_fails_with(&out, expected);
+    }
+}
+
+#[test]
+fn no_vulkan_device_says_how_to_install_lavapipe() {
+    for args in [&["info"][..], &["render", "--width", "8", "--height", "8"][..]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_sepao"))
+            .args(args)
+            .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+            .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+            .output()
+            .unwrap();
+        assert_fails_with(&out, &["no Vulkan device", "mesa-vulkan-drivers"]);
+    }
+}
+
+#[test]
+fn render_writes_every_promised_file() {
+    let dir = scratch("render");
+    let out = sepao(&["render", "--width", "64", "--height", "48", "--size", "5", "--out", dir.to_str().unwrap(), "--validation"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "render failed:\n{stderr}");
+    assert!(!stderr.contains("vulkan:"), "validation messages:\n{stderr}");
+    for f in ["ao.png", "ao.exr", "normals.png", "depth.png", "report.json"] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["width"], 64);
+    assert_eq!(report["technique"], "crytek");
+    assert_eq!(report["variant"], "separable");
+    let passes: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(passes, ["gbuffer", "ao_line_x", "ao_transport_y", "ao_blur"]);
+    assert!(report["passes"][1]["gpu_ms"].as_f64().unwrap() > 0.0);
+    let png = image::open(dir.join("ao.png")).unwrap();
+    assert_eq!(png.color(), image::ColorType::L16, "ao.png must be 16-bit grey");
+    let (exr, w, h) = sepao::output::read_ao_exr(&dir.join("ao.exr")).unwrap();
+    assert_eq!((w, h), (64, 48));
+    assert!(exr.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v)));
+    let _ = std::fs::remove_dir_all(dir);
+}
