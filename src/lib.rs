@@ -16,8 +16,10 @@
 
 #![warn(unsafe_op_in_unsafe_fn)]
 
+pub mod ablation;
 pub mod bench;
 pub mod error;
+pub mod metrics;
 pub mod output;
 pub mod pattern;
 pub mod reference;

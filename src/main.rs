@@ -75,6 +75,28 @@ enum Command {
     },
     /// The paper's Table 1: full against separable, per technique and size, from GPU timestamps.
     Table1(Table1Options),
+    /// Every variant of every technique against `full`: RMSE and axis-aligned error structure.
+    Ablation {
+        #[arg(long, default_value = "default")]
+        scene: String,
+        #[arg(long, default_value_t = 1024)]
+        width: u32,
+        #[arg(long, default_value_t = 768)]
+        height: u32,
+        #[arg(long, default_value_t = 11)]
+        size: u32,
+        #[arg(long)]
+        radius: Option<f32>,
+        #[arg(long, default_value_t = 4)]
+        pattern: u32,
+        #[arg(long)]
+        no_blur: bool,
+        /// Write ablation.md, ablation.json and every variant's AO image here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
 }
 
 #[derive(Serialize)]
@@ -163,6 +185,19 @@ fn run(cli: Cli) -> Result<()> {
                 println!("{:>16}: {}", p.name, p.gpu_ms.map(|m| format!("{m:.3} ms")).unwrap_or("n/a".into()));
             }
             println!("wrote {}/{{ao.png, ao.exr, normals.png, depth.png, report.json}}", out.display());
+            Ok(())
+        }
+        Command::Ablation { scene, width, height, size, radius, pattern, no_blur, out, device } => {
+            let scene = Scene::load(&scene)?;
+            let base = AoParams { size, radius: radius.unwrap_or(scene.suggested_radius), pattern, blur: !no_blur, ..AoParams::default() };
+            base.validate()?;
+            let device = device.open()?;
+            let (rows, md) = sepao::ablation::run(&device, &scene, width, height, &base, out.as_deref())?;
+            if let Some(dir) = &out {
+                std::fs::write(dir.join("ablation.md"), &md).with_context(|| format!("{}", dir.display()))?;
+                output::write_json(&dir.join("ablation.json"), &rows)?;
+            }
+            print!("{md}");
             Ok(())
         }
         Command::Table1(options) => {

@@ -22,7 +22,7 @@
 #ifndef AO_COMMON_GLSL
 #define AO_COMMON_GLSL
 
-layout(local_size_x = 8, local_size_y = 8, local_size_z = 1) in;
+layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
 
 layout(set = 0, binding = 0, rgba32f) uniform readonly image2D u_gbuffer;
 // Frame table: for pattern cell c and direction j, dir[c * dir_count + j] is a unit screen
@@ -74,8 +74,12 @@ Surface fetch_surface(ivec2 q) {
 
 bool is_background(Surface s) { return !(s.depth > 0.0); }
 
-// Pattern cell of pixel p in the m × m interleaved pattern [KH01].
-int pattern_cell(ivec2 p) { return (p.x % pc.pattern) + pc.pattern * (p.y % pc.pattern); }
+// Pattern cell of pixel p in the m × m interleaved pattern [KH01]; m is a power of two, so
+// the modulo is a mask (an integer division per pixel is costly on SIMD CPUs like lavapipe).
+int pattern_cell(ivec2 p) {
+    ivec2 cell = p & (pc.pattern - 1);
+    return cell.x + pc.pattern * cell.y;
+}
 
 ivec2 frame_dir(ivec2 p, int j) { return u_frames.dir[pattern_cell(p) * pc.dir_count + j]; }
 ivec2 perp(ivec2 e) { return ivec2(-e.y, e.x); }
@@ -97,7 +101,7 @@ ivec2 line_tap(ivec2 p, int s4, ivec2 e, int t) { return tap_pixel(p, t * s4 * e
 //     w = max(0, 1 - (|(Q - P)·n_p| / (σ R))²) · max(0, n_p·n_q)^8
 float geometric_weight(Surface c, Surface q) {
     if (is_background(q)) return 0.0;
-    float plane_dist = abs(dot(q.pos - c.pos, c.normal)) / (pc.weight_sigma * pc.radius);
+    float plane_dist = abs(dot(q.pos - c.pos, c.normal)) * (1.0 / (pc.weight_sigma * pc.radius));
     float w_plane = max(0.0, 1.0 - plane_dist * plane_dist);
     float cn = max(0.0, dot(c.normal, q.normal));
     float cn2 = cn * cn;

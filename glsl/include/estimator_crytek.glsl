@@ -24,7 +24,7 @@ void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
     acc.den += len;
     if (is_background(tap)) return;          // nothing in this column
     float sample_depth = 0.5 * (chord.x + chord.y);
-    float in_front = clamp((sample_depth - tap.depth) / (CRYTEK_EPSILON * pc.radius), 0.0, 1.0);
+    float in_front = clamp((sample_depth - tap.depth) * (1.0 / (CRYTEK_EPSILON * pc.radius)), 0.0, 1.0);
     acc.num += len * in_front * range_weight(distance(tap.pos, c.pos));
 }
 

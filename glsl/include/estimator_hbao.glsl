@@ -22,7 +22,7 @@ void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
     vec3 v = tap.pos - c.pos;
     float r2 = dot(v, v);
     if (!(r2 > 0.0)) return;                 // the tap fell on P itself (sub-pixel radius)
-    float r2_rel = r2 / (pc.radius * pc.radius);
+    float r2_rel = r2 * (1.0 / (pc.radius * pc.radius));
     if (r2_rel >= 1.0) return;
     float sin_h = dot(v, c.normal) * inversesqrt(r2);
     float rise = sin_h - acc.sin_horizon[side];

@@ -32,6 +32,6 @@ vec2 hemisphere_chord(Surface c, vec3 ray) {
 
 // Range weight of an occluder at distance d from P: 1 up to R/2, falling linearly to 0 at R.
 // Occluders farther than R (a thin object far in front of a wall) cast nothing: no halo.
-float range_weight(float d) { return clamp(2.0 - 2.0 * d / pc.radius, 0.0, 1.0); }
+float range_weight(float d) { return clamp(2.0 - d * (2.0 / pc.radius), 0.0, 1.0); }
 
 #endif

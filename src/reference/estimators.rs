@@ -43,7 +43,7 @@ fn hemisphere_chord(ctx: &KernelContext, c: &Surface, q: IVec2) -> Vec2 {
 }
 
 fn range_weight(ctx: &KernelContext, d: f32) -> f32 {
-    (2.0 - 2.0 * d / ctx.push.radius).clamp(0.0, 1.0)
+    (2.0 - d * (2.0 / ctx.push.radius)).clamp(0.0, 1.0)
 }
 
 #[derive(Clone, Copy, Debug, Default)]
@@ -73,7 +73,7 @@ impl Estimator for Crytek {
             return;
         }
         let sample_depth = 0.5 * (chord.x + chord.y);
-        let in_front = ((sample_depth - tap.depth) / (CRYTEK_EPSILON * ctx.push.radius)).clamp(0.0, 1.0);
+        let in_front = ((sample_depth - tap.depth) * (1.0 / (CRYTEK_EPSILON * ctx.push.radius))).clamp(0.0, 1.0);
         acc.num += len * in_front * range_weight(ctx, tap.pos.distance(c.pos));
     }
     fn occlusion(acc: &RatioAcc) -> f32 {
@@ -141,7 +141,7 @@ impl Estimator for Hbao {
         if !(r2 > 0.0) {
             return;
         }
-        let r2_rel = r2 / (ctx.push.radius * ctx.push.radius);
+        let r2_rel = r2 * (1.0 / (ctx.push.radius * ctx.push.radius));
         if r2_rel >= 1.0 {
             return;
         }

@@ -66,7 +66,7 @@ impl KernelContext<'_> {
 
     fn pattern_cell(&self, p: IVec2) -> usize {
         let m = self.push.pattern;
-        ((p.x % m) + m * (p.y % m)) as usize
+        ((p.x & (m - 1)) + m * (p.y & (m - 1))) as usize
     }
 
     fn frame_dir(&self, p: IVec2, j: i32) -> IVec2 {
@@ -93,7 +93,7 @@ impl KernelContext<'_> {
         if q.is_background() {
             return 0.0;
         }
-        let plane_dist = (q.pos - c.pos).dot(c.normal).abs() / (self.push.weight_sigma * self.push.radius);
+        let plane_dist = (q.pos - c.pos).dot(c.normal).abs() * (1.0 / (self.push.weight_sigma * self.push.radius));
         let w_plane = (1.0 - plane_dist * plane_dist).max(0.0);
         let cn = c.normal.dot(q.normal).max(0.0);
         let cn2 = cn * cn;

@@ -245,7 +245,7 @@ impl Renderer {
                 vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
             );
         }
-        let groups = [self.width.div_ceil(8), self.height.div_ceil(8)];
+        let groups = [self.width.div_ceil(16), self.height.div_ceil(16)];
         for (i, (pass, pipeline)) in plan.passes.iter().zip(&pipelines).enumerate() {
             if i > 0 {
                 cmd.compute_to_compute();

@@ -1,0 +1,79 @@
+//! The paper's ablations (§3, Figs. 2 and 3) measured: every variant of every technique against
+//! the full form on one scene, by RMSE and by the axis-aligned structure of its error.
+
+use crate::error::Result;
+use crate::metrics::{axis_anisotropy, rmse};
+use crate::output;
+use crate::render::Renderer;
+use crate::scene::Scene;
+use crate::technique::{AoParams, Technique, Variant};
+use crate::vk::Device;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::Arc;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct VariantError {
+    pub technique: Technique,
+    pub variant: Variant,
+    /// RMSE against `full` (both blurred), over pixels with geometry.
+    pub rmse_vs_full: f64,
+    /// Axis anisotropy of the error image (variant − full): 1 ≈ isotropic, > 1 axis-aligned.
+    pub error_axis_anisotropy: f64,
+    pub mean_ao: f64,
+}
+
+/// Renders every variant of every technique and measures it against `full`. Writes each AO
+/// image as `<technique>_<variant>.png` into `out` when given.
+pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &AoParams, out: Option<&Path>) -> Result<(Vec<VariantError>, String)> {
+    let mut renderer = Renderer::new(device, scene, width, height)?;
+    let mut rows = Vec::new();
+    for technique in Technique::ALL {
+        let mut images = Vec::new();
+        for variant in Variant::ALL {
+            let params = AoParams { technique, variant, ..*base };
+            params.validate()?;
+            renderer.record(&params)?;
+            renderer.run()?;
+            let ao = renderer.read_ao()?;
+            output::check_finite("ao", &ao, width)?;
+            if let Some(dir) = out {
+                output::create_dir(dir)?;
+                output::write_ao_png(&dir.join(format!("{technique}_{variant}.png")), &ao, width, height)?;
+            }
+            images.push((variant, ao));
+        }
+        let mask: Vec<bool> = renderer.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
+        let full = images[0].1.clone();
+        for (variant, ao) in &images {
+            let error: Vec<f32> = ao.iter().zip(&full).map(|(a, f)| a - f).collect();
+            rows.push(VariantError {
+                technique,
+                variant: *variant,
+                rmse_vs_full: rmse(ao, &full, &mask),
+                error_axis_anisotropy: if *variant == Variant::Full { f64::NAN } else { axis_anisotropy(&error, width as usize, height as usize) },
+                mean_ao: ao.iter().map(|&v| v as f64).sum::<f64>() / ao.len() as f64,
+            });
+        }
+    }
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "Variants against `full` — {}, scene `{}`, {}×{}, k = {}, radius {}, pattern {}×{}, blur {}\n",
+        device.info.name, scene.name, width, height, base.size, base.radius, base.pattern, base.pattern, if base.blur { "on" } else { "off" }
+    );
+    let _ = writeln!(md, "| technique | variant | RMSE vs full | error axis anisotropy | mean AO |\n|---|---|---|---|---|");
+    for r in &rows {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:.4} | {} | {:.4} |",
+            r.technique,
+            r.variant,
+            r.rmse_vs_full,
+            if r.error_axis_anisotropy.is_nan() { "–".into() } else { format!("{:.2}", r.error_axis_anisotropy) },
+            r.mean_ao
+        );
+    }
+    Ok((rows, md))
+}
