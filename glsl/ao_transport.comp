@@ -11,6 +11,11 @@
 // does not travel across silhouettes:
 //   mode 0 (separable):
 //     AO(p) = 1 - [OCC_x(p) + OCC_y(p) + Σ_{t≠0} w_t OCC_x(q_t)] / [2 + Σ_{t≠0} w_t]
+//     w_t = geometric_weight(p, q_t) · (1 - β_t²),   β_t = t / (h + 1)
+// The factor 1 - β² is row t's share of the sphere: a row at lateral offset β R crosses a
+// slice of the ball whose volume is ∝ 1 - β², so the outer rows of the window, which the full
+// form weights by their short chords, are not over-counted. (Measured: it brings the separable
+// form closer to the full one for all three techniques; see the README's ablation.)
 //   mode 1 (separable-naive, the paper's "basic form"):
 //     AO(p) = 1 - [OCC_x(p) + OCC_y(p)] / 2
 #include "ao_common.glsl"
@@ -26,7 +31,8 @@ bool g_transport = false;
 
 void on_tap(ivec2 q, Surface tap, int t) {
     if (!g_transport || t == 0) return;
-    float w = geometric_weight(g_centre, tap);
+    float beta = float(t) / float(pc.half_taps + 1);
+    float w = geometric_weight(g_centre, tap) * (1.0 - beta * beta);   // row t's share
     if (w > 0.0) {
         g_moved_occ += w * imageLoad(u_occ_line, q).x;
         g_moved_weight += w;

@@ -189,7 +189,8 @@ fn transport_pixel<E: Estimator>(ctx: &KernelContext, occ_line: &[f32], p: IVec2
         if !transport || t == 0 {
             return;
         }
-        let w = ctx.geometric_weight(&c, tap);
+        let beta = t as f32 / (ctx.push.half_taps + 1) as f32;
+        let w = ctx.geometric_weight(&c, tap) * (1.0 - beta * beta);
         if w > 0.0 {
             moved_occ += w * occ_line[(q.y * width + q.x) as usize];
             moved_weight += w;
