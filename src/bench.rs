@@ -51,6 +51,9 @@ pub struct Table1Options {
     /// Write table1.md, table1.csv and table1.json here.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write time_vs_size.png (into --out, or the current folder).
+    #[arg(long)]
+    pub plot: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -76,6 +79,7 @@ impl Default for Table1Options {
             radius: None,
             pattern: 4,
             out: None,
+            plot: false,
             quiet: false,
             device: None,
             validation: false,
@@ -291,6 +295,11 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         write("table1.md", &report.markdown)?;
         write("table1.csv", &report.csv)?;
         output::write_json(&dir.join("table1.json"), &report)?;
+    }
+    if options.plot {
+        let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("."));
+        output::create_dir(&dir)?;
+        crate::plot::time_vs_size(&report, &dir.join("time_vs_size.png"))?;
     }
     Ok(report)
 }

@@ -22,6 +22,7 @@ pub mod error;
 pub mod metrics;
 pub mod output;
 pub mod pattern;
+pub mod plot;
 pub mod reference;
 pub mod render;
 pub mod scene;

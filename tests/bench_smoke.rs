@@ -15,6 +15,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
         warmup: 0,
         out: Some(out.clone()),
         quiet: true,
+        plot: true,
         validation: true,
         ..Table1Options::default()
     };
@@ -41,5 +42,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("table1.json")).unwrap()).unwrap();
     assert_eq!(json["results"].as_array().unwrap().len(), 12);
     assert!(json["device"]["name"].is_string());
+    let plot = image::open(out.join("time_vs_size.png")).expect("time_vs_size.png");
+    assert!(plot.width() > 100 && plot.height() > 100);
     let _ = std::fs::remove_dir_all(out);
 }

@@ -1,0 +1,84 @@
+//! Plots, drawn with plotters into an RGB buffer and saved with `image`. The font (DejaVu Sans)
+//! is embedded through the `dejavu` crate, so nothing depends on the system's fonts.
+
+use crate::bench::Table1Report;
+use crate::error::{Error, Result};
+use crate::technique::{Technique, Variant};
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+use std::path::Path;
+use std::sync::Once;
+
+static FONT: Once = Once::new();
+
+fn ensure_font() {
+    FONT.call_once(|| {
+        // Registration fails only for a malformed font; DejaVu is not one.
+        let _ = register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+    });
+}
+
+fn plot_err<E: std::fmt::Display>(e: E) -> Error {
+    Error::Other(format!("plot: {e}"))
+}
+
+/// `time_vs_size.png`: AO time against kernel size, full (O(k²)) and separable (O(k)), one
+/// panel per technique.
+pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
+    ensure_font();
+    let (w, h) = (1500u32, 520u32);
+    let mut buffer = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        let caption = format!("AO time vs kernel size — {} at {}×{}", report.device.name, report.width, report.height);
+        let root = root.titled(&caption, ("sans-serif", 22)).map_err(plot_err)?;
+        let techniques: Vec<Technique> = Technique::ALL.into_iter().filter(|t| report.results.iter().any(|r| r.technique == *t)).collect();
+        let panels = root.split_evenly((1, techniques.len().max(1)));
+        for (panel, technique) in panels.iter().zip(&techniques) {
+            let series = |variant: Variant| -> Vec<(f64, f64)> {
+                let mut v: Vec<(f64, f64)> = report
+                    .results
+                    .iter()
+                    .filter(|r| r.technique == *technique && r.variant == variant)
+                    .map(|r| (r.size as f64, r.ao_ms.median))
+                    .collect();
+                v.sort_by(|a, b| a.0.total_cmp(&b.0));
+                v
+            };
+            let full = series(Variant::Full);
+            let separable = series(Variant::Separable);
+            let max_k = full.iter().chain(&separable).map(|p| p.0).fold(3.0, f64::max);
+            let max_ms = full.iter().chain(&separable).map(|p| p.1).fold(1e-3, f64::max) * 1.1;
+            let mut chart = ChartBuilder::on(panel)
+                .caption(technique.name(), ("sans-serif", 20))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(0.0..max_k + 2.0, 0.0..max_ms)
+                .map_err(plot_err)?;
+            chart.configure_mesh().x_desc("kernel size k").y_desc("AO passes, ms (median)").draw().map_err(plot_err)?;
+            for (data, colour, label) in [(&full, RED, "full (k² taps)"), (&separable, BLUE, "separable (2k taps)")] {
+                if data.is_empty() {
+                    continue;
+                }
+                chart
+                    .draw_series(LineSeries::new(data.iter().copied(), colour.stroke_width(2)))
+                    .map_err(plot_err)?
+                    .label(label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+                chart.draw_series(data.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(plot_err)?;
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .draw()
+                .map_err(plot_err)?;
+        }
+        root.present().map_err(plot_err)?;
+    }
+    let img = image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| Error::Other("plot buffer".into()))?;
+    img.save(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })
+}
