@@ -38,6 +38,10 @@ fn malformed_objs_are_clear_errors_naming_file_and_line() {
         ("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n", &["line 3", "not finite"]),
         ("index_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n", &["line 4", "out of range"]),
         ("index_zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", &["line 4", "start at 1"]),
+        ("normal_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n", &["line 5", "normal index 2"]),
+        ("truncated.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2", &["line 4", "at least 3"]),
+        ("truncated_vertex.obj", "v 0 0 0\nv 1 0 0\nv 0 1", &["line 3", "needs 3 coordinates"]),
+        ("inf.obj", "v 0 0 0\nv 1 0 inf\nv 0 1 0\nf 1 2 3\n", &["line 2", "not finite"]),
         ("no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", &["no faces"]),
         ("binary.obj", "\u{0}\u{1}\u{2}\u{ff}garbage", &["binary.obj"]),
     ];

@@ -171,15 +171,67 @@ pub fn plane_scene(angle_deg: f32) -> Scene {
     Scene { name: format!("plane-{angle_deg}"), mesh, camera, suggested_radius: 0.5 }
 }
 
-pub fn builtin_names() -> Vec<&'static str> {
-    vec!["default", "plane"]
+/// A floor and two walls meeting in a corner, seen from the open side: a concavity with a
+/// known ray-traced answer.
+pub fn box_corner_scene() -> Scene {
+    let mut m = Mesh::default();
+    m.append(&grid(Vec3::new(0.0, 0.0, 4.0), Vec3::X * 4.0, Vec3::NEG_Z * 4.0, 16, 16));
+    m.append(&grid(Vec3::new(0.0, 0.0, 0.0), Vec3::X * 4.0, Vec3::Y * 4.0, 16, 16));
+    m.append(&grid(Vec3::new(0.0, 0.0, 4.0), Vec3::NEG_Z * 4.0, Vec3::Y * 4.0, 16, 16));
+    let camera = Camera { eye: [3.5, 3.0, 3.5], target: [0.0, 0.3, 0.0], up: [0.0, 1.0, 0.0], fov_y_deg: 50.0, near: 0.05, far: 50.0 };
+    Scene { name: "box-corner".into(), mesh: m, camera, suggested_radius: 0.5 }
 }
 
-/// A built-in scene by name: `default`, `plane` (face-on) or `plane-<degrees>`.
+/// A sphere resting on a plane: a contact area.
+pub fn sphere_on_plane_scene() -> Scene {
+    let mut m = grid(Vec3::new(-4.0, 0.0, 4.0), Vec3::X * 8.0, Vec3::NEG_Z * 8.0, 16, 16);
+    m.append(&sphere(Vec3::new(0.0, 1.0, 0.0), 1.0, 64, 40));
+    let camera = Camera { eye: [0.0, 2.5, 4.5], target: [0.0, 0.5, 0.0], up: [0.0, 1.0, 0.0], fov_y_deg: 45.0, near: 0.05, far: 50.0 };
+    Scene { name: "sphere-on-plane".into(), mesh: m, camera, suggested_radius: 0.5 }
+}
+
+/// A thin, concave object (an L-shaped bracket of two thin slabs) far in front of a wall: the
+/// silhouette case. The gap (4 units) is much larger than the suggested radius (0.5), so the
+/// wall must read unoccluded around the bracket, and the bracket's own crease must not be
+/// transported onto the wall.
+pub fn thin_object_scene() -> Scene {
+    let mut m = grid(Vec3::new(-6.0, -4.0, -4.0), Vec3::X * 12.0, Vec3::Y * 8.0, 24, 16);
+    m.append(&cuboid(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.04, 0.6), 4));
+    m.append(&cuboid(Vec3::new(-0.96, 0.8, 0.0), Vec3::new(0.04, 0.8, 0.6), 4));
+    let camera = Camera { eye: [0.8, 1.2, 5.0], target: [0.0, 0.3, -1.0], up: [0.0, 1.0, 0.0], fov_y_deg: 45.0, near: 0.05, far: 50.0 };
+    Scene { name: "thin-object".into(), mesh: m, camera, suggested_radius: 0.5 }
+}
+
+/// A sphere alone in empty space: convex, with a silhouette against the background all around.
+pub fn floating_sphere_scene() -> Scene {
+    let m = sphere(Vec3::ZERO, 1.0, 64, 40);
+    let camera = Camera { eye: [0.0, 0.0, 4.0], target: [0.0, 0.0, 0.0], up: [0.0, 1.0, 0.0], fov_y_deg: 45.0, near: 0.05, far: 50.0 };
+    Scene { name: "floating-sphere".into(), mesh: m, camera, suggested_radius: 0.5 }
+}
+
+/// The camera inside a closed box (seen from within: every pixel is a wall, floor or ceiling).
+pub fn closed_box_scene() -> Scene {
+    let m = cuboid(Vec3::new(0.0, 1.0, 0.0), Vec3::new(2.0, 1.0, 2.0), 8);
+    let camera = Camera { eye: [1.2, 1.3, 1.5], target: [-1.0, 0.5, -1.0], up: [0.0, 1.0, 0.0], fov_y_deg: 70.0, near: 0.05, far: 20.0 };
+    Scene { name: "closed-box".into(), mesh: m, camera, suggested_radius: 0.5 }
+}
+
+/// The names `Scene::load` accepts besides OBJ paths (`plane-<degrees>` for any angle in
+/// [0, 90) as well).
+pub fn builtin_names() -> Vec<&'static str> {
+    vec!["default", "plane", "plane-<degrees>", "box-corner", "sphere-on-plane", "thin-object", "floating-sphere", "closed-box"]
+}
+
+/// A built-in scene by name.
 pub fn builtin_scene(name: &str) -> Option<Scene> {
     match name {
         "default" => Some(default_scene()),
         "plane" => Some(plane_scene(0.0)),
+        "box-corner" => Some(box_corner_scene()),
+        "sphere-on-plane" => Some(sphere_on_plane_scene()),
+        "thin-object" => Some(thin_object_scene()),
+        "floating-sphere" => Some(floating_sphere_scene()),
+        "closed-box" => Some(closed_box_scene()),
         _ => name.strip_prefix("plane-").and_then(|a| a.parse::<f32>().ok()).filter(|a| (0.0..90.0).contains(a)).map(plane_scene),
     }
 }

@@ -3,7 +3,10 @@
 mod builtin;
 mod obj;
 
-pub use builtin::{builtin_names, builtin_scene, default_scene, plane_scene};
+pub use builtin::{
+    box_corner_scene, builtin_names, builtin_scene, closed_box_scene, default_scene, floating_sphere_scene, plane_scene, sphere_on_plane_scene,
+    thin_object_scene,
+};
 pub use obj::load_obj;
 
 use crate::error::{Error, Result};
@@ -136,6 +139,22 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// The same scene scaled by `factor` about the origin (mesh, camera and suggested radius):
+    /// the AO image must not change (a hard case).
+    pub fn scaled(&self, factor: f32) -> Scene {
+        let mut s = self.clone();
+        for p in &mut s.mesh.positions {
+            *p *= factor;
+        }
+        s.camera.eye = (Vec3::from(s.camera.eye) * factor).into();
+        s.camera.target = (Vec3::from(s.camera.target) * factor).into();
+        s.camera.near *= factor;
+        s.camera.far *= factor;
+        s.suggested_radius *= factor;
+        s.name = format!("{} ×{factor}", self.name);
+        s
+    }
+
     /// `spec` is a built-in scene name or the path of an OBJ file.
     pub fn load(spec: &str) -> Result<Scene> {
         if let Some(scene) = builtin_scene(spec) {

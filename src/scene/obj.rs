@@ -13,45 +13,61 @@ fn mesh_error(path: &Path, message: impl Into<String>) -> Error {
 /// Checks the lines tobj would accept too leniently or report without a line number: vertex
 /// coordinates that are not finite numbers, face indices that are zero or out of range.
 fn check_lines(path: &Path, text: &str) -> Result<()> {
-    let mut vertex_count: i64 = 0;
+    // Counts of v, vt, vn so far: OBJ indices refer to what came before.
+    let mut counts = [0i64; 3];
     for (number, line) in text.lines().enumerate() {
         let line_no = number + 1;
         let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => {
-                let coords: Vec<&str> = words.collect();
-                if coords.len() < 3 {
-                    return Err(mesh_error(path, format!("line {line_no}: a vertex needs 3 coordinates, found {}", coords.len())));
-                }
-                for c in &coords[..3] {
-                    match c.parse::<f32>() {
-                        Ok(v) if v.is_finite() => {}
-                        Ok(_) => return Err(mesh_error(path, format!("line {line_no}: vertex coordinate {c:?} is not finite"))),
-                        Err(_) => return Err(mesh_error(path, format!("line {line_no}: vertex coordinate {c:?} is not a number"))),
-                    }
-                }
-                vertex_count += 1;
+        let keyword = words.next();
+        let kind = match keyword {
+            Some("v") => Some((0, 3)),
+            Some("vt") => Some((1, 1)),
+            Some("vn") => Some((2, 3)),
+            _ => None,
+        };
+        if let Some((slot, needed)) = kind {
+            let coords: Vec<&str> = words.collect();
+            let what = keyword.unwrap_or("v");
+            if coords.len() < needed {
+                return Err(mesh_error(path, format!("line {line_no}: {what} needs {needed} coordinates, found {}", coords.len())));
             }
-            Some("f") => {
-                let corners: Vec<&str> = words.collect();
-                if corners.len() < 3 {
-                    return Err(mesh_error(path, format!("line {line_no}: a face needs at least 3 vertices, found {}", corners.len())));
+            for c in &coords[..needed] {
+                match c.parse::<f32>() {
+                    Ok(v) if v.is_finite() => {}
+                    Ok(_) => return Err(mesh_error(path, format!("line {line_no}: {what} coordinate {c:?} is not finite"))),
+                    Err(_) => return Err(mesh_error(path, format!("line {line_no}: {what} coordinate {c:?} is not a number"))),
                 }
-                for corner in corners {
-                    let index = corner.split('/').next().unwrap_or("");
+            }
+            counts[slot] += 1;
+            continue;
+        }
+        if keyword == Some("f") {
+            let corners: Vec<&str> = words.collect();
+            if corners.len() < 3 {
+                return Err(mesh_error(path, format!("line {line_no}: a face needs at least 3 vertices, found {}", corners.len())));
+            }
+            for corner in corners {
+                for (slot, index) in corner.split('/').enumerate().take(3) {
+                    if index.is_empty() && slot > 0 {
+                        continue; // "1//2": no texture coordinate
+                    }
+                    let names = ["vertex", "texture coordinate", "normal"];
                     let i: i64 = index
                         .parse()
                         .map_err(|_| mesh_error(path, format!("line {line_no}: face index {index:?} is not an integer")))?;
-                    let resolved = if i < 0 { vertex_count + 1 + i } else { i };
-                    if i == 0 || resolved < 1 || resolved > vertex_count {
+                    let count = counts[slot];
+                    let resolved = if i < 0 { count + 1 + i } else { i };
+                    if i == 0 || resolved < 1 || resolved > count {
                         return Err(mesh_error(
                             path,
-                            format!("line {line_no}: face index {i} is out of range (vertices 1 … {vertex_count} so far; OBJ indices start at 1)"),
+                            format!(
+                                "line {line_no}: face {} index {i} is out of range ({} so far: {count}; OBJ indices start at 1)",
+                                names[slot], names[slot]
+                            ),
                         ));
                     }
                 }
             }
-            _ => {}
         }
     }
     Ok(())
