@@ -25,9 +25,14 @@ fn assert_fails_with(output: &Output, expected: &[&str]) {
 }
 
 #[test]
-fn a_missing_obj_is_a_clear_error() {
+fn a_missing_or_unreadable_obj_is_a_clear_error() {
     let out = sepao(&["render", "--scene", "/nonexistent/mesh.obj", "--width", "8", "--height", "8"]);
     assert_fails_with(&out, &["/nonexistent/mesh.obj", "No such file"]);
+    // A directory cannot be read as a file (root reads any file, so permissions cannot show it).
+    let dir = scratch("unreadable");
+    let out = sepao(&["render", "--scene", dir.to_str().unwrap(), "--width", "8", "--height", "8"]);
+    assert_fails_with(&out, &[dir.to_str().unwrap(), "directory"]);
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]

@@ -53,19 +53,20 @@ fn a_thin_object_leaves_no_halo_on_a_far_wall() {
     let scene = scene::thin_object_scene();
     let (w, h) = (96, 72);
     for (params, c) in run_all(&device, &scene, w, h, base(&scene)) {
-        // The wall is at z = -4 in the world, about 9 units from the camera; the bracket is
-        // 4 units (8 R) in front of it, so no wall pixel may be darkened, near the silhouette
-        // or not, and the bracket's crease must not be transported onto the wall.
+        // The wall (world z = -4) lies beyond linear depth 6.5 in this view, the bracket
+        // (|z| <= 0.8) within 6; the gap is at least 3.2 units (4 R), so no wall pixel may be
+        // darkened, near the silhouette or not, and the bracket's crease must not be
+        // transported onto the wall.
         let mut wall_pixels = 0;
         for (i, t) in c.gbuffer.texels.iter().enumerate() {
-            if t[3] > 7.5 {
+            if t[3] > 6.5 {
                 wall_pixels += 1;
                 assert!(c.gpu[i] >= 0.99, "{} {}: wall pixel ({}, {}) darkened to {}", params.technique, params.variant, i as u32 % w, i as u32 / w, c.gpu[i]);
             }
         }
-        assert!(wall_pixels > (w * h / 2) as usize, "the wall should fill most of the view");
+        assert!(wall_pixels > (w * h / 3) as usize, "the wall should fill much of the view ({wall_pixels} pixels)");
         // The bracket's inner crease is occluded: the case is not vacuous.
-        let near_min = c.gbuffer.texels.iter().zip(&c.gpu).filter(|(t, _)| t[3] > 0.0 && t[3] < 7.0).map(|(_, a)| *a).fold(1.0f32, f32::min);
+        let near_min = c.gbuffer.texels.iter().zip(&c.gpu).filter(|(t, _)| t[3] > 0.0 && t[3] < 6.0).map(|(_, a)| *a).fold(1.0f32, f32::min);
         assert!(near_min < 0.95, "{} {}: the bracket shows no occlusion ({near_min})", params.technique, params.variant);
     }
     finish(device, log);
@@ -92,21 +93,21 @@ fn background_is_unoccluded_and_darkens_nothing() {
 }
 
 /// Per-pixel agreement of two AO images of the same view: the largest difference and the
-/// fraction of pixels that differ by more than 1e-3.
+/// fraction of pixels that differ by more than 1e-4.
 fn agreement(a: &[f32], b: &[f32]) -> (f32, f64) {
     let max = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0f32, f32::max);
-    let off = a.iter().zip(b).filter(|(x, y)| (*x - *y).abs() > 1e-3).count() as f64 / a.len() as f64;
+    let off = a.iter().zip(b).filter(|(x, y)| (*x - *y).abs() > 1e-4).count() as f64 / a.len() as f64;
     (max, off)
 }
 
 #[test]
 fn scaling_the_scene_with_the_radius_keeps_the_image() {
-    // Justification of the tolerance: everything the kernels compute is scale-invariant except
-    // the quantisation of the tap step to 1/4 px, s4 = int(4 · R f / (h z)); scaled R and z give
-    // the same quotient up to one rounding, so at a pixel whose step lies within an ulp of a
-    // quarter-pixel boundary the taps move by one pixel. That is rare (we require under 1 % of
-    // pixels off by more than 1e-3) and bounded (one moved tap row changes AO by well under
-    // 0.05 after the blur).
+    // Justification of the tolerance: the kernels' math is scale-invariant, so scaled images
+    // differ by float rounding (measured here: at most 1.4e-6 over all 18 configurations, at
+    // both scales) except where the quantised tap step s4 = int(4 · R f / (h z)) lands within an
+    // ulp of a quarter-pixel boundary and rounds the other way: the taps of that pixel then move
+    // by one pixel, which changes its AO by a few hundredths at most. So: every pixel within
+    // 1e-4, except at most 0.1 % of pixels, and none off by 0.05 or more.
     let (device, log) = validated_device();
     let reference = scene::sphere_on_plane_scene();
     let images = |scene: &Scene| run_all(&device, scene, 64, 48, base(scene)).into_iter().map(|(_, c)| c.gpu).collect::<Vec<_>>();
@@ -115,7 +116,8 @@ fn scaling_the_scene_with_the_radius_keeps_the_image() {
         let scaled = images(&reference.scaled(factor));
         for (i, (a, b)) in original.iter().zip(&scaled).enumerate() {
             let (max, off) = agreement(a, b);
-            assert!(max < 0.05 && off < 0.01, "×{factor}, config {i}: max diff {max}, {:.2}% of pixels off", off * 100.0);
+            eprintln!("scale ×{factor}, config {i}: max diff {max:.2e}, {:.3}% of pixels off by > 1e-4", off * 100.0);
+            assert!(max < 0.05 && off <= 0.001, "×{factor}, config {i}: max diff {max}, {:.2}% of pixels off", off * 100.0);
         }
     }
     // Near and far planes do not enter the AO (the G-buffer holds linear depth), only the
@@ -125,7 +127,8 @@ fn scaling_the_scene_with_the_radius_keeps_the_image() {
     extreme.camera.far = 1e6;
     for (i, (a, b)) in original.iter().zip(&images(&extreme)).enumerate() {
         let (max, off) = agreement(a, b);
-        assert!(max < 0.05 && off < 0.01, "near 1e-4 / far 1e6, config {i}: max diff {max}, {:.2}% off", off * 100.0);
+        eprintln!("near 1e-4 / far 1e6, config {i}: max diff {max:.2e}, {:.3}% of pixels off by > 1e-4", off * 100.0);
+        assert!(max < 0.05 && off <= 0.001, "near 1e-4 / far 1e6, config {i}: max diff {max}, {:.2}% off", off * 100.0);
     }
     finish(device, log);
 }

@@ -30,8 +30,9 @@ vec2 hemisphere_chord(Surface c, vec3 ray) {
     return h0 > 0.0 ? vec2(l0, cut) : vec2(cut, l1);
 }
 
-// Range weight of an occluder at distance d from P: 1 up to R/2, falling linearly to 0 at R.
-// Occluders farther than R (a thin object far in front of a wall) cast nothing: no halo.
-float range_weight(float d) { return clamp(2.0 - d * (2.0 / pc.radius), 0.0, 1.0); }
+// Range weight of an occluder at distance d from P: 1 up to 0.8 R, falling linearly to 0 at R
+// (a continuous step). Occluders farther than R (a thin object far in front of a wall) cast
+// nothing: no halo.
+float range_weight(float d) { return clamp(5.0 - d * (5.0 / pc.radius), 0.0, 1.0); }
 
 #endif

@@ -43,7 +43,7 @@ fn hemisphere_chord(ctx: &KernelContext, c: &Surface, q: IVec2) -> Vec2 {
 }
 
 fn range_weight(ctx: &KernelContext, d: f32) -> f32 {
-    (2.0 - d * (2.0 / ctx.push.radius)).clamp(0.0, 1.0)
+    (5.0 - d * (5.0 / ctx.push.radius)).clamp(0.0, 1.0)
 }
 
 #[derive(Clone, Copy, Debug, Default)]

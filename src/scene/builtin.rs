@@ -191,15 +191,15 @@ pub fn sphere_on_plane_scene() -> Scene {
 }
 
 /// A thin, concave object (an L-shaped bracket of two thin slabs) far in front of a wall: the
-/// silhouette case. The gap (4 units) is much larger than the suggested radius (0.5), so the
+/// silhouette case. The gap (4 units) is five times the suggested radius (0.8), so the
 /// wall must read unoccluded around the bracket, and the bracket's own crease must not be
 /// transported onto the wall.
 pub fn thin_object_scene() -> Scene {
     let mut m = grid(Vec3::new(-6.0, -4.0, -4.0), Vec3::X * 12.0, Vec3::Y * 8.0, 24, 16);
-    m.append(&cuboid(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.04, 0.6), 4));
-    m.append(&cuboid(Vec3::new(-0.96, 0.8, 0.0), Vec3::new(0.04, 0.8, 0.6), 4));
-    let camera = Camera { eye: [0.8, 1.2, 5.0], target: [0.0, 0.3, -1.0], up: [0.0, 1.0, 0.0], fov_y_deg: 45.0, near: 0.05, far: 50.0 };
-    Scene { name: "thin-object".into(), mesh: m, camera, suggested_radius: 0.5 }
+    m.append(&cuboid(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.04, 0.8), 4));
+    m.append(&cuboid(Vec3::new(-0.96, 0.8, 0.0), Vec3::new(0.04, 0.8, 0.8), 4));
+    let camera = Camera { eye: [1.5, 2.8, 4.0], target: [0.0, 0.2, -0.5], up: [0.0, 1.0, 0.0], fov_y_deg: 45.0, near: 0.05, far: 50.0 };
+    Scene { name: "thin-object".into(), mesh: m, camera, suggested_radius: 0.8 }
 }
 
 /// A sphere alone in empty space: convex, with a silhouette against the background all around.
