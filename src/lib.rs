@@ -28,6 +28,7 @@ pub mod render;
 pub mod scene;
 pub mod shaders;
 pub mod technique;
+pub mod truth;
 pub mod vk;
 
 pub use error::{Error, Result};

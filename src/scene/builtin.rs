@@ -171,6 +171,14 @@ pub fn plane_scene(angle_deg: f32) -> Scene {
     Scene { name: format!("plane-{angle_deg}"), mesh, camera, suggested_radius: 0.5 }
 }
 
+/// A large plane y = 0 and a sphere of radius r centred at height d above the origin (the
+/// truth's analytic check).
+pub fn builtin_mesh_plane_and_sphere(r: f32, d: f32) -> Mesh {
+    let mut m = grid(Vec3::new(-50.0, 0.0, 50.0), Vec3::X * 100.0, Vec3::NEG_Z * 100.0, 4, 4);
+    m.append(&sphere(Vec3::new(0.0, d, 0.0), r, 256, 128));
+    m
+}
+
 /// A floor and two walls meeting in a corner, seen from the open side: a concavity with a
 /// known ray-traced answer.
 pub fn box_corner_scene() -> Scene {

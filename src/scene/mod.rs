@@ -4,13 +4,13 @@ mod builtin;
 mod obj;
 
 pub use builtin::{
-    box_corner_scene, builtin_names, builtin_scene, closed_box_scene, default_scene, floating_sphere_scene, plane_scene, sphere_on_plane_scene,
+    box_corner_scene, builtin_mesh_plane_and_sphere, builtin_names, builtin_scene, closed_box_scene, default_scene, floating_sphere_scene, plane_scene, sphere_on_plane_scene,
     thin_object_scene,
 };
 pub use obj::load_obj;
 
 use crate::error::{Error, Result};
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, Vec4};
 use serde::Serialize;
 use std::path::Path;
 
@@ -103,15 +103,33 @@ impl Camera {
         }
     }
 
+    /// World → view: right-handed, the camera at the origin looking down -z, +y up.
     pub fn view(&self) -> Mat4 {
-        Mat4::look_at_rh(self.eye.into(), self.target.into(), self.up.into())
+        let eye = Vec3::from(self.eye);
+        let forward = (Vec3::from(self.target) - eye).normalize();
+        let side = forward.cross(Vec3::from(self.up)).normalize();
+        let up = side.cross(forward);
+        Mat4::from_cols(
+            Vec4::new(side.x, up.x, -forward.x, 0.0),
+            Vec4::new(side.y, up.y, -forward.y, 0.0),
+            Vec4::new(side.z, up.z, -forward.z, 0.0),
+            Vec4::new(-side.dot(eye), -up.dot(eye), forward.dot(eye), 1.0),
+        )
     }
 
-    /// View → Vulkan clip space: depth 0 … 1, y pointing down the image.
+    /// View → Vulkan clip space: depth 0 at the near plane to 1 at the far plane, y pointing
+    /// down the image:
+    ///     x_c = (g / aspect) x,  y_c = -g y,  z_c = (F z + N F) / (N - F),  w_c = -z,
+    /// with g = 1 / tan(fov_y / 2).
     pub fn projection(&self, aspect: f32) -> Mat4 {
-        let mut p = Mat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, self.near, self.far);
-        p.y_axis.y = -p.y_axis.y;
-        p
+        let g = 1.0 / (self.fov_y_deg.to_radians() * 0.5).tan();
+        let (n, f) = (self.near, self.far);
+        Mat4::from_cols(
+            Vec4::new(g / aspect, 0.0, 0.0, 0.0),
+            Vec4::new(0.0, -g, 0.0, 0.0),
+            Vec4::new(0.0, 0.0, f / (n - f), -1.0),
+            Vec4::new(0.0, 0.0, n * f / (n - f), 0.0),
+        )
     }
 
     /// The intrinsics the AO kernels reconstruct positions with.
