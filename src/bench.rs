@@ -260,7 +260,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
             ao_blur_ms: Spread::of(&series(&|n| n != "gbuffer")),
             frame_ms: Spread::of(&series(&|_| true)),
             passes,
-            ao_memory_bytes: renderer.ao_memory_bytes(params),
+            ao_memory_bytes: renderer.ao_memory_bytes(params)?,
         });
     }
     bar.finish_and_clear();

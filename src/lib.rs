@@ -41,18 +41,3 @@ pub fn open_device(options: &vk::InstanceOptions, device: Option<&str>) -> Resul
     let instance = vk::Instance::new(options)?;
     vk::Device::new(instance, device)
 }
-
-/// Renders one frame of `params` and returns the renderer (to read images from) and its timings.
-pub fn render_once(
-    device: &Arc<vk::Device>,
-    scene: &scene::Scene,
-    width: u32,
-    height: u32,
-    params: &AoParams,
-) -> Result<(render::Renderer, render::FrameTimings)> {
-    params.validate()?;
-    let mut renderer = render::Renderer::new(device, scene, width, height)?;
-    renderer.record(params)?;
-    let timings = renderer.run()?;
-    Ok((renderer, timings))
-}

@@ -6,6 +6,7 @@ use sepao::bench::{self, Table1Options};
 use sepao::output;
 use sepao::scene::Scene;
 use sepao::vk::{self, InstanceOptions};
+use sepao::render::{Effect, EffectsFrame};
 use sepao::{AoParams, Technique, Variant};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -36,31 +37,39 @@ impl DeviceArgs {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Render one AO image and write ao.png, ao.exr, normals.png, depth.png and report.json.
+    /// Render a scene: the effects it calls for (default: AO and its blur). Writes ao.png and
+    /// ao.exr (with AO), final.png (with shading), normals.png, depth.png and report.json.
     Render {
-        /// A built-in scene (default, plane, plane-<degrees>) or an OBJ file.
+        /// A built-in scene (see `sepao scenes`), an OBJ file or a scene file (.toml).
         #[arg(long, default_value = "default")]
         scene: String,
-        #[arg(long, default_value_t = 1024)]
-        width: u32,
-        #[arg(long, default_value_t = 768)]
-        height: u32,
-        /// crytek, vo or hbao.
-        #[arg(long, default_value = "crytek")]
-        technique: Technique,
-        /// full, separable, separable-global, separable-naive, single-axis or single-axis-2k.
-        #[arg(long, default_value = "separable")]
-        variant: Variant,
-        /// Kernel size k: odd, 3 … 63.
-        #[arg(long, default_value_t = 11)]
-        size: u32,
-        /// AO radius in scene units (default: the scene's suggestion).
+        /// Default: the scene file's resolution, else 1024.
+        #[arg(long)]
+        width: Option<u32>,
+        /// Default: the scene file's resolution, else 768.
+        #[arg(long)]
+        height: Option<u32>,
+        /// crytek, vo or hbao (default: the scene file's, else crytek).
+        #[arg(long)]
+        technique: Option<Technique>,
+        /// full, separable, separable-global, separable-naive, single-axis or single-axis-2k
+        /// (default: the scene file's, else separable).
+        #[arg(long)]
+        variant: Option<Variant>,
+        /// Kernel size k: odd, 3 … 63 (default: the scene file's, else 11).
+        #[arg(long)]
+        size: Option<u32>,
+        /// AO radius in scene units (default: the scene file's, else the scene's suggestion).
         #[arg(long)]
         radius: Option<f32>,
         /// Interleaved pattern side m (1, 2, 4 or 8).
-        #[arg(long, default_value_t = 4)]
-        pattern: u32,
-        /// Skip the geometry-aware blur.
+        #[arg(long)]
+        pattern: Option<u32>,
+        /// The effects, comma-separated: ao, blur, shading, direct, shadows (default: the scene
+        /// file's, else ao,blur).
+        #[arg(long, value_delimiter = ',')]
+        effects: Option<Vec<Effect>>,
+        /// Leave the blur out of the default effects.
         #[arg(long)]
         no_blur: bool,
         #[arg(long, default_value = "out")]
@@ -68,6 +77,8 @@ enum Command {
         #[command(flatten)]
         device: DeviceArgs,
     },
+    /// List the built-in scenes.
+    Scenes,
     /// List the Vulkan devices.
     Info {
         #[arg(long)]
@@ -107,14 +118,17 @@ struct RenderReport<'a> {
     height: u32,
     triangles: usize,
     camera: sepao::scene::Camera,
-    technique: Technique,
-    variant: Variant,
-    params: AoParams,
+    effects: Vec<String>,
+    /// The AO technique and variant, when the frame ran AO.
+    technique: Option<Technique>,
+    variant: Option<Variant>,
+    params: Option<AoParams>,
     passes: &'a [sepao::render::PassTiming],
-    ao_memory_bytes: u64,
-    ao_min: f32,
-    ao_mean: f32,
-    ao_max: f32,
+    /// Device memory of the frame's images.
+    image_memory_bytes: u64,
+    ao_min: Option<f32>,
+    ao_mean: Option<f32>,
+    ao_max: Option<f32>,
 }
 
 fn main() {
@@ -141,50 +155,76 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, radius, pattern, no_blur, out, device } => {
+        Command::Scenes => {
+            for (name, about) in sepao::scene::builtin_descriptions() {
+                println!("{name:>18}  {about}");
+            }
+            Ok(())
+        }
+        Command::Render { scene, width, height, technique, variant, size, radius, pattern, effects, no_blur, out, device } => {
             let scene = Scene::load(&scene)?;
+            let settings = &scene.settings;
+            let (width, height) = (
+                width.or(settings.resolution.map(|r| r.0)).unwrap_or(1024),
+                height.or(settings.resolution.map(|r| r.1)).unwrap_or(768),
+            );
+            let effects = effects.or_else(|| settings.effects.clone()).unwrap_or_else(|| {
+                if no_blur { vec![Effect::Ao] } else { vec![Effect::Ao, Effect::Blur] }
+            });
+            let defaults = AoParams::default();
             let params = AoParams {
-                technique,
-                variant,
-                size,
-                radius: radius.unwrap_or(scene.suggested_radius),
-                pattern,
-                blur: !no_blur,
-                ..AoParams::default()
+                technique: technique.or(settings.technique).unwrap_or(defaults.technique),
+                variant: variant.or(settings.variant).unwrap_or(defaults.variant),
+                size: size.or(settings.size).unwrap_or(defaults.size),
+                radius: radius.or(settings.radius).unwrap_or(scene.suggested_radius),
+                pattern: pattern.or(settings.pattern).unwrap_or(defaults.pattern),
+                blur: effects.contains(&Effect::Blur),
+                ..defaults
             };
-            params.validate()?;
+            if effects.contains(&Effect::Ao) {
+                params.validate()?;
+            }
             let device = device.open()?;
-            let (renderer, timings) = sepao::render_once(&device, &scene, width, height, &params)?;
-            let gbuffer = renderer.read_gbuffer()?;
-            let ao = renderer.read_ao()?;
-            output::check_finite("ao", &ao, width)?;
+            let mut frame = EffectsFrame::new(&device, &scene, width, height, &effects, &params)?;
+            frame.record()?;
+            let timings = frame.run()?;
+            let outputs = frame.outputs()?;
             output::create_dir(&out)?;
-            output::write_ao_png(&out.join("ao.png"), &ao, width, height)?;
-            output::write_ao_exr(&out.join("ao.exr"), &ao, width, height)?;
-            output::write_normals_png(&out.join("normals.png"), &gbuffer)?;
-            output::write_depth_png(&out.join("depth.png"), &gbuffer)?;
+            if let Some(ao) = &outputs.ao {
+                output::check_finite("ao", ao, width)?;
+                output::write_ao_png(&out.join("ao.png"), ao, width, height)?;
+                output::write_ao_exr(&out.join("ao.exr"), ao, width, height)?;
+            }
+            if let Some(rgba) = &outputs.final_rgba {
+                output::write_rgba_png(&out.join("final.png"), rgba, width, height)?;
+            }
+            output::write_normals_png(&out.join("normals.png"), &outputs.gbuffer)?;
+            output::write_depth_png(&out.join("depth.png"), &outputs.gbuffer)?;
+            let stat = |f: fn(&[f32]) -> f32| outputs.ao.as_deref().map(f);
+            let ao_params = frame.ao_params();
             let report = RenderReport {
                 device: &device.info,
                 scene: &scene.name,
                 width,
                 height,
-                triangles: renderer.triangle_count,
+                triangles: scene.mesh.triangle_count(),
                 camera: scene.camera,
-                technique,
-                variant,
-                params,
+                effects: effects.iter().map(|e| e.to_string()).collect(),
+                technique: ao_params.map(|p| p.technique),
+                variant: ao_params.map(|p| p.variant),
+                params: ao_params,
                 passes: &timings.passes,
-                ao_memory_bytes: renderer.ao_memory_bytes(&params),
-                ao_min: ao.iter().copied().fold(f32::INFINITY, f32::min),
-                ao_mean: ao.iter().sum::<f32>() / ao.len() as f32,
-                ao_max: ao.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+                image_memory_bytes: frame.image_memory_bytes(),
+                ao_min: stat(|a| a.iter().copied().fold(f32::INFINITY, f32::min)),
+                ao_mean: stat(|a| a.iter().sum::<f32>() / a.len() as f32),
+                ao_max: stat(|a| a.iter().copied().fold(f32::NEG_INFINITY, f32::max)),
             };
             output::write_json(&out.join("report.json"), &report)?;
-            drop(renderer);
+            drop(frame);
             for p in &timings.passes {
                 println!("{:>16}: {}", p.name, p.gpu_ms.map(|m| format!("{m:.3} ms")).unwrap_or("n/a".into()));
             }
-            println!("wrote {}/{{ao.png, ao.exr, normals.png, depth.png, report.json}}", out.display());
+            println!("wrote {}", out.display());
             Ok(())
         }
         Command::Ablation { scene, width, height, size, radius, pattern, no_blur, out, device } => {

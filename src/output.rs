@@ -46,6 +46,13 @@ pub fn read_ao_exr(path: &Path) -> Result<(Vec<f32>, u32, u32)> {
     Ok((img.pixels().map(|p| p.0[0]).collect(), w, h))
 }
 
+/// An RGBA8 image (already sRGB-encoded) as a PNG.
+pub fn write_rgba_png(path: &Path, rgba: &[u8], width: u32, height: u32) -> Result<()> {
+    let img: ImageBuffer<image::Rgba<u8>, _> =
+        ImageBuffer::from_raw(width, height, rgba.to_vec()).ok_or_else(|| Error::Other("final image size".into()))?;
+    img.save(path).map_err(write_err(path))
+}
+
 /// View-space normals as an 8-bit RGB PNG (n · 0.5 + 0.5; background black).
 pub fn write_normals_png(path: &Path, g: &GBuffer) -> Result<()> {
     let pixels: Vec<u8> = g

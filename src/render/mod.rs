@@ -1,7 +1,42 @@
-//! The frame on the GPU: the G-buffer pass and the AO passes of a [`Plan`].
+//! The frame on the GPU: the G-buffer pass, the AO passes of a [`Plan`], and, for scenes that
+//! call for them, shadow maps and the final shading ([`EffectsFrame`]).
 
+mod ao;
+mod effects;
+mod gbuffer;
 mod plan;
 mod renderer;
+mod shading;
 
+pub use ao::AoPasses;
+pub use effects::{Effect, EffectsFrame, FrameOutputs};
+pub use gbuffer::{GbufferPass, MeshBuffers};
 pub use plan::{AoPush, Kernel, Pass, Plan, PlanImages, LINE_AXIS_Y, LINE_WRITES_AO, TRANSPORT_NAIVE, TRANSPORT_SEPARABLE};
-pub use renderer::{FrameTimings, PassTiming, Renderer, MAX_PASSES};
+pub use renderer::{check_resolution, read_image, FrameTimings, PassTiming, Renderer, MAX_PASSES};
+
+use crate::vk::{CommandBuffer, TimestampPool};
+
+/// Writes a timestamp after each pass and remembers the pass names, in order.
+pub struct StampWriter<'a> {
+    pool: Option<&'a TimestampPool>,
+    pub names: Vec<&'static str>,
+}
+
+impl<'a> StampWriter<'a> {
+    /// Resets the pool and writes the first stamp (the frame's start).
+    pub fn begin(pool: Option<&'a TimestampPool>, cmd: &CommandBuffer) -> StampWriter<'a> {
+        if let Some(p) = pool {
+            p.reset(cmd, MAX_PASSES + 1);
+            p.write(cmd, 0);
+        }
+        StampWriter { pool, names: Vec::new() }
+    }
+
+    /// Marks the end of the pass `name`.
+    pub fn stamp(&mut self, cmd: &CommandBuffer, name: &'static str) {
+        self.names.push(name);
+        if let Some(p) = self.pool {
+            p.write(cmd, self.names.len() as u32);
+        }
+    }
+}

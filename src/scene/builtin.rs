@@ -122,25 +122,27 @@ pub fn cylinder(base: Vec3, radius: f32, height: f32, segments: u32, stacks: u32
 pub fn default_scene() -> Scene {
     let mut m = Mesh::default();
     // Floor, 12 × 12, and the two walls of the corner behind-left.
-    m.append(&grid(Vec3::new(-6.0, 0.0, 6.0), Vec3::X * 12.0, Vec3::NEG_Z * 12.0, 80, 80));
-    m.append(&grid(Vec3::new(-6.0, 0.0, -6.0), Vec3::X * 7.0, Vec3::Y * 3.5, 40, 20));
-    m.append(&grid(Vec3::new(-6.0, 0.0, 6.0), Vec3::NEG_Z * 12.0, Vec3::Y * 3.5, 40, 20));
+    let (floor, wall, far) = (Vec3::new(0.78, 0.74, 0.68), Vec3::new(0.85, 0.85, 0.82), Vec3::new(0.6, 0.68, 0.8));
+    m.append(&grid(Vec3::new(-6.0, 0.0, 6.0), Vec3::X * 12.0, Vec3::NEG_Z * 12.0, 80, 80).paint(floor));
+    m.append(&grid(Vec3::new(-6.0, 0.0, -6.0), Vec3::X * 7.0, Vec3::Y * 3.5, 40, 20).paint(wall));
+    m.append(&grid(Vec3::new(-6.0, 0.0, 6.0), Vec3::NEG_Z * 12.0, Vec3::Y * 3.5, 40, 20).paint(wall));
     // The far wall, well behind the floor's end.
-    m.append(&grid(Vec3::new(-20.0, -2.0, -16.0), Vec3::X * 40.0, Vec3::Y * 16.0, 20, 10));
+    m.append(&grid(Vec3::new(-20.0, -2.0, -16.0), Vec3::X * 40.0, Vec3::Y * 16.0, 20, 10).paint(far));
     // Spheres on the floor, one in the corner.
-    m.append(&sphere(Vec3::new(-1.0, 1.0, 0.5), 1.0, 64, 40));
-    m.append(&sphere(Vec3::new(1.6, 0.6, 2.2), 0.6, 64, 40));
-    m.append(&sphere(Vec3::new(-5.2, 0.8, -5.2), 0.8, 64, 40));
+    m.append(&sphere(Vec3::new(-1.0, 1.0, 0.5), 1.0, 64, 40).paint(Vec3::new(0.75, 0.2, 0.15)));
+    m.append(&sphere(Vec3::new(1.6, 0.6, 2.2), 0.6, 64, 40).paint(Vec3::new(0.2, 0.55, 0.25)));
+    m.append(&sphere(Vec3::new(-5.2, 0.8, -5.2), 0.8, 64, 40).paint(Vec3::new(0.2, 0.3, 0.7)));
     // A torus lying on the floor.
-    m.append(&torus(Vec3::new(2.6, 0.3, -0.6), 1.0, 0.3, 96, 48));
+    m.append(&torus(Vec3::new(2.6, 0.3, -0.6), 1.0, 0.3, 96, 48).paint(Vec3::new(0.85, 0.55, 0.15)));
     // A table: a slab on four legs.
-    m.append(&cuboid(Vec3::new(-3.0, 1.3, 3.0), Vec3::new(1.2, 0.06, 0.8), 4));
+    let wood = Vec3::new(0.55, 0.38, 0.22);
+    m.append(&cuboid(Vec3::new(-3.0, 1.3, 3.0), Vec3::new(1.2, 0.06, 0.8), 4).paint(wood));
     for (dx, dz) in [(-1.0, -0.65), (1.0, -0.65), (-1.0, 0.65), (1.0, 0.65)] {
-        m.append(&cylinder(Vec3::new(-3.0 + dx, 0.0, 3.0 + dz), 0.06, 1.24, 16, 4));
+        m.append(&cylinder(Vec3::new(-3.0 + dx, 0.0, 3.0 + dz), 0.06, 1.24, 16, 4).paint(wood));
     }
     // Thin pillars in a row.
     for i in 0..12 {
-        m.append(&cylinder(Vec3::new(-2.0 + i as f32 * 0.45, 0.0, -3.2), 0.03, 2.5, 24, 8));
+        m.append(&cylinder(Vec3::new(-2.0 + i as f32 * 0.45, 0.0, -3.2), 0.03, 2.5, 24, 8).paint(Vec3::new(0.5, 0.5, 0.55)));
     }
     // A staircase against the back wall.
     for s in 0..8 {
@@ -155,7 +157,7 @@ pub fn default_scene() -> Scene {
         near: 0.1,
         far: 60.0,
     };
-    Scene { name: "default".into(), mesh: m, camera, suggested_radius: 1.0 }
+    Scene::new("default", m, camera, 1.0)
 }
 
 /// An open square plane of side 2·half, seen at `angle_deg` from its normal (0 = face-on),
@@ -168,7 +170,7 @@ pub fn plane_scene(angle_deg: f32) -> Scene {
     let eye = Quat::from_rotation_x(-angle) * Vec3::new(0.0, distance, 0.0);
     let up = Quat::from_rotation_x(-angle) * Vec3::NEG_Z;
     let camera = Camera { eye: eye.into(), target: [0.0, 0.0, 0.0], up: up.into(), fov_y_deg: 40.0, near: 0.05, far: 5000.0 };
-    Scene { name: format!("plane-{angle_deg}"), mesh, camera, suggested_radius: 0.5 }
+    Scene::new(format!("plane-{angle_deg}"), mesh, camera, 0.5)
 }
 
 /// A large plane y = 0 and a sphere of radius r centred at height d above the origin (the
@@ -187,7 +189,7 @@ pub fn box_corner_scene() -> Scene {
     m.append(&grid(Vec3::new(0.0, 0.0, 0.0), Vec3::X * 4.0, Vec3::Y * 4.0, 16, 16));
     m.append(&grid(Vec3::new(0.0, 0.0, 4.0), Vec3::NEG_Z * 4.0, Vec3::Y * 4.0, 16, 16));
     let camera = Camera { eye: [3.5, 3.0, 3.5], target: [0.0, 0.3, 0.0], up: [0.0, 1.0, 0.0], fov_y_deg: 50.0, near: 0.05, far: 50.0 };
-    Scene { name: "box-corner".into(), mesh: m, camera, suggested_radius: 0.5 }
+    Scene::new("box-corner", m, camera, 0.5)
 }
 
 /// A sphere resting on a plane: a contact area.
@@ -195,7 +197,7 @@ pub fn sphere_on_plane_scene() -> Scene {
     let mut m = grid(Vec3::new(-4.0, 0.0, 4.0), Vec3::X * 8.0, Vec3::NEG_Z * 8.0, 16, 16);
     m.append(&sphere(Vec3::new(0.0, 1.0, 0.0), 1.0, 64, 40));
     let camera = Camera { eye: [0.0, 2.5, 4.5], target: [0.0, 0.5, 0.0], up: [0.0, 1.0, 0.0], fov_y_deg: 45.0, near: 0.05, far: 50.0 };
-    Scene { name: "sphere-on-plane".into(), mesh: m, camera, suggested_radius: 0.5 }
+    Scene::new("sphere-on-plane", m, camera, 0.5)
 }
 
 /// A thin, concave object (an L-shaped bracket of two thin slabs) far in front of a wall: the
@@ -207,27 +209,40 @@ pub fn thin_object_scene() -> Scene {
     m.append(&cuboid(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 0.04, 0.8), 4));
     m.append(&cuboid(Vec3::new(-0.96, 0.8, 0.0), Vec3::new(0.04, 0.8, 0.8), 4));
     let camera = Camera { eye: [1.5, 2.8, 4.0], target: [0.0, 0.2, -0.5], up: [0.0, 1.0, 0.0], fov_y_deg: 45.0, near: 0.05, far: 50.0 };
-    Scene { name: "thin-object".into(), mesh: m, camera, suggested_radius: 0.8 }
+    Scene::new("thin-object", m, camera, 0.8)
 }
 
 /// A sphere alone in empty space: convex, with a silhouette against the background all around.
 pub fn floating_sphere_scene() -> Scene {
     let m = sphere(Vec3::ZERO, 1.0, 64, 40);
     let camera = Camera { eye: [0.0, 0.0, 4.0], target: [0.0, 0.0, 0.0], up: [0.0, 1.0, 0.0], fov_y_deg: 45.0, near: 0.05, far: 50.0 };
-    Scene { name: "floating-sphere".into(), mesh: m, camera, suggested_radius: 0.5 }
+    Scene::new("floating-sphere", m, camera, 0.5)
 }
 
 /// The camera inside a closed box (seen from within: every pixel is a wall, floor or ceiling).
 pub fn closed_box_scene() -> Scene {
     let m = cuboid(Vec3::new(0.0, 1.0, 0.0), Vec3::new(2.0, 1.0, 2.0), 8);
     let camera = Camera { eye: [1.2, 1.3, 1.5], target: [-1.0, 0.5, -1.0], up: [0.0, 1.0, 0.0], fov_y_deg: 70.0, near: 0.05, far: 20.0 };
-    Scene { name: "closed-box".into(), mesh: m, camera, suggested_radius: 0.5 }
+    Scene::new("closed-box", m, camera, 0.5)
 }
 
-/// The names `Scene::load` accepts besides OBJ paths (`plane-<degrees>` for any angle in
-/// [0, 90) as well).
+/// The built-in scenes, with what each is for.
+pub fn builtin_descriptions() -> Vec<(&'static str, &'static str)> {
+    vec![
+        ("default", "about 46k triangles: contact areas, concavities, an overhang, thin pillars, a far wall"),
+        ("plane", "an open plane, face-on (must read unoccluded)"),
+        ("plane-<degrees>", "the open plane seen at that angle from its normal, 0 to 89.9"),
+        ("box-corner", "a floor and two walls meeting in a corner"),
+        ("sphere-on-plane", "a sphere resting on a plane: a contact area"),
+        ("thin-object", "a thin L-shaped bracket far in front of a wall: silhouettes"),
+        ("floating-sphere", "a lone sphere against empty background"),
+        ("closed-box", "the camera inside a closed box"),
+    ]
+}
+
+/// The names `Scene::load` accepts besides OBJ and scene-file paths.
 pub fn builtin_names() -> Vec<&'static str> {
-    vec!["default", "plane", "plane-<degrees>", "box-corner", "sphere-on-plane", "thin-object", "floating-sphere", "closed-box"]
+    builtin_descriptions().into_iter().map(|d| d.0).collect()
 }
 
 /// A built-in scene by name.

@@ -1,12 +1,14 @@
 //! Scenes: triangle meshes (from OBJ files or generated in code) and a camera that frames them.
 
 mod builtin;
+mod file;
 mod obj;
 
 pub use builtin::{
-    box_corner_scene, builtin_mesh_plane_and_sphere, builtin_names, builtin_scene, closed_box_scene, default_scene, floating_sphere_scene, plane_scene, sphere_on_plane_scene,
+    box_corner_scene, builtin_descriptions, builtin_mesh_plane_and_sphere, builtin_names, builtin_scene, closed_box_scene, default_scene, floating_sphere_scene, plane_scene, sphere_on_plane_scene,
     thin_object_scene,
 };
+pub use file::load_scene_file;
 pub use obj::load_obj;
 
 use crate::error::{Error, Result};
@@ -14,11 +16,16 @@ use glam::{Mat4, Vec3, Vec4};
 use serde::Serialize;
 use std::path::Path;
 
-/// An indexed triangle mesh; every vertex has a position and a normal (world space).
+/// The albedo of geometry that names no material.
+pub const DEFAULT_ALBEDO: Vec3 = Vec3::new(0.8, 0.8, 0.8);
+
+/// An indexed triangle mesh; every vertex has a position, a normal and a diffuse albedo (world
+/// space). `colors` may be shorter than `positions`: the rest are [`DEFAULT_ALBEDO`].
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
+    pub colors: Vec<Vec3>,
     pub indices: Vec<u32>,
 }
 
@@ -30,6 +37,8 @@ impl Mesh {
     /// Appends another mesh.
     pub fn append(&mut self, other: &Mesh) {
         let base = self.positions.len() as u32;
+        self.colors.resize(self.positions.len(), DEFAULT_ALBEDO);
+        self.colors.extend((0..other.positions.len()).map(|i| other.colors.get(i).copied().unwrap_or(DEFAULT_ALBEDO)));
         self.positions.extend_from_slice(&other.positions);
         self.normals.extend_from_slice(&other.normals);
         self.indices.extend(other.indices.iter().map(|i| i + base));
@@ -46,9 +55,21 @@ impl Mesh {
         (lo, hi)
     }
 
-    /// Interleaved position + normal, the G-buffer pipeline's vertex layout.
-    pub fn interleaved(&self) -> Vec<[f32; 6]> {
-        self.positions.iter().zip(&self.normals).map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z]).collect()
+    /// Gives every vertex the albedo `color`.
+    pub fn paint(mut self, color: Vec3) -> Mesh {
+        self.colors = vec![color; self.positions.len()];
+        self
+    }
+
+    /// Interleaved position, normal, albedo: the G-buffer pipeline's vertex layout.
+    pub fn interleaved(&self) -> Vec<[f32; 9]> {
+        (0..self.positions.len())
+            .map(|i| {
+                let (p, n) = (self.positions[i], self.normals[i]);
+                let c = self.colors.get(i).copied().unwrap_or(DEFAULT_ALBEDO);
+                [p.x, p.y, p.z, n.x, n.y, n.z, c.x, c.y, c.z]
+            })
+            .collect()
     }
 
     /// Area-weighted vertex normals, for meshes that have none. Degenerate triangles add
@@ -146,17 +167,74 @@ pub struct Intrinsics {
     pub principal: [f32; 2],
 }
 
-/// A mesh with the camera to render it from.
+/// A light of the final shading.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LightKind {
+    /// Parallel light; `direction` points *towards* the light (world space).
+    Directional { direction: [f32; 3] },
+    /// A point light at `position` (world space), falling off as 1/d².
+    Point { position: [f32; 3] },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Light {
+    pub kind: LightKind,
+    pub color: [f32; 3],
+    pub intensity: f32,
+    /// Whether the light casts shadows (gets a shadow map).
+    pub shadows: bool,
+}
+
+/// What a scene file says about how to render it, beyond its geometry.
+#[derive(Clone, Debug, Default)]
+pub struct SceneSettings {
+    /// The effects the scene calls for (`None`: the command's default, AO and blur).
+    pub effects: Option<Vec<crate::render::Effect>>,
+    pub resolution: Option<(u32, u32)>,
+    /// The AO settings; fields left out keep the command's defaults.
+    pub technique: Option<crate::Technique>,
+    pub variant: Option<crate::Variant>,
+    pub size: Option<u32>,
+    pub radius: Option<f32>,
+    pub pattern: Option<u32>,
+}
+
+/// A mesh with the camera to render it from, its lights, and its settings.
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub name: String,
     pub mesh: Mesh,
     pub camera: Camera,
+    /// Other cameras a scene file names (the first is `camera`).
+    pub extra_cameras: Vec<Camera>,
     /// A radius that suits the scene's scale (the `render` default).
     pub suggested_radius: f32,
+    pub lights: Vec<Light>,
+    /// Ambient radiance of the final shading (scaled by AO).
+    pub ambient: [f32; 3],
+    /// Background colour of the final shading.
+    pub sky: [f32; 3],
+    pub settings: SceneSettings,
 }
 
 impl Scene {
+    /// A scene with the default lighting: one white directional light from above-front-right
+    /// with shadows, a soft blue-grey ambient, a grey sky.
+    pub fn new(name: impl Into<String>, mesh: Mesh, camera: Camera, suggested_radius: f32) -> Scene {
+        Scene {
+            name: name.into(),
+            mesh,
+            camera,
+            extra_cameras: Vec::new(),
+            suggested_radius,
+            lights: vec![Light { kind: LightKind::Directional { direction: [0.4, 1.0, 0.6] }, color: [1.0, 0.96, 0.9], intensity: 1.3, shadows: true }],
+            ambient: [0.32, 0.35, 0.42],
+            sky: [0.62, 0.66, 0.72],
+            settings: SceneSettings::default(),
+        }
+    }
+
     /// The same scene scaled by `factor` about the origin (mesh, camera and suggested radius):
     /// the AO image must not change (a hard case).
     pub fn scaled(&self, factor: f32) -> Scene {
@@ -179,15 +257,18 @@ impl Scene {
             return Ok(scene);
         }
         let path = Path::new(spec);
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) {
+            return file::load_scene_file(path);
+        }
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) || path.exists() {
             let mesh = load_obj(path)?;
             let camera = Camera::framing(&mesh);
             let (lo, hi) = mesh.bounds();
             let suggested_radius = (hi - lo).length() * 0.04;
-            return Ok(Scene { name: spec.to_string(), mesh, camera, suggested_radius });
+            return Ok(Scene::new(spec, mesh, camera, suggested_radius));
         }
         Err(Error::InvalidParameter(format!(
-            "scene {spec:?} is neither a built-in scene ({}) nor an OBJ file",
+            "scene {spec:?} is neither a built-in scene ({}), an OBJ file nor a scene file (.toml)",
             builtin_names().join(", ")
         )))
     }

@@ -81,8 +81,11 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
     check_lines(path, text)?;
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
     let mut reader = std::io::BufReader::new(text.as_bytes());
-    let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let (models, materials) = tobj::load_obj_buf(&mut reader, &options, |mtl| tobj::load_mtl(dir.join(mtl)))
         .map_err(|e| mesh_error(path, format!("not a valid OBJ file: {e}")))?;
+    // A missing or broken MTL file is not fatal: its objects get the default albedo.
+    let materials = materials.unwrap_or_default();
 
     let mut mesh = Mesh::default();
     let mut all_have_normals = true;
@@ -95,6 +98,11 @@ pub fn load_obj(path: &Path) -> Result<Mesh> {
             } else {
                 all_have_normals = false;
                 vec![Vec3::ZERO; m.positions.len() / 3]
+            },
+            colors: {
+                let diffuse = m.material_id.and_then(|id| materials.get(id)).and_then(|mat| mat.diffuse);
+                let albedo = diffuse.map(|d| Vec3::new(d[0], d[1], d[2])).filter(|c| c.is_finite()).unwrap_or(super::DEFAULT_ALBEDO);
+                vec![albedo; m.positions.len() / 3]
             },
             indices: m.indices.clone(),
         };

@@ -27,6 +27,6 @@ pub use commands::CommandBuffer;
 pub use device::{Device, DeviceInfo};
 pub use image::Image;
 pub use instance::{Instance, InstanceOptions, ValidationLog};
-pub use pipeline::{Binding, ComputePipeline, DescriptorSet, DescriptorSetLayout, GraphicsPipeline, PipelineLayout};
+pub use pipeline::{Binding, ComputePipeline, DescriptorSet, DescriptorSetLayout, GraphicsPipeline, PipelineLayout, Sampler, VERTEX_STRIDE};
 pub use device::list_devices;
 pub use timestamps::TimestampPool;

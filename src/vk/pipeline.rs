@@ -31,16 +31,22 @@ impl Drop for ShaderModule<'_> {
 pub struct DescriptorSetLayout {
     device: Arc<Device>,
     pub(crate) raw: vk::DescriptorSetLayout,
-    bindings: Vec<(u32, vk::DescriptorType)>,
+    bindings: Vec<(u32, vk::DescriptorType, u32)>,
 }
 
 impl DescriptorSetLayout {
     /// A layout of `bindings` (binding, type), each one descriptor, visible to `stages`.
     pub fn new(device: &Arc<Device>, name: &str, bindings: &[(u32, vk::DescriptorType)], stages: vk::ShaderStageFlags) -> Result<Self> {
+        let counted: Vec<_> = bindings.iter().map(|&(b, t)| (b, t, 1)).collect();
+        Self::with_counts(device, name, &counted, stages)
+    }
+
+    /// A layout of `bindings` (binding, type, descriptor count), visible to `stages`.
+    pub fn with_counts(device: &Arc<Device>, name: &str, bindings: &[(u32, vk::DescriptorType, u32)], stages: vk::ShaderStageFlags) -> Result<Self> {
         let raw_bindings: Vec<_> = bindings
             .iter()
-            .map(|&(binding, ty)| {
-                vk::DescriptorSetLayoutBinding::default().binding(binding).descriptor_type(ty).descriptor_count(1).stage_flags(stages)
+            .map(|&(binding, ty, count)| {
+                vk::DescriptorSetLayoutBinding::default().binding(binding).descriptor_type(ty).descriptor_count(count).stage_flags(stages)
             })
             .collect();
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&raw_bindings);
@@ -108,36 +114,48 @@ impl Drop for ComputePipeline {
     }
 }
 
-/// The G-buffer pipeline's fixed description: one colour target, a depth target, a vertex
-/// buffer of interleaved position + normal.
+/// A rasterisation pipeline over the mesh vertex layout (interleaved position, normal, albedo:
+/// 36 bytes), for the G-buffer (colour targets + depth) and shadow (depth only) passes.
 pub struct GraphicsPipeline {
     device: Arc<Device>,
     pub(crate) raw: vk::Pipeline,
 }
 
+/// Bytes per mesh vertex: position, normal and albedo, three `vec3` each.
+pub const VERTEX_STRIDE: u32 = 36;
+
 impl GraphicsPipeline {
-    pub fn new_gbuffer(
+    /// `fragment = None` makes a depth-only pipeline; the vertex shader is fed the first
+    /// `attributes` of (position, normal, albedo), at locations 0, 1, 2.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new_raster(
         device: &Arc<Device>,
         name: &str,
         layout: &PipelineLayout,
         vertex: &[u32],
-        fragment: &[u32],
-        color_format: vk::Format,
+        fragment: Option<&[u32]>,
+        colour_formats: &[vk::Format],
         depth_format: vk::Format,
+        attributes: usize,
     ) -> Result<Self> {
         let vs = ShaderModule::new(device, &format!("{name} vs"), vertex)?;
-        let fs = ShaderModule::new(device, &format!("{name} fs"), fragment)?;
-        let stages = [
-            vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vs.raw).name(c"main"),
-            vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fs.raw).name(c"main"),
-        ];
-        let bindings = [vk::VertexInputBindingDescription { binding: 0, stride: 24, input_rate: vk::VertexInputRate::VERTEX }];
-        let attributes = [
+        let fs = match fragment {
+            Some(words) => Some(ShaderModule::new(device, &format!("{name} fs"), words)?),
+            None => None,
+        };
+        let mut stages = vec![vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vs.raw).name(c"main")];
+        if let Some(fs) = &fs {
+            stages.push(vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fs.raw).name(c"main"));
+        }
+        let bindings = [vk::VertexInputBindingDescription { binding: 0, stride: VERTEX_STRIDE, input_rate: vk::VertexInputRate::VERTEX }];
+        let all = [
             vk::VertexInputAttributeDescription { location: 0, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 0 },
             vk::VertexInputAttributeDescription { location: 1, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 12 },
+            vk::VertexInputAttributeDescription { location: 2, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 24 },
         ];
+        let attributes = &all[..attributes.clamp(1, 3)];
         let vertex_input =
-            vk::PipelineVertexInputStateCreateInfo::default().vertex_binding_descriptions(&bindings).vertex_attribute_descriptions(&attributes);
+            vk::PipelineVertexInputStateCreateInfo::default().vertex_binding_descriptions(&bindings).vertex_attribute_descriptions(attributes);
         let assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
         let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
         let raster = vk::PipelineRasterizationStateCreateInfo::default()
@@ -150,13 +168,15 @@ impl GraphicsPipeline {
             .depth_test_enable(true)
             .depth_write_enable(true)
             .depth_compare_op(vk::CompareOp::LESS);
-        let blend_attachments = [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let blend_attachments: Vec<_> = colour_formats
+            .iter()
+            .map(|_| vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA))
+            .collect();
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-        let color_formats = [color_format];
         let mut rendering =
-            vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&color_formats).depth_attachment_format(depth_format);
+            vk::PipelineRenderingCreateInfo::default().color_attachment_formats(colour_formats).depth_attachment_format(depth_format);
         let info = [vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)
             .vertex_input_state(&vertex_input)
@@ -196,15 +216,19 @@ pub struct DescriptorSet {
 pub enum Binding<'a> {
     StorageImage(&'a super::Image),
     StorageBuffer(&'a super::Buffer),
+    UniformBuffer(&'a super::Buffer),
+    /// Depth images sampled with a comparison sampler (shadow maps), in
+    /// DEPTH_STENCIL_READ_ONLY_OPTIMAL, as one array binding.
+    ShadowMaps(&'a [&'a super::Image], &'a Sampler),
 }
 
 impl DescriptorSet {
     pub fn new(device: &Arc<Device>, name: &str, layout: &DescriptorSetLayout) -> Result<Self> {
         let mut sizes: Vec<vk::DescriptorPoolSize> = Vec::new();
-        for &(_, ty) in &layout.bindings {
+        for &(_, ty, count) in &layout.bindings {
             match sizes.iter_mut().find(|s| s.ty == ty) {
-                Some(s) => s.descriptor_count += 1,
-                None => sizes.push(vk::DescriptorPoolSize { ty, descriptor_count: 1 }),
+                Some(s) => s.descriptor_count += count,
+                None => sizes.push(vk::DescriptorPoolSize { ty, descriptor_count: count }),
             }
         }
         let info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
@@ -220,19 +244,30 @@ impl DescriptorSet {
         Ok(set)
     }
 
-    /// Points the set's bindings at resources (images in GENERAL layout).
+    /// Points the set's bindings at resources (storage images in GENERAL layout).
     pub fn write(&self, bindings: &[(u32, Binding<'_>)]) {
-        let images: Vec<[vk::DescriptorImageInfo; 1]> = bindings
+        let images: Vec<Vec<vk::DescriptorImageInfo>> = bindings
             .iter()
             .map(|(_, b)| match b {
-                Binding::StorageImage(img) => [vk::DescriptorImageInfo::default().image_view(img.view).image_layout(vk::ImageLayout::GENERAL)],
-                _ => [vk::DescriptorImageInfo::default()],
+                Binding::StorageImage(img) => vec![vk::DescriptorImageInfo::default().image_view(img.view).image_layout(vk::ImageLayout::GENERAL)],
+                Binding::ShadowMaps(maps, sampler) => maps
+                    .iter()
+                    .map(|m| {
+                        vk::DescriptorImageInfo::default()
+                            .image_view(m.view)
+                            .sampler(sampler.raw)
+                            .image_layout(vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL)
+                    })
+                    .collect(),
+                _ => vec![],
             })
             .collect();
         let buffers: Vec<[vk::DescriptorBufferInfo; 1]> = bindings
             .iter()
             .map(|(_, b)| match b {
-                Binding::StorageBuffer(buf) => [vk::DescriptorBufferInfo::default().buffer(buf.raw).offset(0).range(vk::WHOLE_SIZE)],
+                Binding::StorageBuffer(buf) | Binding::UniformBuffer(buf) => {
+                    [vk::DescriptorBufferInfo::default().buffer(buf.raw).offset(0).range(vk::WHOLE_SIZE)]
+                }
                 _ => [vk::DescriptorBufferInfo::default()],
             })
             .collect();
@@ -243,12 +278,45 @@ impl DescriptorSet {
                 let w = vk::WriteDescriptorSet::default().dst_set(self.raw).dst_binding(*binding);
                 match b {
                     Binding::StorageImage(_) => w.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i]),
+                    Binding::ShadowMaps(..) => w.descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER).image_info(&images[i]),
                     Binding::StorageBuffer(_) => w.descriptor_type(vk::DescriptorType::STORAGE_BUFFER).buffer_info(&buffers[i]),
+                    Binding::UniformBuffer(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&buffers[i]),
                 }
             })
             .collect();
         // SAFETY: the set is not in use by a pending submission; the resources are alive.
         unsafe { self.device.raw.update_descriptor_sets(&writes, &[]) };
+    }
+}
+
+/// A comparison sampler for shadow maps: linear filtering of the depth test (2×2 PCF), clamped.
+pub struct Sampler {
+    device: Arc<Device>,
+    pub(crate) raw: vk::Sampler,
+}
+
+impl Sampler {
+    pub fn shadow(device: &Arc<Device>, name: &str) -> Result<Sampler> {
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .compare_enable(true)
+            .compare_op(vk::CompareOp::LESS_OR_EQUAL)
+            .max_lod(0.0);
+        // SAFETY: valid device and create info.
+        let raw = unsafe { device.raw.create_sampler(&info, None) }.call("vkCreateSampler")?;
+        device.set_name(raw, name);
+        Ok(Sampler { device: device.clone(), raw })
+    }
+}
+
+impl Drop for Sampler {
+    fn drop(&mut self) {
+        // SAFETY: no pending submission uses it.
+        unsafe { self.device.raw.destroy_sampler(self.raw, None) };
     }
 }
 

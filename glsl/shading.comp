@@ -1,0 +1,113 @@
+#version 450
+// shading.comp — the final shading of the paper's Fig. 4 (last row): direct light from the
+// scene's lights, ambient light scaled by the AO, tone mapping, sRGB encoding.
+//
+// Built in four forms by build.rs: with or without HAS_AO (an AO image to scale the ambient
+// term by) and with or without HAS_SHADOWS (shadow maps for the lights that ask for them), so
+// a frame binds, and allocates, only what its scene calls for.
+//
+// Inputs: u_gbuffer (normal, linear depth; view space), u_albedo (diffuse albedo), u_ao (AO,
+// 1 = open), u_shadow[i] (depth maps, compared with a sampler), u_lights (the lights, in view
+// space). Output: u_final, rgba8 (sRGB-encoded, tone-mapped). Background pixels get the sky
+// colour.
+//
+// Per pixel, with v the unit vector to the eye, and for each light i its unit direction l_i,
+// its irradiance E_i (colour × intensity, divided by d² for a point light), its shadow-map
+// visibility vis_i (1 without shadows) and the half vector h_i = normalize(l_i + v):
+//     L = albedo · ambient · AO + Σ_i vis_i · E_i · max(0, n·l_i) · (albedo + k_s (n·h_i)^s)
+// (Lambert plus Blinn-Phong with shininess s; AO = 1 without AO), then Reinhard tone mapping
+// per channel, L / (1 + L), and the sRGB transfer function.
+layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
+
+const int MAX_LIGHTS = 8;
+const int MAX_SHADOW_MAPS = 4;
+
+struct Light {
+    vec4 position_or_direction;  // xyz: view-space position (point) or direction *to* the light (directional); w: 1 point, 0 directional
+    vec4 radiance;               // rgb: colour × intensity; w: shadow map index, or -1
+    mat4 shadow_view_proj;       // view space → the light's clip space
+};
+
+layout(set = 0, binding = 0, rgba32f) uniform readonly image2D u_gbuffer;
+layout(set = 0, binding = 1, rgba8) uniform readonly image2D u_albedo;
+layout(set = 0, binding = 2, rgba8) uniform writeonly image2D u_final;
+layout(set = 0, binding = 3, std140) uniform Lights {
+    vec4 ambient;        // rgb: ambient radiance
+    vec4 sky;            // rgb: background colour
+    vec4 specular;       // rgb: k_s; w: shininess
+    ivec4 counts;        // x: number of lights
+    Light lights[MAX_LIGHTS];
+} u_lights;
+#ifdef HAS_AO
+layout(set = 0, binding = 4, r32f) uniform readonly image2D u_ao;
+#endif
+#ifdef HAS_SHADOWS
+layout(set = 0, binding = 5) uniform sampler2DShadow u_shadow[MAX_SHADOW_MAPS];
+#endif
+
+layout(push_constant) uniform ShadingPush {
+    ivec2 size;
+    vec2 principal;
+    float inv_focal;
+    float shadow_bias;   // in the light's normalised depth
+} pc;
+
+vec3 srgb_encode(vec3 linear) {
+    vec3 lo = linear * 12.92;
+    vec3 hi = 1.055 * pow(linear, vec3(1.0 / 2.4)) - 0.055;
+    return mix(hi, lo, lessThanEqual(linear, vec3(0.0031308)));
+}
+
+float visibility(Light light, vec3 pos, vec3 n) {
+#ifdef HAS_SHADOWS
+    int map = int(light.radiance.w);
+    if (map < 0) return 1.0;
+    vec4 clip = light.shadow_view_proj * vec4(pos, 1.0);
+    vec3 ndc = clip.xyz / clip.w;
+    vec2 uv = ndc.xy * 0.5 + 0.5;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
+    return texture(u_shadow[map], vec3(uv, ndc.z - pc.shadow_bias));
+#else
+    return 1.0;
+#endif
+}
+
+void main() {
+    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(p, pc.size))) return;
+    vec4 g = imageLoad(u_gbuffer, p);
+    if (!(g.w > 0.0)) {
+        imageStore(u_final, p, vec4(srgb_encode(u_lights.sky.rgb), 1.0));
+        return;
+    }
+    vec2 c = (vec2(p) + 0.5 - pc.principal) * pc.inv_focal;
+    vec3 pos = g.w * vec3(c.x, -c.y, -1.0);
+    vec3 n = g.xyz;
+    vec3 v = normalize(-pos);
+    vec3 albedo = imageLoad(u_albedo, p).rgb;
+    float ao = 1.0;
+#ifdef HAS_AO
+    ao = imageLoad(u_ao, p).x;
+#endif
+    vec3 radiance = albedo * u_lights.ambient.rgb * ao;
+    for (int i = 0; i < u_lights.counts.x; ++i) {
+        Light light = u_lights.lights[i];
+        vec3 l;
+        vec3 e = light.radiance.rgb;
+        if (light.position_or_direction.w > 0.5) {
+            vec3 to_light = light.position_or_direction.xyz - pos;
+            float d2 = max(dot(to_light, to_light), 1e-8);
+            l = to_light * inversesqrt(d2);
+            e /= d2;
+        } else {
+            l = normalize(light.position_or_direction.xyz);
+        }
+        float n_dot_l = max(0.0, dot(n, l));
+        if (n_dot_l <= 0.0) continue;
+        vec3 h = normalize(l + v);
+        float spec = pow(max(0.0, dot(n, h)), u_lights.specular.w);
+        radiance += visibility(light, pos, n) * e * n_dot_l * (albedo + u_lights.specular.rgb * spec);
+    }
+    vec3 mapped = radiance / (1.0 + radiance);
+    imageStore(u_final, p, vec4(srgb_encode(mapped), 1.0));
+}

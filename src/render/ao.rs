@@ -1,0 +1,146 @@
+//! The AO passes on the GPU: the compute pipelines of the machinery, the images between passes,
+//! the frame table, and the recording of a [`Plan`].
+
+use super::plan::{Kernel, Plan};
+use super::StampWriter;
+use crate::error::Result;
+use crate::shaders;
+use crate::technique::Technique;
+use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, Image, PipelineLayout};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+const AO_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
+/// Frame table capacity: 8 × 8 cells × 63 directions.
+const FRAME_TABLE_CAPACITY: u64 = 64 * 63 * 8;
+
+pub struct AoPasses {
+    kernels: HashMap<(Kernel, Option<Technique>), ComputePipeline>,
+    set: DescriptorSet,
+    layout: PipelineLayout,
+    _set_layout: DescriptorSetLayout,
+    frame_table: Buffer,
+    /// Pass 1's OCC_x (binding 2).
+    pub occ_line: Image,
+    /// The unblurred AO (binding 3).
+    pub ao_raw: Image,
+    /// The blurred AO (binding 4).
+    pub ao: Image,
+    device: Arc<Device>,
+}
+
+impl AoPasses {
+    /// Allocates the AO images at the G-buffer's size and binds them with the G-buffer.
+    pub fn new(device: &Arc<Device>, gbuffer: &Image) -> Result<AoPasses> {
+        let (width, height) = (gbuffer.width, gbuffer.height);
+        let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+        let occ_line = Image::new(device, "ao occ_line (pass 1)", width, height, AO_FORMAT, storage)?;
+        let ao_raw = Image::new(device, "ao raw", width, height, AO_FORMAT, storage)?;
+        let ao = Image::new(device, "ao blurred", width, height, AO_FORMAT, storage)?;
+        let frame_table = Buffer::new(device, "frame table", FRAME_TABLE_CAPACITY, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::CpuToGpu)?;
+        let set_layout = DescriptorSetLayout::new(
+            device,
+            "ao set layout",
+            &[
+                (0, vk::DescriptorType::STORAGE_IMAGE),
+                (1, vk::DescriptorType::STORAGE_BUFFER),
+                (2, vk::DescriptorType::STORAGE_IMAGE),
+                (3, vk::DescriptorType::STORAGE_IMAGE),
+                (4, vk::DescriptorType::STORAGE_IMAGE),
+            ],
+            vk::ShaderStageFlags::COMPUTE,
+        )?;
+        let push = vk::PushConstantRange {
+            stage_flags: vk::ShaderStageFlags::COMPUTE,
+            offset: 0,
+            size: std::mem::size_of::<super::AoPush>() as u32,
+        };
+        let layout = PipelineLayout::new(device, "ao layout", &[&set_layout], Some(push))?;
+        let set = DescriptorSet::new(device, "ao set", &set_layout)?;
+        set.write(&[
+            (0, Binding::StorageImage(gbuffer)),
+            (1, Binding::StorageBuffer(&frame_table)),
+            (2, Binding::StorageImage(&occ_line)),
+            (3, Binding::StorageImage(&ao_raw)),
+            (4, Binding::StorageImage(&ao)),
+        ]);
+        Ok(AoPasses { kernels: HashMap::new(), set, layout, _set_layout: set_layout, frame_table, occ_line, ao_raw, ao, device: device.clone() })
+    }
+
+    fn kernel(&mut self, kernel: Kernel, technique: Technique) -> Result<vk::Pipeline> {
+        let key = (kernel, (kernel != Kernel::Blur).then_some(technique));
+        if let Some(p) = self.kernels.get(&key) {
+            return Ok(p.raw);
+        }
+        let (name, words) = shaders::kernel(kernel, technique);
+        let pipeline = ComputePipeline::new(&self.device, &name, &self.layout, words)?;
+        let raw = pipeline.raw;
+        self.kernels.insert(key, pipeline);
+        Ok(raw)
+    }
+
+    /// Builds every pipeline of a plan ahead of time.
+    pub fn prepare(&mut self, plan: &Plan, technique: Technique) -> Result<()> {
+        for pass in &plan.passes {
+            self.kernel(pass.kernel, technique)?;
+        }
+        Ok(())
+    }
+
+    /// Records the plan's passes after the G-buffer pass, a timestamp after each. Writes the
+    /// plan's frame table now: call only while no submission of an earlier recording is pending.
+    pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<Vec<&'static str>> {
+        let pipelines: Vec<vk::Pipeline> = plan.passes.iter().map(|p| self.kernel(p.kernel, technique)).collect::<Result<_>>()?;
+        self.frame_table.write(&plan.frames.dirs)?;
+        let d = self.device.raw();
+        for img in [&self.occ_line, &self.ao_raw, &self.ao] {
+            img.transition(
+                cmd,
+                vk::ImageLayout::UNDEFINED,
+                vk::ImageLayout::GENERAL,
+                vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
+                vk::AccessFlags::empty(),
+                vk::PipelineStageFlags::COMPUTE_SHADER,
+                vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
+            );
+        }
+        let (width, height) = (self.ao.width, self.ao.height);
+        let groups = [width.div_ceil(16), height.div_ceil(16)];
+        let mut names = Vec::new();
+        for (i, (pass, pipeline)) in plan.passes.iter().zip(&pipelines).enumerate() {
+            if i > 0 {
+                cmd.compute_to_compute();
+            }
+            cmd.begin_label(pass.name);
+            // SAFETY: recording; the pipeline, layout and set are owned by self and outlive
+            // every submission of this command buffer (submissions are waited for).
+            unsafe {
+                d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, *pipeline);
+                d.cmd_bind_descriptor_sets(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.set.raw], &[]);
+                d.cmd_push_constants(cmd.raw(), self.layout.raw, vk::ShaderStageFlags::COMPUTE, 0, pass.push.as_bytes());
+                d.cmd_dispatch(cmd.raw(), groups[0], groups[1], 1);
+            }
+            cmd.end_label();
+            stamps.stamp(cmd, pass.name);
+            names.push(pass.name);
+        }
+        Ok(names)
+    }
+
+    /// The plan's final AO image: blurred where it blurs.
+    pub fn output(&self, plan: &Plan) -> &Image {
+        if plan.images().ao_blurred { &self.ao } else { &self.ao_raw }
+    }
+
+    /// Device memory the plan's AO passes use: their images and the frame table.
+    pub fn memory_bytes(&self, plan: &Plan) -> u64 {
+        let used = plan.images();
+        let table = (plan.frames.dirs.len() * 8) as u64;
+        table
+            + u64::from(used.occ_line) * self.occ_line.memory_bytes
+            + u64::from(used.ao_raw) * self.ao_raw.memory_bytes
+            + u64::from(used.ao_blurred) * self.ao.memory_bytes
+    }
+}

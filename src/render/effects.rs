@@ -1,0 +1,248 @@
+//! A frame built from the effects a scene calls for: each pass declares what it reads and
+//! writes, and only the passes that lead to a requested output are created, recorded, timed —
+//! and only their images allocated.
+//!
+//! | effect | needs | passes it adds | writes |
+//! |---|---|---|---|
+//! | `ao` | – | the AO passes of the scene's variant | AO image (`ao.png`) |
+//! | `blur` | `ao` | `ao_blur` | the blurred AO |
+//! | `shading` | – | `shading` (and the G-buffer's albedo target) | `final.png` |
+//! | `direct` | `shading` | (direct light inside `shading`) | – |
+//! | `shadows` | `direct` | one `shadow_map` pass per light with `shadows = true` | shadow maps |
+//!
+//! The G-buffer pass runs whenever anything does. Ambient light in `shading` is scaled by the
+//! AO when `ao` is requested, and unscaled otherwise.
+
+use super::ao::AoPasses;
+use super::gbuffer::{GbufferPass, MeshBuffers};
+use super::plan::Plan;
+use super::renderer::{check_resolution, read_image, FrameTimings};
+use super::shading::{ShadingPass, ShadowMaps};
+use super::{StampWriter, MAX_PASSES};
+use crate::error::{Error, Result};
+use crate::reference::GBuffer;
+use crate::scene::Scene;
+use crate::technique::AoParams;
+use crate::vk::{Buffer, CommandBuffer, Device, TimestampPool};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::str::FromStr;
+use std::sync::Arc;
+
+/// What a scene can call for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Effect {
+    /// Ambient occlusion, with the scene's technique and variant.
+    Ao,
+    /// The geometry-aware blur of the AO.
+    Blur,
+    /// The final shading: ambient (× AO), tone mapping, sRGB `final.png`.
+    Shading,
+    /// Direct light (Lambert + Blinn-Phong) from the scene's lights, in the final shading.
+    Direct,
+    /// Shadow maps for the lights that ask for them.
+    Shadows,
+}
+
+impl Effect {
+    pub const ALL: [Effect; 5] = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Effect::Ao => "ao",
+            Effect::Blur => "blur",
+            Effect::Shading => "shading",
+            Effect::Direct => "direct",
+            Effect::Shadows => "shadows",
+        }
+    }
+
+    /// The effect this one needs, if any.
+    pub fn needs(self) -> Option<Effect> {
+        match self {
+            Effect::Blur => Some(Effect::Ao),
+            Effect::Direct => Some(Effect::Shading),
+            Effect::Shadows => Some(Effect::Direct),
+            Effect::Ao | Effect::Shading => None,
+        }
+    }
+
+    /// Checks that every effect's prerequisite is present; returns the first offender.
+    pub fn check_set(effects: &[Effect]) -> std::result::Result<(), (Effect, Effect)> {
+        for &e in effects {
+            if let Some(needed) = e.needs() {
+                if !effects.contains(&needed) {
+                    return Err((e, needed));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for Effect {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Effect {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Effect> {
+        Effect::ALL.into_iter().find(|e| e.name() == s).ok_or_else(|| {
+            Error::InvalidParameter(format!(
+                "unknown effect {s:?}; expected one of: {}",
+                Effect::ALL.iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
+            ))
+        })
+    }
+}
+
+/// What a frame produced, read back.
+pub struct FrameOutputs {
+    pub gbuffer: GBuffer,
+    /// The AO image (blurred where `blur` ran), when `ao` ran.
+    pub ao: Option<Vec<f32>>,
+    /// The final shading, RGBA8 sRGB, when `shading` ran.
+    pub final_rgba: Option<Vec<u8>>,
+}
+
+pub struct EffectsFrame {
+    cmd: CommandBuffer,
+    timestamps: Option<TimestampPool>,
+    shading: Option<ShadingPass>,
+    shadows: Option<ShadowMaps>,
+    ao: Option<(AoPasses, Plan, AoParams)>,
+    gbuffer: GbufferPass,
+    mesh: MeshBuffers,
+    readback: Buffer,
+    names: Vec<&'static str>,
+    device: Arc<Device>,
+    scene_camera: crate::scene::Camera,
+    pub effects: Vec<Effect>,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl EffectsFrame {
+    /// Builds the passes the effects lead to. `params` are the AO settings (its `blur` is
+    /// replaced by whether `blur` is requested).
+    pub fn new(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, effects: &[Effect], params: &AoParams) -> Result<EffectsFrame> {
+        if effects.is_empty() {
+            return Err(Error::InvalidParameter("no effects: a frame needs at least one of ao, shading".into()));
+        }
+        if let Err((e, needed)) = Effect::check_set(effects) {
+            return Err(Error::InvalidParameter(format!("effect {e:?} needs {needed:?}, which is not requested")));
+        }
+        check_resolution(device, width, height)?;
+        let has = |e| effects.contains(&e);
+        let mesh = MeshBuffers::new(device, scene)?;
+        let gbuffer = GbufferPass::new(device, width, height, has(Effect::Shading))?;
+        let ao = if has(Effect::Ao) {
+            let params = AoParams { blur: has(Effect::Blur), ..*params };
+            params.validate()?;
+            let plan = Plan::new(&params, scene.camera.intrinsics(width, height), width, height);
+            let mut passes = AoPasses::new(device, &gbuffer.gbuffer)?;
+            passes.prepare(&plan, params.technique)?;
+            Some((passes, plan, params))
+        } else {
+            None
+        };
+        let shadows = if has(Effect::Shadows) && scene.lights.iter().any(|l| l.shadows) { Some(ShadowMaps::new(device, scene)?) } else { None };
+        let shading = if has(Effect::Shading) {
+            let mut lit = scene.clone();
+            if !has(Effect::Direct) {
+                lit.lights.clear();
+            }
+            let ao_image = ao.as_ref().map(|(passes, plan, _)| passes.output(plan));
+            Some(ShadingPass::new(device, &lit, &gbuffer, ao_image, shadows.as_ref())?)
+        } else {
+            None
+        };
+        let readback = Buffer::new(device, "readback", width as u64 * height as u64 * 16, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+        let timestamps = TimestampPool::new(device, "pass timestamps", MAX_PASSES + 1)?;
+        let cmd = device.command_buffer("effects frame")?;
+        Ok(EffectsFrame {
+            cmd,
+            timestamps,
+            shading,
+            shadows,
+            ao,
+            gbuffer,
+            mesh,
+            readback,
+            names: Vec::new(),
+            device: device.clone(),
+            scene_camera: scene.camera,
+            effects: effects.to_vec(),
+            width,
+            height,
+        })
+    }
+
+    /// Records the frame: G-buffer, AO passes, shadow maps, shading — those that exist.
+    pub fn record(&mut self) -> Result<Vec<&'static str>> {
+        let cmd = &self.cmd;
+        cmd.begin()?;
+        let mut stamps = StampWriter::begin(self.timestamps.as_ref(), cmd);
+        self.gbuffer.record(&self.device, cmd, &self.mesh, &self.scene_camera);
+        stamps.stamp(cmd, "gbuffer");
+        if let Some((passes, plan, params)) = &mut self.ao {
+            passes.record(cmd, plan, params.technique, &mut stamps)?;
+        }
+        if let Some(shadows) = &self.shadows {
+            shadows.record(cmd, &self.mesh, &mut stamps);
+        }
+        if let Some(shading) = &self.shading {
+            cmd.compute_to_compute();
+            shading.record(cmd, &mut stamps);
+        }
+        cmd.end()?;
+        self.names = stamps.names;
+        Ok(self.names.clone())
+    }
+
+    pub fn run(&self) -> Result<FrameTimings> {
+        if self.names.is_empty() {
+            return Err(Error::Other("EffectsFrame::run before record".into()));
+        }
+        FrameTimings::run(&self.device, &self.cmd, self.timestamps.as_ref(), &self.names)
+    }
+
+    /// Reads back what the last run frame produced.
+    pub fn outputs(&self) -> Result<FrameOutputs> {
+        let pixels = self.width as usize * self.height as usize;
+        let raw: Vec<f32> = read_image(&self.device, &self.gbuffer.gbuffer, &self.readback, pixels * 4)?;
+        let gbuffer = GBuffer {
+            width: self.width,
+            height: self.height,
+            intrinsics: self.scene_camera.intrinsics(self.width, self.height),
+            texels: raw.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect(),
+        };
+        let ao = match &self.ao {
+            Some((passes, plan, _)) => Some(read_image::<f32>(&self.device, passes.output(plan), &self.readback, pixels)?),
+            None => None,
+        };
+        let final_rgba = match &self.shading {
+            Some(s) => Some(read_image::<u8>(&self.device, &s.output, &self.readback, pixels * 4)?),
+            None => None,
+        };
+        Ok(FrameOutputs { gbuffer, ao, final_rgba })
+    }
+
+    /// The AO parameters the frame runs with, when it runs AO.
+    pub fn ao_params(&self) -> Option<AoParams> {
+        self.ao.as_ref().map(|(_, _, p)| *p)
+    }
+
+    /// Device memory of the frame's images (what exists is what the effects asked for).
+    pub fn image_memory_bytes(&self) -> u64 {
+        let ao = self.ao.as_ref().map_or(0, |(p, plan, _)| p.memory_bytes(plan));
+        let shadows = self.shadows.as_ref().map_or(0, |s| s.maps.iter().map(|m| m.1.memory_bytes).sum());
+        let shading = self.shading.as_ref().map_or(0, |s| s.output.memory_bytes);
+        self.gbuffer.memory_bytes() + ao + shadows + shading
+    }
+}

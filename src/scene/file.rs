@@ -1,0 +1,312 @@
+//! Scene files (TOML): meshes with transforms and materials, cameras, lights, the AO settings,
+//! the output resolution and the effects the scene calls for. Every mistake is an error that
+//! names the file, the line and what is wrong.
+//!
+//! ```toml
+//! effects = ["ao", "blur", "shading", "direct", "shadows"]
+//! resolution = [1024, 768]
+//! ambient = [0.55, 0.6, 0.7]        # optional
+//! sky = [0.62, 0.66, 0.72]          # optional
+//!
+//! [ao]                              # every key optional
+//! technique = "hbao"
+//! variant = "separable"
+//! size = 11
+//! radius = 0.5
+//! pattern = 4
+//!
+//! [[mesh]]
+//! obj = "meshes/bunny.obj"          # relative to this file; the MTL's diffuse colours apply
+//! translate = [0, 0, 0]
+//! rotate_deg = [0, 90, 0]           # about x, then y, then z
+//! scale = 2.0                       # or [sx, sy, sz]
+//! diffuse = [0.8, 0.3, 0.2]         # overrides the MTL
+//!
+//! [[mesh]]
+//! builtin = "sphere"                # sphere, box, plane, torus, cylinder
+//! radius = 1.0                      # generator parameters, see MeshEntry
+//!
+//! [[camera]]                        # the first is used; at least one
+//! eye = [4, 3, 6]
+//! target = [0, 0.5, 0]
+//! fov_y_deg = 45
+//!
+//! [[light]]
+//! type = "directional"              # or "point", with position = [x, y, z]
+//! direction = [0.4, 1, 0.6]         # towards the light
+//! color = [1, 1, 1]
+//! intensity = 2.0
+//! shadows = true
+//! ```
+
+use super::builtin::{cuboid, cylinder, grid, sphere, torus};
+use super::{Camera, Light, LightKind, Mesh, Scene, SceneSettings};
+use crate::error::{Error, Result};
+use crate::render::Effect;
+use crate::technique::{Technique, Variant};
+use glam::{EulerRot, Mat3, Quat, Vec3};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    name: Option<String>,
+    effects: Option<Spanned<Vec<Spanned<Effect>>>>,
+    resolution: Option<[u32; 2]>,
+    ambient: Option<[f32; 3]>,
+    sky: Option<[f32; 3]>,
+    ao: Option<AoEntry>,
+    #[serde(default)]
+    mesh: Vec<Spanned<MeshEntry>>,
+    #[serde(default)]
+    camera: Vec<CameraEntry>,
+    #[serde(default)]
+    light: Vec<LightEntry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AoEntry {
+    technique: Option<Spanned<String>>,
+    variant: Option<Spanned<String>>,
+    size: Option<u32>,
+    radius: Option<f32>,
+    pattern: Option<u32>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum Scale {
+    Uniform(f32),
+    PerAxis([f32; 3]),
+}
+
+/// One mesh: an OBJ file or a built-in generator, placed by scale, rotation, translation.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeshEntry {
+    obj: Option<Spanned<String>>,
+    builtin: Option<Spanned<String>>,
+    /// sphere, cylinder: radius (default 1); torus: tube radius `minor` and ring `radius`.
+    radius: Option<f32>,
+    /// torus: tube radius (default 0.25).
+    minor: Option<f32>,
+    /// cylinder: height (default 1).
+    height: Option<f32>,
+    /// box: full extents (default [1, 1, 1]); plane: [width, _, depth] (default [10, _, 10]).
+    size: Option<[f32; 3]>,
+    /// Tessellation: segments around (default 48) …
+    segments: Option<u32>,
+    /// … and rings / rows (default 32).
+    rings: Option<u32>,
+    translate: Option<[f32; 3]>,
+    rotate_deg: Option<[f32; 3]>,
+    scale: Option<Scale>,
+    diffuse: Option<[f32; 3]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraEntry {
+    eye: [f32; 3],
+    target: [f32; 3],
+    up: Option<[f32; 3]>,
+    fov_y_deg: Option<f32>,
+    near: Option<f32>,
+    far: Option<f32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "lowercase", tag = "type")]
+enum LightEntry {
+    Directional { direction: [f32; 3], color: Option<[f32; 3]>, intensity: Option<f32>, shadows: Option<bool> },
+    Point { position: [f32; 3], color: Option<[f32; 3]>, intensity: Option<f32>, shadows: Option<bool> },
+}
+
+/// Line number (1-based) of a byte offset.
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
+}
+
+struct Ctx<'a> {
+    path: &'a Path,
+    text: &'a str,
+}
+
+impl Ctx<'_> {
+    fn error_at(&self, offset: usize, message: impl std::fmt::Display) -> Error {
+        Error::Other(format!("{}:{}: {message}", self.path.display(), line_of(self.text, offset)))
+    }
+}
+
+/// Loads a scene file.
+pub fn load_scene_file(path: &Path) -> Result<Scene> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    let ctx = Ctx { path, text: &text };
+    let file: SceneFile = toml::from_str(&text).map_err(|e| {
+        let message = e.message().to_string();
+        match e.span() {
+            Some(span) => ctx.error_at(span.start, message),
+            None => Error::Other(format!("{}: {message}", path.display())),
+        }
+    })?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+
+    // Effects and their prerequisites.
+    let effects = match &file.effects {
+        Some(list) => {
+            let values: Vec<Effect> = list.get_ref().iter().map(|e| *e.get_ref()).collect();
+            if let Err((effect, needed)) = Effect::check_set(&values) {
+                let at = list.get_ref().iter().find(|e| *e.get_ref() == effect).map_or(list.span().start, |e| e.span().start);
+                return Err(ctx.error_at(at, format!("effect \"{effect}\" needs \"{needed}\", which the scene does not list")));
+            }
+            if values.is_empty() {
+                return Err(ctx.error_at(list.span().start, "effects is empty: list at least one of ao, shading"));
+            }
+            Some(values)
+        }
+        None => None,
+    };
+
+    // Meshes.
+    if file.mesh.is_empty() {
+        return Err(Error::Other(format!("{}: the scene has no [[mesh]]", path.display())));
+    }
+    let mut mesh = Mesh::default();
+    for entry in &file.mesh {
+        mesh.append(&build_mesh(&ctx, &dir, entry)?);
+    }
+
+    // Cameras.
+    let mut cameras: Vec<Camera> = file
+        .camera
+        .iter()
+        .map(|c| Camera {
+            eye: c.eye,
+            target: c.target,
+            up: c.up.unwrap_or([0.0, 1.0, 0.0]),
+            fov_y_deg: c.fov_y_deg.unwrap_or(45.0),
+            near: c.near.unwrap_or(0.05),
+            far: c.far.unwrap_or(100.0),
+        })
+        .collect();
+    for (i, c) in cameras.iter().enumerate() {
+        let ok = c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0 && c.near > 0.0 && c.far > c.near && Vec3::from(c.eye) != Vec3::from(c.target);
+        if !ok {
+            return Err(Error::Other(format!(
+                "{}: camera {} is invalid (needs 0 < fov_y_deg < 180, 0 < near < far, eye ≠ target)",
+                path.display(),
+                i + 1
+            )));
+        }
+    }
+    let camera = if cameras.is_empty() { Camera::framing(&mesh) } else { cameras.remove(0) };
+
+    // AO settings.
+    let mut settings = SceneSettings { effects, resolution: file.resolution.map(|r| (r[0], r[1])), ..SceneSettings::default() };
+    if let Some(ao) = &file.ao {
+        if let Some(t) = &ao.technique {
+            settings.technique = Some(t.get_ref().parse::<Technique>().map_err(|e| ctx.error_at(t.span().start, e))?);
+        }
+        if let Some(v) = &ao.variant {
+            settings.variant = Some(v.get_ref().parse::<Variant>().map_err(|e| ctx.error_at(v.span().start, e))?);
+        }
+        settings.size = ao.size;
+        settings.radius = ao.radius;
+        settings.pattern = ao.pattern;
+    }
+
+    let (lo, hi) = mesh.bounds();
+    let mut scene = Scene::new(file.name.clone().unwrap_or_else(|| path.display().to_string()), mesh, camera, (hi - lo).length() * 0.04);
+    scene.extra_cameras = cameras;
+    scene.settings = settings;
+    if let Some(a) = file.ambient {
+        scene.ambient = a;
+    }
+    if let Some(s) = file.sky {
+        scene.sky = s;
+    }
+    if !file.light.is_empty() {
+        scene.lights = file
+            .light
+            .iter()
+            .map(|l| match *l {
+                LightEntry::Directional { direction, color, intensity, shadows } => Light {
+                    kind: LightKind::Directional { direction },
+                    color: color.unwrap_or([1.0; 3]),
+                    intensity: intensity.unwrap_or(1.0),
+                    shadows: shadows.unwrap_or(false),
+                },
+                LightEntry::Point { position, color, intensity, shadows } => Light {
+                    kind: LightKind::Point { position },
+                    color: color.unwrap_or([1.0; 3]),
+                    intensity: intensity.unwrap_or(1.0),
+                    shadows: shadows.unwrap_or(false),
+                },
+            })
+            .collect();
+    }
+    Ok(scene)
+}
+
+fn build_mesh(ctx: &Ctx, dir: &Path, entry: &Spanned<MeshEntry>) -> Result<Mesh> {
+    let e = entry.get_ref();
+    let at = entry.span().start;
+    let mut mesh = match (&e.obj, &e.builtin) {
+        (Some(obj), None) => {
+            let file: PathBuf = dir.join(obj.get_ref());
+            if !file.is_file() {
+                return Err(ctx.error_at(obj.span().start, format!("mesh file {:?} not found (looked for {})", obj.get_ref(), file.display())));
+            }
+            super::load_obj(&file).map_err(|err| ctx.error_at(obj.span().start, err))?
+        }
+        (None, Some(name)) => {
+            let r = e.radius.unwrap_or(1.0);
+            let seg = e.segments.unwrap_or(48).clamp(3, 1024);
+            let rings = e.rings.unwrap_or(32).clamp(2, 1024);
+            match name.get_ref().as_str() {
+                "sphere" => sphere(Vec3::ZERO, r, seg, rings),
+                "box" => cuboid(Vec3::ZERO, Vec3::from(e.size.unwrap_or([1.0; 3])) * 0.5, 1),
+                "plane" => {
+                    let s = e.size.unwrap_or([10.0, 0.0, 10.0]);
+                    grid(Vec3::new(-s[0] * 0.5, 0.0, s[2] * 0.5), Vec3::X * s[0], Vec3::NEG_Z * s[2], seg, rings)
+                }
+                "torus" => torus(Vec3::ZERO, r, e.minor.unwrap_or(0.25), seg, rings),
+                "cylinder" => cylinder(Vec3::ZERO, r, e.height.unwrap_or(1.0), seg, rings),
+                other => {
+                    return Err(ctx.error_at(
+                        name.span().start,
+                        format!("unknown built-in mesh {other:?}; expected one of: sphere, box, plane, torus, cylinder"),
+                    ))
+                }
+            }
+        }
+        (Some(_), Some(_)) => return Err(ctx.error_at(at, "a [[mesh]] has either obj or builtin, not both")),
+        (None, None) => return Err(ctx.error_at(at, "a [[mesh]] needs obj = \"file.obj\" or builtin = \"…\"")),
+    };
+    let scale = match e.scale {
+        Some(Scale::Uniform(s)) => Vec3::splat(s),
+        Some(Scale::PerAxis(s)) => Vec3::from(s),
+        None => Vec3::ONE,
+    };
+    let rotation = e.rotate_deg.map_or(Quat::IDENTITY, |r| {
+        Quat::from_euler(EulerRot::ZYX, r[2].to_radians(), r[1].to_radians(), r[0].to_radians())
+    });
+    let translate = Vec3::from(e.translate.unwrap_or([0.0; 3]));
+    if !(scale.is_finite() && scale.min_element().abs() > 0.0 && rotation.is_finite() && translate.is_finite()) {
+        return Err(ctx.error_at(at, "the mesh's transform must be finite, with a non-zero scale"));
+    }
+    let normal_matrix = Mat3::from_quat(rotation) * Mat3::from_diagonal(scale.recip());
+    for p in &mut mesh.positions {
+        *p = rotation * (*p * scale) + translate;
+    }
+    for n in &mut mesh.normals {
+        *n = (normal_matrix * *n).normalize_or_zero();
+    }
+    if let Some(d) = e.diffuse {
+        mesh = mesh.paint(Vec3::from(d));
+    }
+    Ok(mesh)
+}

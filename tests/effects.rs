@@ -1,0 +1,192 @@
+//! A frame runs exactly the passes its effects lead to, and scene files with mistakes end in
+//! errors that name the file and the line.
+
+mod common;
+
+use common::*;
+use sepao::render::{Effect, EffectsFrame};
+use sepao::scene::{Light, LightKind, Scene};
+use sepao::AoParams;
+use std::process::Command;
+
+fn scene_with_two_lights() -> Scene {
+    let mut scene = sepao::scene::sphere_on_plane_scene();
+    scene.lights = vec![
+        Light { kind: LightKind::Directional { direction: [0.3, 1.0, 0.4] }, color: [1.0; 3], intensity: 1.2, shadows: true },
+        Light { kind: LightKind::Point { position: [2.0, 3.0, 2.0] }, color: [1.0; 3], intensity: 4.0, shadows: false },
+    ];
+    scene
+}
+
+#[test]
+fn each_effect_runs_exactly_its_passes() {
+    use Effect::*;
+    let (device, log) = validated_device();
+    let scene = scene_with_two_lights();
+    let params = AoParams { size: 7, radius: 0.5, ..AoParams::default() };
+    let cases: &[&[Effect]] = &[
+        &[Ao],
+        &[Ao, Blur],
+        &[Shading],
+        &[Shading, Direct],
+        &[Shading, Direct, Shadows],
+        &[Ao, Shading, Direct],
+        &[Ao, Blur, Shading, Direct, Shadows],
+    ];
+    for &effects in cases {
+        let mut frame = EffectsFrame::new(&device, &scene, 64, 48, effects, &params).unwrap();
+        let names = frame.record().unwrap();
+        let timings = frame.run().unwrap();
+        let ran: Vec<&str> = timings.passes.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(ran, names, "the timed passes are the recorded ones");
+        let count = |n: &str| names.iter().filter(|&&x| x == n).count();
+        let has = |e| effects.contains(&e);
+        assert_eq!(count("gbuffer"), 1, "{effects:?}: {names:?}");
+        assert_eq!(count("ao_line_x") + count("ao_transport_y"), if has(Ao) { 2 } else { 0 }, "{effects:?}: {names:?}");
+        assert_eq!(count("ao_blur"), usize::from(has(Blur)), "{effects:?}: {names:?}");
+        // Two lights, one with shadows: one shadow map, and only when shadows are asked for.
+        assert_eq!(count("shadow_map"), usize::from(has(Shadows)), "{effects:?}: {names:?}");
+        assert_eq!(count("shading"), usize::from(has(Shading)), "{effects:?}: {names:?}");
+        let out = frame.outputs().unwrap();
+        assert_eq!(out.ao.is_some(), has(Ao));
+        assert_eq!(out.final_rgba.is_some(), has(Shading));
+        if let Some(ao) = &out.ao {
+            assert_all_finite("ao", ao);
+        }
+    }
+    finish(device, log);
+}
+
+#[test]
+fn nothing_is_allocated_for_an_effect_not_asked_for() {
+    use Effect::*;
+    let (device, log) = validated_device();
+    let scene = scene_with_two_lights();
+    let params = AoParams::default();
+    let memory = |effects: &[Effect]| EffectsFrame::new(&device, &scene, 64, 48, effects, &params).unwrap().image_memory_bytes();
+    let ao = memory(&[Ao]);
+    let shading = memory(&[Shading]);
+    let direct = memory(&[Shading, Direct]);
+    let shadows = memory(&[Shading, Direct, Shadows]);
+    let all = memory(&[Ao, Blur, Shading, Direct, Shadows]);
+    assert_eq!(direct, shading, "direct light is arithmetic in the shading pass: no image");
+    assert!(shadows > direct, "shadows add a shadow map");
+    assert!(all > shadows && all > ao);
+    finish(device, log);
+}
+
+#[test]
+fn ao_darkens_the_ambient_term_of_the_final_shading() {
+    use Effect::*;
+    let (device, log) = validated_device();
+    let scene = sepao::scene::box_corner_scene();
+    let params = AoParams { size: 9, radius: 0.5, ..AoParams::default() };
+    let mean = |effects: &[Effect]| {
+        let mut frame = EffectsFrame::new(&device, &scene, 64, 48, effects, &params).unwrap();
+        frame.record().unwrap();
+        frame.run().unwrap();
+        let rgba = frame.outputs().unwrap().final_rgba.unwrap();
+        rgba.chunks_exact(4).map(|p| p[0] as f64 + p[1] as f64 + p[2] as f64).sum::<f64>() / rgba.len() as f64
+    };
+    let without = mean(&[Shading]);
+    let with = mean(&[Ao, Blur, Shading]);
+    assert!(with < without, "AO should darken the corner: {with} vs {without}");
+    finish(device, log);
+}
+
+fn sepao(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sepao")).args(args).output().unwrap()
+}
+
+#[test]
+fn a_scene_file_renders_every_effect_it_lists() {
+    let dir = std::env::temp_dir().join(format!("sepao-scenefile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("tri.obj"), "mtllib tri.mtl\nv -1 0 -1\nv 1 0 -1\nv 0 0 1\nusemtl red\nf 1 3 2\n").unwrap();
+    std::fs::write(dir.join("tri.mtl"), "newmtl red\nKd 0.9 0.1 0.1\n").unwrap();
+    let file = dir.join("scene.toml");
+    std::fs::write(
+        &file,
+        r#"
+effects = ["ao", "blur", "shading", "direct", "shadows"]
+resolution = [48, 32]
+
+[ao]
+technique = "hbao"
+size = 7
+radius = 0.5
+
+[[mesh]]
+builtin = "plane"
+size = [8, 0, 8]
+
+[[mesh]]
+builtin = "sphere"
+radius = 0.7
+translate = [0, 0.7, 0]
+diffuse = [0.2, 0.4, 0.8]
+
+[[mesh]]
+obj = "tri.obj"
+translate = [2, 0.01, 0]
+scale = 0.8
+
+[[camera]]
+eye = [0, 3, 5]
+target = [0, 0.4, 0]
+
+[[light]]
+type = "directional"
+direction = [0.3, 1, 0.5]
+intensity = 1.5
+shadows = true
+
+[[light]]
+type = "point"
+position = [2, 2, 2]
+intensity = 3
+"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = sepao(&["render", "--scene", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--validation"]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(!stderr.contains("vulkan:"), "validation messages:\n{stderr}");
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["width"], 48);
+    assert_eq!(report["technique"], "hbao");
+    let passes: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(passes, ["gbuffer", "ao_line_x", "ao_transport_y", "ao_blur", "shadow_map", "shading"]);
+    let final_png = image::open(out.join("final.png")).unwrap();
+    assert_eq!((final_png.width(), final_png.height()), (48, 32));
+    assert!(out.join("ao.png").is_file());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn scene_file_mistakes_name_the_file_and_the_line() {
+    let dir = std::env::temp_dir().join(format!("sepao-scenefile-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mesh = "[[mesh]]\nbuiltin = \"sphere\"\n";
+    let cases: &[(&str, String, &str, &str)] = &[
+        ("unknown_key.toml", format!("effects = [\"ao\"]\n{mesh}colour = [1, 0, 0]\n"), ":4:", "unknown field `colour`"),
+        ("wrong_type.toml", format!("effects = [\"ao\"]\nresolution = \"big\"\n{mesh}"), ":2:", "invalid type"),
+        ("missing_mesh.toml", "effects = [\"ao\"]\n\n[[mesh]]\nobj = \"nowhere.obj\"\n".to_string(), ":4:", "not found"),
+        ("unknown_effect.toml", format!("effects = [\"ao\", \"bloom\"]\n{mesh}"), ":1:", "bloom"),
+        ("needs_another.toml", format!("effects = [\"shading\",\n  \"shadows\"]\n{mesh}"), ":2:", "\"shadows\" needs \"direct\""),
+        ("unknown_technique.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\ntechnique = \"ssdo\"\n"), ":5:", "unknown technique"),
+    ];
+    for (name, text, line, what) in cases {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let o = sepao(&["render", "--scene", path.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{name}: expected a failure");
+        assert!(!stderr.contains("panicked"), "{name}: panicked:\n{stderr}");
+        let located = format!("{}{line}", path.display());
+        assert!(stderr.contains(&located), "{name}: the error does not say {located:?}:\n{stderr}");
+        assert!(stderr.contains(what), "{name}: the error does not say {what:?}:\n{stderr}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
