@@ -180,7 +180,27 @@ fn taps_of(technique: Technique) -> (bool, bool) {
     }
 }
 
-fn is_ao_pass(name: &str) -> bool {
+
+/// The benchmark's measurement of one configuration: pipelines built and the frame recorded
+/// once, `warmup` untimed frames, then `frames` timed ones (GPU timestamps only: nothing the
+/// host does between submissions is inside a timed interval). `tick` is called per frame.
+pub fn measure(renderer: &mut Renderer, params: &AoParams, warmup: u32, frames: u32, tick: &dyn Fn()) -> Result<Vec<FrameTimings>> {
+    renderer.prepare(params)?;
+    renderer.record(params)?;
+    for _ in 0..warmup {
+        renderer.run()?;
+        tick();
+    }
+    let mut timed = Vec::with_capacity(frames as usize);
+    for _ in 0..frames {
+        timed.push(renderer.run()?);
+        tick();
+    }
+    Ok(timed)
+}
+
+/// The AO passes alone: every pass but the G-buffer and the blur.
+pub fn is_ao_pass(name: &str) -> bool {
     name != "gbuffer" && name != "ao_blur"
 }
 
@@ -231,17 +251,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
     let mut results = Vec::new();
     for params in &configs {
         bar.set_message(format!("{} {} k={}", params.technique, params.variant, params.size));
-        renderer.prepare(params)?;
-        renderer.record(params)?;
-        for _ in 0..options.warmup {
-            renderer.run()?;
-            bar.inc(1);
-        }
-        let mut frames: Vec<FrameTimings> = Vec::with_capacity(options.frames as usize);
-        for _ in 0..options.frames {
-            frames.push(renderer.run()?);
-            bar.inc(1);
-        }
+        let frames = measure(&mut renderer, params, options.warmup, options.frames, &|| bar.inc(1))?;
         let series = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
         let plan = Plan::new(params, renderer.intrinsics, options.width, options.height);
         let (center, star) = taps_of(params.technique);

@@ -18,6 +18,7 @@
 
 pub mod ablation;
 pub mod bench;
+pub mod compare;
 pub mod error;
 pub mod metrics;
 pub mod output;
@@ -28,6 +29,7 @@ pub mod render;
 pub mod scene;
 pub mod shaders;
 pub mod technique;
+pub mod tradeoff;
 pub mod truth;
 pub mod vk;
 

@@ -79,6 +79,48 @@ enum Command {
     },
     /// List the built-in scenes.
     Scenes,
+    /// What accuracy costs in time: every technique × variant × size, timed, against `full`
+    /// and against a ray-traced truth. Writes tradeoff.md, tradeoff.csv, tradeoff.json and
+    /// tradeoff.png.
+    Tradeoff {
+        #[arg(long, default_value = "default")]
+        scene: String,
+        #[arg(long, value_delimiter = ',', default_value = "5,11,21")]
+        sizes: Vec<u32>,
+        #[arg(long, default_value_t = 512)]
+        width: u32,
+        #[arg(long, default_value_t = 384)]
+        height: u32,
+        #[arg(long)]
+        radius: Option<f32>,
+        #[arg(long, default_value_t = 5)]
+        frames: u32,
+        #[arg(long, default_value_t = 2)]
+        warmup: u32,
+        /// Rays per pixel of the ray-traced truth.
+        #[arg(long, default_value_t = 1024)]
+        rays: u32,
+        /// Where the ray-traced truth is cached.
+        #[arg(long, default_value = "target/truth-cache")]
+        cache: PathBuf,
+        #[arg(long, default_value = "out/tradeoff")]
+        out: PathBuf,
+        #[arg(long)]
+        quiet: bool,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
+    /// Every metric for two images (PNG or EXR): RMSE, PSNR, SSIM, FLIP and Yee 2004.
+    Compare {
+        a: PathBuf,
+        b: PathBuf,
+        /// Write the Yee difference image here (white = no visible difference, black = visible).
+        #[arg(long)]
+        diff: Option<PathBuf>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// List the Vulkan devices.
     Info {
         #[arg(long)]
@@ -152,6 +194,29 @@ fn run(cli: Cli) -> Result<()> {
                     "{}: {} ({}), Vulkan {}, driver {}, timestamps: {} bits × {} ns, max image {}",
                     d.index, d.name, d.kind, d.api_version, d.driver_version, d.timestamp_valid_bits, d.timestamp_period_ns, d.max_image_dimension_2d
                 );
+            }
+            Ok(())
+        }
+        Command::Tradeoff { scene, sizes, width, height, radius, frames, warmup, rays, cache, out, quiet, device } => {
+            let scene = Scene::load(&scene)?;
+            let device = device.open()?;
+            let options = sepao::tradeoff::TradeoffOptions { sizes, width, height, radius, frames, warmup, rays, seed: 1, cache, quiet };
+            let report = sepao::tradeoff::run(&device, &scene, &options)?;
+            output::create_dir(&out)?;
+            let md = report.markdown();
+            std::fs::write(out.join("tradeoff.md"), &md).with_context(|| format!("{}", out.display()))?;
+            std::fs::write(out.join("tradeoff.csv"), report.csv()).with_context(|| format!("{}", out.display()))?;
+            output::write_json(&out.join("tradeoff.json"), &report)?;
+            sepao::plot::tradeoff(&report, &out.join("tradeoff.png"))?;
+            print!("{md}");
+            Ok(())
+        }
+        Command::Compare { a, b, diff, json } => {
+            let report = sepao::compare::compare_files(&a, &b, diff.as_deref())?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{}", report.text());
             }
             Ok(())
         }

@@ -1,6 +1,88 @@
-//! Image metrics for comparing AO images: RMSE, and a measure of axis-aligned structure.
+//! Image metrics: RMSE and PSNR, SSIM, FLIP (through `nv-flip`), the Yee 2004 perceptual
+//! metric, and a measure of axis-aligned structure. Images are display-encoded values in
+//! [0, 1] (an AO image's grey value is its display value), row-major.
 
 use rustfft::{num_complex::Complex, FftPlanner};
+
+/// A display-referred RGB image, values in [0, 1].
+#[derive(Clone, Debug, PartialEq)]
+pub struct RgbImage {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<[f32; 3]>,
+}
+
+impl RgbImage {
+    pub fn from_grey(width: u32, height: u32, grey: &[f32]) -> RgbImage {
+        RgbImage { width, height, pixels: grey.iter().map(|&v| [v, v, v]).collect() }
+    }
+
+    pub fn from_rgba8(width: u32, height: u32, rgba: &[u8]) -> RgbImage {
+        RgbImage { width, height, pixels: rgba.chunks_exact(4).map(|p| [p[0] as f32 / 255.0, p[1] as f32 / 255.0, p[2] as f32 / 255.0]).collect() }
+    }
+
+    fn to_rgb8(&self) -> Vec<u8> {
+        self.pixels.iter().flat_map(|p| p.map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)).collect()
+    }
+
+    /// Luma-like grey (the mean of the channels), for metrics defined on one channel.
+    pub fn grey(&self) -> Vec<f32> {
+        self.pixels.iter().map(|p| (p[0] + p[1] + p[2]) / 3.0).collect()
+    }
+}
+
+/// Peak signal-to-noise ratio for a peak of 1, in dB, over the masked pixels (∞ if equal).
+pub fn psnr(a: &[f32], b: &[f32], mask: &[bool]) -> f64 {
+    let e = rmse(a, b, mask);
+    if e == 0.0 { f64::INFINITY } else { -20.0 * e.log10() }
+}
+
+/// Mean SSIM (Wang, Bovik, Sheikh, Simoncelli 2004) of two grey images with values in [0, 1]:
+/// an 11 × 11 Gaussian window of σ = 1.5 (clipped and renormalised at the borders),
+/// K1 = 0.01, K2 = 0.03, dynamic range L = 1:
+///     SSIM = (2 μx μy + C1)(2 σxy + C2) / ((μx² + μy² + C1)(σx² + σy² + C2)),
+///     C1 = (K1 L)², C2 = (K2 L)².
+pub fn ssim(a: &[f32], b: &[f32], width: usize, height: usize) -> f64 {
+    let (c1, c2) = (0.01f64.powi(2), 0.03f64.powi(2));
+    let radius = 5i64;
+    let kernel: Vec<f64> = (-radius..=radius).map(|i| (-(i * i) as f64 / (2.0 * 1.5 * 1.5)).exp()).collect();
+    let at = |img: &[f32], x: i64, y: i64| img[(y as usize) * width + x as usize] as f64;
+    let mut total = 0.0;
+    for y in 0..height as i64 {
+        for x in 0..width as i64 {
+            let (mut w_sum, mut ma, mut mb, mut aa, mut bb, mut ab) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            for dy in -radius..=radius {
+                for dx in -radius..=radius {
+                    let (qx, qy) = (x + dx, y + dy);
+                    if qx < 0 || qy < 0 || qx >= width as i64 || qy >= height as i64 {
+                        continue;
+                    }
+                    let w = kernel[(dx + radius) as usize] * kernel[(dy + radius) as usize];
+                    let (va, vb) = (at(a, qx, qy), at(b, qx, qy));
+                    w_sum += w;
+                    ma += w * va;
+                    mb += w * vb;
+                    aa += w * va * va;
+                    bb += w * vb * vb;
+                    ab += w * va * vb;
+                }
+            }
+            let (ma, mb) = (ma / w_sum, mb / w_sum);
+            let (va, vb, cov) = ((aa / w_sum - ma * ma).max(0.0), (bb / w_sum - mb * mb).max(0.0), ab / w_sum - ma * mb);
+            total += ((2.0 * ma * mb + c1) * (2.0 * cov + c2)) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+        }
+    }
+    total / (width * height) as f64
+}
+
+/// Mean LDR-FLIP error (Andersson et al. 2020) of a test image against a reference, both
+/// display-encoded, at the metric's default viewing condition (67 pixels per degree).
+pub fn flip(reference: &RgbImage, test: &RgbImage) -> f64 {
+    let r = nv_flip::FlipImageRgb8::with_data(reference.width, reference.height, &reference.to_rgb8());
+    let t = nv_flip::FlipImageRgb8::with_data(test.width, test.height, &test.to_rgb8());
+    let error = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    nv_flip::FlipPool::from_image(&error).mean() as f64
+}
 
 /// Root-mean-square difference over the pixels where `mask` is true.
 pub fn rmse(a: &[f32], b: &[f32], mask: &[bool]) -> f64 {
@@ -78,9 +160,246 @@ pub fn axis_anisotropy(image: &[f32], width: usize, height: usize) -> f64 {
     (axis / axis_n as f64) / (other / other_n as f64)
 }
 
+/// The viewing conditions and threshold of the Yee metric; the defaults are the paper's.
+#[derive(Clone, Copy, Debug)]
+pub struct YeeOptions {
+    /// Horizontal field of view of the image, in degrees.
+    pub field_of_view_deg: f64,
+    /// Display gamma: linear = value^gamma.
+    pub gamma: f64,
+    /// Display white luminance, cd/m².
+    pub luminance: f64,
+    /// Weight of the colour test (0 disables it).
+    pub color_factor: f64,
+    /// The images count as different when more pixels than this fail.
+    pub pass_threshold_pixels: usize,
+}
+
+impl Default for YeeOptions {
+    fn default() -> Self {
+        YeeOptions { field_of_view_deg: 45.0, gamma: 2.2, luminance: 100.0, color_factor: 1.0, pass_threshold_pixels: 100 }
+    }
+}
+
+/// What the Yee metric found.
+#[derive(Clone, Debug)]
+pub struct YeeResult {
+    pub failing_pixels: usize,
+    pub total_pixels: usize,
+    /// Whether the failing pixels exceed the pass threshold (the images differ visibly).
+    pub visible: bool,
+    /// Per pixel: true where the difference is visible. As a picture: white = no difference,
+    /// black = visible (the paper's Fig. 4, third row).
+    pub failed: Vec<bool>,
+}
+
+impl YeeResult {
+    pub fn failing_fraction(&self) -> f64 {
+        self.failing_pixels as f64 / self.total_pixels.max(1) as f64
+    }
+}
+
+/// The contrast sensitivity function (Daly's, as in Yee 2004) at `cpd` cycles per degree and
+/// adaptation luminance `lum` cd/m².
+fn csf(cpd: f64, lum: f64) -> f64 {
+    let a = 440.0 * (1.0 + 0.7 / lum).powf(-0.2);
+    let b = 0.3 * (1.0 + 100.0 / lum).powf(0.15);
+    a * cpd * (-b * cpd).exp() * (1.0 + 0.06 * (b * cpd).exp()).sqrt()
+}
+
+/// Daly's visual masking: the threshold elevation for a (CSF-weighted) contrast `c`.
+fn masking(c: f64) -> f64 {
+    let a = (392.498 * c).powf(0.7);
+    (1.0 + (0.0153 * a).powi(4)).powf(0.25)
+}
+
+/// Threshold-versus-intensity (Ward Larson, Rushmeier, Piatko 1997): the just noticeable
+/// luminance difference at adaptation luminance `l` cd/m².
+fn tvi(l: f64) -> f64 {
+    let x = l.max(1e-10).log10();
+    let r = if x < -3.94 {
+        -2.86
+    } else if x < -1.44 {
+        (0.405 * x + 1.6).powf(2.18) - 2.86
+    } else if x < -0.0184 {
+        x - 0.395
+    } else if x < 1.9 {
+        (0.249 * x + 0.65).powf(2.7) - 0.72
+    } else {
+        x - 1.255
+    };
+    10f64.powf(r)
+}
+
+const YEE_LEVELS: usize = 8;
+
+/// A Gaussian pyramid kept at full resolution: level i + 1 is level i filtered with the
+/// 5-tap Burt–Adelson kernel dilated by 2^i (à trous), so each level halves the band limit.
+fn gaussian_levels(image: &[f64], width: usize, height: usize) -> Vec<Vec<f64>> {
+    const K: [f64; 5] = [0.05, 0.25, 0.4, 0.25, 0.05];
+    let mut levels = vec![image.to_vec()];
+    for i in 0..YEE_LEVELS - 1 {
+        let step = 1i64 << i;
+        let prev = &levels[i];
+        let clamp = |v: i64, n: usize| v.clamp(0, n as i64 - 1) as usize;
+        let mut tmp = vec![0.0; prev.len()];
+        for y in 0..height {
+            for x in 0..width {
+                tmp[y * width + x] = (0..5).map(|k| K[k] * prev[y * width + clamp(x as i64 + (k as i64 - 2) * step, width)]).sum();
+            }
+        }
+        let mut next = vec![0.0; prev.len()];
+        for y in 0..height {
+            for x in 0..width {
+                next[y * width + x] = (0..5).map(|k| K[k] * tmp[clamp(y as i64 + (k as i64 - 2) * step, height) * width + x]).sum();
+            }
+        }
+        levels.push(next);
+    }
+    levels
+}
+
+/// Linear sRGB/Rec. 709 → CIE XYZ (D65).
+fn rgb_to_xyz(r: f64, g: f64, b: f64) -> [f64; 3] {
+    [0.4124 * r + 0.3576 * g + 0.1805 * b, 0.2126 * r + 0.7152 * g + 0.0722 * b, 0.0193 * r + 0.1192 * g + 0.9505 * b]
+}
+
+/// CIE XYZ → L*a*b* relative to `white`.
+fn xyz_to_lab(xyz: [f64; 3], white: [f64; 3]) -> [f64; 3] {
+    let f = |t: f64| if t > 0.008856 { t.cbrt() } else { 7.787 * t + 16.0 / 116.0 };
+    let (fx, fy, fz) = (f(xyz[0] / white[0]), f(xyz[1] / white[1]), f(xyz[2] / white[2]));
+    [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
+}
+
+/// The perceptual metric of Yee 2004 ("A perceptual metric for production testing", JGT 9(4)),
+/// written from the paper: per pixel, a luminance test against a threshold that the
+/// threshold-versus-intensity function sets at the local adaptation luminance and that
+/// contrast masking raises (summed over a Gaussian pyramid with the contrast sensitivity
+/// function), then a colour test in L*a*b*, weakened at low adaptation luminance.
+pub fn yee(a: &RgbImage, b: &RgbImage, options: &YeeOptions) -> YeeResult {
+    let (w, h) = (a.width as usize, a.height as usize);
+    let n = w * h;
+    let linear = |c: f32| (c.clamp(0.0, 1.0) as f64).powf(options.gamma);
+    let white = rgb_to_xyz(1.0, 1.0, 1.0);
+    let convert = |img: &RgbImage| -> (Vec<f64>, Vec<[f64; 3]>) {
+        let mut lum = Vec::with_capacity(n);
+        let mut lab = Vec::with_capacity(n);
+        for p in &img.pixels {
+            let xyz = rgb_to_xyz(linear(p[0]), linear(p[1]), linear(p[2]));
+            lum.push(xyz[1] * options.luminance);
+            lab.push(xyz_to_lab(xyz, white));
+        }
+        (lum, lab)
+    };
+    let (lum_a, lab_a) = convert(a);
+    let (lum_b, lab_b) = convert(b);
+    let pyr_a = gaussian_levels(&lum_a, w, h);
+    let pyr_b = gaussian_levels(&lum_b, w, h);
+
+    // Pixels per degree of visual angle at the image centre, and the cycles per degree each
+    // level carries.
+    let one_degree_pixels = w as f64 / (2.0 * (options.field_of_view_deg.to_radians() * 0.5).tan()) * (std::f64::consts::PI / 180.0);
+    let cpd: Vec<f64> = (0..YEE_LEVELS).map(|i| 0.5 * one_degree_pixels / (1u64 << i) as f64).collect();
+    let csf_max = csf(3.248, 100.0);
+    let freq_factor: Vec<f64> = cpd.iter().map(|&c| csf_max / csf(c, 100.0)).collect();
+    // Adaptation at the level where a pixel spans about one degree.
+    let adaptation_level = (0..YEE_LEVELS).find(|&i| (1u64 << i) as f64 >= one_degree_pixels).unwrap_or(YEE_LEVELS - 1);
+
+    let mut failed = vec![false; n];
+    for i in 0..n {
+        let adapt = (0.5 * (pyr_a[adaptation_level][i] + pyr_b[adaptation_level][i])).max(1e-5);
+        let (mut sum_contrast, mut weighted) = (0.0, 0.0);
+        for l in 0..YEE_LEVELS - 2 {
+            let numerator = (pyr_a[l][i] - pyr_a[l + 1][i]).abs().max((pyr_b[l][i] - pyr_b[l + 1][i]).abs());
+            let denominator = pyr_a[l + 2][i].abs().max(pyr_b[l + 2][i].abs()).max(1e-5);
+            let contrast = numerator / denominator;
+            sum_contrast += contrast;
+            weighted += contrast * freq_factor[l] * masking(contrast * csf(cpd[l], adapt));
+        }
+        let factor = (weighted / sum_contrast.max(1e-5)).clamp(1.0, 10.0);
+        let luminance_fails = (lum_a[i] - lum_b[i]).abs() > factor * tvi(adapt);
+        let colour_fails = options.color_factor > 0.0 && {
+            let scale = (adapt / 10.0).min(1.0) * options.color_factor;
+            let (da, db) = (lab_a[i][1] - lab_b[i][1], lab_a[i][2] - lab_b[i][2]);
+            (da * da + db * db).sqrt() * scale > factor
+        };
+        failed[i] = luminance_fails || colour_fails;
+    }
+    let failing_pixels = failed.iter().filter(|&&f| f).count();
+    YeeResult { failing_pixels, total_pixels: n, visible: failing_pixels > options.pass_threshold_pixels, failed }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn flat(w: u32, h: u32, v: f32) -> RgbImage {
+        RgbImage::from_grey(w, h, &vec![v; (w * h) as usize])
+    }
+
+    #[test]
+    fn psnr_of_a_known_error() {
+        let a = [0.5f32; 4];
+        let b = [0.6f32; 4];
+        assert!((psnr(&a, &b, &[true; 4]) - 20.0).abs() < 1e-4, "{}", psnr(&a, &b, &[true; 4]));
+        assert!(psnr(&a, &a, &[true; 4]).is_infinite());
+    }
+
+    #[test]
+    fn ssim_known_answers() {
+        let (w, h) = (16, 12);
+        let x = vec![0.5f32; w * h];
+        let y = vec![0.6f32; w * h];
+        assert!((ssim(&x, &x, w, h) - 1.0).abs() < 1e-12);
+        // Flat images: σ = 0, so SSIM = (2 μx μy + C1) / (μx² + μy² + C1).
+        let c1 = 1e-4;
+        let expected = (2.0 * 0.5 * 0.6 + c1) / (0.25 + 0.36 + c1);
+        assert!((ssim(&x, &y, w, h) - expected).abs() < 1e-6);
+        // Inverting a pattern is maximally dissimilar in structure.
+        let p: Vec<f32> = (0..w * h).map(|i| if (i % w + i / w) % 2 == 0 { 0.0 } else { 1.0 }).collect();
+        let q: Vec<f32> = p.iter().map(|v| 1.0 - v).collect();
+        assert!(ssim(&p, &q, w, h) < 0.0);
+    }
+
+    #[test]
+    fn flip_is_zero_for_equal_images_and_grows_with_the_difference() {
+        let a = flat(32, 32, 0.5);
+        assert!(flip(&a, &a) < 1e-6);
+        let small = flip(&a, &flat(32, 32, 0.55));
+        let large = flip(&a, &flat(32, 32, 0.9));
+        assert!(small > 0.0 && large > small, "{small} {large}");
+    }
+
+    #[test]
+    fn yee_known_answers() {
+        let o = YeeOptions::default();
+        let (w, h) = (48, 32);
+        let grey = flat(w, h, 0.5);
+        // Identical: nothing fails.
+        assert_eq!(yee(&grey, &grey, &o).failing_pixels, 0);
+        // One code value on mid grey is far below the TVI threshold (≈ 0.4 against ≈ 1.7 cd/m²).
+        assert_eq!(yee(&grey, &flat(w, h, 0.5 + 1.0 / 255.0), &o).failing_pixels, 0);
+        // Black against white: every pixel fails, and the images differ.
+        let r = yee(&flat(w, h, 0.0), &flat(w, h, 1.0), &o);
+        assert_eq!(r.failing_pixels, (w * h) as usize);
+        assert!(r.visible);
+        // 0.5 → 0.56 is about 3 cd/m² at 100 cd/m² white: visible on a flat field …
+        let shifted = flat(w, h, 0.56);
+        assert_eq!(yee(&grey, &shifted, &o).failing_pixels, (w * h) as usize);
+        // … but masked on a high-contrast checkerboard.
+        let checker = |offset: f32| {
+            RgbImage::from_grey(w, h, &(0..w * h).map(|i| if (i % w + i / w) % 2 == 0 { 0.2 + offset } else { 0.8 + offset }).collect::<Vec<_>>())
+        };
+        let masked = yee(&checker(0.0), &checker(0.01), &o);
+        assert!(masked.failing_pixels < (w * h / 10) as usize, "masking should hide most of it: {}", masked.failing_pixels);
+        // A pure colour difference at equal luminance fails the colour test only.
+        let red = RgbImage { width: w, height: h, pixels: vec![[0.6, 0.4, 0.4]; (w * h) as usize] };
+        let green_y = (0.6f64.powf(2.2) * 0.2126 + 0.4f64.powf(2.2) * 0.7152 + 0.4f64.powf(2.2) * 0.0722 - 0.4f64.powf(2.2) * (0.2126 + 0.0722)) / 0.7152;
+        let g = green_y.powf(1.0 / 2.2) as f32;
+        let green = RgbImage { width: w, height: h, pixels: vec![[0.4, g, 0.4]; (w * h) as usize] };
+        assert_eq!(yee(&red, &green, &o).failing_pixels, (w * h) as usize);
+        assert_eq!(yee(&red, &green, &YeeOptions { color_factor: 0.0, ..o }).failing_pixels, 0);
+    }
 
     #[test]
     fn rmse_of_a_known_difference() {

@@ -82,3 +82,86 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
     let img = image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| Error::Other("plot buffer".into()))?;
     img.save(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })
 }
+
+/// `tradeoff.png`: RMSE against the ray-traced truth over GPU time, one marker per
+/// configuration (colour: technique, shape: variant), the Pareto frontier as a line.
+pub fn tradeoff(report: &crate::tradeoff::TradeoffReport, path: &Path) -> Result<()> {
+    ensure_font();
+    let (w, h) = (1200u32, 760u32);
+    let mut buffer = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        let rows = &report.rows;
+        let max_t = rows.iter().map(|r| r.ao_ms).fold(1e-3, f64::max) * 1.08;
+        let max_e = rows.iter().map(|r| r.rmse_vs_truth).fold(1e-4, f64::max) * 1.1;
+        let min_e = rows.iter().map(|r| r.rmse_vs_truth).fold(f64::INFINITY, f64::min) * 0.9;
+        let caption = format!("Error against time — {} at {}×{}, scene {}", report.device, report.width, report.height, report.scene);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(caption, ("sans-serif", 20))
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..max_t, min_e.min(max_e * 0.5)..max_e)
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("GPU time of AO + blur, ms (median)")
+            .y_desc("RMSE against the ray-traced truth")
+            .draw()
+            .map_err(plot_err)?;
+        let colour = |t: Technique| match t {
+            Technique::Crytek => RGBColor(200, 40, 40),
+            Technique::Vo => RGBColor(40, 140, 60),
+            Technique::Hbao => RGBColor(40, 70, 200),
+        };
+        let mut frontier: Vec<(f64, f64)> = rows.iter().filter(|r| r.pareto).map(|r| (r.ao_ms, r.rmse_vs_truth)).collect();
+        frontier.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart
+            .draw_series(LineSeries::new(frontier, BLACK.stroke_width(2)))
+            .map_err(plot_err)?
+            .label("Pareto frontier")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        for variant in Variant::ALL {
+            let points: Vec<_> = rows.iter().filter(|r| r.variant == variant).map(|r| ((r.ao_ms, r.rmse_vs_truth), colour(r.technique))).collect();
+            let label = variant.name();
+            let series: Vec<DynElement<'_, BitMapBackend<'_>, (f64, f64)>> = points
+                .into_iter()
+                .map(|(p, c)| match variant {
+                    Variant::Full => Circle::new(p, 6, c.filled()).into_dyn(),
+                    Variant::Separable => TriangleMarker::new(p, 7, c.filled()).into_dyn(),
+                    Variant::SeparableGlobal => TriangleMarker::new(p, 7, c.stroke_width(2)).into_dyn(),
+                    Variant::SeparableNaive => Cross::new(p, 6, c.stroke_width(2)).into_dyn(),
+                    Variant::SingleAxis => Rectangle::new([p, p], c.stroke_width(6)).into_dyn(),
+                    Variant::SingleAxis2k => Circle::new(p, 6, c.stroke_width(2)).into_dyn(),
+                })
+                .collect();
+            chart.draw_series(series).map_err(plot_err)?.label(label).legend(move |(x, y)| match variant {
+                Variant::Full => Circle::new((x + 10, y), 5, BLACK.filled()).into_dyn(),
+                Variant::Separable => TriangleMarker::new((x + 10, y), 6, BLACK.filled()).into_dyn(),
+                Variant::SeparableGlobal => TriangleMarker::new((x + 10, y), 6, BLACK.stroke_width(2)).into_dyn(),
+                Variant::SeparableNaive => Cross::new((x + 10, y), 5, BLACK.stroke_width(2)).into_dyn(),
+                Variant::SingleAxis => Rectangle::new([(x + 10, y), (x + 10, y)], BLACK.stroke_width(6)).into_dyn(),
+                Variant::SingleAxis2k => Circle::new((x + 10, y), 5, BLACK.stroke_width(2)).into_dyn(),
+            });
+        }
+        for t in Technique::ALL {
+            let c = colour(t);
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                .map_err(plot_err)?
+                .label(t.name())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], c.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(plot_err)?;
+        root.present().map_err(plot_err)?;
+    }
+    let img = image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| Error::Other("plot buffer".into()))?;
+    img.save(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })
+}
