@@ -20,6 +20,7 @@ pub mod ablation;
 pub mod bench;
 pub mod compare;
 pub mod error;
+pub mod figures;
 pub mod metrics;
 pub mod output;
 pub mod pattern;

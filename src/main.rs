@@ -110,6 +110,23 @@ enum Command {
         #[command(flatten)]
         device: DeviceArgs,
     },
+    /// The paper's Figs. 2, 3 and 4 on a scene, for all three techniques, as captioned PNGs.
+    Figures {
+        #[arg(long, default_value = "default")]
+        scene: String,
+        #[arg(long, default_value_t = 384)]
+        width: u32,
+        #[arg(long, default_value_t = 288)]
+        height: u32,
+        #[arg(long, default_value_t = 11)]
+        size: u32,
+        #[arg(long)]
+        radius: Option<f32>,
+        #[arg(long, default_value = "out/figures")]
+        out: PathBuf,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
     /// Every metric for two images (PNG or EXR): RMSE, PSNR, SSIM, FLIP and Yee 2004.
     Compare {
         a: PathBuf,
@@ -209,6 +226,15 @@ fn run(cli: Cli) -> Result<()> {
             output::write_json(&out.join("tradeoff.json"), &report)?;
             sepao::plot::tradeoff(&report, &out.join("tradeoff.png"))?;
             print!("{md}");
+            Ok(())
+        }
+        Command::Figures { scene, width, height, size, radius, out, device } => {
+            let scene = Scene::load(&scene)?;
+            let device = device.open()?;
+            let radius = radius.unwrap_or(scene.suggested_radius);
+            for path in sepao::figures::run(&device, &scene, width, height, size, radius, &out)? {
+                println!("wrote {}", path.display());
+            }
             Ok(())
         }
         Command::Compare { a, b, diff, json } => {

@@ -11,7 +11,7 @@ use std::sync::Once;
 
 static FONT: Once = Once::new();
 
-fn ensure_font() {
+pub(crate) fn ensure_font() {
     FONT.call_once(|| {
         // Registration fails only for a malformed font; DejaVu is not one.
         let _ = register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
@@ -115,6 +115,8 @@ pub fn tradeoff(report: &crate::tradeoff::TradeoffReport, path: &Path) -> Result
             Technique::Vo => RGBColor(40, 140, 60),
             Technique::Hbao => RGBColor(40, 70, 200),
         };
+        // Half the side of a square marker, in data units (about 5 px).
+        let (dx, dy) = (max_t * 0.0045, (max_e - min_e.min(max_e * 0.5)) * 0.0075);
         let mut frontier: Vec<(f64, f64)> = rows.iter().filter(|r| r.pareto).map(|r| (r.ao_ms, r.rmse_vs_truth)).collect();
         frontier.sort_by(|a, b| a.0.total_cmp(&b.0));
         chart
@@ -132,7 +134,7 @@ pub fn tradeoff(report: &crate::tradeoff::TradeoffReport, path: &Path) -> Result
                     Variant::Separable => TriangleMarker::new(p, 7, c.filled()).into_dyn(),
                     Variant::SeparableGlobal => TriangleMarker::new(p, 7, c.stroke_width(2)).into_dyn(),
                     Variant::SeparableNaive => Cross::new(p, 6, c.stroke_width(2)).into_dyn(),
-                    Variant::SingleAxis => Rectangle::new([p, p], c.stroke_width(6)).into_dyn(),
+                    Variant::SingleAxis => Rectangle::new([(p.0 - dx, p.1 - dy), (p.0 + dx, p.1 + dy)], c.filled()).into_dyn(),
                     Variant::SingleAxis2k => Circle::new(p, 6, c.stroke_width(2)).into_dyn(),
                 })
                 .collect();
@@ -141,7 +143,7 @@ pub fn tradeoff(report: &crate::tradeoff::TradeoffReport, path: &Path) -> Result
                 Variant::Separable => TriangleMarker::new((x + 10, y), 6, BLACK.filled()).into_dyn(),
                 Variant::SeparableGlobal => TriangleMarker::new((x + 10, y), 6, BLACK.stroke_width(2)).into_dyn(),
                 Variant::SeparableNaive => Cross::new((x + 10, y), 5, BLACK.stroke_width(2)).into_dyn(),
-                Variant::SingleAxis => Rectangle::new([(x + 10, y), (x + 10, y)], BLACK.stroke_width(6)).into_dyn(),
+                Variant::SingleAxis => Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], BLACK.filled()).into_dyn(),
                 Variant::SingleAxis2k => Circle::new((x + 10, y), 5, BLACK.stroke_width(2)).into_dyn(),
             });
         }

@@ -49,6 +49,8 @@ pub struct TradeoffRow {
     pub flip_vs_truth: f64,
     /// Whether no other configuration is both faster and more accurate (against the truth).
     pub pareto: bool,
+    /// The same, among the configurations of this row's technique.
+    pub pareto_in_technique: bool,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -107,12 +109,19 @@ pub fn cached_truth(scene: &Scene, gbuffer: &crate::reference::GBuffer, params: 
 }
 
 /// Marks the rows no other row dominates (faster or as fast, and more accurate or as accurate,
-/// strictly better in one), by time and RMSE against the truth.
+/// strictly better in one), by time and RMSE against the truth: over all rows, and within each
+/// technique.
 pub fn mark_pareto(rows: &mut [TradeoffRow]) {
-    let points: Vec<(f64, f64)> = rows.iter().map(|r| (r.ao_ms, r.rmse_vs_truth)).collect();
-    for (i, row) in rows.iter_mut().enumerate() {
-        let (t, e) = points[i];
-        row.pareto = !points.iter().enumerate().any(|(j, &(t2, e2))| j != i && t2 <= t && e2 <= e && (t2 < t || e2 < e));
+    let points: Vec<(Technique, f64, f64)> = rows.iter().map(|r| (r.technique, r.ao_ms, r.rmse_vs_truth)).collect();
+    let dominated = |i: usize, same_technique: bool| {
+        let (ti, t, e) = points[i];
+        points.iter().enumerate().any(|(j, &(tj, t2, e2))| {
+            j != i && (!same_technique || tj == ti) && t2 <= t && e2 <= e && (t2 < t || e2 < e)
+        })
+    };
+    for i in 0..rows.len() {
+        rows[i].pareto = !dominated(i, false);
+        rows[i].pareto_in_technique = !dominated(i, true);
     }
 }
 
@@ -168,6 +177,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
                     psnr_vs_truth: psnr(&ao, &truth.ao, &mask),
                     flip_vs_truth: flip(&truth_rgb, &ao_rgb),
                     pareto: false,
+                    pareto_in_technique: false,
                 });
             }
         }
@@ -189,13 +199,24 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
 impl TradeoffReport {
     pub fn csv(&self) -> String {
         let mut s = String::from(
-            "technique,variant,size,ao_ms,rmse_vs_full,psnr_vs_full,yee_fail_pct_vs_full,rmse_vs_truth,psnr_vs_truth,flip_vs_truth,pareto\n",
+            "technique,variant,size,ao_ms,rmse_vs_full,psnr_vs_full,yee_fail_pct_vs_full,rmse_vs_truth,psnr_vs_truth,flip_vs_truth,pareto,pareto_in_technique\n",
         );
         for r in &self.rows {
             let _ = writeln!(
                 s,
-                "{},{},{},{:.3},{:.5},{:.2},{:.3},{:.5},{:.2},{:.5},{}",
-                r.technique, r.variant, r.size, r.ao_ms, r.rmse_vs_full, r.psnr_vs_full, r.yee_fail_pct_vs_full, r.rmse_vs_truth, r.psnr_vs_truth, r.flip_vs_truth, r.pareto
+                "{},{},{},{:.3},{:.5},{:.2},{:.3},{:.5},{:.2},{:.5},{},{}",
+                r.technique,
+                r.variant,
+                r.size,
+                r.ao_ms,
+                r.rmse_vs_full,
+                r.psnr_vs_full,
+                r.yee_fail_pct_vs_full,
+                r.rmse_vs_truth,
+                r.psnr_vs_truth,
+                r.flip_vs_truth,
+                r.pareto,
+                r.pareto_in_technique
             );
         }
         s
@@ -206,7 +227,7 @@ impl TradeoffReport {
         let _ = writeln!(
             s,
             "## Accuracy against time — {}\n\nScene `{}`, {}×{}, R = {}; truth: {} cosine-weighted rays a pixel (RMS standard error {:.4}). \
-             Time: AO passes + blur, median. ★ = on the Pareto frontier (time vs RMSE against the truth).\n",
+             Time: AO passes + blur, median. Pareto frontier (time vs RMSE against the truth): ★ over all configurations, ☆ within the technique.\n",
             self.device, self.scene, self.width, self.height, self.radius, self.truth_rays, self.truth_rms_std_error
         );
         let _ = writeln!(s, "| technique | variant | k | ms | RMSE vs full | PSNR vs full | Yee fail % vs full | RMSE vs truth | PSNR vs truth | FLIP vs truth | |");
@@ -225,7 +246,7 @@ impl TradeoffReport {
                 r.rmse_vs_truth,
                 r.psnr_vs_truth,
                 r.flip_vs_truth,
-                if r.pareto { "★" } else { "" }
+                if r.pareto { "★" } else if r.pareto_in_technique { "☆" } else { "" }
             );
         }
         s

@@ -1,0 +1,135 @@
+//! `sepao figures`: the paper's Figs. 2, 3 and 4 regenerated on a scene, for every technique,
+//! as captioned PNG panels.
+//!
+//! - Fig. 2: the full reference, the separable form with per-pixel frames, and with one global
+//!   frame.
+//! - Fig. 3: one axis with k taps, one axis with 2k taps (the separable form's cost), two axes.
+//! - Fig. 4: reference AO, separable AO, their perceptual difference (Yee 2004; white = no
+//!   difference, black = visible), and the same three for the final shading.
+
+use crate::error::{Error, Result};
+use crate::metrics::{yee, RgbImage, YeeOptions};
+use crate::plot::ensure_font;
+use crate::render::{Effect, EffectsFrame};
+use crate::scene::Scene;
+use crate::technique::{AoParams, Technique, Variant};
+use crate::vk::Device;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// One captioned panel: RGB8 pixels.
+struct Panel {
+    caption: String,
+    rgb: Vec<u8>,
+}
+
+fn grey_panel(caption: String, grey: &[f32]) -> Panel {
+    Panel { caption, rgb: grey.iter().flat_map(|&v| [(v.clamp(0.0, 1.0) * 255.0).round() as u8; 3]).collect() }
+}
+
+fn mask_panel(caption: String, failed: &[bool]) -> Panel {
+    Panel { caption, rgb: failed.iter().flat_map(|&f| [if f { 0 } else { 255 }; 3]).collect() }
+}
+
+fn rgba_panel(caption: String, rgba: &[u8]) -> Panel {
+    Panel { caption, rgb: rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect() }
+}
+
+const CAPTION_H: u32 = 26;
+const TITLE_H: u32 = 40;
+
+/// Lays panels out in rows, with a caption above each and a title on top.
+fn compose(path: &Path, title: &str, rows: &[Vec<Panel>], w: u32, h: u32) -> Result<()> {
+    ensure_font();
+    let cols = rows.iter().map(|r| r.len()).max().unwrap_or(1) as u32;
+    let (cw, ch) = (cols * w, TITLE_H + rows.len() as u32 * (h + CAPTION_H));
+    let mut canvas = vec![255u8; (cw * ch * 3) as usize];
+    for (r, row) in rows.iter().enumerate() {
+        for (c, panel) in row.iter().enumerate() {
+            let (x0, y0) = (c as u32 * w, TITLE_H + r as u32 * (h + CAPTION_H) + CAPTION_H);
+            for y in 0..h {
+                let src = (y * w * 3) as usize;
+                let dst = (((y0 + y) * cw + x0) * 3) as usize;
+                canvas[dst..dst + (w * 3) as usize].copy_from_slice(&panel.rgb[src..src + (w * 3) as usize]);
+            }
+        }
+    }
+    {
+        let root = BitMapBackend::with_buffer(&mut canvas, (cw, ch)).into_drawing_area();
+        let err = |e: DrawingAreaErrorKind<_>| Error::Other(format!("figure: {e}"));
+        root.draw_text(title, &("sans-serif", 22).into_font().color(&BLACK), (10, 10)).map_err(err)?;
+        for (r, row) in rows.iter().enumerate() {
+            for (c, panel) in row.iter().enumerate() {
+                let pos = ((c as u32 * w + 6) as i32, (TITLE_H + r as u32 * (h + CAPTION_H) + 5) as i32);
+                root.draw_text(&panel.caption, &("sans-serif", 15).into_font().color(&BLACK), pos).map_err(err)?;
+            }
+        }
+        root.present().map_err(err)?;
+    }
+    let img = image::RgbImage::from_raw(cw, ch, canvas).ok_or_else(|| Error::Other("figure size".into()))?;
+    img.save(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })
+}
+
+/// Renders the three figures into `out`; returns their paths.
+pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, size: u32, radius: f32, out: &Path) -> Result<Vec<PathBuf>> {
+    crate::output::create_dir(out)?;
+    let base = AoParams { size, radius, ..AoParams::default() };
+    base.validate()?;
+    let ao_of = |technique: Technique, variant: Variant| -> Result<Vec<f32>> {
+        let params = AoParams { technique, variant, ..base };
+        let mut frame = EffectsFrame::new(device, scene, width, height, &[Effect::Ao, Effect::Blur], &params)?;
+        frame.record()?;
+        frame.run()?;
+        frame.outputs()?.ao.ok_or_else(|| Error::Other("no AO".into()))
+    };
+    let final_of = |technique: Technique, variant: Variant| -> Result<Vec<u8>> {
+        let params = AoParams { technique, variant, ..base };
+        let effects = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
+        let mut frame = EffectsFrame::new(device, scene, width, height, &effects, &params)?;
+        frame.record()?;
+        frame.run()?;
+        frame.outputs()?.final_rgba.ok_or_else(|| Error::Other("no shading".into()))
+    };
+    let yee_grey = |a: &[f32], b: &[f32]| yee(&RgbImage::from_grey(width, height, a), &RgbImage::from_grey(width, height, b), &YeeOptions::default());
+    let (mut fig2, mut fig3, mut fig4) = (Vec::new(), Vec::new(), Vec::new());
+    for technique in Technique::ALL {
+        let t = technique.name();
+        let full = ao_of(technique, Variant::Full)?;
+        let separable = ao_of(technique, Variant::Separable)?;
+        fig2.push(vec![
+            grey_panel(format!("{t}: reference (full, {size}×{size})"), &full),
+            grey_panel(format!("{t}: separable, per-pixel frames"), &separable),
+            grey_panel(format!("{t}: separable, one global frame"), &ao_of(technique, Variant::SeparableGlobal)?),
+        ]);
+        fig3.push(vec![
+            grey_panel(format!("{t}: one axis, {size} taps"), &ao_of(technique, Variant::SingleAxis)?),
+            grey_panel(format!("{t}: one axis, {} taps", 2 * size), &ao_of(technique, Variant::SingleAxis2k)?),
+            grey_panel(format!("{t}: two axes (separable)"), &separable),
+        ]);
+        let ao_diff = yee_grey(&full, &separable);
+        let final_full = final_of(technique, Variant::Full)?;
+        let final_sep = final_of(technique, Variant::Separable)?;
+        let final_diff = yee(&RgbImage::from_rgba8(width, height, &final_full), &RgbImage::from_rgba8(width, height, &final_sep), &YeeOptions::default());
+        fig4.push(vec![
+            grey_panel(format!("{t}: reference AO"), &full),
+            grey_panel(format!("{t}: separable AO"), &separable),
+            mask_panel(format!("difference: {} px visible", ao_diff.failing_pixels), &ao_diff.failed),
+            rgba_panel(format!("{t}: shading, reference AO"), &final_full),
+            rgba_panel(format!("{t}: shading, separable AO"), &final_sep),
+            mask_panel(format!("difference: {} px visible", final_diff.failing_pixels), &final_diff.failed),
+        ]);
+    }
+    let paths = [out.join("fig2_frames.png"), out.join("fig3_axes.png"), out.join("fig4_perceptual.png")];
+    let scene_note = format!("scene {}, {}×{}, k = {}, R = {}", scene.name, width, height, size, radius);
+    compose(&paths[0], &format!("Fig. 2 — per-pixel against global frames ({scene_note})"), &fig2, width, height)?;
+    compose(&paths[1], &format!("Fig. 3 — one axis against two ({scene_note})"), &fig3, width, height)?;
+    compose(
+        &paths[2],
+        &format!("Fig. 4 — reference, separable, perceptual difference (Yee 2004: white = none, black = visible) ({scene_note})"),
+        &fig4,
+        width,
+        height,
+    )?;
+    Ok(paths.to_vec())
+}
