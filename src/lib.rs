@@ -12,7 +12,13 @@
 //! - `glsl/`: the kernels themselves — the reference a reader copies (see docs/shaders.md);
 //! - [`reference`]: the CPU twin of every kernel, which the tests check the GPU against;
 //! - [`pattern`]: the interleaved frames shared by both;
-//! - [`output`] and [`bench`]: images, reports and the Table 1 benchmark.
+//! - [`output`], [`bench`] and [`plot`]: images, reports, the Table 1 benchmark and its plot;
+//! - [`metrics`], [`ablation`], [`truth`], [`tradeoff`], [`compare`], [`figures`]: RMSE, PSNR,
+//!   SSIM, FLIP and Yee 2004; the variants against `full`; the ray-traced ground truth; the
+//!   accuracy/time trade-off; image comparison; the paper's Figs. 2–4.
+//!
+//! Frames that do more than AO (shadow maps, the final shading) are built from a scene's
+//! effects by [`render::EffectsFrame`]; scene files are read by [`scene::load_scene_file`].
 
 #![warn(unsafe_op_in_unsafe_fn)]
 
