@@ -72,6 +72,9 @@ enum Command {
         /// Leave the blur out of the default effects.
         #[arg(long)]
         no_blur: bool,
+        /// Which of a scene file's cameras to render from (1 = the first).
+        #[arg(long, default_value_t = 1)]
+        camera: usize,
         #[arg(long, default_value = "out")]
         out: PathBuf,
         #[command(flatten)]
@@ -252,8 +255,15 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, radius, pattern, effects, no_blur, out, device } => {
-            let scene = Scene::load(&scene)?;
+        Command::Render { scene, width, height, technique, variant, size, radius, pattern, effects, no_blur, camera, out, device } => {
+            let mut scene = Scene::load(&scene)?;
+            if camera != 1 {
+                let count = 1 + scene.extra_cameras.len();
+                let chosen = scene.extra_cameras.get(camera.wrapping_sub(2)).copied().ok_or_else(|| {
+                    sepao::Error::InvalidParameter(format!("--camera {camera}: the scene has {count} camera(s), numbered from 1"))
+                })?;
+                scene.camera = chosen;
+            }
             let settings = &scene.settings;
             let (width, height) = (
                 width.or(settings.resolution.map(|r| r.0)).unwrap_or(1024),

@@ -9,7 +9,7 @@ use crate::output;
 use crate::render::Renderer;
 use crate::scene::Scene;
 use crate::technique::{AoParams, Technique, Variant};
-use crate::truth::{ray_traced_ao, TruthImage, TruthParams};
+use crate::truth::{ray_traced_ao_with_progress, TruthImage, TruthParams};
 use crate::vk::Device;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -91,7 +91,7 @@ fn truth_key(scene: &Scene, width: u32, height: u32, params: &TruthParams) -> u6
 }
 
 /// The ray-traced truth for this G-buffer, from the cache when it holds it.
-pub fn cached_truth(scene: &Scene, gbuffer: &crate::reference::GBuffer, params: &TruthParams, cache: &Path) -> Result<TruthImage> {
+pub fn cached_truth(scene: &Scene, gbuffer: &crate::reference::GBuffer, params: &TruthParams, cache: &Path, quiet: bool) -> Result<TruthImage> {
     let key = truth_key(scene, gbuffer.width, gbuffer.height, params);
     let path = cache.join(format!("truth-{key:016x}.bin"));
     let n = (gbuffer.width * gbuffer.height) as usize;
@@ -101,7 +101,10 @@ pub fn cached_truth(scene: &Scene, gbuffer: &crate::reference::GBuffer, params: 
             return Ok(TruthImage { width: gbuffer.width, height: gbuffer.height, ao: floats[..n].to_vec(), std_error: floats[n..].to_vec() });
         }
     }
-    let truth = ray_traced_ao(&scene.mesh, &scene.camera, gbuffer, params);
+    let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(gbuffer.height as u64) };
+    bar.set_message("ray-traced truth (rows)");
+    let truth = ray_traced_ao_with_progress(&scene.mesh, &scene.camera, gbuffer, params, &bar);
+    bar.finish_and_clear();
     output::create_dir(cache)?;
     let bytes: Vec<u8> = truth.ao.iter().chain(&truth.std_error).flat_map(|f| f.to_le_bytes()).collect();
     std::fs::write(&path, bytes).map_err(|source| Error::Io { path: path.clone(), source })?;
@@ -144,7 +147,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
     if !options.quiet {
         eprintln!("ray-traced truth: {}×{} × {} rays (cached in {})", options.width, options.height, options.rays, options.cache.display());
     }
-    let truth = cached_truth(scene, &gbuffer, &truth_params, &options.cache)?;
+    let truth = cached_truth(scene, &gbuffer, &truth_params, &options.cache, options.quiet)?;
     let truth_rgb = RgbImage::from_grey(options.width, options.height, &truth.ao);
 
     let total = (options.sizes.len() * Technique::ALL.len() * Variant::ALL.len()) as u64 * (options.warmup + options.frames) as u64;

@@ -62,6 +62,11 @@ fn basis(n: Vec3) -> (Vec3, Vec3) {
 
 /// Traces the truth for the pixels of `gbuffer`, which `camera` rendered from `mesh`.
 pub fn ray_traced_ao(mesh: &Mesh, camera: &Camera, gbuffer: &GBuffer, params: &TruthParams) -> TruthImage {
+    ray_traced_ao_with_progress(mesh, camera, gbuffer, params, &indicatif::ProgressBar::hidden())
+}
+
+/// As [`ray_traced_ao`], advancing `progress` by one per image row.
+pub fn ray_traced_ao_with_progress(mesh: &Mesh, camera: &Camera, gbuffer: &GBuffer, params: &TruthParams, progress: &indicatif::ProgressBar) -> TruthImage {
     let view = camera.view();
     let to_view = |i: u32| Vec3A::from(view.transform_point3(mesh.positions[i as usize]));
     let tris: Vec<Triangle> =
@@ -71,9 +76,13 @@ pub fn ray_traced_ao(mesh: &Mesh, camera: &Camera, gbuffer: &GBuffer, params: &T
     let intr = gbuffer.intrinsics;
     let radius = params.radius;
     let rays = params.rays.max(1);
+    progress.set_length(h as u64);
     let per_pixel: Vec<(f32, f32)> = (0..h)
         .into_par_iter()
-        .flat_map_iter(|y| (0..w).map(move |x| (x, y)))
+        .flat_map_iter(|y| {
+            progress.inc(1);
+            (0..w).map(move |x| (x, y))
+        })
         .map(|(x, y)| {
             let index = (y * w + x) as usize;
             let t = gbuffer.texels[index];

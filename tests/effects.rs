@@ -135,6 +135,11 @@ scale = 0.8
 eye = [0, 3, 5]
 target = [0, 0.4, 0]
 
+[[camera]]
+eye = [4, 2, 0]
+target = [0, 0.4, 0]
+fov_y_deg = 60
+
 [[light]]
 type = "directional"
 direction = [0.3, 1, 0.5]
@@ -161,6 +166,14 @@ intensity = 3
     let final_png = image::open(out.join("final.png")).unwrap();
     assert_eq!((final_png.width(), final_png.height()), (48, 32));
     assert!(out.join("ao.png").is_file());
+    // The second camera sees the scene from elsewhere; a third does not exist.
+    let o = sepao(&["render", "--scene", file.to_str().unwrap(), "--camera", "2", "--effects", "ao", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["camera"]["eye"][0], 4.0);
+    let o = sepao(&["render", "--scene", file.to_str().unwrap(), "--camera", "3", "--out", out.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("2 camera(s)"));
     let _ = std::fs::remove_dir_all(dir);
 }
 
