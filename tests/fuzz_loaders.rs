@@ -1,5 +1,6 @@
-//! Property tests over the OBJ loader: whatever the bytes, it returns a mesh or an error, never
-//! panics, and a mesh it returns is usable (finite, indices in range, at least one triangle).
+//! Property tests over the OBJ and scene-file loaders: whatever the bytes, they return a mesh
+//! (or scene) or an error naming the file, never panic, and what they return is usable (finite,
+//! indices in range, at least one triangle).
 //! Bounded: a few hundred cases, a few seconds in CI.
 
 use proptest::prelude::*;
@@ -70,5 +71,46 @@ proptest! {
         case in 0usize..1_000_000,
     ) {
         check(lines.join("\n").as_bytes(), &scratch(), case);
+    }
+}
+
+const VALID_SCENE: &str = "effects = [\"ao\", \"blur\"]\nresolution = [64, 48]\n\n[ao]\ntechnique = \"vo\"\nsize = 7\n\n[[mesh]]\nbuiltin = \"sphere\"\nradius = 1.0\nsegments = 8\nrings = 6\ntranslate = [0, 1, 0]\n\n[[camera]]\neye = [0, 2, 5]\ntarget = [0, 0, 0]\n\n[[light]]\ntype = \"point\"\nposition = [1, 2, 3]\nshadows = true\n";
+
+fn check_scene(bytes: &[u8], dir: &std::path::Path, case: usize) {
+    let path = dir.join(format!("scene{case}.toml"));
+    std::fs::write(&path, bytes).unwrap();
+    match sepao::scene::load_scene_file(&path) {
+        Ok(scene) => {
+            assert!(scene.mesh.triangle_count() > 0);
+            assert!(scene.mesh.positions.iter().all(|p| p.is_finite()));
+        }
+        Err(e) => assert!(e.to_string().contains(path.to_str().unwrap()), "the error must name the file: {e}"),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    #[test]
+    fn scene_files_with_arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..300), case in 0usize..1_000_000) {
+        check_scene(&bytes, &scratch(), case);
+    }
+
+    #[test]
+    fn mutated_scene_files_never_panic(
+        edits in proptest::collection::vec((0usize..VALID_SCENE.len(), prop::sample::select(vec![
+            "", "0", "-1", "1e30", "nan", "inf", "\"", "[", "]", "=", "\n", "#", "[[mesh]]\n", "obj = \"x.obj\"\n", "scale = 0\n",
+            "size = 64\n", "effects = [\"shadows\"]\n", "segments = 100000\n", "type = \"spot\"\n",
+        ])), 1..5),
+        case in 0usize..1_000_000,
+    ) {
+        let mut text = VALID_SCENE.to_string();
+        for (at, insert) in edits {
+            let at = at.min(text.len());
+            if text.is_char_boundary(at) {
+                text.insert_str(at, insert);
+            }
+        }
+        check_scene(text.as_bytes(), &scratch(), case);
     }
 }

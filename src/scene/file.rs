@@ -193,10 +193,11 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
         })
         .collect();
     for (i, c) in cameras.iter().enumerate() {
-        let ok = c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0 && c.near > 0.0 && c.far > c.near && Vec3::from(c.eye) != Vec3::from(c.target);
+        let finite = Vec3::from(c.eye).is_finite() && Vec3::from(c.target).is_finite() && Vec3::from(c.up).is_finite() && c.far.is_finite();
+        let ok = finite && c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0 && c.near > 0.0 && c.far > c.near && Vec3::from(c.eye) != Vec3::from(c.target);
         if !ok {
             return Err(Error::Other(format!(
-                "{}: camera {} is invalid (needs 0 < fov_y_deg < 180, 0 < near < far, eye ≠ target)",
+                "{}: camera {} is invalid (needs finite numbers, 0 < fov_y_deg < 180, 0 < near < far, eye ≠ target)",
                 path.display(),
                 i + 1
             )));
@@ -222,11 +223,33 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
     let mut scene = Scene::new(file.name.clone().unwrap_or_else(|| path.display().to_string()), mesh, camera, (hi - lo).length() * 0.04);
     scene.extra_cameras = cameras;
     scene.settings = settings;
+    for (name, value) in [("ambient", file.ambient), ("sky", file.sky)] {
+        if value.is_some_and(|v| !v.iter().all(|x| x.is_finite() && *x >= 0.0)) {
+            return Err(Error::Other(format!("{}: {name} must be three finite, non-negative numbers", path.display())));
+        }
+    }
     if let Some(a) = file.ambient {
         scene.ambient = a;
     }
     if let Some(s) = file.sky {
         scene.sky = s;
+    }
+    for (i, l) in file.light.iter().enumerate() {
+        let (v, color, intensity) = match l {
+            LightEntry::Directional { direction, color, intensity, .. } => (*direction, *color, *intensity),
+            LightEntry::Point { position, color, intensity, .. } => (*position, *color, *intensity),
+        };
+        let ok = v.iter().all(|x| x.is_finite())
+            && color.is_none_or(|c| c.iter().all(|x| x.is_finite() && *x >= 0.0))
+            && intensity.is_none_or(|x| x.is_finite() && x >= 0.0)
+            && !matches!(l, LightEntry::Directional { direction, .. } if Vec3::from(*direction).length_squared() == 0.0);
+        if !ok {
+            return Err(Error::Other(format!(
+                "{}: light {} is invalid (finite numbers, a non-zero direction, colour and intensity not negative)",
+                path.display(),
+                i + 1
+            )));
+        }
     }
     if !file.light.is_empty() {
         scene.lights = file
@@ -263,6 +286,11 @@ fn build_mesh(ctx: &Ctx, dir: &Path, entry: &Spanned<MeshEntry>) -> Result<Mesh>
             super::load_obj(&file).map_err(|err| ctx.error_at(obj.span().start, err))?
         }
         (None, Some(name)) => {
+            let positive = |v: Option<f32>| v.is_none_or(|v| v.is_finite() && v > 0.0);
+            let size_ok = e.size.is_none_or(|s| s.iter().all(|v| v.is_finite() && *v >= 0.0));
+            if !(positive(e.radius) && positive(e.minor) && positive(e.height) && size_ok) {
+                return Err(ctx.error_at(at, "radius, minor and height must be positive and finite, size finite and not negative"));
+            }
             let r = e.radius.unwrap_or(1.0);
             let seg = e.segments.unwrap_or(48).clamp(3, 1024);
             let rings = e.rings.unwrap_or(32).clamp(2, 1024);
@@ -305,7 +333,13 @@ fn build_mesh(ctx: &Ctx, dir: &Path, entry: &Spanned<MeshEntry>) -> Result<Mesh>
     for n in &mut mesh.normals {
         *n = (normal_matrix * *n).normalize_or_zero();
     }
+    if mesh.positions.iter().any(|p| !p.is_finite()) {
+        return Err(ctx.error_at(at, "the mesh's parameters and transform put a vertex at a non-finite position"));
+    }
     if let Some(d) = e.diffuse {
+        if !d.iter().all(|c| c.is_finite() && *c >= 0.0) {
+            return Err(ctx.error_at(at, "diffuse must be three finite, non-negative numbers"));
+        }
         mesh = mesh.paint(Vec3::from(d));
     }
     Ok(mesh)
