@@ -20,8 +20,8 @@ void main() {
     if (!in_image(p)) return;
     Surface c = fetch_surface(p);
     if (is_background(c)) { imageStore(u_ao, p, vec4(1.0)); return; }
-    int r = pc.pattern / 2;
-    bool even = (pc.pattern % 2) == 0;
+    const int r = KERNEL_PATTERN / 2;
+    const bool even = (KERNEL_PATTERN % 2) == 0;
     float sum = 0.0;
     float weight = 0.0;
     for (int dy = -r; dy <= r; ++dy) {

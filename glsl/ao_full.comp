@@ -24,14 +24,14 @@ void main() {
     if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); return; }
 
     int s4 = tap_step(c.depth);
-    int h = pc.half_taps;
+    const int h = KERNEL_HALF_TAPS;
     float occ;
     if (EST_STAR_LAYOUT) {
         float sum = 0.0;
-        for (int j = 0; j < pc.dir_count; ++j) {
+        for (int j = 0; j < KERNEL_DIR_COUNT; ++j) {
             sum += est_occlusion(walk_line(p, c, frame_dir(p, j), s4, h));
         }
-        occ = sum / float(pc.dir_count);
+        occ = sum / float(KERNEL_DIR_COUNT);
     } else {
         ivec2 ex = s4 * frame_dir(p, 0);
         ivec2 ey = perp(ex);

@@ -20,13 +20,13 @@ void on_tap(ivec2 q, Surface tap, int t) {}
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (!in_image(p)) return;
-    bool write_ao = (pc.mode & 2) != 0;
+    bool write_ao = (KERNEL_MODE & 2) != 0;
     Surface c = fetch_surface(p);
     float occ = 0.0;
     if (!is_background(c)) {
         ivec2 e = frame_dir(p, 0);
-        if ((pc.mode & 1) != 0) e = perp(e);
-        occ = est_occlusion(walk_line(p, c, e, tap_step(c.depth), pc.half_taps));
+        if ((KERNEL_MODE & 1) != 0) e = perp(e);
+        occ = est_occlusion(walk_line(p, c, e, tap_step(c.depth), KERNEL_HALF_TAPS));
     }
     if (write_ao) imageStore(u_ao_raw, p, vec4(1.0 - occ));
     else imageStore(u_occ_line, p, vec4(occ));

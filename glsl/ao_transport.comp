@@ -12,6 +12,8 @@
 //   mode 0 (separable):
 //     AO(p) = 1 - [OCC_x(p) + OCC_y(p) + Σ_{t≠0} w_t OCC_x(q_t)] / [2 + Σ_{t≠0} w_t]
 //     w_t = geometric_weight(p, q_t) · (1 - β_t²),   β_t = t / (h + 1)
+// (every neighbour is accumulated, weight 0 or not: a branch per tap costs more than it saves
+// on SIMD hardware, lavapipe included)
 // The factor 1 - β² is row t's share of the sphere: a row at lateral offset β R crosses a
 // slice of the ball whose volume is ∝ 1 - β², so the outer rows of the window, which the full
 // form weights by their short chords, are not over-counted. (Measured: it brings the separable
@@ -27,16 +29,14 @@ layout(set = 0, binding = 3, r32f) uniform writeonly image2D u_ao_raw;
 Surface g_centre;
 float g_moved_occ = 0.0;     // Σ w_t OCC_x(q_t)
 float g_moved_weight = 0.0;  // Σ w_t
-bool g_transport = false;
+float g_inv_rows = 0.0;      // 1 / (h + 1)
 
 void on_tap(ivec2 q, Surface tap, int t) {
-    if (!g_transport || t == 0) return;
-    float beta = float(t) / float(pc.half_taps + 1);
+    if (KERNEL_MODE != 0 || t == 0) return;   // naive: no transport (compiled out)
+    float beta = float(t) * g_inv_rows;
     float w = geometric_weight(g_centre, tap) * (1.0 - beta * beta);   // row t's share
-    if (w > 0.0) {
-        g_moved_occ += w * imageLoad(u_occ_line, q).x;
-        g_moved_weight += w;
-    }
+    g_moved_occ += w * imageLoad(u_occ_line, q).x;
+    g_moved_weight += w;
 }
 #include "line_walk.glsl"
 
@@ -46,11 +46,11 @@ void main() {
     Surface c = fetch_surface(p);
     if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); return; }
     g_centre = c;
-    g_transport = pc.mode == 0;
+    g_inv_rows = 1.0 / float(KERNEL_HALF_TAPS + 1);
 
     float occ_x = imageLoad(u_occ_line, p).x;
     ivec2 ey = perp(frame_dir(p, 0));
-    float occ_y = est_occlusion(walk_line(p, c, ey, tap_step(c.depth), pc.half_taps));
+    float occ_y = est_occlusion(walk_line(p, c, ey, tap_step(c.depth), KERNEL_HALF_TAPS));
     float occ = (occ_x + occ_y + g_moved_occ) / (2.0 + g_moved_weight);
     imageStore(u_ao_raw, p, vec4(1.0 - occ));
 }

@@ -6,7 +6,9 @@
 // depth 0..1).
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
+#ifdef GBUFFER_ALBEDO
 layout(location = 2) in vec3 in_albedo;
+#endif
 
 layout(push_constant) uniform GbufferPush {
     mat4 view;

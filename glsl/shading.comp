@@ -66,7 +66,14 @@ float visibility(Light light, vec3 pos, vec3 n) {
     vec3 ndc = clip.xyz / clip.w;
     vec2 uv = ndc.xy * 0.5 + 0.5;
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
-    return texture(u_shadow[map], vec3(uv, ndc.z - pc.shadow_bias));
+    // Constant indices only: dynamic indexing of a sampler array needs a device feature.
+    vec3 coord = vec3(uv, ndc.z - pc.shadow_bias);
+    switch (map) {
+        case 0: return texture(u_shadow[0], coord);
+        case 1: return texture(u_shadow[1], coord);
+        case 2: return texture(u_shadow[2], coord);
+        default: return texture(u_shadow[3], coord);
+    }
 #else
     return 1.0;
 #endif

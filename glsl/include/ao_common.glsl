@@ -38,9 +38,17 @@ layout(push_constant) uniform AoPush {
     int   half_taps;     // h: steps per half-line
     int   pattern;       // m: the interleaved pattern is m × m pixels
     int   dir_count;     // directions per pattern cell in the frame table
-    int   mode;          // kernel-specific, see each kernel's header
+    int   mode;          // kernel-specific, see each kernel's header (kernels read KERNEL_MODE)
     float weight_sigma;  // geometric weight tolerance, as a fraction of R (transport and blur)
 } pc;
+
+// Specialisation constants: the host sets them to the same values as the push constants of
+// the same name, so the compiler drops the code paths of other modes and knows every loop's
+// trip count (one pipeline per configuration, built before anything is timed).
+layout(constant_id = 0) const int KERNEL_MODE = 0;       // = pc.mode
+layout(constant_id = 1) const int KERNEL_HALF_TAPS = 1;  // = pc.half_taps
+layout(constant_id = 2) const int KERNEL_DIR_COUNT = 1;  // = pc.dir_count
+layout(constant_id = 3) const int KERNEL_PATTERN = 4;    // = pc.pattern
 
 const float MAX_STEP_PX = 1024.0;
 const int   DIR_ONE_SHIFT = 12;   // frame directions are in units of 2^-12
@@ -77,11 +85,11 @@ bool is_background(Surface s) { return !(s.depth > 0.0); }
 // Pattern cell of pixel p in the m × m interleaved pattern [KH01]; m is a power of two, so
 // the modulo is a mask (an integer division per pixel is costly on SIMD CPUs like lavapipe).
 int pattern_cell(ivec2 p) {
-    ivec2 cell = p & (pc.pattern - 1);
-    return cell.x + pc.pattern * cell.y;
+    ivec2 cell = p & (KERNEL_PATTERN - 1);
+    return cell.x + KERNEL_PATTERN * cell.y;
 }
 
-ivec2 frame_dir(ivec2 p, int j) { return u_frames.dir[pattern_cell(p) * pc.dir_count + j]; }
+ivec2 frame_dir(ivec2 p, int j) { return u_frames.dir[pattern_cell(p) * KERNEL_DIR_COUNT + j]; }
 ivec2 perp(ivec2 e) { return ivec2(-e.y, e.x); }
 
 // Tap step s in 1/4 px for a centre at depth z: s = (R f / h) / z, capped.

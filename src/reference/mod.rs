@@ -185,16 +185,15 @@ fn transport_pixel<E: Estimator>(ctx: &KernelContext, occ_line: &[f32], p: IVec2
     let mut moved_weight = 0.0f32;
     let occ_x = occ_line[(p.y * width + p.x) as usize];
     let ey = perp(ctx.frame_dir(p, 0));
+    let inv_rows = 1.0 / (ctx.push.half_taps + 1) as f32;
     let acc = ctx.walk_line::<E>(p, &c, ey, ctx.tap_step(c.depth), ctx.push.half_taps, |q, tap, t| {
         if !transport || t == 0 {
             return;
         }
-        let beta = t as f32 / (ctx.push.half_taps + 1) as f32;
+        let beta = t as f32 * inv_rows;
         let w = ctx.geometric_weight(&c, tap) * (1.0 - beta * beta);
-        if w > 0.0 {
-            moved_occ += w * occ_line[(q.y * width + q.x) as usize];
-            moved_weight += w;
-        }
+        moved_occ += w * occ_line[(q.y * width + q.x) as usize];
+        moved_weight += w;
     });
     let occ_y = E::occlusion(&acc);
     let occ = (occ_x + occ_y + moved_occ) / (2.0 + moved_weight);

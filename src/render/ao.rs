@@ -1,7 +1,7 @@
 //! The AO passes on the GPU: the compute pipelines of the machinery, the images between passes,
 //! the frame table, and the recording of a [`Plan`].
 
-use super::plan::{Kernel, Plan};
+use super::plan::{Kernel, Pass, Plan};
 use super::StampWriter;
 use crate::error::Result;
 use crate::shaders;
@@ -17,7 +17,8 @@ const AO_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 const FRAME_TABLE_CAPACITY: u64 = 64 * 63 * 8;
 
 pub struct AoPasses {
-    kernels: HashMap<(Kernel, Option<Technique>), ComputePipeline>,
+    /// Pipelines by kernel, technique (none for the shared blur) and specialisation constants.
+    kernels: HashMap<(Kernel, Option<Technique>, [i32; 4]), ComputePipeline>,
     set: DescriptorSet,
     layout: PipelineLayout,
     _set_layout: DescriptorSetLayout,
@@ -69,13 +70,19 @@ impl AoPasses {
         Ok(AoPasses { kernels: HashMap::new(), set, layout, _set_layout: set_layout, frame_table, occ_line, ao_raw, ao, device: device.clone() })
     }
 
-    fn kernel(&mut self, kernel: Kernel, technique: Technique) -> Result<vk::Pipeline> {
-        let key = (kernel, (kernel != Kernel::Blur).then_some(technique));
+    /// The pipeline of a pass: its mode, half taps, directions per cell and pattern side are
+    /// specialisation constants 0–3 (`KERNEL_*` in ao_common.glsl), so each configuration
+    /// compiles only its own code path, with known loop trip counts.
+    fn kernel(&mut self, pass: &Pass, technique: Technique) -> Result<vk::Pipeline> {
+        let push = &pass.push;
+        let constants = [push.mode, push.half_taps, push.dir_count, push.pattern];
+        let key = (pass.kernel, (pass.kernel != Kernel::Blur).then_some(technique), constants);
         if let Some(p) = self.kernels.get(&key) {
             return Ok(p.raw);
         }
-        let (name, words) = shaders::kernel(kernel, technique);
-        let pipeline = ComputePipeline::new(&self.device, &name, &self.layout, words)?;
+        let (name, words) = shaders::kernel(pass.kernel, technique);
+        let label = format!("{name} mode {} h {} dirs {} m {}", constants[0], constants[1], constants[2], constants[3]);
+        let pipeline = ComputePipeline::specialised(&self.device, &label, &self.layout, words, &constants)?;
         let raw = pipeline.raw;
         self.kernels.insert(key, pipeline);
         Ok(raw)
@@ -84,7 +91,7 @@ impl AoPasses {
     /// Builds every pipeline of a plan ahead of time.
     pub fn prepare(&mut self, plan: &Plan, technique: Technique) -> Result<()> {
         for pass in &plan.passes {
-            self.kernel(pass.kernel, technique)?;
+            self.kernel(pass, technique)?;
         }
         Ok(())
     }
@@ -92,7 +99,7 @@ impl AoPasses {
     /// Records the plan's passes after the G-buffer pass, a timestamp after each. Writes the
     /// plan's frame table now: call only while no submission of an earlier recording is pending.
     pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<Vec<&'static str>> {
-        let pipelines: Vec<vk::Pipeline> = plan.passes.iter().map(|p| self.kernel(p.kernel, technique)).collect::<Result<_>>()?;
+        let pipelines: Vec<vk::Pipeline> = plan.passes.iter().map(|p| self.kernel(p, technique)).collect::<Result<_>>()?;
         self.frame_table.write(&plan.frames.dirs)?;
         let d = self.device.raw();
         for img in [&self.occ_line, &self.ao_raw, &self.ao] {

@@ -128,7 +128,11 @@ impl Camera {
     pub fn view(&self) -> Mat4 {
         let eye = Vec3::from(self.eye);
         let forward = (Vec3::from(self.target) - eye).normalize();
-        let side = forward.cross(Vec3::from(self.up)).normalize();
+        // An `up` parallel to the view direction leaves the roll undefined: fall back to another.
+        let side = forward.cross(Vec3::from(self.up)).try_normalize().unwrap_or_else(|| {
+            let up = if forward.y.abs() < 0.99 { Vec3::Y } else { Vec3::Z };
+            forward.cross(up).normalize()
+        });
         let up = side.cross(forward);
         Mat4::from_cols(
             Vec4::new(side.x, up.x, -forward.x, 0.0),

@@ -73,6 +73,8 @@ struct Candidate {
     info: DeviceInfo,
     queue_family: Option<u32>,
     rank: u32,
+    /// Vulkan 1.3 with dynamic rendering, which the G-buffer and shadow passes use.
+    supported: bool,
 }
 
 fn candidates(instance: &Instance) -> Result<Vec<Candidate>> {
@@ -100,7 +102,14 @@ fn candidates(instance: &Instance) -> Result<Vec<Candidate>> {
             timestamp_valid_bits: family.map(|f| families[f].timestamp_valid_bits).unwrap_or(0),
             max_image_dimension_2d: props.limits.max_image_dimension2_d,
         };
-        out.push(Candidate { physical, info, queue_family: family.map(|f| f as u32), rank: kind_rank(props.device_type) });
+        let mut features13 = vk::PhysicalDeviceVulkan13Features::default();
+        let mut features = vk::PhysicalDeviceFeatures2::default().push_next(&mut features13);
+        if props.api_version >= vk::API_VERSION_1_3 {
+            // SAFETY: `physical` came from this instance, which asked for Vulkan 1.3.
+            unsafe { instance.raw.get_physical_device_features2(physical, &mut features) };
+        }
+        let supported = props.api_version >= vk::API_VERSION_1_3 && features13.dynamic_rendering == vk::TRUE;
+        out.push(Candidate { physical, info, queue_family: family.map(|f| f as u32), rank: kind_rank(props.device_type), supported });
     }
     Ok(out)
 }
@@ -130,10 +139,17 @@ impl Device {
             }
             None => all
                 .iter()
-                .filter(|c| c.queue_family.is_some())
+                .filter(|c| c.queue_family.is_some() && c.supported)
                 .min_by_key(|c| (c.rank, c.info.index))
                 .unwrap_or(&all[0]),
         };
+        if !chosen.supported {
+            return Err(Error::Other(format!(
+                "device {:?} (Vulkan {}) lacks Vulkan 1.3 with dynamic rendering, which sepao needs; \
+                 update its driver, or pick another with --device (see `sepao info`)",
+                chosen.info.name, chosen.info.api_version
+            )));
+        }
         let queue_family = chosen.queue_family.ok_or_else(|| Error::NoSuitableQueue(chosen.info.name.clone()))?;
         let physical = chosen.physical;
 

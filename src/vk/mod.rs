@@ -8,8 +8,10 @@
 //! was made from: the instance outlives the device, the device outlives every buffer, image and
 //! pipeline, and a value half-built when an error returns is cleaned up by the drops of the
 //! parts it already holds. `Device::drop` waits for the device to go idle, drops the allocator,
-//! then destroys the device; `Instance::drop` destroys the debug messenger last, so the
-//! validation layer still reports objects that were leaked.
+//! then destroys the device; `Instance::drop` destroys the debug messenger and then the
+//! instance, and the messenger chained at instance creation still reports what is leaked then.
+//! Vulkan handles that need external synchronisation (the queue, the command pool) are used
+//! from one thread at a time: `Device` is shared by reference, not across threads.
 //!
 //! `unsafe` blocks are small and each carries a `SAFETY:` line; the invariant they lean on is
 //! nearly always this rule.

@@ -95,8 +95,20 @@ pub struct ComputePipeline {
 
 impl ComputePipeline {
     pub fn new(device: &Arc<Device>, name: &str, layout: &PipelineLayout, words: &[u32]) -> Result<Self> {
+        Self::specialised(device, name, layout, words, &[])
+    }
+
+    /// A compute pipeline with `int` specialisation constants: constant_id i = `constants[i]`.
+    pub fn specialised(device: &Arc<Device>, name: &str, layout: &PipelineLayout, words: &[u32], constants: &[i32]) -> Result<Self> {
         let module = ShaderModule::new(device, name, words)?;
-        let stage = vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module.raw).name(c"main");
+        let entries: Vec<vk::SpecializationMapEntry> =
+            (0..constants.len()).map(|i| vk::SpecializationMapEntry { constant_id: i as u32, offset: 4 * i as u32, size: 4 }).collect();
+        let data: Vec<u8> = constants.iter().flat_map(|c| c.to_ne_bytes()).collect();
+        let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
+        let mut stage = vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module.raw).name(c"main");
+        if !constants.is_empty() {
+            stage = stage.specialization_info(&specialization);
+        }
         let info = [vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw)];
         // SAFETY: valid module and layout.
         let raw = unsafe { device.raw.create_compute_pipelines(vk::PipelineCache::null(), &info, None) }
