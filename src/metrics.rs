@@ -276,6 +276,12 @@ fn xyz_to_lab(xyz: [f64; 3], white: [f64; 3]) -> [f64; 3] {
 /// threshold-versus-intensity function sets at the local adaptation luminance and that
 /// contrast masking raises (summed over a Gaussian pyramid with the contrast sensitivity
 /// function), then a colour test in L*a*b*, weakened at low adaptation luminance.
+///
+/// Choices of this implementation: the pyramid keeps full resolution with dilated kernels
+/// (octave bands without resampling); the colour test fails a pixel when the chroma distance
+/// sqrt(Δa² + Δb²), scaled by min(1, L_adapt / 10) × colour factor, exceeds the masking factor
+/// F (the perceptualdiff tool compares the squared distance instead, a stricter test for
+/// colour images; AO images are grey and unaffected).
 pub fn yee(a: &RgbImage, b: &RgbImage, options: &YeeOptions) -> YeeResult {
     let (w, h) = (a.width as usize, a.height as usize);
     let n = w * h;
