@@ -122,6 +122,15 @@ pub fn read_image<T: Copy + Default>(device: &Arc<Device>, image: &Image, readba
     readback.read::<T>(count)
 }
 
+/// The AO passes, created (and their images allocated) the first time a plan needs them.
+fn ensure_ao<'a>(slot: &'a mut Option<AoPasses>, device: &Arc<Device>, gbuffer: &GbufferPass) -> Result<&'a mut AoPasses> {
+    let passes = match slot.take() {
+        Some(passes) => passes,
+        None => AoPasses::new(device, &gbuffer.gbuffer)?,
+    };
+    Ok(slot.insert(passes))
+}
+
 impl Renderer {
     pub fn new(device: &Arc<Device>, scene: &Scene, width: u32, height: u32) -> Result<Renderer> {
         check_resolution(device, width, height)?;
@@ -152,10 +161,7 @@ impl Renderer {
     }
 
     fn ao_passes(&mut self) -> Result<&mut AoPasses> {
-        if self.ao.is_none() {
-            self.ao = Some(AoPasses::new(&self.device, &self.gbuffer.gbuffer)?);
-        }
-        Ok(self.ao.as_mut().expect("just created"))
+        ensure_ao(&mut self.ao, &self.device, &self.gbuffer)
     }
 
     /// Builds every pipeline of a variant ahead of time (so the first timed frame does not).
@@ -169,9 +175,8 @@ impl Renderer {
     pub fn record(&mut self, params: &AoParams) -> Result<Vec<&'static str>> {
         params.validate()?;
         let plan = Plan::new(params, self.intrinsics, self.width, self.height);
-        self.ao_passes()?;
         let Renderer { cmd, timestamps, ao, gbuffer, mesh, device, camera, .. } = self;
-        let ao = ao.as_mut().expect("created above");
+        let ao = ensure_ao(ao, device, gbuffer)?;
         cmd.begin()?;
         let mut stamps = StampWriter::begin(timestamps.as_ref(), cmd);
         gbuffer.record(device, cmd, mesh, camera);
