@@ -9,7 +9,7 @@
 
 use crate::error::{Error, Result};
 use crate::metrics::{yee, RgbImage, YeeOptions};
-use crate::plot::ensure_font;
+use crate::plot::{ensure_font, save_rgb};
 use crate::render::{Effect, EffectsFrame};
 use crate::scene::Scene;
 use crate::technique::{AoParams, Technique, Variant};
@@ -67,8 +67,7 @@ fn compose(path: &Path, title: &str, rows: &[Vec<Panel>], w: u32, h: u32) -> Res
         }
         root.present().map_err(err)?;
     }
-    let img = image::RgbImage::from_raw(cw, ch, canvas).ok_or_else(|| Error::Other("figure size".into()))?;
-    img.save(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })
+    save_rgb(path, cw, ch, canvas)
 }
 
 /// Renders the three figures into `out`; returns their paths.

@@ -18,6 +18,12 @@ pub(crate) fn ensure_font() {
     });
 }
 
+/// Saves an RGB8 buffer of `w × h` pixels as a PNG.
+pub(crate) fn save_rgb(path: &Path, w: u32, h: u32, buffer: Vec<u8>) -> Result<()> {
+    let img = image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| Error::Other(format!("{}: buffer size", path.display())))?;
+    img.save(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })
+}
+
 fn plot_err<E: std::fmt::Display>(e: E) -> Error {
     Error::Other(format!("plot: {e}"))
 }
@@ -79,8 +85,7 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
         }
         root.present().map_err(plot_err)?;
     }
-    let img = image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| Error::Other("plot buffer".into()))?;
-    img.save(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })
+    save_rgb(path, w, h, buffer)
 }
 
 /// `tradeoff.png`: RMSE against the ray-traced truth over GPU time, one marker per
@@ -164,6 +169,5 @@ pub fn tradeoff(report: &crate::tradeoff::TradeoffReport, path: &Path) -> Result
             .map_err(plot_err)?;
         root.present().map_err(plot_err)?;
     }
-    let img = image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| Error::Other("plot buffer".into()))?;
-    img.save(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })
+    save_rgb(path, w, h, buffer)
 }
