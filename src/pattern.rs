@@ -73,14 +73,6 @@ impl FrameTable {
         }
         FrameTable { pattern: m, dir_count, dirs }
     }
-
-    pub fn cell(&self, x: u32, y: u32) -> usize {
-        ((x % self.pattern) + self.pattern * (y % self.pattern)) as usize
-    }
-
-    pub fn dir(&self, x: u32, y: u32, j: u32) -> [i32; 2] {
-        self.dirs[self.cell(x, y) * self.dir_count as usize + j as usize]
-    }
 }
 
 #[cfg(test)]

@@ -153,12 +153,10 @@ impl EffectsFrame {
         };
         let shadows = if has(Effect::Shadows) && scene.lights.iter().any(|l| l.shadows) { Some(ShadowMaps::new(device, scene)?) } else { None };
         let shading = if has(Effect::Shading) {
-            let mut lit = scene.clone();
-            if !has(Effect::Direct) {
-                lit.lights.clear();
-            }
+            // Without `direct`, the shading has no lights: ambient (× AO) alone.
+            let lights: &[crate::scene::Light] = if has(Effect::Direct) { &scene.lights } else { &[] };
             let ao_image = ao.as_ref().map(|(passes, plan, _)| passes.output(plan));
-            Some(ShadingPass::new(device, &lit, &gbuffer, ao_image, shadows.as_ref())?)
+            Some(ShadingPass::new(device, scene, lights, &gbuffer, ao_image, shadows.as_ref())?)
         } else {
             None
         };
@@ -215,13 +213,7 @@ impl EffectsFrame {
     /// Reads back what the last run frame produced.
     pub fn outputs(&self) -> Result<FrameOutputs> {
         let pixels = self.width as usize * self.height as usize;
-        let raw: Vec<f32> = read_image(&self.device, &self.gbuffer.gbuffer, &self.readback, pixels * 4)?;
-        let gbuffer = GBuffer {
-            width: self.width,
-            height: self.height,
-            intrinsics: self.scene_camera.intrinsics(self.width, self.height),
-            texels: raw.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect(),
-        };
+        let gbuffer = self.gbuffer.read(&self.device, &self.readback, self.scene_camera.intrinsics(self.width, self.height))?;
         let ao = match &self.ao {
             Some((passes, plan, _)) => Some(read_image::<f32>(&self.device, passes.output(plan), &self.readback, pixels)?),
             None => None,

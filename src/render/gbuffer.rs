@@ -2,7 +2,9 @@
 //! final shading asks for it, the diffuse albedo.
 
 use crate::error::{Error, Result};
-use crate::scene::{Camera, Scene};
+use super::renderer::read_image;
+use crate::reference::GBuffer;
+use crate::scene::{Camera, Intrinsics, Scene};
 use crate::shaders;
 use crate::vk::{Buffer, CommandBuffer, Device, GraphicsPipeline, Image, PipelineLayout};
 use ash::vk;
@@ -140,6 +142,14 @@ impl GbufferPass {
                 vk::AccessFlags::SHADER_READ | vk::AccessFlags::TRANSFER_READ,
             );
         }
+    }
+
+    /// Reads the G-buffer of the last run frame back through `readback` (at least 16 bytes a
+    /// pixel), as the CPU reference takes it.
+    pub fn read(&self, device: &Arc<Device>, readback: &Buffer, intrinsics: Intrinsics) -> Result<GBuffer> {
+        let (width, height) = (self.gbuffer.width, self.gbuffer.height);
+        let raw: Vec<f32> = read_image(device, &self.gbuffer, readback, width as usize * height as usize * 4)?;
+        Ok(GBuffer { width, height, intrinsics, texels: raw.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect() })
     }
 
     /// Device memory of the images this pass owns.

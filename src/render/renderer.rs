@@ -53,7 +53,6 @@ impl FrameTimings {
 
 struct Recorded {
     pass_names: Vec<&'static str>,
-    params: AoParams,
     plan: Plan,
 }
 
@@ -156,10 +155,6 @@ impl Renderer {
         })
     }
 
-    pub fn device(&self) -> &Arc<Device> {
-        &self.device
-    }
-
     fn ao_passes(&mut self) -> Result<&mut AoPasses> {
         ensure_ao(&mut self.ao, &self.device, &self.gbuffer)
     }
@@ -184,7 +179,7 @@ impl Renderer {
         ao.record(cmd, &plan, params.technique, &mut stamps)?;
         cmd.end()?;
         let names = stamps.names;
-        self.recorded = Some(Recorded { pass_names: names.clone(), params: *params, plan });
+        self.recorded = Some(Recorded { pass_names: names.clone(), plan });
         Ok(names)
     }
 
@@ -194,24 +189,13 @@ impl Renderer {
         FrameTimings::run(&self.device, &self.cmd, self.timestamps.as_ref(), &recorded.pass_names)
     }
 
-    /// The parameters of the recorded frame.
-    pub fn recorded_params(&self) -> Option<AoParams> {
-        self.recorded.as_ref().map(|r| r.params)
-    }
-
     fn pixels(&self) -> usize {
         self.width as usize * self.height as usize
     }
 
     /// The G-buffer of the last run frame.
     pub fn read_gbuffer(&self) -> Result<GBuffer> {
-        let raw: Vec<f32> = read_image(&self.device, &self.gbuffer.gbuffer, &self.readback, self.pixels() * 4)?;
-        Ok(GBuffer {
-            width: self.width,
-            height: self.height,
-            intrinsics: self.intrinsics,
-            texels: raw.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect(),
-        })
+        self.gbuffer.read(&self.device, &self.readback, self.intrinsics)
     }
 
     fn recorded_ao(&self) -> Result<(&AoPasses, &Plan)> {

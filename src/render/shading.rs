@@ -182,11 +182,19 @@ pub struct ShadingPass {
 }
 
 impl ShadingPass {
-    pub fn new(device: &Arc<Device>, scene: &Scene, gbuffer: &GbufferPass, ao: Option<&Image>, shadows: Option<&ShadowMaps>) -> Result<ShadingPass> {
+    /// The shading of `scene`'s view with `lights` (the scene's, or none for ambient only).
+    pub fn new(
+        device: &Arc<Device>,
+        scene: &Scene,
+        lights: &[Light],
+        gbuffer: &GbufferPass,
+        ao: Option<&Image>,
+        shadows: Option<&ShadowMaps>,
+    ) -> Result<ShadingPass> {
         let (width, height) = (gbuffer.gbuffer.width, gbuffer.gbuffer.height);
         let albedo = gbuffer.albedo.as_ref().ok_or_else(|| Error::Other("the shading needs the G-buffer's albedo".into()))?;
-        if scene.lights.len() > MAX_LIGHTS {
-            return Err(Error::InvalidParameter(format!("{} lights: at most {MAX_LIGHTS} are supported", scene.lights.len())));
+        if lights.len() > MAX_LIGHTS {
+            return Err(Error::InvalidParameter(format!("{} lights: at most {MAX_LIGHTS} are supported", lights.len())));
         }
         let output = Image::new(device, "final shading", width, height, FINAL_FORMAT, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC)?;
 
@@ -197,10 +205,10 @@ impl ShadingPass {
             ambient: [scene.ambient[0], scene.ambient[1], scene.ambient[2], 0.0],
             sky: [scene.sky[0], scene.sky[1], scene.sky[2], 0.0],
             specular: [0.04, 0.04, 0.04, 32.0],
-            counts: [scene.lights.len() as i32, 0, 0, 0],
+            counts: [lights.len() as i32, 0, 0, 0],
             lights: [LightEntry::default(); MAX_LIGHTS],
         };
-        for (i, light) in scene.lights.iter().enumerate() {
+        for (i, light) in lights.iter().enumerate() {
             let radiance = Vec3::from(light.color) * light.intensity;
             let map = shadows.and_then(|s| s.maps.iter().position(|(li, _, _)| *li == i));
             let position_or_direction = match light.kind {

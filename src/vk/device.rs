@@ -32,6 +32,9 @@ pub struct Device {
     pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) debug_utils: Option<ash::ext::debug_utils::Device>,
     command_pool: Mutex<vk::CommandPool>,
+    /// The fence every submission waits on, created once and reset per submission; the lock
+    /// also serialises submissions to the queue.
+    fence: Mutex<vk::Fence>,
     pub info: DeviceInfo,
 }
 
@@ -191,11 +194,15 @@ impl Device {
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             debug_utils,
             command_pool: Mutex::new(vk::CommandPool::null()),
+            fence: Mutex::new(vk::Fence::null()),
             info: chosen.info.clone(),
         };
         // From here on, Device::drop cleans up if anything fails.
         let pool = pool.call("vkCreateCommandPool")?;
         *device.command_pool.lock().map_err(|_| Error::Other("poisoned lock".into()))? = pool;
+        // SAFETY: a valid device.
+        let fence = unsafe { device.raw.create_fence(&vk::FenceCreateInfo::default(), None) }.call("vkCreateFence")?;
+        *device.fence.lock().map_err(|_| Error::Other("poisoned lock".into()))? = fence;
         let device = Arc::new(device);
         device.set_name(device.queue, "sepao queue");
         device.set_name(pool, "sepao command pool");
@@ -230,22 +237,16 @@ impl Device {
 
     /// Submits recorded work and waits for it with a fence.
     pub fn submit_and_wait(&self, cmd: &CommandBuffer) -> Result<()> {
-        let fence_info = vk::FenceCreateInfo::default();
-        // SAFETY: a valid device.
-        let fence = unsafe { self.raw.create_fence(&fence_info, None) }.call("vkCreateFence")?;
+        let fence = self.fence.lock().map_err(|_| Error::Other("poisoned lock".into()))?;
         let buffers = [cmd.raw];
         let submit = [vk::SubmitInfo::default().command_buffers(&buffers)];
-        // SAFETY: the command buffer is recorded and not in use (we always wait below); the
-        // fence is destroyed after the wait, on every path.
-        let result = unsafe {
-            self.raw
-                .queue_submit(self.queue, &submit, fence)
-                .call("vkQueueSubmit")
-                .and_then(|_| self.raw.wait_for_fences(&[fence], true, u64::MAX).call("vkWaitForFences"))
-        };
-        // SAFETY: the fence is signalled or the submit failed; either way it is idle.
-        unsafe { self.raw.destroy_fence(fence, None) };
-        result
+        // SAFETY: the fence is unsignalled and unused between submissions (each one is waited
+        // for under the lock held here); the command buffer is recorded and not pending.
+        unsafe {
+            self.raw.reset_fences(&[*fence]).call("vkResetFences")?;
+            self.raw.queue_submit(self.queue, &submit, *fence).call("vkQueueSubmit")?;
+            self.raw.wait_for_fences(&[*fence], true, u64::MAX).call("vkWaitForFences")
+        }
     }
 }
 
@@ -255,6 +256,11 @@ impl Drop for Device {
         // the allocator's memory must be released before the device itself.
         unsafe {
             let _ = self.raw.device_wait_idle();
+            if let Ok(fence) = self.fence.lock() {
+                if *fence != vk::Fence::null() {
+                    self.raw.destroy_fence(*fence, None);
+                }
+            }
             let pool = self.command_pool();
             if pool != vk::CommandPool::null() {
                 self.raw.destroy_command_pool(pool, None);
