@@ -16,6 +16,7 @@ layout(set = 0, binding = 4, r32f) uniform writeonly image2D u_ao;
 float box_weight(int o, int r, bool even) { return (even && abs(o) == r && r > 0) ? 0.5 : 1.0; }
 
 void main() {
+    load_params();
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (!in_image(p)) return;
     Surface c = fetch_surface(p);

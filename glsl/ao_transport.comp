@@ -41,6 +41,7 @@ void on_tap(ivec2 q, Surface tap, int t) {
 #include "line_walk.glsl"
 
 void main() {
+    load_params();
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (!in_image(p)) return;
     Surface c = fetch_surface(p);

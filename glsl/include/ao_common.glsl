@@ -22,14 +22,21 @@
 #ifndef AO_COMMON_GLSL
 #define AO_COMMON_GLSL
 
+// Workgroup size: specialisation constants 4 and 5, chosen per device by the host
+// (src/render/ao.rs, workgroup_size); 16 × 16 unless set.
 layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
+layout(local_size_x_id = 4, local_size_y_id = 5) in;
 
 layout(set = 0, binding = 0, rgba32f) uniform readonly image2D u_gbuffer;
 // Frame table: for pattern cell c and direction j, dir[c * dir_count + j] is a unit screen
 // direction in 1/4096 units. The local x axis is ex = dir[c * dir_count]; ey = perp(ex).
 layout(set = 0, binding = 1, std430) readonly buffer FrameTable { ivec2 dir[]; } u_frames;
 
-layout(push_constant) uniform AoPush {
+// The per-dispatch parameters (src/render/plan.rs, AoPush). Kernels read them through `pc`, a
+// private copy that main() fills first (load_params): on lavapipe a push-constant read is a
+// bounds-checked per-lane load that the JIT does not hoist out of loops, so reading the block
+// inside the tap loops cost a gather and a division per tap.
+struct AoParams {
     ivec2 size;          // image size in pixels
     vec2  principal;     // (cx, cy) in pixels
     float inv_focal;     // 1 / f
@@ -40,7 +47,10 @@ layout(push_constant) uniform AoPush {
     int   dir_count;     // directions per pattern cell in the frame table
     int   mode;          // kernel-specific, see each kernel's header (kernels read KERNEL_MODE)
     float weight_sigma;  // geometric weight tolerance, as a fraction of R (transport and blur)
-} pc;
+};
+layout(push_constant) uniform AoPush { AoParams params; } u_push;
+AoParams pc;
+void load_params() { pc = u_push.params; }
 
 // Specialisation constants: the host sets them to the same values as the push constants of
 // the same name, so the compiler drops the code paths of other modes and knows every loop's

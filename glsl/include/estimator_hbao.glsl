@@ -17,19 +17,20 @@ struct Acc { vec2 sin_horizon; vec2 ao; };
 
 Acc est_begin() { return Acc(vec2(HBAO_SIN_BIAS), vec2(0.0)); }
 
+// A tap raises the horizon when it is geometry (not background), not P itself (a sub-pixel
+// radius puts taps on P), within R, and higher than the horizon so far. Written as selects,
+// not early returns: on lavapipe each divergent branch is a test of all lanes and a jump, and
+// the branch-free form made every HBAO kernel about 25 % faster (full form at k = 21,
+// 1024 × 768: 822 → 616 ms), with the same results.
 void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
-    if (is_background(tap)) return;
     vec3 v = tap.pos - c.pos;
     float r2 = dot(v, v);
-    if (!(r2 > 0.0)) return;                 // the tap fell on P itself (sub-pixel radius)
     float r2_rel = r2 * (1.0 / (pc.radius * pc.radius));
-    if (r2_rel >= 1.0) return;
-    float sin_h = dot(v, c.normal) * inversesqrt(r2);
+    float sin_h = dot(v, c.normal) * inversesqrt(max(r2, 1e-30));   // finite where r2 = 0
     float rise = sin_h - acc.sin_horizon[side];
-    if (rise > 0.0) {
-        acc.ao[side] += (1.0 - r2_rel) * rise;
-        acc.sin_horizon[side] = sin_h;
-    }
+    bool raises = !is_background(tap) && r2 > 0.0 && r2_rel < 1.0 && rise > 0.0;
+    acc.ao[side] += raises ? (1.0 - r2_rel) * rise : 0.0;
+    acc.sin_horizon[side] = raises ? sin_h : acc.sin_horizon[side];
 }
 
 float est_occlusion(Acc acc) { return 0.5 * (acc.ao.x + acc.ao.y) / (1.0 - HBAO_SIN_BIAS); }

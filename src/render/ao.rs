@@ -6,19 +6,35 @@ use super::StampWriter;
 use crate::error::Result;
 use crate::shaders;
 use crate::technique::Technique;
-use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, Image, PipelineLayout};
+use crate::vk::{Binding, DeviceInfo, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, Image, PipelineLayout};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::collections::HashMap;
 use std::sync::Arc;
 
 const AO_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
+
+/// The AO kernels' workgroup (specialisation constants 4 and 5). On a CPU device (lavapipe),
+/// 32 × 32 invocations: every kernel is a loop over SIMD vectors per workgroup, and fewer,
+/// larger workgroups cut the per-dispatch overhead (measured: the separable HBAO pair at k = 21,
+/// 1024 × 768, 76.9 → 72.6 ms, the full form unchanged; 64 × 16 the same, 128 × 8 slower).
+/// Elsewhere 16 × 16, the usual shape for a GPU, within the limits Vulkan guarantees (128
+/// invocations at least: 8 × 8 where a device offers fewer than 256).
+pub fn workgroup_size(info: &DeviceInfo) -> [u32; 2] {
+    let fits = |w: u32, h: u32| {
+        w * h <= info.max_compute_workgroup_invocations && w <= info.max_compute_workgroup_size[0] && h <= info.max_compute_workgroup_size[1]
+    };
+    let preferred = if info.is_cpu { [32, 32] } else { [16, 16] };
+    [preferred, [16, 16], [8, 8]].into_iter().find(|&[w, h]| fits(w, h)).unwrap_or([8, 8])
+}
 /// Frame table capacity: 8 × 8 cells × 63 directions.
 const FRAME_TABLE_CAPACITY: u64 = 64 * 63 * 8;
 
 pub struct AoPasses {
     /// Pipelines by kernel, technique (none for the shared blur) and specialisation constants.
     kernels: HashMap<(Kernel, Option<Technique>, [i32; 4]), ComputePipeline>,
+    /// The workgroup every kernel is built with, from [`workgroup_size`].
+    workgroup: [u32; 2],
     set: DescriptorSet,
     layout: PipelineLayout,
     _set_layout: DescriptorSetLayout,
@@ -67,12 +83,12 @@ impl AoPasses {
             (3, Binding::StorageImage(&ao_raw)),
             (4, Binding::StorageImage(&ao)),
         ]);
-        Ok(AoPasses { kernels: HashMap::new(), set, layout, _set_layout: set_layout, frame_table, occ_line, ao_raw, ao, device: device.clone() })
+        Ok(AoPasses { kernels: HashMap::new(), workgroup: workgroup_size(&device.info), set, layout, _set_layout: set_layout, frame_table, occ_line, ao_raw, ao, device: device.clone() })
     }
 
     /// The pipeline of a pass: its mode, half taps, directions per cell and pattern side are
     /// specialisation constants 0–3 (`KERNEL_*` in ao_common.glsl), so each configuration
-    /// compiles only its own code path, with known loop trip counts.
+    /// compiles only its own code path, with known loop trip counts; 4 and 5 are the workgroup.
     fn kernel(&mut self, pass: &Pass, technique: Technique) -> Result<vk::Pipeline> {
         let push = &pass.push;
         let constants = [push.mode, push.half_taps, push.dir_count, push.pattern];
@@ -82,7 +98,9 @@ impl AoPasses {
         }
         let (name, words) = shaders::kernel(pass.kernel, technique);
         let label = format!("{name} mode {} h {} dirs {} m {}", constants[0], constants[1], constants[2], constants[3]);
-        let pipeline = ComputePipeline::specialised(&self.device, &label, &self.layout, words, &constants)?;
+        let [wx, wy] = self.workgroup.map(|n| n as i32);
+        let all = [constants[0], constants[1], constants[2], constants[3], wx, wy];
+        let pipeline = ComputePipeline::specialised(&self.device, &label, &self.layout, words, &all)?;
         let raw = pipeline.raw;
         self.kernels.insert(key, pipeline);
         Ok(raw)
@@ -114,7 +132,7 @@ impl AoPasses {
             );
         }
         let (width, height) = (self.ao.width, self.ao.height);
-        let groups = [width.div_ceil(16), height.div_ceil(16)];
+        let groups = [width.div_ceil(self.workgroup[0]), height.div_ceil(self.workgroup[1])];
         let mut names = Vec::new();
         for (i, (pass, pipeline)) in plan.passes.iter().zip(&pipelines).enumerate() {
             if i > 0 {

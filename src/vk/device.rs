@@ -23,6 +23,10 @@ pub struct DeviceInfo {
     /// Valid bits of a timestamp on the chosen queue (0: no timestamps).
     pub timestamp_valid_bits: u32,
     pub max_image_dimension_2d: u32,
+    /// A CPU implementation (lavapipe): shapes the compute workgroups (see `AoPasses`).
+    pub is_cpu: bool,
+    pub max_compute_workgroup_invocations: u32,
+    pub max_compute_workgroup_size: [u32; 3],
 }
 
 pub struct Device {
@@ -104,6 +108,9 @@ fn candidates(instance: &Instance) -> Result<Vec<Candidate>> {
             timestamp_period_ns: props.limits.timestamp_period,
             timestamp_valid_bits: family.map(|f| families[f].timestamp_valid_bits).unwrap_or(0),
             max_image_dimension_2d: props.limits.max_image_dimension2_d,
+            is_cpu: props.device_type == vk::PhysicalDeviceType::CPU,
+            max_compute_workgroup_invocations: props.limits.max_compute_work_group_invocations,
+            max_compute_workgroup_size: props.limits.max_compute_work_group_size,
         };
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default();
         let mut features = vk::PhysicalDeviceFeatures2::default().push_next(&mut features13);
