@@ -20,12 +20,13 @@ Acc est_begin() { return Acc(0.0, 0.0); }
 void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
     vec2 chord = hemisphere_chord(c, view_ray(q));
     float len = chord.y - chord.x;
-    if (!(len > 0.0)) return;
-    acc.den += len;
-    if (is_background(tap)) return;          // nothing in this column
+    bool in_hemisphere = len > 0.0;
     float sample_depth = 0.5 * (chord.x + chord.y);
     float in_front = clamp((sample_depth - tap.depth) * (1.0 / (CRYTEK_EPSILON * pc.radius)), 0.0, 1.0);
-    acc.num += len * in_front * range_weight(distance(tap.pos, c.pos));
+    float occluded = len * in_front * range_weight(distance(tap.pos, c.pos));
+    // selects, not early returns (see estimator_hbao.glsl); a background column is empty
+    acc.den += in_hemisphere ? len : 0.0;
+    acc.num += (in_hemisphere && !is_background(tap)) ? occluded : 0.0;
 }
 
 float est_occlusion(Acc acc) { return acc.den > 0.0 ? acc.num / acc.den : 0.0; }

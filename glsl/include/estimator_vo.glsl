@@ -19,11 +19,11 @@ Acc est_begin() { return Acc(0.0, 0.0); }
 void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
     vec2 chord = hemisphere_chord(c, view_ray(q));
     float len = chord.y - chord.x;
-    if (!(len > 0.0)) return;
-    acc.den += len;
-    if (is_background(tap)) return;
-    float occupied = max(0.0, chord.y - max(chord.x, tap.depth));
-    acc.num += occupied * range_weight(distance(tap.pos, c.pos));
+    bool in_hemisphere = len > 0.0;
+    float occupied = max(0.0, chord.y - max(chord.x, tap.depth)) * range_weight(distance(tap.pos, c.pos));
+    // selects, not early returns (see estimator_hbao.glsl); a background column is empty
+    acc.den += in_hemisphere ? len : 0.0;
+    acc.num += (in_hemisphere && !is_background(tap)) ? occupied : 0.0;
 }
 
 float est_occlusion(Acc acc) { return acc.den > 0.0 ? acc.num / acc.den : 0.0; }

@@ -18,16 +18,17 @@ vec2 hemisphere_chord(Surface c, vec3 ray) {
     float a = dot(ray, ray);
     float b = dot(ray, c.pos);
     float disc = b * b - a * (dot(c.pos, c.pos) - pc.radius * pc.radius);
-    if (disc <= 0.0) return vec2(0.0);
-    float root = sqrt(disc);
+    float root = sqrt(max(disc, 0.0));
     float l0 = (b - root) / a;
     float l1 = (b + root) / a;
     float h0 = dot(l0 * ray - c.pos, c.normal);
     float h1 = dot(l1 * ray - c.pos, c.normal);
-    if (h0 <= 0.0 && h1 <= 0.0) return vec2(0.0);
-    if (h0 >= 0.0 && h1 >= 0.0) return vec2(l0, l1);
+    // Every case is computed and one is selected (no branches: see estimator_hbao.glsl); the
+    // cut is only chosen where h0 and h1 differ in sign, so h0 - h1 ≠ 0 there.
     float cut = l0 + (l1 - l0) * (h0 / (h0 - h1));
-    return h0 > 0.0 ? vec2(l0, cut) : vec2(cut, l1);
+    vec2 chord = h0 > 0.0 ? vec2(l0, cut) : vec2(cut, l1);                // crosses the plane
+    chord = (h0 >= 0.0 && h1 >= 0.0) ? vec2(l0, l1) : chord;               // wholly above it
+    return (disc <= 0.0 || (h0 <= 0.0 && h1 <= 0.0)) ? vec2(0.0) : chord;  // misses
 }
 
 // Range weight of an occluder at distance d from P: 1 up to 0.8 R, falling linearly to 0 at R
