@@ -38,7 +38,7 @@ void main() {
         ivec2 ey = perp(ex);
         Acc acc = est_begin();
         for (int b = -h; b <= h; ++b) {
-            for (int a = -h; a <= h; ++a) {
+            [[unroll]] for (int a = -h; a <= h; ++a) {   // as the line walk (line_walk.glsl)
                 ivec2 q = tap_pixel(p, a * ex + b * ey);
                 est_tap(acc, c, q, fetch_surface(q), 0);
             }

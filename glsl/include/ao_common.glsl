@@ -21,6 +21,7 @@
 
 #ifndef AO_COMMON_GLSL
 #define AO_COMMON_GLSL
+#extension GL_EXT_control_flow_attributes : require   // [[unroll]] on the tap loops
 
 // Workgroup size: specialisation constants 4 and 5, chosen per device by the host
 // (src/render/ao.rs, workgroup_size); 16 × 16 unless set.

@@ -15,7 +15,10 @@ Acc walk_line(ivec2 p, Surface c, ivec2 e, int s4, int h) {
         est_tap(acc, c, p, c, 0);
         on_tap(p, c, 0);
     }
-    for (int t = 1; t <= h; ++t) {
+    // h is a specialisation constant, so the walk unrolls into straight-line code: the tap
+    // offsets and transport row weights become constants (on lavapipe, -26 % for HBAO's full
+    // form and -9 % for its separable pair at k = 21; the same code serves both)
+    [[unroll]] for (int t = 1; t <= h; ++t) {
         ivec2 q_pos = line_tap(p, s4, e, t);
         Surface s_pos = fetch_surface(q_pos);
         est_tap(acc, c, q_pos, s_pos, 0);
