@@ -140,6 +140,8 @@ pub struct Table1Report {
     pub triangles: usize,
     pub radius: f32,
     pub pattern: u32,
+    /// The AO kernels' workgroup on this device (`render::workgroup_size`).
+    pub workgroup: [u32; 2],
     pub frames: u32,
     pub warmup: u32,
     pub results: Vec<ConfigResult>,
@@ -283,6 +285,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         triangles: renderer.triangle_count,
         radius,
         pattern: options.pattern,
+        workgroup: crate::render::workgroup_size(&device.info),
         frames: options.frames,
         warmup: options.warmup,
         results,
@@ -323,9 +326,9 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
     let _ = writeln!(s, "## Table 1 — {} ({}, driver {})", r.device.name, r.device.kind, r.device.driver_version);
     let _ = writeln!(
         s,
-        "\n{}×{}, scene `{}` ({} triangles), radius {}, pattern {}×{}, median of {} frames after {} warm-up (min–max in brackets). \
+        "\n{}×{}, scene `{}` ({} triangles), radius {}, pattern {}×{}, workgroups {}×{}, median of {} frames after {} warm-up (min–max in brackets). \
          Times are the AO passes alone; the paper's GTX 480 figures in parentheses.\n",
-        r.width, r.height, r.scene, r.triangles, r.radius, r.pattern, r.pattern, r.frames, r.warmup
+        r.width, r.height, r.scene, r.triangles, r.radius, r.pattern, r.pattern, r.workgroup[0], r.workgroup[1], r.frames, r.warmup
     );
     let techniques = &options.techniques;
     let _ = write!(s, "| Size | Samples / Separable |");

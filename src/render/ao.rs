@@ -169,3 +169,41 @@ impl AoPasses {
             + u64::from(used.ao_blurred) * self.ao.memory_bytes
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::workgroup_size;
+    use crate::vk::DeviceInfo;
+
+    fn device(is_cpu: bool, invocations: u32, size: [u32; 3]) -> DeviceInfo {
+        DeviceInfo {
+            index: 0,
+            name: "test".into(),
+            kind: if is_cpu { "CPU" } else { "discrete GPU" }.into(),
+            api_version: "1.3.0".into(),
+            driver_version: "0".into(),
+            timestamp_period_ns: 1.0,
+            timestamp_valid_bits: 64,
+            max_image_dimension_2d: 16384,
+            is_cpu,
+            max_compute_workgroup_invocations: invocations,
+            max_compute_workgroup_size: size,
+        }
+    }
+
+    #[test]
+    fn workgroup_is_32x32_on_a_cpu_16x16_on_a_gpu() {
+        assert_eq!(workgroup_size(&device(true, 1024, [1024, 1024, 1024])), [32, 32]);
+        assert_eq!(workgroup_size(&device(false, 1024, [1024, 1024, 64])), [16, 16]);
+    }
+
+    #[test]
+    fn workgroup_stays_within_the_device_limits() {
+        // a CPU device that cannot take 1024 invocations falls back to 16 × 16
+        assert_eq!(workgroup_size(&device(true, 512, [1024, 1024, 1024])), [16, 16]);
+        // nor 32 along y
+        assert_eq!(workgroup_size(&device(true, 1024, [1024, 16, 64])), [16, 16]);
+        // Vulkan's minimum limits (128 invocations, 128 × 128 × 64) allow only 8 × 8
+        assert_eq!(workgroup_size(&device(false, 128, [128, 128, 64])), [8, 8]);
+    }
+}

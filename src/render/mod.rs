@@ -8,7 +8,7 @@ mod plan;
 mod renderer;
 mod shading;
 
-pub use ao::AoPasses;
+pub use ao::{workgroup_size, AoPasses};
 pub use effects::{Effect, EffectsFrame, FrameOutputs};
 pub use gbuffer::{GbufferPass, MeshBuffers};
 pub use plan::{AoPush, Kernel, Pass, Plan, PlanImages, LINE_AXIS_Y, LINE_WRITES_AO, TRANSPORT_NAIVE, TRANSPORT_SEPARABLE};
