@@ -6,7 +6,7 @@ use super::StampWriter;
 use crate::error::Result;
 use crate::shaders;
 use crate::technique::Technique;
-use crate::vk::{Binding, DeviceInfo, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, Image, PipelineLayout};
+use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, PipelineLayout};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::collections::HashMap;
@@ -27,6 +27,7 @@ pub fn workgroup_size(info: &DeviceInfo) -> [u32; 2] {
     let preferred = if info.is_cpu { [32, 32] } else { [16, 16] };
     [preferred, [16, 16], [8, 8]].into_iter().find(|&[w, h]| fits(w, h)).unwrap_or([8, 8])
 }
+
 /// Frame table capacity: 8 × 8 cells × 63 directions.
 const FRAME_TABLE_CAPACITY: u64 = 64 * 63 * 8;
 
