@@ -29,9 +29,10 @@ layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
 layout(local_size_x_id = 4, local_size_y_id = 5) in;
 
 layout(set = 0, binding = 0, rgba32f) uniform readonly image2D u_gbuffer;
-// Frame table: for pattern cell c and direction j, dir[c * dir_count + j] is a unit screen
-// direction in 1/4096 units. The local x axis is ex = dir[c * dir_count]; ey = perp(ex).
-layout(set = 0, binding = 1, std430) readonly buffer FrameTable { ivec2 dir[]; } u_frames;
+// Frame table: for pattern cell c and direction j, element c * dir_count + j is a unit screen
+// direction in 1/4096 units. The local x axis is ex = element c * dir_count; ey = perp(ex).
+// A texel buffer, not a storage buffer: on lavapipe its fetch is cheaper (docs/shaders.md).
+layout(set = 0, binding = 1) uniform itextureBuffer u_frames;
 
 // The per-dispatch parameters (src/render/plan.rs, AoPush). Kernels read them through `pc`, a
 // private copy that main() fills first (load_params): on lavapipe a push-constant read is a
@@ -100,7 +101,7 @@ int pattern_cell(ivec2 p) {
     return cell.x + KERNEL_PATTERN * cell.y;
 }
 
-ivec2 frame_dir(ivec2 p, int j) { return u_frames.dir[pattern_cell(p) * KERNEL_DIR_COUNT + j]; }
+ivec2 frame_dir(ivec2 p, int j) { return texelFetch(u_frames, pattern_cell(p) * KERNEL_DIR_COUNT + j).xy; }
 ivec2 perp(ivec2 e) { return ivec2(-e.y, e.x); }
 
 // Tap step s in 1/4 px for a centre at depth z: s = (R f / h) / z, capped.

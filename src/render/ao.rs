@@ -6,9 +6,8 @@ use super::StampWriter;
 use crate::error::Result;
 use crate::shaders;
 use crate::technique::Technique;
-use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, PipelineLayout};
+use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, PipelineLayout, TexelBuffer};
 use ash::vk;
-use gpu_allocator::MemoryLocation;
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -39,7 +38,7 @@ pub struct AoPasses {
     set: DescriptorSet,
     layout: PipelineLayout,
     _set_layout: DescriptorSetLayout,
-    frame_table: Buffer,
+    frame_table: TexelBuffer,
     /// Pass 1's OCC_x (binding 2).
     pub occ_line: Image,
     /// The unblurred AO (binding 3).
@@ -57,13 +56,13 @@ impl AoPasses {
         let occ_line = Image::new(device, "ao occ_line (pass 1)", width, height, AO_FORMAT, storage)?;
         let ao_raw = Image::new(device, "ao raw", width, height, AO_FORMAT, storage)?;
         let ao = Image::new(device, "ao blurred", width, height, AO_FORMAT, storage)?;
-        let frame_table = Buffer::new(device, "frame table", FRAME_TABLE_CAPACITY, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::CpuToGpu)?;
+        let frame_table = TexelBuffer::new(device, "frame table", FRAME_TABLE_CAPACITY, vk::Format::R32G32_SINT)?;
         let set_layout = DescriptorSetLayout::new(
             device,
             "ao set layout",
             &[
                 (0, vk::DescriptorType::STORAGE_IMAGE),
-                (1, vk::DescriptorType::STORAGE_BUFFER),
+                (1, vk::DescriptorType::UNIFORM_TEXEL_BUFFER),
                 (2, vk::DescriptorType::STORAGE_IMAGE),
                 (3, vk::DescriptorType::STORAGE_IMAGE),
                 (4, vk::DescriptorType::STORAGE_IMAGE),
@@ -79,7 +78,7 @@ impl AoPasses {
         let set = DescriptorSet::new(device, "ao set", &set_layout)?;
         set.write(&[
             (0, Binding::StorageImage(gbuffer)),
-            (1, Binding::StorageBuffer(&frame_table)),
+            (1, Binding::UniformTexelBuffer(&frame_table)),
             (2, Binding::StorageImage(&occ_line)),
             (3, Binding::StorageImage(&ao_raw)),
             (4, Binding::StorageImage(&ao)),
@@ -119,7 +118,7 @@ impl AoPasses {
     /// plan's frame table now: call only while no submission of an earlier recording is pending.
     pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<Vec<&'static str>> {
         let pipelines: Vec<vk::Pipeline> = plan.passes.iter().map(|p| self.kernel(p, technique)).collect::<Result<_>>()?;
-        self.frame_table.write(&plan.frames.dirs)?;
+        self.frame_table.buffer.write(&plan.frames.dirs)?;
         let d = self.device.raw();
         for img in [&self.occ_line, &self.ao_raw, &self.ao] {
             img.transition(

@@ -99,3 +99,30 @@ impl Drop for Buffer {
         }
     }
 }
+
+/// A buffer that shaders read through a typed view (`textureBuffer`, `itextureBuffer`, ...),
+/// element by element with `texelFetch`. On lavapipe such a fetch costs less than a storage-buffer
+/// load (see docs/shaders.md), which is why the AO frame table is one.
+pub struct TexelBuffer {
+    pub buffer: Buffer,
+    pub(crate) view: vk::BufferView,
+}
+
+impl TexelBuffer {
+    /// A host-visible buffer of `size` bytes viewed as elements of `format`.
+    pub fn new(device: &Arc<Device>, name: &str, size: u64, format: vk::Format) -> Result<TexelBuffer> {
+        let buffer = Buffer::new(device, name, size, vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER, MemoryLocation::CpuToGpu)?;
+        let info = vk::BufferViewCreateInfo::default().buffer(buffer.raw).format(format).offset(0).range(vk::WHOLE_SIZE);
+        // SAFETY: valid device; the buffer is live and was created for texel-buffer use.
+        let view = unsafe { device.raw.create_buffer_view(&info, None) }.call("vkCreateBufferView")?;
+        device.set_name(view, &format!("{name} view"));
+        Ok(TexelBuffer { buffer, view })
+    }
+}
+
+impl Drop for TexelBuffer {
+    fn drop(&mut self) {
+        // SAFETY: no pending submission uses the view; the buffer outlives it (fields drop after).
+        unsafe { self.buffer.device.raw.destroy_buffer_view(self.view, None) };
+    }
+}

@@ -24,7 +24,7 @@ mod instance;
 mod pipeline;
 mod timestamps;
 
-pub use buffer::Buffer;
+pub use buffer::{Buffer, TexelBuffer};
 pub use commands::CommandBuffer;
 pub use device::{Device, DeviceInfo};
 pub use image::Image;

@@ -229,6 +229,8 @@ pub enum Binding<'a> {
     StorageImage(&'a super::Image),
     StorageBuffer(&'a super::Buffer),
     UniformBuffer(&'a super::Buffer),
+    /// A buffer read through its typed view (`texelFetch` on a `textureBuffer`).
+    UniformTexelBuffer(&'a super::TexelBuffer),
     /// Depth images sampled with a comparison sampler (shadow maps), in
     /// DEPTH_STENCIL_READ_ONLY_OPTIMAL, as one array binding.
     ShadowMaps(&'a [&'a super::Image], &'a Sampler),
@@ -283,6 +285,13 @@ impl DescriptorSet {
                 _ => [vk::DescriptorBufferInfo::default()],
             })
             .collect();
+        let views: Vec<[vk::BufferView; 1]> = bindings
+            .iter()
+            .map(|(_, b)| match b {
+                Binding::UniformTexelBuffer(t) => [t.view],
+                _ => [vk::BufferView::null()],
+            })
+            .collect();
         let writes: Vec<_> = bindings
             .iter()
             .enumerate()
@@ -293,6 +302,7 @@ impl DescriptorSet {
                     Binding::ShadowMaps(..) => w.descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER).image_info(&images[i]),
                     Binding::StorageBuffer(_) => w.descriptor_type(vk::DescriptorType::STORAGE_BUFFER).buffer_info(&buffers[i]),
                     Binding::UniformBuffer(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&buffers[i]),
+                    Binding::UniformTexelBuffer(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_TEXEL_BUFFER).texel_buffer_view(&views[i]),
                 }
             })
             .collect();
