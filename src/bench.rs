@@ -243,7 +243,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         return Err(Error::Other(format!("device {:?} has no timestamps on its queue; Table 1 needs them", device.info.name)));
     }
 
-    let total_frames = configs.len() as u64 * (options.warmup + options.frames) as u64;
+    let total_frames = configs.len() as u64 * (u64::from(options.warmup) + u64::from(options.frames));
     let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(total_frames) };
     bar.set_style(
         indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} frames  {msg}")

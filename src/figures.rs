@@ -44,14 +44,17 @@ fn compose(path: &Path, title: &str, rows: &[Vec<Panel>], w: u32, h: u32) -> Res
     ensure_font();
     let cols = rows.iter().map(|r| r.len()).max().unwrap_or(1) as u32;
     let (cw, ch) = (cols * w, TITLE_H + rows.len() as u32 * (h + CAPTION_H));
-    let mut canvas = vec![255u8; (cw * ch * 3) as usize];
+    let bytes = (cw as usize).checked_mul(ch as usize).and_then(|n| n.checked_mul(3));
+    let bytes = bytes.ok_or_else(|| Error::InvalidParameter(format!("figure {title:?}: a {cw}×{ch} canvas is too large")))?;
+    let mut canvas = vec![255u8; bytes];
+    let (wu, cwu) = (w as usize, cw as usize);   // byte offsets in usize: cw × ch × 3 may pass u32
     for (r, row) in rows.iter().enumerate() {
         for (c, panel) in row.iter().enumerate() {
-            let (x0, y0) = (c as u32 * w, TITLE_H + r as u32 * (h + CAPTION_H) + CAPTION_H);
-            for y in 0..h {
-                let src = (y * w * 3) as usize;
-                let dst = (((y0 + y) * cw + x0) * 3) as usize;
-                canvas[dst..dst + (w * 3) as usize].copy_from_slice(&panel.rgb[src..src + (w * 3) as usize]);
+            let (x0, y0) = (c * wu, (TITLE_H + r as u32 * (h + CAPTION_H) + CAPTION_H) as usize);
+            for y in 0..h as usize {
+                let src = y * wu * 3;
+                let dst = ((y0 + y) * cwu + x0) * 3;
+                canvas[dst..dst + wu * 3].copy_from_slice(&panel.rgb[src..src + wu * 3]);
             }
         }
     }

@@ -75,9 +75,18 @@ fn fnv1a(bytes: &[u8], mut hash: u64) -> u64 {
     hash
 }
 
-fn truth_key(scene: &Scene, width: u32, height: u32, params: &TruthParams) -> u64 {
+/// Everything the truth depends on: the mesh it traces against, the G-buffer its rays start from
+/// (points and normals: a mesh whose normals change alone gets a new truth), the camera, the
+/// resolution and the parameters.
+fn truth_key(scene: &Scene, gbuffer: &crate::reference::GBuffer, params: &TruthParams) -> u64 {
+    let (width, height) = (gbuffer.width, gbuffer.height);
     let mut h = 0xcbf2_9ce4_8422_2325u64;
     h = fnv1a(scene.name.as_bytes(), h);
+    for t in &gbuffer.texels {
+        for c in t {
+            h = fnv1a(&c.to_le_bytes(), h);
+        }
+    }
     for p in &scene.mesh.positions {
         for c in p.to_array() {
             h = fnv1a(&c.to_le_bytes(), h);
@@ -92,7 +101,7 @@ fn truth_key(scene: &Scene, width: u32, height: u32, params: &TruthParams) -> u6
 
 /// The ray-traced truth for this G-buffer, from the cache when it holds it.
 pub fn cached_truth(scene: &Scene, gbuffer: &crate::reference::GBuffer, params: &TruthParams, cache: &Path, quiet: bool) -> Result<TruthImage> {
-    let key = truth_key(scene, gbuffer.width, gbuffer.height, params);
+    let key = truth_key(scene, gbuffer, params);
     let path = cache.join(format!("truth-{key:016x}.bin"));
     let n = (gbuffer.width * gbuffer.height) as usize;
     if let Ok(bytes) = std::fs::read(&path) {
@@ -129,8 +138,8 @@ pub fn mark_pareto(rows: &mut [TradeoffRow]) {
 }
 
 pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Result<TradeoffReport> {
-    if options.sizes.is_empty() || options.frames == 0 {
-        return Err(Error::InvalidParameter("tradeoff needs at least one size and one frame".into()));
+    if options.sizes.is_empty() || options.frames == 0 || options.rays == 0 {
+        return Err(Error::InvalidParameter("tradeoff needs at least one size, one frame and one truth ray".into()));
     }
     let radius = options.radius.unwrap_or(scene.suggested_radius);
     let mut renderer = Renderer::new(device, scene, options.width, options.height)?;
@@ -150,7 +159,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
     let truth = cached_truth(scene, &gbuffer, &truth_params, &options.cache, options.quiet)?;
     let truth_rgb = RgbImage::from_grey(options.width, options.height, &truth.ao);
 
-    let total = (options.sizes.len() * Technique::ALL.len() * Variant::ALL.len()) as u64 * (options.warmup + options.frames) as u64;
+    let total = (options.sizes.len() * Technique::ALL.len() * Variant::ALL.len()) as u64 * (u64::from(options.warmup) + u64::from(options.frames));
     let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(total) };
     let mut rows = Vec::new();
     for &size in &options.sizes {

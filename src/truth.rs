@@ -75,7 +75,7 @@ pub fn ray_traced_ao_with_progress(mesh: &Mesh, camera: &Camera, gbuffer: &GBuff
     let (w, h) = (gbuffer.width, gbuffer.height);
     let intr = gbuffer.intrinsics;
     let radius = params.radius;
-    let rays = params.rays.max(1);
+    let rays = params.rays.max(1);   // `tradeoff` rejects 0 rays; a library caller passing 0 gets 1
     progress.set_length(h as u64);
     let per_pixel: Vec<(f32, f32)> = (0..h)
         .into_par_iter()

@@ -65,7 +65,7 @@ layout(constant_id = 3) const int KERNEL_PATTERN = 4;    // = pc.pattern
 const float MAX_STEP_PX = 1024.0;
 const int   DIR_ONE_SHIFT = 12;   // frame directions are in units of 2^-12
 const int   STEP_SUBPIXEL = 4;    // tap steps are in units of 1/4 px
-const int   TAP_SHIFT = 14;       // 12 + 2 fractional bits
+const int   TAP_SHIFT = DIR_ONE_SHIFT + 2;   // 14: the direction's 12 and the step's 2 fractional bits
 
 // One G-buffer sample: the surface point and its normal.
 struct Surface {

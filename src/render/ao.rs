@@ -116,7 +116,7 @@ impl AoPasses {
 
     /// Records the plan's passes after the G-buffer pass, a timestamp after each. Writes the
     /// plan's frame table now: call only while no submission of an earlier recording is pending.
-    pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<Vec<&'static str>> {
+    pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<()> {
         let pipelines: Vec<vk::Pipeline> = plan.passes.iter().map(|p| self.kernel(p, technique)).collect::<Result<_>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
         let d = self.device.raw();
@@ -133,7 +133,6 @@ impl AoPasses {
         }
         let (width, height) = (self.ao.width, self.ao.height);
         let groups = [width.div_ceil(self.workgroup[0]), height.div_ceil(self.workgroup[1])];
-        let mut names = Vec::new();
         for (i, (pass, pipeline)) in plan.passes.iter().zip(&pipelines).enumerate() {
             if i > 0 {
                 cmd.compute_to_compute();
@@ -148,10 +147,9 @@ impl AoPasses {
                 d.cmd_dispatch(cmd.raw(), groups[0], groups[1], 1);
             }
             cmd.end_label();
-            stamps.stamp(cmd, pass.name);
-            names.push(pass.name);
+            stamps.stamp(cmd, pass.name)?;
         }
-        Ok(names)
+        Ok(())
     }
 
     /// The plan's final AO image: blurred where it blurs.

@@ -187,16 +187,16 @@ impl EffectsFrame {
         cmd.begin()?;
         let mut stamps = StampWriter::begin(self.timestamps.as_ref(), cmd);
         self.gbuffer.record(&self.device, cmd, &self.mesh, &self.scene_camera);
-        stamps.stamp(cmd, "gbuffer");
+        stamps.stamp(cmd, "gbuffer")?;
         if let Some((passes, plan, params)) = &mut self.ao {
             passes.record(cmd, plan, params.technique, &mut stamps)?;
         }
         if let Some(shadows) = &self.shadows {
-            shadows.record(cmd, &self.mesh, &mut stamps);
+            shadows.record(cmd, &self.mesh, &mut stamps)?;
         }
         if let Some(shading) = &self.shading {
             cmd.compute_to_compute();
-            shading.record(cmd, &mut stamps);
+            shading.record(cmd, &mut stamps)?;
         }
         cmd.end()?;
         self.names = stamps.names;

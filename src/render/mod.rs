@@ -14,6 +14,7 @@ pub use gbuffer::{GbufferPass, MeshBuffers};
 pub use plan::{AoPush, Kernel, Pass, Plan, PlanImages, LINE_AXIS_Y, LINE_WRITES_AO, TRANSPORT_NAIVE, TRANSPORT_SEPARABLE};
 pub use renderer::{check_resolution, read_image, FrameTimings, PassTiming, Renderer, MAX_PASSES};
 
+use crate::error::{Error, Result};
 use crate::vk::{CommandBuffer, TimestampPool};
 
 /// Writes a timestamp after each pass and remembers the pass names, in order.
@@ -32,11 +33,16 @@ impl<'a> StampWriter<'a> {
         StampWriter { pool, names: Vec::new() }
     }
 
-    /// Marks the end of the pass `name`.
-    pub fn stamp(&mut self, cmd: &CommandBuffer, name: &'static str) {
+    /// Marks the end of the pass `name`. A frame has room for `MAX_PASSES` stamps after its
+    /// start; one more is an error, not a write past the query pool.
+    pub fn stamp(&mut self, cmd: &CommandBuffer, name: &'static str) -> Result<()> {
+        if self.names.len() as u32 >= MAX_PASSES {
+            return Err(Error::Other(format!("more than {MAX_PASSES} timed passes in one frame (at {name:?})")));
+        }
         self.names.push(name);
         if let Some(p) = self.pool {
             p.write(cmd, self.names.len() as u32);
         }
+        Ok(())
     }
 }

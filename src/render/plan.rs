@@ -8,7 +8,7 @@ use crate::technique::{AoParams, Variant};
 
 /// The push constants of every AO kernel (`AoPush` in glsl/include/ao_common.glsl).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct AoPush {
     pub size: [i32; 2],
     pub principal: [f32; 2],
@@ -23,9 +23,9 @@ pub struct AoPush {
 }
 
 impl AoPush {
+    /// The push-constant bytes (`Pod` checks at compile time that the struct has no padding).
     pub fn as_bytes(&self) -> &[u8] {
-        // SAFETY: AoPush is repr(C), plain-old-data, with no padding (12 four-byte fields).
-        unsafe { std::slice::from_raw_parts((self as *const AoPush).cast::<u8>(), std::mem::size_of::<AoPush>()) }
+        bytemuck::bytes_of(self)
     }
 }
 

@@ -175,7 +175,7 @@ impl Renderer {
         cmd.begin()?;
         let mut stamps = StampWriter::begin(timestamps.as_ref(), cmd);
         gbuffer.record(device, cmd, mesh, camera);
-        stamps.stamp(cmd, "gbuffer");
+        stamps.stamp(cmd, "gbuffer")?;
         ao.record(cmd, &plan, params.technique, &mut stamps)?;
         cmd.end()?;
         let names = stamps.names;

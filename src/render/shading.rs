@@ -97,7 +97,7 @@ impl ShadowMaps {
 
     /// Records one depth pass per map (each timed as `shadow_map`), leaving the maps ready to
     /// be sampled.
-    pub fn record(&self, cmd: &CommandBuffer, mesh: &MeshBuffers, stamps: &mut StampWriter) {
+    pub fn record(&self, cmd: &CommandBuffer, mesh: &MeshBuffers, stamps: &mut StampWriter) -> Result<()> {
         let d = self.device.raw();
         for (_, image, view_proj) in &self.maps {
             image.transition(
@@ -136,8 +136,9 @@ impl ShadowMaps {
                 vk::PipelineStageFlags::COMPUTE_SHADER,
                 vk::AccessFlags::SHADER_READ,
             );
-            stamps.stamp(cmd, "shadow_map");
+            stamps.stamp(cmd, "shadow_map")?;
         }
+        Ok(())
     }
 }
 
@@ -161,7 +162,7 @@ struct LightEntry {
 }
 
 #[repr(C)]
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct ShadingPush {
     size: [i32; 2],
     principal: [f32; 2],
@@ -178,6 +179,8 @@ pub struct ShadingPass {
     _lights: Buffer,
     pub output: Image,
     push: ShadingPush,
+    /// The workgroup the pipeline was built with.
+    workgroup: [u32; 2],
     device: Arc<Device>,
 }
 
@@ -249,7 +252,8 @@ impl ShadingPass {
             (false, true) => shaders::SHADING_COMP_SHADOWS,
             (true, true) => shaders::SHADING_COMP_AO_SHADOWS,
         };
-        let pipeline = ComputePipeline::new(device, "shading", &layout, words)?;
+        let workgroup = super::workgroup_size(&device.info);
+        let pipeline = ComputePipeline::specialised(device, "shading", &layout, words, &workgroup.map(|n| n as i32))?;
         let set = DescriptorSet::new(device, "shading set", &set_layout)?;
         let sampler = if with_shadows { Some(Sampler::shadow(device, "shadow sampler")?) } else { None };
         let maps: Vec<&Image> = match shadows {
@@ -272,10 +276,10 @@ impl ShadingPass {
         set.write(&writes);
         let intrinsics = scene.camera.intrinsics(width, height);
         let push = ShadingPush { size: [width as i32, height as i32], principal: intrinsics.principal, inv_focal: 1.0 / intrinsics.focal, shadow_bias: SHADOW_BIAS };
-        Ok(ShadingPass { pipeline, layout, set, _set_layout: set_layout, _sampler: sampler, _lights: lights, output, push, device: device.clone() })
+        Ok(ShadingPass { pipeline, layout, set, _set_layout: set_layout, _sampler: sampler, _lights: lights, output, push, workgroup, device: device.clone() })
     }
 
-    pub fn record(&self, cmd: &CommandBuffer, stamps: &mut StampWriter) {
+    pub fn record(&self, cmd: &CommandBuffer, stamps: &mut StampWriter) -> Result<()> {
         let d = self.device.raw();
         self.output.transition(
             cmd,
@@ -287,17 +291,16 @@ impl ShadingPass {
             vk::AccessFlags::SHADER_WRITE,
         );
         cmd.begin_label("shading");
-        // SAFETY: ShadingPush is repr(C) plain-old-data with no padding (6 four-byte fields).
-        let push = unsafe { std::slice::from_raw_parts((&self.push as *const ShadingPush).cast::<u8>(), std::mem::size_of::<ShadingPush>()) };
+        let push = bytemuck::bytes_of(&self.push);
         // SAFETY: recording; everything bound is owned by self or by the frame that owns self.
         unsafe {
             d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
             d.cmd_bind_descriptor_sets(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.set.raw], &[]);
             d.cmd_push_constants(cmd.raw(), self.layout.raw, vk::ShaderStageFlags::COMPUTE, 0, push);
-            d.cmd_dispatch(cmd.raw(), self.output.width.div_ceil(16), self.output.height.div_ceil(16), 1);
+            d.cmd_dispatch(cmd.raw(), self.output.width.div_ceil(self.workgroup[0]), self.output.height.div_ceil(self.workgroup[1]), 1);
         }
         cmd.end_label();
-        stamps.stamp(cmd, "shading");
+        stamps.stamp(cmd, "shading")
     }
 }
 

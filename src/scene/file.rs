@@ -323,7 +323,7 @@ fn build_mesh(ctx: &Ctx, dir: &Path, entry: &Spanned<MeshEntry>) -> Result<Mesh>
         Quat::from_euler(EulerRot::ZYX, r[2].to_radians(), r[1].to_radians(), r[0].to_radians())
     });
     let translate = Vec3::from(e.translate.unwrap_or([0.0; 3]));
-    if !(scale.is_finite() && scale.min_element().abs() > 0.0 && rotation.is_finite() && translate.is_finite()) {
+    if !(scale.is_finite() && scale.abs().min_element() > 0.0 && rotation.is_finite() && translate.is_finite()) {
         return Err(ctx.error_at(at, "the mesh's transform must be finite, with a non-zero scale"));
     }
     let normal_matrix = Mat3::from_quat(rotation) * Mat3::from_diagonal(scale.recip());

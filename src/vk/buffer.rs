@@ -57,28 +57,33 @@ impl Buffer {
             .as_mut()
             .and_then(|a| a.mapped_slice_mut())
             .ok_or_else(|| Error::Other("buffer is not host-visible".into()))?;
-        if bytes > slice.len() {
-            return Err(Error::Other(format!("write of {bytes} bytes into a buffer of {}", slice.len())));
+        if bytes as u64 > self.size {
+            return Err(Error::Other(format!("write of {bytes} bytes into a buffer of {}", self.size)));
         }
-        // SAFETY: `data` is `bytes` long and plain-old-data; `slice` has room for it.
+        // SAFETY: `data` is `bytes` long and plain-old-data; `slice` (the allocation, at least
+        // `size` bytes) has room for it.
         unsafe { std::ptr::copy_nonoverlapping(data.as_ptr().cast::<u8>(), slice.as_mut_ptr(), bytes) };
         Ok(())
     }
 
-    /// Reads the buffer's start as `count` values of `T` (host-visible buffers only).
+    /// Reads the buffer's start as `count` values of `T` (host-visible buffers only). The
+    /// caller has made the device's writes available to the host (a TRANSFER → HOST barrier
+    /// before the submission's fence, as `render::read_image` records); this makes them
+    /// visible, for memory that is not host-coherent (GpuToCpu may be cached, not coherent).
     pub fn read<T: Copy + Default>(&self, count: usize) -> Result<Vec<T>> {
-        let slice = self
-            .allocation
-            .as_ref()
-            .and_then(|a| a.mapped_slice())
-            .ok_or_else(|| Error::Other("buffer is not host-visible".into()))?;
+        let allocation = self.allocation.as_ref().ok_or_else(|| Error::Other("buffer has no memory".into()))?;
+        // SAFETY: the memory belongs to this device and is mapped whole by the allocator, so
+        // the range from 0 to VK_WHOLE_SIZE lies in the mapped range.
+        let range = vk::MappedMemoryRange::default().memory(unsafe { allocation.memory() }).offset(0).size(vk::WHOLE_SIZE);
+        // SAFETY: as above; no other thread writes this memory.
+        unsafe { self.device.raw.invalidate_mapped_memory_ranges(&[range]) }.call("vkInvalidateMappedMemoryRanges")?;
+        let slice = allocation.mapped_slice().ok_or_else(|| Error::Other("buffer is not host-visible".into()))?;
         let bytes = count * std::mem::size_of::<T>();
         if bytes > slice.len() {
             return Err(Error::Other(format!("read of {bytes} bytes from a buffer of {}", slice.len())));
         }
         let mut out = vec![T::default(); count];
-        // SAFETY: `out` has room for `bytes`; the GPU writes were made visible by a fence wait
-        // (and the memory is host-coherent or the allocator's mapping is).
+        // SAFETY: `out` has room for `bytes`; the GPU writes are visible (see above).
         unsafe { std::ptr::copy_nonoverlapping(slice.as_ptr(), out.as_mut_ptr().cast::<u8>(), bytes) };
         Ok(out)
     }

@@ -12,12 +12,12 @@ pub struct CommandBuffer {
 
 impl CommandBuffer {
     pub(crate) fn new(device: &Arc<Device>, name: &str) -> Result<CommandBuffer> {
-        let info = vk::CommandBufferAllocateInfo::default()
-            .command_pool(device.command_pool())
-            .level(vk::CommandBufferLevel::PRIMARY)
-            .command_buffer_count(1);
-        // SAFETY: the pool belongs to the device; access is single-threaded per pool here.
-        let raw = unsafe { device.raw.allocate_command_buffers(&info) }.call("vkAllocateCommandBuffers")?[0];
+        let raw = device.with_command_pool(|pool| {
+            let info = vk::CommandBufferAllocateInfo::default().command_pool(pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(1);
+            // SAFETY: the pool belongs to the device and its lock is held.
+            unsafe { device.raw.allocate_command_buffers(&info) }
+        })?
+        .call("vkAllocateCommandBuffers")?[0];
         device.set_name(raw, name);
         Ok(CommandBuffer { device: device.clone(), raw })
     }
@@ -81,7 +81,8 @@ impl CommandBuffer {
 
 impl Drop for CommandBuffer {
     fn drop(&mut self) {
-        // SAFETY: never pending (every submission is waited for); the pool outlives us.
-        unsafe { self.device.raw.free_command_buffers(self.device.command_pool(), &[self.raw]) };
+        // SAFETY: never pending (every submission is waited for); the pool outlives us and its
+        // lock is held.
+        let _ = self.device.with_command_pool(|pool| unsafe { self.device.raw.free_command_buffers(pool, &[self.raw]) });
     }
 }

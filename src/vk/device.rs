@@ -233,8 +233,12 @@ impl Device {
         self.instance.validation_log()
     }
 
-    pub(crate) fn command_pool(&self) -> vk::CommandPool {
-        self.command_pool.lock().map(|p| *p).unwrap_or(vk::CommandPool::null())
+    /// Runs `f` with the command pool, holding its lock: allocating and freeing command buffers
+    /// need the pool externally synchronised. (Recording is too; this crate records on one
+    /// thread at a time, see `vk/mod.rs`.)
+    pub(crate) fn with_command_pool<R>(&self, f: impl FnOnce(vk::CommandPool) -> R) -> Result<R> {
+        let pool = self.command_pool.lock().map_err(|_| Error::Other("command pool lock poisoned".into()))?;
+        Ok(f(*pool))
     }
 
     /// Allocates a primary command buffer from the device's pool.
@@ -268,9 +272,10 @@ impl Drop for Device {
                     self.raw.destroy_fence(*fence, None);
                 }
             }
-            let pool = self.command_pool();
-            if pool != vk::CommandPool::null() {
-                self.raw.destroy_command_pool(pool, None);
+            if let Ok(pool) = self.command_pool.lock() {
+                if *pool != vk::CommandPool::null() {
+                    self.raw.destroy_command_pool(*pool, None);
+                }
             }
             ManuallyDrop::drop(&mut self.allocator);
             self.raw.destroy_device(None);

@@ -28,7 +28,7 @@ impl Image {
         format: vk::Format,
         usage: vk::ImageUsageFlags,
     ) -> Result<Image> {
-        let aspect = if format == vk::Format::D32_SFLOAT { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR };
+        let aspect = aspect_of(format);
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
@@ -83,7 +83,7 @@ impl Image {
     }
 
     pub fn aspect(&self) -> vk::ImageAspectFlags {
-        if self.format == vk::Format::D32_SFLOAT { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR }
+        aspect_of(self.format)
     }
 
     /// Records a layout transition with the given scopes.
@@ -152,4 +152,9 @@ impl Drop for Image {
             }
         }
     }
+}
+
+/// The aspect of an image of `format`: depth for the one depth format this crate uses.
+fn aspect_of(format: vk::Format) -> vk::ImageAspectFlags {
+    if format == vk::Format::D32_SFLOAT { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR }
 }

@@ -227,7 +227,6 @@ pub struct DescriptorSet {
 /// What to bind at one binding.
 pub enum Binding<'a> {
     StorageImage(&'a super::Image),
-    StorageBuffer(&'a super::Buffer),
     UniformBuffer(&'a super::Buffer),
     /// A buffer read through its typed view (`texelFetch` on a `textureBuffer`).
     UniformTexelBuffer(&'a super::TexelBuffer),
@@ -279,7 +278,7 @@ impl DescriptorSet {
         let buffers: Vec<[vk::DescriptorBufferInfo; 1]> = bindings
             .iter()
             .map(|(_, b)| match b {
-                Binding::StorageBuffer(buf) | Binding::UniformBuffer(buf) => {
+                Binding::UniformBuffer(buf) => {
                     [vk::DescriptorBufferInfo::default().buffer(buf.raw).offset(0).range(vk::WHOLE_SIZE)]
                 }
                 _ => [vk::DescriptorBufferInfo::default()],
@@ -300,7 +299,6 @@ impl DescriptorSet {
                 match b {
                     Binding::StorageImage(_) => w.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i]),
                     Binding::ShadowMaps(..) => w.descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER).image_info(&images[i]),
-                    Binding::StorageBuffer(_) => w.descriptor_type(vk::DescriptorType::STORAGE_BUFFER).buffer_info(&buffers[i]),
                     Binding::UniformBuffer(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&buffers[i]),
                     Binding::UniformTexelBuffer(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_TEXEL_BUFFER).texel_buffer_view(&views[i]),
                 }

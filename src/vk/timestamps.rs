@@ -33,7 +33,8 @@ impl TimestampPool {
 
     /// Records a timestamp once all earlier commands have completed.
     pub fn write(&self, cmd: &CommandBuffer, index: u32) {
-        // SAFETY: recording; index < capacity is the caller's (checked) promise.
+        // SAFETY: recording; index < capacity is the caller's promise (StampWriter::stamp
+        // checks it against MAX_PASSES, the pool's capacity less the start stamp).
         debug_assert!(index < self.capacity);
         unsafe { self.device.raw.cmd_write_timestamp(cmd.raw, vk::PipelineStageFlags::BOTTOM_OF_PIPE, self.raw, index) };
     }
