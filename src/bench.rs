@@ -236,7 +236,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
     for c in &configs {
         c.validate()?;
     }
-    let instance_options = InstanceOptions { validation: options.validation, sync_validation: false, print_messages: true };
+    let instance_options = InstanceOptions { validation: options.validation, sync_validation: options.validation, print_messages: true };
     let device = crate::open_device(&instance_options, options.device.as_deref())?;
     let mut renderer = Renderer::new(&device, &scene, options.width, options.height)?;
     if device.info.timestamp_valid_bits == 0 {

@@ -23,15 +23,34 @@ struct DeviceArgs {
     /// Vulkan device: an index or part of a name (see `sepao info`); default: a GPU, else lavapipe.
     #[arg(long)]
     device: Option<String>,
-    /// Enable the Khronos validation layer and print its messages.
+    /// Enable the Khronos validation layer (with synchronisation validation) and print its
+    /// messages; any message makes the command fail.
     #[arg(long)]
     validation: bool,
 }
 
+/// The validation logs of the devices this process opened with `--validation`; `main` fails
+/// when any of them holds a message, so a validated run cannot pass with a validation error.
+static VALIDATION_LOGS: std::sync::Mutex<Vec<vk::ValidationLog>> = std::sync::Mutex::new(Vec::new());
+
+fn watch_validation(log: vk::ValidationLog) {
+    if let Ok(mut logs) = VALIDATION_LOGS.lock() {
+        logs.push(log);
+    }
+}
+
+fn validation_message_count() -> usize {
+    VALIDATION_LOGS.lock().map(|logs| logs.iter().map(|l| l.messages().len()).sum()).unwrap_or(0)
+}
+
 impl DeviceArgs {
     fn open(&self) -> sepao::Result<std::sync::Arc<vk::Device>> {
-        let options = InstanceOptions { validation: self.validation, sync_validation: false, print_messages: true };
-        sepao::open_device(&options, self.device.as_deref())
+        let options = InstanceOptions { validation: self.validation, sync_validation: self.validation, print_messages: true };
+        let device = sepao::open_device(&options, self.device.as_deref())?;
+        if self.validation {
+            watch_validation(device.validation_log());
+        }
+        Ok(device)
     }
 }
 
@@ -199,12 +218,20 @@ fn main() {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
+    let messages = validation_message_count();
+    if messages > 0 {
+        eprintln!("error: the validation layer reported {messages} message(s) (printed above as `vulkan: …`)");
+        std::process::exit(1);
+    }
 }
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info { validation } => {
-            let instance = vk::Instance::new(&InstanceOptions { validation, sync_validation: false, print_messages: true })?;
+            let instance = vk::Instance::new(&InstanceOptions { validation, sync_validation: validation, print_messages: true })?;
+            if validation {
+                watch_validation(instance.validation_log());
+            }
             let devices = vk::list_devices(&instance)?;
             if devices.is_empty() {
                 return Err(sepao::Error::NoDevice.into());
@@ -344,6 +371,9 @@ fn run(cli: Cli) -> Result<()> {
         Command::Table1(options) => {
             let report = bench::table1(&options).context("table1")?;
             print!("{}", report.markdown);
+            if !report.validation_messages.is_empty() {
+                anyhow::bail!("the validation layer reported {} message(s) (printed above as `vulkan: …`)", report.validation_messages.len());
+            }
             Ok(())
         }
     }

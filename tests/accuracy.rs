@@ -27,9 +27,25 @@ fn tradeoff_writes_table_csv_and_plot() {
     }
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 3 * 6);
-    // full against itself: zero error; and at least one configuration is on the frontier.
-    assert!(rows.iter().filter(|r| r.contains(",full,")).all(|r| r.split(',').nth(4) == Some("0.00000")), "{csv}");
-    assert!(rows.iter().any(|r| r.split(',').nth(10) == Some("true")));
+    // The frontier marks exactly the rows no other row dominates (no slower and no less accurate
+    // against the truth, better in one): over all rows, and within each technique. Checked here
+    // from the JSON's full-precision figures.
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("tradeoff.json")).unwrap()).unwrap();
+    let points: Vec<(String, f64, f64, bool, bool)> = json["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            let f = |k: &str| r[k].as_f64().unwrap();
+            (r["technique"].as_str().unwrap().to_string(), f("ao_ms"), f("rmse_vs_truth"), r["pareto"] == true, r["pareto_in_technique"] == true)
+        })
+        .collect();
+    assert_eq!(points.len(), 3 * 6);
+    for (tech, t, e, on_all, on_tech) in &points {
+        let beats = |o: &(String, f64, f64, bool, bool)| o.1 <= *t && o.2 <= *e && (o.1 < *t || o.2 < *e);
+        assert_eq!(*on_all, !points.iter().any(beats), "global frontier mark wrong for {tech} {t} {e}");
+        assert_eq!(*on_tech, !points.iter().filter(|o| &o.0 == tech).any(beats), "technique frontier mark wrong for {tech} {t} {e}");
+    }
     assert!(image::open(dir.join("tradeoff.png")).is_ok());
     // The truth was cached: a second run reads it back.
     assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);

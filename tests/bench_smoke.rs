@@ -23,8 +23,14 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
     assert_eq!(report.results.len(), 2 * 3 * 2);
     assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
     for r in &report.results {
-        assert!(r.ao_ms.median > 0.0 && r.ao_ms.min <= r.ao_ms.median && r.ao_ms.median <= r.ao_ms.max);
-        assert!(r.ao_blur_ms.median >= r.ao_ms.median);
+        // With one frame every figure is that frame's: the AO time is the sum of the AO passes,
+        // AO + blur adds the blur pass, the frame adds the G-buffer pass.
+        let pass_ms = |pred: &dyn Fn(&str) -> bool| r.passes.iter().filter(|p| pred(&p.name)).map(|p| p.ms.median).sum::<f64>();
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+        assert!(r.ao_ms.median > 0.0 && r.ao_ms.median.is_finite());
+        assert!(close(r.ao_ms.median, pass_ms(&|n| n != "gbuffer" && n != "ao_blur")), "{r:?}");
+        assert!(close(r.ao_blur_ms.median, pass_ms(&|n| n != "gbuffer")), "{r:?}");
+        assert!(close(r.frame_ms.median, pass_ms(&|_| true)), "{r:?}");
         assert!(r.ao_memory_bytes > 0);
         let expected_passes = if r.variant == Variant::Full { 3 } else { 4 }; // gbuffer, AO pass(es), blur
         assert_eq!(r.passes.len(), expected_passes, "{:?}", r.passes);

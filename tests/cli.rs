@@ -78,7 +78,7 @@ fn bad_parameters_are_clear_errors() {
         (&["--pattern", "3"], &["pattern 3"]),
     ];
     for (args, expected) in cases {
-        let mut all = vec!["render"];
+        let mut all = vec!["render", "--validation"];
         all.extend_from_slice(args);
         let out = sepao(&all);
         assert_fails_with(&out, expected);

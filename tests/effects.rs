@@ -58,20 +58,26 @@ fn each_effect_runs_exactly_its_passes() {
 }
 
 #[test]
-fn nothing_is_allocated_for_an_effect_not_asked_for() {
+fn each_effect_adds_only_its_own_images() {
+    // Image memory the frame's passes use (`image_memory_bytes`; the AO passes allocate their
+    // three images together, see the README's caveats, and report those their plan uses).
     use Effect::*;
     let (device, log) = validated_device();
     let scene = scene_with_two_lights();
     let params = AoParams::default();
     let memory = |effects: &[Effect]| EffectsFrame::new(&device, &scene, 64, 48, effects, &params).unwrap().image_memory_bytes();
     let ao = memory(&[Ao]);
+    let blurred = memory(&[Ao, Blur]);
     let shading = memory(&[Shading]);
+    let ao_shading = memory(&[Ao, Shading]);
     let direct = memory(&[Shading, Direct]);
     let shadows = memory(&[Shading, Direct, Shadows]);
-    let all = memory(&[Ao, Blur, Shading, Direct, Shadows]);
+    assert!(blurred > ao, "the blur adds its output image");
+    assert!(ao_shading > shading, "shading alone uses no AO image");
     assert_eq!(direct, shading, "direct light is arithmetic in the shading pass: no image");
-    assert!(shadows > direct, "shadows add a shadow map");
-    assert!(all > shadows && all > ao);
+    // Two lights, one with shadows = true: exactly one 2048² D32 map.
+    let map = 2048u64 * 2048 * 4;
+    assert!(shadows - direct >= map && shadows - direct < 2 * map, "one shadow map: {} bytes", shadows - direct);
     finish(device, log);
 }
 
@@ -167,7 +173,7 @@ intensity = 3
     assert_eq!((final_png.width(), final_png.height()), (48, 32));
     assert!(out.join("ao.png").is_file());
     // The second camera sees the scene from elsewhere; a third does not exist.
-    let o = sepao(&["render", "--scene", file.to_str().unwrap(), "--camera", "2", "--effects", "ao", "--out", out.to_str().unwrap()]);
+    let o = sepao(&["render", "--validation", "--scene", file.to_str().unwrap(), "--camera", "2", "--effects", "ao", "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["camera"]["eye"][0], 4.0);
