@@ -183,11 +183,10 @@ fn taps_of(technique: Technique) -> (bool, bool) {
 }
 
 
-/// The benchmark's measurement of one configuration: pipelines built and the frame recorded
-/// once, `warmup` untimed frames, then `frames` timed ones (GPU timestamps only: nothing the
+/// The benchmark's measurement of one configuration: the frame recorded once (recording builds
+/// the variant's pipelines), `warmup` untimed frames, then `frames` timed ones (GPU timestamps only: nothing the
 /// host does between submissions is inside a timed interval). `tick` is called per frame.
 pub fn measure(renderer: &mut Renderer, params: &AoParams, warmup: u32, frames: u32, tick: &dyn Fn()) -> Result<Vec<FrameTimings>> {
-    renderer.prepare(params)?;
     renderer.record(params)?;
     for _ in 0..warmup {
         renderer.run()?;

@@ -319,7 +319,6 @@ fn run(cli: Cli) -> Result<()> {
             let outputs = frame.outputs()?;
             output::create_dir(&out)?;
             if let Some(ao) = &outputs.ao {
-                output::check_finite("ao", ao, width)?;
                 output::write_ao_png(&out.join("ao.png"), ao, width, height)?;
                 output::write_ao_exr(&out.join("ao.exr"), ao, width, height)?;
             }

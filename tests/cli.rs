@@ -26,11 +26,11 @@ fn assert_fails_with(output: &Output, expected: &[&str]) {
 
 #[test]
 fn a_missing_or_unreadable_obj_is_a_clear_error() {
-    let out = sepao(&["render", "--scene", "/nonexistent/mesh.obj", "--width", "8", "--height", "8"]);
+    let out = sepao(&["render", "--validation", "--scene", "/nonexistent/mesh.obj", "--width", "8", "--height", "8"]);
     assert_fails_with(&out, &["/nonexistent/mesh.obj", "No such file"]);
     // A directory cannot be read as a file (root reads any file, so permissions cannot show it).
     let dir = scratch("unreadable");
-    let out = sepao(&["render", "--scene", dir.to_str().unwrap(), "--width", "8", "--height", "8"]);
+    let out = sepao(&["render", "--validation", "--scene", dir.to_str().unwrap(), "--width", "8", "--height", "8"]);
     assert_fails_with(&out, &[dir.to_str().unwrap(), "directory"]);
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -53,7 +53,7 @@ fn malformed_objs_are_clear_errors_naming_file_and_line() {
     for (name, text, expected) in cases {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
-        let out = sepao(&["render", "--scene", path.to_str().unwrap(), "--width", "8", "--height", "8", "--out", dir.to_str().unwrap()]);
+        let out = sepao(&["render", "--validation", "--scene", path.to_str().unwrap(), "--width", "8", "--height", "8", "--out", dir.to_str().unwrap()]);
         let mut all = vec![*name];
         all.extend_from_slice(expected);
         assert_fails_with(&out, &all);

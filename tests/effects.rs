@@ -160,7 +160,7 @@ intensity = 3
     )
     .unwrap();
     let out = dir.join("out");
-    let o = sepao(&["render", "--scene", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--validation"]);
+    let o = sepao(&["render", "--validation", "--scene", file.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{stderr}");
     assert!(!stderr.contains("vulkan:"), "validation messages:\n{stderr}");
@@ -177,7 +177,7 @@ intensity = 3
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["camera"]["eye"][0], 4.0);
-    let o = sepao(&["render", "--scene", file.to_str().unwrap(), "--camera", "3", "--out", out.to_str().unwrap()]);
+    let o = sepao(&["render", "--validation", "--scene", file.to_str().unwrap(), "--camera", "3", "--out", out.to_str().unwrap()]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("2 camera(s)"));
     let _ = std::fs::remove_dir_all(dir);
@@ -199,7 +199,7 @@ fn scene_file_mistakes_name_the_file_and_the_line() {
     for (name, text, line, what) in cases {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
-        let o = sepao(&["render", "--scene", path.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()]);
+        let o = sepao(&["render", "--validation", "--scene", path.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()]);
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success(), "{name}: expected a failure");
         assert!(!stderr.contains("panicked"), "{name}: panicked:\n{stderr}");

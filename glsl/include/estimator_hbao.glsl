@@ -20,8 +20,8 @@ Acc est_begin() { return Acc(vec2(HBAO_SIN_BIAS), vec2(0.0)); }
 // A tap raises the horizon when it is geometry (not background), not P itself (a sub-pixel
 // radius puts taps on P), within R, and higher than the horizon so far. Written as selects,
 // not early returns: on lavapipe each divergent branch is a test of all lanes and a jump, and
-// the branch-free form made every HBAO kernel about 25 % faster (full form at k = 21,
-// 1024 × 768: 822 → 616 ms), with the same results.
+// the branch-free form made the HBAO kernels faster with the same results (k = 21,
+// 1024 × 768: full form 822 → 616 ms, separable pair 106.7 → 89.7 ms).
 void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
     vec3 v = tap.pos - c.pos;
     float r2 = dot(v, v);

@@ -159,12 +159,6 @@ impl Renderer {
         ensure_ao(&mut self.ao, &self.device, &self.gbuffer)
     }
 
-    /// Builds every pipeline of a variant ahead of time (so the first timed frame does not).
-    pub fn prepare(&mut self, params: &AoParams) -> Result<()> {
-        let plan = Plan::new(params, self.intrinsics, self.width, self.height);
-        self.ao_passes()?.prepare(&plan, params.technique)
-    }
-
     /// Records a whole frame (G-buffer, then the variant's AO passes) with a timestamp after
     /// each pass. Returns the names of the passes, in order.
     pub fn record(&mut self, params: &AoParams) -> Result<Vec<&'static str>> {
