@@ -231,27 +231,37 @@ fn tvi(l: f64) -> f64 {
     10f64.powf(r)
 }
 
+/// Levels of the luminance stack (the contrast is formed from three consecutive levels, so six
+/// bands are tested).
 const YEE_LEVELS: usize = 8;
 
-/// A Gaussian pyramid kept at full resolution: level i + 1 is level i filtered with the
-/// 5-tap Burt–Adelson kernel dilated by 2^i (à trous), so each level halves the band limit.
-fn gaussian_levels(image: &[f64], width: usize, height: usize) -> Vec<Vec<f64>> {
+/// The luminance "pyramid" of Yee 2004 as the metric's reference implementation (perceptualdiff)
+/// forms it: level 0 is the luminance, and level i + 1 is level i filtered once more with the
+/// 5-tap Burt–Adelson kernel, at full resolution, neither subsampled nor dilated. So the levels
+/// are a Gaussian stack of slowly growing width (variance 0.9 i px²), not octaves; the metric
+/// still assigns level i the octave frequency 0.5 · ppd / 2^i. Borders are clamped.
+///
+/// This is the choice that makes the metric agree with the reference on the calibration set
+/// (tests/yee_calibration.rs). An octave pyramid (the kernel dilated by 2^i, which this crate
+/// used before) weights a smooth, large-area difference by the contrast sensitivity at very low
+/// frequencies, where it is small, so the masking factor reaches its cap of 10 and a block
+/// darkened by 20 % scored 0 failing pixels against the reference's 3837 (docs/metrics.md).
+fn luminance_stack(image: &[f64], width: usize, height: usize) -> Vec<Vec<f64>> {
     const K: [f64; 5] = [0.05, 0.25, 0.4, 0.25, 0.05];
+    let clamp = |v: i64, n: usize| v.clamp(0, n as i64 - 1) as usize;
     let mut levels = vec![image.to_vec()];
     for i in 0..YEE_LEVELS - 1 {
-        let step = 1i64 << i;
         let prev = &levels[i];
-        let clamp = |v: i64, n: usize| v.clamp(0, n as i64 - 1) as usize;
         let mut tmp = vec![0.0; prev.len()];
         for y in 0..height {
             for x in 0..width {
-                tmp[y * width + x] = (0..5).map(|k| K[k] * prev[y * width + clamp(x as i64 + (k as i64 - 2) * step, width)]).sum();
+                tmp[y * width + x] = (0..5).map(|k| K[k] * prev[y * width + clamp(x as i64 + k as i64 - 2, width)]).sum();
             }
         }
         let mut next = vec![0.0; prev.len()];
         for y in 0..height {
             for x in 0..width {
-                next[y * width + x] = (0..5).map(|k| K[k] * tmp[clamp(y as i64 + (k as i64 - 2) * step, height) * width + x]).sum();
+                next[y * width + x] = (0..5).map(|k| K[k] * tmp[clamp(y as i64 + k as i64 - 2, height) * width + x]).sum();
             }
         }
         levels.push(next);
@@ -274,14 +284,20 @@ fn xyz_to_lab(xyz: [f64; 3], white: [f64; 3]) -> [f64; 3] {
 /// The perceptual metric of Yee 2004 ("A perceptual metric for production testing", JGT 9(4)),
 /// written from the paper: per pixel, a luminance test against a threshold that the
 /// threshold-versus-intensity function sets at the local adaptation luminance and that
-/// contrast masking raises (summed over a Gaussian pyramid with the contrast sensitivity
-/// function), then a colour test in L*a*b*, weakened at low adaptation luminance.
+/// contrast masking raises (a contrast-weighted mean, over the bands of a luminance stack, of
+/// the inverse contrast sensitivity times Daly's masking), then a colour test in L*a*b*,
+/// weakened at low adaptation luminance.
 ///
-/// Choices of this implementation: the pyramid keeps full resolution with dilated kernels
-/// (octave bands without resampling); the colour test fails a pixel when the chroma distance
-/// sqrt(Δa² + Δb²), scaled by min(1, L_adapt / 10) × colour factor, exceeds the masking factor
-/// F (the perceptualdiff tool compares the squared distance instead, a stricter test for
-/// colour images; AO images are grey and unaffected).
+/// Three details are not fixed by the paper; each is set as the reference implementation
+/// (perceptualdiff, by the paper's author) sets it, which makes the failing-pixel counts agree
+/// with the reference's on every calibration pair (tests/yee_calibration.rs; how each was found
+/// is in docs/metrics.md):
+/// - the levels are a full-resolution Gaussian stack (`luminance_stack`), labelled with
+///   octave frequencies 0.5 · ppd / 2^i;
+/// - the adaptation luminance is read at the first level i with 2^i greater than
+///   2 tan(fov / 2) · 180 / π (47.5 for the default 45°: level 6), whatever the image width;
+/// - the colour test compares the squared chroma distance (Δa² + Δb²) · s², with
+///   s = min(1, L_adapt / 10) × colour factor, with the masking factor.
 pub fn yee(a: &RgbImage, b: &RgbImage, options: &YeeOptions) -> YeeResult {
     let (w, h) = (a.width as usize, a.height as usize);
     let n = w * h;
@@ -299,8 +315,8 @@ pub fn yee(a: &RgbImage, b: &RgbImage, options: &YeeOptions) -> YeeResult {
     };
     let (lum_a, lab_a) = convert(a);
     let (lum_b, lab_b) = convert(b);
-    let pyr_a = gaussian_levels(&lum_a, w, h);
-    let pyr_b = gaussian_levels(&lum_b, w, h);
+    let pyr_a = luminance_stack(&lum_a, w, h);
+    let pyr_b = luminance_stack(&lum_b, w, h);
 
     // Pixels per degree of visual angle at the image centre, and the cycles per degree each
     // level carries.
@@ -308,8 +324,8 @@ pub fn yee(a: &RgbImage, b: &RgbImage, options: &YeeOptions) -> YeeResult {
     let cpd: Vec<f64> = (0..YEE_LEVELS).map(|i| 0.5 * one_degree_pixels / (1u64 << i) as f64).collect();
     let csf_max = csf(3.248, 100.0);
     let freq_factor: Vec<f64> = cpd.iter().map(|&c| csf_max / csf(c, 100.0)).collect();
-    // Adaptation at the level where a pixel spans about one degree.
-    let adaptation_level = (0..YEE_LEVELS).find(|&i| (1u64 << i) as f64 >= one_degree_pixels).unwrap_or(YEE_LEVELS - 1);
+    let fov_extent = 2.0 * (options.field_of_view_deg.to_radians() * 0.5).tan() * (180.0 / std::f64::consts::PI);
+    let adaptation_level = (0..YEE_LEVELS).find(|&i| (1u64 << i) as f64 > fov_extent).unwrap_or(YEE_LEVELS - 1);
 
     let mut failed = vec![false; n];
     for i in 0..n {
@@ -327,7 +343,7 @@ pub fn yee(a: &RgbImage, b: &RgbImage, options: &YeeOptions) -> YeeResult {
         let colour_fails = options.color_factor > 0.0 && {
             let scale = (adapt / 10.0).min(1.0) * options.color_factor;
             let (da, db) = (lab_a[i][1] - lab_b[i][1], lab_a[i][2] - lab_b[i][2]);
-            (da * da + db * db).sqrt() * scale > factor
+            (da * da + db * db) * scale * scale > factor
         };
         failed[i] = luminance_fails || colour_fails;
     }

@@ -160,6 +160,85 @@ pub fn default_scene() -> Scene {
     Scene::new("default", m, camera, 1.0)
 }
 
+/// A semicircular arch in the plane z = `centre.z`, springing from `centre ± (radius, 0, 0)`:
+/// its soffit (inner surface), extrados and both faces, a band `thickness` wide (radially) and
+/// `depth` deep (along z), each surface `segments` quads around.
+pub fn arch(centre: Vec3, radius: f32, thickness: f32, depth: f32, segments: u32) -> Mesh {
+    let mut mesh = Mesh::default();
+    let (r0, r1, dz) = (radius, radius + thickness, depth * 0.5);
+    let at = |r: f32, a: f32, z: f32| centre + Vec3::new(r * a.cos(), r * a.sin(), z);
+    let radial = |a: f32| Vec3::new(a.cos(), a.sin(), 0.0);
+    // Each surface is a strip of quads over the angle; `corner(i, side)` gives the vertex and
+    // its normal at angle step i on one of the strip's two edges.
+    let mut strip = |corner: &dyn Fn(f32, usize) -> (Vec3, Vec3)| {
+        let base = mesh.positions.len() as u32;
+        for i in 0..=segments {
+            let a = PI * i as f32 / segments as f32;
+            for side in 0..2 {
+                let (p, n) = corner(a, side);
+                mesh.positions.push(p);
+                mesh.normals.push(n);
+            }
+        }
+        for i in 0..segments {
+            let a = base + 2 * i;
+            mesh.indices.extend_from_slice(&[a, a + 2, a + 3, a, a + 3, a + 1]);
+        }
+    };
+    strip(&|a, side| (at(r0, a, if side == 0 { -dz } else { dz }), -radial(a)));
+    strip(&|a, side| (at(r1, a, if side == 0 { dz } else { -dz }), radial(a)));
+    strip(&|a, side| (at(if side == 0 { r0 } else { r1 }, a, dz), Vec3::Z));
+    strip(&|a, side| (at(if side == 0 { r1 } else { r0 }, a, -dz), Vec3::NEG_Z));
+    mesh
+}
+
+/// An interior (about 60k triangles): a hall with a floor, walls and a ceiling, two colonnades
+/// of round columns carrying semicircular arches, crates on the floor and a low bench along a
+/// wall. Large open areas (floor, walls, vaults seen from below) beside creases (column feet,
+/// wall corners, the crates' contact edges), with the camera inside.
+pub fn interior_scene() -> Scene {
+    let mut m = Mesh::default();
+    let (stone, plaster, floor, wood) =
+        (Vec3::new(0.72, 0.70, 0.66), Vec3::new(0.86, 0.84, 0.80), Vec3::new(0.62, 0.58, 0.52), Vec3::new(0.55, 0.40, 0.25));
+    // The hall: x ∈ [-6, 6], z ∈ [-14, 4], floor at y = 0, ceiling at y = 6.
+    m.append(&grid(Vec3::new(-6.0, 0.0, 4.0), Vec3::X * 12.0, Vec3::NEG_Z * 18.0, 60, 90).paint(floor));
+    m.append(&grid(Vec3::new(-6.0, 6.0, -14.0), Vec3::X * 12.0, Vec3::Z * 18.0, 30, 45).paint(plaster));
+    m.append(&grid(Vec3::new(-6.0, 0.0, 4.0), Vec3::NEG_Z * 18.0, Vec3::Y * 6.0, 60, 20).paint(plaster));
+    m.append(&grid(Vec3::new(6.0, 0.0, -14.0), Vec3::Z * 18.0, Vec3::Y * 6.0, 60, 20).paint(plaster));
+    m.append(&grid(Vec3::new(-6.0, 0.0, -14.0), Vec3::X * 12.0, Vec3::Y * 6.0, 40, 20).paint(plaster));
+    // Two colonnades at x = ±3.2, columns every 3 units, arches between them along z, and an
+    // arch across the nave between each facing pair.
+    for side in [-1.0f32, 1.0] {
+        let x = 3.2 * side;
+        for i in 0..6 {
+            let z = 2.0 - 3.0 * i as f32;
+            m.append(&cylinder(Vec3::new(x, 0.0, z), 0.3, 3.6, 32, 8).paint(stone));
+            m.append(&cuboid(Vec3::new(x, 0.12, z), Vec3::new(0.42, 0.12, 0.42), 2).paint(stone));
+            m.append(&cuboid(Vec3::new(x, 3.7, z), Vec3::new(0.4, 0.1, 0.4), 2).paint(stone));
+            if i < 5 {
+                let span = arch(Vec3::ZERO, 1.2, 0.3, 0.5, 24);
+                let rotate = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
+                let mut a = span;
+                for (p, n) in a.positions.iter_mut().zip(a.normals.iter_mut()) {
+                    *p = rotate * *p + Vec3::new(x, 3.8, z - 1.5);
+                    *n = rotate * *n;
+                }
+                m.append(&a.paint(stone));
+            }
+        }
+    }
+    for i in 0..6 {
+        m.append(&arch(Vec3::new(0.0, 3.8, 2.0 - 3.0 * i as f32), 2.9, 0.3, 0.5, 40).paint(stone));
+    }
+    // Crates on the floor, one leaning on another's side, and a bench against the left wall.
+    m.append(&cuboid(Vec3::new(-1.2, 0.4, -2.0), Vec3::splat(0.4), 4).paint(wood));
+    m.append(&cuboid(Vec3::new(-0.5, 0.3, -1.7), Vec3::splat(0.3), 4).paint(wood));
+    m.append(&cuboid(Vec3::new(1.0, 0.5, -6.0), Vec3::new(0.8, 0.5, 0.5), 4).paint(wood));
+    m.append(&cuboid(Vec3::new(-5.6, 0.25, -5.0), Vec3::new(0.35, 0.25, 3.0), 6).paint(wood));
+    let camera = Camera { eye: [1.2, 1.7, 3.4], target: [-0.6, 1.4, -8.0], up: [0.0, 1.0, 0.0], fov_y_deg: 60.0, near: 0.05, far: 60.0 };
+    Scene::new("interior", m, camera, 0.5)
+}
+
 /// An open square plane of side 2·half, seen at `angle_deg` from its normal (0 = face-on),
 /// filling the view: the first hard case (it must read unoccluded).
 pub fn plane_scene(angle_deg: f32) -> Scene {
@@ -237,6 +316,7 @@ pub fn builtin_descriptions() -> Vec<(&'static str, &'static str)> {
         ("thin-object", "a thin L-shaped bracket far in front of a wall: silhouettes"),
         ("floating-sphere", "a lone sphere against empty background"),
         ("closed-box", "the camera inside a closed box"),
+        ("interior", "about 60k triangles: a hall with colonnades, arches, crates and a floor; the camera inside"),
     ]
 }
 
@@ -255,6 +335,7 @@ pub fn builtin_scene(name: &str) -> Option<Scene> {
         "thin-object" => Some(thin_object_scene()),
         "floating-sphere" => Some(floating_sphere_scene()),
         "closed-box" => Some(closed_box_scene()),
+        "interior" => Some(interior_scene()),
         _ => name.strip_prefix("plane-").and_then(|a| a.parse::<f32>().ok()).filter(|a| (0.0..90.0).contains(a)).map(plane_scene),
     }
 }
