@@ -14,7 +14,7 @@
 
 layout(set = 0, binding = 3, r32f) uniform writeonly image2D u_ao_raw;
 
-void on_tap(ivec2 q, Surface tap, int t) {}
+void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {}
 #include "line_walk.glsl"
 
 void main() {
@@ -30,7 +30,7 @@ void main() {
     if (EST_STAR_LAYOUT) {
         float sum = 0.0;
         for (int j = 0; j < KERNEL_DIR_COUNT; ++j) {
-            sum += est_occlusion(walk_line(p, c, frame_dir(p, j), s4, h));
+            sum += est_occlusion(walk_line(p, c, frame_dir(p, j), s4, h, false));
         }
         occ = sum / float(KERNEL_DIR_COUNT);
     } else {

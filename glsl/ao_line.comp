@@ -2,33 +2,54 @@
 // ao_line.comp — separable pass 1 (and the single-axis variants): one line of taps per pixel.
 //
 // Input:  u_gbuffer, u_frames.
-// mode bit 0: the line's axis, 0 = the pixel's local ex, 1 = its local ey = perp(ex).
-// mode bit 1: 0 = write OCC_line to u_occ_line (pass 1 of the separable form),
-//             1 = write AO = 1 - OCC_line to u_ao_raw (single-axis: the line is the result).
 // With half_taps = h the line has k = 2h + 1 taps (HBAO: 2h); single-axis-2k runs it with
-// h = k, i.e. twice the taps over the same radius.
+// h = k, i.e. twice the taps over the same radius. What it writes is set by the mode bits:
+//   bit 0 (LINE_AXIS_Y): the line's axis, 0 = the pixel's local ex, 1 = its local ey = perp(ex)
+//   bit 1 (LINE_WRITES_AO): u_ao_raw = 1 - OCC_line (single-axis: the line is the result)
+//   bit 2 (LINE_WRITES_SUMS): u_line_sums = the line's polar-weighted sums (weighted-sum
+//         estimators): (Σ |t| num_t, Σ |t| den_t), t ≠ 0            (separable-polar, separable)
+//   bit 3 (LINE_WRITES_NEAR): u_occ_line = the occupancy of the line's three middle taps,
+//         (Σ num_t / Σ den_t, t = -1, 0, 1): what a neighbour reads in pass 2 (separable)
+//   none of bits 1–3: u_occ_line = OCC_line,
 //     OCC_x(p) = est({p + t · s · ex(p) : t = -h … h})           (the paper's AO_x, §3)
 #include "ao_common.glsl"
 #include "estimator.glsl"
 
 layout(set = 0, binding = 2, r32f) uniform writeonly image2D u_occ_line;
 layout(set = 0, binding = 3, r32f) uniform writeonly image2D u_ao_raw;
+layout(set = 0, binding = 5, rg32f) uniform writeonly image2D u_line_sums;
 
-void on_tap(ivec2 q, Surface tap, int t) {}
+const int LINE_AXIS_Y = 1;
+const int LINE_WRITES_AO = 2;
+const int LINE_WRITES_SUMS = 4;
+const int LINE_WRITES_NEAR = 8;
+
+void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {}
 #include "line_walk.glsl"
 
 void main() {
     load_params();
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (!in_image(p)) return;
-    bool write_ao = (KERNEL_MODE & 2) != 0;
+    const bool polar = (KERNEL_MODE & LINE_WRITES_SUMS) != 0;
     Surface c = fetch_surface(p);
-    float occ = 0.0;
+    Acc acc = est_begin();
+    Acc near = est_begin();
     if (!is_background(c)) {
         ivec2 e = frame_dir(p, 0);
-        if ((KERNEL_MODE & 1) != 0) e = perp(e);
-        occ = est_occlusion(walk_line(p, c, e, tap_step(c.depth), KERNEL_HALF_TAPS));
+        if ((KERNEL_MODE & LINE_AXIS_Y) != 0) e = perp(e);
+        int s4 = tap_step(c.depth);
+        acc = walk_line(p, c, e, s4, KERNEL_HALF_TAPS, polar);
+        if ((KERNEL_MODE & LINE_WRITES_NEAR) != 0) near = walk_line(p, c, e, s4, 1, false);
     }
-    if (write_ao) imageStore(u_ao_raw, p, vec4(1.0 - occ));
-    else imageStore(u_occ_line, p, vec4(occ));
+    float occ = is_background(c) ? 0.0 : est_occlusion(acc);
+    if ((KERNEL_MODE & LINE_WRITES_AO) != 0) {
+        imageStore(u_ao_raw, p, vec4(1.0 - occ));
+    } else if ((KERNEL_MODE & (LINE_WRITES_SUMS | LINE_WRITES_NEAR)) == 0) {
+        imageStore(u_occ_line, p, vec4(occ));
+    }
+#if EST_WEIGHTED_SUMS
+    if ((KERNEL_MODE & LINE_WRITES_SUMS) != 0) imageStore(u_line_sums, p, vec4(acc.sums, 0.0, 0.0));
+    if ((KERNEL_MODE & LINE_WRITES_NEAR) != 0) imageStore(u_occ_line, p, vec4(est_occlusion(near)));
+#endif
 }

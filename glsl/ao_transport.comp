@@ -1,42 +1,87 @@
 #version 450
-// ao_transport.comp — separable pass 2: the pixel's own y line, plus the transport of its
-// neighbours' pass-1 results.
+// ao_transport.comp — separable pass 2: the pixel's own y line, combined with its own pass-1 x
+// line and with what its neighbours' pass-1 lines say (the transport).
 //
-// Input:  u_gbuffer, u_frames, u_occ_line = OCC_x from pass 1 (ao_line.comp, mode 0).
-// Output: u_ao_raw = AO, unblurred.
-// Pass 2 walks p's local y axis, q_t = p + t · s · ey(p). Each tap is used twice: as a tap of
-// p's own y line (OCC_y(p)), and as the neighbour whose x line covers row t of p's k×k window,
-// the off-axis cells the two axes alone would miss (Fig. 1). A neighbour's row is trusted as
-// much as it is geometrically like p (w_t, geometric_weight in ao_common.glsl), so occlusion
-// does not travel across silhouettes:
-//   mode 0 (separable):
-//     AO(p) = 1 - [OCC_x(p) + OCC_y(p) + Σ_{t≠0} w_t OCC_x(q_t)] / [2 + Σ_{t≠0} w_t]
+// Input:  u_gbuffer, u_frames, and pass 1's output (ao_line.comp): u_occ_line and/or
+//         u_line_sums, as the mode needs.  Output: u_ao_raw = AO, unblurred.
+// Pass 2 walks p's local y axis, q_t = p + t · s · ey(p), t = ±1 … ±h. Each tap is used twice:
+// as a tap of p's own y line, and as the neighbour whose pass-1 line the transport reads.
+//
+// mode 0 (separable), weighted-sum estimators (Crytek, VO): the polar cross with transport.
+//     The cross (p's x and y lines, each tap weighted by |t|, see line_walk.glsl) is an unbiased
+//     sample of p's window: with the frame drawn uniformly, tap t stands for the cell of the
+//     disc at radius |t| steps, one step wide and a quarter of the circumference long. The full
+//     form's share of that cell is |t| den_t. Its occupancy n_t / den_t comes from p's own tap,
+//     and, where the neighbour q_t is like p and its pass-1 line runs inside the cell, from
+//     the neighbour's line too: its middle three taps (written by pass 1 as `near`, the
+//     occupancy of q_t's neighbourhood along ex(q_t)) lie in the cell when |t| ≥ 2 and ex(q_t)
+//     is within 30° of the cell's long side (|ey(p) · ex(q_t)| ≤ 1/2). Blended by geometric
+//     similarity w_t, the cell's numerator becomes
+//         |t| [ num_t + u_t w_t (den_t · near(q_t) - num_t) ],   u_t = [|t| ≥ 2, |ey·ex(q_t)| ≤ 1/2]
+//     and the window's occlusion is one ratio of sums, as in the full form:
+//         OCC(p) = (N_x + N_y + Σ_t |t| u_t w_t (den_t near(q_t) - num_t)) / (D_x + D_y)
+//     with (N_x, D_x) = u_line_sums(p) and (N_y, D_y) the polar sums of p's y line. Where the
+//     neighbour is not like p (w_t = 0: across a silhouette or a crease) the cell keeps p's own
+//     tap: no row of the window is dropped.
+// mode 0 (separable), horizon estimators (HBAO): its full form is a star of lines through P,
+//     and a neighbour's line is a line of that star only where it passes next to P. So the two
+//     adjacent neighbours' lines (t = ±1, one step away) count as two more lines of p's star:
+//         OCC(p) = (OCC_x(p) + OCC_y(p) + Σ_{t=±1} w_t OCC_x(q_t)) / (2 + Σ_{t=±1} w_t)
+// mode 1 (separable-naive, the paper's "basic form"):
+//     OCC(p) = (OCC_x(p) + OCC_y(p)) / 2
+// mode 2 (separable-polar), weighted-sum estimators: the polar cross, no transport:
+//     OCC(p) = (N_x + N_y) / (D_x + D_y)
+// mode 3 (separable-whole-lines, the transport before #11): each neighbour's whole line stands
+//     for row t of p's window, weighted by similarity and by the row's share of the ball:
+//     OCC(p) = (OCC_x(p) + OCC_y(p) + Σ_{t≠0} w_t OCC_x(q_t)) / (2 + Σ_{t≠0} w_t),
 //     w_t = geometric_weight(p, q_t) · (1 - β_t²),   β_t = t / (h + 1)
-// (every neighbour is accumulated, weight 0 or not: on lavapipe, which runs both sides of a
-// branch under masks, dropping the branch and hoisting 1/(h+1) saved about 2 ms at k = 21)
-// The factor 1 - β² is row t's share of the sphere: a row at lateral offset β R crosses a
-// slice of the ball whose volume is ∝ 1 - β², so the outer rows of the window, which the full
-// form weights by their short chords, are not over-counted. (Measured: it brings the separable
-// form closer to the full one for all three techniques; see the README's ablation.)
-//   mode 1 (separable-naive, the paper's "basic form"):
-//     AO(p) = 1 - [OCC_x(p) + OCC_y(p)] / 2
+// w = geometric_weight (ao_common.glsl) throughout. docs/shaders.md gives the measurements
+// behind each choice.
 #include "ao_common.glsl"
 #include "estimator.glsl"
 
 layout(set = 0, binding = 2, r32f) uniform readonly image2D u_occ_line;
 layout(set = 0, binding = 3, r32f) uniform writeonly image2D u_ao_raw;
+layout(set = 0, binding = 5, rg32f) uniform readonly image2D u_line_sums;
+
+const int TRANSPORT_SEPARABLE = 0;
+const int TRANSPORT_NAIVE = 1;
+const int TRANSPORT_POLAR = 2;
+const int TRANSPORT_WHOLE_LINES = 3;
+
+// A polar-weighted y walk for the weighted-sum forms; a plain one for the others.
+const bool POLAR = EST_WEIGHTED_SUMS != 0 && (KERNEL_MODE == TRANSPORT_SEPARABLE || KERNEL_MODE == TRANSPORT_POLAR);
 
 Surface g_centre;
-float g_moved_occ = 0.0;     // Σ w_t OCC_x(q_t)
-float g_moved_weight = 0.0;  // Σ w_t
+ivec2 g_ey;                  // ey(p), in the frame table's 1/4096 units
+float g_moved = 0.0;         // the transport's numerator term
+float g_moved_weight = 0.0;  // the transport's weights (modes 0 for HBAO, 3)
 float g_inv_rows = 0.0;      // 1 / (h + 1)
 
-void on_tap(ivec2 q, Surface tap, int t) {
-    if (KERNEL_MODE != 0 || t == 0) return;   // naive: no transport (compiled out)
-    float beta = float(t) * g_inv_rows;
-    float w = geometric_weight(g_centre, tap) * (1.0 - beta * beta);   // row t's share
-    g_moved_occ += w * imageLoad(u_occ_line, q).x;
-    g_moved_weight += w;
+void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {
+    if (t == 0) return;
+    if (KERNEL_MODE == TRANSPORT_SEPARABLE && EST_WEIGHTED_SUMS != 0) {
+        // cell transport (the loop is unrolled, so abs(t) >= 2 is decided at compile time)
+        if (abs(t) >= 2) {
+            // |ey(p) · ex(q)| ≤ 1/2, exactly, in integer units of 2^-24
+            ivec2 ex_q = frame_dir(q, 0);
+            bool in_cell = abs(g_ey.x * ex_q.x + g_ey.y * ex_q.y) <= (1 << (2 * DIR_ONE_SHIFT - 1));
+            float w = in_cell ? geometric_weight(g_centre, tap) : 0.0;
+            float near = imageLoad(u_occ_line, q).x;
+            g_moved += float(abs(t)) * w * (tap_sums.y * near - tap_sums.x);
+        }
+    } else if (KERNEL_MODE == TRANSPORT_SEPARABLE) {
+        if (abs(t) == 1) {
+            float w = geometric_weight(g_centre, tap);
+            g_moved += w * imageLoad(u_occ_line, q).x;
+            g_moved_weight += w;
+        }
+    } else if (KERNEL_MODE == TRANSPORT_WHOLE_LINES) {
+        float beta = float(t) * g_inv_rows;
+        float w = geometric_weight(g_centre, tap) * (1.0 - beta * beta);   // row t's share
+        g_moved += w * imageLoad(u_occ_line, q).x;
+        g_moved_weight += w;
+    }
 }
 #include "line_walk.glsl"
 
@@ -48,10 +93,21 @@ void main() {
     if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); return; }
     g_centre = c;
     g_inv_rows = 1.0 / float(KERNEL_HALF_TAPS + 1);
-
-    float occ_x = imageLoad(u_occ_line, p).x;
     ivec2 ey = perp(frame_dir(p, 0));
-    float occ_y = est_occlusion(walk_line(p, c, ey, tap_step(c.depth), KERNEL_HALF_TAPS));
-    float occ = (occ_x + occ_y + g_moved_occ) / (2.0 + g_moved_weight);
+    g_ey = ey;
+
+    Acc y_line = walk_line(p, c, ey, tap_step(c.depth), KERNEL_HALF_TAPS, POLAR);
+    float occ;
+#if EST_WEIGHTED_SUMS
+    if (POLAR) {
+        vec2 sums = imageLoad(u_line_sums, p).xy + y_line.sums;
+        occ = sums.y > 0.0 ? (sums.x + g_moved) / sums.y : 0.0;
+    } else
+#endif
+    {
+        float occ_x = imageLoad(u_occ_line, p).x;
+        float occ_y = est_occlusion(y_line);
+        occ = (occ_x + occ_y + g_moved) / (2.0 + g_moved_weight);
+    }
     imageStore(u_ao_raw, p, vec4(1.0 - occ));
 }

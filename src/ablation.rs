@@ -31,7 +31,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &
     let mut rows = Vec::new();
     for technique in Technique::ALL {
         let mut images = Vec::new();
-        for variant in Variant::ALL {
+        for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, ..*base };
             params.validate()?;
             renderer.record(&params)?;

@@ -8,7 +8,6 @@
 
 use crate::error::{Error, Result};
 use crate::output;
-use crate::reference::{Crytek, Estimator, Hbao, Vo};
 use crate::render::{FrameTimings, Plan, Renderer};
 use crate::scene::Scene;
 use crate::technique::{AoParams, Technique, Variant};
@@ -174,13 +173,6 @@ pub fn paper_ms(technique: Technique, variant: Variant, size: u32) -> Option<f64
     }
 }
 
-fn taps_of(technique: Technique) -> (bool, bool) {
-    match technique {
-        Technique::Crytek => (Crytek::CENTER_TAP, Crytek::STAR_LAYOUT),
-        Technique::Vo => (Vo::CENTER_TAP, Vo::STAR_LAYOUT),
-        Technique::Hbao => (Hbao::CENTER_TAP, Hbao::STAR_LAYOUT),
-    }
-}
 
 
 /// The benchmark's measurement of one configuration: the frame recorded once (recording builds
@@ -255,11 +247,10 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         let frames = measure(&mut renderer, params, options.warmup, options.frames, &|| bar.inc(1))?;
         let series = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
         let plan = Plan::new(params, renderer.intrinsics, options.width, options.height);
-        let (center, star) = taps_of(params.technique);
         let mut passes = Vec::new();
         for (i, name) in frames[0].passes.iter().map(|p| p.name.clone()).enumerate() {
             let ms = Spread::of(&frames.iter().filter_map(|f| f.passes[i].gpu_ms).collect::<Vec<_>>());
-            let taps = if i == 0 { 0 } else { Plan::taps_per_pixel(&plan.passes[i - 1], center, star) };
+            let taps = if i == 0 { 0 } else { Plan::taps_per_pixel(&plan.passes[i - 1], params.technique) };
             let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
             passes.push(PassStats { name, ms, taps_per_pixel: taps, ns_per_tap });
         }

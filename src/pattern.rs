@@ -3,8 +3,13 @@
 //! The screen is tiled by an m × m pattern; cell c = (x mod m) + m (y mod m) gets a rotation
 //! angle from the Bayer ordering of the cell, so neighbouring pixels get well-spread angles and
 //! the blur over the m × m support averages all m² of them. The table is built here once and
-//! read by both the GPU kernels (a storage buffer) and the CPU reference, so both use the very
-//! same quantised directions.
+//! read by both the GPU kernels (a uniform texel buffer) and the CPU reference, so both use the
+//! very same quantised directions.
+//!
+//! How the m² angles are spread depends on what the variant's taps are laid out as: a layout
+//! that a rotation by α maps onto itself needs its angles over [0, α) only, and one that only a
+//! half turn maps onto itself needs them over [0, π), or one diagonal family is never probed and
+//! a scene's AO differs from its mirror image's ([`FrameLayout`]).
 
 use crate::technique::{AoParams, Variant};
 use std::f64::consts::PI;
@@ -37,8 +42,61 @@ pub fn bayer_ranks(m: u32) -> Vec<u32> {
     ranks
 }
 
+/// What a variant's taps are laid out as, and so which angles its frames need.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrameLayout {
+    /// The k×k grid of the full form, or the cross of two lines (the naive and polar forms): a
+    /// quarter turn maps either onto itself, so θ_c = (π/2)(rank_c + ½)/m².
+    QuarterTurn,
+    /// One line (single-axis): a half turn maps it onto itself, so θ_c = π (rank_c + ½)/m².
+    HalfTurn,
+    /// The cross of p, plus its neighbours' x lines (the transports): the crosses spread over
+    /// [0, π/2) as for [`FrameLayout::QuarterTurn`], all m² of them distinct, and the x arm of a
+    /// cell of odd rank is the cross's other arm, θ_c + π/2, so that the neighbours' x lines
+    /// cover [0, π) (two per π/8 sector for m = 4).
+    CrossWithLines,
+    /// The full form of a star technique: k lines θ_c + jπ/k; a star is symmetric under π/k,
+    /// so θ_c = (π/k)(rank_c + ½)/m².
+    Star { lines: u32 },
+    /// `separable-global`: θ = 0 everywhere, the screen's own x and y axes.
+    Global,
+}
+
+impl FrameLayout {
+    pub fn of(params: &AoParams) -> FrameLayout {
+        match params.variant {
+            Variant::Full if params.technique.full_is_star() => FrameLayout::Star { lines: params.size },
+            Variant::Full | Variant::SeparableNaive | Variant::SeparablePolar => FrameLayout::QuarterTurn,
+            Variant::Separable | Variant::SeparableWholeLines => FrameLayout::CrossWithLines,
+            Variant::SeparableGlobal => FrameLayout::Global,
+            Variant::SingleAxis | Variant::SingleAxis2k => FrameLayout::HalfTurn,
+        }
+    }
+
+    /// Directions per pattern cell.
+    pub fn dir_count(self) -> u32 {
+        match self {
+            FrameLayout::Star { lines } => lines,
+            _ => 1,
+        }
+    }
+
+    /// The x axis of a cell of Bayer rank `rank` out of `cells`, in radians.
+    pub fn cell_angle(self, rank: u32, cells: u32) -> f64 {
+        let spread = (rank as f64 + 0.5) / cells as f64;
+        match self {
+            FrameLayout::QuarterTurn => 0.5 * PI * spread,
+            FrameLayout::HalfTurn => PI * spread,
+            FrameLayout::CrossWithLines => 0.5 * PI * (spread + (rank % 2) as f64),
+            FrameLayout::Star { lines } => PI / lines as f64 * spread,
+            FrameLayout::Global => 0.0,
+        }
+    }
+}
+
 /// The frame table for these parameters: `dir_count` directions per pattern cell, each a unit
-/// screen vector in 1/4096 units; index `cell * dir_count + j`.
+/// screen vector in 1/4096 units; index `cell * dir_count + j`. Direction j of a star is
+/// θ_c + jπ/k.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameTable {
     pub pattern: u32,
@@ -47,31 +105,34 @@ pub struct FrameTable {
 }
 
 impl FrameTable {
-    /// * Grid layouts and line pairs are symmetric under a quarter turn, so cell angles spread
-    ///   over [0, π/2): θ_c = (π/2)(rank_c + 1/2)/m².
-    /// * The full form of a star technique (HBAO) uses k lines θ_c + jπ/k, and a star is
-    ///   symmetric under π/k, so its cell angles spread over [0, π/k).
-    /// * `separable-global` uses θ = 0 everywhere: the screen's own x and y axes.
     pub fn new(params: &AoParams) -> FrameTable {
+        let layout = FrameLayout::of(params);
         let m = params.pattern;
         let cells = m * m;
-        let star = params.variant == Variant::Full && params.technique.full_is_star();
-        let dir_count = if star { params.size } else { 1 };
-        let period = if star { PI / params.size as f64 } else { PI / 2.0 };
+        let dir_count = layout.dir_count();
         let ranks = bayer_ranks(m);
         let mut dirs = Vec::with_capacity((cells * dir_count) as usize);
         for cell in 0..cells as usize {
-            let base = if params.variant.global_frame() {
-                0.0
-            } else {
-                period * (ranks[cell] as f64 + 0.5) / cells as f64
-            };
+            let base = layout.cell_angle(ranks[cell], cells);
             for j in 0..dir_count {
                 let theta = base + j as f64 * PI / dir_count as f64;
                 dirs.push([(theta.cos() * DIR_ONE).round() as i32, (theta.sin() * DIR_ONE).round() as i32]);
             }
         }
         FrameTable { pattern: m, dir_count, dirs }
+    }
+
+    /// The orientations (mod π, in [0, π)) of every line a pixel of cell `cell` walks itself:
+    /// the star's lines, the single axis, or both arms of the cross; the first is its x axis.
+    pub fn own_line_orientations(&self, variant: Variant, cell: usize) -> Vec<f64> {
+        let dirs = &self.dirs[cell * self.dir_count as usize..(cell + 1) * self.dir_count as usize];
+        let angle = |d: &[i32; 2]| (d[1] as f64).atan2(d[0] as f64).rem_euclid(PI);
+        let mut out: Vec<f64> = dirs.iter().map(angle).collect();
+        let cross = !matches!(variant, Variant::SingleAxis | Variant::SingleAxis2k) && self.dir_count == 1;
+        if cross {
+            out.push((angle(&dirs[0]) + 0.5 * PI).rem_euclid(PI));
+        }
+        out
     }
 }
 
@@ -98,6 +159,45 @@ mod tests {
         for d in &table.dirs {
             let len = ((d[0] as f64).powi(2) + (d[1] as f64).powi(2)).sqrt();
             assert!((len - DIR_ONE).abs() < 1.5, "{d:?}");
+        }
+    }
+
+    /// How many of `angles` fall in each of the eight π/8 sectors of the half turn.
+    fn sector_counts(angles: &[f64]) -> Vec<usize> {
+        let sector = PI / 8.0;
+        (0..8).map(|s| angles.iter().filter(|&&a| ((a / sector).floor() as usize).min(7) == s).count()).collect()
+    }
+
+    #[test]
+    fn every_variants_lines_cover_the_half_turn_evenly() {
+        for technique in crate::Technique::ALL {
+            for variant in Variant::all_for(technique).filter(|v| !v.global_frame()) {
+                for size in [5, 11, 21] {
+                    let params = AoParams { technique, variant, size, pattern: 4, ..Default::default() };
+                    let table = FrameTable::new(&params);
+                    let own: Vec<f64> = (0..16).flat_map(|c| table.own_line_orientations(variant, c)).collect();
+                    let counts = sector_counts(&own);
+                    let (lo, hi) = (*counts.iter().min().unwrap(), *counts.iter().max().unwrap());
+                    assert!(lo > 0 && hi - lo <= 1, "{technique} {variant} k={size}: own lines per π/8 sector {counts:?}");
+                    // The transports also read their neighbours' x lines: those must cover the
+                    // half turn too, not only the crosses they belong to.
+                    if FrameLayout::of(&params) == FrameLayout::CrossWithLines {
+                        let x: Vec<f64> = (0..16).map(|c| table.own_line_orientations(variant, c)[0]).collect();
+                        assert_eq!(sector_counts(&x), vec![2; 8], "{technique} {variant}: x lines per π/8 sector");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_sixteen_crosses_are_distinct() {
+        for variant in [Variant::Separable, Variant::SeparableNaive, Variant::SeparablePolar, Variant::SeparableWholeLines] {
+            let table = FrameTable::new(&AoParams { variant, ..Default::default() });
+            let mut crosses: Vec<i64> = (0..16).map(|c| (table.own_line_orientations(variant, c)[0].rem_euclid(0.5 * PI) * 1e6) as i64).collect();
+            crosses.sort();
+            crosses.dedup();
+            assert_eq!(crosses.len(), 16, "{variant}: the 16 cells' crosses must differ");
         }
     }
 

@@ -88,6 +88,40 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
     save_rgb(path, w, h, buffer)
 }
 
+/// A variant's marker: every variant has its own shape, given as pixel offsets from its centre.
+enum Shape {
+    Disc,
+    Ring,
+    Polygon(&'static [(i32, i32)]),
+    Lines(&'static [[(i32, i32); 2]]),
+}
+
+fn shape(variant: Variant) -> Shape {
+    match variant {
+        Variant::Full => Shape::Disc,
+        Variant::Separable => Shape::Polygon(&[(0, -7), (6, 5), (-6, 5)]),
+        Variant::SeparableGlobal => Shape::Polygon(&[(0, 7), (6, -5), (-6, -5)]),
+        Variant::SeparableNaive => Shape::Lines(&[[(-5, -5), (5, 5)], [(-5, 5), (5, -5)]]),
+        Variant::SeparablePolar => Shape::Polygon(&[(0, -7), (7, 0), (0, 7), (-7, 0)]),
+        Variant::SeparableWholeLines => Shape::Lines(&[[(-7, 0), (7, 0)], [(0, -7), (0, 7)]]),
+        Variant::SingleAxis => Shape::Polygon(&[(-5, -5), (5, -5), (5, 5), (-5, 5)]),
+        Variant::SingleAxis2k => Shape::Ring,
+    }
+}
+
+/// The marker at backend pixel `(x, y)` (element types that do not name the backend, so that a
+/// legend can hold them).
+fn pixel_marker<'a, DB: DrawingBackend>(variant: Variant, (x, y): (i32, i32), colour: RGBColor) -> DynElement<'a, DB, (i32, i32)> {
+    let (filled, line) = (colour.filled(), colour.stroke_width(2));
+    let shift = |points: &[(i32, i32)]| points.iter().map(|&(dx, dy)| (x + dx, y + dy)).collect::<Vec<_>>();
+    match shape(variant) {
+        Shape::Disc => Circle::new((x, y), 6, filled).into_dyn(),
+        Shape::Ring => Circle::new((x, y), 6, line).into_dyn(),
+        Shape::Polygon(points) => Polygon::new(shift(points), filled).into_dyn(),
+        Shape::Lines(lines) => PathElement::new([shift(&lines[0]), vec![(x, y)], shift(&lines[1])].concat(), line).into_dyn(),
+    }
+}
+
 /// `tradeoff.png`: RMSE against the ray-traced truth over GPU time, one marker per
 /// configuration (colour: technique, shape: variant), the Pareto frontier as a line.
 pub fn tradeoff(report: &crate::tradeoff::TradeoffReport, path: &Path) -> Result<()> {
@@ -120,8 +154,6 @@ pub fn tradeoff(report: &crate::tradeoff::TradeoffReport, path: &Path) -> Result
             Technique::Vo => RGBColor(40, 140, 60),
             Technique::Hbao => RGBColor(40, 70, 200),
         };
-        // Half the side of a square marker, in data units (about 5 px).
-        let (dx, dy) = (max_t * 0.0045, (max_e - min_e.min(max_e * 0.5)) * 0.0075);
         let mut frontier: Vec<(f64, f64)> = rows.iter().filter(|r| r.pareto).map(|r| (r.ao_ms, r.rmse_vs_truth)).collect();
         frontier.sort_by(|a, b| a.0.total_cmp(&b.0));
         chart
@@ -131,26 +163,14 @@ pub fn tradeoff(report: &crate::tradeoff::TradeoffReport, path: &Path) -> Result
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
         for variant in Variant::ALL {
             let points: Vec<_> = rows.iter().filter(|r| r.variant == variant).map(|r| ((r.ao_ms, r.rmse_vs_truth), colour(r.technique))).collect();
-            let label = variant.name();
-            let series: Vec<DynElement<'_, BitMapBackend<'_>, (f64, f64)>> = points
-                .into_iter()
-                .map(|(p, c)| match variant {
-                    Variant::Full => Circle::new(p, 6, c.filled()).into_dyn(),
-                    Variant::Separable => TriangleMarker::new(p, 7, c.filled()).into_dyn(),
-                    Variant::SeparableGlobal => TriangleMarker::new(p, 7, c.stroke_width(2)).into_dyn(),
-                    Variant::SeparableNaive => Cross::new(p, 6, c.stroke_width(2)).into_dyn(),
-                    Variant::SingleAxis => Rectangle::new([(p.0 - dx, p.1 - dy), (p.0 + dx, p.1 + dy)], c.filled()).into_dyn(),
-                    Variant::SingleAxis2k => Circle::new(p, 6, c.stroke_width(2)).into_dyn(),
-                })
-                .collect();
-            chart.draw_series(series).map_err(plot_err)?.label(label).legend(move |(x, y)| match variant {
-                Variant::Full => Circle::new((x + 10, y), 5, BLACK.filled()).into_dyn(),
-                Variant::Separable => TriangleMarker::new((x + 10, y), 6, BLACK.filled()).into_dyn(),
-                Variant::SeparableGlobal => TriangleMarker::new((x + 10, y), 6, BLACK.stroke_width(2)).into_dyn(),
-                Variant::SeparableNaive => Cross::new((x + 10, y), 5, BLACK.stroke_width(2)).into_dyn(),
-                Variant::SingleAxis => Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], BLACK.filled()).into_dyn(),
-                Variant::SingleAxis2k => Circle::new((x + 10, y), 5, BLACK.stroke_width(2)).into_dyn(),
-            });
+            for (p, c) in points {
+                root.draw(&pixel_marker(variant, chart.backend_coord(&p), c)).map_err(plot_err)?;
+            }
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                .map_err(plot_err)?
+                .label(variant.name())
+                .legend(move |(x, y)| pixel_marker(variant, (x + 10, y), BLACK));
         }
         for t in Technique::ALL {
             let c = colour(t);

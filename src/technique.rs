@@ -34,6 +34,19 @@ impl Technique {
     pub fn full_is_star(self) -> bool {
         matches!(self, Technique::Hbao)
     }
+
+    /// Whether the centre pixel is a tap of a line (`EST_CENTER_TAP`): for the column
+    /// estimators it is; a horizon starts at P.
+    pub fn center_tap(self) -> bool {
+        !matches!(self, Technique::Hbao)
+    }
+
+    /// Whether the estimator's OCC is a ratio of sums over its taps (`EST_WEIGHTED_SUMS` in
+    /// glsl/include/estimator.glsl): its taps can carry weights and its lines' sums can be
+    /// added. Crytek and VO are; HBAO's horizon is a running maximum, not a sum.
+    pub fn weighted_sums(self) -> bool {
+        matches!(self, Technique::Crytek | Technique::Vo)
+    }
 }
 
 /// Which evaluation of the AO integral: the reference, the paper's method, or an ablation.
@@ -48,6 +61,13 @@ pub enum Variant {
     SeparableGlobal,
     /// The average of the pixel's own x and y lines, no transport (§3's "basic form").
     SeparableNaive,
+    /// The pixel's own x and y lines with each tap weighted by its distance from P (the polar
+    /// area element), summed as one ratio: the cross as an unbiased sample of the window, no
+    /// transport. Weighted-sum estimators (Crytek, VO) only.
+    SeparablePolar,
+    /// The transport as it was before issue #11: each neighbour's whole pass-1 line stands for a
+    /// row of the window, averaged with the pixel's two lines (an ablation).
+    SeparableWholeLines,
     /// One line of k taps (Fig. 3, left).
     SingleAxis,
     /// One line of 2k taps, the separable form's cost (Fig. 3, middle).
@@ -55,11 +75,13 @@ pub enum Variant {
 }
 
 impl Variant {
-    pub const ALL: [Variant; 6] = [
+    pub const ALL: [Variant; 8] = [
         Variant::Full,
         Variant::Separable,
         Variant::SeparableGlobal,
         Variant::SeparableNaive,
+        Variant::SeparablePolar,
+        Variant::SeparableWholeLines,
         Variant::SingleAxis,
         Variant::SingleAxis2k,
     ];
@@ -70,6 +92,8 @@ impl Variant {
             Variant::Separable => "separable",
             Variant::SeparableGlobal => "separable-global",
             Variant::SeparableNaive => "separable-naive",
+            Variant::SeparablePolar => "separable-polar",
+            Variant::SeparableWholeLines => "separable-whole-lines",
             Variant::SingleAxis => "single-axis",
             Variant::SingleAxis2k => "single-axis-2k",
         }
@@ -78,6 +102,17 @@ impl Variant {
     /// Whether the variant uses one global frame instead of the per-pixel interleaved ones.
     pub fn global_frame(self) -> bool {
         matches!(self, Variant::SeparableGlobal)
+    }
+
+    /// Whether the variant exists for `technique`: the polar weights need a weighted-sum
+    /// estimator (HBAO's star is already a set of lines through P).
+    pub fn applies_to(self, technique: Technique) -> bool {
+        self != Variant::SeparablePolar || technique.weighted_sums()
+    }
+
+    /// The variants that exist for `technique`, in [`Variant::ALL`] order.
+    pub fn all_for(technique: Technique) -> impl Iterator<Item = Variant> {
+        Variant::ALL.into_iter().filter(move |v| v.applies_to(technique))
     }
 }
 
@@ -145,6 +180,12 @@ impl Default for AoParams {
 impl AoParams {
     /// Checks every parameter, with a message that says what is wrong and what is allowed.
     pub fn validate(&self) -> Result<()> {
+        if !self.variant.applies_to(self.technique) {
+            return Err(Error::InvalidParameter(format!(
+                "variant {} does not apply to {}: its polar weights need a weighted-sum estimator (crytek, vo)",
+                self.variant, self.technique
+            )));
+        }
         let k = self.size;
         if k % 2 == 0 || !(3..=MAX_KERNEL_SIZE).contains(&k) {
             return Err(Error::InvalidParameter(format!(

@@ -159,13 +159,14 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
     let truth = cached_truth(scene, &gbuffer, &truth_params, &options.cache, options.quiet)?;
     let truth_rgb = RgbImage::from_grey(options.width, options.height, &truth.ao);
 
-    let total = (options.sizes.len() * Technique::ALL.len() * Variant::ALL.len()) as u64 * (u64::from(options.warmup) + u64::from(options.frames));
+    let configs: usize = Technique::ALL.iter().map(|&t| Variant::all_for(t).count()).sum();
+    let total = (options.sizes.len() * configs) as u64 * (u64::from(options.warmup) + u64::from(options.frames));
     let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(total) };
     let mut rows = Vec::new();
     for &size in &options.sizes {
         for technique in Technique::ALL {
             let mut full_image: Option<Vec<f32>> = None;
-            for variant in Variant::ALL {
+            for variant in Variant::all_for(technique) {
                 let params = AoParams { technique, variant, size, ..base };
                 bar.set_message(format!("{technique} {variant} k={size}"));
                 let frames = measure(&mut renderer, &params, options.warmup, options.frames, &|| bar.inc(1))?;

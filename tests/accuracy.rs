@@ -1,6 +1,7 @@
 //! The accuracy tooling end to end: `tradeoff` at a tiny size writes its files with a Pareto
 //! frontier, and `compare` reports every metric for two image files.
 
+use sepao::{Technique, Variant};
 use std::process::Command;
 
 fn sepao(args: &[&str]) -> std::process::Output {
@@ -26,7 +27,8 @@ fn tradeoff_writes_table_csv_and_plot() {
         assert!(header.split(',').any(|c| c == column), "missing column {column}: {header}");
     }
     let rows: Vec<&str> = lines.collect();
-    assert_eq!(rows.len(), 3 * 6);
+    let configs: usize = Technique::ALL.iter().map(|&t| Variant::all_for(t).count()).sum();
+    assert_eq!(rows.len(), configs);
     // The frontier marks exactly the rows no other row dominates (no slower and no less accurate
     // against the truth, better in one): over all rows, and within each technique. Checked here
     // from the JSON's full-precision figures.
@@ -40,7 +42,7 @@ fn tradeoff_writes_table_csv_and_plot() {
             (r["technique"].as_str().unwrap().to_string(), f("ao_ms"), f("rmse_vs_truth"), r["pareto"] == true, r["pareto_in_technique"] == true)
         })
         .collect();
-    assert_eq!(points.len(), 3 * 6);
+    assert_eq!(points.len(), configs);
     for (tech, t, e, on_all, on_tech) in &points {
         let beats = |o: &(String, f64, f64, bool, bool)| o.1 <= *t && o.2 <= *e && (o.1 < *t || o.2 < *e);
         assert_eq!(*on_all, !points.iter().any(beats), "global frontier mark wrong for {tech} {t} {e}");

@@ -15,7 +15,7 @@ fn an_open_plane_reads_unoccluded_from_face_on_to_grazing() {
         let scene = plane_scene(angle);
         let mut renderer = Renderer::new(&device, &scene, 64, 48).unwrap();
         for technique in Technique::ALL {
-            for variant in Variant::ALL {
+            for variant in Variant::all_for(technique) {
                 let params = AoParams { technique, variant, size: 9, radius: 0.5, ..AoParams::default() };
                 let c = compare(&mut renderer, &params);
                 let covered = c.gbuffer.texels.iter().filter(|t| t[3] > 0.0).count();

@@ -1,4 +1,5 @@
-//! The GPU kernels equal their CPU reference (same G-buffer, same plan) within 1e-3 per pixel.
+//! The GPU kernels equal their CPU reference (same G-buffer, same plan): every pixel within
+//! `common::PIXEL_TOLERANCE` (1e-6), but for a budget of quarter-pixel step flips.
 
 mod common;
 
@@ -7,17 +8,15 @@ use sepao::render::Renderer;
 use sepao::scene::Scene;
 use sepao::{AoParams, Technique, Variant};
 
-const TOLERANCE: f32 = 1e-3;
-
 #[test]
 fn every_technique_and_variant_matches_the_cpu_reference_on_the_default_scene() {
     let (device, log) = validated_device();
     let scene = default_scene();
     let mut renderer = Renderer::new(&device, &scene, 96, 72).unwrap();
     for technique in Technique::ALL {
-        for variant in Variant::ALL {
+        for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, ..AoParams::default() };
-            let c = assert_matches_reference(&mut renderer, &params, TOLERANCE);
+            let c = assert_matches_reference(&mut renderer, &params);
             // The comparison means something only if there is occlusion to get right.
             let darkest = c.cpu.iter().copied().fold(1.0f32, f32::min);
             assert!(darkest < 0.9, "{technique} {variant}: no occlusion in the default scene (min AO {darkest})");
@@ -53,7 +52,7 @@ fn an_obj_written_by_the_test_matches_the_cpu_reference() {
     let mut renderer = Renderer::new(&device, &scene, 80, 60).unwrap();
     for variant in [Variant::Full, Variant::Separable] {
         let params = AoParams { technique: Technique::Crytek, variant, size: 9, radius: 0.8, ..AoParams::default() };
-        let c = assert_matches_reference(&mut renderer, &params, TOLERANCE);
+        let c = assert_matches_reference(&mut renderer, &params);
         assert!(c.cpu.iter().any(|&a| a < 0.9), "{variant}: the box casts no contact occlusion");
     }
     drop(renderer);
@@ -69,7 +68,7 @@ fn odd_resolutions_and_extreme_sizes_match_the_cpu_reference() {
     for technique in Technique::ALL {
         for (variant, size) in [(Variant::Full, 3), (Variant::Separable, 3), (Variant::Separable, 63), (Variant::SingleAxis2k, 63)] {
             let params = AoParams { technique, variant, size, radius: scene.suggested_radius, ..AoParams::default() };
-            assert_matches_reference(&mut renderer, &params, TOLERANCE);
+            assert_matches_reference(&mut renderer, &params);
         }
     }
     drop(renderer);
@@ -77,7 +76,7 @@ fn odd_resolutions_and_extreme_sizes_match_the_cpu_reference() {
     let mut renderer = Renderer::new(&device, &scene, 67, 37).unwrap();
     for technique in Technique::ALL {
         let params = AoParams { technique, variant: Variant::Full, size: 63, radius: scene.suggested_radius, ..AoParams::default() };
-        assert_matches_reference(&mut renderer, &params, TOLERANCE);
+        assert_matches_reference(&mut renderer, &params);
     }
     drop(renderer);
     finish(device, log);

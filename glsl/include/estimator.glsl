@@ -4,14 +4,23 @@
 // An estimator is the only thing a technique provides. Its interface:
 //     const bool EST_CENTER_TAP;   is the centre pixel a tap of a line (Crytek, VO) or not (HBAO)
 //     const bool EST_STAR_LAYOUT;  full form: a star of k lines through P (HBAO) or a k×k grid
+//     #define EST_WEIGHTED_SUMS    1: a weighted-sum estimator (Crytek, VO), 0: a horizon one (HBAO)
 //     struct Acc;                  what one line (or the whole grid) accumulates
 //     Acc   est_begin();
 //     void  est_tap(inout Acc, Surface centre, ivec2 tap_pixel, Surface tap, int side);
 //              side = 0 for taps at +t (and the centre), 1 for taps at -t; along a half-line the
 //              taps arrive in increasing |t|
 //     float est_occlusion(Acc);    OCC ∈ [0, 1] of what was accumulated
+// A weighted-sum estimator's OCC is a ratio of sums over its taps,
+//     OCC = Σ w_t num_t / Σ w_t den_t,
+// so its taps can carry quadrature weights w_t (the polar cross) and the sums of several lines
+// can be added before the ratio is taken (the way the full form sums its grid). It also has:
+//     vec2  est_tap_sums(Surface centre, ivec2 tap_pixel, Surface tap);   (num_t, den_t)
+//     Acc is struct { vec2 sums; }: (Σ w num, Σ w den); est_tap adds a tap with w = 1
+// A horizon estimator's line is not a sum over its taps (the horizon is a running maximum), so
+// neither applies to it.
 // Adding a technique: write estimator_<name>.glsl with this interface, add a branch here, and
-// add its name to TECHNIQUES in build.rs and to src/technique.rs (and its CPU twin).
+// register it in src/technique.rs (docs/shaders.md lists every place).
 #if defined(ESTIMATOR_CRYTEK)
 #include "estimator_crytek.glsl"
 #elif defined(ESTIMATOR_VO)

@@ -6,18 +6,20 @@
 // made linear over a band of ε R so that it is continuous):
 //     occ_t = clamp((λ_S - z_q) / (ε R), 0, 1) · range_weight(|Q - P|)
 // Each sample is weighted by the volume it stands for, its chord length ℓ_t = λ_exit - λ_enter:
-//     OCC = Σ ℓ_t occ_t / Σ ℓ_t,        AO = 1 - OCC          (paper Eq. (1), k×k taps)
+//     num_t = ℓ_t occ_t,  den_t = ℓ_t,   OCC = Σ w_t num_t / Σ w_t den_t,   AO = 1 - OCC
+// (paper Eq. (1) over the k×k taps with w_t = 1; the polar cross weighs its taps by |t|).
 #include "hemisphere_chord.glsl"
 
 const bool EST_CENTER_TAP = true;     // the centre pixel is a tap (a k-tap line)
 const bool EST_STAR_LAYOUT = false;   // the full form is a k×k grid
+#define EST_WEIGHTED_SUMS 1
 const float CRYTEK_EPSILON = 0.1;     // width of the linear comparison, as a fraction of R
 
-struct Acc { float num; float den; };
+struct Acc { vec2 sums; };            // (Σ w num, Σ w den)
 
-Acc est_begin() { return Acc(0.0, 0.0); }
+Acc est_begin() { return Acc(vec2(0.0)); }
 
-void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
+vec2 est_tap_sums(Surface c, ivec2 q, Surface tap) {
     vec2 chord = hemisphere_chord(c, view_ray(q));
     float len = chord.y - chord.x;
     bool in_hemisphere = len > 0.0;
@@ -25,8 +27,9 @@ void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
     float in_front = clamp((sample_depth - tap.depth) * (1.0 / (CRYTEK_EPSILON * pc.radius)), 0.0, 1.0);
     float occluded = len * in_front * range_weight(distance(tap.pos, c.pos));
     // selects, not early returns (see estimator_hbao.glsl); a background column is empty
-    acc.den += in_hemisphere ? len : 0.0;
-    acc.num += (in_hemisphere && !is_background(tap)) ? occluded : 0.0;
+    return vec2((in_hemisphere && !is_background(tap)) ? occluded : 0.0, in_hemisphere ? len : 0.0);
 }
 
-float est_occlusion(Acc acc) { return acc.den > 0.0 ? acc.num / acc.den : 0.0; }
+void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) { acc.sums += est_tap_sums(c, q, tap); }
+
+float est_occlusion(Acc acc) { return acc.sums.y > 0.0 ? acc.sums.x / acc.sums.y : 0.0; }

@@ -7,10 +7,13 @@
 //     AO_dir = Σ_t W(r_t) · (sin h_t - sin h_{t-1}),   sin h_0 = sin(bias)      ([BSD08] Eq. 3)
 // A line's occlusion is the mean of its two half-lines, normalised by 1 - sin(bias) so that a
 // fully blocked direction reads 1. The full form is a star of k lines through P (k directions
-// × (k - 1) taps); the separable form is its two lines ex and ey.
+// × (k - 1) taps); the separable forms use two of its lines, ex and ey. A line's OCC is not a
+// sum over its taps (the horizon is a running maximum), so HBAO is not a weighted-sum
+// estimator: no polar weights, and lines combine as a mean of their OCC.
 
 const bool EST_CENTER_TAP = false;    // P itself is the horizon's origin, not a tap
 const bool EST_STAR_LAYOUT = true;
+#define EST_WEIGHTED_SUMS 0
 const float HBAO_SIN_BIAS = 0.1;      // ignore horizons lower than ~5.7° (tessellation noise)
 
 struct Acc { vec2 sin_horizon; vec2 ao; };
@@ -19,9 +22,8 @@ Acc est_begin() { return Acc(vec2(HBAO_SIN_BIAS), vec2(0.0)); }
 
 // A tap raises the horizon when it is geometry (not background), not P itself (a sub-pixel
 // radius puts taps on P), within R, and higher than the horizon so far. Written as selects,
-// not early returns: on lavapipe each divergent branch is a test of all lanes and a jump, and
-// the branch-free form made the HBAO kernels faster with the same results (k = 21,
-// 1024 × 768: full form 822 → 616 ms, separable pair 106.7 → 89.7 ms).
+// not early returns: on lavapipe each divergent branch is a test of all lanes and a jump
+// (docs/shaders.md, "Writing these kernels for lavapipe").
 void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
     vec3 v = tap.pos - c.pos;
     float r2 = dot(v, v);

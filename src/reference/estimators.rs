@@ -8,9 +8,20 @@ pub trait Estimator {
     type Acc: Copy;
     const CENTER_TAP: bool;
     const STAR_LAYOUT: bool;
+    /// `EST_WEIGHTED_SUMS`: OCC is Σ w num / Σ w den over the taps (Crytek, VO).
+    const WEIGHTED_SUMS: bool;
     fn begin() -> Self::Acc;
     fn tap(acc: &mut Self::Acc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, side: usize);
     fn occlusion(acc: &Self::Acc) -> f32;
+    /// A weighted-sum estimator's (num, den) of one tap (`est_tap_sums`); `None` for the others.
+    fn tap_sums(_ctx: &KernelContext, _c: &Surface, _q: IVec2, _tap: &Surface) -> Option<Vec2> {
+        None
+    }
+    /// A weighted-sum estimator's accumulated (Σ w num, Σ w den), and adding to it (`acc.sums`).
+    fn sums(_acc: &Self::Acc) -> Vec2 {
+        Vec2::ZERO
+    }
+    fn add_sums(_acc: &mut Self::Acc, _sums: Vec2) {}
 }
 
 /// `hemisphere_chord` of hemisphere_chord.glsl: (λ_enter, λ_exit).
@@ -46,75 +57,85 @@ fn range_weight(ctx: &KernelContext, d: f32) -> f32 {
     (5.0 - d * (5.0 / ctx.push.radius)).clamp(0.0, 1.0)
 }
 
+/// `Acc` of the weighted-sum estimators: (Σ w num, Σ w den).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RatioAcc {
-    num: f32,
-    den: f32,
+    pub(super) sums: Vec2,
+}
+
+/// What Crytek and VO share: the interface around their per-tap (num, den).
+macro_rules! weighted_sum_estimator {
+    ($ty:ty) => {
+        impl Estimator for $ty {
+            type Acc = RatioAcc;
+            const CENTER_TAP: bool = true;
+            const STAR_LAYOUT: bool = false;
+            const WEIGHTED_SUMS: bool = true;
+            fn begin() -> RatioAcc {
+                RatioAcc::default()
+            }
+            fn tap(acc: &mut RatioAcc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, _side: usize) {
+                acc.sums += <$ty>::num_den(ctx, c, q, tap);
+            }
+            fn occlusion(acc: &RatioAcc) -> f32 {
+                if acc.sums.y > 0.0 {
+                    acc.sums.x / acc.sums.y
+                } else {
+                    0.0
+                }
+            }
+            fn tap_sums(ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface) -> Option<Vec2> {
+                Some(<$ty>::num_den(ctx, c, q, tap))
+            }
+            fn sums(acc: &RatioAcc) -> Vec2 {
+                acc.sums
+            }
+            fn add_sums(acc: &mut RatioAcc, sums: Vec2) {
+                acc.sums += sums;
+            }
+        }
+    };
 }
 
 pub struct Crytek;
 const CRYTEK_EPSILON: f32 = 0.1;
 
-impl Estimator for Crytek {
-    type Acc = RatioAcc;
-    const CENTER_TAP: bool = true;
-    const STAR_LAYOUT: bool = false;
-    fn begin() -> RatioAcc {
-        RatioAcc::default()
-    }
-    fn tap(acc: &mut RatioAcc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, _side: usize) {
+impl Crytek {
+    /// `est_tap_sums` of estimator_crytek.glsl.
+    fn num_den(ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface) -> Vec2 {
         let chord = hemisphere_chord(ctx, c, q);
         let len = chord.y - chord.x;
         if !(len > 0.0) {
-            return;
+            return Vec2::ZERO;
         }
-        acc.den += len;
         if tap.is_background() {
-            return;
+            return Vec2::new(0.0, len);
         }
         let sample_depth = 0.5 * (chord.x + chord.y);
         let in_front = ((sample_depth - tap.depth) * (1.0 / (CRYTEK_EPSILON * ctx.push.radius))).clamp(0.0, 1.0);
-        acc.num += len * in_front * range_weight(ctx, tap.pos.distance(c.pos));
-    }
-    fn occlusion(acc: &RatioAcc) -> f32 {
-        if acc.den > 0.0 {
-            acc.num / acc.den
-        } else {
-            0.0
-        }
+        Vec2::new(len * in_front * range_weight(ctx, tap.pos.distance(c.pos)), len)
     }
 }
+weighted_sum_estimator!(Crytek);
 
 pub struct Vo;
 
-impl Estimator for Vo {
-    type Acc = RatioAcc;
-    const CENTER_TAP: bool = true;
-    const STAR_LAYOUT: bool = false;
-    fn begin() -> RatioAcc {
-        RatioAcc::default()
-    }
-    fn tap(acc: &mut RatioAcc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, _side: usize) {
+impl Vo {
+    /// `est_tap_sums` of estimator_vo.glsl.
+    fn num_den(ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface) -> Vec2 {
         let chord = hemisphere_chord(ctx, c, q);
         let len = chord.y - chord.x;
         if !(len > 0.0) {
-            return;
+            return Vec2::ZERO;
         }
-        acc.den += len;
         if tap.is_background() {
-            return;
+            return Vec2::new(0.0, len);
         }
         let occupied = (chord.y - chord.x.max(tap.depth)).max(0.0);
-        acc.num += occupied * range_weight(ctx, tap.pos.distance(c.pos));
-    }
-    fn occlusion(acc: &RatioAcc) -> f32 {
-        if acc.den > 0.0 {
-            acc.num / acc.den
-        } else {
-            0.0
-        }
+        Vec2::new(occupied * range_weight(ctx, tap.pos.distance(c.pos)), len)
     }
 }
+weighted_sum_estimator!(Vo);
 
 pub struct Hbao;
 const HBAO_SIN_BIAS: f32 = 0.1;
@@ -129,6 +150,7 @@ impl Estimator for Hbao {
     type Acc = HorizonAcc;
     const CENTER_TAP: bool = false;
     const STAR_LAYOUT: bool = true;
+    const WEIGHTED_SUMS: bool = false;
     fn begin() -> HorizonAcc {
         HorizonAcc { sin_horizon: [HBAO_SIN_BIAS; 2], ao: [0.0; 2] }
     }

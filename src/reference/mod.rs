@@ -8,10 +8,12 @@ mod estimators;
 pub use estimators::{Crytek, Estimator, Hbao, Vo};
 
 use crate::pattern::FrameTable;
-use crate::render::{AoPush, Kernel, Plan, LINE_AXIS_Y, LINE_WRITES_AO, TRANSPORT_SEPARABLE};
+use crate::render::{
+    AoPush, Kernel, Plan, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
+};
 use crate::scene::Intrinsics;
 use crate::technique::Technique;
-use glam::{IVec2, Vec3};
+use glam::{IVec2, Vec2, Vec3};
 use rayon::prelude::*;
 
 /// A G-buffer as the GPU wrote it: (n.x, n.y, n.z, linear depth) per pixel, row-major.
@@ -101,22 +103,37 @@ impl KernelContext<'_> {
         w_plane * (cn4 * cn4)
     }
 
-    /// `walk_line` of line_walk.glsl, with `on_tap` as a closure.
-    fn walk_line<E: Estimator>(&self, p: IVec2, c: &Surface, e: IVec2, s4: i32, h: i32, mut on_tap: impl FnMut(IVec2, &Surface, i32)) -> E::Acc {
+    /// `walk_line` of line_walk.glsl, with `on_tap` as a closure (q, tap, t, the tap's
+    /// unweighted (num, den) for a weighted-sum estimator or zero).
+    fn walk_line<E: Estimator>(
+        &self,
+        p: IVec2,
+        c: &Surface,
+        e: IVec2,
+        s4: i32,
+        h: i32,
+        polar: bool,
+        mut on_tap: impl FnMut(IVec2, &Surface, i32, Vec2),
+    ) -> E::Acc {
         let mut acc = E::begin();
-        if E::CENTER_TAP {
-            E::tap(&mut acc, self, c, p, c, 0);
-            on_tap(p, c, 0);
+        let mut walk_tap = |acc: &mut E::Acc, q: IVec2, s: &Surface, t: i32, side: usize| match E::tap_sums(self, c, q, s) {
+            Some(tap_sums) => {
+                E::add_sums(acc, (if polar { t.abs() as f32 } else { 1.0 }) * tap_sums);
+                on_tap(q, s, t, tap_sums);
+            }
+            None => {
+                E::tap(acc, self, c, q, s, side);
+                on_tap(q, s, t, Vec2::ZERO);
+            }
+        };
+        if E::CENTER_TAP && !polar {
+            walk_tap(&mut acc, p, c, 0, 0);
         }
         for t in 1..=h {
             let q_pos = self.line_tap(p, s4, e, t);
-            let s_pos = self.fetch_surface(q_pos);
-            E::tap(&mut acc, self, c, q_pos, &s_pos, 0);
-            on_tap(q_pos, &s_pos, t);
+            walk_tap(&mut acc, q_pos, &self.fetch_surface(q_pos), t, 0);
             let q_neg = self.line_tap(p, s4, e, -t);
-            let s_neg = self.fetch_surface(q_neg);
-            E::tap(&mut acc, self, c, q_neg, &s_neg, 1);
-            on_tap(q_neg, &s_neg, -t);
+            walk_tap(&mut acc, q_neg, &self.fetch_surface(q_neg), -t, 1);
         }
         acc
     }
@@ -137,7 +154,7 @@ fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     let occ = if E::STAR_LAYOUT {
         let mut sum = 0.0;
         for j in 0..ctx.push.dir_count {
-            sum += E::occlusion(&ctx.walk_line::<E>(p, &c, ctx.frame_dir(p, j), s4, h, |_, _, _| {}));
+            sum += E::occlusion(&ctx.walk_line::<E>(p, &c, ctx.frame_dir(p, j), s4, h, false, |_, _, _, _| {}));
         }
         sum / ctx.push.dir_count as f32
     } else {
@@ -155,50 +172,98 @@ fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     1.0 - occ
 }
 
-/// ao_line.comp at pixel p: OCC of the line (or AO, with LINE_WRITES_AO).
-fn line_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
-    let c = ctx.fetch_surface(p);
-    let mut occ = 0.0;
-    if !c.is_background() {
-        let mut e = ctx.frame_dir(p, 0);
-        if ctx.push.mode & LINE_AXIS_Y != 0 {
-            e = perp(e);
-        }
-        occ = E::occlusion(&ctx.walk_line::<E>(p, &c, e, ctx.tap_step(c.depth), ctx.push.half_taps, |_, _, _| {}));
-    }
-    if ctx.push.mode & LINE_WRITES_AO != 0 {
-        1.0 - occ
-    } else {
-        occ
-    }
+/// What ao_line.comp writes at one pixel: the value of binding 2 (OCC or the near occupancy)
+/// or binding 3 (AO), and the polar sums of binding 5.
+#[derive(Clone, Copy, Default)]
+struct LineOut {
+    value: f32,
+    sums: Vec2,
 }
 
-/// ao_transport.comp at pixel p.
-fn transport_pixel<E: Estimator>(ctx: &KernelContext, occ_line: &[f32], p: IVec2) -> f32 {
+/// ao_line.comp at pixel p.
+fn line_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> LineOut {
+    let mode = ctx.push.mode;
+    let polar = mode & LINE_WRITES_SUMS != 0;
+    let c = ctx.fetch_surface(p);
+    let (mut acc, mut near) = (E::begin(), E::begin());
+    if !c.is_background() {
+        let mut e = ctx.frame_dir(p, 0);
+        if mode & LINE_AXIS_Y != 0 {
+            e = perp(e);
+        }
+        let s4 = ctx.tap_step(c.depth);
+        acc = ctx.walk_line::<E>(p, &c, e, s4, ctx.push.half_taps, polar, |_, _, _, _| {});
+        if mode & LINE_WRITES_NEAR != 0 {
+            near = ctx.walk_line::<E>(p, &c, e, s4, 1, false, |_, _, _, _| {});
+        }
+    }
+    let occ = if c.is_background() { 0.0 } else { E::occlusion(&acc) };
+    let value = if mode & LINE_WRITES_AO != 0 {
+        1.0 - occ
+    } else if mode & LINE_WRITES_NEAR != 0 {
+        E::occlusion(&near)
+    } else {
+        occ
+    };
+    LineOut { value, sums: E::sums(&acc) }
+}
+
+/// ao_transport.comp at pixel p, given pass 1's images.
+fn transport_pixel<E: Estimator>(ctx: &KernelContext, occ_line: &[f32], line_sums: &[Vec2], p: IVec2) -> f32 {
     let c = ctx.fetch_surface(p);
     if c.is_background() {
         return 1.0;
     }
-    let transport = ctx.push.mode == TRANSPORT_SEPARABLE;
+    let mode = ctx.push.mode;
+    let polar = E::WEIGHTED_SUMS && (mode == TRANSPORT_SEPARABLE || mode == TRANSPORT_POLAR);
     let width = ctx.push.size[0];
-    let mut moved_occ = 0.0f32;
-    let mut moved_weight = 0.0f32;
-    let occ_x = occ_line[(p.y * width + p.x) as usize];
+    let at = |q: IVec2| (q.y * width + q.x) as usize;
+    let (mut moved, mut moved_weight) = (0.0f32, 0.0f32);
     let ey = perp(ctx.frame_dir(p, 0));
     let inv_rows = 1.0 / (ctx.push.half_taps + 1) as f32;
-    let acc = ctx.walk_line::<E>(p, &c, ey, ctx.tap_step(c.depth), ctx.push.half_taps, |q, tap, t| {
-        if !transport || t == 0 {
+    let acc = ctx.walk_line::<E>(p, &c, ey, ctx.tap_step(c.depth), ctx.push.half_taps, polar, |q, tap, t, tap_sums| {
+        if t == 0 {
             return;
         }
-        let beta = t as f32 * inv_rows;
-        let w = ctx.geometric_weight(&c, tap) * (1.0 - beta * beta);
-        moved_occ += w * occ_line[(q.y * width + q.x) as usize];
-        moved_weight += w;
+        match mode {
+            TRANSPORT_SEPARABLE if E::WEIGHTED_SUMS => {
+                if t.abs() >= 2 {
+                    let in_cell = ey.dot(ctx.frame_dir(q, 0)).abs() <= CELL_COS_LIMIT;
+                    let w = if in_cell { ctx.geometric_weight(&c, tap) } else { 0.0 };
+                    moved += t.abs() as f32 * w * (tap_sums.y * occ_line[at(q)] - tap_sums.x);
+                }
+            }
+            TRANSPORT_SEPARABLE => {
+                if t.abs() == 1 {
+                    let w = ctx.geometric_weight(&c, tap);
+                    moved += w * occ_line[at(q)];
+                    moved_weight += w;
+                }
+            }
+            TRANSPORT_WHOLE_LINES => {
+                let beta = t as f32 * inv_rows;
+                let w = ctx.geometric_weight(&c, tap) * (1.0 - beta * beta);
+                moved += w * occ_line[at(q)];
+                moved_weight += w;
+            }
+            _ => {}
+        }
     });
-    let occ_y = E::occlusion(&acc);
-    let occ = (occ_x + occ_y + moved_occ) / (2.0 + moved_weight);
+    let occ = if polar {
+        let sums = line_sums[at(p)] + E::sums(&acc);
+        if sums.y > 0.0 {
+            (sums.x + moved) / sums.y
+        } else {
+            0.0
+        }
+    } else {
+        (occ_line[at(p)] + E::occlusion(&acc) + moved) / (2.0 + moved_weight)
+    };
     1.0 - occ
 }
+
+/// The cell transport's test |ey(p) · ex(q)| ≤ 1/2, in the frame table's integer units (2^-24).
+const CELL_COS_LIMIT: i32 = 1 << (2 * 12 - 1);
 
 /// ao_blur.comp at pixel p.
 fn blur_pixel(ctx: &KernelContext, ao_raw: &[f32], p: IVec2) -> f32 {
@@ -229,6 +294,7 @@ fn blur_pixel(ctx: &KernelContext, ao_raw: &[f32], p: IVec2) -> f32 {
 #[derive(Clone, Debug, Default)]
 pub struct ReferenceOutput {
     pub occ_line: Vec<f32>,
+    pub line_sums: Vec<Vec2>,
     pub ao_raw: Vec<f32>,
     /// The blurred AO (empty when the plan has no blur).
     pub ao_blurred: Vec<f32>,
@@ -245,7 +311,7 @@ impl ReferenceOutput {
     }
 }
 
-fn per_pixel(width: u32, height: u32, f: impl Fn(IVec2) -> f32 + Sync) -> Vec<f32> {
+fn per_pixel<T: Send>(width: u32, height: u32, f: impl Fn(IVec2) -> T + Sync) -> Vec<T> {
     let f = &f;
     (0..height as i32).into_par_iter().flat_map_iter(|y| (0..width as i32).map(move |x| f(IVec2::new(x, y)))).collect()
 }
@@ -257,11 +323,22 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutpu
         let ctx = KernelContext { gbuffer, frames: &plan.frames, push: pass.push };
         match pass.kernel {
             Kernel::Full => out.ao_raw = per_pixel(w, h, |p| full_pixel::<E>(&ctx, p)),
-            Kernel::Line if pass.push.mode & LINE_WRITES_AO != 0 => out.ao_raw = per_pixel(w, h, |p| line_pixel::<E>(&ctx, p)),
-            Kernel::Line => out.occ_line = per_pixel(w, h, |p| line_pixel::<E>(&ctx, p)),
+            Kernel::Line => {
+                let line = per_pixel(w, h, |p| line_pixel::<E>(&ctx, p));
+                let mode = pass.push.mode;
+                let values = line.iter().map(|l| l.value).collect();
+                if mode & LINE_WRITES_AO != 0 {
+                    out.ao_raw = values;
+                } else {
+                    out.occ_line = values;
+                }
+                if mode & LINE_WRITES_SUMS != 0 {
+                    out.line_sums = line.iter().map(|l| l.sums).collect();
+                }
+            }
             Kernel::Transport => {
-                let occ_line = &out.occ_line;
-                out.ao_raw = per_pixel(w, h, |p| transport_pixel::<E>(&ctx, occ_line, p));
+                let (occ_line, line_sums) = (&out.occ_line, &out.line_sums);
+                out.ao_raw = per_pixel(w, h, |p| transport_pixel::<E>(&ctx, occ_line, line_sums, p));
             }
             Kernel::Blur => {
                 let raw = &out.ao_raw;

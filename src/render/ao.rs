@@ -39,8 +39,10 @@ pub struct AoPasses {
     layout: PipelineLayout,
     _set_layout: DescriptorSetLayout,
     frame_table: TexelBuffer,
-    /// Pass 1's OCC_x (binding 2).
+    /// Pass 1's OCC_x, or its near occupancy (binding 2).
     pub occ_line: Image,
+    /// Pass 1's polar-weighted sums (binding 5).
+    pub line_sums: Image,
     /// The unblurred AO (binding 3).
     pub ao_raw: Image,
     /// The blurred AO (binding 4).
@@ -54,6 +56,7 @@ impl AoPasses {
         let (width, height) = (gbuffer.width, gbuffer.height);
         let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
         let occ_line = Image::new(device, "ao occ_line (pass 1)", width, height, AO_FORMAT, storage)?;
+        let line_sums = Image::new(device, "ao line_sums (pass 1)", width, height, vk::Format::R32G32_SFLOAT, storage)?;
         let ao_raw = Image::new(device, "ao raw", width, height, AO_FORMAT, storage)?;
         let ao = Image::new(device, "ao blurred", width, height, AO_FORMAT, storage)?;
         let frame_table = TexelBuffer::new(device, "frame table", FRAME_TABLE_CAPACITY, vk::Format::R32G32_SINT)?;
@@ -66,6 +69,7 @@ impl AoPasses {
                 (2, vk::DescriptorType::STORAGE_IMAGE),
                 (3, vk::DescriptorType::STORAGE_IMAGE),
                 (4, vk::DescriptorType::STORAGE_IMAGE),
+                (5, vk::DescriptorType::STORAGE_IMAGE),
             ],
             vk::ShaderStageFlags::COMPUTE,
         )?;
@@ -82,8 +86,9 @@ impl AoPasses {
             (2, Binding::StorageImage(&occ_line)),
             (3, Binding::StorageImage(&ao_raw)),
             (4, Binding::StorageImage(&ao)),
+            (5, Binding::StorageImage(&line_sums)),
         ]);
-        Ok(AoPasses { kernels: HashMap::new(), workgroup: workgroup_size(&device.info), set, layout, _set_layout: set_layout, frame_table, occ_line, ao_raw, ao, device: device.clone() })
+        Ok(AoPasses { kernels: HashMap::new(), workgroup: workgroup_size(&device.info), set, layout, _set_layout: set_layout, frame_table, occ_line, line_sums, ao_raw, ao, device: device.clone() })
     }
 
     /// The pipeline of a pass: its mode, half taps, directions per cell and pattern side are
@@ -120,7 +125,7 @@ impl AoPasses {
         let pipelines: Vec<vk::Pipeline> = plan.passes.iter().map(|p| self.kernel(p, technique)).collect::<Result<_>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
         let d = self.device.raw();
-        for img in [&self.occ_line, &self.ao_raw, &self.ao] {
+        for img in [&self.occ_line, &self.line_sums, &self.ao_raw, &self.ao] {
             img.transition(
                 cmd,
                 vk::ImageLayout::UNDEFINED,
@@ -163,6 +168,7 @@ impl AoPasses {
         let table = (plan.frames.dirs.len() * 8) as u64;
         table
             + u64::from(used.occ_line) * self.occ_line.memory_bytes
+            + u64::from(used.line_sums) * self.line_sums.memory_bytes
             + u64::from(used.ao_raw) * self.ao_raw.memory_bytes
             + u64::from(used.ao_blurred) * self.ao.memory_bytes
     }

@@ -4,7 +4,7 @@
 
 use crate::pattern::FrameTable;
 use crate::scene::Intrinsics;
-use crate::technique::{AoParams, Variant};
+use crate::technique::{AoParams, Technique, Variant};
 
 /// The push constants of every AO kernel (`AoPush` in glsl/include/ao_common.glsl).
 #[repr(C)]
@@ -42,12 +42,18 @@ pub enum Kernel {
     Blur,
 }
 
-/// `ao_line.comp` mode bits.
+/// `ao_line.comp` mode bits: the line's axis is ey instead of ex; the line writes AO (single
+/// axis); it writes its polar-weighted sums; it writes the occupancy of its three middle taps.
+/// With none of the last three it writes its OCC.
 pub const LINE_AXIS_Y: i32 = 1;
 pub const LINE_WRITES_AO: i32 = 2;
+pub const LINE_WRITES_SUMS: i32 = 4;
+pub const LINE_WRITES_NEAR: i32 = 8;
 /// `ao_transport.comp` modes.
 pub const TRANSPORT_SEPARABLE: i32 = 0;
 pub const TRANSPORT_NAIVE: i32 = 1;
+pub const TRANSPORT_POLAR: i32 = 2;
+pub const TRANSPORT_WHOLE_LINES: i32 = 3;
 
 /// One pass of a plan.
 #[derive(Clone, Copy, Debug)]
@@ -60,7 +66,10 @@ pub struct Pass {
 /// The images a plan reads and writes besides the G-buffer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PlanImages {
+    /// Pass 1's OCC, or its near occupancy (r32f).
     pub occ_line: bool,
+    /// Pass 1's polar-weighted sums (rg32f).
+    pub line_sums: bool,
     pub ao_raw: bool,
     pub ao_blurred: bool,
 }
@@ -88,16 +97,20 @@ impl Plan {
             weight_sigma: params.weight_sigma,
         };
         let h = params.half_taps();
+        let weighted = params.technique.weighted_sums();
+        let line_x = |mode: i32| Pass { name: "ao_line_x", kernel: Kernel::Line, push: push_for(h, mode) };
+        let pass_y = |name: &'static str, mode: i32| Pass { name, kernel: Kernel::Transport, push: push_for(h, mode) };
         let mut passes = match params.variant {
             Variant::Full => vec![Pass { name: "ao_full", kernel: Kernel::Full, push: push_for(h, 0) }],
-            Variant::Separable | Variant::SeparableGlobal => vec![
-                Pass { name: "ao_line_x", kernel: Kernel::Line, push: push_for(h, 0) },
-                Pass { name: "ao_transport_y", kernel: Kernel::Transport, push: push_for(h, TRANSPORT_SEPARABLE) },
-            ],
-            Variant::SeparableNaive => vec![
-                Pass { name: "ao_line_x", kernel: Kernel::Line, push: push_for(h, 0) },
-                Pass { name: "ao_naive_y", kernel: Kernel::Transport, push: push_for(h, TRANSPORT_NAIVE) },
-            ],
+            // Weighted-sum estimators: pass 1 writes its polar sums and its near occupancy (the
+            // cell transport); HBAO: its OCC (the adjacent lines' transport).
+            Variant::Separable | Variant::SeparableGlobal => {
+                let pass1 = if weighted { LINE_WRITES_SUMS | LINE_WRITES_NEAR } else { 0 };
+                vec![line_x(pass1), pass_y("ao_transport_y", TRANSPORT_SEPARABLE)]
+            }
+            Variant::SeparableNaive => vec![line_x(0), pass_y("ao_naive_y", TRANSPORT_NAIVE)],
+            Variant::SeparablePolar => vec![line_x(LINE_WRITES_SUMS), pass_y("ao_polar_y", TRANSPORT_POLAR)],
+            Variant::SeparableWholeLines => vec![line_x(0), pass_y("ao_whole_lines_y", TRANSPORT_WHOLE_LINES)],
             Variant::SingleAxis => vec![Pass { name: "ao_line", kernel: Kernel::Line, push: push_for(h, LINE_WRITES_AO) }],
             // Twice the taps over the same radius: h' = k steps per half-line.
             Variant::SingleAxis2k => {
@@ -111,20 +124,32 @@ impl Plan {
     }
 
     pub fn images(&self) -> PlanImages {
+        let line_modes: Vec<i32> = self.passes.iter().filter(|p| p.kernel == Kernel::Line).map(|p| p.push.mode).collect();
         PlanImages {
-            occ_line: self.passes.iter().any(|p| p.kernel == Kernel::Transport),
+            occ_line: line_modes.iter().any(|m| m & LINE_WRITES_AO == 0 && (m & LINE_WRITES_NEAR != 0 || m & LINE_WRITES_SUMS == 0)),
+            line_sums: line_modes.iter().any(|m| m & LINE_WRITES_SUMS != 0),
             ao_raw: true,
             ao_blurred: self.passes.iter().any(|p| p.kernel == Kernel::Blur),
         }
     }
 
-    /// Taps per pixel of each pass (the estimator calls; the blur's taps are its window).
-    pub fn taps_per_pixel(pass: &Pass, center_tap: bool, star: bool) -> u64 {
+    /// Estimator taps per pixel of each pass (the blur's taps are its window). A pass-1 line
+    /// that also writes its near occupancy walks three more taps (two without a centre tap);
+    /// a polar line skips its centre (it weighs nothing).
+    pub fn taps_per_pixel(pass: &Pass, technique: Technique) -> u64 {
+        let (center_tap, star) = (technique.center_tap(), technique.full_is_star());
         let h = pass.push.half_taps as u64;
-        let line = 2 * h + u64::from(center_tap);
+        let polar = match pass.kernel {
+            Kernel::Line => pass.push.mode & LINE_WRITES_SUMS != 0,
+            Kernel::Transport => pass.push.mode == TRANSPORT_POLAR || (pass.push.mode == TRANSPORT_SEPARABLE && technique.weighted_sums()),
+            _ => false,
+        };
+        let line = 2 * h + u64::from(center_tap && !polar);
+        let near = 2 + u64::from(center_tap);
         match pass.kernel {
             Kernel::Full if star => pass.push.dir_count as u64 * line,
             Kernel::Full => (2 * h + 1) * (2 * h + 1),
+            Kernel::Line if pass.push.mode & LINE_WRITES_NEAR != 0 => line + near,
             Kernel::Line | Kernel::Transport => line,
             Kernel::Blur => {
                 let r = (pass.push.pattern / 2) as u64;

@@ -255,6 +255,32 @@ impl Scene {
         s
     }
 
+    /// The scene's mirror image in the plane x = 0 (mesh, normals, camera and lights): correct
+    /// AO of the mirrored scene is the mirror image of the scene's AO.
+    pub fn mirrored_x(&self) -> Scene {
+        let flip = |v: [f32; 3]| [-v[0], v[1], v[2]];
+        let mut s = self.clone();
+        for p in &mut s.mesh.positions {
+            p.x = -p.x;
+        }
+        for n in &mut s.mesh.normals {
+            n.x = -n.x;
+        }
+        for camera in std::iter::once(&mut s.camera).chain(&mut s.extra_cameras) {
+            camera.eye = flip(camera.eye);
+            camera.target = flip(camera.target);
+            camera.up = flip(camera.up);
+        }
+        for light in &mut s.lights {
+            light.kind = match light.kind {
+                LightKind::Directional { direction } => LightKind::Directional { direction: flip(direction) },
+                LightKind::Point { position } => LightKind::Point { position: flip(position) },
+            };
+        }
+        s.name = format!("{} mirrored", self.name);
+        s
+    }
+
     /// `spec` is a built-in scene name or the path of an OBJ file.
     pub fn load(spec: &str) -> Result<Scene> {
         if let Some(scene) = builtin_scene(spec) {

@@ -80,7 +80,8 @@ struct Candidate {
     info: DeviceInfo,
     queue_family: Option<u32>,
     rank: u32,
-    /// Vulkan 1.3 with dynamic rendering, which the G-buffer and shadow passes use.
+    /// Vulkan 1.3 with dynamic rendering, which the G-buffer and shadow passes use, and storage
+    /// images of the extended formats (pass 1's `rg32f` sums).
     supported: bool,
 }
 
@@ -118,7 +119,8 @@ fn candidates(instance: &Instance) -> Result<Vec<Candidate>> {
             // SAFETY: `physical` came from this instance, which asked for Vulkan 1.3.
             unsafe { instance.raw.get_physical_device_features2(physical, &mut features) };
         }
-        let supported = props.api_version >= vk::API_VERSION_1_3 && features13.dynamic_rendering == vk::TRUE;
+        let extended_formats = features.features.shader_storage_image_extended_formats == vk::TRUE;
+        let supported = props.api_version >= vk::API_VERSION_1_3 && features13.dynamic_rendering == vk::TRUE && extended_formats;
         out.push(Candidate { physical, info, queue_family: family.map(|f| f as u32), rank: kind_rank(props.device_type), supported });
     }
     Ok(out)
@@ -155,7 +157,7 @@ impl Device {
         };
         if !chosen.supported {
             return Err(Error::Other(format!(
-                "device {:?} (Vulkan {}) lacks Vulkan 1.3 with dynamic rendering, which sepao needs; \
+                "device {:?} (Vulkan {}) lacks Vulkan 1.3 with dynamic rendering and extended storage-image formats, which sepao needs; \
                  update its driver, or pick another with --device (see `sepao info`)",
                 chosen.info.name, chosen.info.api_version
             )));
@@ -166,7 +168,9 @@ impl Device {
         let priorities = [1.0f32];
         let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true);
-        let create_info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).push_next(&mut features13);
+        let base_features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(true);
+        let create_info =
+            vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).enabled_features(&base_features).push_next(&mut features13);
         // SAFETY: physical belongs to instance; create_info points to locals alive across the call.
         let raw = unsafe { instance.raw.create_device(physical, &create_info, None) }.call("vkCreateDevice")?;
         // SAFETY: family and index 0 were requested above.

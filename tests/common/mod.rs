@@ -67,17 +67,35 @@ pub fn compare(renderer: &mut Renderer, params: &AoParams) -> Compared {
     Compared { gpu_raw, cpu_raw: reference.ao_raw.clone(), gpu, cpu: reference.ao().to_vec(), gbuffer }
 }
 
-/// Asserts GPU = CPU within `tol` per pixel, for the unblurred and the final image.
-pub fn assert_matches_reference(renderer: &mut Renderer, params: &AoParams, tol: f32) -> Compared {
+/// Per-pixel bound of |GPU − CPU|. The largest difference measured over the suite's 454
+/// comparisons on lavapipe, when this bound was set, was 2.4e-7 (float rounding in a different
+/// order of operations: the tap positions are integer arithmetic on both sides); 1e-6 leaves a
+/// margin of four.
+pub const PIXEL_TOLERANCE: f32 = 1e-6;
+/// Pixels allowed beyond [`PIXEL_TOLERANCE`]: on a driver whose division is not exact (Vulkan
+/// allows 2.5 ULP) a tap step can round across a quarter-pixel boundary and move that pixel's
+/// taps by one pixel (docs/shaders.md). None were seen on lavapipe; at most 0.1 % of the
+/// pixels, each within [`STEP_FLIP_MAX`].
+pub const STEP_FLIP_BUDGET: f64 = 1e-3;
+pub const STEP_FLIP_MAX: f32 = 0.05;
+
+/// Asserts GPU = CPU, for the unblurred and the final image: every pixel within
+/// [`PIXEL_TOLERANCE`] but for the step-flip budget.
+pub fn assert_matches_reference(renderer: &mut Renderer, params: &AoParams) -> Compared {
     let c = compare(renderer, params);
     assert_all_finite("gpu ao", &c.gpu);
     assert_all_finite("cpu ao", &c.cpu);
     let w = renderer.width;
-    let (raw_diff, raw_at) = max_abs_diff(&c.gpu_raw, &c.cpu_raw, w);
-    let (diff, at) = max_abs_diff(&c.gpu, &c.cpu, w);
     let label = format!("{} {} k={} at {}×{}", params.technique, params.variant, params.size, renderer.width, renderer.height);
-    assert!(raw_diff <= tol, "{label}: unblurred GPU and CPU differ by {raw_diff} at {raw_at:?}");
-    assert!(diff <= tol, "{label}: final GPU and CPU differ by {diff} at {at:?}");
+    for (what, gpu, cpu) in [("unblurred", &c.gpu_raw, &c.cpu_raw), ("final", &c.gpu, &c.cpu)] {
+        let (worst, at) = max_abs_diff(gpu, cpu, w);
+        let flips = gpu.iter().zip(cpu.iter()).filter(|(a, b)| (*a - *b).abs() > PIXEL_TOLERANCE).count();
+        eprintln!("{label}: GPU - CPU max {worst:.2e} {what}, {flips} pixel(s) beyond {PIXEL_TOLERANCE:e}");
+        assert!(
+            flips as f64 <= STEP_FLIP_BUDGET * gpu.len() as f64 && worst <= STEP_FLIP_MAX,
+            "{label}: {what} GPU and CPU differ by up to {worst} (at {at:?}); {flips} pixel(s) beyond {PIXEL_TOLERANCE:e}"
+        );
+    }
     c
 }
 

@@ -1,0 +1,157 @@
+//! The method under study, done right (issue #11): the AO of a scene's mirror image is the
+//! mirror image of its AO for every technique and variant; the transport is active; and the
+//! separable form stays as close to the full form as was measured.
+
+mod common;
+
+use common::*;
+use sepao::metrics::rmse;
+use sepao::render::Renderer;
+use sepao::scene;
+use sepao::{AoParams, Technique, Variant};
+
+/// The final (blurred) AO of `params`, and the mask of the pixels with geometry.
+fn render(renderer: &mut Renderer, params: &AoParams) -> (Vec<f32>, Vec<bool>) {
+    renderer.record(params).unwrap();
+    renderer.run().unwrap();
+    let mask = renderer.read_gbuffer().unwrap().texels.iter().map(|t| t[3] > 0.0).collect();
+    (renderer.read_ao().unwrap(), mask)
+}
+
+/// The image mirrored left to right.
+fn mirror(image: &[f32], w: u32) -> Vec<f32> {
+    image.chunks_exact(w as usize).flat_map(|row| row.iter().rev().copied()).collect()
+}
+
+/// The mean over each 8 × 8 block of the pixels with geometry (1 where a block has none). Every
+/// block holds each cell of the 4 × 4 pattern four times, so the per-pixel pattern noise (which
+/// frame direction each pixel got) averages out and what remains is the image's structure.
+fn blocks(image: &[f32], mask: &[bool], w: u32, h: u32) -> Vec<f32> {
+    let mut out = Vec::new();
+    for by in 0..h / 8 {
+        for bx in 0..w / 8 {
+            let pixels = (by * 8..by * 8 + 8).flat_map(|y| (bx * 8..bx * 8 + 8).map(move |x| (y * w + x) as usize));
+            let (sum, n) = pixels.filter(|&i| mask[i]).fold((0.0f32, 0), |(s, n), i| (s + image[i], n + 1));
+            out.push(if n > 0 { sum / n as f32 } else { 1.0 });
+        }
+    }
+    out
+}
+
+fn mean_occlusion(image: &[f32], mask: &[bool]) -> f64 {
+    let (sum, n) = image.iter().zip(mask).filter(|p| *p.1).fold((0.0f64, 0usize), |(s, n), (a, _)| (s + 1.0 - *a as f64, n + 1));
+    sum / n as f64
+}
+
+/// Correct AO does not depend on the handedness of the scene. The pattern is not mirrored with
+/// the scene, so the two images differ pixel by pixel by pattern noise; averaged over 8 × 8
+/// blocks they must agree, and so must the mean occlusion.
+///
+/// Bounds, from the measurement when they were set (default scene, 256 × 192, k = 9, blur on):
+/// the block RMSE was 0.0006–0.0043 over every technique and variant (HBAO single-axis-2k the
+/// largest), and the mean occlusion of the two differed by at most 0.71 % (VO single-axis).
+/// With the frames of every line-based variant spread over [0, π/2) only, as before #11, the
+/// block RMSE was 0.0087–0.037 for the single-axis, whole-lines and HBAO separable variants and
+/// the means differed by 1.6–6.8 %. The bounds, 0.006 and 1.5 %, sit between.
+#[test]
+fn the_ao_of_a_mirrored_scene_is_the_mirrored_ao() {
+    let (device, log) = validated_device();
+    let scene = default_scene();
+    let (w, h) = (256, 192);
+    let mut original = Renderer::new(&device, &scene, w, h).unwrap();
+    let mut mirrored = Renderer::new(&device, &scene.mirrored_x(), w, h).unwrap();
+    for technique in Technique::ALL {
+        for variant in Variant::all_for(technique) {
+            let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, ..AoParams::default() };
+            let (a, mask) = render(&mut original, &params);
+            let (b, mirrored_mask) = render(&mut mirrored, &params);
+            let b = mirror(&b, w);
+            assert_eq!(mask, mirror_mask(&mirrored_mask, w), "the mirrored scene covers the mirrored pixels");
+            let block_rmse = rmse(&blocks(&a, &mask, w, h), &blocks(&b, &mask, w, h), &vec![true; ((w / 8) * (h / 8)) as usize]);
+            let (oa, ob) = (mean_occlusion(&a, &mask), mean_occlusion(&b, &mask));
+            let asymmetry = (ob - oa).abs() / oa;
+            eprintln!("{technique} {variant}: block RMSE {block_rmse:.5}, mean occlusion {oa:.5} against {ob:.5} ({:.2} %)", 100.0 * asymmetry);
+            assert!(block_rmse <= 0.006, "{technique} {variant}: the mirrored scene's AO differs from the mirrored AO: block RMSE {block_rmse}");
+            assert!(asymmetry <= 0.015, "{technique} {variant}: mean occlusion {oa} against {ob} mirrored");
+        }
+    }
+    drop((original, mirrored));
+    finish(device, log);
+}
+
+fn mirror_mask(mask: &[bool], w: u32) -> Vec<bool> {
+    mask.chunks_exact(w as usize).flat_map(|row| row.iter().rev().copied()).collect()
+}
+
+/// Where a neighbour's pass-1 line carries what p's own taps miss (the box corner's creases run
+/// diagonally across the screen), the transport changes the image: `separable` differs from the
+/// same form without transport (the polar cross for VO, the naive cross for HBAO). Bounds: half
+/// the RMSE measured when they were set (128 × 96, k = 9): VO 0.0026 unblurred and 0.0011
+/// blurred, HBAO 0.021 and 0.0089. For Crytek the transport is all but inert, and this is
+/// asserted too: its neighbours' middle taps are point samples that a crease almost never
+/// occludes (1 pixel in 12k on this scene), so its `separable` equals `separable-polar` within
+/// 1e-4 RMSE (measured 0).
+#[test]
+fn the_transport_changes_the_image_at_creases() {
+    let (device, log) = validated_device();
+    let corner = scene::box_corner_scene();
+    let mut r = Renderer::new(&device, &corner, 128, 96).unwrap();
+    for technique in Technique::ALL {
+        let without = if technique.weighted_sums() { Variant::SeparablePolar } else { Variant::SeparableNaive };
+        for blur in [false, true] {
+            let base = AoParams { technique, size: 9, radius: corner.suggested_radius, blur, ..AoParams::default() };
+            let (a, mask) = render(&mut r, &AoParams { variant: Variant::Separable, ..base });
+            let (b, _) = render(&mut r, &AoParams { variant: without, ..base });
+            let (n, _) = render(&mut r, &AoParams { variant: Variant::SeparableNaive, ..base });
+            let moved = rmse(&a, &b, &mask);
+            eprintln!("{technique}, blur {blur}: separable against {without}: RMSE {moved:.5}; against naive {:.5}", rmse(&a, &n, &mask));
+            match (technique, blur) {
+                (Technique::Crytek, _) => assert!(moved <= 1e-4, "crytek, blur {blur}: {moved}"),
+                (Technique::Vo, false) => assert!(moved >= 0.0013, "vo unblurred: {moved}"),
+                (Technique::Vo, true) => assert!(moved >= 0.0005, "vo blurred: {moved}"),
+                (Technique::Hbao, false) => assert!(moved >= 0.0105, "hbao unblurred: {moved}"),
+                (Technique::Hbao, true) => assert!(moved >= 0.0045, "hbao blurred: {moved}"),
+            }
+        }
+    }
+    drop(r);
+    finish(device, log);
+}
+
+/// On the default scene (256 × 192, k = 9), against `full`, blur off and on: `separable` stays
+/// within its measured RMSE plus 25 % (measured: Crytek 0.0255 and 0.0047, VO 0.0202 and
+/// 0.0036, HBAO 0.0201 and 0.0077), and the orderings the README reports hold: `separable` is
+/// closer than `single-axis-2k` for every technique, and with the blur `separable-polar` is
+/// closer than `separable-naive` for Crytek and VO.
+#[test]
+fn separable_stays_as_close_to_full_as_measured() {
+    let (device, log) = validated_device();
+    let scene = default_scene();
+    let mut r = Renderer::new(&device, &scene, 256, 192).unwrap();
+    for technique in Technique::ALL {
+        for blur in [false, true] {
+            let base = AoParams { technique, size: 9, radius: scene.suggested_radius, blur, ..AoParams::default() };
+            let (full, mask) = render(&mut r, &AoParams { variant: Variant::Full, ..base });
+            let mut error = |variant| rmse(&render(&mut r, &AoParams { variant, ..base }).0, &full, &mask);
+            let separable = error(Variant::Separable);
+            let two_k = error(Variant::SingleAxis2k);
+            let measured = match (technique, blur) {
+                (Technique::Crytek, false) => 0.0255,
+                (Technique::Crytek, true) => 0.0047,
+                (Technique::Vo, false) => 0.0202,
+                (Technique::Vo, true) => 0.0036,
+                (Technique::Hbao, false) => 0.0201,
+                (Technique::Hbao, true) => 0.0077,
+            };
+            eprintln!("{technique}, blur {blur}: RMSE against full: separable {separable:.5} (measured {measured}), single-axis-2k {two_k:.5}");
+            assert!(separable <= 1.25 * measured, "{technique}, blur {blur}: separable RMSE {separable} against the measured {measured}");
+            assert!(separable < two_k, "{technique}, blur {blur}: separable {separable} is not closer to full than single-axis-2k {two_k}");
+            if technique.weighted_sums() && blur {
+                let (polar, naive) = (error(Variant::SeparablePolar), error(Variant::SeparableNaive));
+                assert!(polar < naive, "{technique}: separable-polar {polar} is not closer to full than separable-naive {naive}");
+            }
+        }
+    }
+    drop(r);
+    finish(device, log);
+}
