@@ -2,7 +2,7 @@
 //! the full form on one scene, by RMSE and by the axis-aligned structure of its error.
 
 use crate::error::Result;
-use crate::metrics::{axis_anisotropy, rmse};
+use crate::metrics::{axis_anisotropy, flip, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::render::Renderer;
 use crate::scene::Scene;
@@ -21,6 +21,11 @@ pub struct VariantError {
     pub rmse_vs_full: f64,
     /// Axis anisotropy of the error image (variant − full): 1 ≈ isotropic, > 1 axis-aligned.
     pub error_axis_anisotropy: f64,
+    /// Yee 2004 against `full`: failing pixels, and whether that is a visible difference.
+    pub yee_failing_pixels: usize,
+    pub yee_visible: bool,
+    /// Mean FLIP error against `full`.
+    pub flip_vs_full: f64,
     pub mean_ao: f64,
 }
 
@@ -45,14 +50,20 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &
             images.push((variant, ao));
         }
         let mask: Vec<bool> = renderer.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
-        let full = images[0].1.clone();
+        let full = images.iter().find(|(v, _)| *v == Variant::Full).map(|(_, ao)| ao.clone()).unwrap_or_default();
+        let full_rgb = RgbImage::from_grey(width, height, &full);
         for (variant, ao) in &images {
             let error: Vec<f32> = ao.iter().zip(&full).map(|(a, f)| a - f).collect();
+            let ao_rgb = RgbImage::from_grey(width, height, ao);
+            let perceptual = yee(&full_rgb, &ao_rgb, &YeeOptions::default());
             rows.push(VariantError {
                 technique,
                 variant: *variant,
                 rmse_vs_full: rmse(ao, &full, &mask),
                 error_axis_anisotropy: if *variant == Variant::Full { f64::NAN } else { axis_anisotropy(&error, width as usize, height as usize) },
+                yee_failing_pixels: perceptual.failing_pixels,
+                yee_visible: perceptual.visible,
+                flip_vs_full: flip(&full_rgb, &ao_rgb),
                 mean_ao: ao.iter().map(|&v| v as f64).sum::<f64>() / ao.len() as f64,
             });
         }
@@ -63,14 +74,17 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &
         "Variants against `full` — {}, scene `{}`, {}×{}, k = {}, radius {}, pattern {}×{}, blur {}\n",
         device.info.name, scene.name, width, height, base.size, base.radius, base.pattern, base.pattern, if base.blur { "on" } else { "off" }
     );
-    let _ = writeln!(md, "| technique | variant | RMSE vs full | error axis anisotropy | mean AO |\n|---|---|---|---|---|");
+    let _ = writeln!(md, "| technique | variant | RMSE vs full | Yee failing px (verdict) | FLIP vs full | error axis anisotropy | mean AO |\n|---|---|---|---|---|---|---|");
     for r in &rows {
         let _ = writeln!(
             md,
-            "| {} | {} | {:.4} | {} | {:.4} |",
+            "| {} | {} | {:.4} | {} ({}) | {:.4} | {} | {:.4} |",
             r.technique,
             r.variant,
             r.rmse_vs_full,
+            r.yee_failing_pixels,
+            if r.yee_visible { "visible" } else { "invisible" },
+            r.flip_vs_full,
             if r.error_axis_anisotropy.is_nan() { "–".into() } else { format!("{:.2}", r.error_axis_anisotropy) },
             r.mean_ao
         );

@@ -11,6 +11,7 @@ use crate::output;
 use crate::render::{FrameTimings, Plan, Renderer};
 use crate::scene::Scene;
 use crate::technique::{AoParams, Technique, Variant};
+pub use crate::timing::Spread;
 use crate::vk::{DeviceInfo, InstanceOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -83,24 +84,6 @@ impl Default for Table1Options {
             device: None,
             validation: false,
         }
-    }
-}
-
-/// Median, min and max of a sample.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct Spread {
-    pub median: f64,
-    pub min: f64,
-    pub max: f64,
-}
-
-impl Spread {
-    pub fn of(values: &[f64]) -> Spread {
-        let mut v = values.to_vec();
-        v.sort_by(|a, b| a.total_cmp(b));
-        let n = v.len();
-        let median = if n == 0 { f64::NAN } else if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) };
-        Spread { median, min: v.first().copied().unwrap_or(f64::NAN), max: v.last().copied().unwrap_or(f64::NAN) }
     }
 }
 

@@ -36,6 +36,7 @@ pub mod render;
 pub mod scene;
 pub mod shaders;
 pub mod technique;
+pub mod timing;
 pub mod tradeoff;
 pub mod truth;
 pub mod vk;

@@ -115,14 +115,22 @@ enum Command {
         height: u32,
         #[arg(long)]
         radius: Option<f32>,
+        /// Interleaved timing rounds: every configuration runs once a round.
         #[arg(long, default_value_t = 5)]
-        frames: u32,
+        rounds: u32,
+        /// Timed frames per configuration and round.
         #[arg(long, default_value_t = 2)]
+        frames: u32,
+        /// Untimed frames per configuration and round, before its timed ones.
+        #[arg(long, default_value_t = 1)]
         warmup: u32,
-        /// Rays per pixel of the ray-traced truth.
+        /// Rays per pixel of the ray-traced truths.
         #[arg(long, default_value_t = 1024)]
         rays: u32,
-        /// Where the ray-traced truth is cached.
+        /// The depth truth's second variant: a shell this many R thick behind each surface.
+        #[arg(long, default_value_t = 0.5)]
+        thin_thickness: f32,
+        /// Where the references are cached.
         #[arg(long, default_value = "target/truth-cache")]
         cache: PathBuf,
         #[arg(long, default_value = "out/tradeoff")]
@@ -244,10 +252,11 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Tradeoff { scene, sizes, width, height, radius, frames, warmup, rays, cache, out, quiet, device } => {
+        Command::Tradeoff { scene, sizes, width, height, radius, rounds, frames, warmup, rays, thin_thickness, cache, out, quiet, device } => {
             let scene = Scene::load(&scene)?;
             let device = device.open()?;
-            let options = sepao::tradeoff::TradeoffOptions { sizes, width, height, radius, frames, warmup, rays, seed: 1, cache, quiet };
+            let schedule = sepao::timing::Schedule { rounds, warmup, frames };
+            let options = sepao::tradeoff::TradeoffOptions { sizes, width, height, radius, schedule, rays, seed: 1, thin_thickness, cache, quiet };
             let report = sepao::tradeoff::run(&device, &scene, &options)?;
             output::create_dir(&out)?;
             let md = report.markdown();

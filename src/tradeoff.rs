@@ -1,15 +1,30 @@
-//! What accuracy costs in time: every technique × variant × size, its GPU time (measured by the
-//! benchmark's code) and its error against two references — the `full` form at the same size,
-//! and the ray-traced AO of the mesh.
+//! What accuracy costs in time: every technique × variant × size, its GPU time and its error
+//! against four references, each of which answers another question (docs/metrics.md):
+//!
+//! - `full` at the same size: how far the cheaper forms are from the paper's reference;
+//! - the technique's own quantity, integrated densely (`reference::dense_reference`): how well a
+//!   configuration estimates what its technique defines — the estimation error alone;
+//! - the depth-buffer truth (`truth::depth_traced_ao`): cosine-weighted visibility as far as
+//!   the depth buffer shows it — the best a screen-space method can do;
+//! - the mesh truth (`truth::ray_traced_ao`): what AO is.
+//!
+//! A technique whose quantity is not cosine-weighted visibility (Crytek and VO measure occupied
+//! volume, HBAO a solid angle with its own falloff) is off against the truths by a difference of
+//! definition, whatever its accuracy; the own-reference error separates that out, and the
+//! Pareto frontier is computed on it (and shown on the mesh truth as well).
+//!
+//! Times are measured in interleaved rounds (`timing`), and a point is dominated only by one
+//! that is no worse in error and faster by more than the two points' spreads together.
 
-use crate::bench::{measure, Spread};
 use crate::error::{Error, Result};
 use crate::metrics::{flip, psnr, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
+use crate::reference::{dense_reference, GBuffer};
 use crate::render::Renderer;
 use crate::scene::Scene;
 use crate::technique::{AoParams, Technique, Variant};
-use crate::truth::{ray_traced_ao_with_progress, TruthImage, TruthParams};
+use crate::timing::{measure_interleaved, Schedule, Spread};
+use crate::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
 use crate::vk::Device;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -22,12 +37,13 @@ pub struct TradeoffOptions {
     pub width: u32,
     pub height: u32,
     pub radius: Option<f32>,
-    pub frames: u32,
-    pub warmup: u32,
-    /// Rays per pixel of the ray-traced truth.
+    pub schedule: Schedule,
+    /// Rays per pixel of the ray-traced truths.
     pub rays: u32,
     pub seed: u64,
-    /// Where the truth is cached (keyed by scene, camera, resolution and parameters).
+    /// The fixed thickness of the depth truth's second variant, as a fraction of R.
+    pub thin_thickness: f32,
+    /// Where the references are cached (keyed by everything they depend on).
     pub cache: PathBuf,
     pub quiet: bool,
 }
@@ -37,20 +53,32 @@ pub struct TradeoffRow {
     pub technique: Technique,
     pub variant: Variant,
     pub size: u32,
-    /// GPU time of the AO passes and the blur (the image the errors are measured on), median.
-    pub ao_ms: f64,
-    pub ao_ms_spread: Spread,
+    /// GPU time of the AO passes and the blur (the image the errors are measured on).
+    pub ao_ms: Spread,
     pub rmse_vs_full: f64,
     pub psnr_vs_full: f64,
-    /// Percentage of pixels the Yee metric finds visibly different from `full`.
-    pub yee_fail_pct_vs_full: f64,
-    pub rmse_vs_truth: f64,
-    pub psnr_vs_truth: f64,
-    pub flip_vs_truth: f64,
-    /// Whether no other configuration is both faster and more accurate (against the truth).
-    pub pareto: bool,
+    /// Yee 2004 against `full`: failing pixels and the verdict (visible above 100).
+    pub yee_failing_pixels_vs_full: usize,
+    pub yee_visible_vs_full: bool,
+    pub rmse_vs_own_reference: f64,
+    pub rmse_vs_depth_truth: f64,
+    pub rmse_vs_mesh_truth: f64,
+    pub psnr_vs_mesh_truth: f64,
+    pub flip_vs_mesh_truth: f64,
+    /// Not dominated (by time and RMSE against the own reference), over all configurations.
+    pub pareto_own: bool,
     /// The same, among the configurations of this row's technique.
-    pub pareto_in_technique: bool,
+    pub pareto_own_in_technique: bool,
+    /// Not dominated by time and RMSE against the mesh truth, over all configurations.
+    pub pareto_mesh: bool,
+}
+
+/// How far the depth buffer alone is from the mesh: the depth truths against the mesh truth.
+#[derive(Clone, Debug, Serialize)]
+pub struct ScreenSpaceLimit {
+    pub rmse_infinite_thickness: f64,
+    pub thin_thickness: f32,
+    pub rmse_thin: f64,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -61,12 +89,15 @@ pub struct TradeoffReport {
     pub height: u32,
     pub radius: f32,
     pub truth_rays: u32,
-    /// RMS standard error of the truth over the pixels with geometry: its own noise floor.
-    pub truth_rms_std_error: f64,
+    pub schedule: Schedule,
+    /// RMS standard error of the truths over the pixels with geometry: their noise floor.
+    pub mesh_truth_rms_std_error: f64,
+    pub depth_truth_rms_std_error: f64,
+    pub screen_space_limit: ScreenSpaceLimit,
     pub rows: Vec<TradeoffRow>,
 }
 
-/// FNV-1a, 64 bits: a stable key for the truth cache (std's hasher may change between releases).
+/// FNV-1a, 64 bits: a stable key for the cache (std's hasher may change between releases).
 fn fnv1a(bytes: &[u8], mut hash: u64) -> u64 {
     for &b in bytes {
         hash ^= b as u64;
@@ -75,11 +106,10 @@ fn fnv1a(bytes: &[u8], mut hash: u64) -> u64 {
     hash
 }
 
-/// Everything the truth depends on: the mesh it traces against, the G-buffer its rays start from
-/// (points and normals: a mesh whose normals change alone gets a new truth), the camera, the
-/// resolution and the parameters.
-fn truth_key(scene: &Scene, gbuffer: &crate::reference::GBuffer, params: &TruthParams) -> u64 {
-    let (width, height) = (gbuffer.width, gbuffer.height);
+/// Everything a reference depends on: the mesh (for the mesh truth), the G-buffer (points and
+/// normals: a mesh whose normals change alone gets a new reference), the camera, the
+/// resolution and the reference's own parameters.
+fn reference_key(scene: &Scene, gbuffer: &GBuffer, what: &str) -> u64 {
     let mut h = 0xcbf2_9ce4_8422_2325u64;
     h = fnv1a(scene.name.as_bytes(), h);
     for t in &gbuffer.texels {
@@ -95,107 +125,157 @@ fn truth_key(scene: &Scene, gbuffer: &crate::reference::GBuffer, params: &TruthP
     for i in &scene.mesh.indices {
         h = fnv1a(&i.to_le_bytes(), h);
     }
-    h = fnv1a(format!("{:?}{width}x{height}{:?}", scene.camera, params).as_bytes(), h);
-    h
+    fnv1a(format!("{:?}{}x{}{what}", scene.camera, gbuffer.width, gbuffer.height).as_bytes(), h)
 }
 
-/// The ray-traced truth for this G-buffer, from the cache when it holds it.
-pub fn cached_truth(scene: &Scene, gbuffer: &crate::reference::GBuffer, params: &TruthParams, cache: &Path, quiet: bool) -> Result<TruthImage> {
-    let key = truth_key(scene, gbuffer, params);
-    let path = cache.join(format!("truth-{key:016x}.bin"));
-    let n = (gbuffer.width * gbuffer.height) as usize;
+/// A reference image from the cache, or computed and cached.
+fn cached(cache: &Path, kind: &str, key: u64, (width, height): (u32, u32), compute: impl FnOnce() -> TruthImage) -> Result<TruthImage> {
+    let path = cache.join(format!("{kind}-{key:016x}.bin"));
+    let n = width as usize * height as usize;
     if let Ok(bytes) = std::fs::read(&path) {
         if bytes.len() == n * 8 {
             let floats: Vec<f32> = bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
-            return Ok(TruthImage { width: gbuffer.width, height: gbuffer.height, ao: floats[..n].to_vec(), std_error: floats[n..].to_vec() });
+            let (ao, std_error) = floats.split_at(n);
+            return Ok(TruthImage { width, height, ao: ao.to_vec(), std_error: std_error.to_vec() });
         }
     }
-    let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(gbuffer.height as u64) };
-    bar.set_message("ray-traced truth (rows)");
-    let truth = ray_traced_ao_with_progress(&scene.mesh, &scene.camera, gbuffer, params, &bar);
-    bar.finish_and_clear();
+    let image = compute();
     output::create_dir(cache)?;
-    let bytes: Vec<u8> = truth.ao.iter().chain(&truth.std_error).flat_map(|f| f.to_le_bytes()).collect();
+    let bytes: Vec<u8> = image.ao.iter().chain(&image.std_error).flat_map(|f| f.to_le_bytes()).collect();
     std::fs::write(&path, bytes).map_err(|source| Error::Io { path: path.clone(), source })?;
+    Ok(image)
+}
+
+/// The mesh truth for this G-buffer, from the cache when it holds it.
+pub fn cached_truth(scene: &Scene, gbuffer: &GBuffer, params: &TruthParams, cache: &Path, quiet: bool) -> Result<TruthImage> {
+    let key = reference_key(scene, gbuffer, &format!("{params:?}"));
+    let bar = progress_bar(quiet, gbuffer.height as u64, "mesh truth (rows)");
+    let truth = cached(cache, "truth", key, (gbuffer.width, gbuffer.height), || ray_traced_ao_with_progress(&scene.mesh, &scene.camera, gbuffer, params, &|| bar.inc(1)))?;
+    bar.finish_and_clear();
     Ok(truth)
 }
 
-/// Marks the rows no other row dominates (faster or as fast, and more accurate or as accurate,
-/// strictly better in one), by time and RMSE against the truth: over all rows, and within each
-/// technique.
+fn progress_bar(quiet: bool, len: u64, message: &'static str) -> indicatif::ProgressBar {
+    let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(len) };
+    bar.set_message(message);
+    bar
+}
+
+/// A point is dominated when another is no worse in error, better in one of error and time,
+/// and faster by more than the two points' spreads (median absolute deviations) together, so
+/// that timing noise alone decides nothing. `points` are (group, time, spread, error).
+fn dominated(points: &[(Technique, f64, f64, f64)], i: usize, same_group: bool) -> bool {
+    let (gi, ti, si, ei) = points[i];
+    points.iter().enumerate().any(|(j, &(gj, tj, sj, ej))| j != i && (!same_group || gj == gi) && ej <= ei && ti - tj > si + sj)
+}
+
+/// Marks the frontiers: on the own-reference error over all rows and within each technique, and
+/// on the mesh-truth error over all rows.
 pub fn mark_pareto(rows: &mut [TradeoffRow]) {
-    let points: Vec<(Technique, f64, f64)> = rows.iter().map(|r| (r.technique, r.ao_ms, r.rmse_vs_truth)).collect();
-    let dominated = |i: usize, same_technique: bool| {
-        let (ti, t, e) = points[i];
-        points.iter().enumerate().any(|(j, &(tj, t2, e2))| {
-            j != i && (!same_technique || tj == ti) && t2 <= t && e2 <= e && (t2 < t || e2 < e)
-        })
-    };
+    let own: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_ms.median, r.ao_ms.mad, r.rmse_vs_own_reference)).collect();
+    let mesh: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_ms.median, r.ao_ms.mad, r.rmse_vs_mesh_truth)).collect();
     for i in 0..rows.len() {
-        rows[i].pareto = !dominated(i, false);
-        rows[i].pareto_in_technique = !dominated(i, true);
+        rows[i].pareto_own = !dominated(&own, i, false);
+        rows[i].pareto_own_in_technique = !dominated(&own, i, true);
+        rows[i].pareto_mesh = !dominated(&mesh, i, false);
     }
 }
 
 pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Result<TradeoffReport> {
-    if options.sizes.is_empty() || options.frames == 0 || options.rays == 0 {
-        return Err(Error::InvalidParameter("tradeoff needs at least one size, one frame and one truth ray".into()));
+    let schedule = options.schedule;
+    if options.sizes.is_empty() || schedule.rounds == 0 || schedule.frames == 0 || options.rays == 0 {
+        return Err(Error::InvalidParameter("tradeoff needs at least one size, one round, one frame and one truth ray".into()));
+    }
+    if !(options.thin_thickness.is_finite() && options.thin_thickness > 0.0) {
+        return Err(Error::InvalidParameter(format!("thin thickness {}: must be a positive fraction of R", options.thin_thickness)));
     }
     let radius = options.radius.unwrap_or(scene.suggested_radius);
     let mut renderer = Renderer::new(device, scene, options.width, options.height)?;
     let base = AoParams { radius, ..AoParams::default() };
-    for &size in &options.sizes {
-        AoParams { size, ..base }.validate()?;
+    let configs: Vec<AoParams> = options
+        .sizes
+        .iter()
+        .flat_map(|&size| Technique::ALL.into_iter().flat_map(move |technique| Variant::all_for(technique).map(move |variant| AoParams { technique, variant, size, ..base })))
+        .collect();
+    for c in &configs {
+        c.validate()?;
     }
-    // The truth: one G-buffer, whatever the AO parameters.
-    renderer.record(&AoParams { size: options.sizes[0], ..base })?;
+
+    // The references: one G-buffer, whatever the AO parameters.
+    renderer.record(&configs[0])?;
     renderer.run()?;
     let gbuffer = renderer.read_gbuffer()?;
+    let size = (gbuffer.width, gbuffer.height);
     let mask: Vec<bool> = gbuffer.texels.iter().map(|t| t[3] > 0.0).collect();
     let truth_params = TruthParams { radius, rays: options.rays, seed: options.seed };
     if !options.quiet {
-        eprintln!("ray-traced truth: {}×{} × {} rays (cached in {})", options.width, options.height, options.rays, options.cache.display());
+        eprintln!("references: {}×{}, truths with {} rays a pixel (cached in {})", options.width, options.height, options.rays, options.cache.display());
     }
-    let truth = cached_truth(scene, &gbuffer, &truth_params, &options.cache, options.quiet)?;
-    let truth_rgb = RgbImage::from_grey(options.width, options.height, &truth.ao);
+    let mesh_truth = cached_truth(scene, &gbuffer, &truth_params, &options.cache, options.quiet)?;
+    let depth_truth_of = |thickness: Thickness| {
+        let key = reference_key(scene, &gbuffer, &format!("{truth_params:?}{thickness:?}"));
+        let bar = progress_bar(options.quiet, gbuffer.height as u64, "depth truth (rows)");
+        let image = cached(&options.cache, "depth-truth", key, size, || depth_traced_ao(&gbuffer, &truth_params, thickness, &|| bar.inc(1)));
+        bar.finish_and_clear();
+        image
+    };
+    let depth_truth = depth_truth_of(Thickness::Infinite)?;
+    let thin_truth = depth_truth_of(Thickness::Fixed(options.thin_thickness * radius))?;
+    let own_references: Vec<TruthImage> = Technique::ALL
+        .iter()
+        .map(|&technique| {
+            let key = reference_key(scene, &gbuffer, &format!("dense {technique} {radius}"));
+            cached(&options.cache, "own-reference", key, size, || {
+                let ao = dense_reference(&gbuffer, technique, radius);
+                TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
+            })
+        })
+        .collect::<Result<_>>()?;
+    let own_reference = |t: Technique| &own_references[Technique::ALL.iter().position(|&x| x == t).unwrap_or(0)].ao;
 
-    let configs: usize = Technique::ALL.iter().map(|&t| Variant::all_for(t).count()).sum();
-    let total = (options.sizes.len() * configs) as u64 * (u64::from(options.warmup) + u64::from(options.frames));
-    let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(total) };
-    let mut rows = Vec::new();
-    for &size in &options.sizes {
-        for technique in Technique::ALL {
-            let mut full_image: Option<Vec<f32>> = None;
-            for variant in Variant::all_for(technique) {
-                let params = AoParams { technique, variant, size, ..base };
-                bar.set_message(format!("{technique} {variant} k={size}"));
-                let frames = measure(&mut renderer, &params, options.warmup, options.frames, &|| bar.inc(1))?;
-                let times: Vec<f64> = frames.iter().filter_map(|f| f.sum_ms(|n| n != "gbuffer")).collect();
-                let spread = Spread::of(&times);
-                let ao = renderer.read_ao()?;
-                output::check_finite("ao", &ao, options.width)?;
-                let full = full_image.get_or_insert_with(|| ao.clone()).clone();
-                let ao_rgb = RgbImage::from_grey(options.width, options.height, &ao);
-                let yee_vs_full = yee(&RgbImage::from_grey(options.width, options.height, &full), &ao_rgb, &YeeOptions::default());
-                rows.push(TradeoffRow {
-                    technique,
-                    variant,
-                    size,
-                    ao_ms: spread.median,
-                    ao_ms_spread: spread,
-                    rmse_vs_full: rmse(&ao, &full, &mask),
-                    psnr_vs_full: psnr(&ao, &full, &mask),
-                    yee_fail_pct_vs_full: 100.0 * yee_vs_full.failing_fraction(),
-                    rmse_vs_truth: rmse(&ao, &truth.ao, &mask),
-                    psnr_vs_truth: psnr(&ao, &truth.ao, &mask),
-                    flip_vs_truth: flip(&truth_rgb, &ao_rgb),
-                    pareto: false,
-                    pareto_in_technique: false,
-                });
-            }
-        }
-    }
+    // Times, interleaved over every configuration.
+    let bar = progress_bar(options.quiet, configs.len() as u64 * schedule.total_frames(), "timing (frames)");
+    let timed = measure_interleaved(&mut renderer, &configs, schedule, &|_| bar.inc(1))?;
     bar.finish_and_clear();
+
+    // Errors, from one more frame of each configuration.
+    let rgb = |image: &[f32]| RgbImage::from_grey(options.width, options.height, image);
+    let mesh_rgb = rgb(&mesh_truth.ao);
+    let mut rows = Vec::new();
+    let mut full_image: Option<(Technique, u32, Vec<f32>)> = None;
+    for (params, frames) in configs.iter().zip(&timed) {
+        renderer.record(params)?;
+        renderer.run()?;
+        let ao = renderer.read_ao()?;
+        output::check_finite("ao", &ao, options.width)?;
+        if params.variant == Variant::Full {
+            full_image = Some((params.technique, params.size, ao.clone()));
+        }
+        let full = match &full_image {
+            Some((t, k, image)) if *t == params.technique && *k == params.size => image,
+            _ => return Err(Error::Other("tradeoff: each technique's full form must come first".into())),
+        };
+        let perceptual = yee(&rgb(full), &rgb(&ao), &YeeOptions::default());
+        let times: Vec<f64> = frames.iter().filter_map(|f| f.sum_ms(|n| n != "gbuffer")).collect();
+        rows.push(TradeoffRow {
+            technique: params.technique,
+            variant: params.variant,
+            size: params.size,
+            ao_ms: Spread::of(&times),
+            rmse_vs_full: rmse(&ao, full, &mask),
+            psnr_vs_full: psnr(&ao, full, &mask),
+            yee_failing_pixels_vs_full: perceptual.failing_pixels,
+            yee_visible_vs_full: perceptual.visible,
+            rmse_vs_own_reference: rmse(&ao, own_reference(params.technique), &mask),
+            rmse_vs_depth_truth: rmse(&ao, &depth_truth.ao, &mask),
+            rmse_vs_mesh_truth: rmse(&ao, &mesh_truth.ao, &mask),
+            psnr_vs_mesh_truth: psnr(&ao, &mesh_truth.ao, &mask),
+            flip_vs_mesh_truth: flip(&mesh_rgb, &rgb(&ao)),
+            pareto_own: false,
+            pareto_own_in_technique: false,
+            pareto_mesh: false,
+        });
+    }
     mark_pareto(&mut rows);
     Ok(TradeoffReport {
         device: device.info.name.clone(),
@@ -204,7 +284,14 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
         height: options.height,
         radius,
         truth_rays: options.rays,
-        truth_rms_std_error: truth.rms_std_error(),
+        schedule,
+        mesh_truth_rms_std_error: mesh_truth.rms_std_error(),
+        depth_truth_rms_std_error: depth_truth.rms_std_error(),
+        screen_space_limit: ScreenSpaceLimit {
+            rmse_infinite_thickness: rmse(&depth_truth.ao, &mesh_truth.ao, &mask),
+            thin_thickness: options.thin_thickness,
+            rmse_thin: rmse(&thin_truth.ao, &mesh_truth.ao, &mask),
+        },
         rows,
     })
 }
@@ -212,24 +299,30 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
 impl TradeoffReport {
     pub fn csv(&self) -> String {
         let mut s = String::from(
-            "technique,variant,size,ao_ms,rmse_vs_full,psnr_vs_full,yee_fail_pct_vs_full,rmse_vs_truth,psnr_vs_truth,flip_vs_truth,pareto,pareto_in_technique\n",
+            "technique,variant,size,ao_ms,ao_ms_mad,rmse_vs_full,psnr_vs_full,yee_failing_pixels_vs_full,yee_visible_vs_full,\
+             rmse_vs_own_reference,rmse_vs_depth_truth,rmse_vs_mesh_truth,psnr_vs_mesh_truth,flip_vs_mesh_truth,pareto_own,pareto_own_in_technique,pareto_mesh\n",
         );
         for r in &self.rows {
             let _ = writeln!(
                 s,
-                "{},{},{},{:.3},{:.5},{:.2},{:.3},{:.5},{:.2},{:.5},{},{}",
+                "{},{},{},{:.3},{:.3},{:.5},{:.2},{},{},{:.5},{:.5},{:.5},{:.2},{:.5},{},{},{}",
                 r.technique,
                 r.variant,
                 r.size,
-                r.ao_ms,
+                r.ao_ms.median,
+                r.ao_ms.mad,
                 r.rmse_vs_full,
                 r.psnr_vs_full,
-                r.yee_fail_pct_vs_full,
-                r.rmse_vs_truth,
-                r.psnr_vs_truth,
-                r.flip_vs_truth,
-                r.pareto,
-                r.pareto_in_technique
+                r.yee_failing_pixels_vs_full,
+                r.yee_visible_vs_full,
+                r.rmse_vs_own_reference,
+                r.rmse_vs_depth_truth,
+                r.rmse_vs_mesh_truth,
+                r.psnr_vs_mesh_truth,
+                r.flip_vs_mesh_truth,
+                r.pareto_own,
+                r.pareto_own_in_technique,
+                r.pareto_mesh
             );
         }
         s
@@ -237,29 +330,57 @@ impl TradeoffReport {
 
     pub fn markdown(&self) -> String {
         let mut s = String::new();
+        let sch = &self.schedule;
+        let limit = &self.screen_space_limit;
         let _ = writeln!(
             s,
-            "## Accuracy against time — {}\n\nScene `{}`, {}×{}, R = {}; truth: {} cosine-weighted rays a pixel (RMS standard error {:.4}). \
-             Time: AO passes + blur, median. Pareto frontier (time vs RMSE against the truth): ★ over all configurations, ☆ within the technique.\n",
-            self.device, self.scene, self.width, self.height, self.radius, self.truth_rays, self.truth_rms_std_error
+            "## Accuracy against time — {}\n\nScene `{}`, {}×{}, R = {}. Time: AO passes + blur, median over {} rounds × {} timed frame(s) \
+             (after {} warm-up frame(s) a round), every configuration interleaved with the others; ± the median absolute deviation.\n\n\
+             References: `full` at the same k; the technique's own quantity integrated densely (own); cosine-weighted visibility marched \
+             through the depth buffer, solid behind every surface (depth truth; RMS standard error {:.4}); the same rays traced against the \
+             mesh (mesh truth; {} rays a pixel, RMS standard error {:.4}). The screen-space limit — the depth truth against the mesh truth — is \
+             RMSE {:.4} (infinite thickness) and {:.4} (a shell {} R thick).\n\n\
+             Pareto frontier by time and RMSE against the own reference: ★ over all configurations, ☆ within the technique; ◆ on the frontier \
+             by time and RMSE against the mesh truth. A point is dominated only by one no worse in error and faster by more than both spreads.\n",
+            self.device,
+            self.scene,
+            self.width,
+            self.height,
+            self.radius,
+            sch.rounds,
+            sch.frames,
+            sch.warmup,
+            self.depth_truth_rms_std_error,
+            self.truth_rays,
+            self.mesh_truth_rms_std_error,
+            limit.rmse_infinite_thickness,
+            limit.rmse_thin,
+            limit.thin_thickness
         );
-        let _ = writeln!(s, "| technique | variant | k | ms | RMSE vs full | PSNR vs full | Yee fail % vs full | RMSE vs truth | PSNR vs truth | FLIP vs truth | |");
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "| technique | variant | k | ms | RMSE vs full | Yee px vs full | RMSE vs own | RMSE vs depth truth | RMSE vs mesh truth | PSNR vs mesh | FLIP vs mesh | |");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
         for r in &self.rows {
+            let marks = format!(
+                "{}{}",
+                if r.pareto_own { "★" } else if r.pareto_own_in_technique { "☆" } else { "" },
+                if r.pareto_mesh { "◆" } else { "" }
+            );
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {:.1} | {:.4} | {} | {:.2} | {:.4} | {:.1} | {:.4} | {} |",
+                "| {} | {} | {} | {:.1} ± {:.1} | {:.4} | {}{} | {:.4} | {:.4} | {:.4} | {:.1} | {:.4} | {marks} |",
                 r.technique,
                 r.variant,
                 r.size,
-                r.ao_ms,
+                r.ao_ms.median,
+                r.ao_ms.mad,
                 r.rmse_vs_full,
-                if r.psnr_vs_full.is_infinite() { "∞".to_string() } else { format!("{:.1}", r.psnr_vs_full) },
-                r.yee_fail_pct_vs_full,
-                r.rmse_vs_truth,
-                r.psnr_vs_truth,
-                r.flip_vs_truth,
-                if r.pareto { "★" } else if r.pareto_in_technique { "☆" } else { "" }
+                r.yee_failing_pixels_vs_full,
+                if r.yee_visible_vs_full { " (visible)" } else { "" },
+                r.rmse_vs_own_reference,
+                r.rmse_vs_depth_truth,
+                r.rmse_vs_mesh_truth,
+                r.psnr_vs_mesh_truth,
+                r.flip_vs_mesh_truth,
             );
         }
         s

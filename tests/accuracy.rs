@@ -13,8 +13,8 @@ fn tradeoff_writes_table_csv_and_plot() {
     let dir = std::env::temp_dir().join(format!("sepao-tradeoff-{}", std::process::id()));
     let cache = dir.join("cache");
     let args = [
-        "tradeoff", "--sizes", "3", "--width", "40", "--height", "30", "--frames", "1", "--warmup", "0", "--rays", "64", "--quiet", "--validation",
-        "--cache", cache.to_str().unwrap(), "--out", dir.to_str().unwrap(),
+        "tradeoff", "--sizes", "3", "--width", "40", "--height", "30", "--rounds", "2", "--frames", "1", "--warmup", "0", "--rays", "64", "--quiet",
+        "--validation", "--cache", cache.to_str().unwrap(), "--out", dir.to_str().unwrap(),
     ];
     let o = sepao(&args);
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -23,37 +23,39 @@ fn tradeoff_writes_table_csv_and_plot() {
     let csv = std::fs::read_to_string(dir.join("tradeoff.csv")).unwrap();
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
-    for column in ["technique", "variant", "size", "ao_ms", "rmse_vs_full", "psnr_vs_full", "yee_fail_pct_vs_full", "rmse_vs_truth", "psnr_vs_truth", "flip_vs_truth"] {
+    for column in [
+        "technique", "variant", "size", "ao_ms", "ao_ms_mad", "rmse_vs_full", "yee_failing_pixels_vs_full", "rmse_vs_own_reference", "rmse_vs_depth_truth",
+        "rmse_vs_mesh_truth", "flip_vs_mesh_truth", "pareto_own", "pareto_mesh",
+    ] {
         assert!(header.split(',').any(|c| c == column), "missing column {column}: {header}");
     }
     let rows: Vec<&str> = lines.collect();
     let configs: usize = Technique::ALL.iter().map(|&t| Variant::all_for(t).count()).sum();
     assert_eq!(rows.len(), configs);
-    // The frontier marks exactly the rows no other row dominates (no slower and no less accurate
-    // against the truth, better in one): over all rows, and within each technique. Checked here
-    // from the JSON's full-precision figures.
+    // The frontier marks exactly the rows no other row dominates: no worse against the own
+    // reference and faster by more than both spreads (over all rows, and within each technique);
+    // likewise on the mesh truth. Checked here from the JSON's full-precision figures.
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("tradeoff.json")).unwrap()).unwrap();
-    let points: Vec<(String, f64, f64, bool, bool)> = json["rows"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            let f = |k: &str| r[k].as_f64().unwrap();
-            (r["technique"].as_str().unwrap().to_string(), f("ao_ms"), f("rmse_vs_truth"), r["pareto"] == true, r["pareto_in_technique"] == true)
-        })
-        .collect();
-    assert_eq!(points.len(), configs);
-    for (tech, t, e, on_all, on_tech) in &points {
-        let beats = |o: &(String, f64, f64, bool, bool)| o.1 <= *t && o.2 <= *e && (o.1 < *t || o.2 < *e);
-        assert_eq!(*on_all, !points.iter().any(beats), "global frontier mark wrong for {tech} {t} {e}");
-        assert_eq!(*on_tech, !points.iter().filter(|o| &o.0 == tech).any(beats), "technique frontier mark wrong for {tech} {t} {e}");
+    let report_rows = json["rows"].as_array().unwrap();
+    assert_eq!(report_rows.len(), configs);
+    assert_eq!(json["schedule"]["rounds"], 2);
+    let point = |r: &serde_json::Value, error: &str| {
+        (r["technique"].as_str().unwrap().to_string(), r["ao_ms"]["median"].as_f64().unwrap(), r["ao_ms"]["mad"].as_f64().unwrap(), r[error].as_f64().unwrap())
+    };
+    for (error, mark, within) in [("rmse_vs_own_reference", "pareto_own", false), ("rmse_vs_own_reference", "pareto_own_in_technique", true), ("rmse_vs_mesh_truth", "pareto_mesh", false)] {
+        let points: Vec<_> = report_rows.iter().map(|r| point(r, error)).collect();
+        for (r, (tech, t, spread, e)) in report_rows.iter().zip(&points) {
+            let dominated = points.iter().any(|o| (!within || &o.0 == tech) && o.3 <= *e && t - o.1 > spread + o.2);
+            assert_eq!(r[mark] == true, !dominated, "{mark} wrong for {tech} {} k {}", r["variant"], r["size"]);
+        }
     }
     assert!(image::open(dir.join("tradeoff.png")).is_ok());
-    // The truth was cached: a second run reads it back.
-    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
+    // The references were cached (mesh truth, two depth truths, three own references): a second
+    // run reads them back.
+    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 6);
     let o = sepao(&args);
     assert!(o.status.success());
-    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
+    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 6);
     let _ = std::fs::remove_dir_all(dir);
 }
 

@@ -3,8 +3,10 @@
 //! against it. The tap positions are integer arithmetic on both sides and every estimator is
 //! continuous in its inputs, so the two agree to float rounding (see ao_common.glsl).
 
+mod dense;
 mod estimators;
 
+pub use dense::{dense_reference, dense_reference_at};
 pub use estimators::{Crytek, Estimator, Hbao, Vo};
 
 use crate::pattern::FrameTable;

@@ -1,0 +1,118 @@
+//! Each technique's own quantity, integrated densely: the reference that a technique's variants
+//! are judged against when the question is how well they estimate what the technique defines,
+//! apart from what it defines (which the mesh and depth truths judge, in `crate::truth`).
+//!
+//! - Column estimators (Crytek, VO): the estimator's taps over every pixel of the projected
+//!   window around P, [-r, r]² with r = R f / z_p (so every column whose chord through the
+//!   hemisphere is not empty), one ratio of sums, no rotation, no interleaving, no blur. Where
+//!   r exceeds 48 px the window is sampled every ⌈r / 48⌉ pixels (at most 97² taps).
+//!   For VO this is the occupied fraction of the hemisphere's volume below the depth buffer;
+//!   for Crytek, its mid-chord comparison summed over all those columns.
+//! - HBAO: 64 half-lines at evenly spaced angles, each marched at every pixel out to r (at
+//!   most 64 taps: every ⌈r / 64⌉ px beyond), averaged: its solid-angle horizon integral with its
+//!   falloff, taken over all directions.
+//!
+//! Taps are clamped to the image like the kernels' (`tap_pixel`), and the estimators are the CPU
+//! twins of the kernels', so this is the limit the full form tends to as k grows.
+
+use super::estimators::{Crytek, Estimator, Hbao, Vo};
+use super::{per_pixel, GBuffer, KernelContext};
+use crate::pattern::FrameTable;
+use crate::render::AoPush;
+use crate::technique::Technique;
+use glam::IVec2;
+
+/// Widest window (in taps per half side) and longest half-line of the dense integration.
+const MAX_HALF_TAPS: i32 = 48;
+const HALF_LINES: usize = 64;
+const MAX_LINE_TAPS: i32 = 64;
+
+/// The technique's own quantity at every pixel of `gbuffer`: AO = 1 − OCC, 1 for background.
+pub fn dense_reference(gbuffer: &GBuffer, technique: Technique, radius: f32) -> Vec<f32> {
+    let frames = unrotated();
+    let ctx = context(gbuffer, &frames, radius);
+    per_pixel(gbuffer.width, gbuffer.height, |p| at_pixel(&ctx, technique, p))
+}
+
+/// [`dense_reference`] at one pixel.
+pub fn dense_reference_at(gbuffer: &GBuffer, technique: Technique, radius: f32, pixel: (u32, u32)) -> f32 {
+    let frames = unrotated();
+    at_pixel(&context(gbuffer, &frames, radius), technique, IVec2::new(pixel.0 as i32, pixel.1 as i32))
+}
+
+/// The dense integration needs no frames; the context wants a table all the same.
+fn unrotated() -> FrameTable {
+    FrameTable { pattern: 1, dir_count: 1, dirs: vec![[4096, 0]] }
+}
+
+fn context<'a>(gbuffer: &'a GBuffer, frames: &'a FrameTable, radius: f32) -> KernelContext<'a> {
+    let push = AoPush {
+        size: [gbuffer.width as i32, gbuffer.height as i32],
+        principal: gbuffer.intrinsics.principal,
+        inv_focal: 1.0 / gbuffer.intrinsics.focal,
+        radius,
+        ..AoPush::default()
+    };
+    KernelContext { gbuffer, frames, push }
+}
+
+fn at_pixel(ctx: &KernelContext, technique: Technique, p: IVec2) -> f32 {
+    match technique {
+        Technique::Crytek => window::<Crytek>(ctx, p),
+        Technique::Vo => window::<Vo>(ctx, p),
+        Technique::Hbao => star::<Hbao>(ctx, p),
+    }
+}
+
+fn clamp_to_image(ctx: &KernelContext, q: IVec2) -> IVec2 {
+    q.clamp(IVec2::ZERO, IVec2::new(ctx.push.size[0], ctx.push.size[1]) - 1)
+}
+
+/// The projected radius r = R f / z in pixels.
+fn radius_px(ctx: &KernelContext, depth: f32) -> f32 {
+    ctx.push.radius / (ctx.push.inv_focal * depth)
+}
+
+fn window<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
+    let c = ctx.fetch_surface(p);
+    if c.is_background() {
+        return 1.0;
+    }
+    let r = radius_px(ctx, c.depth).min(1e6);
+    let stride = (r / MAX_HALF_TAPS as f32).ceil().max(1.0) as i32;
+    let n = (r / stride as f32).ceil() as i32;
+    let mut acc = E::begin();
+    for dy in -n..=n {
+        for dx in -n..=n {
+            let q = clamp_to_image(ctx, p + IVec2::new(dx, dy) * stride);
+            E::tap(&mut acc, ctx, &c, q, &ctx.fetch_surface(q), 0);
+        }
+    }
+    1.0 - E::occlusion(&acc)
+}
+
+fn star<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
+    let c = ctx.fetch_surface(p);
+    if c.is_background() {
+        return 1.0;
+    }
+    let r = radius_px(ctx, c.depth).min(1e6);
+    let taps = (r.ceil() as i32).clamp(1, MAX_LINE_TAPS);
+    let step = r / taps as f32;
+    let mut sum = 0.0;
+    // A line is two half-lines (sides 0 and 1 of the estimator); HALF_LINES / 2 lines over π.
+    for j in 0..HALF_LINES / 2 {
+        let theta = std::f32::consts::PI * j as f32 / (HALF_LINES / 2) as f32;
+        let e = glam::Vec2::new(theta.cos(), theta.sin());
+        let mut acc = E::begin();
+        for t in 1..=taps {
+            for (side, sign) in [(0, 1.0f32), (1, -1.0)] {
+                let offset = e * (sign * step * t as f32);
+                let q = clamp_to_image(ctx, p + IVec2::new(offset.x.round() as i32, offset.y.round() as i32));
+                E::tap(&mut acc, ctx, &c, q, &ctx.fetch_surface(q), side);
+            }
+        }
+        sum += E::occlusion(&acc);
+    }
+    1.0 - sum / (HALF_LINES / 2) as f32
+}
