@@ -1,17 +1,21 @@
 //! The paper's Table 1: GPU time of the full and the separable form, per technique and size,
 //! from timestamp queries. `sepao table1` and `cargo bench` both call [`table1`].
 //!
-//! Per configuration the pipelines are built and the frame is recorded once; then `warmup`
-//! frames run untimed and `frames` frames are timed. A frame's times come from timestamps
-//! written between its passes inside the command buffer, so nothing the host does (the
-//! submission, the fence wait, reading the queries) is inside a timed region.
+//! The configurations are timed in interleaved rounds (`timing::measure_interleaved`): in each
+//! round every configuration is recorded, runs `warmup` frames untimed and `frames` frames
+//! timed, so that a burst of load on this noisy machine lands on all of them alike. A frame's
+//! times come from timestamps written between its passes inside the command buffer, so nothing
+//! the host does (the submission, the fence wait, reading the queries) is inside a timed
+//! region. A speed-up is reported with its own spread: the ratio of the two forms' medians in
+//! each round, over the rounds.
 
 use crate::error::{Error, Result};
 use crate::output;
-use crate::render::{FrameTimings, Plan, Renderer};
+use crate::render::{Plan, Renderer};
 use crate::scene::Scene;
 use crate::technique::{AoParams, Technique, Variant};
 pub use crate::timing::Spread;
+use crate::timing::{measure_interleaved, Schedule};
 use crate::vk::{DeviceInfo, InstanceOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -36,11 +40,14 @@ pub struct Table1Options {
     /// Variants, comma-separated (Table 1 compares full and separable).
     #[arg(long, value_delimiter = ',', default_value = "full,separable")]
     pub variants: Vec<Variant>,
-    /// Timed frames per configuration.
-    #[arg(long, default_value_t = 10)]
+    /// Interleaved rounds: every configuration runs once a round.
+    #[arg(long, default_value_t = 5)]
+    pub rounds: u32,
+    /// Timed frames per configuration and round.
+    #[arg(long, default_value_t = 2)]
     pub frames: u32,
-    /// Untimed warm-up frames per configuration (at least 3 unless --frames is 1).
-    #[arg(long, default_value_t = 3)]
+    /// Untimed warm-up frames per configuration and round, before its timed ones.
+    #[arg(long, default_value_t = 1)]
     pub warmup: u32,
     /// AO radius (default: the scene's suggestion).
     #[arg(long)]
@@ -74,8 +81,9 @@ impl Default for Table1Options {
             sizes: vec![5, 11, 21],
             techniques: Technique::ALL.to_vec(),
             variants: vec![Variant::Full, Variant::Separable],
-            frames: 10,
-            warmup: 3,
+            rounds: 5,
+            frames: 2,
+            warmup: 1,
             radius: None,
             pattern: 4,
             out: None,
@@ -109,6 +117,8 @@ pub struct ConfigResult {
     /// The whole frame, G-buffer included.
     pub frame_ms: Spread,
     pub passes: Vec<PassStats>,
+    /// The AO passes' median in each round (the speed-up's spread is taken over these).
+    pub ao_ms_per_round: Vec<f64>,
     /// Device memory the AO passes use (their images and the frame table).
     pub ao_memory_bytes: u64,
 }
@@ -124,8 +134,7 @@ pub struct Table1Report {
     pub pattern: u32,
     /// The AO kernels' workgroup on this device (`render::workgroup_size`).
     pub workgroup: [u32; 2],
-    pub frames: u32,
-    pub warmup: u32,
+    pub schedule: Schedule,
     pub results: Vec<ConfigResult>,
     /// What the validation layer said (only with `--validation`; empty is the expectation).
     pub validation_messages: Vec<String>,
@@ -158,23 +167,6 @@ pub fn paper_ms(technique: Technique, variant: Variant, size: u32) -> Option<f64
 
 
 
-/// The benchmark's measurement of one configuration: the frame recorded once (recording builds
-/// the variant's pipelines), `warmup` untimed frames, then `frames` timed ones (GPU timestamps only: nothing the
-/// host does between submissions is inside a timed interval). `tick` is called per frame.
-pub fn measure(renderer: &mut Renderer, params: &AoParams, warmup: u32, frames: u32, tick: &dyn Fn()) -> Result<Vec<FrameTimings>> {
-    renderer.record(params)?;
-    for _ in 0..warmup {
-        renderer.run()?;
-        tick();
-    }
-    let mut timed = Vec::with_capacity(frames as usize);
-    for _ in 0..frames {
-        timed.push(renderer.run()?);
-        tick();
-    }
-    Ok(timed)
-}
-
 /// The AO passes alone: every pass but the G-buffer and the blur.
 pub fn is_ao_pass(name: &str) -> bool {
     name != "gbuffer" && name != "ao_blur"
@@ -182,8 +174,8 @@ pub fn is_ao_pass(name: &str) -> bool {
 
 /// Runs the benchmark.
 pub fn table1(options: &Table1Options) -> Result<Table1Report> {
-    if options.frames == 0 {
-        return Err(Error::InvalidParameter("--frames must be at least 1".into()));
+    if options.frames == 0 || options.rounds == 0 {
+        return Err(Error::InvalidParameter("--rounds and --frames must be at least 1".into()));
     }
     if options.sizes.is_empty() || options.techniques.is_empty() || options.variants.is_empty() {
         return Err(Error::InvalidParameter("nothing to run: give at least one size, technique and variant".into()));
@@ -217,17 +209,19 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         return Err(Error::Other(format!("device {:?} has no timestamps on its queue; Table 1 needs them", device.info.name)));
     }
 
-    let total_frames = configs.len() as u64 * (u64::from(options.warmup) + u64::from(options.frames));
-    let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(total_frames) };
+    let schedule = Schedule { rounds: options.rounds, warmup: options.warmup, frames: options.frames };
+    let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(configs.len() as u64 * schedule.total_frames()) };
     bar.set_style(
         indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} frames  {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
+    let timed = measure_interleaved(&mut renderer, &configs, schedule, &|p| {
+        bar.set_message(format!("{} {} k={}", p.technique, p.variant, p.size));
+        bar.inc(1)
+    })?;
     let pixels = options.width as f64 * options.height as f64;
     let mut results = Vec::new();
-    for params in &configs {
-        bar.set_message(format!("{} {} k={}", params.technique, params.variant, params.size));
-        let frames = measure(&mut renderer, params, options.warmup, options.frames, &|| bar.inc(1))?;
+    for (params, frames) in configs.iter().zip(&timed) {
         let series = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
         let plan = Plan::new(params, renderer.intrinsics, options.width, options.height);
         let mut passes = Vec::new();
@@ -237,14 +231,17 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
             let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
             passes.push(PassStats { name, ms, taps_per_pixel: taps, ns_per_tap });
         }
+        let ao = series(&is_ao_pass);
+        let per_round = ao.chunks(schedule.frames as usize).map(|round| Spread::of(round).median).collect();
         results.push(ConfigResult {
             technique: params.technique,
             variant: params.variant,
             size: params.size,
-            ao_ms: Spread::of(&series(&is_ao_pass)),
+            ao_ms: Spread::of(&ao),
             ao_blur_ms: Spread::of(&series(&|n| n != "gbuffer")),
             frame_ms: Spread::of(&series(&|_| true)),
             passes,
+            ao_ms_per_round: per_round,
             ao_memory_bytes: renderer.ao_memory_bytes(params)?,
         });
     }
@@ -259,8 +256,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         radius,
         pattern: options.pattern,
         workgroup: crate::render::workgroup_size(&device.info),
-        frames: options.frames,
-        warmup: options.warmup,
+        schedule,
         results,
         validation_messages: Vec::new(),
         markdown: String::new(),
@@ -299,9 +295,22 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
     let _ = writeln!(s, "## Table 1 — {} ({}, driver {})", r.device.name, r.device.kind, r.device.driver_version);
     let _ = writeln!(
         s,
-        "\n{}×{}, scene `{}` ({} triangles), radius {}, pattern {}×{}, workgroups {}×{}, median of {} frames after {} warm-up (min–max in brackets). \
+        "\n{}×{}, scene `{}` ({} triangles), radius {}, pattern {}×{}, workgroups {}×{}; every configuration timed in {} interleaved rounds \
+         of {} warm-up and {} timed frame(s): median of the {} timed frames (min–max in brackets). \
          Times are the AO passes alone; the paper's GTX 480 figures in parentheses.\n",
-        r.width, r.height, r.scene, r.triangles, r.radius, r.pattern, r.pattern, r.workgroup[0], r.workgroup[1], r.frames, r.warmup
+        r.width,
+        r.height,
+        r.scene,
+        r.triangles,
+        r.radius,
+        r.pattern,
+        r.pattern,
+        r.workgroup[0],
+        r.workgroup[1],
+        r.schedule.rounds,
+        r.schedule.warmup,
+        r.schedule.frames,
+        r.schedule.timed_frames()
     );
     let techniques = &options.techniques;
     let _ = write!(s, "| Size | Samples / Separable |");
@@ -334,7 +343,11 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         }
     }
     if options.variants.contains(&Variant::Full) && options.variants.contains(&Variant::Separable) {
-        let _ = writeln!(s, "\n**Speed-up full / separable** (AO passes; AO + blur in brackets; the paper's in parentheses; the sample-count bound is k²/2k = k/2)\n");
+        let _ = writeln!(
+            s,
+            "\n**Speed-up full / separable** (AO passes, the ratio of medians, with the min–max of the per-round ratios; AO + blur after the slash; \
+             the paper's in parentheses; the sample-count bound is k²/2k = k/2)\n"
+        );
         let _ = write!(s, "| Size |");
         for t in techniques {
             let _ = write!(s, " {} |", pretty(*t));
@@ -353,10 +366,13 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
                             (Some(a), Some(b)) => format!(" ({:.1}×)", a / b),
                             _ => String::new(),
                         };
+                        let rounds = speedup_per_round(f, sep);
                         let _ = write!(
                             s,
-                            " {:.1}× [{:.1}×]{paper} |",
+                            " {:.2}× [{:.2}–{:.2}] / {:.2}×{paper} |",
                             f.ao_ms.median / sep.ao_ms.median,
+                            rounds.min,
+                            rounds.max,
                             f.ao_blur_ms.median / sep.ao_blur_ms.median
                         );
                     }
@@ -387,6 +403,12 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
     s
 }
 
+/// The speed-up full / separable in each round, from each configuration's median of that round.
+pub fn speedup_per_round(full: &ConfigResult, separable: &ConfigResult) -> Spread {
+    let ratios: Vec<f64> = full.ao_ms_per_round.iter().zip(&separable.ao_ms_per_round).map(|(f, s)| f / s).collect();
+    Spread::of(&ratios)
+}
+
 fn pretty(t: Technique) -> &'static str {
     match t {
         Technique::Crytek => "Crytek [Mit07]",
@@ -396,7 +418,7 @@ fn pretty(t: Technique) -> &'static str {
 }
 
 fn csv(r: &Table1Report) -> String {
-    let mut s = String::from("technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,total_ms_median\n");
+    let mut s = String::from("technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median\n");
     for c in &r.results {
         let _ = writeln!(
             s,

@@ -11,6 +11,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
         width: 40,
         height: 30,
         sizes: vec![3, 5],
+        rounds: 2,
         frames: 1,
         warmup: 0,
         out: Some(out.clone()),
@@ -23,8 +24,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
     assert_eq!(report.results.len(), 2 * 3 * 2);
     assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
     for r in &report.results {
-        // With one frame every figure is that frame's: the AO time is the sum of the AO passes,
-        // AO + blur adds the blur pass, the frame adds the G-buffer pass.
+        assert_eq!(r.ao_ms_per_round.len(), 2, "one median per round");
         let pass_ms = |pred: &dyn Fn(&str) -> bool| r.passes.iter().filter(|p| pred(&p.name)).map(|p| p.ms.median).sum::<f64>();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
         assert!(r.ao_ms.median > 0.0 && r.ao_ms.median.is_finite());
@@ -41,7 +41,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
 
     let csv = std::fs::read_to_string(out.join("table1.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,total_ms_median"));
+    assert_eq!(lines.next(), Some("technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median"));
     assert_eq!(lines.count(), 12);
     let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
     assert!(md.contains("| 5 | 5×5 / no |") && md.contains("| 5 | 5×2 / yes |") && md.contains("(3.2 ms)"), "{md}");
