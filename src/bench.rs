@@ -187,7 +187,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         .iter()
         .flat_map(|&size| {
             options.techniques.iter().flat_map(move |&technique| {
-                options.variants.iter().map(move |&variant| AoParams {
+                options.variants.iter().filter(move |v| v.applies_to(technique)).map(move |&variant| AoParams {
                     technique,
                     variant,
                     size,
@@ -342,11 +342,11 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
             s.push('\n');
         }
     }
-    if options.variants.contains(&Variant::Full) && options.variants.contains(&Variant::Separable) {
+    for &cheap in options.variants.iter().filter(|&&v| v != Variant::Full && options.variants.contains(&Variant::Full)) {
         let _ = writeln!(
             s,
-            "\n**Speed-up full / separable** (AO passes, the ratio of medians, with the min–max of the per-round ratios; AO + blur after the slash; \
-             the paper's in parentheses; the sample-count bound is k²/2k = k/2)\n"
+            "\n**Speed-up full / {cheap}** (AO passes, the ratio of medians, with the min–max of the per-round ratios; AO + blur after the slash; \
+             the paper's separable figures in parentheses; the sample-count bound is k²/2k = k/2)\n"
         );
         let _ = write!(s, "| Size |");
         for t in techniques {
@@ -360,9 +360,9 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         for &k in &options.sizes {
             let _ = write!(s, "| {k} |");
             for &t in techniques {
-                match (find(r, t, Variant::Full, k), find(r, t, Variant::Separable, k)) {
+                match (find(r, t, Variant::Full, k), find(r, t, cheap, k)) {
                     (Some(f), Some(sep)) => {
-                        let paper = match (paper_ms(t, Variant::Full, k), paper_ms(t, Variant::Separable, k)) {
+                        let paper = match (paper_ms(t, Variant::Full, k), paper_ms(t, cheap, k)) {
                             (Some(a), Some(b)) => format!(" ({:.1}×)", a / b),
                             _ => String::new(),
                         };

@@ -127,9 +127,9 @@ enum Command {
         /// Rays per pixel of the ray-traced truths.
         #[arg(long, default_value_t = 1024)]
         rays: u32,
-        /// The depth truth's second variant: a shell this many R thick behind each surface.
+        /// The depth truth's shell behind every visible surface, in R.
         #[arg(long, default_value_t = 0.5)]
-        thin_thickness: f32,
+        depth_thickness: f32,
         /// Where the references are cached.
         #[arg(long, default_value = "target/truth-cache")]
         cache: PathBuf,
@@ -252,11 +252,11 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Tradeoff { scene, sizes, width, height, radius, rounds, frames, warmup, rays, thin_thickness, cache, out, quiet, device } => {
+        Command::Tradeoff { scene, sizes, width, height, radius, rounds, frames, warmup, rays, depth_thickness, cache, out, quiet, device } => {
             let scene = Scene::load(&scene)?;
             let device = device.open()?;
             let schedule = sepao::timing::Schedule { rounds, warmup, frames };
-            let options = sepao::tradeoff::TradeoffOptions { sizes, width, height, radius, schedule, rays, seed: 1, thin_thickness, cache, quiet };
+            let options = sepao::tradeoff::TradeoffOptions { sizes, width, height, radius, schedule, rays, seed: 1, depth_thickness, cache, quiet };
             let report = sepao::tradeoff::run(&device, &scene, &options)?;
             output::create_dir(&out)?;
             let md = report.markdown();

@@ -71,6 +71,7 @@ pub enum Variant {
     /// One line of k taps (Fig. 3, left).
     SingleAxis,
     /// One line of 2k taps, the separable form's cost (Fig. 3, middle).
+    #[serde(rename = "single-axis-2k")]
     SingleAxis2k,
 }
 

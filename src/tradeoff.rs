@@ -5,7 +5,10 @@
 //! - the technique's own quantity, integrated densely (`reference::dense_reference`): how well a
 //!   configuration estimates what its technique defines — the estimation error alone;
 //! - the depth-buffer truth (`truth::depth_traced_ao`): cosine-weighted visibility as far as
-//!   the depth buffer shows it — the best a screen-space method can do;
+//!   the depth buffer shows it — the best a screen-space method can do. Its height field is a
+//!   shell `depth_thickness` R thick behind every visible surface; the same with everything
+//!   behind a surface solid (what Crytek and VO literally assume, and what darkens a wall behind
+//!   thin pillars) is reported beside it;
 //! - the mesh truth (`truth::ray_traced_ao`): what AO is.
 //!
 //! A technique whose quantity is not cosine-weighted visibility (Crytek and VO measure occupied
@@ -41,8 +44,8 @@ pub struct TradeoffOptions {
     /// Rays per pixel of the ray-traced truths.
     pub rays: u32,
     pub seed: u64,
-    /// The fixed thickness of the depth truth's second variant, as a fraction of R.
-    pub thin_thickness: f32,
+    /// The thickness of the depth truth's shell behind every visible surface, as a fraction of R.
+    pub depth_thickness: f32,
     /// Where the references are cached (keyed by everything they depend on).
     pub cache: PathBuf,
     pub quiet: bool,
@@ -61,7 +64,9 @@ pub struct TradeoffRow {
     pub yee_failing_pixels_vs_full: usize,
     pub yee_visible_vs_full: bool,
     pub rmse_vs_own_reference: f64,
+    /// Against the depth truth with a shell of `depth_thickness` R, and with solid behind.
     pub rmse_vs_depth_truth: f64,
+    pub rmse_vs_depth_truth_solid: f64,
     pub rmse_vs_mesh_truth: f64,
     pub psnr_vs_mesh_truth: f64,
     pub flip_vs_mesh_truth: f64,
@@ -76,9 +81,10 @@ pub struct TradeoffRow {
 /// How far the depth buffer alone is from the mesh: the depth truths against the mesh truth.
 #[derive(Clone, Debug, Serialize)]
 pub struct ScreenSpaceLimit {
-    pub rmse_infinite_thickness: f64,
-    pub thin_thickness: f32,
-    pub rmse_thin: f64,
+    /// The shell's thickness, as a fraction of R.
+    pub thickness: f32,
+    pub rmse_shell: f64,
+    pub rmse_solid: f64,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -97,6 +103,10 @@ pub struct TradeoffReport {
     pub rows: Vec<TradeoffRow>,
 }
 
+/// Changed whenever a reference's algorithm changes, so that a cache never serves an image the
+/// current code would not compute.
+const REFERENCES_VERSION: u32 = 2;
+
 /// FNV-1a, 64 bits: a stable key for the cache (std's hasher may change between releases).
 fn fnv1a(bytes: &[u8], mut hash: u64) -> u64 {
     for &b in bytes {
@@ -111,6 +121,7 @@ fn fnv1a(bytes: &[u8], mut hash: u64) -> u64 {
 /// resolution and the reference's own parameters.
 fn reference_key(scene: &Scene, gbuffer: &GBuffer, what: &str) -> u64 {
     let mut h = 0xcbf2_9ce4_8422_2325u64;
+    h = fnv1a(&REFERENCES_VERSION.to_le_bytes(), h);
     h = fnv1a(scene.name.as_bytes(), h);
     for t in &gbuffer.texels {
         for c in t {
@@ -186,8 +197,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
     if options.sizes.is_empty() || schedule.rounds == 0 || schedule.frames == 0 || options.rays == 0 {
         return Err(Error::InvalidParameter("tradeoff needs at least one size, one round, one frame and one truth ray".into()));
     }
-    if !(options.thin_thickness.is_finite() && options.thin_thickness > 0.0) {
-        return Err(Error::InvalidParameter(format!("thin thickness {}: must be a positive fraction of R", options.thin_thickness)));
+    if !(options.depth_thickness.is_finite() && options.depth_thickness > 0.0) {
+        return Err(Error::InvalidParameter(format!("depth thickness {}: must be a positive fraction of R", options.depth_thickness)));
     }
     let radius = options.radius.unwrap_or(scene.suggested_radius);
     let mut renderer = Renderer::new(device, scene, options.width, options.height)?;
@@ -219,8 +230,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
         bar.finish_and_clear();
         image
     };
-    let depth_truth = depth_truth_of(Thickness::Infinite)?;
-    let thin_truth = depth_truth_of(Thickness::Fixed(options.thin_thickness * radius))?;
+    let depth_truth = depth_truth_of(Thickness::Fixed(options.depth_thickness * radius))?;
+    let solid_truth = depth_truth_of(Thickness::Infinite)?;
     let own_references: Vec<TruthImage> = Technique::ALL
         .iter()
         .map(|&technique| {
@@ -268,6 +279,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
             yee_visible_vs_full: perceptual.visible,
             rmse_vs_own_reference: rmse(&ao, own_reference(params.technique), &mask),
             rmse_vs_depth_truth: rmse(&ao, &depth_truth.ao, &mask),
+            rmse_vs_depth_truth_solid: rmse(&ao, &solid_truth.ao, &mask),
             rmse_vs_mesh_truth: rmse(&ao, &mesh_truth.ao, &mask),
             psnr_vs_mesh_truth: psnr(&ao, &mesh_truth.ao, &mask),
             flip_vs_mesh_truth: flip(&mesh_rgb, &rgb(&ao)),
@@ -288,9 +300,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
         mesh_truth_rms_std_error: mesh_truth.rms_std_error(),
         depth_truth_rms_std_error: depth_truth.rms_std_error(),
         screen_space_limit: ScreenSpaceLimit {
-            rmse_infinite_thickness: rmse(&depth_truth.ao, &mesh_truth.ao, &mask),
-            thin_thickness: options.thin_thickness,
-            rmse_thin: rmse(&thin_truth.ao, &mesh_truth.ao, &mask),
+            thickness: options.depth_thickness,
+            rmse_shell: rmse(&depth_truth.ao, &mesh_truth.ao, &mask),
+            rmse_solid: rmse(&solid_truth.ao, &mesh_truth.ao, &mask),
         },
         rows,
     })
@@ -300,12 +312,12 @@ impl TradeoffReport {
     pub fn csv(&self) -> String {
         let mut s = String::from(
             "technique,variant,size,ao_ms,ao_ms_mad,rmse_vs_full,psnr_vs_full,yee_failing_pixels_vs_full,yee_visible_vs_full,\
-             rmse_vs_own_reference,rmse_vs_depth_truth,rmse_vs_mesh_truth,psnr_vs_mesh_truth,flip_vs_mesh_truth,pareto_own,pareto_own_in_technique,pareto_mesh\n",
+             rmse_vs_own_reference,rmse_vs_depth_truth,rmse_vs_depth_truth_solid,rmse_vs_mesh_truth,psnr_vs_mesh_truth,flip_vs_mesh_truth,pareto_own,pareto_own_in_technique,pareto_mesh\n",
         );
         for r in &self.rows {
             let _ = writeln!(
                 s,
-                "{},{},{},{:.3},{:.3},{:.5},{:.2},{},{},{:.5},{:.5},{:.5},{:.2},{:.5},{},{},{}",
+                "{},{},{},{:.3},{:.3},{:.5},{:.2},{},{},{:.5},{:.5},{:.5},{:.5},{:.2},{:.5},{},{},{}",
                 r.technique,
                 r.variant,
                 r.size,
@@ -317,6 +329,7 @@ impl TradeoffReport {
                 r.yee_visible_vs_full,
                 r.rmse_vs_own_reference,
                 r.rmse_vs_depth_truth,
+                r.rmse_vs_depth_truth_solid,
                 r.rmse_vs_mesh_truth,
                 r.psnr_vs_mesh_truth,
                 r.flip_vs_mesh_truth,
@@ -337,9 +350,9 @@ impl TradeoffReport {
             "## Accuracy against time — {}\n\nScene `{}`, {}×{}, R = {}. Time: AO passes + blur, median over {} rounds × {} timed frame(s) \
              (after {} warm-up frame(s) a round), every configuration interleaved with the others; ± the median absolute deviation.\n\n\
              References: `full` at the same k; the technique's own quantity integrated densely (own); cosine-weighted visibility marched \
-             through the depth buffer, solid behind every surface (depth truth; RMS standard error {:.4}); the same rays traced against the \
-             mesh (mesh truth; {} rays a pixel, RMS standard error {:.4}). The screen-space limit — the depth truth against the mesh truth — is \
-             RMSE {:.4} (infinite thickness) and {:.4} (a shell {} R thick).\n\n\
+             through the depth buffer, a shell {} R thick behind every surface (depth truth; RMS standard error {:.4}), and solid behind every \
+             surface (solid); the same rays traced against the mesh (mesh truth; {} rays a pixel, RMS standard error {:.4}). The screen-space \
+             limit — the depth truth against the mesh truth — is RMSE {:.4} with the shell and {:.4} solid.\n\n\
              Pareto frontier by time and RMSE against the own reference: ★ over all configurations, ☆ within the technique; ◆ on the frontier \
              by time and RMSE against the mesh truth. A point is dominated only by one no worse in error and faster by more than both spreads.\n",
             self.device,
@@ -350,14 +363,14 @@ impl TradeoffReport {
             sch.rounds,
             sch.frames,
             sch.warmup,
+            limit.thickness,
             self.depth_truth_rms_std_error,
             self.truth_rays,
             self.mesh_truth_rms_std_error,
-            limit.rmse_infinite_thickness,
-            limit.rmse_thin,
-            limit.thin_thickness
+            limit.rmse_shell,
+            limit.rmse_solid
         );
-        let _ = writeln!(s, "| technique | variant | k | ms | RMSE vs full | Yee px vs full | RMSE vs own | RMSE vs depth truth | RMSE vs mesh truth | PSNR vs mesh | FLIP vs mesh | |");
+        let _ = writeln!(s, "| technique | variant | k | ms | RMSE vs full | Yee px vs full | RMSE vs own | RMSE vs depth truth (solid) | RMSE vs mesh truth | PSNR vs mesh | FLIP vs mesh | |");
         let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
         for r in &self.rows {
             let marks = format!(
@@ -367,7 +380,7 @@ impl TradeoffReport {
             );
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {:.1} ± {:.1} | {:.4} | {}{} | {:.4} | {:.4} | {:.4} | {:.1} | {:.4} | {marks} |",
+                "| {} | {} | {} | {:.1} ± {:.1} | {:.4} | {}{} | {:.4} | {:.4} ({:.4}) | {:.4} | {:.1} | {:.4} | {marks} |",
                 r.technique,
                 r.variant,
                 r.size,
@@ -378,6 +391,7 @@ impl TradeoffReport {
                 if r.yee_visible_vs_full { " (visible)" } else { "" },
                 r.rmse_vs_own_reference,
                 r.rmse_vs_depth_truth,
+                r.rmse_vs_depth_truth_solid,
                 r.rmse_vs_mesh_truth,
                 r.psnr_vs_mesh_truth,
                 r.flip_vs_mesh_truth,

@@ -151,12 +151,15 @@ pub fn ray_traced_ao_with_progress(mesh: &Mesh, camera: &Camera, gbuffer: &GBuff
 }
 
 /// The depth-buffer truth: the same rays as [`ray_traced_ao`] (same seed, same count), marched
-/// through the G-buffer's height field. A ray point X at linear depth λ = -X.z over pixel q is
-/// inside the height field when the pixel has geometry at depth z_q and
-///     z_q + ε < λ   and   (λ < z_q + thickness, for a fixed thickness),
-/// with ε = R / 64 against self-occlusion on a surface sampled at pixel centres. The ray is
-/// marched from P to R in steps of at most one pixel (at P's depth), at least 8 and at most 64;
-/// points off screen or behind the camera are empty (a screen-space method cannot see there).
+/// through the G-buffer's height field. The height field over pixel q is q's tangent plane (its
+/// point Q and normal n_q), so that a surface seen at a grazing angle, whose depth changes by
+/// much across one pixel, does not occlude the rays that leave it. A ray point X at linear depth
+/// λ = -X.z, on the view ray D = X / λ, is inside the height field when q has geometry and
+///     λ > λ_q + ε   and   (λ < λ_q + thickness, for a fixed thickness),
+///     λ_q = (n_q · Q) / (n_q · D)   (∞ where D meets the plane edge-on or not at all),
+/// with ε = R / 64. The ray is marched from P to R in steps of at most one pixel (at P's depth),
+/// at least 8 and at most 64; points off screen or behind the camera are empty (a screen-space
+/// method cannot see there).
 pub fn depth_traced_ao(gbuffer: &GBuffer, params: &TruthParams, thickness: Thickness, progress: &(dyn Fn() + Sync)) -> TruthImage {
     trace_cosine_rays(gbuffer, params, 0.0, progress, height_field_blocks(gbuffer, params.radius, thickness))
 }
@@ -186,11 +189,21 @@ fn height_field_blocks(gbuffer: &GBuffer, radius: f32, thickness: Thickness) -> 
             if px < 0 || py < 0 || px >= w || py >= h {
                 return false;
             }
-            let z = gbuffer.texels[(py * w + px) as usize][3];
-            let behind = z > 0.0 && lambda > z + epsilon;
+            let t = gbuffer.texels[(py * w + px) as usize];
+            let z = t[3];
+            if !(z > 0.0) {
+                return false;
+            }
+            // q's tangent plane, met along X's view ray; a ray that meets it edge-on or not at all
+            // (beyond the plane's horizon) meets it at infinity: X is in front
+            let n = Vec3::new(t[0], t[1], t[2]);
+            let centre = Vec3::new((px as f32 + 0.5 - intr.principal[0]) / intr.focal, -((py as f32 + 0.5 - intr.principal[1]) / intr.focal), -1.0);
+            let facing = n.dot(x / lambda);
+            let plane = if facing < 0.0 { n.dot(centre * z) / facing } else { f32::INFINITY };
+            let behind = lambda > plane + epsilon;
             match thickness {
                 Thickness::Infinite => behind,
-                Thickness::Fixed(t) => behind && lambda < z + t,
+                Thickness::Fixed(shell) => behind && lambda < plane + shell,
             }
         })
     }

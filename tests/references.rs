@@ -202,3 +202,30 @@ fn the_own_references_next_to_a_plateau_are_their_quadratures() {
         assert!(((1.0 - ao) - occlusion).abs() < 0.03 * occlusion + 0.002, "{technique}: OCC {} against {occlusion}", 1.0 - ao);
     }
 }
+
+/// An open plane occludes nothing, seen from face-on to grazing: every ray the depth truth
+/// marches over it must pass, under both thickness assumptions (the tangent planes of its
+/// pixels reconstruct it exactly, so no ray is lost to the depth buffer's sampling). Measured
+/// when this was written: every pixel exactly 1 at 0°, 60° and 85°.
+#[test]
+fn the_depth_truth_of_an_open_plane_is_unoccluded_to_grazing() {
+    let options = sepao::vk::InstanceOptions { validation: true, sync_validation: true, print_messages: true };
+    let device = sepao::open_device(&options, None).expect("a Vulkan device");
+    let log = device.validation_log();
+    for angle in [0.0f32, 60.0, 85.0] {
+        let scene = scene::plane_scene(angle);
+        let mut renderer = sepao::render::Renderer::new(&device, &scene, 64, 48).unwrap();
+        renderer.record(&sepao::AoParams { size: 3, radius: 0.5, ..Default::default() }).unwrap();
+        renderer.run().unwrap();
+        let gbuffer = renderer.read_gbuffer().unwrap();
+        let params = TruthParams { radius: 0.5, rays: 256, seed: 1 };
+        for thickness in [Thickness::Infinite, Thickness::Fixed(0.25)] {
+            let truth = sepao::truth::depth_traced_ao(&gbuffer, &params, thickness, &|| {});
+            let min = truth.ao.iter().copied().fold(1.0f32, f32::min);
+            eprintln!("depth truth, open plane at {angle}°, {thickness:?}: min AO {min}");
+            assert_eq!(min, 1.0, "{angle}° {thickness:?}: the open plane occludes itself ({min})");
+        }
+    }
+    drop(device);
+    assert!(log.messages().is_empty(), "{:?}", log.messages());
+}
