@@ -42,7 +42,7 @@ impl CompareReport {
 
 /// Loads a PNG (8 or 16 bit, grey or colour) or an EXR as display values in [0, 1].
 pub fn load_image(path: &Path) -> Result<RgbImage> {
-    let img = image::open(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })?;
+    let img = image::open(path).map_err(|source| Error::ImageRead { path: path.to_path_buf(), source })?;
     let rgb = img.to_rgb32f();
     let (width, height) = rgb.dimensions();
     if width == 0 || height == 0 {

@@ -1,5 +1,7 @@
 //! The library's error type. Every failure a user's input or a driver can cause is one of these;
 //! the messages say what went wrong and where, and how to fix it where there is a known fix.
+//! A variant that wraps a cause names it as its `source` and leaves it out of its own message,
+//! so that a chain printed whole (`{:#}` with anyhow, as `sepao` does) says each part once.
 
 use ash::vk;
 use std::path::PathBuf;
@@ -29,14 +31,14 @@ pub enum Error {
     )]
     NoValidationLayer,
 
-    #[error("Vulkan call {call} failed: {result}")]
+    #[error("Vulkan call {call} failed")]
     Vulkan {
         call: &'static str,
         #[source]
         result: vk::Result,
     },
 
-    #[error("GPU memory allocation for {what} failed: {source}")]
+    #[error("GPU memory allocation for {what} failed")]
     Allocation {
         what: String,
         #[source]
@@ -49,14 +51,21 @@ pub enum Error {
     #[error("{path}: {message}")]
     Mesh { path: PathBuf, message: String },
 
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     Io {
         path: PathBuf,
         #[source]
         source: std::io::Error,
     },
 
-    #[error("{path}: cannot write image: {source}")]
+    #[error("{path}: cannot read image")]
+    ImageRead {
+        path: PathBuf,
+        #[source]
+        source: image::ImageError,
+    },
+
+    #[error("{path}: cannot write image")]
     ImageWrite {
         path: PathBuf,
         #[source]

@@ -41,7 +41,7 @@ pub fn write_ao_exr(path: &Path, ao: &[f32], width: u32, height: u32) -> Result<
 
 /// Reads a single-channel float image back from an EXR written by [`write_ao_exr`].
 pub fn read_ao_exr(path: &Path) -> Result<(Vec<f32>, u32, u32)> {
-    let img = image::open(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })?.into_rgb32f();
+    let img = image::open(path).map_err(|source| Error::ImageRead { path: path.to_path_buf(), source })?.into_rgb32f();
     let (w, h) = img.dimensions();
     Ok((img.pixels().map(|p| p.0[0]).collect(), w, h))
 }

@@ -3,7 +3,7 @@
 
 use super::plan::{Kernel, Pass, Plan};
 use super::StampWriter;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::shaders;
 use crate::technique::Technique;
 use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, PipelineLayout, TexelBuffer};
@@ -30,6 +30,58 @@ pub fn workgroup_size(info: &DeviceInfo) -> [u32; 2] {
 /// Frame table capacity: 8 × 8 cells × 63 directions.
 const FRAME_TABLE_CAPACITY: u64 = 64 * 63 * 8;
 
+/// The images between the AO passes, each at its binding of the AO set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum AoImage {
+    /// Pass 1's OCC_x, or its near occupancy (binding 2).
+    OccLine,
+    /// Pass 1's polar-weighted sums (binding 5).
+    LineSums,
+    /// The unblurred AO (binding 3).
+    Raw,
+    /// The blurred AO (binding 4).
+    Blurred,
+}
+
+impl AoImage {
+    const ALL: [AoImage; 4] = [AoImage::OccLine, AoImage::LineSums, AoImage::Raw, AoImage::Blurred];
+
+    fn binding(self) -> u32 {
+        match self {
+            AoImage::OccLine => 2,
+            AoImage::Raw => 3,
+            AoImage::Blurred => 4,
+            AoImage::LineSums => 5,
+        }
+    }
+
+    fn format(self) -> vk::Format {
+        match self {
+            AoImage::LineSums => vk::Format::R32G32_SFLOAT,
+            _ => AO_FORMAT,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            AoImage::OccLine => "ao occ_line (pass 1)",
+            AoImage::LineSums => "ao line_sums (pass 1)",
+            AoImage::Raw => "ao raw",
+            AoImage::Blurred => "ao blurred",
+        }
+    }
+
+    fn used_by(self, plan: &Plan) -> bool {
+        let used = plan.images();
+        match self {
+            AoImage::OccLine => used.occ_line,
+            AoImage::LineSums => used.line_sums,
+            AoImage::Raw => used.ao_raw,
+            AoImage::Blurred => used.ao_blurred,
+        }
+    }
+}
+
 pub struct AoPasses {
     /// Pipelines by kernel, technique (none for the shared blur) and specialisation constants.
     kernels: HashMap<(Kernel, Option<Technique>, [i32; 4]), ComputePipeline>,
@@ -39,40 +91,25 @@ pub struct AoPasses {
     layout: PipelineLayout,
     _set_layout: DescriptorSetLayout,
     frame_table: TexelBuffer,
-    /// Pass 1's OCC_x, or its near occupancy (binding 2).
-    pub occ_line: Image,
-    /// Pass 1's polar-weighted sums (binding 5).
-    pub line_sums: Image,
-    /// The unblurred AO (binding 3).
-    pub ao_raw: Image,
-    /// The blurred AO (binding 4).
-    pub ao: Image,
+    /// The images between the passes, allocated the first time a plan uses them (in
+    /// `AoImage::ALL` order).
+    images: [Option<Image>; 4],
+    /// 1×1 images of both formats, bound where no plan recorded so far needed an image: a
+    /// kernel's SPIR-V names every binding whatever its mode, so each must hold a valid
+    /// descriptor, but none of these is ever read or written.
+    placeholders: [Image; 2],
+    size: (u32, u32),
     device: Arc<Device>,
 }
 
 impl AoPasses {
-    /// Allocates the AO images at the G-buffer's size and binds them with the G-buffer.
+    /// The AO set over the G-buffer and the frame table; the images between the passes are
+    /// allocated by the plans that use them ([`AoPasses::record`]).
     pub fn new(device: &Arc<Device>, gbuffer: &Image) -> Result<AoPasses> {
-        let (width, height) = (gbuffer.width, gbuffer.height);
-        let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-        let occ_line = Image::new(device, "ao occ_line (pass 1)", width, height, AO_FORMAT, storage)?;
-        let line_sums = Image::new(device, "ao line_sums (pass 1)", width, height, vk::Format::R32G32_SFLOAT, storage)?;
-        let ao_raw = Image::new(device, "ao raw", width, height, AO_FORMAT, storage)?;
-        let ao = Image::new(device, "ao blurred", width, height, AO_FORMAT, storage)?;
         let frame_table = TexelBuffer::new(device, "frame table", FRAME_TABLE_CAPACITY, vk::Format::R32G32_SINT)?;
-        let set_layout = DescriptorSetLayout::new(
-            device,
-            "ao set layout",
-            &[
-                (0, vk::DescriptorType::STORAGE_IMAGE),
-                (1, vk::DescriptorType::UNIFORM_TEXEL_BUFFER),
-                (2, vk::DescriptorType::STORAGE_IMAGE),
-                (3, vk::DescriptorType::STORAGE_IMAGE),
-                (4, vk::DescriptorType::STORAGE_IMAGE),
-                (5, vk::DescriptorType::STORAGE_IMAGE),
-            ],
-            vk::ShaderStageFlags::COMPUTE,
-        )?;
+        let mut bindings = vec![(0, vk::DescriptorType::STORAGE_IMAGE), (1, vk::DescriptorType::UNIFORM_TEXEL_BUFFER)];
+        bindings.extend(AoImage::ALL.map(|i| (i.binding(), vk::DescriptorType::STORAGE_IMAGE)));
+        let set_layout = DescriptorSetLayout::new(device, "ao set layout", &bindings, vk::ShaderStageFlags::COMPUTE)?;
         let push = vk::PushConstantRange {
             stage_flags: vk::ShaderStageFlags::COMPUTE,
             offset: 0,
@@ -80,15 +117,44 @@ impl AoPasses {
         };
         let layout = PipelineLayout::new(device, "ao layout", &[&set_layout], Some(push))?;
         let set = DescriptorSet::new(device, "ao set", &set_layout)?;
-        set.write(&[
-            (0, Binding::StorageImage(gbuffer)),
-            (1, Binding::UniformTexelBuffer(&frame_table)),
-            (2, Binding::StorageImage(&occ_line)),
-            (3, Binding::StorageImage(&ao_raw)),
-            (4, Binding::StorageImage(&ao)),
-            (5, Binding::StorageImage(&line_sums)),
-        ]);
-        Ok(AoPasses { kernels: HashMap::new(), workgroup: workgroup_size(&device.info), set, layout, _set_layout: set_layout, frame_table, occ_line, line_sums, ao_raw, ao, device: device.clone() })
+        set.write(&[(0, Binding::StorageImage(gbuffer)), (1, Binding::UniformTexelBuffer(&frame_table))]);
+        let placeholder = |format| Image::new(device, "ao placeholder (never read)", 1, 1, format, vk::ImageUsageFlags::STORAGE);
+        let placeholders = [placeholder(AO_FORMAT)?, placeholder(vk::Format::R32G32_SFLOAT)?];
+        for which in AoImage::ALL {
+            let image = &placeholders[usize::from(which.format() != AO_FORMAT)];
+            set.write(&[(which.binding(), Binding::StorageImage(image))]);
+        }
+        Ok(AoPasses {
+            kernels: HashMap::new(),
+            workgroup: workgroup_size(&device.info),
+            set,
+            layout,
+            _set_layout: set_layout,
+            frame_table,
+            images: [None, None, None, None],
+            placeholders,
+            size: (gbuffer.width, gbuffer.height),
+            device: device.clone(),
+        })
+    }
+
+    /// Allocates and binds the images `plan` uses that are not there yet. Call only while no
+    /// submission of an earlier recording is pending (it rewrites the set).
+    fn ensure_images(&mut self, plan: &Plan) -> Result<()> {
+        let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+        for (slot, which) in AoImage::ALL.into_iter().enumerate() {
+            if which.used_by(plan) && self.images[slot].is_none() {
+                let image = Image::new(&self.device, which.name(), self.size.0, self.size.1, which.format(), storage)?;
+                self.set.write(&[(which.binding(), Binding::StorageImage(&image))]);
+                self.images[slot] = Some(image);
+            }
+        }
+        Ok(())
+    }
+
+    fn image(&self, which: AoImage) -> Result<&Image> {
+        let slot = AoImage::ALL.iter().position(|&i| i == which).unwrap_or(0);
+        self.images[slot].as_ref().ok_or_else(|| Error::Other(format!("{}: no plan that uses it was recorded", which.name())))
     }
 
     /// The pipeline of a pass: its mode, half taps, directions per cell and pattern side are
@@ -111,8 +177,9 @@ impl AoPasses {
         Ok(raw)
     }
 
-    /// Builds every pipeline of a plan ahead of time.
+    /// Builds every pipeline of a plan and allocates its images ahead of time.
     pub fn prepare(&mut self, plan: &Plan, technique: Technique) -> Result<()> {
+        self.ensure_images(plan)?;
         for pass in &plan.passes {
             self.kernel(pass, technique)?;
         }
@@ -122,10 +189,12 @@ impl AoPasses {
     /// Records the plan's passes after the G-buffer pass, a timestamp after each. Writes the
     /// plan's frame table now: call only while no submission of an earlier recording is pending.
     pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<()> {
+        self.ensure_images(plan)?;
         let pipelines: Vec<vk::Pipeline> = plan.passes.iter().map(|p| self.kernel(p, technique)).collect::<Result<_>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
         let d = self.device.raw();
-        for img in [&self.occ_line, &self.line_sums, &self.ao_raw, &self.ao] {
+        let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;
+        for img in used.into_iter().chain(&self.placeholders) {
             img.transition(
                 cmd,
                 vk::ImageLayout::UNDEFINED,
@@ -136,7 +205,7 @@ impl AoPasses {
                 vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
             );
         }
-        let (width, height) = (self.ao.width, self.ao.height);
+        let (width, height) = self.size;
         let groups = [width.div_ceil(self.workgroup[0]), height.div_ceil(self.workgroup[1])];
         for (i, (pass, pipeline)) in plan.passes.iter().zip(&pipelines).enumerate() {
             if i > 0 {
@@ -158,19 +227,25 @@ impl AoPasses {
     }
 
     /// The plan's final AO image: blurred where it blurs.
-    pub fn output(&self, plan: &Plan) -> &Image {
-        if plan.images().ao_blurred { &self.ao } else { &self.ao_raw }
+    pub fn output(&self, plan: &Plan) -> Result<&Image> {
+        self.image(if plan.images().ao_blurred { AoImage::Blurred } else { AoImage::Raw })
     }
 
-    /// Device memory the plan's AO passes use: their images and the frame table.
-    pub fn memory_bytes(&self, plan: &Plan) -> u64 {
-        let used = plan.images();
+    /// The unblurred AO of the last recorded plan.
+    pub fn raw(&self) -> Result<&Image> {
+        self.image(AoImage::Raw)
+    }
+
+    /// Device memory a plan's AO passes use: the images it reads and writes, and its frame table.
+    pub fn plan_memory_bytes(&self, plan: &Plan) -> u64 {
         let table = (plan.frames.dirs.len() * 8) as u64;
-        table
-            + u64::from(used.occ_line) * self.occ_line.memory_bytes
-            + u64::from(used.line_sums) * self.line_sums.memory_bytes
-            + u64::from(used.ao_raw) * self.ao_raw.memory_bytes
-            + u64::from(used.ao_blurred) * self.ao.memory_bytes
+        let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
+        table + images
+    }
+
+    /// Device memory allocated for the images between the passes, over every plan recorded so far.
+    pub fn allocated_image_bytes(&self) -> u64 {
+        self.images.iter().flatten().map(|i| i.memory_bytes).sum()
     }
 }
 

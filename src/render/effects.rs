@@ -155,7 +155,7 @@ impl EffectsFrame {
         let shading = if has(Effect::Shading) {
             // Without `direct`, the shading has no lights: ambient (× AO) alone.
             let lights: &[crate::scene::Light] = if has(Effect::Direct) { &scene.lights } else { &[] };
-            let ao_image = ao.as_ref().map(|(passes, plan, _)| passes.output(plan));
+            let ao_image = ao.as_ref().map(|(passes, plan, _)| passes.output(plan)).transpose()?;
             Some(ShadingPass::new(device, scene, lights, &gbuffer, ao_image, shadows.as_ref())?)
         } else {
             None
@@ -215,7 +215,7 @@ impl EffectsFrame {
         let pixels = self.width as usize * self.height as usize;
         let gbuffer = self.gbuffer.read(&self.device, &self.readback, self.scene_camera.intrinsics(self.width, self.height))?;
         let ao = match &self.ao {
-            Some((passes, plan, _)) => Some(read_image::<f32>(&self.device, passes.output(plan), &self.readback, pixels)?),
+            Some((passes, plan, _)) => Some(read_image::<f32>(&self.device, passes.output(plan)?, &self.readback, pixels)?),
             None => None,
         };
         let final_rgba = match &self.shading {
@@ -232,7 +232,7 @@ impl EffectsFrame {
 
     /// Device memory of the frame's images (what exists is what the effects asked for).
     pub fn image_memory_bytes(&self) -> u64 {
-        let ao = self.ao.as_ref().map_or(0, |(p, plan, _)| p.memory_bytes(plan));
+        let ao = self.ao.as_ref().map_or(0, |(p, plan, _)| p.plan_memory_bytes(plan));
         let shadows = self.shadows.as_ref().map_or(0, |s| s.maps.iter().map(|m| m.1.memory_bytes).sum());
         let shading = self.shading.as_ref().map_or(0, |s| s.output.memory_bytes);
         self.gbuffer.memory_bytes() + ao + shadows + shading

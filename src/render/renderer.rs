@@ -1,6 +1,6 @@
 //! `Renderer`: the G-buffer and the AO passes of one scene at one resolution, built once; a
 //! variant is recorded into a command buffer once and can then be submitted any number of
-//! times. The AO images are allocated at the first recording of an AO plan.
+//! times. Each AO image is allocated at the first recording of a plan that uses it.
 
 use super::ao::AoPasses;
 use super::gbuffer::{GbufferPass, MeshBuffers};
@@ -155,10 +155,6 @@ impl Renderer {
         })
     }
 
-    fn ao_passes(&mut self) -> Result<&mut AoPasses> {
-        ensure_ao(&mut self.ao, &self.device, &self.gbuffer)
-    }
-
     /// Records a whole frame (G-buffer, then the variant's AO passes) with a timestamp after
     /// each pass. Returns the names of the passes, in order.
     pub fn record(&mut self, params: &AoParams) -> Result<Vec<&'static str>> {
@@ -202,18 +198,20 @@ impl Renderer {
     /// The final AO image of the last run frame (blurred where the blur ran), row-major.
     pub fn read_ao(&self) -> Result<Vec<f32>> {
         let (ao, plan) = self.recorded_ao()?;
-        read_image(&self.device, ao.output(plan), &self.readback, self.pixels())
+        read_image(&self.device, ao.output(plan)?, &self.readback, self.pixels())
     }
 
     /// The unblurred AO of the last run frame.
     pub fn read_ao_raw(&self) -> Result<Vec<f32>> {
         let (ao, _) = self.recorded_ao()?;
-        read_image(&self.device, &ao.ao_raw, &self.readback, self.pixels())
+        read_image(&self.device, ao.raw()?, &self.readback, self.pixels())
     }
 
-    /// Device memory the AO passes of `params` use: their images and the frame table.
-    pub fn ao_memory_bytes(&mut self, params: &AoParams) -> Result<u64> {
+    /// Device memory the AO passes of `params` use (their images and the frame table), once a
+    /// frame of `params` has been recorded.
+    pub fn ao_memory_bytes(&self, params: &AoParams) -> Result<u64> {
         let plan = Plan::new(params, self.intrinsics, self.width, self.height);
-        Ok(self.ao_passes()?.memory_bytes(&plan))
+        let ao = self.ao.as_ref().ok_or_else(|| Error::Other("ao_memory_bytes before any AO frame was recorded".into()))?;
+        Ok(ao.plan_memory_bytes(&plan))
     }
 }
