@@ -94,6 +94,17 @@ enum Command {
         /// Which of a scene file's cameras to render from (1 = the first).
         #[arg(long, default_value_t = 1)]
         camera: usize,
+        /// Put the camera here instead (x,y,z in scene units). An OBJ given to --scene is
+        /// framed from outside its bounding box; to look at a closed interior (a room, an
+        /// atrium) from within, give --eye and --target.
+        #[arg(long, value_delimiter = ',', num_args = 1)]
+        eye: Option<Vec<f32>>,
+        /// Look at this point (x,y,z).
+        #[arg(long, value_delimiter = ',', num_args = 1)]
+        target: Option<Vec<f32>>,
+        /// Vertical field of view, degrees.
+        #[arg(long)]
+        fov: Option<f32>,
         #[arg(long, default_value = "out")]
         out: PathBuf,
         #[command(flatten)]
@@ -291,7 +302,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, radius, pattern, effects, no_blur, camera, out, device } => {
+        Command::Render { scene, width, height, technique, variant, size, radius, pattern, effects, no_blur, camera, eye, target, fov, out, device } => {
             let mut scene = Scene::load(&scene)?;
             if camera != 1 {
                 let count = 1 + scene.extra_cameras.len();
@@ -299,6 +310,28 @@ fn run(cli: Cli) -> Result<()> {
                     sepao::Error::InvalidParameter(format!("--camera {camera}: the scene has {count} camera(s), numbered from 1"))
                 })?;
                 scene.camera = chosen;
+            }
+            let point = |what: &str, v: Option<Vec<f32>>| -> sepao::Result<Option<[f32; 3]>> {
+                match v {
+                    None => Ok(None),
+                    Some(v) if v.len() == 3 && v.iter().all(|c| c.is_finite()) => Ok(Some([v[0], v[1], v[2]])),
+                    Some(v) => Err(sepao::Error::InvalidParameter(format!("--{what} {v:?}: give three finite numbers, x,y,z"))),
+                }
+            };
+            if let Some(e) = point("eye", eye)? {
+                scene.camera.eye = e;
+            }
+            if let Some(t) = point("target", target)? {
+                scene.camera.target = t;
+            }
+            if let Some(f) = fov {
+                if !(f.is_finite() && f > 0.0 && f < 180.0) {
+                    return Err(sepao::Error::InvalidParameter(format!("--fov {f}: the field of view must be between 0 and 180 degrees")).into());
+                }
+                scene.camera.fov_y_deg = f;
+            }
+            if scene.camera.eye == scene.camera.target {
+                return Err(sepao::Error::InvalidParameter("--eye and --target are the same point".into()).into());
             }
             let settings = &scene.settings;
             let (width, height) = (

@@ -47,7 +47,7 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
                     .results
                     .iter()
                     .filter(|r| r.technique == *technique && r.variant == variant)
-                    .map(|r| (r.size as f64, r.ao_ms.median))
+                    .map(|r| (r.size as f64, r.ao_blur_ms.median))
                     .collect();
                 v.sort_by(|a, b| a.0.total_cmp(&b.0));
                 v
@@ -155,7 +155,7 @@ fn tradeoff_panel<DB: DrawingBackend>(
     pick: fn(&crate::tradeoff::TradeoffRow) -> (f64, bool),
 ) -> Result<()> {
     let rows = &report.rows;
-    let max_t = rows.iter().map(|r| r.ao_ms.median).fold(1e-3, f64::max) * 1.08;
+    let max_t = rows.iter().map(|r| r.ao_blur_ms.median).fold(1e-3, f64::max) * 1.08;
     let max_e = rows.iter().map(|r| pick(r).0).fold(1e-4, f64::max) * 1.1;
     let min_e = rows.iter().map(|r| pick(r).0).fold(f64::INFINITY, f64::min) * 0.9;
     let mut chart = ChartBuilder::on(area)
@@ -170,7 +170,7 @@ fn tradeoff_panel<DB: DrawingBackend>(
         Technique::Vo => RGBColor(40, 140, 60),
         Technique::Hbao => RGBColor(40, 70, 200),
     };
-    let mut frontier: Vec<(f64, f64)> = rows.iter().filter(|r| pick(r).1).map(|r| (r.ao_ms.median, pick(r).0)).collect();
+    let mut frontier: Vec<(f64, f64)> = rows.iter().filter(|r| pick(r).1).map(|r| (r.ao_blur_ms.median, pick(r).0)).collect();
     frontier.sort_by(|a, b| a.0.total_cmp(&b.0));
     chart
         .draw_series(LineSeries::new(frontier, BLACK.stroke_width(2)))
@@ -179,7 +179,7 @@ fn tradeoff_panel<DB: DrawingBackend>(
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
     for variant in Variant::ALL {
         for r in rows.iter().filter(|r| r.variant == variant) {
-            area.draw(&pixel_marker(variant, chart.backend_coord(&(r.ao_ms.median, pick(r).0)), colour(r.technique))).map_err(plot_err)?;
+            area.draw(&pixel_marker(variant, chart.backend_coord(&(r.ao_blur_ms.median, pick(r).0)), colour(r.technique))).map_err(plot_err)?;
         }
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())

@@ -57,7 +57,7 @@ pub struct TradeoffRow {
     pub variant: Variant,
     pub size: u32,
     /// GPU time of the AO passes and the blur (the image the errors are measured on).
-    pub ao_ms: Spread,
+    pub ao_blur_ms: Spread,
     pub rmse_vs_full: f64,
     pub psnr_vs_full: f64,
     /// Yee 2004 against `full`: failing pixels and the verdict (visible above 100).
@@ -183,8 +183,8 @@ fn dominated(points: &[(Technique, f64, f64, f64)], i: usize, same_group: bool) 
 /// Marks the frontiers: on the own-reference error over all rows and within each technique, and
 /// on the mesh-truth error over all rows.
 pub fn mark_pareto(rows: &mut [TradeoffRow]) {
-    let own: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_ms.median, r.ao_ms.mad, r.rmse_vs_own_reference)).collect();
-    let mesh: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_ms.median, r.ao_ms.mad, r.rmse_vs_mesh_truth)).collect();
+    let own: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_blur_ms.median, r.ao_blur_ms.mad, r.rmse_vs_own_reference)).collect();
+    let mesh: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_blur_ms.median, r.ao_blur_ms.mad, r.rmse_vs_mesh_truth)).collect();
     for i in 0..rows.len() {
         rows[i].pareto_own = !dominated(&own, i, false);
         rows[i].pareto_own_in_technique = !dominated(&own, i, true);
@@ -272,7 +272,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
             technique: params.technique,
             variant: params.variant,
             size: params.size,
-            ao_ms: Spread::of(&times),
+            ao_blur_ms: Spread::of(&times),
             rmse_vs_full: rmse(&ao, full, &mask),
             psnr_vs_full: psnr(&ao, full, &mask),
             yee_failing_pixels_vs_full: perceptual.failing_pixels,
@@ -311,7 +311,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
 impl TradeoffReport {
     pub fn csv(&self) -> String {
         let mut s = String::from(
-            "technique,variant,size,ao_ms,ao_ms_mad,rmse_vs_full,psnr_vs_full,yee_failing_pixels_vs_full,yee_visible_vs_full,\
+            "technique,variant,size,ao_blur_ms,ao_blur_ms_mad,rmse_vs_full,psnr_vs_full,yee_failing_pixels_vs_full,yee_visible_vs_full,\
              rmse_vs_own_reference,rmse_vs_depth_truth,rmse_vs_depth_truth_solid,rmse_vs_mesh_truth,psnr_vs_mesh_truth,flip_vs_mesh_truth,pareto_own,pareto_own_in_technique,pareto_mesh\n",
         );
         for r in &self.rows {
@@ -321,8 +321,8 @@ impl TradeoffReport {
                 r.technique,
                 r.variant,
                 r.size,
-                r.ao_ms.median,
-                r.ao_ms.mad,
+                r.ao_blur_ms.median,
+                r.ao_blur_ms.mad,
                 r.rmse_vs_full,
                 r.psnr_vs_full,
                 r.yee_failing_pixels_vs_full,
@@ -384,8 +384,8 @@ impl TradeoffReport {
                 r.technique,
                 r.variant,
                 r.size,
-                r.ao_ms.median,
-                r.ao_ms.mad,
+                r.ao_blur_ms.median,
+                r.ao_blur_ms.mad,
                 r.rmse_vs_full,
                 r.yee_failing_pixels_vs_full,
                 if r.yee_visible_vs_full { " (visible)" } else { "" },

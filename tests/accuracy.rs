@@ -24,7 +24,7 @@ fn tradeoff_writes_table_csv_and_plot() {
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
     for column in [
-        "technique", "variant", "size", "ao_ms", "ao_ms_mad", "rmse_vs_full", "yee_failing_pixels_vs_full", "rmse_vs_own_reference", "rmse_vs_depth_truth",
+        "technique", "variant", "size", "ao_blur_ms", "ao_blur_ms_mad", "rmse_vs_full", "yee_failing_pixels_vs_full", "rmse_vs_own_reference", "rmse_vs_depth_truth",
         "rmse_vs_mesh_truth", "flip_vs_mesh_truth", "pareto_own", "pareto_mesh",
     ] {
         assert!(header.split(',').any(|c| c == column), "missing column {column}: {header}");
@@ -40,7 +40,7 @@ fn tradeoff_writes_table_csv_and_plot() {
     assert_eq!(report_rows.len(), configs);
     assert_eq!(json["schedule"]["rounds"], 2);
     let point = |r: &serde_json::Value, error: &str| {
-        (r["technique"].as_str().unwrap().to_string(), r["ao_ms"]["median"].as_f64().unwrap(), r["ao_ms"]["mad"].as_f64().unwrap(), r[error].as_f64().unwrap())
+        (r["technique"].as_str().unwrap().to_string(), r["ao_blur_ms"]["median"].as_f64().unwrap(), r["ao_blur_ms"]["mad"].as_f64().unwrap(), r[error].as_f64().unwrap())
     };
     for (error, mark, within) in [("rmse_vs_own_reference", "pareto_own", false), ("rmse_vs_own_reference", "pareto_own_in_technique", true), ("rmse_vs_mesh_truth", "pareto_mesh", false)] {
         let points: Vec<_> = report_rows.iter().map(|r| point(r, error)).collect();

@@ -209,3 +209,38 @@ fn scene_file_mistakes_name_the_file_and_the_line() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// The example scene files in scenes/ render as they say, with validation: the default scene
+/// with every effect, an interior seen from inside (its AO is not blank: the camera is not
+/// outside a closed box), and the thin-object hard case (its wall unoccluded, its crease not).
+#[test]
+fn the_example_scene_files_render_as_they_say() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let out = std::env::temp_dir().join(format!("sepao-example-scenes-{}", std::process::id()));
+    for (file, passes, darkest_below) in [
+        ("default-all-effects.toml", &["gbuffer", "ao_line_x", "ao_polar_y", "ao_blur", "shadow_map", "shading"][..], 0.9),
+        ("interior.toml", &["gbuffer", "ao_line_x", "ao_polar_y", "ao_blur", "shading"][..], 0.9),
+        ("thin-object.toml", &["gbuffer", "ao_line_x", "ao_naive_y", "ao_blur"][..], 0.95),
+    ] {
+        let dir = out.join(file);
+        let o = sepao(&["render", "--validation", "--scene", root.join(file).to_str().unwrap(), "--width", "96", "--height", "72", "--out", dir.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{file}: {stderr}");
+        let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+        let ran: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+        assert_eq!(ran, passes, "{file}");
+        let darkest = report["ao_min"].as_f64().unwrap();
+        assert!(darkest < darkest_below, "{file}: the AO is blank (darkest {darkest})");
+    }
+    // --eye and --target move the camera; nonsense is a clear error.
+    let interior = root.join("interior.toml");
+    let o = sepao(&["render", "--validation", "--scene", interior.to_str().unwrap(), "--width", "32", "--height", "24", "--eye", "0,2,-3", "--target", "0,1,-10", "--fov", "70", "--effects", "ao", "--out", out.join("moved").to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("moved/report.json")).unwrap()).unwrap();
+    assert_eq!(report["camera"]["eye"][2], -3.0);
+    assert_eq!(report["camera"]["fov_y_deg"], 70.0);
+    let o = sepao(&["render", "--scene", interior.to_str().unwrap(), "--eye", "0,2", "--out", out.join("bad").to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("three finite numbers"));
+    let _ = std::fs::remove_dir_all(out);
+}

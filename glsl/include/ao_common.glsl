@@ -34,11 +34,11 @@ layout(set = 0, binding = 0, rgba32f) uniform readonly image2D u_gbuffer;
 // A texel buffer, not a storage buffer: on lavapipe its fetch is cheaper (docs/shaders.md).
 layout(set = 0, binding = 1) uniform itextureBuffer u_frames;
 
-// The per-dispatch parameters (src/render/plan.rs, AoPush). Kernels read them through `pc`, a
-// private copy that main() fills first (load_params): on lavapipe a push-constant read is a
-// bounds-checked per-lane load that the JIT does not hoist out of loops, so reading the block
-// inside the tap loops cost a gather and a division per tap.
-struct AoParams {
+// The per-dispatch parameters (`AoPush` in src/render/plan.rs, field for field). Kernels read
+// them through `pc`, a private copy that main() fills first (load_params): on lavapipe a
+// push-constant read is a bounds-checked per-lane load that the JIT does not hoist out of
+// loops, so reading the block inside the tap loops cost a gather and a division per tap.
+struct AoPush {
     ivec2 size;          // image size in pixels
     vec2  principal;     // (cx, cy) in pixels
     float inv_focal;     // 1 / f
@@ -50,8 +50,8 @@ struct AoParams {
     int   mode;          // kernel-specific, see each kernel's header (kernels read KERNEL_MODE)
     float weight_sigma;  // geometric weight tolerance, as a fraction of R (transport and blur)
 };
-layout(push_constant) uniform AoPush { AoParams params; } u_push;
-AoParams pc;
+layout(push_constant) uniform AoPushBlock { AoPush params; } u_push;
+AoPush pc;
 void load_params() { pc = u_push.params; }
 
 // Specialisation constants: the host sets them to the same values as the push constants of

@@ -15,8 +15,7 @@ const AO_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 
 /// The AO kernels' workgroup (specialisation constants 4 and 5). On a CPU device (lavapipe),
 /// 32 × 32 invocations: every kernel is a loop over SIMD vectors per workgroup, and fewer,
-/// larger workgroups cut the per-dispatch overhead (measured: the separable HBAO pair at k = 21,
-/// 1024 × 768, 76.9 → 71.7 ms, the full form unchanged; 64 × 16 the same, 128 × 8 slower).
+/// larger workgroups cut the per-dispatch overhead (docs/shaders.md has the measurement).
 /// Elsewhere 16 × 16, the usual shape for a GPU, within the limits Vulkan guarantees (128
 /// invocations at least: 8 × 8 where a device offers fewer than 256).
 pub fn workgroup_size(info: &DeviceInfo) -> [u32; 2] {

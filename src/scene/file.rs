@@ -23,7 +23,8 @@
 //! diffuse = [0.8, 0.3, 0.2]         # overrides the MTL
 //!
 //! [[mesh]]
-//! builtin = "sphere"                # sphere, box, plane, torus, cylinder
+//! builtin = "sphere"                # sphere, box, plane, torus, cylinder, or the geometry of a
+//!                                   # built-in scene: default-scene, interior-scene
 //! radius = 1.0                      # generator parameters, see MeshEntry
 //!
 //! [[camera]]                        # the first is used; at least one
@@ -303,10 +304,13 @@ fn build_mesh(ctx: &Ctx, dir: &Path, entry: &Spanned<MeshEntry>) -> Result<Mesh>
                 }
                 "torus" => torus(Vec3::ZERO, r, e.minor.unwrap_or(0.25), seg, rings),
                 "cylinder" => cylinder(Vec3::ZERO, r, e.height.unwrap_or(1.0), seg, rings),
+                // The built-in scenes' geometry, to light, frame or combine in a scene file.
+                "default-scene" => super::builtin::default_scene().mesh,
+                "interior-scene" => super::builtin::interior_scene().mesh,
                 other => {
                     return Err(ctx.error_at(
                         name.span().start,
-                        format!("unknown built-in mesh {other:?}; expected one of: sphere, box, plane, torus, cylinder"),
+                        format!("unknown built-in mesh {other:?}; expected one of: sphere, box, plane, torus, cylinder, default-scene, interior-scene"),
                     ))
                 }
             }
