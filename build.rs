@@ -15,7 +15,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Techniques, each an `estimator_<name>.glsl` selected by `ESTIMATOR_<NAME>`.
-const TECHNIQUES: &[&str] = &["crytek", "vo", "hbao"];
+const TECHNIQUES: &[&str] = &["crytek", "vo", "hbao", "gtao"];
 /// Kernels compiled once per technique.
 const PER_TECHNIQUE: &[&str] = &["ao_full.comp", "ao_line.comp", "ao_transport.comp"];
 /// Shaders compiled once, or once per set of defines: (file, constant suffix, defines).

@@ -6,8 +6,10 @@
 // Layout, per the technique (see estimator.glsl):
 //   grid (Crytek, VO): the k×k window of Eq. (1), taps q = p + s·(a·ex + b·ey), a, b ∈ [-h, h],
 //       all accumulated into one estimate:  AO(p) = 1 - est(∪ taps)
-//   star (HBAO): k lines through p at angles θ_c + jπ/k (dir_count = k), k-1 taps each:
-//       AO(p) = 1 - (1/k) Σ_j OCC_line(e_j)
+//   star (HBAO, GTAO): k lines through p at angles θ_c + jπ/k (dir_count = k), k-1 taps each,
+//       combined as the estimator says (est_line_sums: HBAO the mean of their OCC, GTAO their
+//       occluded share of the cosine-weighted visibility, Σ occluded / Σ open):
+//       AO(p) = 1 - Σ_j num(e_j) / Σ_j weight(e_j)
 // Background pixels read AO = 1.
 #include "ao_common.glsl"
 #include "estimator.glsl"
@@ -28,15 +30,17 @@ void main() {
     const int h = KERNEL_HALF_TAPS;
     float occ;
     if (EST_STAR_LAYOUT) {
-        float sum = 0.0;
+#if !EST_WEIGHTED_SUMS
+        vec2 sums = vec2(0.0);   // the lines' (numerator, weight): est_line_sums
         for (int j = 0; j < KERNEL_DIR_COUNT; ++j) {
-            sum += est_occlusion(walk_line(p, c, frame_dir(p, j), s4, h, false));
+            sums += est_line_sums(walk_line(p, c, frame_dir(p, j), s4, h, false));
         }
-        occ = sum / float(KERNEL_DIR_COUNT);
+        occ = sums.y > 0.0 ? sums.x / sums.y : 0.0;
+#endif
     } else {
         ivec2 ex = s4 * frame_dir(p, 0);
         ivec2 ey = perp(ex);
-        Acc acc = est_begin();
+        Acc acc = est_begin(c, ex);
         for (int b = -h; b <= h; ++b) {
             [[unroll]] for (int a = -h; a <= h; ++a) {   // as the line walk (line_walk.glsl)
                 ivec2 q = tap_pixel(p, a * ex + b * ey);

@@ -33,8 +33,8 @@ void main() {
     if (!in_image(p)) return;
     const bool polar = (KERNEL_MODE & LINE_WRITES_SUMS) != 0;
     Surface c = fetch_surface(p);
-    Acc acc = est_begin();
-    Acc near = est_begin();
+    Acc acc = est_begin(c, ivec2(0));
+    Acc near = est_begin(c, ivec2(0));
     if (!is_background(c)) {
         ivec2 e = frame_dir(p, 0);
         if ((KERNEL_MODE & LINE_AXIS_Y) != 0) e = perp(e);

@@ -315,7 +315,7 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
     let techniques = &options.techniques;
     let _ = write!(s, "| Size | Samples / Separable |");
     for t in techniques {
-        let _ = write!(s, " {} |", pretty(*t));
+        let _ = write!(s, " {} |", t.cited());
     }
     let _ = write!(s, "\n|---|---|");
     for _ in techniques {
@@ -350,7 +350,7 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         );
         let _ = write!(s, "| Size |");
         for t in techniques {
-            let _ = write!(s, " {} |", pretty(*t));
+            let _ = write!(s, " {} |", t.cited());
         }
         let _ = write!(s, " bound |\n|---|");
         for _ in techniques {
@@ -409,13 +409,6 @@ pub fn speedup_per_round(full: &ConfigResult, separable: &ConfigResult) -> Sprea
     Spread::of(&ratios)
 }
 
-fn pretty(t: Technique) -> &'static str {
-    match t {
-        Technique::Crytek => "Crytek [Mit07]",
-        Technique::Vo => "Vol. Obs. [LS10]",
-        Technique::Hbao => "HBAO [BSD08]",
-    }
-}
 
 fn csv(r: &Table1Report) -> String {
     let mut s = String::from("technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median\n");

@@ -88,6 +88,12 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
     save_rgb(path, w, h, buffer)
 }
 
+/// A technique's colour in the plots: by its place in `Technique::ALL`.
+fn technique_colour(t: Technique) -> RGBColor {
+    const PALETTE: [RGBColor; 6] = [RGBColor(200, 40, 40), RGBColor(40, 140, 60), RGBColor(40, 70, 200), RGBColor(200, 130, 0), RGBColor(130, 40, 170), RGBColor(0, 150, 160)];
+    PALETTE[Technique::ALL.iter().position(|&x| x == t).unwrap_or(0) % PALETTE.len()]
+}
+
 /// A variant's marker: every variant has its own shape, given as pixel offsets from its centre.
 enum Shape {
     Disc,
@@ -165,11 +171,7 @@ fn tradeoff_panel<DB: DrawingBackend>(
         .build_cartesian_2d(0.0..max_t, min_e.min(max_e * 0.5)..max_e)
         .map_err(plot_err)?;
     chart.configure_mesh().x_desc("GPU time of AO + blur, ms (median)").y_desc(y_label).draw().map_err(plot_err)?;
-    let colour = |t: Technique| match t {
-        Technique::Crytek => RGBColor(200, 40, 40),
-        Technique::Vo => RGBColor(40, 140, 60),
-        Technique::Hbao => RGBColor(40, 70, 200),
-    };
+    let colour = technique_colour;
     let mut frontier: Vec<(f64, f64)> = rows.iter().filter(|r| pick(r).1).map(|r| (r.ao_blur_ms.median, pick(r).0)).collect();
     frontier.sort_by(|a, b| a.0.total_cmp(&b.0));
     chart

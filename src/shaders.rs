@@ -17,12 +17,15 @@ pub fn kernel(kernel: Kernel, technique: Technique) -> (String, &'static [u32]) 
         (Kernel::Full, Crytek) => AO_FULL_COMP_CRYTEK,
         (Kernel::Full, Vo) => AO_FULL_COMP_VO,
         (Kernel::Full, Hbao) => AO_FULL_COMP_HBAO,
+        (Kernel::Full, Gtao) => AO_FULL_COMP_GTAO,
         (Kernel::Line, Crytek) => AO_LINE_COMP_CRYTEK,
         (Kernel::Line, Vo) => AO_LINE_COMP_VO,
         (Kernel::Line, Hbao) => AO_LINE_COMP_HBAO,
+        (Kernel::Line, Gtao) => AO_LINE_COMP_GTAO,
         (Kernel::Transport, Crytek) => AO_TRANSPORT_COMP_CRYTEK,
         (Kernel::Transport, Vo) => AO_TRANSPORT_COMP_VO,
         (Kernel::Transport, Hbao) => AO_TRANSPORT_COMP_HBAO,
+        (Kernel::Transport, Gtao) => AO_TRANSPORT_COMP_GTAO,
     };
     let name = match kernel {
         Kernel::Blur => "ao_blur".to_string(),

@@ -16,29 +16,43 @@ pub enum Technique {
     Vo,
     /// Horizon-based AO [BSD08]: horizon angles marched along screen directions.
     Hbao,
+    /// Ground-truth-based AO [JWPJ16]: cosine-weighted visibility between two horizons per
+    /// slice, integrated in closed form.
+    Gtao,
 }
 
 impl Technique {
-    pub const ALL: [Technique; 3] = [Technique::Crytek, Technique::Vo, Technique::Hbao];
+    pub const ALL: [Technique; 4] = [Technique::Crytek, Technique::Vo, Technique::Hbao, Technique::Gtao];
 
     pub fn name(self) -> &'static str {
         match self {
             Technique::Crytek => "crytek",
             Technique::Vo => "vo",
             Technique::Hbao => "hbao",
+            Technique::Gtao => "gtao",
+        }
+    }
+
+    /// The name with its reference, for tables.
+    pub fn cited(self) -> &'static str {
+        match self {
+            Technique::Crytek => "Crytek [Mit07]",
+            Technique::Vo => "Vol. Obs. [LS10]",
+            Technique::Hbao => "HBAO [BSD08]",
+            Technique::Gtao => "GTAO [JWPJ16]",
         }
     }
 
     /// The full form's layout: a star of k lines through P (horizon-based estimators need rays
     /// from P) or the k×k grid of Eq. (1).
     pub fn full_is_star(self) -> bool {
-        matches!(self, Technique::Hbao)
+        matches!(self, Technique::Hbao | Technique::Gtao)
     }
 
     /// Whether the centre pixel is a tap of a line (`EST_CENTER_TAP`): for the column
     /// estimators it is; a horizon starts at P.
     pub fn center_tap(self) -> bool {
-        !matches!(self, Technique::Hbao)
+        !matches!(self, Technique::Hbao | Technique::Gtao)
     }
 
     /// Whether the estimator's OCC is a ratio of sums over its taps (`EST_WEIGHTED_SUMS` in

@@ -50,12 +50,12 @@ fn tradeoff_writes_table_csv_and_plot() {
         }
     }
     assert!(image::open(dir.join("tradeoff.png")).is_ok());
-    // The references were cached (mesh truth, two depth truths, three own references): a second
+    // The references were cached (mesh truth, two depth truths, an own reference per technique): a second
     // run reads them back.
-    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 6);
+    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 3 + Technique::ALL.len());
     let o = sepao(&args);
     assert!(o.status.success());
-    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 6);
+    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 3 + Technique::ALL.len());
     let _ = std::fs::remove_dir_all(dir);
 }
 

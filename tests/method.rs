@@ -45,14 +45,17 @@ fn mean_occlusion(image: &[f32], mask: &[bool]) -> f64 {
 
 /// Correct AO does not depend on the handedness of the scene. The pattern is not mirrored with
 /// the scene, so the two images differ pixel by pixel by pattern noise; averaged over 8 × 8
-/// blocks they must agree, and so must the mean occlusion.
+/// blocks most of that noise goes, and what is left is measured against the same residual of
+/// the technique's `separable-naive`, whose cross a quarter turn maps onto itself, so that its
+/// residual is pattern noise alone.
 ///
 /// Bounds, from the measurement when they were set (default scene, 256 × 192, k = 9, blur on):
-/// the block RMSE was 0.0006–0.0043 over every technique and variant (HBAO single-axis-2k the
-/// largest), and the mean occlusion of the two differed by at most 0.71 % (VO single-axis).
-/// With the frames of every line-based variant spread over [0, π/2) only, as before #11, the
-/// block RMSE was 0.0087–0.037 for the single-axis, whole-lines and HBAO separable variants and
-/// the means differed by 1.6–6.8 %. The bounds, 0.006 and 1.5 %, sit between.
+/// the block RMSE was at most 1.97 × naive's for every technique and variant (GTAO
+/// single-axis-2k the most), and the mean occlusions of the two differed by at most 0.8 %. With
+/// the frames of every line-based variant spread over [0, π/2) only, as before #11, the
+/// single-axis, whole-lines and separable variants of HBAO and GTAO (and whole-lines of Crytek
+/// and VO) came out 4.6–19 × naive's, and their means differed by up to 6.8 %. The bounds,
+/// 3 × naive's block RMSE and 1.5 %, sit between.
 #[test]
 fn the_ao_of_a_mirrored_scene_is_the_mirrored_ao() {
     let (device, log) = validated_device();
@@ -61,7 +64,7 @@ fn the_ao_of_a_mirrored_scene_is_the_mirrored_ao() {
     let mut original = Renderer::new(&device, &scene, w, h).unwrap();
     let mut mirrored = Renderer::new(&device, &scene.mirrored_x(), w, h).unwrap();
     for technique in Technique::ALL {
-        for variant in Variant::all_for(technique) {
+        let mut residual = |variant| {
             let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, ..AoParams::default() };
             let (a, mask) = render(&mut original, &params);
             let (b, mirrored_mask) = render(&mut mirrored, &params);
@@ -69,9 +72,17 @@ fn the_ao_of_a_mirrored_scene_is_the_mirrored_ao() {
             assert_eq!(mask, mirror_mask(&mirrored_mask, w), "the mirrored scene covers the mirrored pixels");
             let block_rmse = rmse(&blocks(&a, &mask, w, h), &blocks(&b, &mask, w, h), &vec![true; ((w / 8) * (h / 8)) as usize]);
             let (oa, ob) = (mean_occlusion(&a, &mask), mean_occlusion(&b, &mask));
-            let asymmetry = (ob - oa).abs() / oa;
-            eprintln!("{technique} {variant}: block RMSE {block_rmse:.5}, mean occlusion {oa:.5} against {ob:.5} ({:.2} %)", 100.0 * asymmetry);
-            assert!(block_rmse <= 0.006, "{technique} {variant}: the mirrored scene's AO differs from the mirrored AO: block RMSE {block_rmse}");
+            (block_rmse, (ob - oa).abs() / oa, oa, ob)
+        };
+        let (noise, _, _, _) = residual(Variant::SeparableNaive);
+        for variant in Variant::all_for(technique) {
+            let (block_rmse, asymmetry, oa, ob) = residual(variant);
+            eprintln!(
+                "{technique} {variant}: block RMSE {block_rmse:.5} ({:.2} × naive's), mean occlusion {oa:.5} against {ob:.5} ({:.2} %)",
+                block_rmse / noise,
+                100.0 * asymmetry
+            );
+            assert!(block_rmse <= 3.0 * noise, "{technique} {variant}: the mirrored scene's AO differs from the mirrored AO: block RMSE {block_rmse}, naive's {noise}");
             assert!(asymmetry <= 0.015, "{technique} {variant}: mean occlusion {oa} against {ob} mirrored");
         }
     }
@@ -85,9 +96,9 @@ fn mirror_mask(mask: &[bool], w: u32) -> Vec<bool> {
 
 /// Where a neighbour's pass-1 line carries what p's own taps miss (the box corner's creases run
 /// diagonally across the screen), the transport changes the image: `separable` differs from the
-/// same form without transport (the polar cross for VO, the naive cross for HBAO). Bounds: half
-/// the RMSE measured when they were set (128 × 96, k = 9): VO 0.0026 unblurred and 0.0011
-/// blurred, HBAO 0.021 and 0.0089. For Crytek the transport is all but inert, and this is
+/// same form without transport (the polar cross for VO, the naive cross for HBAO and GTAO).
+/// Bounds: half the RMSE measured when they were set (128 × 96, k = 9): VO 0.0026 unblurred and
+/// 0.0011 blurred, HBAO 0.021 and 0.0089, GTAO 0.033 and 0.013. For Crytek the transport is all but inert, and this is
 /// asserted too: its neighbours' middle taps are point samples that a crease almost never
 /// occludes (1 pixel in 12k on this scene), so its `separable` equals `separable-polar` within
 /// 1e-4 RMSE (measured 0).
@@ -111,6 +122,8 @@ fn the_transport_changes_the_image_at_creases() {
                 (Technique::Vo, true) => assert!(moved >= 0.0005, "vo blurred: {moved}"),
                 (Technique::Hbao, false) => assert!(moved >= 0.0105, "hbao unblurred: {moved}"),
                 (Technique::Hbao, true) => assert!(moved >= 0.0045, "hbao blurred: {moved}"),
+                (Technique::Gtao, false) => assert!(moved >= 0.0167, "gtao unblurred: {moved}"),
+                (Technique::Gtao, true) => assert!(moved >= 0.0066, "gtao blurred: {moved}"),
             }
         }
     }
@@ -120,7 +133,7 @@ fn the_transport_changes_the_image_at_creases() {
 
 /// On the default scene (256 × 192, k = 9), against `full`, blur off and on: `separable` stays
 /// within its measured RMSE plus 25 % (measured: Crytek 0.0255 and 0.0047, VO 0.0202 and
-/// 0.0036, HBAO 0.0201 and 0.0077), and the orderings the README reports hold: `separable` is
+/// 0.0036, HBAO 0.0201 and 0.0077, GTAO 0.0432 and 0.0192), and the orderings the README reports hold: `separable` is
 /// closer than `single-axis-2k` for every technique, and with the blur `separable-polar` is
 /// closer than `separable-naive` for Crytek and VO.
 #[test]
@@ -142,6 +155,8 @@ fn separable_stays_as_close_to_full_as_measured() {
                 (Technique::Vo, true) => 0.0036,
                 (Technique::Hbao, false) => 0.0201,
                 (Technique::Hbao, true) => 0.0077,
+                (Technique::Gtao, false) => 0.0432,
+                (Technique::Gtao, true) => 0.0192,
             };
             eprintln!("{technique}, blur {blur}: RMSE against full: separable {separable:.5} (measured {measured}), single-axis-2k {two_k:.5}");
             assert!(separable <= 1.25 * measured, "{technique}, blur {blur}: separable RMSE {separable} against the measured {measured}");

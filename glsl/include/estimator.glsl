@@ -1,12 +1,14 @@
 // estimator.glsl — picks the technique's estimator at build time (build.rs defines one of
-// ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO per compiled kernel).
+// ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO per compiled kernel).
 //
 // An estimator is the only thing a technique provides. Its interface:
 //     const bool EST_CENTER_TAP;   is the centre pixel a tap of a line (Crytek, VO) or not (HBAO)
 //     const bool EST_STAR_LAYOUT;  full form: a star of k lines through P (HBAO) or a k×k grid
 //     #define EST_WEIGHTED_SUMS    1: a weighted-sum estimator (Crytek, VO), 0: a horizon one (HBAO)
 //     struct Acc;                  what one line (or the whole grid) accumulates
-//     Acc   est_begin();
+//     Acc   est_begin(Surface centre, ivec2 e);   e: the line's screen direction (1/4096 units;
+//              the grid passes its ex); an estimator that needs the line's plane (GTAO's slice)
+//              sets it up here
 //     void  est_tap(inout Acc, Surface centre, ivec2 tap_pixel, Surface tap, int side);
 //              side = 0 for taps at +t (and the centre), 1 for taps at -t; along a half-line the
 //              taps arrive in increasing |t|
@@ -18,7 +20,8 @@
 //     vec2  est_tap_sums(Surface centre, ivec2 tap_pixel, Surface tap);   (num_t, den_t)
 //     Acc is struct { vec2 sums; }: (Σ w num, Σ w den); est_tap adds a tap with w = 1
 // A horizon estimator's line is not a sum over its taps (the horizon is a running maximum), so
-// neither applies to it.
+// neither applies to it. It says instead how its lines combine (the full form's star):
+//     vec2  est_line_sums(Acc);    (numerator, weight): lines combine as Σ num / Σ weight
 // Adding a technique: write estimator_<name>.glsl with this interface, add a branch here, and
 // register it in src/technique.rs (docs/shaders.md lists every place).
 #if defined(ESTIMATOR_CRYTEK)
@@ -27,6 +30,8 @@
 #include "estimator_vo.glsl"
 #elif defined(ESTIMATOR_HBAO)
 #include "estimator_hbao.glsl"
+#elif defined(ESTIMATOR_GTAO)
+#include "estimator_gtao.glsl"
 #else
-#error "define one of ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO"
+#error "define one of ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO"
 #endif

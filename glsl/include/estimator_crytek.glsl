@@ -17,7 +17,7 @@ const float CRYTEK_EPSILON = 0.1;     // width of the linear comparison, as a fr
 
 struct Acc { vec2 sums; };            // (Σ w num, Σ w den)
 
-Acc est_begin() { return Acc(vec2(0.0)); }
+Acc est_begin(Surface c, ivec2 e) { return Acc(vec2(0.0)); }
 
 vec2 est_tap_sums(Surface c, ivec2 q, Surface tap) {
     vec2 chord = hemisphere_chord(c, view_ray(q));

@@ -18,7 +18,7 @@ const float HBAO_SIN_BIAS = 0.1;      // ignore horizons lower than ~5.7° (tess
 
 struct Acc { vec2 sin_horizon; vec2 ao; };
 
-Acc est_begin() { return Acc(vec2(HBAO_SIN_BIAS), vec2(0.0)); }
+Acc est_begin(Surface c, ivec2 e) { return Acc(vec2(HBAO_SIN_BIAS), vec2(0.0)); }
 
 // A tap raises the horizon when it is geometry (not background), not P itself (a sub-pixel
 // radius puts taps on P), within R, and higher than the horizon so far. Written as selects,
@@ -36,3 +36,6 @@ void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
 }
 
 float est_occlusion(Acc acc) { return 0.5 * (acc.ao.x + acc.ao.y) / (1.0 - HBAO_SIN_BIAS); }
+
+// Lines combine as the mean of their OCC (the star's mean over its directions).
+vec2 est_line_sums(Acc acc) { return vec2(est_occlusion(acc), 1.0); }

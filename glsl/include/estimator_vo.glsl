@@ -15,7 +15,7 @@ const bool EST_STAR_LAYOUT = false;
 
 struct Acc { vec2 sums; };            // (Σ w num, Σ w den)
 
-Acc est_begin() { return Acc(vec2(0.0)); }
+Acc est_begin(Surface c, ivec2 e) { return Acc(vec2(0.0)); }
 
 vec2 est_tap_sums(Surface c, ivec2 q, Surface tap) {
     vec2 chord = hemisphere_chord(c, view_ray(q));

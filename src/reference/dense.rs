@@ -8,15 +8,16 @@
 //!   r exceeds 48 px the window is sampled every ⌈r / 48⌉ pixels (at most 97² taps).
 //!   For VO this is the occupied fraction of the hemisphere's volume below the depth buffer;
 //!   for Crytek, its mid-chord comparison summed over all those columns.
-//! - HBAO: 64 half-lines at evenly spaced angles, each marched at every pixel out to r (at
-//!   most 64 taps: every ⌈r / 64⌉ px beyond), averaged: its solid-angle horizon integral with its
-//!   falloff, taken over all directions.
+//! - HBAO, GTAO: 64 half-lines at evenly spaced angles, each marched at every pixel out to r (at
+//!   most 64 taps: every ⌈r / 64⌉ px beyond), combined as the estimator combines its lines: for
+//!   HBAO its solid-angle horizon integral with its falloff, for GTAO its cosine-weighted
+//!   visibility, taken over all directions.
 //!
 //! Taps are clamped to the image like the kernels' (`tap_pixel`), and the estimators are the CPU
 //! twins of the kernels', so this is the limit the full form tends to as k grows.
 
-use super::estimators::{Crytek, Estimator, Hbao, Vo};
-use super::{per_pixel, GBuffer, KernelContext};
+use super::estimators::Estimator;
+use super::{per_pixel, with_estimator, GBuffer, KernelContext};
 use crate::pattern::FrameTable;
 use crate::render::AoPush;
 use crate::technique::Technique;
@@ -57,10 +58,15 @@ fn context<'a>(gbuffer: &'a GBuffer, frames: &'a FrameTable, radius: f32) -> Ker
 }
 
 fn at_pixel(ctx: &KernelContext, technique: Technique, p: IVec2) -> f32 {
-    match technique {
-        Technique::Crytek => window::<Crytek>(ctx, p),
-        Technique::Vo => window::<Vo>(ctx, p),
-        Technique::Hbao => star::<Hbao>(ctx, p),
+    with_estimator!(technique, dense_at(ctx, p))
+}
+
+/// The dense integral of an estimator: its window (grid estimators) or its star.
+fn dense_at<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
+    if E::STAR_LAYOUT {
+        star::<E>(ctx, p)
+    } else {
+        window::<E>(ctx, p)
     }
 }
 
@@ -81,7 +87,7 @@ fn window<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     let r = radius_px(ctx, c.depth).min(1e6);
     let stride = (r / MAX_HALF_TAPS as f32).ceil().max(1.0) as i32;
     let n = (r / stride as f32).ceil() as i32;
-    let mut acc = E::begin();
+    let mut acc = E::begin(&c, IVec2::new(4096, 0));
     for dy in -n..=n {
         for dx in -n..=n {
             let q = clamp_to_image(ctx, p + IVec2::new(dx, dy) * stride);
@@ -99,12 +105,12 @@ fn star<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     let r = radius_px(ctx, c.depth).min(1e6);
     let taps = (r.ceil() as i32).clamp(1, MAX_LINE_TAPS);
     let step = r / taps as f32;
-    let mut sum = 0.0;
+    let mut sums = glam::Vec2::ZERO;
     // A line is two half-lines (sides 0 and 1 of the estimator); HALF_LINES / 2 lines over π.
     for j in 0..HALF_LINES / 2 {
         let theta = std::f32::consts::PI * j as f32 / (HALF_LINES / 2) as f32;
         let e = glam::Vec2::new(theta.cos(), theta.sin());
-        let mut acc = E::begin();
+        let mut acc = E::begin(&c, IVec2::new((e.x * 4096.0).round() as i32, (e.y * 4096.0).round() as i32));
         for t in 1..=taps {
             for (side, sign) in [(0, 1.0f32), (1, -1.0)] {
                 let offset = e * (sign * step * t as f32);
@@ -112,7 +118,7 @@ fn star<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
                 E::tap(&mut acc, ctx, &c, q, &ctx.fetch_surface(q), side);
             }
         }
-        sum += E::occlusion(&acc);
+        sums += E::line_sums(&acc);
     }
-    1.0 - sum / (HALF_LINES / 2) as f32
+    1.0 - if sums.y > 0.0 { sums.x / sums.y } else { 0.0 }
 }

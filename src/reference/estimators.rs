@@ -1,7 +1,7 @@
 //! The CPU twins of `glsl/include/estimator_*.glsl`; see those files for the math.
 
 use super::{KernelContext, Surface};
-use glam::{IVec2, Vec2};
+use glam::{IVec2, Vec2, Vec3};
 
 /// A technique's per-tap estimator (the interface of glsl/include/estimator.glsl).
 pub trait Estimator {
@@ -10,7 +10,8 @@ pub trait Estimator {
     const STAR_LAYOUT: bool;
     /// `EST_WEIGHTED_SUMS`: OCC is Σ w num / Σ w den over the taps (Crytek, VO).
     const WEIGHTED_SUMS: bool;
-    fn begin() -> Self::Acc;
+    /// `est_begin(centre, e)`: a line in screen direction `e` (1/4096 units) starts.
+    fn begin(c: &Surface, e: IVec2) -> Self::Acc;
     fn tap(acc: &mut Self::Acc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, side: usize);
     fn occlusion(acc: &Self::Acc) -> f32;
     /// A weighted-sum estimator's (num, den) of one tap (`est_tap_sums`); `None` for the others.
@@ -22,6 +23,11 @@ pub trait Estimator {
         Vec2::ZERO
     }
     fn add_sums(_acc: &mut Self::Acc, _sums: Vec2) {}
+    /// A horizon estimator's line as (numerator, weight), lines combining as Σ num / Σ weight
+    /// (`est_line_sums`); by default the mean of their OCC.
+    fn line_sums(acc: &Self::Acc) -> Vec2 {
+        Vec2::new(Self::occlusion(acc), 1.0)
+    }
 }
 
 /// `hemisphere_chord` of hemisphere_chord.glsl: (λ_enter, λ_exit).
@@ -71,7 +77,7 @@ macro_rules! weighted_sum_estimator {
             const CENTER_TAP: bool = true;
             const STAR_LAYOUT: bool = false;
             const WEIGHTED_SUMS: bool = true;
-            fn begin() -> RatioAcc {
+            fn begin(_c: &Surface, _e: IVec2) -> RatioAcc {
                 RatioAcc::default()
             }
             fn tap(acc: &mut RatioAcc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, _side: usize) {
@@ -151,7 +157,7 @@ impl Estimator for Hbao {
     const CENTER_TAP: bool = false;
     const STAR_LAYOUT: bool = true;
     const WEIGHTED_SUMS: bool = false;
-    fn begin() -> HorizonAcc {
+    fn begin(_c: &Surface, _e: IVec2) -> HorizonAcc {
         HorizonAcc { sin_horizon: [HBAO_SIN_BIAS; 2], ao: [0.0; 2] }
     }
     fn tap(acc: &mut HorizonAcc, ctx: &KernelContext, c: &Surface, _q: IVec2, tap: &Surface, side: usize) {
@@ -176,5 +182,81 @@ impl Estimator for Hbao {
     }
     fn occlusion(acc: &HorizonAcc) -> f32 {
         0.5 * (acc.ao[0] + acc.ao[1]) / (1.0 - HBAO_SIN_BIAS)
+    }
+}
+
+pub struct Gtao;
+
+/// `Acc` of estimator_gtao.glsl.
+#[derive(Clone, Copy, Debug)]
+pub struct SliceAcc {
+    inv_projected: f32,
+    projected: f32,
+    cos_gamma: f32,
+    sin_gamma: f32,
+    sin_horizon: [f32; 2],
+}
+
+/// `gtao_asin` of estimator_gtao.glsl: Abramowitz & Stegun 4.4.46, the same operations.
+pub fn gtao_asin(x: f32) -> f32 {
+    let a = x.abs().min(1.0);
+    let mut p = -0.0012624911f32;
+    for coefficient in [0.0066700901f32, -0.0170881256, 0.0308918810, -0.0501743046, 0.0889789874, -0.2145988016, 1.5707963050] {
+        p = p * a + coefficient;
+    }
+    let r = 1.57079632679f32 - (1.0 - a).sqrt() * p;
+    if x < 0.0 {
+        -r
+    } else {
+        r
+    }
+}
+
+impl Estimator for Gtao {
+    type Acc = SliceAcc;
+    const CENTER_TAP: bool = false;
+    const STAR_LAYOUT: bool = true;
+    const WEIGHTED_SUMS: bool = false;
+    fn begin(c: &Surface, e: IVec2) -> SliceAcc {
+        let view = (-c.pos).normalize();
+        let d = Vec3::new(e.x as f32, -(e.y as f32), 0.0);
+        let t = d - view * d.dot(view);
+        let t_len = t.length();
+        let t = if t_len > 0.0 { t / t_len } else { Vec3::X };
+        let a = t.cross(view);
+        let n_p = c.normal - a * c.normal.dot(a);
+        let projected = n_p.length();
+        let inv_projected = if projected > 0.0 { 1.0 / projected } else { 0.0 };
+        SliceAcc { inv_projected, projected, cos_gamma: n_p.dot(view) * inv_projected, sin_gamma: n_p.dot(t) * inv_projected, sin_horizon: [0.0; 2] }
+    }
+    fn tap(acc: &mut SliceAcc, ctx: &KernelContext, c: &Surface, _q: IVec2, tap: &Surface, side: usize) {
+        let v = tap.pos - c.pos;
+        let d = v.length();
+        if tap.is_background() || !(d > 0.0) {
+            return;
+        }
+        let sin_e = (v.dot(c.normal) / d.max(1e-30) * acc.inv_projected).min(1.0);
+        let falloff = ((ctx.push.radius - d) * (1.0 / (0.05 * ctx.push.radius))).clamp(0.0, 1.0);
+        acc.sin_horizon[side] = acc.sin_horizon[side].max(sin_e * falloff);
+    }
+    fn line_sums(acc: &SliceAcc) -> Vec2 {
+        let (cg, sg) = (acc.cos_gamma, acc.sin_gamma);
+        let gamma = gtao_asin(sg);
+        let [s0, s1] = acc.sin_horizon;
+        let (c0, c1) = ((1.0 - s0 * s0).max(0.0).sqrt(), (1.0 - s1 * s1).max(0.0).sqrt());
+        let (e0, e1) = (gtao_asin(s0), gtao_asin(s1));
+        let arc0 = cg * (1.0 - 2.0 * s0 * s0) + sg * (2.0 * s0 * c0);
+        let arc1 = cg * (1.0 - 2.0 * s1 * s1) - sg * (2.0 * s1 * c1);
+        let visible = acc.projected * 0.25 * (arc0 + arc1 + 2.0 * cg + (4.0 * gamma - 2.0 * e0 + 2.0 * e1) * sg);
+        let open = acc.projected * (cg + gamma * sg);
+        Vec2::new((open - visible).max(0.0), open)
+    }
+    fn occlusion(acc: &SliceAcc) -> f32 {
+        let s = Self::line_sums(acc);
+        if s.y > 0.0 {
+            (s.x / s.y).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
     }
 }

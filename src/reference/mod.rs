@@ -7,7 +7,7 @@ mod dense;
 mod estimators;
 
 pub use dense::{dense_reference, dense_reference_at};
-pub use estimators::{Crytek, Estimator, Hbao, Vo};
+pub use estimators::{Crytek, Estimator, Gtao, Hbao, Vo};
 
 use crate::pattern::FrameTable;
 use crate::render::{
@@ -117,7 +117,7 @@ impl KernelContext<'_> {
         polar: bool,
         mut on_tap: impl FnMut(IVec2, &Surface, i32, Vec2),
     ) -> E::Acc {
-        let mut acc = E::begin();
+        let mut acc = E::begin(c, e);
         let mut walk_tap = |acc: &mut E::Acc, q: IVec2, s: &Surface, t: i32, side: usize| match E::tap_sums(self, c, q, s) {
             Some(tap_sums) => {
                 E::add_sums(acc, (if polar { t.abs() as f32 } else { 1.0 }) * tap_sums);
@@ -154,15 +154,19 @@ fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     let s4 = ctx.tap_step(c.depth);
     let h = ctx.push.half_taps;
     let occ = if E::STAR_LAYOUT {
-        let mut sum = 0.0;
+        let mut sums = Vec2::ZERO;
         for j in 0..ctx.push.dir_count {
-            sum += E::occlusion(&ctx.walk_line::<E>(p, &c, ctx.frame_dir(p, j), s4, h, false, |_, _, _, _| {}));
+            sums += E::line_sums(&ctx.walk_line::<E>(p, &c, ctx.frame_dir(p, j), s4, h, false, |_, _, _, _| {}));
         }
-        sum / ctx.push.dir_count as f32
+        if sums.y > 0.0 {
+            sums.x / sums.y
+        } else {
+            0.0
+        }
     } else {
         let ex = ctx.frame_dir(p, 0) * s4;
         let ey = perp(ex);
-        let mut acc = E::begin();
+        let mut acc = E::begin(&c, ex);
         for b in -h..=h {
             for a in -h..=h {
                 let q = ctx.tap_pixel(p, ex * a + ey * b);
@@ -187,7 +191,7 @@ fn line_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> LineOut {
     let mode = ctx.push.mode;
     let polar = mode & LINE_WRITES_SUMS != 0;
     let c = ctx.fetch_surface(p);
-    let (mut acc, mut near) = (E::begin(), E::begin());
+    let (mut acc, mut near) = (E::begin(&c, IVec2::ZERO), E::begin(&c, IVec2::ZERO));
     if !c.is_background() {
         let mut e = ctx.frame_dir(p, 0);
         if mode & LINE_AXIS_Y != 0 {
@@ -351,11 +355,21 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutpu
     out
 }
 
+/// Calls `$f::<E>($args)` with `E` the CPU twin of `$technique`'s estimator: the one place that
+/// maps a technique to its estimator.
+macro_rules! with_estimator {
+    ($technique:expr, $f:ident($($args:expr),*)) => {
+        match $technique {
+            crate::Technique::Crytek => $f::<$crate::reference::Crytek>($($args),*),
+            crate::Technique::Vo => $f::<$crate::reference::Vo>($($args),*),
+            crate::Technique::Hbao => $f::<$crate::reference::Hbao>($($args),*),
+            crate::Technique::Gtao => $f::<$crate::reference::Gtao>($($args),*),
+        }
+    };
+}
+pub(crate) use with_estimator;
+
 /// Runs a plan on the CPU, for a technique, over a G-buffer the GPU produced.
 pub fn run_plan(gbuffer: &GBuffer, plan: &Plan, technique: Technique) -> ReferenceOutput {
-    match technique {
-        Technique::Crytek => run_plan_with::<Crytek>(gbuffer, plan),
-        Technique::Vo => run_plan_with::<Vo>(gbuffer, plan),
-        Technique::Hbao => run_plan_with::<Hbao>(gbuffer, plan),
-    }
+    with_estimator!(technique, run_plan_with(gbuffer, plan))
 }

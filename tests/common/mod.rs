@@ -6,7 +6,7 @@ use sepao::reference::{run_plan, GBuffer};
 use sepao::render::{Plan, Renderer};
 use sepao::scene::Scene;
 use sepao::vk::{Device, InstanceOptions, ValidationLog};
-use sepao::AoParams;
+use sepao::{AoParams, Technique};
 use std::sync::Arc;
 
 /// A device with the Khronos validation layer and synchronisation validation on. Tests must
@@ -67,12 +67,19 @@ pub fn compare(renderer: &mut Renderer, params: &AoParams) -> Compared {
     Compared { gpu_raw, cpu_raw: reference.ao_raw.clone(), gpu, cpu: reference.ao().to_vec(), gbuffer }
 }
 
-/// Per-pixel bound of |GPU − CPU|. The largest difference measured over the suite's 454
-/// comparisons on lavapipe, when this bound was set, was 2.4e-7 (float rounding in a different
-/// order of operations: the tap positions are integer arithmetic on both sides); 1e-6 leaves a
-/// margin of four.
-pub const PIXEL_TOLERANCE: f32 = 1e-6;
-/// Pixels allowed beyond [`PIXEL_TOLERANCE`]: on a driver whose division is not exact (Vulkan
+/// Per-pixel bound of |GPU − CPU|, by technique. The largest differences measured over the
+/// suite's comparisons on lavapipe, when these bounds were set, were 2.4e-7 for Crytek, VO and
+/// HBAO (float rounding in a different order of operations: the tap positions are integer
+/// arithmetic on both sides) and 3.5e-6 for GTAO, whose OCC is the difference of two nearly equal
+/// integrals over one of them, which magnifies rounding where a slice holds little of the
+/// normal. The bounds leave a margin of about three and four.
+pub fn pixel_tolerance(technique: Technique) -> f32 {
+    match technique {
+        Technique::Gtao => 1e-5,
+        _ => 1e-6,
+    }
+}
+/// Pixels allowed beyond [`pixel_tolerance`]: on a driver whose division is not exact (Vulkan
 /// allows 2.5 ULP) a tap step can round across a quarter-pixel boundary and move that pixel's
 /// taps by one pixel (docs/shaders.md). None were seen on lavapipe; at most 0.1 % of the
 /// pixels, each within [`STEP_FLIP_MAX`].
@@ -80,20 +87,21 @@ pub const STEP_FLIP_BUDGET: f64 = 1e-3;
 pub const STEP_FLIP_MAX: f32 = 0.05;
 
 /// Asserts GPU = CPU, for the unblurred and the final image: every pixel within
-/// [`PIXEL_TOLERANCE`] but for the step-flip budget.
+/// [`pixel_tolerance`] but for the step-flip budget.
 pub fn assert_matches_reference(renderer: &mut Renderer, params: &AoParams) -> Compared {
     let c = compare(renderer, params);
     assert_all_finite("gpu ao", &c.gpu);
     assert_all_finite("cpu ao", &c.cpu);
     let w = renderer.width;
     let label = format!("{} {} k={} at {}×{}", params.technique, params.variant, params.size, renderer.width, renderer.height);
+    let tolerance = pixel_tolerance(params.technique);
     for (what, gpu, cpu) in [("unblurred", &c.gpu_raw, &c.cpu_raw), ("final", &c.gpu, &c.cpu)] {
         let (worst, at) = max_abs_diff(gpu, cpu, w);
-        let flips = gpu.iter().zip(cpu.iter()).filter(|(a, b)| (*a - *b).abs() > PIXEL_TOLERANCE).count();
-        eprintln!("{label}: GPU - CPU max {worst:.2e} {what}, {flips} pixel(s) beyond {PIXEL_TOLERANCE:e}");
+        let flips = gpu.iter().zip(cpu.iter()).filter(|(a, b)| (*a - *b).abs() > tolerance).count();
+        eprintln!("{label}: GPU - CPU max {worst:.2e} {what}, {flips} pixel(s) beyond {tolerance:e}");
         assert!(
             flips as f64 <= STEP_FLIP_BUDGET * gpu.len() as f64 && worst <= STEP_FLIP_MAX,
-            "{label}: {what} GPU and CPU differ by up to {worst} (at {at:?}); {flips} pixel(s) beyond {PIXEL_TOLERANCE:e}"
+            "{label}: {what} GPU and CPU differ by up to {worst} (at {at:?}); {flips} pixel(s) beyond {tolerance:e}"
         );
     }
     c
