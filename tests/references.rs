@@ -229,3 +229,115 @@ fn the_depth_truth_of_an_open_plane_is_unoccluded_to_grazing() {
     drop(device);
     assert!(log.messages().is_empty(), "{:?}", log.messages());
 }
+
+/// The cosine-weighted fraction of the hemisphere over a floor point P, δR from the crease of a
+/// wedge whose second face rises from the crease at angle β, whose rays do not meet that face
+/// within R (a midpoint quadrature over the hemisphere, 1500 × 1500). The crease is the z axis,
+/// the floor y = 0 for x ≥ 0, the face the half-plane at polar angle β about z, P = (δR, 0, 0).
+fn wedge_visibility(beta: f64, delta: f64) -> f64 {
+    let n = 1500;
+    let (cb, sb) = (beta.cos(), beta.sin());
+    let mut visible = 0.0;
+    for i in 0..n {
+        let u = (i as f64 + 0.5) / n as f64; // cosine-weighted: u = sin² θ from the normal +y
+        let (sin_t, cos_t) = (u.sqrt(), (1.0 - u).sqrt());
+        for j in 0..n {
+            let phi = 2.0 * PI * (j as f64 + 0.5) / n as f64;
+            let (dx, dy) = (sin_t * phi.cos(), cos_t);
+            // the ray (δ + s dx, s dy) meets the face's line r (cos β, sin β) where
+            // s (dy cos β - dx sin β) = δ sin β, with r ≥ 0 on the face's side
+            let denominator = dy * cb - dx * sb;
+            let blocked = if delta == 0.0 {
+                // on the crease: blocked when the direction lies beyond the face
+                dy.atan2(dx).rem_euclid(2.0 * PI) > beta
+            } else if denominator > 0.0 {
+                let s = delta * sb / denominator;
+                let r = if cb.abs() > 1e-9 { (delta + s * dx) / cb } else { s * dy / sb };
+                s <= 1.0 && r >= 0.0
+            } else {
+                false
+            };
+            if !blocked {
+                visible += 1.0;
+            }
+        }
+    }
+    visible / (n * n) as f64
+}
+
+/// A near-orthographic G-buffer looking into the wedge of `wedge_visibility` along its bisector
+/// (the camera 1000 R away, R spanning 48 pixels at P, the crease vertical in the image). Each
+/// pixel holds the nearer of the floor and the face, its normal turned towards the camera.
+fn wedge_gbuffer(beta: f32, delta: f32) -> (GBuffer, (u32, u32)) {
+    use glam::Vec3;
+    let (w, h) = (128u32, 128u32);
+    let distance = 1000.0 * R;
+    let focal = 48.0 * distance / R;
+    let intrinsics = Intrinsics { focal, principal: [64.5, 64.5] };
+    let p = Vec3::new(delta * R, 0.0, 0.0);
+    let bisector = Vec3::new((0.5 * beta).cos(), (0.5 * beta).sin(), 0.0);
+    let eye = p + bisector * distance;
+    let camera = Camera { eye: eye.into(), target: p.into(), up: [0.0, 0.0, 1.0], fov_y_deg: 10.0, near: 1.0, far: 10.0 * distance };
+    let view = camera.view();
+    let to_world = view.inverse();
+    let planes = [(Vec3::Y, 0.0f32), (Vec3::new(-beta.sin(), beta.cos(), 0.0), beta)];
+    let texels = (0..w * h)
+        .map(|i| {
+            let (x, y) = ((i % w) as f32 + 0.5, (i / w) as f32 + 0.5);
+            let ray_view = Vec3::new((x - intrinsics.principal[0]) / focal, -(y - intrinsics.principal[1]) / focal, -1.0);
+            let dir = to_world.transform_vector3(ray_view);
+            let mut best: Option<(f32, Vec3)> = None;
+            for (normal, angle) in planes {
+                let t = -(normal.dot(eye)) / normal.dot(dir);
+                if !(t > 0.0) {
+                    continue;
+                }
+                let hit = eye + dir * t;
+                // the half-plane's own side of the crease: its in-plane direction (cos a, sin a)
+                let along = Vec3::new(angle.cos(), angle.sin(), 0.0);
+                if hit.dot(along) < 0.0 || best.is_some_and(|(b, _)| b <= t) {
+                    continue;
+                }
+                best = Some((t, normal));
+            }
+            match best {
+                Some((t, normal)) => {
+                    let n = view.transform_vector3(normal).normalize();
+                    let n = if n.dot(ray_view) > 0.0 { -n } else { n };
+                    [n.x, n.y, n.z, t]
+                }
+                None => [0.0; 4],
+            }
+        })
+        .collect();
+    (GBuffer { width: w, height: h, intrinsics, texels }, (64, 64))
+}
+
+/// GTAO estimates the cosine-weighted visibility itself, so its full form must reach it where
+/// the depth buffer holds the whole occluder: a floor point 0.1 R from the crease of a wall
+/// (β = 90°) and of a 45° ramp (the face rising at 45° away from P: β = 135°), where the
+/// visibility is (1 − cos β)/2 on the crease and the quadrature above at 0.1 R. Its CPU twin (the
+/// GPU's equal, reference_match.rs) runs the full form at k = 63 (63 slices of 62 taps) over a
+/// G-buffer written here, unblurred, so that nothing but the estimator is measured. Measured
+/// when this was written: 0.0010 and 0.0016 from the quadrature; the bound is 0.005. (Closer to
+/// the crease the G-buffer's pixels cannot resolve it: at 0.02 R the wall's case is off by
+/// 0.017. And a face that overhangs P — a wedge of 45° — is no height field from P's view: its
+/// far side shows the floor under it, so no horizon method sees the overhang, and GTAO read
+/// 0.457 where the truth is 0.180; docs/metrics.md.)
+#[test]
+fn gtao_full_reaches_the_cosine_weighted_visibility_of_a_corner_and_a_wedge() {
+    use sepao::reference::run_plan;
+    use sepao::render::Plan;
+    use sepao::{AoParams, Variant};
+    for beta_deg in [90.0f32, 135.0] {
+        let beta = beta_deg.to_radians();
+        let delta = 0.1f32;
+        let expected = wedge_visibility(beta as f64, delta as f64);
+        let (gbuffer, p) = wedge_gbuffer(beta, delta);
+        let params = AoParams { technique: Technique::Gtao, variant: Variant::Full, size: 63, radius: R, pattern: 1, blur: false, ..AoParams::default() };
+        let plan = Plan::new(&params, gbuffer.intrinsics, gbuffer.width, gbuffer.height);
+        let ao = run_plan(&gbuffer, &plan, Technique::Gtao).ao_raw[(p.1 * gbuffer.width + p.0) as usize] as f64;
+        eprintln!("GTAO full k = 63, wedge {beta_deg}°: AO {ao:.5} against {expected:.5} (on the crease: {:.5})", (1.0 - (beta as f64).cos()) / 2.0);
+        assert!((ao - expected).abs() < 0.005, "wedge {beta_deg}°: AO {ao} against {expected}");
+    }
+}
