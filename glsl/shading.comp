@@ -14,7 +14,7 @@
 // Per pixel, with v the unit vector to the eye, and for each light i its unit direction l_i,
 // its irradiance E_i (colour × intensity, divided by d² for a point light), its shadow-map
 // visibility vis_i (1 without shadows) and the half vector h_i = normalize(l_i + v):
-//     L = albedo · ambient · AO + Σ_i vis_i · E_i · max(0, n·l_i) · (albedo + k_s (n·h_i)^s)
+//     L = albedo · ambient · AO^power + Σ_i vis_i · E_i · max(0, n·l_i) · (albedo + k_s (n·h_i)^s)
 // (Lambert plus Blinn-Phong with shininess s; AO = 1 without AO), then Reinhard tone mapping
 // per channel, L / (1 + L), and the sRGB transfer function.
 // Workgroup: specialisation constants 0 and 1, the AO kernels' choice (src/render/ao.rs,
@@ -53,6 +53,7 @@ layout(push_constant) uniform ShadingPush {
     vec2 principal;
     float inv_focal;
     float shadow_bias;   // in the light's normalised depth
+    float ao_power;      // the AO's strength: ambient × AO^power (1 = the AO as estimated)
 } pc;
 
 vec3 srgb_encode(vec3 linear) {
@@ -97,7 +98,7 @@ void main() {
     vec3 albedo = imageLoad(u_albedo, p).rgb;
     float ao = 1.0;
 #ifdef HAS_AO
-    ao = imageLoad(u_ao, p).x;
+    ao = pow(max(imageLoad(u_ao, p).x, 0.0), pc.ao_power);
 #endif
     vec3 radiance = albedo * u_lights.ambient.rgb * ao;
     for (int i = 0; i < u_lights.counts.x; ++i) {

@@ -45,7 +45,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &
             output::check_finite("ao", &ao, width)?;
             if let Some(dir) = out {
                 output::create_dir(dir)?;
-                output::write_ao_png(&dir.join(format!("{technique}_{variant}.png")), &ao, width, height)?;
+                output::write_ao_png(&dir.join(format!("{technique}_{variant}.png")), &ao, width, height, 1.0)?;
             }
             images.push((variant, ao));
         }

@@ -24,8 +24,9 @@ struct Panel {
     rgb: Vec<u8>,
 }
 
-fn grey_panel(caption: String, grey: &[f32]) -> Panel {
-    Panel { caption, rgb: grey.iter().flat_map(|&v| [(v.clamp(0.0, 1.0) * 255.0).round() as u8; 3]).collect() }
+/// An AO panel, raised to the scene's display power (the differences are measured on the raw AO).
+fn grey_panel(caption: String, grey: &[f32], power: f32) -> Panel {
+    Panel { caption, rgb: grey.iter().flat_map(|&v| [(v.clamp(0.0, 1.0).powf(power) * 255.0).round() as u8; 3]).collect() }
 }
 
 fn mask_panel(caption: String, failed: &[bool]) -> Panel {
@@ -76,6 +77,7 @@ fn compose(path: &Path, title: &str, rows: &[Vec<Panel>], w: u32, h: u32) -> Res
 /// Renders the three figures into `out`; returns their paths.
 pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, size: u32, radius: f32, out: &Path) -> Result<Vec<PathBuf>> {
     crate::output::create_dir(out)?;
+    let power = scene.settings.ao_power();
     let base = AoParams { size, radius, ..AoParams::default() };
     base.validate()?;
     let ao_of = |technique: Technique, variant: Variant| -> Result<Vec<f32>> {
@@ -100,22 +102,22 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, size: u
         let full = ao_of(technique, Variant::Full)?;
         let separable = ao_of(technique, Variant::Separable)?;
         fig2.push(vec![
-            grey_panel(format!("{t}: reference (full, {size}×{size})"), &full),
-            grey_panel(format!("{t}: separable, per-pixel frames"), &separable),
-            grey_panel(format!("{t}: separable, one global frame"), &ao_of(technique, Variant::SeparableGlobal)?),
+            grey_panel(format!("{t}: reference (full, {size}×{size})"), &full, power),
+            grey_panel(format!("{t}: separable, per-pixel frames"), &separable, power),
+            grey_panel(format!("{t}: separable, one global frame"), &ao_of(technique, Variant::SeparableGlobal)?, power),
         ]);
         fig3.push(vec![
-            grey_panel(format!("{t}: one axis, {size} taps"), &ao_of(technique, Variant::SingleAxis)?),
-            grey_panel(format!("{t}: one axis, {} taps", 2 * size), &ao_of(technique, Variant::SingleAxis2k)?),
-            grey_panel(format!("{t}: two axes (separable)"), &separable),
+            grey_panel(format!("{t}: one axis, {size} taps"), &ao_of(technique, Variant::SingleAxis)?, power),
+            grey_panel(format!("{t}: one axis, {} taps", 2 * size), &ao_of(technique, Variant::SingleAxis2k)?, power),
+            grey_panel(format!("{t}: two axes (separable)"), &separable, power),
         ]);
         let ao_diff = yee_grey(&full, &separable);
         let final_full = final_of(technique, Variant::Full)?;
         let final_sep = final_of(technique, Variant::Separable)?;
         let final_diff = yee(&RgbImage::from_rgba8(width, height, &final_full), &RgbImage::from_rgba8(width, height, &final_sep), &YeeOptions::default());
         fig4.push(vec![
-            grey_panel(format!("{t}: reference AO"), &full),
-            grey_panel(format!("{t}: separable AO"), &separable),
+            grey_panel(format!("{t}: reference AO"), &full, power),
+            grey_panel(format!("{t}: separable AO"), &separable, power),
             mask_panel(format!("difference: {} px visible", ao_diff.failing_pixels), &ao_diff.failed),
             rgba_panel(format!("{t}: shading, reference AO"), &final_full),
             rgba_panel(format!("{t}: shading, separable AO"), &final_sep),

@@ -76,8 +76,16 @@ enum Command {
         #[arg(long)]
         variant: Option<Variant>,
         /// Kernel size k: odd, 3 … 63 (default: the scene file's, else 11).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "preset")]
         size: Option<u32>,
+        /// A quality preset instead of --size: low, medium, high or ultra (4, 8, 18, 54 samples
+        /// a pixel), mapped to the technique and variant's kernel size.
+        #[arg(long)]
+        preset: Option<sepao::Preset>,
+        /// The AO's strength in the shading and in ao.png: AO^power (default: the scene's; 2.2
+        /// for the default and interior scenes, else 1). ao.exr and report.json keep the raw AO.
+        #[arg(long)]
+        power: Option<f32>,
         /// AO radius in scene units (default: the scene file's, else the scene's suggestion).
         #[arg(long)]
         radius: Option<f32>,
@@ -120,6 +128,10 @@ enum Command {
         scene: String,
         #[arg(long, value_delimiter = ',', default_value = "5,11,21")]
         sizes: Vec<u32>,
+        /// Run at quality presets instead of sizes (`--presets` alone: all four; or a list):
+        /// every technique and variant at the size its preset maps it to.
+        #[arg(long, value_delimiter = ',', num_args = 0.., default_missing_value = "low,medium,high,ultra")]
+        presets: Option<Vec<sepao::Preset>>,
         #[arg(long, default_value_t = 512)]
         width: u32,
         #[arg(long, default_value_t = 384)]
@@ -223,6 +235,11 @@ struct RenderReport<'a> {
     technique: Option<Technique>,
     variant: Option<Variant>,
     params: Option<AoParams>,
+    /// The preset the size came from, if one was given, and the AO's taps per pixel.
+    preset: Option<sepao::Preset>,
+    samples_per_pixel: Option<u64>,
+    /// The power ao.png and the shading raise the AO to (the stats below are of the raw AO).
+    ao_power: f32,
     passes: &'a [sepao::render::PassTiming],
     /// Device memory of the frame's images.
     image_memory_bytes: u64,
@@ -263,11 +280,12 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Tradeoff { scene, sizes, width, height, radius, rounds, frames, warmup, rays, depth_thickness, cache, out, quiet, device } => {
+        Command::Tradeoff { scene, sizes, presets, width, height, radius, rounds, frames, warmup, rays, depth_thickness, cache, out, quiet, device } => {
             let scene = Scene::load(&scene)?;
             let device = device.open()?;
             let schedule = sepao::timing::Schedule { rounds, warmup, frames };
-            let options = sepao::tradeoff::TradeoffOptions { sizes, width, height, radius, schedule, rays, seed: 1, depth_thickness, cache, quiet };
+            let presets = presets.unwrap_or_default();
+            let options = sepao::tradeoff::TradeoffOptions { sizes, presets, width, height, radius, schedule, rays, seed: 1, depth_thickness, cache, quiet };
             let report = sepao::tradeoff::run(&device, &scene, &options)?;
             output::create_dir(&out)?;
             let md = report.markdown();
@@ -302,7 +320,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, radius, pattern, effects, no_blur, camera, eye, target, fov, out, device } => {
+        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, effects, no_blur, camera, eye, target, fov, out, device } => {
             let mut scene = Scene::load(&scene)?;
             if camera != 1 {
                 let count = 1 + scene.extra_cameras.len();
@@ -342,10 +360,12 @@ fn run(cli: Cli) -> Result<()> {
                 if no_blur { vec![Effect::Ao] } else { vec![Effect::Ao, Effect::Blur] }
             });
             let defaults = AoParams::default();
+            let technique = technique.or(settings.technique).unwrap_or(defaults.technique);
+            let variant = variant.or(settings.variant).unwrap_or(defaults.variant);
             let params = AoParams {
-                technique: technique.or(settings.technique).unwrap_or(defaults.technique),
-                variant: variant.or(settings.variant).unwrap_or(defaults.variant),
-                size: size.or(settings.size).unwrap_or(defaults.size),
+                technique,
+                variant,
+                size: preset.map(|p| p.size_for(technique, variant)).or(size).or(settings.size).unwrap_or(defaults.size),
                 radius: radius.or(settings.radius).unwrap_or(scene.suggested_radius),
                 pattern: pattern.or(settings.pattern).unwrap_or(defaults.pattern),
                 blur: effects.contains(&Effect::Blur),
@@ -354,6 +374,13 @@ fn run(cli: Cli) -> Result<()> {
             if effects.contains(&Effect::Ao) {
                 params.validate()?;
             }
+            if let Some(p) = power {
+                if !(p.is_finite() && p > 0.0) {
+                    return Err(sepao::Error::InvalidParameter(format!("--power {p}: must be a positive, finite number")).into());
+                }
+                scene.settings.power = Some(p);
+            }
+            let ao_power = scene.settings.ao_power();
             let device = device.open()?;
             let mut frame = EffectsFrame::new(&device, &scene, width, height, &effects, &params)?;
             frame.record()?;
@@ -361,7 +388,7 @@ fn run(cli: Cli) -> Result<()> {
             let outputs = frame.outputs()?;
             output::create_dir(&out)?;
             if let Some(ao) = &outputs.ao {
-                output::write_ao_png(&out.join("ao.png"), ao, width, height)?;
+                output::write_ao_png(&out.join("ao.png"), ao, width, height, ao_power)?;
                 output::write_ao_exr(&out.join("ao.exr"), ao, width, height)?;
             }
             if let Some(rgba) = &outputs.final_rgba {
@@ -382,6 +409,9 @@ fn run(cli: Cli) -> Result<()> {
                 technique: ao_params.map(|p| p.technique),
                 variant: ao_params.map(|p| p.variant),
                 params: ao_params,
+                preset,
+                samples_per_pixel: ao_params.map(|p| sepao::render::Plan::ao_taps_per_pixel(p.technique, p.variant, p.size)),
+                ao_power,
                 passes: &timings.passes,
                 image_memory_bytes: frame.image_memory_bytes(),
                 ao_min: stat(|a| a.iter().copied().fold(f32::INFINITY, f32::min)),

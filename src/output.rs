@@ -23,10 +23,10 @@ pub fn check_finite(what: &str, values: &[f32], width: u32) -> Result<()> {
     Ok(())
 }
 
-/// AO (1 = unoccluded) as a 16-bit grey PNG.
-pub fn write_ao_png(path: &Path, ao: &[f32], width: u32, height: u32) -> Result<()> {
+/// AO (1 = unoccluded) as a 16-bit grey PNG, raised to `power` for display (1: as estimated).
+pub fn write_ao_png(path: &Path, ao: &[f32], width: u32, height: u32, power: f32) -> Result<()> {
     check_finite("ao", ao, width)?;
-    let pixels: Vec<u16> = ao.iter().map(|v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16).collect();
+    let pixels: Vec<u16> = ao.iter().map(|v| (v.clamp(0.0, 1.0).powf(power) * 65535.0).round() as u16).collect();
     let img: ImageBuffer<Luma<u16>, _> = ImageBuffer::from_raw(width, height, pixels).ok_or_else(|| Error::Other("ao size".into()))?;
     img.save(path).map_err(write_err(path))
 }

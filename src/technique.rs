@@ -153,8 +153,55 @@ macro_rules! impl_name_traits {
         }
     };
 }
+/// A quality preset, in depth samples per pixel, the ladder users of XeGTAO and bevy know: XeGTAO
+/// counts slices × steps × 2 sides (Low 1 × 2 × 2, Medium 2 × 2 × 2, High 3 × 3 × 2, Ultra
+/// 9 × 3 × 2). A preset maps, per technique and variant, to the kernel size whose AO passes take
+/// the nearest number of taps per pixel ([`Preset::size_for`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Preset {
+    Low,
+    Medium,
+    High,
+    Ultra,
+}
+
+impl Preset {
+    pub const ALL: [Preset; 4] = [Preset::Low, Preset::Medium, Preset::High, Preset::Ultra];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Low => "low",
+            Preset::Medium => "medium",
+            Preset::High => "high",
+            Preset::Ultra => "ultra",
+        }
+    }
+
+    /// Depth samples per pixel.
+    pub fn samples(self) -> u64 {
+        match self {
+            Preset::Low => 4,
+            Preset::Medium => 8,
+            Preset::High => 18,
+            Preset::Ultra => 54,
+        }
+    }
+
+    /// The odd kernel size whose AO passes take the number of taps per pixel nearest this
+    /// preset's samples (the smaller on a tie), for `technique` and `variant`.
+    pub fn size_for(self, technique: Technique, variant: Variant) -> u32 {
+        let target = self.samples() as i64;
+        (3..=MAX_KERNEL_SIZE)
+            .step_by(2)
+            .min_by_key(|&k| ((crate::render::Plan::ao_taps_per_pixel(technique, variant, k) as i64 - target).abs(), k))
+            .unwrap_or(3)
+    }
+}
+
 impl_name_traits!(Technique, "technique");
 impl_name_traits!(Variant, "variant");
+impl_name_traits!(Preset, "preset");
 
 /// Largest kernel size: the full form then takes 63² = 3969 taps per pixel.
 pub const MAX_KERNEL_SIZE: u32 = 63;
@@ -231,5 +278,30 @@ impl AoParams {
     /// h = (k - 1) / 2: steps per half-line.
     pub fn half_taps(&self) -> u32 {
         (self.size - 1) / 2
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_map_to_the_nearest_sample_count() {
+        // The full grid takes k² taps, the star k(k − 1), a cross about 2k.
+        assert_eq!(Preset::Ultra.size_for(Technique::Crytek, Variant::Full), 7); // 49 taps for 54
+        assert_eq!(Preset::Ultra.size_for(Technique::Gtao, Variant::Full), 7); // 42 (9: 72)
+        assert_eq!(Preset::High.size_for(Technique::Gtao, Variant::Full), 5); // 20 for 18
+        assert_eq!(Preset::Low.size_for(Technique::Hbao, Variant::SeparableNaive), 3); // 4 for 4
+        assert_eq!(Preset::Ultra.size_for(Technique::Hbao, Variant::SeparableNaive), 27); // 52 for 54
+        for technique in Technique::ALL {
+            for variant in Variant::all_for(technique) {
+                let mut last = 0;
+                for preset in Preset::ALL {
+                    let k = preset.size_for(technique, variant);
+                    assert!(k % 2 == 1 && k >= last, "{technique} {variant} {preset}: k = {k}");
+                    last = k;
+                }
+            }
+        }
     }
 }

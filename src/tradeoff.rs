@@ -25,7 +25,8 @@ use crate::output;
 use crate::reference::{dense_reference, GBuffer};
 use crate::render::Renderer;
 use crate::scene::Scene;
-use crate::technique::{AoParams, Technique, Variant};
+use crate::render::Plan;
+use crate::technique::{AoParams, Preset, Technique, Variant};
 use crate::timing::{measure_interleaved, Schedule, Spread};
 use crate::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
 use crate::vk::Device;
@@ -36,7 +37,11 @@ use std::sync::Arc;
 
 #[derive(Clone, Debug)]
 pub struct TradeoffOptions {
+    /// Kernel sizes; ignored when `presets` is not empty.
     pub sizes: Vec<u32>,
+    /// Quality presets: each configuration then runs at the size its preset maps it to, so that
+    /// techniques and variants compare at equal samples per pixel.
+    pub presets: Vec<Preset>,
     pub width: u32,
     pub height: u32,
     pub radius: Option<f32>,
@@ -56,6 +61,10 @@ pub struct TradeoffRow {
     pub technique: Technique,
     pub variant: Variant,
     pub size: u32,
+    /// The preset this row ran at, when the run was by presets.
+    pub preset: Option<Preset>,
+    /// Taps per pixel of the AO passes.
+    pub samples_per_pixel: u64,
     /// GPU time of the AO passes and the blur (the image the errors are measured on).
     pub ao_blur_ms: Spread,
     pub rmse_vs_full: f64,
@@ -194,7 +203,7 @@ pub fn mark_pareto(rows: &mut [TradeoffRow]) {
 
 pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Result<TradeoffReport> {
     let schedule = options.schedule;
-    if options.sizes.is_empty() || schedule.rounds == 0 || schedule.frames == 0 || options.rays == 0 {
+    if (options.sizes.is_empty() && options.presets.is_empty()) || schedule.rounds == 0 || schedule.frames == 0 || options.rays == 0 {
         return Err(Error::InvalidParameter("tradeoff needs at least one size, one round, one frame and one truth ray".into()));
     }
     if !(options.depth_thickness.is_finite() && options.depth_thickness > 0.0) {
@@ -203,11 +212,25 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
     let radius = options.radius.unwrap_or(scene.suggested_radius);
     let mut renderer = Renderer::new(device, scene, options.width, options.height)?;
     let base = AoParams { radius, ..AoParams::default() };
-    let configs: Vec<AoParams> = options
-        .sizes
+    // Groups of configurations: one per size, or per preset; each technique's full form first.
+    let groups: Vec<(Option<Preset>, Option<u32>)> = if options.presets.is_empty() {
+        options.sizes.iter().map(|&k| (None, Some(k))).collect()
+    } else {
+        options.presets.iter().map(|&p| (Some(p), None)).collect()
+    };
+    let configs: Vec<(Option<Preset>, AoParams)> = groups
         .iter()
-        .flat_map(|&size| Technique::ALL.into_iter().flat_map(move |technique| Variant::all_for(technique).map(move |variant| AoParams { technique, variant, size, ..base })))
+        .flat_map(|&(preset, size)| {
+            Technique::ALL.into_iter().flat_map(move |technique| {
+                Variant::all_for(technique).map(move |variant| {
+                    let size = size.unwrap_or_else(|| preset.map_or(3, |p| p.size_for(technique, variant)));
+                    (preset, AoParams { technique, variant, size, ..base })
+                })
+            })
+        })
         .collect();
+    let presets: Vec<Option<Preset>> = configs.iter().map(|c| c.0).collect();
+    let configs: Vec<AoParams> = configs.into_iter().map(|c| c.1).collect();
     for c in &configs {
         c.validate()?;
     }
@@ -253,17 +276,18 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
     let rgb = |image: &[f32]| RgbImage::from_grey(options.width, options.height, image);
     let mesh_rgb = rgb(&mesh_truth.ao);
     let mut rows = Vec::new();
-    let mut full_image: Option<(Technique, u32, Vec<f32>)> = None;
-    for (params, frames) in configs.iter().zip(&timed) {
+    let mut full_image: Option<(Technique, Vec<f32>)> = None;
+    for ((params, frames), preset) in configs.iter().zip(&timed).zip(&presets) {
         renderer.record(params)?;
         renderer.run()?;
         let ao = renderer.read_ao()?;
         output::check_finite("ao", &ao, options.width)?;
         if params.variant == Variant::Full {
-            full_image = Some((params.technique, params.size, ao.clone()));
+            full_image = Some((params.technique, ao.clone()));
         }
+        // `full` at the same size, or at the same preset
         let full = match &full_image {
-            Some((t, k, image)) if *t == params.technique && *k == params.size => image,
+            Some((t, image)) if *t == params.technique => image,
             _ => return Err(Error::Other("tradeoff: each technique's full form must come first".into())),
         };
         let perceptual = yee(&rgb(full), &rgb(&ao), &YeeOptions::default());
@@ -272,6 +296,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
             technique: params.technique,
             variant: params.variant,
             size: params.size,
+            preset: *preset,
+            samples_per_pixel: Plan::ao_taps_per_pixel(params.technique, params.variant, params.size),
             ao_blur_ms: Spread::of(&times),
             rmse_vs_full: rmse(&ao, full, &mask),
             psnr_vs_full: psnr(&ao, full, &mask),
@@ -311,16 +337,18 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
 impl TradeoffReport {
     pub fn csv(&self) -> String {
         let mut s = String::from(
-            "technique,variant,size,ao_blur_ms,ao_blur_ms_mad,rmse_vs_full,psnr_vs_full,yee_failing_pixels_vs_full,yee_visible_vs_full,\
+            "technique,variant,size,preset,samples_per_pixel,ao_blur_ms,ao_blur_ms_mad,rmse_vs_full,psnr_vs_full,yee_failing_pixels_vs_full,yee_visible_vs_full,\
              rmse_vs_own_reference,rmse_vs_depth_truth,rmse_vs_depth_truth_solid,rmse_vs_mesh_truth,psnr_vs_mesh_truth,flip_vs_mesh_truth,pareto_own,pareto_own_in_technique,pareto_mesh\n",
         );
         for r in &self.rows {
             let _ = writeln!(
                 s,
-                "{},{},{},{:.3},{:.3},{:.5},{:.2},{},{},{:.5},{:.5},{:.5},{:.5},{:.2},{:.5},{},{},{}",
+                "{},{},{},{},{},{:.3},{:.3},{:.5},{:.2},{},{},{:.5},{:.5},{:.5},{:.5},{:.2},{:.5},{},{},{}",
                 r.technique,
                 r.variant,
                 r.size,
+                r.preset.map_or("", |p| p.name()),
+                r.samples_per_pixel,
                 r.ao_blur_ms.median,
                 r.ao_blur_ms.mad,
                 r.rmse_vs_full,
@@ -370,8 +398,8 @@ impl TradeoffReport {
             limit.rmse_shell,
             limit.rmse_solid
         );
-        let _ = writeln!(s, "| technique | variant | k | ms | RMSE vs full | Yee px vs full | RMSE vs own | RMSE vs depth truth (solid) | RMSE vs mesh truth | PSNR vs mesh | FLIP vs mesh | |");
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "| technique | variant | preset | k | samples/px | ms | RMSE vs full | Yee px vs full | RMSE vs own | RMSE vs depth truth (solid) | RMSE vs mesh truth | PSNR vs mesh | FLIP vs mesh | |");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for r in &self.rows {
             let marks = format!(
                 "{}{}",
@@ -380,10 +408,12 @@ impl TradeoffReport {
             );
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {:.1} ± {:.1} | {:.4} | {}{} | {:.4} | {:.4} ({:.4}) | {:.4} | {:.1} | {:.4} | {marks} |",
+                "| {} | {} | {} | {} | {} | {:.1} ± {:.1} | {:.4} | {}{} | {:.4} | {:.4} ({:.4}) | {:.4} | {:.1} | {:.4} | {marks} |",
                 r.technique,
                 r.variant,
+                r.preset.map_or("–", |p| p.name()),
                 r.size,
+                r.samples_per_pixel,
                 r.ao_blur_ms.median,
                 r.ao_blur_ms.mad,
                 r.rmse_vs_full,

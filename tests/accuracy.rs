@@ -59,6 +59,32 @@ fn tradeoff_writes_table_csv_and_plot() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// `tradeoff --presets` runs every technique and variant at the size its preset maps it to, and
+/// says so in its rows.
+#[test]
+fn tradeoff_runs_at_presets() {
+    let dir = std::env::temp_dir().join(format!("sepao-tradeoff-presets-{}", std::process::id()));
+    let cache = dir.join("cache");
+    let args = [
+        "tradeoff", "--presets", "low,high", "--width", "24", "--height", "18", "--rounds", "1", "--frames", "1", "--warmup", "0", "--rays", "16", "--quiet",
+        "--validation", "--cache", cache.to_str().unwrap(), "--out", dir.to_str().unwrap(),
+    ];
+    let o = sepao(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("tradeoff.json")).unwrap()).unwrap();
+    let rows = json["rows"].as_array().unwrap();
+    let configs: usize = Technique::ALL.iter().map(|&t| Variant::all_for(t).count()).sum();
+    assert_eq!(rows.len(), 2 * configs);
+    for r in rows {
+        let technique: Technique = r["technique"].as_str().unwrap().parse().unwrap();
+        let variant: Variant = r["variant"].as_str().unwrap().parse().unwrap();
+        let preset: sepao::Preset = r["preset"].as_str().unwrap().parse().unwrap();
+        assert_eq!(r["size"], preset.size_for(technique, variant), "{technique} {variant} {preset}");
+        assert!(r["samples_per_pixel"].as_u64().unwrap() > 0);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 #[test]
 fn compare_reports_every_metric_and_writes_the_difference() {
     let dir = std::env::temp_dir().join(format!("sepao-compare-{}", std::process::id()));

@@ -122,3 +122,36 @@ fn render_writes_every_promised_file() {
     assert!(exr.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v)));
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn render_takes_a_preset_and_a_power() {
+    let dir = scratch("preset");
+    let run = |extra: &[&str], sub: &str| {
+        let out = dir.join(sub);
+        let mut args = vec!["render", "--validation", "--width", "48", "--height", "36", "--technique", "gtao", "--variant", "full", "--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = sepao(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+        (out, report)
+    };
+    // The preset picks the size whose taps are nearest its samples: GTAO's full star at High.
+    let (_, report) = run(&["--preset", "high"], "high");
+    let k = sepao::Preset::High.size_for(sepao::Technique::Gtao, sepao::Variant::Full);
+    assert_eq!(report["params"]["size"], k);
+    assert_eq!(report["preset"], "high");
+    assert_eq!(report["samples_per_pixel"], sepao::render::Plan::ao_taps_per_pixel(sepao::Technique::Gtao, sepao::Variant::Full, k));
+    // The power darkens ao.png, and leaves the raw AO (ao.exr, the report's statistics) alone.
+    let (plain, plain_report) = run(&["--power", "1"], "p1");
+    let (strong, strong_report) = run(&["--power", "3"], "p3");
+    assert_eq!(plain_report["ao_mean"], strong_report["ao_mean"]);
+    assert_eq!(sepao::output::read_ao_exr(&plain.join("ao.exr")).unwrap().0, sepao::output::read_ao_exr(&strong.join("ao.exr")).unwrap().0);
+    let mean = |p: &std::path::Path| {
+        let img = image::open(p.join("ao.png")).unwrap().to_luma16();
+        img.pixels().map(|v| v.0[0] as f64).sum::<f64>() / img.pixels().len() as f64
+    };
+    assert!(mean(&strong) < mean(&plain), "a power of 3 darkens ao.png");
+    assert_fails_with(&sepao(&["render", "--power", "0", "--out", dir.join("bad").to_str().unwrap()]), &["--power 0", "positive"]);
+    assert_fails_with(&sepao(&["render", "--preset", "extreme"]), &["extreme"]);
+    let _ = std::fs::remove_dir_all(dir);
+}

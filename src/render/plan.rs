@@ -133,6 +133,14 @@ impl Plan {
         }
     }
 
+    /// Taps per pixel of the AO passes of `technique`'s `variant` at size k (the blur excluded):
+    /// the depth samples a pixel's AO takes.
+    pub fn ao_taps_per_pixel(technique: Technique, variant: Variant, size: u32) -> u64 {
+        let params = AoParams { technique, variant, size, blur: false, ..AoParams::default() };
+        let plan = Plan::new(&params, Intrinsics { focal: 1.0, principal: [0.5, 0.5] }, 1, 1);
+        plan.passes.iter().map(|p| Plan::taps_per_pixel(p, technique)).sum()
+    }
+
     /// Estimator taps per pixel of each pass (the blur's taps are its window). A pass-1 line
     /// that also writes its near occupancy walks three more taps (two without a centre tap);
     /// a polar line skips its centre (it weighs nothing).

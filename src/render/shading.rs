@@ -168,6 +168,7 @@ struct ShadingPush {
     principal: [f32; 2],
     inv_focal: f32,
     shadow_bias: f32,
+    ao_power: f32,
 }
 
 pub struct ShadingPass {
@@ -275,7 +276,13 @@ impl ShadingPass {
         }
         set.write(&writes);
         let intrinsics = scene.camera.intrinsics(width, height);
-        let push = ShadingPush { size: [width as i32, height as i32], principal: intrinsics.principal, inv_focal: 1.0 / intrinsics.focal, shadow_bias: SHADOW_BIAS };
+        let push = ShadingPush {
+            size: [width as i32, height as i32],
+            principal: intrinsics.principal,
+            inv_focal: 1.0 / intrinsics.focal,
+            shadow_bias: SHADOW_BIAS,
+            ao_power: scene.settings.ao_power(),
+        };
         Ok(ShadingPass { pipeline, layout, set, _set_layout: set_layout, _sampler: sampler, _lights: lights, output, push, workgroup, device: device.clone() })
     }
 

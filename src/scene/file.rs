@@ -14,6 +14,7 @@
 //! size = 11
 //! radius = 0.5
 //! pattern = 4
+//! power = 2.2                       # the AO's strength in the shading and ao.png: AO^power
 //!
 //! [[mesh]]
 //! obj = "meshes/bunny.obj"          # relative to this file; the MTL's diffuse colours apply
@@ -75,6 +76,7 @@ struct AoEntry {
     size: Option<u32>,
     radius: Option<f32>,
     pattern: Option<u32>,
+    power: Option<f32>,
 }
 
 #[derive(Deserialize)]
@@ -218,6 +220,12 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
         settings.size = ao.size;
         settings.radius = ao.radius;
         settings.pattern = ao.pattern;
+        if let Some(power) = ao.power {
+            if !(power.is_finite() && power > 0.0) {
+                return Err(Error::Other(format!("{}: [ao] power {power}: must be a positive, finite number", path.display())));
+            }
+            settings.power = Some(power);
+        }
     }
 
     let (lo, hi) = mesh.bounds();

@@ -202,6 +202,16 @@ pub struct SceneSettings {
     pub size: Option<u32>,
     pub radius: Option<f32>,
     pub pattern: Option<u32>,
+    /// The AO's strength in the final shading and the displayed AO: AO^power (HBAO+'s power
+    /// exponent, XeGTAO's FinalValuePower). The raw AO every metric reads is left as it is.
+    pub power: Option<f32>,
+}
+
+impl SceneSettings {
+    /// The power, 1 where the scene names none.
+    pub fn ao_power(&self) -> f32 {
+        self.power.unwrap_or(1.0)
+    }
 }
 
 /// A mesh with the camera to render it from, its lights, and its settings.
