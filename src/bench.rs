@@ -34,8 +34,8 @@ pub struct Table1Options {
     /// Kernel sizes, comma-separated (odd, 3 … 63).
     #[arg(long, value_delimiter = ',', default_value = "5,11,21")]
     pub sizes: Vec<u32>,
-    /// Techniques, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "crytek,vo,hbao")]
+    /// Techniques, comma-separated (the paper's three and GTAO).
+    #[arg(long, value_delimiter = ',', default_value = "crytek,vo,hbao,gtao")]
     pub techniques: Vec<Technique>,
     /// Variants, comma-separated (Table 1 compares full and separable).
     #[arg(long, value_delimiter = ',', default_value = "full,separable")]
@@ -345,7 +345,8 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
     for &cheap in options.variants.iter().filter(|&&v| v != Variant::Full && options.variants.contains(&Variant::Full)) {
         let _ = writeln!(
             s,
-            "\n**Speed-up full / {cheap}** (AO passes, the ratio of medians, with the min–max of the per-round ratios; AO + blur after the slash; \
+            "\n**Speed-up full / {cheap}** (AO passes: the median of the per-round ratios, with their min–max — each round times both \
+             forms back to back, so a drift of the machine's speed between rounds cancels; AO + blur after the slash, the ratio of medians; \
              the paper's separable figures in parentheses; the sample-count bound is k²/2k = k/2)\n"
         );
         let _ = write!(s, "| Size |");
@@ -370,7 +371,7 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
                         let _ = write!(
                             s,
                             " {:.2}× [{:.2}–{:.2}] / {:.2}×{paper} |",
-                            f.ao_ms.median / sep.ao_ms.median,
+                            rounds.median,
                             rounds.min,
                             rounds.max,
                             f.ao_blur_ms.median / sep.ao_blur_ms.median

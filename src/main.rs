@@ -68,11 +68,12 @@ enum Command {
         /// Default: the scene file's resolution, else 768.
         #[arg(long)]
         height: Option<u32>,
-        /// crytek, vo or hbao (default: the scene file's, else crytek).
+        /// crytek, vo, hbao or gtao (default: the scene file's, else crytek).
         #[arg(long)]
         technique: Option<Technique>,
-        /// full, separable, separable-global, separable-naive, single-axis or single-axis-2k
-        /// (default: the scene file's, else separable).
+        /// full, separable, separable-global, separable-naive, separable-polar (Crytek and VO),
+        /// separable-whole-lines, single-axis or single-axis-2k (default: the scene file's, else
+        /// separable).
         #[arg(long)]
         variant: Option<Variant>,
         /// Kernel size k: odd, 3 … 63 (default: the scene file's, else 11).
@@ -163,7 +164,7 @@ enum Command {
         #[command(flatten)]
         device: DeviceArgs,
     },
-    /// The paper's Figs. 2, 3 and 4 on a scene, for all three techniques, as captioned PNGs.
+    /// The paper's Figs. 2, 3 and 4 on a scene, for every technique, as captioned PNGs.
     Figures {
         #[arg(long, default_value = "default")]
         scene: String,
