@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 use crate::output;
 use crate::render::{Plan, Renderer};
 use crate::scene::Scene;
-use crate::technique::{AoParams, Technique, Variant};
+use crate::technique::{AoParams, TapLayout, Technique, Variant};
 pub use crate::timing::Spread;
 use crate::timing::{measure_interleaved, Schedule};
 use crate::vk::{DeviceInfo, InstanceOptions};
@@ -40,6 +40,10 @@ pub struct Table1Options {
     /// Variants, comma-separated (Table 1 compares full and separable).
     #[arg(long, value_delimiter = ',', default_value = "full,separable")]
     pub variants: Vec<Variant>,
+    /// Tap layouts, comma-separated: world (the window scaled to R's projection) and pixel
+    /// (one tap a pixel, as the paper's Eq. (1) and its Table 1).
+    #[arg(long, value_delimiter = ',', default_value = "world,pixel")]
+    pub layouts: Vec<TapLayout>,
     /// Interleaved rounds: every configuration runs once a round.
     #[arg(long, default_value_t = 5)]
     pub rounds: u32,
@@ -81,6 +85,7 @@ impl Default for Table1Options {
             sizes: vec![5, 11, 21],
             techniques: Technique::ALL.to_vec(),
             variants: vec![Variant::Full, Variant::Separable],
+            layouts: TapLayout::ALL.to_vec(),
             rounds: 5,
             frames: 2,
             warmup: 1,
@@ -110,6 +115,7 @@ pub struct ConfigResult {
     pub technique: Technique,
     pub variant: Variant,
     pub size: u32,
+    pub layout: TapLayout,
     /// The AO passes alone (no G-buffer, no blur).
     pub ao_ms: Spread,
     /// AO passes + blur.
@@ -177,24 +183,27 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
     if options.frames == 0 || options.rounds == 0 {
         return Err(Error::InvalidParameter("--rounds and --frames must be at least 1".into()));
     }
-    if options.sizes.is_empty() || options.techniques.is_empty() || options.variants.is_empty() {
-        return Err(Error::InvalidParameter("nothing to run: give at least one size, technique and variant".into()));
+    if options.sizes.is_empty() || options.techniques.is_empty() || options.variants.is_empty() || options.layouts.is_empty() {
+        return Err(Error::InvalidParameter("nothing to run: give at least one size, technique, variant and layout".into()));
     }
     let scene = Scene::load(&options.scene)?;
     let radius = options.radius.unwrap_or(scene.suggested_radius);
     let configs: Vec<AoParams> = options
-        .sizes
+        .layouts
         .iter()
-        .flat_map(|&size| {
-            options.techniques.iter().flat_map(move |&technique| {
-                options.variants.iter().filter(move |v| v.applies_to(technique)).map(move |&variant| AoParams {
-                    technique,
-                    variant,
-                    size,
-                    radius,
-                    pattern: options.pattern,
-                    blur: true,
-                    ..AoParams::default()
+        .flat_map(|&layout| {
+            options.sizes.iter().flat_map(move |&size| {
+                options.techniques.iter().flat_map(move |&technique| {
+                    options.variants.iter().filter(move |v| v.applies_to(technique)).map(move |&variant| AoParams {
+                        technique,
+                        variant,
+                        size,
+                        radius,
+                        pattern: options.pattern,
+                        blur: true,
+                        layout,
+                        ..AoParams::default()
+                    })
                 })
             })
         })
@@ -216,7 +225,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let timed = measure_interleaved(&mut renderer, &configs, schedule, &|p| {
-        bar.set_message(format!("{} {} k={}", p.technique, p.variant, p.size));
+        bar.set_message(format!("{} {} k={} {}", p.technique, p.variant, p.size, p.layout));
         bar.inc(1)
     })?;
     let pixels = options.width as f64 * options.height as f64;
@@ -237,6 +246,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
             technique: params.technique,
             variant: params.variant,
             size: params.size,
+            layout: params.layout,
             ao_ms: Spread::of(&ao),
             ao_blur_ms: Spread::of(&series(&|n| n != "gbuffer")),
             frame_ms: Spread::of(&series(&|_| true)),
@@ -286,8 +296,8 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
     Ok(report)
 }
 
-fn find<'a>(r: &'a Table1Report, t: Technique, v: Variant, k: u32) -> Option<&'a ConfigResult> {
-    r.results.iter().find(|c| c.technique == t && c.variant == v && c.size == k)
+pub fn find<'a>(r: &'a Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32) -> Option<&'a ConfigResult> {
+    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k)
 }
 
 fn markdown(r: &Table1Report, options: &Table1Options) -> String {
@@ -297,7 +307,7 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         s,
         "\n{}×{}, scene `{}` ({} triangles), radius {}, pattern {}×{}, workgroups {}×{}; every configuration timed in {} interleaved rounds \
          of {} warm-up and {} timed frame(s): median of the {} timed frames (min–max in brackets). \
-         Times are the AO passes alone; the paper's GTX 480 figures in parentheses.\n",
+         Times are the AO passes alone.\n",
         r.width,
         r.height,
         r.scene,
@@ -313,83 +323,94 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         r.schedule.timed_frames()
     );
     let techniques = &options.techniques;
-    let _ = write!(s, "| Size | Samples / Separable |");
-    for t in techniques {
-        let _ = write!(s, " {} |", t.cited());
-    }
-    let _ = write!(s, "\n|---|---|");
-    for _ in techniques {
-        let _ = write!(s, "---|");
-    }
-    s.push('\n');
-    for &k in &options.sizes {
-        for &v in &options.variants {
-            let samples = match v {
-                Variant::Full => format!("{k}×{k} / no"),
-                Variant::Separable => format!("{k}×2 / yes"),
-                other => format!("{other}"),
-            };
-            let _ = write!(s, "| {k} | {samples} |");
-            for &t in techniques {
-                match find(r, t, v, k) {
-                    Some(c) => {
-                        let paper = paper_ms(t, v, k).map(|p| format!(" ({p} ms)")).unwrap_or_default();
-                        let _ = write!(s, " {:.1} ms [{:.1}–{:.1}]{paper} |", c.ao_ms.median, c.ao_ms.min, c.ao_ms.max);
-                    }
-                    None => s.push_str(" – |"),
-                }
-            }
-            s.push('\n');
-        }
-    }
-    for &cheap in options.variants.iter().filter(|&&v| v != Variant::Full && options.variants.contains(&Variant::Full)) {
-        let _ = writeln!(
-            s,
-            "\n**Speed-up full / {cheap}** (AO passes: the median of the per-round ratios, with their min–max — each round times both \
-             forms back to back, so a drift of the machine's speed between rounds cancels; AO + blur after the slash, the ratio of medians; \
-             the paper's separable figures in parentheses; the sample-count bound is k²/2k = k/2)\n"
-        );
-        let _ = write!(s, "| Size |");
+    for &layout in &options.layouts {
+        let (title, what) = match layout {
+            TapLayout::World => ("World layout", "The k×k window scaled to the sphere of radius R around P: the tap step is (R f / z) / h pixels"),
+            TapLayout::Pixel => ("Pixel layout", "The paper's Eq. (1): one tap a pixel of a k×k window, R only bounding which occluders count; the paper's Table 1 ran this one"),
+        };
+        let _ = writeln!(s, "\n### {title}\n\n{what}.{}\n", if layout == TapLayout::Pixel { " The paper's GTX 480 figures in parentheses." } else { "" });
+        // The paper's figures stand beside the layout it measured.
+        let paper_figures = |t: Technique, v: Variant, k: u32| if layout == TapLayout::Pixel { paper_ms(t, v, k) } else { None };
+        let _ = write!(s, "| Size | Samples / Separable |");
         for t in techniques {
             let _ = write!(s, " {} |", t.cited());
         }
-        let _ = write!(s, " bound |\n|---|");
+        let _ = write!(s, "\n|---|---|");
         for _ in techniques {
             let _ = write!(s, "---|");
         }
-        s.push_str("---|\n");
+        s.push('\n');
         for &k in &options.sizes {
-            let _ = write!(s, "| {k} |");
-            for &t in techniques {
-                match (find(r, t, Variant::Full, k), find(r, t, cheap, k)) {
-                    (Some(f), Some(sep)) => {
-                        let paper = match (paper_ms(t, Variant::Full, k), paper_ms(t, cheap, k)) {
-                            (Some(a), Some(b)) => format!(" ({:.1}×)", a / b),
-                            _ => String::new(),
-                        };
-                        let rounds = speedup_per_round(f, sep);
-                        let _ = write!(
-                            s,
-                            " {:.2}× [{:.2}–{:.2}] / {:.2}×{paper} |",
-                            rounds.median,
-                            rounds.min,
-                            rounds.max,
-                            f.ao_blur_ms.median / sep.ao_blur_ms.median
-                        );
+            for &v in &options.variants {
+                let samples = match v {
+                    Variant::Full => format!("{k}×{k} / no"),
+                    Variant::Separable => format!("{k}×2 / yes"),
+                    other => format!("{other}"),
+                };
+                let _ = write!(s, "| {k} | {samples} |");
+                for &t in techniques {
+                    match find(r, layout, t, v, k) {
+                        Some(c) => {
+                            let paper = paper_figures(t, v, k).map(|p| format!(" ({p} ms)")).unwrap_or_default();
+                            let _ = write!(s, " {:.1} ms [{:.1}–{:.1}]{paper} |", c.ao_ms.median, c.ao_ms.min, c.ao_ms.max);
+                        }
+                        None => s.push_str(" – |"),
                     }
-                    _ => s.push_str(" – |"),
                 }
+                s.push('\n');
             }
-            let _ = writeln!(s, " {:.1}× |", k as f64 / 2.0);
+        }
+        for &cheap in options.variants.iter().filter(|&&v| v != Variant::Full && options.variants.contains(&Variant::Full)) {
+            let _ = writeln!(
+                s,
+                "\n**Speed-up full / {cheap}, {layout} layout** (AO passes: the median of the per-round ratios, with their min–max — each round times both \
+                 forms back to back, so a drift of the machine's speed between rounds cancels; AO + blur after the slash, the ratio of medians; \
+                 {}the sample-count bound is k²/2k = k/2)\n",
+                if layout == TapLayout::Pixel { "the paper's figures in parentheses; " } else { "" }
+            );
+            let _ = write!(s, "| Size |");
+            for t in techniques {
+                let _ = write!(s, " {} |", t.cited());
+            }
+            let _ = write!(s, " bound |\n|---|");
+            for _ in techniques {
+                let _ = write!(s, "---|");
+            }
+            s.push_str("---|\n");
+            for &k in &options.sizes {
+                let _ = write!(s, "| {k} |");
+                for &t in techniques {
+                    match (find(r, layout, t, Variant::Full, k), find(r, layout, t, cheap, k)) {
+                        (Some(f), Some(sep)) => {
+                            let paper = match (paper_figures(t, Variant::Full, k), paper_figures(t, cheap, k)) {
+                                (Some(a), Some(b)) => format!(" ({:.1}×)", a / b),
+                                _ => String::new(),
+                            };
+                            let rounds = speedup_per_round(f, sep);
+                            let _ = write!(
+                                s,
+                                " {:.2}× [{:.2}–{:.2}] / {:.2}×{paper} |",
+                                rounds.median,
+                                rounds.min,
+                                rounds.max,
+                                f.ao_blur_ms.median / sep.ao_blur_ms.median
+                            );
+                        }
+                        _ => s.push_str(" – |"),
+                    }
+                }
+                let _ = writeln!(s, " {:.1}× |", k as f64 / 2.0);
+            }
         }
     }
     let _ = writeln!(s, "\n**Per pass**: median ms, and ns per tap per pixel (the full form's taps should cost no more than the separable passes')\n");
-    let _ = writeln!(s, "| technique | variant | k | pass | ms | taps/px | ns/tap | AO memory |\n|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "| layout | technique | variant | k | pass | ms | taps/px | ns/tap | AO memory |\n|---|---|---|---|---|---|---|---|---|");
     for c in &r.results {
         for p in c.passes.iter().filter(|p| p.name != "gbuffer") {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {:.2} | {} | {:.3} | {:.1} MiB |",
+                "| {} | {} | {} | {} | {} | {:.2} | {} | {:.3} | {:.1} MiB |",
+                c.layout,
                 c.technique,
                 c.variant,
                 c.size,
@@ -412,12 +433,12 @@ pub fn speedup_per_round(full: &ConfigResult, separable: &ConfigResult) -> Sprea
 
 
 fn csv(r: &Table1Report) -> String {
-    let mut s = String::from("technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median\n");
+    let mut s = String::from("layout,technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median\n");
     for c in &r.results {
         let _ = writeln!(
             s,
-            "{},{},{},{:.4},{:.4},{:.4},{:.4}",
-            c.technique, c.variant, c.size, c.ao_ms.median, c.ao_ms.min, c.ao_ms.max, c.ao_blur_ms.median
+            "{},{},{},{},{:.4},{:.4},{:.4},{:.4}",
+            c.layout, c.technique, c.variant, c.size, c.ao_ms.median, c.ao_ms.min, c.ao_ms.max, c.ao_blur_ms.median
         );
     }
     s

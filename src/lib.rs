@@ -42,7 +42,7 @@ pub mod truth;
 pub mod vk;
 
 pub use error::{Error, Result};
-pub use technique::{AoParams, Preset, Technique, Variant};
+pub use technique::{AoParams, Preset, TapLayout, Technique, Variant};
 
 use std::sync::Arc;
 

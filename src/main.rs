@@ -93,6 +93,11 @@ enum Command {
         /// Interleaved pattern side m (1, 2, 4 or 8).
         #[arg(long)]
         pattern: Option<u32>,
+        /// Where the taps lie: world (the window scaled to R's projection) or pixel (one tap a
+        /// pixel, the paper's Eq. (1); R only bounds which occluders count). Default: the scene
+        /// file's, else world.
+        #[arg(long)]
+        layout: Option<sepao::TapLayout>,
         /// The effects, comma-separated: ao, blur, shading, direct, shadows (default: the scene
         /// file's, else ao,blur).
         #[arg(long, value_delimiter = ',')]
@@ -139,6 +144,9 @@ enum Command {
         height: u32,
         #[arg(long)]
         radius: Option<f32>,
+        /// Where the taps lie, for every configuration: world or pixel (see `render --help`).
+        #[arg(long, default_value = "world")]
+        layout: sepao::TapLayout,
         /// Interleaved timing rounds: every configuration runs once a round.
         #[arg(long, default_value_t = 5)]
         rounds: u32,
@@ -281,12 +289,12 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Tradeoff { scene, sizes, presets, width, height, radius, rounds, frames, warmup, rays, depth_thickness, cache, out, quiet, device } => {
+        Command::Tradeoff { scene, sizes, presets, width, height, radius, layout, rounds, frames, warmup, rays, depth_thickness, cache, out, quiet, device } => {
             let scene = Scene::load(&scene)?;
             let device = device.open()?;
             let schedule = sepao::timing::Schedule { rounds, warmup, frames };
             let presets = presets.unwrap_or_default();
-            let options = sepao::tradeoff::TradeoffOptions { sizes, presets, width, height, radius, schedule, rays, seed: 1, depth_thickness, cache, quiet };
+            let options = sepao::tradeoff::TradeoffOptions { sizes, presets, width, height, radius, layout, schedule, rays, seed: 1, depth_thickness, cache, quiet };
             let report = sepao::tradeoff::run(&device, &scene, &options)?;
             output::create_dir(&out)?;
             let md = report.markdown();
@@ -321,7 +329,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, effects, no_blur, camera, eye, target, fov, out, device } => {
+        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, effects, no_blur, camera, eye, target, fov, out, device } => {
             let mut scene = Scene::load(&scene)?;
             if camera != 1 {
                 let count = 1 + scene.extra_cameras.len();
@@ -369,6 +377,7 @@ fn run(cli: Cli) -> Result<()> {
                 size: preset.map(|p| p.size_for(technique, variant)).or(size).or(settings.size).unwrap_or(defaults.size),
                 radius: radius.or(settings.radius).unwrap_or(scene.suggested_radius),
                 pattern: pattern.or(settings.pattern).unwrap_or(defaults.pattern),
+                layout: layout.or(settings.layout).unwrap_or(defaults.layout),
                 blur: effects.contains(&Effect::Blur),
                 ..defaults
             };

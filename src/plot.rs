@@ -3,7 +3,7 @@
 
 use crate::bench::Table1Report;
 use crate::error::{Error, Result};
-use crate::technique::{Technique, Variant};
+use crate::technique::{TapLayout, Technique, Variant};
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 use std::path::Path;
@@ -37,25 +37,34 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
-        let caption = format!("AO time vs kernel size — {} at {}×{}", report.device.name, report.width, report.height);
+        let caption = format!("AO passes' time vs kernel size — {} at {}×{}", report.device.name, report.width, report.height);
         let root = root.titled(&caption, ("sans-serif", 22)).map_err(plot_err)?;
         let techniques: Vec<Technique> = Technique::ALL.into_iter().filter(|t| report.results.iter().any(|r| r.technique == *t)).collect();
         let panels = root.split_evenly((1, techniques.len().max(1)));
         for (panel, technique) in panels.iter().zip(&techniques) {
-            let series = |variant: Variant| -> Vec<(f64, f64)> {
+            let series = |variant: Variant, layout: TapLayout| -> Vec<(f64, f64)> {
                 let mut v: Vec<(f64, f64)> = report
                     .results
                     .iter()
-                    .filter(|r| r.technique == *technique && r.variant == variant)
-                    .map(|r| (r.size as f64, r.ao_blur_ms.median))
+                    .filter(|r| r.technique == *technique && r.variant == variant && r.layout == layout)
+                    .map(|r| (r.size as f64, r.ao_ms.median))
                     .collect();
                 v.sort_by(|a, b| a.0.total_cmp(&b.0));
                 v
             };
-            let full = series(Variant::Full);
-            let separable = series(Variant::Separable);
-            let max_k = full.iter().chain(&separable).map(|p| p.0).fold(3.0, f64::max);
-            let max_ms = full.iter().chain(&separable).map(|p| p.1).fold(1e-3, f64::max) * 1.1;
+            // Full and separable, each in every layout measured: solid for the world layout,
+            // dashed for the pixel layout.
+            let mut lines = Vec::new();
+            for layout in TapLayout::ALL {
+                for (variant, colour, what) in [(Variant::Full, RED, "full (k² taps)"), (Variant::Separable, BLUE, "separable (2k taps)")] {
+                    let data = series(variant, layout);
+                    if !data.is_empty() {
+                        lines.push((data, colour, format!("{what}, {layout} layout"), layout));
+                    }
+                }
+            }
+            let max_k = lines.iter().flat_map(|l| &l.0).map(|p| p.0).fold(3.0, f64::max);
+            let max_ms = lines.iter().flat_map(|l| &l.0).map(|p| p.1).fold(1e-3, f64::max) * 1.1;
             let mut chart = ChartBuilder::on(panel)
                 .caption(technique.name(), ("sans-serif", 20))
                 .margin(12)
@@ -64,15 +73,20 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
                 .build_cartesian_2d(0.0..max_k + 2.0, 0.0..max_ms)
                 .map_err(plot_err)?;
             chart.configure_mesh().x_desc("kernel size k").y_desc("AO passes, ms (median)").draw().map_err(plot_err)?;
-            for (data, colour, label) in [(&full, RED, "full (k² taps)"), (&separable, BLUE, "separable (2k taps)")] {
-                if data.is_empty() {
-                    continue;
-                }
-                chart
-                    .draw_series(LineSeries::new(data.iter().copied(), colour.stroke_width(2)))
+            for (data, colour, label, layout) in lines {
+                let style = colour.stroke_width(2);
+                let series = match layout {
+                    TapLayout::World => chart.draw_series(LineSeries::new(data.iter().copied(), style)),
+                    TapLayout::Pixel => chart.draw_series(DashedLineSeries::new(data.iter().copied(), 8, 5, style)),
+                };
+                series
                     .map_err(plot_err)?
                     .label(label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+                    .legend(move |(x, y)| {
+                        // Two segments: touching (solid) for the world layout, apart (dashed) for the pixel one.
+                        let gap = if layout == TapLayout::Pixel { 5 } else { 0 };
+                        EmptyElement::at((x, y)) + PathElement::new(vec![(0, 0), (8, 0)], style) + PathElement::new(vec![(8 + gap, 0), (20, 0)], style)
+                    });
                 chart.draw_series(data.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(plot_err)?;
             }
             chart

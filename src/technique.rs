@@ -199,9 +199,33 @@ impl Preset {
     }
 }
 
+/// Where the taps of a window lie.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TapLayout {
+    /// The k×k window scaled to the sphere of radius R around P: the tap step is (R f / z) / h
+    /// pixels, so k is the sampling density of a fixed world-space support.
+    World,
+    /// The paper's Eq. (1): one tap per pixel of a k×k window around (i, j), so k is the support
+    /// in pixels; R only bounds which occluders count.
+    Pixel,
+}
+
+impl TapLayout {
+    pub const ALL: [TapLayout; 2] = [TapLayout::World, TapLayout::Pixel];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TapLayout::World => "world",
+            TapLayout::Pixel => "pixel",
+        }
+    }
+}
+
 impl_name_traits!(Technique, "technique");
 impl_name_traits!(Variant, "variant");
 impl_name_traits!(Preset, "preset");
+impl_name_traits!(TapLayout, "layout");
 
 /// Largest kernel size: the full form then takes 63² = 3969 taps per pixel.
 pub const MAX_KERNEL_SIZE: u32 = 63;
@@ -223,6 +247,8 @@ pub struct AoParams {
     pub blur: bool,
     /// Tolerance of the geometric weights (transport and blur), as a fraction of R.
     pub weight_sigma: f32,
+    /// Where the taps lie: scaled to R's projection, or one a pixel.
+    pub layout: TapLayout,
 }
 
 impl Default for AoParams {
@@ -235,6 +261,7 @@ impl Default for AoParams {
             pattern: 4,
             blur: true,
             weight_sigma: 0.5,
+            layout: TapLayout::World,
         }
     }
 }

@@ -26,7 +26,7 @@ use crate::reference::{dense_reference, GBuffer};
 use crate::render::Renderer;
 use crate::scene::Scene;
 use crate::render::Plan;
-use crate::technique::{AoParams, Preset, Technique, Variant};
+use crate::technique::{AoParams, Preset, TapLayout, Technique, Variant};
 use crate::timing::{measure_interleaved, Schedule, Spread};
 use crate::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
 use crate::vk::Device;
@@ -45,6 +45,8 @@ pub struct TradeoffOptions {
     pub width: u32,
     pub height: u32,
     pub radius: Option<f32>,
+    /// Where every configuration's taps lie.
+    pub layout: TapLayout,
     pub schedule: Schedule,
     /// Rays per pixel of the ray-traced truths.
     pub rays: u32,
@@ -103,6 +105,7 @@ pub struct TradeoffReport {
     pub width: u32,
     pub height: u32,
     pub radius: f32,
+    pub layout: TapLayout,
     pub truth_rays: u32,
     pub schedule: Schedule,
     /// RMS standard error of the truths over the pixels with geometry: their noise floor.
@@ -211,7 +214,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
     }
     let radius = options.radius.unwrap_or(scene.suggested_radius);
     let mut renderer = Renderer::new(device, scene, options.width, options.height)?;
-    let base = AoParams { radius, ..AoParams::default() };
+    let base = AoParams { radius, layout: options.layout, ..AoParams::default() };
     // Groups of configurations: one per size, or per preset; each technique's full form first.
     let groups: Vec<(Option<Preset>, Option<u32>)> = if options.presets.is_empty() {
         options.sizes.iter().map(|&k| (None, Some(k))).collect()
@@ -321,6 +324,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
         width: options.width,
         height: options.height,
         radius,
+        layout: options.layout,
         truth_rays: options.rays,
         schedule,
         mesh_truth_rms_std_error: mesh_truth.rms_std_error(),
@@ -375,7 +379,7 @@ impl TradeoffReport {
         let limit = &self.screen_space_limit;
         let _ = writeln!(
             s,
-            "## Accuracy against time — {}\n\nScene `{}`, {}×{}, R = {}. Time: AO passes + blur, median over {} rounds × {} timed frame(s) \
+            "## Accuracy against time — {}\n\nScene `{}`, {}×{}, R = {}, {} layout. Time: AO passes + blur, median over {} rounds × {} timed frame(s) \
              (after {} warm-up frame(s) a round), every configuration interleaved with the others; ± the median absolute deviation.\n\n\
              References: `full` at the same k; the technique's own quantity integrated densely (own); cosine-weighted visibility marched \
              through the depth buffer, a shell {} R thick behind every surface (depth truth; RMS standard error {:.4}), and solid behind every \
@@ -388,6 +392,7 @@ impl TradeoffReport {
             self.width,
             self.height,
             self.radius,
+            self.layout,
             sch.rounds,
             sch.frames,
             sch.warmup,

@@ -2,7 +2,7 @@
 //! measured by the benchmark itself, never asserted here.)
 
 use sepao::bench::{table1, Table1Options};
-use sepao::{Technique, Variant};
+use sepao::{TapLayout, Technique, Variant};
 
 #[test]
 fn table1_runs_end_to_end_and_writes_its_three_files() {
@@ -21,7 +21,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
         ..Table1Options::default()
     };
     let report = table1(&options).expect("table1");
-    assert_eq!(report.results.len(), 2 * Technique::ALL.len() * 2);
+    assert_eq!(report.results.len(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
     assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
     for r in &report.results {
         assert_eq!(r.ao_ms_per_round.len(), 2, "one median per round");
@@ -41,12 +41,16 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
 
     let csv = std::fs::read_to_string(out.join("table1.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median"));
-    assert_eq!(lines.count(), 2 * Technique::ALL.len() * 2);
+    assert_eq!(lines.next(), Some("layout,technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median"));
+    assert_eq!(lines.count(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
     let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
-    assert!(md.contains("| 5 | 5×5 / no |") && md.contains("| 5 | 5×2 / yes |") && md.contains("(3.2 ms)"), "{md}");
+    assert!(md.contains("| 5 | 5×5 / no |") && md.contains("| 5 | 5×2 / yes |"), "{md}");
+    // Both layouts, and the paper's figures only beside the layout it measured (pixel).
+    let (world, pixel) = md.split_at(md.find("### Pixel layout").expect("a pixel-layout section"));
+    assert!(world.contains("### World layout") && !world.contains("(3.2 ms)"), "{md}");
+    assert!(pixel.contains("(3.2 ms)"), "{md}");
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("table1.json")).unwrap()).unwrap();
-    assert_eq!(json["results"].as_array().unwrap().len(), 2 * Technique::ALL.len() * 2);
+    assert_eq!(json["results"].as_array().unwrap().len(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
     assert!(json["device"]["name"].is_string());
     let plot = image::open(out.join("time_vs_size.png")).expect("time_vs_size.png");
     assert!(plot.width() > 100 && plot.height() > 100);

@@ -76,6 +76,7 @@ fn bad_parameters_are_clear_errors() {
         (&["--technique", "ssao"], &["unknown technique", "crytek, vo, hbao"]),
         (&["--variant", "fast"], &["unknown variant", "separable"]),
         (&["--pattern", "3"], &["pattern 3"]),
+        (&["--layout", "diagonal"], &["unknown layout", "world, pixel"]),
     ];
     for (args, expected) in cases {
         let mut all = vec!["render", "--validation"];

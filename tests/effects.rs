@@ -195,6 +195,7 @@ fn scene_file_mistakes_name_the_file_and_the_line() {
         ("unknown_effect.toml", format!("effects = [\"ao\", \"bloom\"]\n{mesh}"), ":1:", "bloom"),
         ("needs_another.toml", format!("effects = [\"shading\",\n  \"shadows\"]\n{mesh}"), ":2:", "\"shadows\" needs \"direct\""),
         ("unknown_technique.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\ntechnique = \"ssdo\"\n"), ":5:", "unknown technique"),
+        ("unknown_layout.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\nsize = 9\nlayout = \"screen\"\n"), ":6:", "unknown layout"),
     ];
     for (name, text, line, what) in cases {
         let path = dir.join(name);

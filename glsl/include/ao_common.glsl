@@ -49,6 +49,7 @@ struct AoPush {
     int   dir_count;     // directions per pattern cell in the frame table
     int   mode;          // kernel-specific, see each kernel's header (kernels read KERNEL_MODE)
     float weight_sigma;  // geometric weight tolerance, as a fraction of R (transport and blur)
+    int   tap_layout;    // TAP_LAYOUT_WORLD or TAP_LAYOUT_PIXEL (tap_step)
 };
 layout(push_constant) uniform AoPushBlock { AoPush params; } u_push;
 AoPush pc;
@@ -104,8 +105,13 @@ int pattern_cell(ivec2 p) {
 ivec2 frame_dir(ivec2 p, int j) { return texelFetch(u_frames, pattern_cell(p) * KERNEL_DIR_COUNT + j).xy; }
 ivec2 perp(ivec2 e) { return ivec2(-e.y, e.x); }
 
-// Tap step s in 1/4 px for a centre at depth z: s = (R f / h) / z, capped.
+// Tap step s in 1/4 px for a centre at depth z. World layout: the window is scaled to the sphere
+// of radius R around P, s = (R f / h) / z, capped. Pixel layout, the paper's Eq. (1): one tap a
+// pixel, s = 1, so k is the window's side in pixels and R only bounds which occluders count.
+const int TAP_LAYOUT_WORLD = 0;
+const int TAP_LAYOUT_PIXEL = 1;
 int tap_step(float depth) {
+    if (pc.tap_layout == TAP_LAYOUT_PIXEL) return STEP_SUBPIXEL;
     return int(min(pc.step_scale / depth, MAX_STEP_PX) * float(STEP_SUBPIXEL));
 }
 

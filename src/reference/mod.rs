@@ -11,7 +11,8 @@ pub use estimators::{Crytek, Estimator, Gtao, Hbao, Vo};
 
 use crate::pattern::FrameTable;
 use crate::render::{
-    AoPush, Kernel, Plan, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
+    AoPush, Kernel, Plan, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
+    TRANSPORT_WHOLE_LINES,
 };
 use crate::scene::Intrinsics;
 use crate::technique::Technique;
@@ -44,6 +45,15 @@ impl Surface {
 const MAX_STEP_PX: f32 = 1024.0;
 const STEP_SUBPIXEL: f32 = 4.0;
 const TAP_SHIFT: i32 = 14;
+
+/// `tap_step` of ao_common.glsl: a pass's tap step, in quarter pixels, for a centre at linear
+/// depth `depth` (world layout: (R f / h) / z, capped; pixel layout: one pixel).
+pub fn tap_step(push: &AoPush, depth: f32) -> i32 {
+    if push.tap_layout == TAP_LAYOUT_PIXEL {
+        return STEP_SUBPIXEL as i32;
+    }
+    ((push.step_scale / depth).min(MAX_STEP_PX) * STEP_SUBPIXEL) as i32
+}
 
 /// What every kernel reads: the G-buffer, the frame table and the pass's push constants.
 pub struct KernelContext<'a> {
@@ -79,7 +89,7 @@ impl KernelContext<'_> {
     }
 
     fn tap_step(&self, depth: f32) -> i32 {
-        ((self.push.step_scale / depth).min(MAX_STEP_PX) * STEP_SUBPIXEL) as i32
+        tap_step(&self.push, depth)
     }
 
     fn tap_pixel(&self, p: IVec2, offset_fixed: IVec2) -> IVec2 {

@@ -4,7 +4,7 @@
 
 use crate::pattern::FrameTable;
 use crate::scene::Intrinsics;
-use crate::technique::{AoParams, Technique, Variant};
+use crate::technique::{AoParams, TapLayout, Technique, Variant};
 
 /// The push constants of every AO kernel (`AoPush` in glsl/include/ao_common.glsl).
 #[repr(C)]
@@ -20,7 +20,13 @@ pub struct AoPush {
     pub dir_count: i32,
     pub mode: i32,
     pub weight_sigma: f32,
+    /// [`TAP_LAYOUT_WORLD`] or [`TAP_LAYOUT_PIXEL`].
+    pub tap_layout: i32,
 }
+
+/// `AoPush::tap_layout`: the tap step is `step_scale / z` pixels (world) or one pixel.
+pub const TAP_LAYOUT_WORLD: i32 = 0;
+pub const TAP_LAYOUT_PIXEL: i32 = 1;
 
 impl AoPush {
     /// The push-constant bytes (`Pod` checks at compile time that the struct has no padding).
@@ -95,6 +101,10 @@ impl Plan {
             dir_count: frames.dir_count as i32,
             mode,
             weight_sigma: params.weight_sigma,
+            tap_layout: match params.layout {
+                TapLayout::World => TAP_LAYOUT_WORLD,
+                TapLayout::Pixel => TAP_LAYOUT_PIXEL,
+            },
         };
         let h = params.half_taps();
         let weighted = params.technique.weighted_sums();

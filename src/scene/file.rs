@@ -14,6 +14,7 @@
 //! size = 11
 //! radius = 0.5
 //! pattern = 4
+//! layout = "world"                  # or "pixel": one tap a pixel, the paper's Eq. (1)
 //! power = 2.2                       # the AO's strength in the shading and ao.png: AO^power
 //!
 //! [[mesh]]
@@ -45,7 +46,7 @@ use super::builtin::{cuboid, cylinder, grid, sphere, torus};
 use super::{Camera, Light, LightKind, Mesh, Scene, SceneSettings};
 use crate::error::{Error, Result};
 use crate::render::Effect;
-use crate::technique::{Technique, Variant};
+use crate::technique::{TapLayout, Technique, Variant};
 use glam::{EulerRot, Mat3, Quat, Vec3};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -76,6 +77,7 @@ struct AoEntry {
     size: Option<u32>,
     radius: Option<f32>,
     pattern: Option<u32>,
+    layout: Option<Spanned<String>>,
     power: Option<f32>,
 }
 
@@ -220,6 +222,9 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
         settings.size = ao.size;
         settings.radius = ao.radius;
         settings.pattern = ao.pattern;
+        if let Some(l) = &ao.layout {
+            settings.layout = Some(l.get_ref().parse::<TapLayout>().map_err(|e| ctx.error_at(l.span().start, e))?);
+        }
         if let Some(power) = ao.power {
             if !(power.is_finite() && power > 0.0) {
                 return Err(Error::Other(format!("{}: [ao] power {power}: must be a positive, finite number", path.display())));

@@ -202,6 +202,7 @@ pub struct SceneSettings {
     pub size: Option<u32>,
     pub radius: Option<f32>,
     pub pattern: Option<u32>,
+    pub layout: Option<crate::TapLayout>,
     /// The AO's strength in the final shading and the displayed AO: AO^power (HBAO+'s power
     /// exponent, XeGTAO's FinalValuePower). The raw AO every metric reads is left as it is.
     pub power: Option<f32>,

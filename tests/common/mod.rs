@@ -93,7 +93,7 @@ pub fn assert_matches_reference(renderer: &mut Renderer, params: &AoParams) -> C
     assert_all_finite("gpu ao", &c.gpu);
     assert_all_finite("cpu ao", &c.cpu);
     let w = renderer.width;
-    let label = format!("{} {} k={} at {}×{}", params.technique, params.variant, params.size, renderer.width, renderer.height);
+    let label = format!("{} {} k={} {} layout at {}×{}", params.technique, params.variant, params.size, params.layout, renderer.width, renderer.height);
     let tolerance = pixel_tolerance(params.technique);
     for (what, gpu, cpu) in [("unblurred", &c.gpu_raw, &c.cpu_raw), ("final", &c.gpu, &c.cpu)] {
         let (worst, at) = max_abs_diff(gpu, cpu, w);
