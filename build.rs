@@ -21,6 +21,7 @@ const PER_TECHNIQUE: &[&str] = &["ao_full.comp", "ao_line.comp", "ao_transport.c
 /// Shaders compiled once, or once per set of defines: (file, constant suffix, defines).
 const SHARED: &[(&str, &str, &[&str])] = &[
     ("ao_blur.comp", "", &[]),
+    ("depth_mip.comp", "", &[]),
     ("gbuffer.vert", "", &[]),
     ("gbuffer.vert", "ALBEDO", &["GBUFFER_ALBEDO"]),
     ("gbuffer.frag", "", &[]),

@@ -43,8 +43,9 @@ void main() {
         Acc acc = est_begin(c, ex);
         for (int b = -h; b <= h; ++b) {
             [[unroll]] for (int a = -h; a <= h; ++a) {   // as the line walk (line_walk.glsl)
-                ivec2 q = tap_pixel(p, a * ex + b * ey);
-                est_tap(acc, c, q, fetch_surface(q), 0);
+                int level = mip_level(max(abs(a), abs(b)) * s4);
+                ivec2 q = mip_snap(tap_pixel(p, a * ex + b * ey), level);
+                est_tap(acc, c, q, fetch_level(q, level), 0);
             }
         }
         occ = est_occlusion(acc);

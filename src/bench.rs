@@ -10,6 +10,7 @@
 //! each round, over the rounds.
 
 use crate::error::{Error, Result};
+use crate::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::render::{Plan, Renderer};
 use crate::scene::Scene;
@@ -54,8 +55,17 @@ pub struct Table1Options {
     #[arg(long, default_value_t = 1)]
     pub warmup: u32,
     /// AO radius (default: the scene's suggestion).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "radius_px")]
     pub radius: Option<f32>,
+    /// Cost against radius instead: at each size, R set so that its projection at the scene's
+    /// median depth is each of these many pixels (world layout; comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub radius_px: Vec<f32>,
+    /// Also time every configuration with the depth MIP (its prefilter counted as an AO pass),
+    /// side by side with the same configuration without it, and measure what the MIP changes in
+    /// the image (RMSE and Yee against the same variant without it).
+    #[arg(long)]
+    pub depth_mip: bool,
     /// Interleaved pattern side.
     #[arg(long, default_value_t = 4)]
     pub pattern: u32,
@@ -90,6 +100,8 @@ impl Default for Table1Options {
             frames: 2,
             warmup: 1,
             radius: None,
+            radius_px: Vec::new(),
+            depth_mip: false,
             pattern: 4,
             out: None,
             plot: false,
@@ -116,6 +128,14 @@ pub struct ConfigResult {
     pub variant: Variant,
     pub size: u32,
     pub layout: TapLayout,
+    /// R, in scene units.
+    pub radius: f32,
+    /// In a radius sweep, R's projection at the scene's median depth, in pixels.
+    pub radius_px: Option<f32>,
+    /// Whether the far taps read the depth MIP (its prefilter is one of the AO passes).
+    pub depth_mip: bool,
+    /// With the MIP: the final AO against the same configuration's without it.
+    pub mip_error: Option<MipError>,
     /// The AO passes alone (no G-buffer, no blur).
     pub ao_ms: Spread,
     /// AO passes + blur.
@@ -129,6 +149,16 @@ pub struct ConfigResult {
     pub ao_memory_bytes: u64,
 }
 
+/// What the depth MIP changes in a configuration's final AO image (blurred), against the same
+/// configuration without it, over the covered pixels.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct MipError {
+    pub rmse: f64,
+    /// Pixels Yee's model calls visibly different, and whether the image as a whole differs.
+    pub yee_failing_pixels: usize,
+    pub yee_visible: bool,
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct Table1Report {
     pub device: DeviceInfo,
@@ -136,7 +166,11 @@ pub struct Table1Report {
     pub width: u32,
     pub height: u32,
     pub triangles: usize,
+    /// R (in a radius sweep, the scene's suggestion, which the sweep replaces).
     pub radius: f32,
+    /// The median linear depth of the covered pixels: a radius sweep's R is its pixels times
+    /// this over the focal length.
+    pub median_depth: f32,
     pub pattern: u32,
     /// The AO kernels' workgroup on this device (`render::workgroup_size`).
     pub workgroup: [u32; 2],
@@ -186,30 +220,18 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
     if options.sizes.is_empty() || options.techniques.is_empty() || options.variants.is_empty() || options.layouts.is_empty() {
         return Err(Error::InvalidParameter("nothing to run: give at least one size, technique, variant and layout".into()));
     }
+    if options.radius_px.iter().any(|&px| !(px.is_finite() && px > 0.0)) {
+        return Err(Error::InvalidParameter(format!("--radius-px {:?}: every radius must be a positive number of pixels", options.radius_px)));
+    }
     let scene = Scene::load(&options.scene)?;
     let radius = options.radius.unwrap_or(scene.suggested_radius);
-    let configs: Vec<AoParams> = options
-        .layouts
-        .iter()
-        .flat_map(|&layout| {
-            options.sizes.iter().flat_map(move |&size| {
-                options.techniques.iter().flat_map(move |&technique| {
-                    options.variants.iter().filter(move |v| v.applies_to(technique)).map(move |&variant| AoParams {
-                        technique,
-                        variant,
-                        size,
-                        radius,
-                        pattern: options.pattern,
-                        blur: true,
-                        layout,
-                        ..AoParams::default()
-                    })
-                })
-            })
-        })
-        .collect();
-    for c in &configs {
-        c.validate()?;
+    // Every parameter is checked before a device is opened.
+    for &size in &options.sizes {
+        for &technique in &options.techniques {
+            for &variant in options.variants.iter().filter(|v| v.applies_to(technique)) {
+                AoParams { technique, variant, size, radius, pattern: options.pattern, ..AoParams::default() }.validate()?;
+            }
+        }
     }
     let instance_options = InstanceOptions { validation: options.validation, sync_validation: options.validation, print_messages: true };
     let device = crate::open_device(&instance_options, options.device.as_deref())?;
@@ -217,6 +239,32 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
     if device.info.timestamp_valid_bits == 0 {
         return Err(Error::Other(format!("device {:?} has no timestamps on its queue; Table 1 needs them", device.info.name)));
     }
+    let median_depth = median_depth(&mut renderer)?;
+    // A radius sweep runs in the world layout: in the pixel one the taps do not depend on R.
+    let sweep: Vec<(f32, Option<f32>)> = if options.radius_px.is_empty() {
+        vec![(radius, None)]
+    } else {
+        options.radius_px.iter().map(|&px| (px * median_depth / renderer.intrinsics.focal, Some(px))).collect()
+    };
+    let layouts: &[TapLayout] = if options.radius_px.is_empty() { &options.layouts } else { &[TapLayout::World] };
+    let mut configs: Vec<(AoParams, Option<f32>)> = Vec::new();
+    for &layout in layouts {
+        for &(radius, radius_px) in &sweep {
+            for &size in &options.sizes {
+                for &technique in &options.techniques {
+                    for &variant in options.variants.iter().filter(|v| v.applies_to(technique)) {
+                        let params = AoParams { technique, variant, size, radius, pattern: options.pattern, blur: true, layout, ..AoParams::default() };
+                        configs.push((params, radius_px));
+                        if options.depth_mip {
+                            configs.push((AoParams { depth_mip: true, ..params }, radius_px));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let radii_px: Vec<Option<f32>> = configs.iter().map(|c| c.1).collect();
+    let configs: Vec<AoParams> = configs.into_iter().map(|c| c.0).collect();
 
     let schedule = Schedule { rounds: options.rounds, warmup: options.warmup, frames: options.frames };
     let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(configs.len() as u64 * schedule.total_frames()) };
@@ -230,7 +278,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
     })?;
     let pixels = options.width as f64 * options.height as f64;
     let mut results = Vec::new();
-    for (params, frames) in configs.iter().zip(&timed) {
+    for ((params, frames), &radius_px) in configs.iter().zip(&timed).zip(&radii_px) {
         let series = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
         let plan = Plan::new(params, renderer.intrinsics, options.width, options.height);
         let mut passes = Vec::new();
@@ -247,6 +295,10 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
             variant: params.variant,
             size: params.size,
             layout: params.layout,
+            radius: params.radius,
+            radius_px,
+            depth_mip: params.depth_mip,
+            mip_error: if params.depth_mip { Some(mip_error(&mut renderer, params)?) } else { None },
             ao_ms: Spread::of(&ao),
             ao_blur_ms: Spread::of(&series(&|n| n != "gbuffer")),
             frame_ms: Spread::of(&series(&|_| true)),
@@ -264,6 +316,7 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         height: options.height,
         triangles: renderer.triangle_count,
         radius,
+        median_depth,
         pattern: options.pattern,
         workgroup: crate::render::workgroup_size(&device.info),
         schedule,
@@ -272,7 +325,10 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         markdown: String::new(),
         csv: String::new(),
     };
-    report.markdown = markdown(&report, options);
+    report.markdown = if options.radius_px.is_empty() { markdown(&report, options) } else { radius_markdown(&report, options) };
+    if options.depth_mip {
+        report.markdown.push_str(&mip_markdown(&report, options));
+    }
     report.csv = csv(&report);
     drop(renderer);
     let log = device.validation_log();
@@ -291,13 +347,50 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
     if options.plot {
         let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("."));
         output::create_dir(&dir)?;
-        crate::plot::time_vs_size(&report, &dir.join("time_vs_size.png"))?;
+        if options.radius_px.is_empty() {
+            crate::plot::time_vs_size(&report, &dir.join("time_vs_size.png"))?;
+        } else {
+            crate::plot::time_vs_radius(&report, &dir.join("time_vs_radius.png"))?;
+        }
     }
     Ok(report)
 }
 
+/// The final AO of `with_mip` against the same configuration without the MIP.
+fn mip_error(renderer: &mut Renderer, with_mip: &AoParams) -> Result<MipError> {
+    let mut frame = |params: &AoParams| -> Result<Vec<f32>> {
+        renderer.record(params)?;
+        renderer.run()?;
+        renderer.read_ao()
+    };
+    let without = frame(&AoParams { depth_mip: false, ..*with_mip })?;
+    let with = frame(with_mip)?;
+    let mask: Vec<bool> = renderer.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
+    let (w, h) = (renderer.width, renderer.height);
+    let perceptual = yee(&RgbImage::from_grey(w, h, &without), &RgbImage::from_grey(w, h, &with), &YeeOptions::default());
+    Ok(MipError { rmse: rmse(&with, &without, &mask), yee_failing_pixels: perceptual.failing_pixels, yee_visible: perceptual.visible })
+}
+
+/// The median linear depth over the pixels a G-buffer pass of the scene covers.
+fn median_depth(renderer: &mut Renderer) -> Result<f32> {
+    renderer.record(&AoParams { size: 3, blur: false, ..AoParams::default() })?;
+    renderer.run()?;
+    let mut depths: Vec<f32> = renderer.read_gbuffer()?.texels.iter().map(|t| t[3]).filter(|&z| z > 0.0).collect();
+    if depths.is_empty() {
+        return Err(Error::Other("the scene covers no pixel from its camera: nothing to time".into()));
+    }
+    depths.sort_by(|a, b| a.total_cmp(b));
+    Ok(depths[depths.len() / 2])
+}
+
+/// One configuration of a run, by all that tells it apart.
+fn find_config(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, radius_px: Option<f32>, depth_mip: bool) -> Option<&ConfigResult> {
+    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && c.radius_px == radius_px && c.depth_mip == depth_mip)
+}
+
+/// A configuration of Table 1 proper (without the depth MIP).
 pub fn find<'a>(r: &'a Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32) -> Option<&'a ConfigResult> {
-    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k)
+    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && !c.depth_mip)
 }
 
 fn markdown(r: &Table1Report, options: &Table1Options) -> String {
@@ -409,10 +502,11 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         for p in c.passes.iter().filter(|p| p.name != "gbuffer") {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {:.2} | {} | {:.3} | {:.1} MiB |",
+                "| {} | {} | {}{} | {} | {} | {:.2} | {} | {:.3} | {:.1} MiB |",
                 c.layout,
                 c.technique,
                 c.variant,
+                if c.depth_mip { " + MIP" } else { "" },
                 c.size,
                 p.name,
                 p.ms.median,
@@ -420,6 +514,117 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
                 p.ns_per_tap,
                 c.ao_memory_bytes as f64 / (1 << 20) as f64
             );
+        }
+    }
+    s
+}
+
+/// A radius sweep's table: per technique, variant and size, the AO passes' time at each radius,
+/// and each cheaper form's speed-up over the full form.
+fn radius_markdown(r: &Table1Report, options: &Table1Options) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "## Cost against radius — {} ({}, driver {})", r.device.name, r.device.kind, r.device.driver_version);
+    let _ = writeln!(
+        s,
+        "\n{}×{}, scene `{}` ({} triangles), world layout, pattern {}×{}; R set so that its projection R f / z at the scene's median \
+         depth z = {:.3} is the given number of pixels; every configuration timed in {} interleaved rounds of {} warm-up and {} timed \
+         frame(s): median of the {} timed frames. Times are the AO passes alone, in ms; the speed-up is full / the form, the median of \
+         the per-round ratios.\n",
+        r.width,
+        r.height,
+        r.scene,
+        r.triangles,
+        r.pattern,
+        r.pattern,
+        r.median_depth,
+        r.schedule.rounds,
+        r.schedule.warmup,
+        r.schedule.frames,
+        r.schedule.timed_frames()
+    );
+    let _ = write!(s, "| technique | variant | k |");
+    for px in &options.radius_px {
+        let _ = write!(s, " {px} px |");
+    }
+    let _ = write!(s, "\n|---|---|---|");
+    for _ in &options.radius_px {
+        let _ = write!(s, "---|");
+    }
+    s.push('\n');
+    let mip_states: &[bool] = if options.depth_mip { &[false, true] } else { &[false] };
+    for &t in &options.techniques {
+        for &v in options.variants.iter().filter(|v| v.applies_to(t)) {
+            for (&k, &mip) in options.sizes.iter().flat_map(|k| mip_states.iter().map(move |m| (k, m))) {
+                let _ = write!(s, "| {t} | {v}{} | {k} |", if mip { " + MIP" } else { "" });
+                for &px in &options.radius_px {
+                    let at = |variant: Variant| find_config(r, TapLayout::World, t, variant, k, Some(px), mip);
+                    match (at(v), at(Variant::Full)) {
+                        (Some(c), Some(f)) if v != Variant::Full => {
+                            let _ = write!(s, " {:.1} ({:.2}×) |", c.ao_ms.median, speedup_per_round(f, c).median);
+                        }
+                        (Some(c), _) => {
+                            let _ = write!(s, " {:.1} |", c.ao_ms.median);
+                        }
+                        _ => s.push_str(" – |"),
+                    }
+                }
+                s.push('\n');
+            }
+        }
+    }
+    s
+}
+
+/// The depth MIP's table: each configuration's time without and with it, the cheaper forms'
+/// speed-up over the full form when both have it, and what it changes in the image.
+fn mip_markdown(r: &Table1Report, options: &Table1Options) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "\n### Depth MIP\n\nEach configuration timed without and with the depth MIP in the same rounds. With it, taps d ≥ 16 px from the centre \
+         read level ⌊log2 d⌋ − 3 (at most {}) of a point-sampled copy of the G-buffer; the AO time includes the prefilter that builds it \
+         (in parentheses). Speed-up: full / the form, both with the MIP (median of per-round ratios). Error: the final (blurred) AO with \
+         the MIP against the same configuration without it, RMSE over covered pixels, and the pixels Yee's model calls visibly \
+         different (of {}).\n",
+        crate::render::DEPTH_MIP_LEVELS,
+        r.width * r.height
+    );
+    let sweep = !options.radius_px.is_empty();
+    let radii: Vec<Option<f32>> = if sweep { options.radius_px.iter().map(|&p| Some(p)).collect() } else { vec![None] };
+    let _ = writeln!(
+        s,
+        "| layout | technique | variant | k |{} without, ms | with, ms (prefilter) | with / without | speed-up with MIP | RMSE | Yee px |\n|---|---|---|---|{}---|---|---|---|---|---|",
+        if sweep { " R f/z, px |" } else { "" },
+        if sweep { "---|" } else { "" }
+    );
+    let layouts: &[TapLayout] = if sweep { &[TapLayout::World] } else { &options.layouts };
+    for &layout in layouts {
+        for &t in &options.techniques {
+            for &v in options.variants.iter().filter(|v| v.applies_to(t)) {
+                for &k in &options.sizes {
+                    for &px in &radii {
+                        let (Some(off), Some(on)) = (find_config(r, layout, t, v, k, px, false), find_config(r, layout, t, v, k, px, true)) else { continue };
+                        let prefilter = on.passes.iter().find(|p| p.name == "depth_mip").map_or(f64::NAN, |p| p.ms.median);
+                        let speedup = match find_config(r, layout, t, Variant::Full, k, px, true) {
+                            Some(full) if v != Variant::Full => {
+                                let x = speedup_per_round(full, on);
+                                format!("{:.2}× [{:.2}–{:.2}]", x.median, x.min, x.max)
+                            }
+                            _ => "–".into(),
+                        };
+                        let err = on.mip_error.map_or("–".into(), |e| format!("{:.4} | {}{}", e.rmse, e.yee_failing_pixels, if e.yee_visible { " (visible)" } else { "" }));
+                        let _ = writeln!(
+                            s,
+                            "| {layout} | {t} | {v} | {k} |{} {:.1} | {:.1} ({:.2}) | {:.2} | {speedup} | {err} |",
+                            px.map(|p| format!(" {p} |")).unwrap_or_default(),
+                            off.ao_ms.median,
+                            on.ao_ms.median,
+                            prefilter,
+                            on.ao_ms.median / off.ao_ms.median
+                        );
+                    }
+                }
+            }
         }
     }
     s
@@ -433,12 +638,19 @@ pub fn speedup_per_round(full: &ConfigResult, separable: &ConfigResult) -> Sprea
 
 
 fn csv(r: &Table1Report) -> String {
-    let mut s = String::from("layout,technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median\n");
+    let mut s = String::from("layout,technique,variant,size,radius,radius_px,depth_mip,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median\n");
     for c in &r.results {
         let _ = writeln!(
             s,
-            "{},{},{},{},{:.4},{:.4},{:.4},{:.4}",
-            c.layout, c.technique, c.variant, c.size, c.ao_ms.median, c.ao_ms.min, c.ao_ms.max, c.ao_blur_ms.median
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4}",
+            c.layout,
+            c.technique,
+            c.variant,
+            c.size,
+            c.radius,
+            c.radius_px.map(|p| p.to_string()).unwrap_or_default(),
+            c.depth_mip,
+            c.ao_ms.median, c.ao_ms.min, c.ao_ms.max, c.ao_blur_ms.median
         );
     }
     s

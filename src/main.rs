@@ -98,6 +98,10 @@ enum Command {
         /// file's, else world.
         #[arg(long)]
         layout: Option<sepao::TapLayout>,
+        /// Taps 16 px or more from the centre read a depth MIP (SAO's point-sampled chain, built
+        /// by a prefilter pass) instead of the G-buffer (default: the scene file's, else off).
+        #[arg(long)]
+        depth_mip: bool,
         /// The effects, comma-separated: ao, blur, shading, direct, shadows (default: the scene
         /// file's, else ao,blur).
         #[arg(long, value_delimiter = ',')]
@@ -329,7 +333,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, effects, no_blur, camera, eye, target, fov, out, device } => {
+        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, out, device } => {
             let mut scene = Scene::load(&scene)?;
             if camera != 1 {
                 let count = 1 + scene.extra_cameras.len();
@@ -378,6 +382,7 @@ fn run(cli: Cli) -> Result<()> {
                 radius: radius.or(settings.radius).unwrap_or(scene.suggested_radius),
                 pattern: pattern.or(settings.pattern).unwrap_or(defaults.pattern),
                 layout: layout.or(settings.layout).unwrap_or(defaults.layout),
+                depth_mip: depth_mip || settings.depth_mip.unwrap_or(defaults.depth_mip),
                 blur: effects.contains(&Effect::Blur),
                 ..defaults
             };

@@ -14,6 +14,7 @@ pub fn kernel(kernel: Kernel, technique: Technique) -> (String, &'static [u32]) 
     use Technique::*;
     let words: &'static [u32] = match (kernel, technique) {
         (Kernel::Blur, _) => AO_BLUR_COMP,
+        (Kernel::DepthMip, _) => DEPTH_MIP_COMP,
         (Kernel::Full, Crytek) => AO_FULL_COMP_CRYTEK,
         (Kernel::Full, Vo) => AO_FULL_COMP_VO,
         (Kernel::Full, Hbao) => AO_FULL_COMP_HBAO,
@@ -29,6 +30,7 @@ pub fn kernel(kernel: Kernel, technique: Technique) -> (String, &'static [u32]) 
     };
     let name = match kernel {
         Kernel::Blur => "ao_blur".to_string(),
+        Kernel::DepthMip => "depth_mip".to_string(),
         k => format!("{k:?} {}", technique.name()).to_lowercase(),
     };
     (name, words)

@@ -249,6 +249,9 @@ pub struct AoParams {
     pub weight_sigma: f32,
     /// Where the taps lie: scaled to R's projection, or one a pixel.
     pub layout: TapLayout,
+    /// Whether taps 16 px or more from the centre read a depth MIP (SAO's, point-sampled;
+    /// ao_common.glsl) instead of the full-resolution G-buffer.
+    pub depth_mip: bool,
 }
 
 impl Default for AoParams {
@@ -262,6 +265,7 @@ impl Default for AoParams {
             blur: true,
             weight_sigma: 0.5,
             layout: TapLayout::World,
+            depth_mip: false,
         }
     }
 }

@@ -41,7 +41,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
 
     let csv = std::fs::read_to_string(out.join("table1.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("layout,technique,variant,size,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median"));
+    assert_eq!(lines.next(), Some("layout,technique,variant,size,radius,radius_px,depth_mip,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median"));
     assert_eq!(lines.count(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
     let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
     assert!(md.contains("| 5 | 5×5 / no |") && md.contains("| 5 | 5×2 / yes |"), "{md}");
@@ -55,4 +55,61 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
     let plot = image::open(out.join("time_vs_size.png")).expect("time_vs_size.png");
     assert!(plot.width() > 100 && plot.height() > 100);
     let _ = std::fs::remove_dir_all(out);
+}
+
+/// `--radius-px` with `--depth-mip`: every configuration at each radius, without and with the
+/// MIP, R scaled with the pixels asked for, the MIP's prefilter timed as its own pass and its
+/// error measured; the sweep's table, the MIP's table and the plot written.
+#[test]
+fn the_radius_sweep_with_the_depth_mip_runs_end_to_end() {
+    let out = std::env::temp_dir().join(format!("sepao-bench-radius-{}", std::process::id()));
+    let options = Table1Options {
+        width: 48,
+        height: 36,
+        sizes: vec![5],
+        techniques: vec![Technique::Crytek, Technique::Hbao],
+        variants: vec![Variant::Full, Variant::Separable],
+        radius_px: vec![4.0, 32.0],
+        depth_mip: true,
+        rounds: 2,
+        frames: 1,
+        warmup: 0,
+        out: Some(out.clone()),
+        quiet: true,
+        plot: true,
+        validation: true,
+        ..Table1Options::default()
+    };
+    let report = table1(&options).expect("table1 --radius-px --depth-mip");
+    assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
+    assert_eq!(report.results.len(), 2 * 2 * 2 * 2);
+    for r in &report.results {
+        assert_eq!(r.layout, TapLayout::World, "a radius sweep runs in the world layout");
+        let px = r.radius_px.expect("a swept radius");
+        let other = report.results.iter().find(|o| o.radius_px != Some(px)).unwrap();
+        let ratio = r.radius / other.radius;
+        assert!((ratio - px / other.radius_px.unwrap()).abs() < 1e-4, "R does not scale with the pixels asked for: {ratio}");
+        let has_prefilter = r.passes.iter().any(|p| p.name == "depth_mip");
+        assert_eq!(has_prefilter, r.depth_mip, "{:?}", r.passes);
+        match (r.depth_mip, r.mip_error) {
+            (true, Some(e)) => assert!(e.rmse.is_finite() && e.rmse >= 0.0),
+            (false, None) => {}
+            other => panic!("MIP error {other:?}"),
+        }
+    }
+    let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
+    assert!(md.contains("## Cost against radius") && md.contains("| 4 px | 32 px |") && md.contains("separable + MIP"), "{md}");
+    assert!(md.contains("### Depth MIP") && md.contains("| world | hbao | separable | 5 | 32 |"), "{md}");
+    let plot = image::open(out.join("time_vs_radius.png")).expect("time_vs_radius.png");
+    assert!(plot.width() > 100 && plot.height() > 100);
+    let _ = std::fs::remove_dir_all(out);
+}
+
+#[test]
+fn a_radius_that_is_not_a_positive_number_of_pixels_is_refused_before_any_device_opens() {
+    for bad in [0.0, -8.0, f32::NAN, f32::INFINITY] {
+        let options = Table1Options { radius_px: vec![16.0, bad], device: Some("no such device".into()), ..Table1Options::default() };
+        let err = table1(&options).expect_err("a bad radius").to_string();
+        assert!(err.contains("--radius-px") && err.contains("positive number of pixels"), "{bad}: {err}");
+    }
 }

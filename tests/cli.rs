@@ -125,6 +125,20 @@ fn render_writes_every_promised_file() {
 }
 
 #[test]
+fn render_with_the_depth_mip_runs_its_prefilter_first() {
+    let dir = scratch("depth-mip");
+    let out = sepao(&["render", "--width", "64", "--height", "48", "--size", "9", "--radius", "4", "--depth-mip", "--out", dir.to_str().unwrap(), "--validation"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "render --depth-mip failed:\n{stderr}");
+    assert!(!stderr.contains("vulkan:"), "validation messages:\n{stderr}");
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["params"]["depth_mip"], true);
+    let passes: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(passes, ["gbuffer", "depth_mip", "ao_line_x", "ao_transport_y", "ao_blur"]);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn render_takes_a_preset_and_a_power() {
     let dir = scratch("preset");
     let run = |extra: &[&str], sub: &str| {

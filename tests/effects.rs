@@ -196,6 +196,7 @@ fn scene_file_mistakes_name_the_file_and_the_line() {
         ("needs_another.toml", format!("effects = [\"shading\",\n  \"shadows\"]\n{mesh}"), ":2:", "\"shadows\" needs \"direct\""),
         ("unknown_technique.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\ntechnique = \"ssdo\"\n"), ":5:", "unknown technique"),
         ("unknown_layout.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\nsize = 9\nlayout = \"screen\"\n"), ":6:", "unknown layout"),
+        ("depth_mip_not_a_bool.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\ndepth_mip = \"yes\"\n"), ":5:", "invalid type"),
     ];
     for (name, text, line, what) in cases {
         let path = dir.join(name);

@@ -17,12 +17,14 @@ fn the_gpu_bench_script_writes_its_results() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "gpu-bench.sh failed:\n{stderr}");
     assert!(!stderr.contains("vulkan:"), "validation messages:\n{stderr}");
-    for file in ["info.txt", "build.txt", "table1.md", "table1.csv", "table1.json", "time_vs_size.png", "render/report.json", "render/final.png"] {
+    for file in ["info.txt", "build.txt", "table1.md", "table1.csv", "table1.json", "time_vs_size.png", "radius/table1.md", "radius/time_vs_radius.png", "render/report.json", "render/final.png"] {
         assert!(out.join(file).is_file(), "{file} missing");
     }
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("table1.json")).unwrap()).unwrap();
     let layouts: std::collections::BTreeSet<&str> = json["results"].as_array().unwrap().iter().map(|r| r["layout"].as_str().unwrap()).collect();
     assert_eq!(layouts.into_iter().collect::<Vec<_>>(), ["pixel", "world"]);
+    let sweep = std::fs::read_to_string(out.join("radius/table1.md")).unwrap();
+    assert!(sweep.contains("## Cost against radius") && sweep.contains("### Depth MIP"), "{sweep}");
     let info = std::fs::read_to_string(out.join("info.txt")).unwrap();
     assert!(info.contains("Vulkan"), "{info}");
     let _ = std::fs::remove_dir_all(out);

@@ -18,10 +18,21 @@
 // arithmetic: s is quantised to 1/4 px and capped at MAX_STEP_PX, frame directions are
 // quantised to 1/4096 (the frame table), and the tap at t steps along e is
 //     q = p + floor(t · s4 · e4096 / 2^14 + 1/2),      clamped to the image.
+//
+// Depth MIP (SAO [MHB12], XeGTAO), when KERNEL_MIP_LEVELS = L > 0: a far tap reads a coarser
+// copy of the G-buffer. A tap whose offset from p is d pixels (|t|·s on a line, max(|a|, |b|)·s
+// on the grid) reads level l = clamp(⌊log2 d⌋ - 3, 0, L), so taps within 16 px read the
+// G-buffer itself. Level l is a point sample of the G-buffer, not an average (an averaged depth
+// lies on no surface): its texel c holds the pixel src_l(c) = min(c·2^l + 2^(l-1), size - 1),
+// the middle of the block it stands for (depth_mip.comp). So a tap at q becomes the tap at the
+// pixel src_l(q >> l), with that pixel's ray: the same surface as at full resolution, snapped
+// to the level's grid. What the chain buys is memory traffic: the far taps, spread over the
+// screen, read a small image.
 
 #ifndef AO_COMMON_GLSL
 #define AO_COMMON_GLSL
 #extension GL_EXT_control_flow_attributes : require   // [[unroll]] on the tap loops
+#extension GL_EXT_samplerless_texture_functions : require   // texelFetch on the depth MIP
 
 // Workgroup size: specialisation constants 4 and 5, chosen per device by the host
 // (src/render/ao.rs, workgroup_size); 16 × 16 unless set.
@@ -33,6 +44,9 @@ layout(set = 0, binding = 0, rgba32f) uniform readonly image2D u_gbuffer;
 // direction in 1/4096 units. The local x axis is ex = element c * dir_count; ey = perp(ex).
 // A texel buffer, not a storage buffer: on lavapipe its fetch is cheaper (docs/shaders.md).
 layout(set = 0, binding = 1) uniform itextureBuffer u_frames;
+// The depth MIP: G-buffer level l (1 … L) at mip level l - 1; level 0 is sized so that level
+// l has at least ⌈size / 2^l⌉ texels. Bound to a 1×1 placeholder when no plan has a MIP.
+layout(set = 0, binding = 6) uniform texture2D u_gbuffer_mip;
 
 // The per-dispatch parameters (`AoPush` in src/render/plan.rs, field for field). Kernels read
 // them through `pc`, a private copy that main() fills first (load_params): on lavapipe a
@@ -50,6 +64,7 @@ struct AoPush {
     int   mode;          // kernel-specific, see each kernel's header (kernels read KERNEL_MODE)
     float weight_sigma;  // geometric weight tolerance, as a fraction of R (transport and blur)
     int   tap_layout;    // TAP_LAYOUT_WORLD or TAP_LAYOUT_PIXEL (tap_step)
+    int   mip_levels;    // L: depth MIP levels the taps may read, 0 = none (fetch_tap)
 };
 layout(push_constant) uniform AoPushBlock { AoPush params; } u_push;
 AoPush pc;
@@ -62,6 +77,7 @@ layout(constant_id = 0) const int KERNEL_MODE = 0;       // = pc.mode
 layout(constant_id = 1) const int KERNEL_HALF_TAPS = 1;  // = pc.half_taps
 layout(constant_id = 2) const int KERNEL_DIR_COUNT = 1;  // = pc.dir_count
 layout(constant_id = 3) const int KERNEL_PATTERN = 4;    // = pc.pattern
+layout(constant_id = 6) const int KERNEL_MIP_LEVELS = 0; // = pc.mip_levels (4 and 5: workgroup)
 
 const float MAX_STEP_PX = 1024.0;
 const int   DIR_ONE_SHIFT = 12;   // frame directions are in units of 2^-12
@@ -121,6 +137,27 @@ ivec2 tap_pixel(ivec2 p, ivec2 offset_fixed) {
     return clamp(q, ivec2(0), pc.size - 1);
 }
 ivec2 line_tap(ivec2 p, int s4, ivec2 e, int t) { return tap_pixel(p, t * s4 * e); }
+
+// The depth MIP level a tap reads, for an offset of reach4 quarter pixels (see the header).
+const int MIP_LOG_OFFSET = 3;
+const int DEPTH_MIP_MAX_LEVELS = 5;   // DEPTH_MIP_LEVELS in src/render/plan.rs
+int mip_level(int reach4) { return clamp(findMSB(reach4 >> 2) - MIP_LOG_OFFSET, 0, KERNEL_MIP_LEVELS); }
+// The pixel whose G-buffer texel level `level` holds for the block of q: src_l(q >> l).
+ivec2 mip_snap(ivec2 q, int level) {
+    if (level == 0) return q;
+    return min(((q >> level) << level) + (1 << (level - 1)), pc.size - 1);
+}
+// The tap at q (a pixel mip_snap returned), read from its level: the same texel as
+// fetch_surface(q), from a smaller image.
+Surface fetch_level(ivec2 q, int level) {
+    if (level == 0) return fetch_surface(q);
+    vec4 g = texelFetch(u_gbuffer_mip, q >> level, level - 1);
+    Surface s;
+    s.depth = g.w;
+    s.normal = g.xyz;
+    s.pos = g.w * view_ray(q);
+    return s;
+}
 
 // Geometric similarity of a neighbour q to the centre c, used to transport occlusion (pass 2)
 // and by the blur: a plane-distance weight and a normal weight, both continuous.

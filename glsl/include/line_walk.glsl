@@ -36,10 +36,11 @@ Acc walk_line(ivec2 p, Surface c, ivec2 e, int s4, int h, bool polar) {
     // h is a specialisation constant, so the walk unrolls into straight-line code: the tap
     // offsets and weights become constants (docs/shaders.md)
     [[unroll]] for (int t = 1; t <= h; ++t) {
-        ivec2 q_pos = line_tap(p, s4, e, t);
-        walk_tap(acc, c, q_pos, fetch_surface(q_pos), t, 0, polar);
-        ivec2 q_neg = line_tap(p, s4, e, -t);
-        walk_tap(acc, c, q_neg, fetch_surface(q_neg), -t, 1, polar);
+        int level = mip_level(t * s4);   // 0 without a depth MIP (ao_common.glsl)
+        ivec2 q_pos = mip_snap(line_tap(p, s4, e, t), level);
+        walk_tap(acc, c, q_pos, fetch_level(q_pos, level), t, 0, polar);
+        ivec2 q_neg = mip_snap(line_tap(p, s4, e, -t), level);
+        walk_tap(acc, c, q_neg, fetch_level(q_neg, level), -t, 1, polar);
     }
     return acc;
 }

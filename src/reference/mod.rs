@@ -45,6 +45,7 @@ impl Surface {
 const MAX_STEP_PX: f32 = 1024.0;
 const STEP_SUBPIXEL: f32 = 4.0;
 const TAP_SHIFT: i32 = 14;
+const MIP_LOG_OFFSET: i32 = 3;
 
 /// `tap_step` of ao_common.glsl: a pass's tap step, in quarter pixels, for a centre at linear
 /// depth `depth` (world layout: (R f / h) / z, capped; pixel layout: one pixel).
@@ -102,6 +103,22 @@ impl KernelContext<'_> {
         self.tap_pixel(p, e * (t * s4))
     }
 
+    /// `mip_level` of ao_common.glsl: the depth MIP level of a tap `reach4` quarter pixels out.
+    fn mip_level(&self, reach4: i32) -> i32 {
+        let msb = if reach4 >> 2 == 0 { -1 } else { 31 - (reach4 >> 2).leading_zeros() as i32 };
+        (msb - MIP_LOG_OFFSET).clamp(0, self.push.mip_levels)
+    }
+
+    /// `mip_snap` of ao_common.glsl: the pixel whose texel the level holds for q's block. The
+    /// level's texel is a copy of that pixel's G-buffer texel (depth_mip.comp), so the CPU reads
+    /// the G-buffer there: `fetch_level(q, l)` is `fetch_surface(mip_snap(q, l))`.
+    fn mip_snap(&self, q: IVec2, level: i32) -> IVec2 {
+        if level == 0 {
+            return q;
+        }
+        (((q >> level) << level) + (1 << (level - 1))).min(self.size() - 1)
+    }
+
     /// `geometric_weight` of ao_common.glsl.
     pub fn geometric_weight(&self, c: &Surface, q: &Surface) -> f32 {
         if q.is_background() {
@@ -142,9 +159,10 @@ impl KernelContext<'_> {
             walk_tap(&mut acc, p, c, 0, 0);
         }
         for t in 1..=h {
-            let q_pos = self.line_tap(p, s4, e, t);
+            let level = self.mip_level(t * s4);
+            let q_pos = self.mip_snap(self.line_tap(p, s4, e, t), level);
             walk_tap(&mut acc, q_pos, &self.fetch_surface(q_pos), t, 0);
-            let q_neg = self.line_tap(p, s4, e, -t);
+            let q_neg = self.mip_snap(self.line_tap(p, s4, e, -t), level);
             walk_tap(&mut acc, q_neg, &self.fetch_surface(q_neg), -t, 1);
         }
         acc
@@ -179,7 +197,8 @@ fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
         let mut acc = E::begin(&c, ex);
         for b in -h..=h {
             for a in -h..=h {
-                let q = ctx.tap_pixel(p, ex * a + ey * b);
+                let level = ctx.mip_level(a.abs().max(b.abs()) * s4);
+                let q = ctx.mip_snap(ctx.tap_pixel(p, ex * a + ey * b), level);
                 E::tap(&mut acc, ctx, &c, q, &ctx.fetch_surface(q), 0);
             }
         }
@@ -356,6 +375,8 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutpu
                 let (occ_line, line_sums) = (&out.occ_line, &out.line_sums);
                 out.ao_raw = per_pixel(w, h, |p| transport_pixel::<E>(&ctx, occ_line, line_sums, p));
             }
+            // The levels are copies of G-buffer texels, which the CPU reads in place (mip_snap).
+            Kernel::DepthMip => {}
             Kernel::Blur => {
                 let raw = &out.ao_raw;
                 out.ao_blurred = per_pixel(w, h, |p| blur_pixel(&ctx, raw, p));

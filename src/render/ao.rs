@@ -1,7 +1,7 @@
 //! The AO passes on the GPU: the compute pipelines of the machinery, the images between passes,
 //! the frame table, and the recording of a [`Plan`].
 
-use super::plan::{Kernel, Pass, Plan};
+use super::plan::{Kernel, Pass, Plan, DEPTH_MIP_LEVELS};
 use super::StampWriter;
 use crate::error::{Error, Result};
 use crate::shaders;
@@ -81,9 +81,22 @@ impl AoImage {
     }
 }
 
+/// The depth MIP's bindings: every level, sampled by the AO kernels (binding 6), and each level
+/// alone, written by the prefilter (binding 7, an array of `DEPTH_MIP_LEVELS`).
+const DEPTH_MIP_BINDING: u32 = 6;
+const DEPTH_MIP_LEVELS_BINDING: u32 = 7;
+const DEPTH_MIP_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+
+/// The side of the depth MIP image's level 0 (G-buffer level 1) for an image side `n`: large
+/// enough that each level l, of side base >> (l - 1), holds ⌈n / 2^l⌉ texels (ao_common.glsl).
+pub fn depth_mip_base(n: u32) -> u32 {
+    n.div_ceil(1 << DEPTH_MIP_LEVELS) << (DEPTH_MIP_LEVELS - 1)
+}
+
 pub struct AoPasses {
-    /// Pipelines by kernel, technique (none for the shared blur) and specialisation constants.
-    kernels: HashMap<(Kernel, Option<Technique>, [i32; 4]), ComputePipeline>,
+    /// Pipelines by kernel, technique (none for the shared kernels) and specialisation
+    /// constants (mode, half taps, directions, pattern, MIP levels).
+    kernels: HashMap<(Kernel, Option<Technique>, [i32; 5]), ComputePipeline>,
     /// The workgroup every kernel is built with, from [`workgroup_size`].
     workgroup: [u32; 2],
     set: DescriptorSet,
@@ -93,10 +106,12 @@ pub struct AoPasses {
     /// The images between the passes, allocated the first time a plan uses them (in
     /// `AoImage::ALL` order).
     images: [Option<Image>; 4],
-    /// 1×1 images of both formats, bound where no plan recorded so far needed an image: a
+    /// The depth MIP, allocated the first time a plan uses it.
+    depth_mip: Option<Image>,
+    /// 1×1 images of the three formats, bound where no plan recorded so far needed an image: a
     /// kernel's SPIR-V names every binding whatever its mode, so each must hold a valid
     /// descriptor, but none of these is ever read or written.
-    placeholders: [Image; 2],
+    placeholders: [Image; 3],
     size: (u32, u32),
     device: Arc<Device>,
 }
@@ -106,9 +121,14 @@ impl AoPasses {
     /// allocated by the plans that use them ([`AoPasses::record`]).
     pub fn new(device: &Arc<Device>, gbuffer: &Image) -> Result<AoPasses> {
         let frame_table = TexelBuffer::new(device, "frame table", FRAME_TABLE_CAPACITY, vk::Format::R32G32_SINT)?;
-        let mut bindings = vec![(0, vk::DescriptorType::STORAGE_IMAGE), (1, vk::DescriptorType::UNIFORM_TEXEL_BUFFER)];
-        bindings.extend(AoImage::ALL.map(|i| (i.binding(), vk::DescriptorType::STORAGE_IMAGE)));
-        let set_layout = DescriptorSetLayout::new(device, "ao set layout", &bindings, vk::ShaderStageFlags::COMPUTE)?;
+        let mut bindings = vec![
+            (0, vk::DescriptorType::STORAGE_IMAGE, 1),
+            (1, vk::DescriptorType::UNIFORM_TEXEL_BUFFER, 1),
+            (DEPTH_MIP_BINDING, vk::DescriptorType::SAMPLED_IMAGE, 1),
+            (DEPTH_MIP_LEVELS_BINDING, vk::DescriptorType::STORAGE_IMAGE, DEPTH_MIP_LEVELS),
+        ];
+        bindings.extend(AoImage::ALL.map(|i| (i.binding(), vk::DescriptorType::STORAGE_IMAGE, 1)));
+        let set_layout = DescriptorSetLayout::with_counts(device, "ao set layout", &bindings, vk::ShaderStageFlags::COMPUTE)?;
         let push = vk::PushConstantRange {
             stage_flags: vk::ShaderStageFlags::COMPUTE,
             offset: 0,
@@ -117,12 +137,17 @@ impl AoPasses {
         let layout = PipelineLayout::new(device, "ao layout", &[&set_layout], Some(push))?;
         let set = DescriptorSet::new(device, "ao set", &set_layout)?;
         set.write(&[(0, Binding::StorageImage(gbuffer)), (1, Binding::UniformTexelBuffer(&frame_table))]);
-        let placeholder = |format| Image::new(device, "ao placeholder (never read)", 1, 1, format, vk::ImageUsageFlags::STORAGE);
-        let placeholders = [placeholder(AO_FORMAT)?, placeholder(vk::Format::R32G32_SFLOAT)?];
+        let placeholder = |format| {
+            Image::new(device, "ao placeholder (never read)", 1, 1, format, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED)
+        };
+        let placeholders = [placeholder(AO_FORMAT)?, placeholder(vk::Format::R32G32_SFLOAT)?, placeholder(DEPTH_MIP_FORMAT)?];
         for which in AoImage::ALL {
             let image = &placeholders[usize::from(which.format() != AO_FORMAT)];
             set.write(&[(which.binding(), Binding::StorageImage(image))]);
         }
+        let mip_placeholder = &placeholders[2];
+        let mip_views = [mip_placeholder.view(); DEPTH_MIP_LEVELS as usize];
+        set.write(&[(DEPTH_MIP_BINDING, Binding::SampledImage(mip_placeholder)), (DEPTH_MIP_LEVELS_BINDING, Binding::StorageImageViews(&mip_views))]);
         Ok(AoPasses {
             kernels: HashMap::new(),
             workgroup: workgroup_size(&device.info),
@@ -131,6 +156,7 @@ impl AoPasses {
             _set_layout: set_layout,
             frame_table,
             images: [None, None, None, None],
+            depth_mip: None,
             placeholders,
             size: (gbuffer.width, gbuffer.height),
             device: device.clone(),
@@ -148,6 +174,14 @@ impl AoPasses {
                 self.images[slot] = Some(image);
             }
         }
+        if plan.images().depth_mip && self.depth_mip.is_none() {
+            let (w, h) = (depth_mip_base(self.size.0), depth_mip_base(self.size.1));
+            let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+            let mip = Image::with_mips(&self.device, "depth mip", w, h, DEPTH_MIP_FORMAT, usage, DEPTH_MIP_LEVELS)?;
+            let views: Vec<vk::ImageView> = (0..DEPTH_MIP_LEVELS).map(|l| mip.level_view(l)).collect();
+            self.set.write(&[(DEPTH_MIP_BINDING, Binding::SampledImage(&mip)), (DEPTH_MIP_LEVELS_BINDING, Binding::StorageImageViews(&views))]);
+            self.depth_mip = Some(mip);
+        }
         Ok(())
     }
 
@@ -158,29 +192,50 @@ impl AoPasses {
 
     /// The pipeline of a pass: its mode, half taps, directions per cell and pattern side are
     /// specialisation constants 0–3 (`KERNEL_*` in ao_common.glsl), so each configuration
-    /// compiles only its own code path, with known loop trip counts; 4 and 5 are the workgroup.
+    /// compiles only its own code path, with known loop trip counts; 4 and 5 are the workgroup,
+    /// 6 the depth MIP's levels.
     fn kernel(&mut self, pass: &Pass, technique: Technique) -> Result<vk::Pipeline> {
         let push = &pass.push;
-        let constants = [push.mode, push.half_taps, push.dir_count, push.pattern];
-        let key = (pass.kernel, (pass.kernel != Kernel::Blur).then_some(technique), constants);
+        let constants = [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels];
+        let shared = matches!(pass.kernel, Kernel::Blur | Kernel::DepthMip);
+        let key = (pass.kernel, (!shared).then_some(technique), constants);
         if let Some(p) = self.kernels.get(&key) {
             return Ok(p.raw);
         }
         let (name, words) = shaders::kernel(pass.kernel, technique);
-        let label = format!("{name} mode {} h {} dirs {} m {}", constants[0], constants[1], constants[2], constants[3]);
+        let label = format!("{name} mode {} h {} dirs {} m {} mip {}", constants[0], constants[1], constants[2], constants[3], constants[4]);
         let [wx, wy] = self.workgroup.map(|n| n as i32);
-        let all = [constants[0], constants[1], constants[2], constants[3], wx, wy];
+        let all = [constants[0], constants[1], constants[2], constants[3], wx, wy, constants[4]];
         let pipeline = ComputePipeline::specialised(&self.device, &label, &self.layout, words, &all)?;
         let raw = pipeline.raw;
         self.kernels.insert(key, pipeline);
         Ok(raw)
     }
 
+    /// The dispatches of a pass, each a pipeline, its push constants and its grid of
+    /// workgroups: one over the image for an AO pass; one a level for the depth MIP, over that
+    /// level, its mode the level.
+    fn dispatches(&mut self, pass: &Pass, technique: Technique) -> Result<Vec<(vk::Pipeline, super::AoPush, [u32; 2])>> {
+        let (width, height) = self.size;
+        let workgroup = self.workgroup;
+        let groups = |w: u32, h: u32| [w.div_ceil(workgroup[0]), h.div_ceil(workgroup[1])];
+        if pass.kernel != Kernel::DepthMip {
+            return Ok(vec![(self.kernel(pass, technique)?, pass.push, groups(width, height))]);
+        }
+        (1..=pass.push.mode as u32)
+            .map(|level| {
+                let side = |n: u32| depth_mip_base(n) >> (level - 1);
+                let level_pass = Pass { push: super::AoPush { mode: level as i32, ..pass.push }, ..*pass };
+                Ok((self.kernel(&level_pass, technique)?, level_pass.push, groups(side(width), side(height))))
+            })
+            .collect()
+    }
+
     /// Builds every pipeline of a plan and allocates its images ahead of time.
     pub fn prepare(&mut self, plan: &Plan, technique: Technique) -> Result<()> {
         self.ensure_images(plan)?;
         for pass in &plan.passes {
-            self.kernel(pass, technique)?;
+            self.dispatches(pass, technique)?;
         }
         Ok(())
     }
@@ -189,11 +244,12 @@ impl AoPasses {
     /// plan's frame table now: call only while no submission of an earlier recording is pending.
     pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<()> {
         self.ensure_images(plan)?;
-        let pipelines: Vec<vk::Pipeline> = plan.passes.iter().map(|p| self.kernel(p, technique)).collect::<Result<_>>()?;
+        let passes = plan.passes.iter().map(|p| Ok((p.name, self.dispatches(p, technique)?))).collect::<Result<Vec<_>>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
         let d = self.device.raw();
         let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;
-        for img in used.into_iter().chain(&self.placeholders) {
+        let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip);
+        for img in used.into_iter().chain(mip).chain(&self.placeholders) {
             img.transition(
                 cmd,
                 vk::ImageLayout::UNDEFINED,
@@ -204,23 +260,23 @@ impl AoPasses {
                 vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
             );
         }
-        let (width, height) = self.size;
-        let groups = [width.div_ceil(self.workgroup[0]), height.div_ceil(self.workgroup[1])];
-        for (i, (pass, pipeline)) in plan.passes.iter().zip(&pipelines).enumerate() {
+        for (i, (name, dispatches)) in passes.iter().enumerate() {
             if i > 0 {
                 cmd.compute_to_compute();
             }
-            cmd.begin_label(pass.name);
-            // SAFETY: recording; the pipeline, layout and set are owned by self and outlive
-            // every submission of this command buffer (submissions are waited for).
-            unsafe {
-                d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, *pipeline);
-                d.cmd_bind_descriptor_sets(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.set.raw], &[]);
-                d.cmd_push_constants(cmd.raw(), self.layout.raw, vk::ShaderStageFlags::COMPUTE, 0, pass.push.as_bytes());
-                d.cmd_dispatch(cmd.raw(), groups[0], groups[1], 1);
+            cmd.begin_label(name);
+            for (pipeline, push, groups) in dispatches {
+                // SAFETY: recording; the pipeline, layout and set are owned by self and outlive
+                // every submission of this command buffer (submissions are waited for).
+                unsafe {
+                    d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, *pipeline);
+                    d.cmd_bind_descriptor_sets(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.set.raw], &[]);
+                    d.cmd_push_constants(cmd.raw(), self.layout.raw, vk::ShaderStageFlags::COMPUTE, 0, push.as_bytes());
+                    d.cmd_dispatch(cmd.raw(), groups[0], groups[1], 1);
+                }
             }
             cmd.end_label();
-            stamps.stamp(cmd, pass.name)?;
+            stamps.stamp(cmd, name)?;
         }
         Ok(())
     }
@@ -239,12 +295,13 @@ impl AoPasses {
     pub fn plan_memory_bytes(&self, plan: &Plan) -> u64 {
         let table = (plan.frames.dirs.len() * 8) as u64;
         let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
-        table + images
+        let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip).map_or(0, |m| m.memory_bytes);
+        table + images + mip
     }
 
     /// Device memory allocated for the images between the passes, over every plan recorded so far.
     pub fn allocated_image_bytes(&self) -> u64 {
-        self.images.iter().flatten().map(|i| i.memory_bytes).sum()
+        self.images.iter().flatten().chain(&self.depth_mip).map(|i| i.memory_bytes).sum()
     }
 }
 

@@ -12,7 +12,7 @@ pub use ao::{workgroup_size, AoPasses};
 pub use effects::{Effect, EffectsFrame, FrameOutputs};
 pub use gbuffer::{GbufferPass, MeshBuffers};
 pub use plan::{
-    AoPush, Kernel, Pass, Plan, PlanImages, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE,
+    AoPush, Kernel, Pass, Plan, PlanImages, DEPTH_MIP_LEVELS, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE,
     TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
 };
 pub use renderer::{check_resolution, read_image, FrameTimings, PassTiming, Renderer, MAX_PASSES};

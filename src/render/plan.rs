@@ -22,11 +22,17 @@ pub struct AoPush {
     pub weight_sigma: f32,
     /// [`TAP_LAYOUT_WORLD`] or [`TAP_LAYOUT_PIXEL`].
     pub tap_layout: i32,
+    /// L: the depth MIP levels the taps may read ([`DEPTH_MIP_LEVELS`] with a MIP, else 0).
+    pub mip_levels: i32,
 }
 
 /// `AoPush::tap_layout`: the tap step is `step_scale / z` pixels (world) or one pixel.
 pub const TAP_LAYOUT_WORLD: i32 = 0;
 pub const TAP_LAYOUT_PIXEL: i32 = 1;
+
+/// Levels of the depth MIP beyond the G-buffer (`DEPTH_MIP_MAX_LEVELS` in ao_common.glsl): a
+/// tap at d ≥ 16 px reads level ⌊log2 d⌋ - 3, so level 5 serves offsets from 256 px.
+pub const DEPTH_MIP_LEVELS: u32 = 5;
 
 impl AoPush {
     /// The push-constant bytes (`Pod` checks at compile time that the struct has no padding).
@@ -46,6 +52,8 @@ pub enum Kernel {
     Transport,
     /// ao_blur.comp: the geometry-aware blur.
     Blur,
+    /// depth_mip.comp: the depth MIP's prefilter, every level (`mode` = the level count).
+    DepthMip,
 }
 
 /// `ao_line.comp` mode bits: the line's axis is ey instead of ex; the line writes AO (single
@@ -78,6 +86,8 @@ pub struct PlanImages {
     pub line_sums: bool,
     pub ao_raw: bool,
     pub ao_blurred: bool,
+    /// The depth MIP (its levels, rgba32f).
+    pub depth_mip: bool,
 }
 
 /// A variant's passes, and its frame table.
@@ -105,12 +115,17 @@ impl Plan {
                 TapLayout::World => TAP_LAYOUT_WORLD,
                 TapLayout::Pixel => TAP_LAYOUT_PIXEL,
             },
+            mip_levels: if params.depth_mip { DEPTH_MIP_LEVELS as i32 } else { 0 },
         };
         let h = params.half_taps();
         let weighted = params.technique.weighted_sums();
         let line_x = |mode: i32| Pass { name: "ao_line_x", kernel: Kernel::Line, push: push_for(h, mode) };
         let pass_y = |name: &'static str, mode: i32| Pass { name, kernel: Kernel::Transport, push: push_for(h, mode) };
-        let mut passes = match params.variant {
+        let mut passes = Vec::new();
+        if params.depth_mip {
+            passes.push(Pass { name: "depth_mip", kernel: Kernel::DepthMip, push: push_for(h, DEPTH_MIP_LEVELS as i32) });
+        }
+        passes.extend(match params.variant {
             Variant::Full => vec![Pass { name: "ao_full", kernel: Kernel::Full, push: push_for(h, 0) }],
             // Weighted-sum estimators: pass 1 writes its polar sums and its near occupancy (the
             // cell transport); HBAO: its OCC (the adjacent lines' transport).
@@ -126,7 +141,7 @@ impl Plan {
             Variant::SingleAxis2k => {
                 vec![Pass { name: "ao_line_2k", kernel: Kernel::Line, push: push_for(params.size, LINE_WRITES_AO) }]
             }
-        };
+        });
         if params.blur {
             passes.push(Pass { name: "ao_blur", kernel: Kernel::Blur, push: push_for(h, 0) });
         }
@@ -140,6 +155,7 @@ impl Plan {
             line_sums: line_modes.iter().any(|m| m & LINE_WRITES_SUMS != 0),
             ao_raw: true,
             ao_blurred: self.passes.iter().any(|p| p.kernel == Kernel::Blur),
+            depth_mip: self.passes.iter().any(|p| p.kernel == Kernel::DepthMip),
         }
     }
 
@@ -169,6 +185,8 @@ impl Plan {
             Kernel::Full => (2 * h + 1) * (2 * h + 1),
             Kernel::Line if pass.push.mode & LINE_WRITES_NEAR != 0 => line + near,
             Kernel::Line | Kernel::Transport => line,
+            // a copy, not an estimator: no taps
+            Kernel::DepthMip => 0,
             Kernel::Blur => {
                 let r = (pass.push.pattern / 2) as u64;
                 (2 * r + 1) * (2 * r + 1)

@@ -15,6 +15,7 @@
 //! radius = 0.5
 //! pattern = 4
 //! layout = "world"                  # or "pixel": one tap a pixel, the paper's Eq. (1)
+//! depth_mip = false                 # true: taps 16 px or more out read a depth MIP
 //! power = 2.2                       # the AO's strength in the shading and ao.png: AO^power
 //!
 //! [[mesh]]
@@ -78,6 +79,7 @@ struct AoEntry {
     radius: Option<f32>,
     pattern: Option<u32>,
     layout: Option<Spanned<String>>,
+    depth_mip: Option<bool>,
     power: Option<f32>,
 }
 
@@ -222,6 +224,7 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
         settings.size = ao.size;
         settings.radius = ao.radius;
         settings.pattern = ao.pattern;
+        settings.depth_mip = ao.depth_mip;
         if let Some(l) = &ao.layout {
             settings.layout = Some(l.get_ref().parse::<TapLayout>().map_err(|e| ctx.error_at(l.span().start, e))?);
         }

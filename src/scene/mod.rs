@@ -203,6 +203,8 @@ pub struct SceneSettings {
     pub radius: Option<f32>,
     pub pattern: Option<u32>,
     pub layout: Option<crate::TapLayout>,
+    /// Whether the far taps read the depth MIP (`AoParams::depth_mip`).
+    pub depth_mip: Option<bool>,
     /// The AO's strength in the final shading and the displayed AO: AO^power (HBAO+'s power
     /// exponent, XeGTAO's FinalValuePower). The raw AO every metric reads is left as it is.
     pub power: Option<f32>,

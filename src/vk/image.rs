@@ -15,6 +15,9 @@ pub struct Image {
     pub format: vk::Format,
     pub width: u32,
     pub height: u32,
+    /// Mip levels; `view` covers them all, `level_views[l]` level l alone.
+    pub mip_levels: u32,
+    level_views: Vec<vk::ImageView>,
     /// Bytes of device memory bound to the image.
     pub memory_bytes: u64,
 }
@@ -28,12 +31,26 @@ impl Image {
         format: vk::Format,
         usage: vk::ImageUsageFlags,
     ) -> Result<Image> {
+        Image::with_mips(device, name, width, height, format, usage, 1)
+    }
+
+    /// An image of `mip_levels` levels (level l is max(1, ⌊size / 2^l⌋)), with a view of each
+    /// level beside the view of all of them.
+    pub fn with_mips(
+        device: &Arc<Device>,
+        name: &str,
+        width: u32,
+        height: u32,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+        mip_levels: u32,
+    ) -> Result<Image> {
         let aspect = aspect_of(format);
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
             .extent(vk::Extent3D { width, height, depth: 1 })
-            .mip_levels(1)
+            .mip_levels(mip_levels)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
             .tiling(vk::ImageTiling::OPTIMAL)
@@ -50,6 +67,8 @@ impl Image {
             format,
             width,
             height,
+            mip_levels,
+            level_views: Vec::new(),
             memory_bytes: 0,
         };
         device.set_name(raw, name);
@@ -71,15 +90,26 @@ impl Image {
         // SAFETY: the allocation satisfies the image's requirements.
         unsafe { device.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) }.call("vkBindImageMemory")?;
         image.allocation = Some(allocation);
-        let view_info = vk::ImageViewCreateInfo::default()
-            .image(raw)
-            .view_type(vk::ImageViewType::TYPE_2D)
-            .format(format)
-            .subresource_range(subresource(aspect));
-        // SAFETY: the image is bound to memory.
-        image.view = unsafe { device.raw.create_image_view(&view_info, None) }.call("vkCreateImageView")?;
-        device.set_name(image.view, &format!("{name} view"));
+        let view_of = |range: vk::ImageSubresourceRange, label: &str| -> Result<vk::ImageView> {
+            let view_info = vk::ImageViewCreateInfo::default().image(raw).view_type(vk::ImageViewType::TYPE_2D).format(format).subresource_range(range);
+            // SAFETY: the image is bound to memory.
+            let view = unsafe { device.raw.create_image_view(&view_info, None) }.call("vkCreateImageView")?;
+            device.set_name(view, label);
+            Ok(view)
+        };
+        image.view = view_of(subresource_levels(aspect, 0, mip_levels), &format!("{name} view"))?;
+        if mip_levels > 1 {
+            for level in 0..mip_levels {
+                let view = view_of(subresource_levels(aspect, level, 1), &format!("{name} level {level} view"))?;
+                image.level_views.push(view);
+            }
+        }
         Ok(image)
+    }
+
+    /// The view of mip level `level` alone (of a single-level image, its view).
+    pub fn level_view(&self, level: u32) -> vk::ImageView {
+        if self.mip_levels == 1 { self.view } else { self.level_views[level as usize] }
     }
 
     pub fn aspect(&self) -> vk::ImageAspectFlags {
@@ -106,7 +136,7 @@ impl Image {
             .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
             .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
             .image(self.raw)
-            .subresource_range(subresource(self.aspect()))];
+            .subresource_range(subresource_levels(self.aspect(), 0, self.mip_levels))];
         // SAFETY: recording; the image is alive for as long as the command buffer is used
         // (owners keep images beside the command buffers that use them).
         unsafe {
@@ -133,14 +163,17 @@ impl Image {
     }
 }
 
-pub(crate) fn subresource(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
-    vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: 0, level_count: 1, base_array_layer: 0, layer_count: 1 }
+fn subresource_levels(aspect: vk::ImageAspectFlags, base: u32, count: u32) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: base, level_count: count, base_array_layer: 0, layer_count: 1 }
 }
 
 impl Drop for Image {
     fn drop(&mut self) {
         // SAFETY: no pending submission uses the image (every submission is waited for).
         unsafe {
+            for &view in &self.level_views {
+                self.device.raw.destroy_image_view(view, None);
+            }
             if self.view != vk::ImageView::null() {
                 self.device.raw.destroy_image_view(self.view, None);
             }

@@ -227,6 +227,11 @@ pub struct DescriptorSet {
 /// What to bind at one binding.
 pub enum Binding<'a> {
     StorageImage(&'a super::Image),
+    /// Storage images given by their views (in GENERAL layout), as one array binding: the
+    /// levels of a mip chain written one by one.
+    StorageImageViews(&'a [vk::ImageView]),
+    /// An image read with `texelFetch` and no sampler (all its levels), in GENERAL layout.
+    SampledImage(&'a super::Image),
     UniformBuffer(&'a super::Buffer),
     /// A buffer read through its typed view (`texelFetch` on a `textureBuffer`).
     UniformTexelBuffer(&'a super::TexelBuffer),
@@ -262,7 +267,12 @@ impl DescriptorSet {
         let images: Vec<Vec<vk::DescriptorImageInfo>> = bindings
             .iter()
             .map(|(_, b)| match b {
-                Binding::StorageImage(img) => vec![vk::DescriptorImageInfo::default().image_view(img.view).image_layout(vk::ImageLayout::GENERAL)],
+                Binding::StorageImage(img) | Binding::SampledImage(img) => {
+                    vec![vk::DescriptorImageInfo::default().image_view(img.view).image_layout(vk::ImageLayout::GENERAL)]
+                }
+                Binding::StorageImageViews(views) => {
+                    views.iter().map(|&v| vk::DescriptorImageInfo::default().image_view(v).image_layout(vk::ImageLayout::GENERAL)).collect()
+                }
                 Binding::ShadowMaps(maps, sampler) => maps
                     .iter()
                     .map(|m| {
@@ -297,7 +307,10 @@ impl DescriptorSet {
             .map(|(i, (binding, b))| {
                 let w = vk::WriteDescriptorSet::default().dst_set(self.raw).dst_binding(*binding);
                 match b {
-                    Binding::StorageImage(_) => w.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i]),
+                    Binding::StorageImage(_) | Binding::StorageImageViews(_) => {
+                        w.descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i])
+                    }
+                    Binding::SampledImage(_) => w.descriptor_type(vk::DescriptorType::SAMPLED_IMAGE).image_info(&images[i]),
                     Binding::ShadowMaps(..) => w.descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER).image_info(&images[i]),
                     Binding::UniformBuffer(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_BUFFER).buffer_info(&buffers[i]),
                     Binding::UniformTexelBuffer(_) => w.descriptor_type(vk::DescriptorType::UNIFORM_TEXEL_BUFFER).texel_buffer_view(&views[i]),

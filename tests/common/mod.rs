@@ -72,7 +72,8 @@ pub fn compare(renderer: &mut Renderer, params: &AoParams) -> Compared {
 /// HBAO (float rounding in a different order of operations: the tap positions are integer
 /// arithmetic on both sides) and 3.5e-6 for GTAO, whose OCC is the difference of two nearly equal
 /// integrals over one of them, which magnifies rounding where a slice holds little of the
-/// normal. The bounds leave a margin of about three and four.
+/// normal. The bounds leave a margin of about three and four. Through the depth MIP one GTAO
+/// pixel (single-axis-2k, `tests/depth_mip.rs`) measured 1.06e-5, inside the flip budget below.
 pub fn pixel_tolerance(technique: Technique) -> f32 {
     match technique {
         Technique::Gtao => 1e-5,
