@@ -50,10 +50,12 @@ fn main() -> Result<()> {
         .iter()
         .map(|(file, suffix, defines)| (*file, const_name(file, suffix), defines.iter().map(|d| d.to_string()).collect()))
         .collect();
+    // Each also as its floor twin (estimator_floor.glsl): the same taps, no estimator maths.
     for kernel in PER_TECHNIQUE {
         for technique in TECHNIQUES {
             let t = technique.to_uppercase();
             jobs.push((kernel, const_name(kernel, &t), vec![format!("ESTIMATOR_{t}")]));
+            jobs.push((kernel, const_name(kernel, &format!("{t}_FLOOR")), vec![format!("ESTIMATOR_{t}"), "FLOOR_KERNEL".into()]));
         }
     }
     for (file, name, defines) in jobs {
@@ -64,6 +66,17 @@ fn main() -> Result<()> {
             Err(e) => errors.push(format!("{e:#}")),
         }
     }
+    // The per-technique kernels by (file, technique, floor twin), so that the Rust side names a
+    // technique once (src/technique.rs) and finds its SPIR-V here.
+    generated.push_str("pub fn per_technique(file: &str, technique: &str, floor: bool) -> Option<&'static [u32]> {\n    match (file, technique, floor) {\n");
+    for kernel in PER_TECHNIQUE {
+        for technique in TECHNIQUES {
+            let t = technique.to_uppercase();
+            writeln!(generated, "        ({kernel:?}, {technique:?}, false) => Some({}),", const_name(kernel, &t))?;
+            writeln!(generated, "        ({kernel:?}, {technique:?}, true) => Some({}),", const_name(kernel, &format!("{t}_FLOOR")))?;
+        }
+    }
+    generated.push_str("        _ => None,\n    }\n}\n");
     for path in included.borrow().iter() {
         println!("cargo:rerun-if-changed={}", path.display());
     }

@@ -12,11 +12,11 @@
 use crate::error::{Error, Result};
 use crate::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
-use crate::render::{Plan, Renderer};
+use crate::render::{FrameTimings, Kernel, Plan, Renderer};
 use crate::scene::Scene;
 use crate::technique::{AoParams, TapLayout, Technique, Variant};
 pub use crate::timing::Spread;
-use crate::timing::{measure_interleaved, Schedule};
+use crate::timing::{measure_interleaved, Schedule, Timed};
 use crate::vk::{DeviceInfo, InstanceOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -66,6 +66,10 @@ pub struct Table1Options {
     /// the image (RMSE and Yee against the same variant without it).
     #[arg(long)]
     pub depth_mip: bool,
+    /// Also time every configuration's floor twin (the same taps at the same positions, without
+    /// the estimator's maths) in the same rounds, and report each AO pass's time over its floor.
+    #[arg(long)]
+    pub floors: bool,
     /// Interleaved pattern side.
     #[arg(long, default_value_t = 4)]
     pub pattern: u32,
@@ -102,6 +106,7 @@ impl Default for Table1Options {
             radius: None,
             radius_px: Vec::new(),
             depth_mip: false,
+            floors: false,
             pattern: 4,
             out: None,
             plot: false,
@@ -120,6 +125,9 @@ pub struct PassStats {
     pub taps_per_pixel: u64,
     /// Median time per tap per pixel, in nanoseconds.
     pub ns_per_tap: f64,
+    /// With `--floors`, an AO pass's floor twin: its median time, and the pass's time over it.
+    pub floor_ms: Option<f64>,
+    pub over_floor: Option<f64>,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -265,28 +273,39 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
     }
     let radii_px: Vec<Option<f32>> = configs.iter().map(|c| c.1).collect();
     let configs: Vec<AoParams> = configs.into_iter().map(|c| c.0).collect();
+    // Each configuration, then (with --floors) its floor twin, in the same rounds.
+    let to_time: Vec<Timed> =
+        configs.iter().flat_map(|&params| std::iter::once(Timed { params, floor: false }).chain(options.floors.then_some(Timed { params, floor: true }))).collect();
 
     let schedule = Schedule { rounds: options.rounds, warmup: options.warmup, frames: options.frames };
-    let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(configs.len() as u64 * schedule.total_frames()) };
+    let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(to_time.len() as u64 * schedule.total_frames()) };
     bar.set_style(
         indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} frames  {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let timed = measure_interleaved(&mut renderer, &configs, schedule, &|p| {
+    let mut timed = measure_interleaved(&mut renderer, &to_time, schedule, &|p| {
         bar.set_message(format!("{} {} k={} {}", p.technique, p.variant, p.size, p.layout));
         bar.inc(1)
-    })?;
+    })?
+    .into_iter();
+    let timed: Vec<(Vec<FrameTimings>, Option<Vec<FrameTimings>>)> =
+        configs.iter().map(|_| (timed.next().unwrap_or_default(), if options.floors { timed.next() } else { None })).collect();
     let pixels = options.width as f64 * options.height as f64;
     let mut results = Vec::new();
-    for ((params, frames), &radius_px) in configs.iter().zip(&timed).zip(&radii_px) {
+    for ((params, (frames, floor_frames)), &radius_px) in configs.iter().zip(&timed).zip(&radii_px) {
         let series = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
         let plan = Plan::new(params, renderer.intrinsics, options.width, options.height);
+        let pass_ms = |frames: &[FrameTimings], i: usize| Spread::of(&frames.iter().filter_map(|f| f.passes[i].gpu_ms).collect::<Vec<_>>());
         let mut passes = Vec::new();
         for (i, name) in frames[0].passes.iter().map(|p| p.name.clone()).enumerate() {
-            let ms = Spread::of(&frames.iter().filter_map(|f| f.passes[i].gpu_ms).collect::<Vec<_>>());
-            let taps = if i == 0 { 0 } else { Plan::taps_per_pixel(&plan.passes[i - 1], params.technique) };
+            let ms = pass_ms(frames, i);
+            // The frame's first stamp is the G-buffer's; pass i is the plan's pass i - 1.
+            let pass = i.checked_sub(1).and_then(|j| plan.passes.get(j));
+            let taps = pass.map_or(0, |p| Plan::taps_per_pixel(p, params.technique));
             let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
-            passes.push(PassStats { name, ms, taps_per_pixel: taps, ns_per_tap });
+            let has_floor = pass.is_some_and(|p| matches!(p.kernel, Kernel::Full | Kernel::Line | Kernel::Transport));
+            let floor_ms = floor_frames.as_deref().filter(|_| has_floor).map(|f| pass_ms(f, i).median);
+            passes.push(PassStats { name, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f) });
         }
         let ao = series(&is_ao_pass);
         let per_round = ao.chunks(schedule.frames as usize).map(|round| Spread::of(round).median).collect();
@@ -497,12 +516,31 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         }
     }
     let _ = writeln!(s, "\n**Per pass**: median ms, and ns per tap per pixel (the full form's taps should cost no more than the separable passes')\n");
-    let _ = writeln!(s, "| layout | technique | variant | k | pass | ms | taps/px | ns/tap | AO memory |\n|---|---|---|---|---|---|---|---|---|");
+    let floors = r.results.iter().any(|c| c.passes.iter().any(|p| p.floor_ms.is_some()));
+    if floors {
+        let _ = writeln!(
+            s,
+            "With `--floors`, each AO pass beside its floor twin — the same taps at the same positions, each fetch kept alive by a sum and \
+             nothing else (glsl/include/estimator_floor.glsl), timed in the same rounds: the floor is the pass's memory traffic on this \
+             device, and time / floor what its arithmetic adds.\n"
+        );
+    }
+    let _ = writeln!(
+        s,
+        "| layout | technique | variant | k | pass | ms | taps/px | ns/tap |{} AO memory |\n|---|---|---|---|---|---|---|---|{}---|",
+        if floors { " floor ms | ÷ floor |" } else { "" },
+        if floors { "---|---|" } else { "" }
+    );
     for c in &r.results {
         for p in c.passes.iter().filter(|p| p.name != "gbuffer") {
+            let floor = match (floors, p.floor_ms, p.over_floor) {
+                (false, ..) => String::new(),
+                (true, Some(f), Some(x)) => format!(" {f:.2} | {x:.2}× |"),
+                (true, ..) => " – | – |".into(),
+            };
             let _ = writeln!(
                 s,
-                "| {} | {} | {}{} | {} | {} | {:.2} | {} | {:.3} | {:.1} MiB |",
+                "| {} | {} | {}{} | {} | {} | {:.2} | {} | {:.3} |{floor} {:.1} MiB |",
                 c.layout,
                 c.technique,
                 c.variant,

@@ -1,5 +1,6 @@
 //! The SPIR-V that build.rs compiled from `glsl/`, as aligned `u32` words.
 
+use crate::error::{Error, Result};
 use crate::render::Kernel;
 use crate::technique::Technique;
 
@@ -9,29 +10,41 @@ mod generated {
 }
 pub use generated::*;
 
-/// The SPIR-V of one AO kernel for one technique (the blur is shared by all), with a name.
-pub fn kernel(kernel: Kernel, technique: Technique) -> (String, &'static [u32]) {
-    use Technique::*;
-    let words: &'static [u32] = match (kernel, technique) {
-        (Kernel::Blur, _) => AO_BLUR_COMP,
-        (Kernel::DepthMip, _) => DEPTH_MIP_COMP,
-        (Kernel::Full, Crytek) => AO_FULL_COMP_CRYTEK,
-        (Kernel::Full, Vo) => AO_FULL_COMP_VO,
-        (Kernel::Full, Hbao) => AO_FULL_COMP_HBAO,
-        (Kernel::Full, Gtao) => AO_FULL_COMP_GTAO,
-        (Kernel::Line, Crytek) => AO_LINE_COMP_CRYTEK,
-        (Kernel::Line, Vo) => AO_LINE_COMP_VO,
-        (Kernel::Line, Hbao) => AO_LINE_COMP_HBAO,
-        (Kernel::Line, Gtao) => AO_LINE_COMP_GTAO,
-        (Kernel::Transport, Crytek) => AO_TRANSPORT_COMP_CRYTEK,
-        (Kernel::Transport, Vo) => AO_TRANSPORT_COMP_VO,
-        (Kernel::Transport, Hbao) => AO_TRANSPORT_COMP_HBAO,
-        (Kernel::Transport, Gtao) => AO_TRANSPORT_COMP_GTAO,
+/// The SPIR-V of one AO kernel for one technique (the blur and the depth MIP's prefilter are
+/// shared by all), or its floor twin (`floor`: the same taps without the estimator's maths,
+/// glsl/include/estimator_floor.glsl), with a name.
+pub fn kernel(kernel: Kernel, technique: Technique, floor: bool) -> Result<(String, &'static [u32])> {
+    let file = match kernel {
+        Kernel::Blur => return Ok(("ao_blur".to_string(), AO_BLUR_COMP)),
+        Kernel::DepthMip => return Ok(("depth_mip".to_string(), DEPTH_MIP_COMP)),
+        Kernel::Full => "ao_full.comp",
+        Kernel::Line => "ao_line.comp",
+        Kernel::Transport => "ao_transport.comp",
     };
-    let name = match kernel {
-        Kernel::Blur => "ao_blur".to_string(),
-        Kernel::DepthMip => "depth_mip".to_string(),
-        k => format!("{k:?} {}", technique.name()).to_lowercase(),
-    };
-    (name, words)
+    let words = per_technique(file, technique.name(), floor)
+        .ok_or_else(|| Error::Other(format!("no SPIR-V for {file} with technique {} (build.rs's TECHNIQUES lists it?)", technique.name())))?;
+    let name = format!("{kernel:?} {}{}", technique.name(), if floor { " floor" } else { "" }).to_lowercase();
+    Ok((name, words))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::kernel;
+    use crate::render::Kernel;
+    use crate::technique::Technique;
+
+    /// Every technique's name finds its three kernels and their floor twins in the table
+    /// build.rs generated (a technique missing from build.rs's TECHNIQUES fails here).
+    #[test]
+    fn every_technique_has_its_kernels_and_floor_twins() {
+        for technique in Technique::ALL {
+            for k in [Kernel::Full, Kernel::Line, Kernel::Transport] {
+                for floor in [false, true] {
+                    let (name, words) = kernel(k, technique, floor).unwrap_or_else(|e| panic!("{technique} {k:?}: {e}"));
+                    assert_eq!(words[0], 0x0723_0203, "{name}: not SPIR-V");
+                    assert_eq!(name.ends_with(" floor"), floor, "{name}");
+                }
+            }
+        }
+    }
 }

@@ -7,7 +7,7 @@
 //! median over all its timed frames, and its spread is the median absolute deviation.
 
 use crate::error::Result;
-use crate::render::{FrameTimings, Renderer};
+use crate::render::{FrameTimings, Plan, Renderer};
 use crate::technique::AoParams;
 use serde::Serialize;
 
@@ -64,15 +64,26 @@ impl Schedule {
     }
 }
 
+/// One configuration to time: its parameters, and whether its AO passes run their floor twins
+/// (`Plan::floor_twin`).
+#[derive(Clone, Copy, Debug)]
+pub struct Timed {
+    pub params: AoParams,
+    pub floor: bool,
+}
+
 /// Times every configuration in interleaved rounds (GPU timestamps only: nothing the host does
 /// between submissions is inside a timed interval). Recording builds a configuration's
 /// pipelines the first time; later rounds find them built. `tick` is called once per frame.
 /// Returns each configuration's timed frames, in round order.
-pub fn measure_interleaved(renderer: &mut Renderer, configs: &[AoParams], schedule: Schedule, tick: &dyn Fn(&AoParams)) -> Result<Vec<Vec<FrameTimings>>> {
+pub fn measure_interleaved(renderer: &mut Renderer, configs: &[Timed], schedule: Schedule, tick: &dyn Fn(&AoParams)) -> Result<Vec<Vec<FrameTimings>>> {
     let mut timed: Vec<Vec<FrameTimings>> = configs.iter().map(|_| Vec::with_capacity(schedule.timed_frames() as usize)).collect();
     for _ in 0..schedule.rounds {
-        for (params, frames) in configs.iter().zip(&mut timed) {
-            renderer.record(params)?;
+        for (config, frames) in configs.iter().zip(&mut timed) {
+            let params = &config.params;
+            params.validate()?;
+            let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
+            renderer.record_plan(if config.floor { plan.floor_twin() } else { plan }, params.technique)?;
             for _ in 0..schedule.warmup {
                 renderer.run()?;
                 tick(params);

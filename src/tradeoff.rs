@@ -27,7 +27,7 @@ use crate::render::Renderer;
 use crate::scene::Scene;
 use crate::render::Plan;
 use crate::technique::{AoParams, Preset, TapLayout, Technique, Variant};
-use crate::timing::{measure_interleaved, Schedule, Spread};
+use crate::timing::{measure_interleaved, Schedule, Spread, Timed};
 use crate::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
 use crate::vk::Device;
 use serde::Serialize;
@@ -272,7 +272,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
 
     // Times, interleaved over every configuration.
     let bar = progress_bar(options.quiet, configs.len() as u64 * schedule.total_frames(), "timing (frames)");
-    let timed = measure_interleaved(&mut renderer, &configs, schedule, &|_| bar.inc(1))?;
+    let to_time: Vec<Timed> = configs.iter().map(|&params| Timed { params, floor: false }).collect();
+    let timed = measure_interleaved(&mut renderer, &to_time, schedule, &|_| bar.inc(1))?;
     bar.finish_and_clear();
 
     // Errors, from one more frame of each configuration.

@@ -113,3 +113,39 @@ fn a_radius_that_is_not_a_positive_number_of_pixels_is_refused_before_any_device
         assert!(err.contains("--radius-px") && err.contains("positive number of pixels"), "{bad}: {err}");
     }
 }
+
+/// `--floors`: every AO pass timed beside its floor twin in the same rounds; the blur and the
+/// G-buffer have none; the per-pass table carries the ratio.
+#[test]
+fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
+    let out = std::env::temp_dir().join(format!("sepao-bench-floors-{}", std::process::id()));
+    let options = Table1Options {
+        width: 40,
+        height: 30,
+        sizes: vec![5],
+        layouts: vec![TapLayout::World],
+        floors: true,
+        rounds: 2,
+        frames: 1,
+        warmup: 0,
+        out: Some(out.clone()),
+        quiet: true,
+        validation: true,
+        ..Table1Options::default()
+    };
+    let report = table1(&options).expect("table1 --floors");
+    assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
+    assert_eq!(report.results.len(), Technique::ALL.len() * 2, "the floor twins are not results of their own");
+    for r in &report.results {
+        for p in &r.passes {
+            let ao_pass = p.name != "gbuffer" && p.name != "ao_blur";
+            assert_eq!(p.floor_ms.is_some(), ao_pass, "{}: {p:?}", r.variant);
+            if let (Some(f), Some(x)) = (p.floor_ms, p.over_floor) {
+                assert!(f > 0.0 && f.is_finite() && (x - p.ms.median / f).abs() < 1e-9, "{p:?}");
+            }
+        }
+    }
+    let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
+    assert!(md.contains("| floor ms | ÷ floor |"), "{md}");
+    let _ = std::fs::remove_dir_all(out);
+}

@@ -24,6 +24,16 @@
 //     vec2  est_line_sums(Acc);    (numerator, weight): lines combine as Σ num / Σ weight
 // Adding a technique: write estimator_<name>.glsl with this interface, add a branch here, and
 // register it in src/technique.rs (docs/shaders.md lists every place).
+#if defined(FLOOR_KERNEL)
+// The benchmark's floor twin (estimator_floor.glsl): the technique's estimator comes in under
+// other names, for its layout flags (EST_CENTER_TAP, EST_STAR_LAYOUT, EST_WEIGHTED_SUMS) only.
+#define Acc technique_Acc
+#define est_begin technique_est_begin
+#define est_tap technique_est_tap
+#define est_tap_sums technique_est_tap_sums
+#define est_occlusion technique_est_occlusion
+#define est_line_sums technique_est_line_sums
+#endif
 #if defined(ESTIMATOR_CRYTEK)
 #include "estimator_crytek.glsl"
 #elif defined(ESTIMATOR_VO)
@@ -34,4 +44,13 @@
 #include "estimator_gtao.glsl"
 #else
 #error "define one of ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO"
+#endif
+#if defined(FLOOR_KERNEL)
+#undef Acc
+#undef est_begin
+#undef est_tap
+#undef est_tap_sums
+#undef est_occlusion
+#undef est_line_sums
+#include "estimator_floor.glsl"
 #endif

@@ -54,7 +54,7 @@ fn context<'a>(gbuffer: &'a GBuffer, frames: &'a FrameTable, radius: f32) -> Ker
         radius,
         ..AoPush::default()
     };
-    KernelContext { gbuffer, frames, push }
+    KernelContext { gbuffer, frames, push, floor: false }
 }
 
 fn at_pixel(ctx: &KernelContext, technique: Technique, p: IVec2) -> f32 {

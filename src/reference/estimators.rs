@@ -260,3 +260,37 @@ impl Estimator for Gtao {
         }
     }
 }
+
+/// The floor twin of `E` (glsl/include/estimator_floor.glsl): `E`'s layout, and per tap only its
+/// depth and its normal's x summed, OCC = s / (1 + s) with s = 10^-3 (Σ num + Σ den).
+pub struct Floor<E>(std::marker::PhantomData<E>);
+
+impl<E: Estimator> Estimator for Floor<E> {
+    type Acc = RatioAcc;
+    const CENTER_TAP: bool = E::CENTER_TAP;
+    const STAR_LAYOUT: bool = E::STAR_LAYOUT;
+    const WEIGHTED_SUMS: bool = E::WEIGHTED_SUMS;
+    fn begin(_c: &Surface, _e: IVec2) -> RatioAcc {
+        RatioAcc::default()
+    }
+    fn tap(acc: &mut RatioAcc, _ctx: &KernelContext, _c: &Surface, _q: IVec2, tap: &Surface, _side: usize) {
+        acc.sums += floor_tap_sums(tap);
+    }
+    fn occlusion(acc: &RatioAcc) -> f32 {
+        let s = 1e-3 * (acc.sums.x + acc.sums.y);
+        s / (1.0 + s)
+    }
+    fn tap_sums(_ctx: &KernelContext, _c: &Surface, _q: IVec2, tap: &Surface) -> Option<Vec2> {
+        E::WEIGHTED_SUMS.then(|| floor_tap_sums(tap))
+    }
+    fn sums(acc: &RatioAcc) -> Vec2 {
+        acc.sums
+    }
+    fn add_sums(acc: &mut RatioAcc, sums: Vec2) {
+        acc.sums += sums;
+    }
+}
+
+fn floor_tap_sums(tap: &Surface) -> Vec2 {
+    Vec2::new(tap.depth, 1.0 + tap.normal.x)
+}

@@ -7,7 +7,7 @@ mod dense;
 mod estimators;
 
 pub use dense::{dense_reference, dense_reference_at};
-pub use estimators::{Crytek, Estimator, Gtao, Hbao, Vo};
+pub use estimators::{Crytek, Estimator, Floor, Gtao, Hbao, Vo};
 
 use crate::pattern::FrameTable;
 use crate::render::{
@@ -61,6 +61,8 @@ pub struct KernelContext<'a> {
     pub gbuffer: &'a GBuffer,
     pub frames: &'a FrameTable,
     pub push: AoPush,
+    /// The floor twin's kernels (`FLOOR_KERNEL`): the geometric weight is the tap's depth.
+    pub floor: bool,
 }
 
 impl KernelContext<'_> {
@@ -121,6 +123,9 @@ impl KernelContext<'_> {
 
     /// `geometric_weight` of ao_common.glsl.
     pub fn geometric_weight(&self, c: &Surface, q: &Surface) -> f32 {
+        if self.floor {
+            return q.depth;
+        }
         if q.is_background() {
             return 0.0;
         }
@@ -355,7 +360,8 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutpu
     let (w, h) = (gbuffer.width, gbuffer.height);
     let mut out = ReferenceOutput::default();
     for pass in &plan.passes {
-        let ctx = KernelContext { gbuffer, frames: &plan.frames, push: pass.push };
+        // The blur and the prefilter have no floor twin.
+        let ctx = KernelContext { gbuffer, frames: &plan.frames, push: pass.push, floor: plan.floor && pass.kernel != Kernel::Blur };
         match pass.kernel {
             Kernel::Full => out.ao_raw = per_pixel(w, h, |p| full_pixel::<E>(&ctx, p)),
             Kernel::Line => {
@@ -400,7 +406,16 @@ macro_rules! with_estimator {
 }
 pub(crate) use with_estimator;
 
-/// Runs a plan on the CPU, for a technique, over a G-buffer the GPU produced.
+/// Runs a plan on the CPU, for a technique, over a G-buffer the GPU produced (a floor plan with
+/// the technique's floor twin).
 pub fn run_plan(gbuffer: &GBuffer, plan: &Plan, technique: Technique) -> ReferenceOutput {
-    with_estimator!(technique, run_plan_with(gbuffer, plan))
+    if plan.floor {
+        with_estimator!(technique, run_floor_plan(gbuffer, plan))
+    } else {
+        with_estimator!(technique, run_plan_with(gbuffer, plan))
+    }
+}
+
+fn run_floor_plan<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutput {
+    run_plan_with::<Floor<E>>(gbuffer, plan)
 }

@@ -94,9 +94,9 @@ pub fn depth_mip_base(n: u32) -> u32 {
 }
 
 pub struct AoPasses {
-    /// Pipelines by kernel, technique (none for the shared kernels) and specialisation
-    /// constants (mode, half taps, directions, pattern, MIP levels).
-    kernels: HashMap<(Kernel, Option<Technique>, [i32; 5]), ComputePipeline>,
+    /// Pipelines by kernel, technique (none for the shared kernels), floor twin or not, and
+    /// specialisation constants (mode, half taps, directions, pattern, MIP levels).
+    kernels: HashMap<(Kernel, Option<Technique>, bool, [i32; 5]), ComputePipeline>,
     /// The workgroup every kernel is built with, from [`workgroup_size`].
     workgroup: [u32; 2],
     set: DescriptorSet,
@@ -194,15 +194,16 @@ impl AoPasses {
     /// specialisation constants 0–3 (`KERNEL_*` in ao_common.glsl), so each configuration
     /// compiles only its own code path, with known loop trip counts; 4 and 5 are the workgroup,
     /// 6 the depth MIP's levels.
-    fn kernel(&mut self, pass: &Pass, technique: Technique) -> Result<vk::Pipeline> {
+    fn kernel(&mut self, pass: &Pass, technique: Technique, floor: bool) -> Result<vk::Pipeline> {
         let push = &pass.push;
         let constants = [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels];
         let shared = matches!(pass.kernel, Kernel::Blur | Kernel::DepthMip);
-        let key = (pass.kernel, (!shared).then_some(technique), constants);
+        let floor = floor && !shared;
+        let key = (pass.kernel, (!shared).then_some(technique), floor, constants);
         if let Some(p) = self.kernels.get(&key) {
             return Ok(p.raw);
         }
-        let (name, words) = shaders::kernel(pass.kernel, technique);
+        let (name, words) = shaders::kernel(pass.kernel, technique, floor)?;
         let label = format!("{name} mode {} h {} dirs {} m {} mip {}", constants[0], constants[1], constants[2], constants[3], constants[4]);
         let [wx, wy] = self.workgroup.map(|n| n as i32);
         let all = [constants[0], constants[1], constants[2], constants[3], wx, wy, constants[4]];
@@ -215,18 +216,18 @@ impl AoPasses {
     /// The dispatches of a pass, each a pipeline, its push constants and its grid of
     /// workgroups: one over the image for an AO pass; one a level for the depth MIP, over that
     /// level, its mode the level.
-    fn dispatches(&mut self, pass: &Pass, technique: Technique) -> Result<Vec<(vk::Pipeline, super::AoPush, [u32; 2])>> {
+    fn dispatches(&mut self, pass: &Pass, technique: Technique, floor: bool) -> Result<Vec<(vk::Pipeline, super::AoPush, [u32; 2])>> {
         let (width, height) = self.size;
         let workgroup = self.workgroup;
         let groups = |w: u32, h: u32| [w.div_ceil(workgroup[0]), h.div_ceil(workgroup[1])];
         if pass.kernel != Kernel::DepthMip {
-            return Ok(vec![(self.kernel(pass, technique)?, pass.push, groups(width, height))]);
+            return Ok(vec![(self.kernel(pass, technique, floor)?, pass.push, groups(width, height))]);
         }
         (1..=pass.push.mode as u32)
             .map(|level| {
                 let side = |n: u32| depth_mip_base(n) >> (level - 1);
                 let level_pass = Pass { push: super::AoPush { mode: level as i32, ..pass.push }, ..*pass };
-                Ok((self.kernel(&level_pass, technique)?, level_pass.push, groups(side(width), side(height))))
+                Ok((self.kernel(&level_pass, technique, false)?, level_pass.push, groups(side(width), side(height))))
             })
             .collect()
     }
@@ -235,7 +236,7 @@ impl AoPasses {
     pub fn prepare(&mut self, plan: &Plan, technique: Technique) -> Result<()> {
         self.ensure_images(plan)?;
         for pass in &plan.passes {
-            self.dispatches(pass, technique)?;
+            self.dispatches(pass, technique, plan.floor)?;
         }
         Ok(())
     }
@@ -244,7 +245,7 @@ impl AoPasses {
     /// plan's frame table now: call only while no submission of an earlier recording is pending.
     pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<()> {
         self.ensure_images(plan)?;
-        let passes = plan.passes.iter().map(|p| Ok((p.name, self.dispatches(p, technique)?))).collect::<Result<Vec<_>>>()?;
+        let passes = plan.passes.iter().map(|p| Ok((p.name, self.dispatches(p, technique, plan.floor)?))).collect::<Result<Vec<_>>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
         let d = self.device.raw();
         let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;

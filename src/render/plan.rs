@@ -95,6 +95,10 @@ pub struct PlanImages {
 pub struct Plan {
     pub passes: Vec<Pass>,
     pub frames: FrameTable,
+    /// The AO passes run their floor twins (the benchmark's `--floors`): the same taps, without
+    /// the estimator's maths (glsl/include/estimator_floor.glsl). The blur and the depth MIP's
+    /// prefilter stay as they are.
+    pub floor: bool,
 }
 
 impl Plan {
@@ -145,7 +149,12 @@ impl Plan {
         if params.blur {
             passes.push(Pass { name: "ao_blur", kernel: Kernel::Blur, push: push_for(h, 0) });
         }
-        Plan { passes, frames }
+        Plan { passes, frames, floor: false }
+    }
+
+    /// The same passes with the AO kernels' floor twins.
+    pub fn floor_twin(self) -> Plan {
+        Plan { floor: true, ..self }
     }
 
     pub fn images(&self) -> PlanImages {

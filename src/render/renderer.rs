@@ -9,7 +9,7 @@ use super::StampWriter;
 use crate::error::{Error, Result};
 use crate::reference::GBuffer;
 use crate::scene::{Camera, Intrinsics, Scene};
-use crate::technique::AoParams;
+use crate::technique::{AoParams, Technique};
 use crate::vk::{Buffer, CommandBuffer, Device, Image, TimestampPool};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -160,13 +160,19 @@ impl Renderer {
     pub fn record(&mut self, params: &AoParams) -> Result<Vec<&'static str>> {
         params.validate()?;
         let plan = Plan::new(params, self.intrinsics, self.width, self.height);
+        self.record_plan(plan, params.technique)
+    }
+
+    /// Records a frame of a plan as it is: one from [`Plan::new`], or its floor twin
+    /// ([`Plan::floor_twin`]).
+    pub fn record_plan(&mut self, plan: Plan, technique: Technique) -> Result<Vec<&'static str>> {
         let Renderer { cmd, timestamps, ao, gbuffer, mesh, device, camera, .. } = self;
         let ao = ensure_ao(ao, device, gbuffer)?;
         cmd.begin()?;
         let mut stamps = StampWriter::begin(timestamps.as_ref(), cmd);
         gbuffer.record(device, cmd, mesh, camera);
         stamps.stamp(cmd, "gbuffer")?;
-        ao.record(cmd, &plan, params.technique, &mut stamps)?;
+        ao.record(cmd, &plan, technique, &mut stamps)?;
         cmd.end()?;
         let names = stamps.names;
         self.recorded = Some(Recorded { pass_names: names.clone(), plan });

@@ -1,0 +1,48 @@
+//! The floor twins (#15 §3): each AO kernel built with `FLOOR_KERNEL` keeps its technique's
+//! layout and fetches the same taps at the same positions, with only a sum per tap
+//! (glsl/include/estimator_floor.glsl). Its GPU output equals the CPU twin's, whose floor
+//! estimator walks the taps through the very code the real estimators use, so a floor that
+//! fetched other taps — or fewer — would read other depths and fail; and the output varies over
+//! the image, so it is not a constant that could match by accident.
+
+mod common;
+
+use common::*;
+use sepao::reference::run_plan;
+use sepao::render::{Plan, Renderer};
+use sepao::{AoParams, TapLayout, Technique, Variant};
+
+fn compare_floor(renderer: &mut Renderer, params: &AoParams) -> (Vec<f32>, Vec<f32>) {
+    let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height).floor_twin();
+    renderer.record_plan(plan.clone(), params.technique).expect("record the floor twin");
+    renderer.run().expect("run");
+    let gbuffer = renderer.read_gbuffer().expect("read gbuffer");
+    let gpu = renderer.read_ao_raw().expect("read ao raw");
+    let cpu = run_plan(&gbuffer, &plan, params.technique).ao_raw;
+    (gpu, cpu)
+}
+
+#[test]
+fn floor_twins_fetch_the_taps_of_their_passes() {
+    let (device, log) = validated_device();
+    let scene = default_scene();
+    let mut renderer = Renderer::new(&device, &scene, 96, 72).unwrap();
+    for technique in Technique::ALL {
+        for variant in Variant::all_for(technique) {
+            for (layout, depth_mip) in [(TapLayout::World, false), (TapLayout::Pixel, false), (TapLayout::World, true)] {
+                let radius = if depth_mip { 4.0 * scene.suggested_radius } else { scene.suggested_radius };
+                let params = AoParams { technique, variant, size: 9, radius, layout, depth_mip, blur: false, ..AoParams::default() };
+                let (gpu, cpu) = compare_floor(&mut renderer, &params);
+                assert_all_finite("gpu floor", &gpu);
+                let (worst, at) = max_abs_diff(&gpu, &cpu, renderer.width);
+                let label = format!("{technique} {variant} {layout}{}", if depth_mip { " + MIP" } else { "" });
+                eprintln!("{label}: floor GPU - CPU max {worst:.2e}");
+                assert!(worst <= 1e-6, "{label}: the floor twin's GPU and CPU differ by {worst} at {at:?}");
+                let distinct: std::collections::BTreeSet<u32> = gpu.iter().map(|v| v.to_bits()).collect();
+                assert!(distinct.len() > 100, "{label}: the floor twin's output takes only {} values", distinct.len());
+            }
+        }
+    }
+    drop(renderer);
+    finish(device, log);
+}
