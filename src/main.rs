@@ -123,6 +123,11 @@ enum Command {
         /// Vertical field of view, degrees.
         #[arg(long)]
         fov: Option<f32>,
+        /// The longest a submission should run, in ms: each AO pass runs in bands of workgroup
+        /// rows sized to it (a desktop GPU's watchdog resets a device whose submission runs for
+        /// a couple of seconds). The image does not depend on it.
+        #[arg(long, default_value_t = 500.0)]
+        submit_ms: f64,
         #[arg(long, default_value = "out")]
         out: PathBuf,
         #[command(flatten)]
@@ -333,7 +338,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, out, device } => {
+        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, submit_ms, out, device } => {
             let mut scene = Scene::load(&scene)?;
             if camera != 1 {
                 let count = 1 + scene.extra_cameras.len();
@@ -395,11 +400,24 @@ fn run(cli: Cli) -> Result<()> {
                 }
                 scene.settings.power = Some(p);
             }
+            if !(submit_ms.is_finite() && submit_ms > 0.0) {
+                return Err(sepao::Error::InvalidParameter(format!("--submit-ms {submit_ms}: must be a positive number of milliseconds")).into());
+            }
             let ao_power = scene.settings.ao_power();
             let device = device.open()?;
             let mut frame = EffectsFrame::new(&device, &scene, width, height, &effects, &params)?;
-            frame.record()?;
-            let timings = frame.run()?;
+            // Long passes run in bands of rows, each its own submission, with a bar across them.
+            let bar = indicatif::ProgressBar::new(0);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} rows of workgroups  {msg}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let timings = frame.run_tiled(std::time::Duration::from_secs_f64(submit_ms / 1e3), &mut |pass, done, rows| {
+                bar.set_length(rows as u64);
+                bar.set_position(done as u64);
+                bar.set_message(pass.to_string());
+            })?;
+            bar.finish_and_clear();
             let outputs = frame.outputs()?;
             output::create_dir(&out)?;
             if let Some(ao) = &outputs.ao {

@@ -74,28 +74,9 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
                 .map_err(plot_err)?;
             chart.configure_mesh().x_desc("kernel size k").y_desc("AO passes, ms (median)").draw().map_err(plot_err)?;
             for (data, colour, label, layout) in lines {
-                let style = colour.stroke_width(2);
-                let series = match layout {
-                    TapLayout::World => chart.draw_series(LineSeries::new(data.iter().copied(), style)),
-                    TapLayout::Pixel => chart.draw_series(DashedLineSeries::new(data.iter().copied(), 8, 5, style)),
-                };
-                series
-                    .map_err(plot_err)?
-                    .label(label)
-                    .legend(move |(x, y)| {
-                        // Two segments: touching (solid) for the world layout, apart (dashed) for the pixel one.
-                        let gap = if layout == TapLayout::Pixel { 5 } else { 0 };
-                        EmptyElement::at((x, y)) + PathElement::new(vec![(0, 0), (8, 0)], style) + PathElement::new(vec![(8 + gap, 0), (20, 0)], style)
-                    });
-                chart.draw_series(data.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(plot_err)?;
+                draw_line(&mut chart, &data, colour.to_rgba(), label, layout == TapLayout::Pixel)?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(plot_err)?;
+            draw_legend(&mut chart)?;
         }
         root.present().map_err(plot_err)?;
     }
@@ -151,31 +132,44 @@ pub fn time_vs_radius(report: &Table1Report, path: &Path) -> Result<()> {
                         continue;
                     }
                     data.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    let colour = Palette99::pick(n).to_rgba();
-                    let style = colour.stroke_width(2);
-                    let series = if mip {
-                        chart.draw_series(DashedLineSeries::new(data.iter().copied(), 8, 5, style))
-                    } else {
-                        chart.draw_series(LineSeries::new(data.iter().copied(), style))
-                    };
-                    let gap = if mip { 5 } else { 0 };
-                    series.map_err(plot_err)?.label(format!("{variant}, k = {size}{}", if mip { ", depth MIP" } else { "" })).legend(move |(x, y)| {
-                        EmptyElement::at((x, y)) + PathElement::new(vec![(0, 0), (8, 0)], style) + PathElement::new(vec![(8 + gap, 0), (20, 0)], style)
-                    });
-                    chart.draw_series(data.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(plot_err)?;
+                    let label = format!("{variant}, k = {size}{}", if mip { ", depth MIP" } else { "" });
+                    draw_line(&mut chart, &data, Palette99::pick(n).to_rgba(), label, mip)?;
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(plot_err)?;
+            draw_legend(&mut chart)?;
         }
         root.present().map_err(plot_err)?;
     }
     save_rgb(path, w, h, buffer)
+}
+
+type Chart<'a> = ChartContext<'a, BitMapBackend<'a>, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+
+/// One line of a time plot, with a dot at each point and its legend entry: solid, or dashed
+/// (the pixel layout, the depth MIP), the legend's sample drawn as two segments apart.
+fn draw_line<'a>(chart: &mut Chart<'a>, data: &[(f64, f64)], colour: RGBAColor, label: String, dashed: bool) -> Result<()> {
+    let style = colour.stroke_width(2);
+    let series = if dashed {
+        chart.draw_series(DashedLineSeries::new(data.iter().copied(), 8, 5, style))
+    } else {
+        chart.draw_series(LineSeries::new(data.iter().copied(), style))
+    };
+    let gap = if dashed { 5 } else { 0 };
+    series.map_err(plot_err)?.label(label).legend(move |(x, y)| {
+        EmptyElement::at((x, y)) + PathElement::new(vec![(0, 0), (8, 0)], style) + PathElement::new(vec![(8 + gap, 0), (20, 0)], style)
+    });
+    chart.draw_series(data.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(plot_err)?;
+    Ok(())
+}
+
+fn draw_legend<'a>(chart: &mut Chart<'a>) -> Result<()> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(plot_err)
 }
 
 /// A technique's colour in the plots: by its place in `Technique::ALL`.

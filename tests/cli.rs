@@ -168,5 +168,6 @@ fn render_takes_a_preset_and_a_power() {
     assert!(mean(&strong) < mean(&plain), "a power of 3 darkens ao.png");
     assert_fails_with(&sepao(&["render", "--power", "0", "--out", dir.join("bad").to_str().unwrap()]), &["--power 0", "positive"]);
     assert_fails_with(&sepao(&["render", "--preset", "extreme"]), &["extreme"]);
+    assert_fails_with(&sepao(&["render", "--submit-ms", "0", "--out", dir.join("bad").to_str().unwrap()]), &["--submit-ms 0", "positive"]);
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -2,14 +2,15 @@
 //! the frame table, and the recording of a [`Plan`].
 
 use super::plan::{Kernel, Pass, Plan, DEPTH_MIP_LEVELS};
-use super::StampWriter;
+use super::{PassTiming, StampWriter};
 use crate::error::{Error, Result};
 use crate::shaders;
 use crate::technique::Technique;
-use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, PipelineLayout, TexelBuffer};
+use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, PipelineLayout, TexelBuffer, TimestampPool};
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 const AO_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 
@@ -91,6 +92,13 @@ const DEPTH_MIP_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 /// enough that each level l, of side base >> (l - 1), holds ⌈n / 2^l⌉ texels (ao_common.glsl).
 pub fn depth_mip_base(n: u32) -> u32 {
     n.div_ceil(1 << DEPTH_MIP_LEVELS) << (DEPTH_MIP_LEVELS - 1)
+}
+
+/// One compute dispatch of a pass: its pipeline, push constants and grid of workgroups.
+struct Dispatch {
+    pipeline: vk::Pipeline,
+    push: super::AoPush,
+    groups: [u32; 2],
 }
 
 pub struct AoPasses {
@@ -213,21 +221,20 @@ impl AoPasses {
         Ok(raw)
     }
 
-    /// The dispatches of a pass, each a pipeline, its push constants and its grid of
-    /// workgroups: one over the image for an AO pass; one a level for the depth MIP, over that
-    /// level, its mode the level.
-    fn dispatches(&mut self, pass: &Pass, technique: Technique, floor: bool) -> Result<Vec<(vk::Pipeline, super::AoPush, [u32; 2])>> {
+    /// The dispatches of a pass: one over the image for an AO pass; one a level for the depth
+    /// MIP, over that level, its mode the level.
+    fn dispatches(&mut self, pass: &Pass, technique: Technique, floor: bool) -> Result<Vec<Dispatch>> {
         let (width, height) = self.size;
         let workgroup = self.workgroup;
         let groups = |w: u32, h: u32| [w.div_ceil(workgroup[0]), h.div_ceil(workgroup[1])];
         if pass.kernel != Kernel::DepthMip {
-            return Ok(vec![(self.kernel(pass, technique, floor)?, pass.push, groups(width, height))]);
+            return Ok(vec![Dispatch { pipeline: self.kernel(pass, technique, floor)?, push: pass.push, groups: groups(width, height) }]);
         }
         (1..=pass.push.mode as u32)
             .map(|level| {
                 let side = |n: u32| depth_mip_base(n) >> (level - 1);
                 let level_pass = Pass { push: super::AoPush { mode: level as i32, ..pass.push }, ..*pass };
-                Ok((self.kernel(&level_pass, technique, false)?, level_pass.push, groups(side(width), side(height))))
+                Ok(Dispatch { pipeline: self.kernel(&level_pass, technique, false)?, push: level_pass.push, groups: groups(side(width), side(height)) })
             })
             .collect()
     }
@@ -241,13 +248,18 @@ impl AoPasses {
         Ok(())
     }
 
-    /// Records the plan's passes after the G-buffer pass, a timestamp after each. Writes the
-    /// plan's frame table now: call only while no submission of an earlier recording is pending.
-    pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<()> {
+    /// Everything a recording of `plan` needs: its images, its pipelines, and its frame table in
+    /// place (call only while no submission of an earlier recording is pending). Returns each
+    /// pass's name and dispatches.
+    fn ready(&mut self, plan: &Plan, technique: Technique) -> Result<Vec<(&'static str, Vec<Dispatch>)>> {
         self.ensure_images(plan)?;
         let passes = plan.passes.iter().map(|p| Ok((p.name, self.dispatches(p, technique, plan.floor)?))).collect::<Result<Vec<_>>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
-        let d = self.device.raw();
+        Ok(passes)
+    }
+
+    /// The images a plan uses (and the placeholders), into GENERAL for the passes.
+    fn record_layouts(&self, cmd: &CommandBuffer, plan: &Plan) -> Result<()> {
         let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip);
         for img in used.into_iter().chain(mip).chain(&self.placeholders) {
@@ -261,25 +273,99 @@ impl AoPasses {
                 vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
             );
         }
+        Ok(())
+    }
+
+    /// Records the workgroup rows `rows` of one dispatch.
+    fn record_dispatch(&self, cmd: &CommandBuffer, dispatch: &Dispatch, rows: std::ops::Range<u32>) {
+        let d = self.device.raw();
+        // SAFETY: recording; the pipeline, layout and set are owned by self and outlive every
+        // submission of this command buffer (submissions are waited for); the pipeline was
+        // created with DISPATCH_BASE.
+        unsafe {
+            d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, dispatch.pipeline);
+            d.cmd_bind_descriptor_sets(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.set.raw], &[]);
+            d.cmd_push_constants(cmd.raw(), self.layout.raw, vk::ShaderStageFlags::COMPUTE, 0, dispatch.push.as_bytes());
+            d.cmd_dispatch_base(cmd.raw(), 0, rows.start, 0, dispatch.groups[0], rows.len() as u32, 1);
+        }
+    }
+
+    /// Records the plan's passes after the G-buffer pass, a timestamp after each. Writes the
+    /// plan's frame table now: call only while no submission of an earlier recording is pending.
+    pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<()> {
+        let passes = self.ready(plan, technique)?;
+        self.record_layouts(cmd, plan)?;
         for (i, (name, dispatches)) in passes.iter().enumerate() {
             if i > 0 {
                 cmd.compute_to_compute();
             }
             cmd.begin_label(name);
-            for (pipeline, push, groups) in dispatches {
-                // SAFETY: recording; the pipeline, layout and set are owned by self and outlive
-                // every submission of this command buffer (submissions are waited for).
-                unsafe {
-                    d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, *pipeline);
-                    d.cmd_bind_descriptor_sets(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.set.raw], &[]);
-                    d.cmd_push_constants(cmd.raw(), self.layout.raw, vk::ShaderStageFlags::COMPUTE, 0, push.as_bytes());
-                    d.cmd_dispatch(cmd.raw(), groups[0], groups[1], 1);
-                }
+            for dispatch in dispatches {
+                self.record_dispatch(cmd, dispatch, 0..dispatch.groups[1]);
             }
             cmd.end_label();
             stamps.stamp(cmd, name)?;
         }
         Ok(())
+    }
+
+    /// Runs the plan's passes (after a G-buffer pass that has run) as submissions of their own,
+    /// each AO pass split into bands of workgroup rows so that no submission runs much past
+    /// `budget` on this device, as a GPU's watchdog requires: the first band is one row, and
+    /// each next band as many rows as the budget allows at the rate the band before it ran.
+    /// (The depth MIP's levels, small, run as one band.) `progress` hears (pass, rows done,
+    /// rows) after every band. Returns each pass's GPU time, its bands' sum, where the device has
+    /// timestamps. The images come out as [`AoPasses::record`]'s do.
+    pub fn run_tiled(
+        &mut self,
+        cmd: &CommandBuffer,
+        stamps: Option<&TimestampPool>,
+        plan: &Plan,
+        technique: Technique,
+        budget: Duration,
+        progress: &mut dyn FnMut(&str, u32, u32),
+    ) -> Result<Vec<PassTiming>> {
+        let passes = self.ready(plan, technique)?;
+        cmd.begin()?;
+        self.record_layouts(cmd, plan)?;
+        cmd.end()?;
+        self.device.submit_and_wait(cmd)?;
+        let mut timings = Vec::new();
+        for (name, dispatches) in &passes {
+            let banded = dispatches.len() == 1;
+            let rows = if banded { dispatches[0].groups[1] } else { 1 };
+            let (mut done, mut band_rows, mut gpu_ms) = (0, 1, stamps.map(|_| 0.0));
+            while done < rows {
+                let band = done..(done + band_rows).min(rows);
+                cmd.begin()?;
+                if let Some(t) = stamps {
+                    t.reset(cmd, 2);
+                    t.write(cmd, 0);
+                }
+                // the previous submissions' writes (the G-buffer, earlier passes and bands) → this band
+                cmd.compute_to_compute();
+                cmd.begin_label(name);
+                for dispatch in dispatches {
+                    self.record_dispatch(cmd, dispatch, if banded { band.clone() } else { 0..dispatch.groups[1] });
+                }
+                cmd.end_label();
+                if let Some(t) = stamps {
+                    t.write(cmd, 1);
+                }
+                cmd.end()?;
+                let start = Instant::now();
+                self.device.submit_and_wait(cmd)?;
+                let per_row = start.elapsed().as_secs_f64() / band.len() as f64;
+                if let (Some(t), Some(ms)) = (stamps, gpu_ms.as_mut()) {
+                    *ms += t.intervals_ms(&t.read_ns(2)?)[0];
+                }
+                done = band.end;
+                progress(name, done, rows);
+                band_rows = ((budget.as_secs_f64() / per_row.max(1e-9)) as u32).clamp(1, (rows - done).max(1));
+            }
+            timings.push(PassTiming { name: name.to_string(), gpu_ms });
+        }
+        Ok(timings)
     }
 
     /// The plan's final AO image: blurred where it blurs.

@@ -210,6 +210,41 @@ impl EffectsFrame {
         FrameTimings::run(&self.device, &self.cmd, self.timestamps.as_ref(), &self.names)
     }
 
+    /// Runs the frame as [`EffectsFrame::run`] does, but in several submissions: the G-buffer,
+    /// then the AO passes split into bands of workgroup rows none of which runs much past
+    /// `budget` ([`AoPasses::run_tiled`]), then the shadows and the shading. What a desktop
+    /// GPU's watchdog asks (it resets a device whose submission runs for seconds); the images
+    /// are the same. `progress` hears (pass, rows done, rows) after every band. Call
+    /// [`EffectsFrame::record`] again before the next [`EffectsFrame::run`].
+    pub fn run_tiled(&mut self, budget: std::time::Duration, progress: &mut dyn FnMut(&str, u32, u32)) -> Result<FrameTimings> {
+        self.names.clear();
+        let EffectsFrame { cmd, timestamps, shading, shadows, ao, gbuffer, mesh, device, scene_camera, .. } = self;
+        let stamps_pool = timestamps.as_ref();
+        cmd.begin()?;
+        let mut stamps = StampWriter::begin(stamps_pool, cmd);
+        gbuffer.record(device, cmd, mesh, scene_camera);
+        stamps.stamp(cmd, "gbuffer")?;
+        cmd.end()?;
+        let mut passes = FrameTimings::run(device, cmd, stamps_pool, &stamps.names)?.passes;
+        if let Some((ao_passes, plan, params)) = ao {
+            passes.extend(ao_passes.run_tiled(cmd, stamps_pool, plan, params.technique, budget, progress)?);
+        }
+        if shadows.is_some() || shading.is_some() {
+            cmd.begin()?;
+            let mut stamps = StampWriter::begin(stamps_pool, cmd);
+            if let Some(shadows) = shadows {
+                shadows.record(cmd, mesh, &mut stamps)?;
+            }
+            if let Some(shading) = shading {
+                cmd.compute_to_compute();
+                shading.record(cmd, &mut stamps)?;
+            }
+            cmd.end()?;
+            passes.extend(FrameTimings::run(device, cmd, stamps_pool, &stamps.names)?.passes);
+        }
+        Ok(FrameTimings { passes })
+    }
+
     /// Reads back what the last run frame produced.
     pub fn outputs(&self) -> Result<FrameOutputs> {
         let pixels = self.width as usize * self.height as usize;

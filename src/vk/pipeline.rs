@@ -109,7 +109,9 @@ impl ComputePipeline {
         if !constants.is_empty() {
             stage = stage.specialization_info(&specialization);
         }
-        let info = [vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw)];
+        // DISPATCH_BASE: a dispatch may start at a workgroup other than (0, 0, 0), so a long
+        // pass can be split into bands of rows (`AoPasses::run_tiled`).
+        let info = [vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw).flags(vk::PipelineCreateFlags::DISPATCH_BASE)];
         // SAFETY: valid module and layout.
         let raw = unsafe { device.raw.create_compute_pipelines(vk::PipelineCache::null(), &info, None) }
             .map_err(|(_, result)| result)
