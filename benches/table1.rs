@@ -1,25 +1,23 @@
-//! `cargo bench`: the Table 1 benchmark, the same code as `sepao table1`. Options after `--`
-//! are those of `sepao table1` (e.g. `cargo bench -- --frames 5 --sizes 5,11`); the results go
-//! to `target/table1/` unless `--out` says otherwise.
+//! `cargo bench`: the Table 1 benchmark, run as `sepao table1` (the binary cargo built for this
+//! target). Options after `--` are those of `sepao table1` (e.g. `cargo bench -- --frames 5
+//! --sizes 5,11`); the results go to `target/table1/` unless `--out` says otherwise.
 
-use anyhow::Result;
-use clap::Parser;
-use sepao::bench::{table1, Table1Options};
+use std::process::{Command, ExitCode};
 
-#[derive(Parser)]
-struct BenchCli {
-    #[command(flatten)]
-    options: Table1Options,
-}
-
-fn main() -> Result<()> {
+fn main() -> ExitCode {
     // cargo passes --bench to harness = false targets; it is not ours.
-    let args = std::env::args().filter(|a| a != "--bench");
-    let mut cli = BenchCli::parse_from(args);
-    if cli.options.out.is_none() {
-        cli.options.out = Some(std::path::PathBuf::from("target/table1"));
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    let mut command = Command::new(env!("CARGO_BIN_EXE_sepao"));
+    command.arg("table1").args(&args);
+    if !args.iter().any(|a| a == "--out" || a.starts_with("--out=")) {
+        command.args(["--out", "target/table1"]);
     }
-    let report = table1(&cli.options)?;
-    print!("{}", report.markdown);
-    Ok(())
+    match command.status() {
+        Ok(status) if status.success() => ExitCode::SUCCESS,
+        Ok(_) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("cargo bench: cannot run {}: {e}", env!("CARGO_BIN_EXE_sepao"));
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -12,6 +12,7 @@
 use crate::error::{Error, Result};
 use crate::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
+use crate::progress::Progress;
 use crate::render::{FrameTimings, Kernel, Plan, Renderer};
 use crate::scene::Scene;
 use crate::technique::{AoParams, TapLayout, Technique, Variant};
@@ -22,71 +23,50 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-/// Options of `sepao table1` (and `cargo bench`).
-#[derive(Clone, Debug, clap::Args)]
+/// Options of `sepao table1` (and `cargo bench`); the command line's defaults are these
+/// `Default`s (`Table1Args` in src/main.rs).
+#[derive(Clone, Debug)]
 pub struct Table1Options {
     /// A built-in scene or an OBJ file.
-    #[arg(long, default_value = "default")]
     pub scene: String,
-    #[arg(long, default_value_t = 1024)]
     pub width: u32,
-    #[arg(long, default_value_t = 768)]
     pub height: u32,
     /// Kernel sizes, comma-separated (odd, 3 … 63).
-    #[arg(long, value_delimiter = ',', default_value = "5,11,21")]
     pub sizes: Vec<u32>,
     /// Techniques, comma-separated (the paper's three and GTAO).
-    #[arg(long, value_delimiter = ',', default_value = "crytek,vo,hbao,gtao")]
     pub techniques: Vec<Technique>,
     /// Variants, comma-separated (Table 1 compares full and separable).
-    #[arg(long, value_delimiter = ',', default_value = "full,separable")]
     pub variants: Vec<Variant>,
     /// Tap layouts, comma-separated: world (the window scaled to R's projection) and pixel
     /// (one tap a pixel, as the paper's Eq. (1) and its Table 1).
-    #[arg(long, value_delimiter = ',', default_value = "world,pixel")]
     pub layouts: Vec<TapLayout>,
     /// Interleaved rounds: every configuration runs once a round.
-    #[arg(long, default_value_t = 5)]
     pub rounds: u32,
     /// Timed frames per configuration and round.
-    #[arg(long, default_value_t = 2)]
     pub frames: u32,
     /// Untimed warm-up frames per configuration and round, before its timed ones.
-    #[arg(long, default_value_t = 1)]
     pub warmup: u32,
     /// AO radius (default: the scene's suggestion).
-    #[arg(long, conflicts_with = "radius_px")]
     pub radius: Option<f32>,
     /// Cost against radius instead: at each size, R set so that its projection at the scene's
     /// median depth is each of these many pixels (world layout; comma-separated).
-    #[arg(long, value_delimiter = ',')]
     pub radius_px: Vec<f32>,
     /// Also time every configuration with the depth MIP (its prefilter counted as an AO pass),
     /// side by side with the same configuration without it, and measure what the MIP changes in
     /// the image (RMSE and Yee against the same variant without it).
-    #[arg(long)]
     pub depth_mip: bool,
     /// Also time every configuration's floor twin (the same taps at the same positions, without
     /// the estimator's maths) in the same rounds, and report each AO pass's time over its floor.
-    #[arg(long)]
     pub floors: bool,
     /// Interleaved pattern side.
-    #[arg(long, default_value_t = 4)]
     pub pattern: u32,
     /// Write table1.md, table1.csv and table1.json here.
-    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Also write time_vs_size.png (into --out, or the current folder).
-    #[arg(long)]
     pub plot: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
     /// Vulkan device: an index or part of a name.
-    #[arg(long)]
     pub device: Option<String>,
     /// Run with the validation layer (slower; for tests).
-    #[arg(long)]
     pub validation: bool,
 }
 
@@ -110,7 +90,6 @@ impl Default for Table1Options {
             pattern: 4,
             out: None,
             plot: false,
-            quiet: false,
             device: None,
             validation: false,
         }
@@ -220,13 +199,16 @@ pub fn is_ao_pass(name: &str) -> bool {
     name != "gbuffer" && name != "ao_blur"
 }
 
-/// Runs the benchmark.
-pub fn table1(options: &Table1Options) -> Result<Table1Report> {
+/// Runs the benchmark, reporting its frames to `progress`.
+pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1Report> {
     if options.frames == 0 || options.rounds == 0 {
         return Err(Error::InvalidParameter("--rounds and --frames must be at least 1".into()));
     }
     if options.sizes.is_empty() || options.techniques.is_empty() || options.variants.is_empty() || options.layouts.is_empty() {
         return Err(Error::InvalidParameter("nothing to run: give at least one size, technique, variant and layout".into()));
+    }
+    if options.radius.is_some() && !options.radius_px.is_empty() {
+        return Err(Error::InvalidParameter("--radius and --radius-px: give one (a radius sweep sets R itself)".into()));
     }
     if options.radius_px.iter().any(|&px| !(px.is_finite() && px > 0.0)) {
         return Err(Error::InvalidParameter(format!("--radius-px {:?}: every radius must be a positive number of pixels", options.radius_px)));
@@ -278,16 +260,13 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
         configs.iter().flat_map(|&params| std::iter::once(Timed { params, floor: false }).chain(options.floors.then_some(Timed { params, floor: true }))).collect();
 
     let schedule = Schedule { rounds: options.rounds, warmup: options.warmup, frames: options.frames };
-    let bar = if options.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(to_time.len() as u64 * schedule.total_frames()) };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} frames  {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    progress.stage("frames", to_time.len() as u64 * schedule.total_frames());
     let mut timed = measure_interleaved(&mut renderer, &to_time, schedule, &|p| {
-        bar.set_message(format!("{} {} k={} {}", p.technique, p.variant, p.size, p.layout));
-        bar.inc(1)
+        progress.message(&format!("{} {} k={} {}", p.technique, p.variant, p.size, p.layout));
+        progress.advance(1)
     })?
     .into_iter();
+    progress.finish();
     let timed: Vec<(Vec<FrameTimings>, Option<Vec<FrameTimings>>)> =
         configs.iter().map(|_| (timed.next().unwrap_or_default(), if options.floors { timed.next() } else { None })).collect();
     let pixels = options.width as f64 * options.height as f64;
@@ -326,7 +305,6 @@ pub fn table1(options: &Table1Options) -> Result<Table1Report> {
             ao_memory_bytes: renderer.ao_memory_bytes(params)?,
         });
     }
-    bar.finish_and_clear();
 
     let mut report = Table1Report {
         device: device.info.clone(),

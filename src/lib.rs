@@ -31,6 +31,7 @@ pub mod metrics;
 pub mod output;
 pub mod pattern;
 pub mod plot;
+pub mod progress;
 pub mod reference;
 pub mod render;
 pub mod scene;

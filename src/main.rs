@@ -29,6 +29,133 @@ struct DeviceArgs {
     validation: bool,
 }
 
+/// `sepao table1`'s command line: [`Table1Options`] with `--quiet`; its defaults are the
+/// library's (`Table1Options::default()`), so they are written once.
+#[derive(Clone, Debug, clap::Args)]
+struct Table1Args {
+    /// A built-in scene or an OBJ file.
+    #[arg(long, default_value_t = Table1Options::default().scene)]
+    scene: String,
+    #[arg(long, default_value_t = Table1Options::default().width)]
+    width: u32,
+    #[arg(long, default_value_t = Table1Options::default().height)]
+    height: u32,
+    /// Kernel sizes, comma-separated (odd, 3 … 63).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().sizes)]
+    sizes: Vec<u32>,
+    /// Techniques, comma-separated (the paper's three and GTAO).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().techniques)]
+    techniques: Vec<Technique>,
+    /// Variants, comma-separated (Table 1 compares full and separable).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().variants)]
+    variants: Vec<Variant>,
+    /// Tap layouts, comma-separated: world (the window scaled to R's projection) and pixel
+    /// (one tap a pixel, as the paper's Eq. (1) and its Table 1).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().layouts)]
+    layouts: Vec<sepao::TapLayout>,
+    /// Interleaved rounds: every configuration runs once a round.
+    #[arg(long, default_value_t = Table1Options::default().rounds)]
+    rounds: u32,
+    /// Timed frames per configuration and round.
+    #[arg(long, default_value_t = Table1Options::default().frames)]
+    frames: u32,
+    /// Untimed warm-up frames per configuration and round, before its timed ones.
+    #[arg(long, default_value_t = Table1Options::default().warmup)]
+    warmup: u32,
+    /// AO radius (default: the scene's suggestion).
+    #[arg(long, conflicts_with = "radius_px")]
+    radius: Option<f32>,
+    /// Cost against radius instead: at each size, R set so that its projection at the scene's
+    /// median depth is each of these many pixels (world layout; comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    radius_px: Vec<f32>,
+    /// Also time every configuration with the depth MIP (its prefilter counted as an AO pass),
+    /// side by side with the same configuration without it, and measure what the MIP changes in
+    /// the image (RMSE and Yee against the same variant without it).
+    #[arg(long)]
+    depth_mip: bool,
+    /// Also time every configuration's floor twin (the same taps at the same positions, without
+    /// the estimator's maths) in the same rounds, and report each AO pass's time over its floor.
+    #[arg(long)]
+    floors: bool,
+    /// Interleaved pattern side.
+    #[arg(long, default_value_t = Table1Options::default().pattern)]
+    pattern: u32,
+    /// Write table1.md, table1.csv and table1.json here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Also write time_vs_size.png, or time_vs_radius.png (into --out, or the current folder).
+    #[arg(long)]
+    plot: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Vulkan device: an index or part of a name.
+    #[arg(long)]
+    device: Option<String>,
+    /// Run with the validation layer (slower; for tests).
+    #[arg(long)]
+    validation: bool,
+}
+
+impl From<Table1Args> for Table1Options {
+    fn from(a: Table1Args) -> Table1Options {
+        Table1Options {
+            scene: a.scene,
+            width: a.width,
+            height: a.height,
+            sizes: a.sizes,
+            techniques: a.techniques,
+            variants: a.variants,
+            layouts: a.layouts,
+            rounds: a.rounds,
+            frames: a.frames,
+            warmup: a.warmup,
+            radius: a.radius,
+            radius_px: a.radius_px,
+            depth_mip: a.depth_mip,
+            floors: a.floors,
+            pattern: a.pattern,
+            out: a.out,
+            plot: a.plot,
+            device: a.device,
+            validation: a.validation,
+        }
+    }
+}
+
+/// The library's progress, drawn as an indicatif bar on stderr (hidden with `--quiet`, and by
+/// indicatif itself when stderr is not a terminal).
+struct Bar(indicatif::ProgressBar);
+
+impl Bar {
+    fn new(quiet: bool) -> Bar {
+        let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(0) };
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} {prefix}  {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Bar(bar)
+    }
+}
+
+impl sepao::progress::Progress for Bar {
+    fn stage(&self, what: &str, len: u64) {
+        self.0.reset();
+        self.0.set_length(len);
+        self.0.set_prefix(what.to_string());
+    }
+    fn message(&self, message: &str) {
+        self.0.set_message(message.to_string());
+    }
+    fn advance(&self, steps: u64) {
+        self.0.inc(steps);
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
 /// The validation logs of the devices this process opened with `--validation`; `main` fails
 /// when any of them holds a message, so a validated run cannot pass with a validation error.
 static VALIDATION_LOGS: std::sync::Mutex<Vec<vk::ValidationLog>> = std::sync::Mutex::new(Vec::new());
@@ -215,7 +342,7 @@ enum Command {
         validation: bool,
     },
     /// The paper's Table 1: full against separable, per technique and size, from GPU timestamps.
-    Table1(Table1Options),
+    Table1(Table1Args),
     /// Every variant of every technique against `full`: RMSE and axis-aligned error structure.
     Ablation {
         #[arg(long, default_value = "default")]
@@ -303,8 +430,8 @@ fn run(cli: Cli) -> Result<()> {
             let device = device.open()?;
             let schedule = sepao::timing::Schedule { rounds, warmup, frames };
             let presets = presets.unwrap_or_default();
-            let options = sepao::tradeoff::TradeoffOptions { sizes, presets, width, height, radius, layout, schedule, rays, seed: 1, depth_thickness, cache, quiet };
-            let report = sepao::tradeoff::run(&device, &scene, &options)?;
+            let options = sepao::tradeoff::TradeoffOptions { sizes, presets, width, height, radius, layout, schedule, rays, seed: 1, depth_thickness, cache };
+            let report = sepao::tradeoff::run(&device, &scene, &options, &Bar::new(quiet))?;
             output::create_dir(&out)?;
             let md = report.markdown();
             std::fs::write(out.join("tradeoff.md"), &md).with_context(|| format!("{}", out.display()))?;
@@ -472,8 +599,9 @@ fn run(cli: Cli) -> Result<()> {
             print!("{md}");
             Ok(())
         }
-        Command::Table1(options) => {
-            let report = bench::table1(&options).context("table1")?;
+        Command::Table1(args) => {
+            let bar = Bar::new(args.quiet);
+            let report = bench::table1(&args.into(), &bar).context("table1")?;
             print!("{}", report.markdown);
             if !report.validation_messages.is_empty() {
                 anyhow::bail!("the validation layer reported {} message(s) (printed above as `vulkan: …`)", report.validation_messages.len());

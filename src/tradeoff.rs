@@ -27,6 +27,7 @@ use crate::render::Renderer;
 use crate::scene::Scene;
 use crate::render::Plan;
 use crate::technique::{AoParams, Preset, TapLayout, Technique, Variant};
+use crate::progress::Progress;
 use crate::timing::{measure_interleaved, Schedule, Spread, Timed};
 use crate::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
 use crate::vk::Device;
@@ -55,7 +56,6 @@ pub struct TradeoffOptions {
     pub depth_thickness: f32,
     /// Where the references are cached (keyed by everything they depend on).
     pub cache: PathBuf,
-    pub quiet: bool,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -170,18 +170,12 @@ fn cached(cache: &Path, kind: &str, key: u64, (width, height): (u32, u32), compu
 }
 
 /// The mesh truth for this G-buffer, from the cache when it holds it.
-pub fn cached_truth(scene: &Scene, gbuffer: &GBuffer, params: &TruthParams, cache: &Path, quiet: bool) -> Result<TruthImage> {
+pub fn cached_truth(scene: &Scene, gbuffer: &GBuffer, params: &TruthParams, cache: &Path, progress: &dyn Progress) -> Result<TruthImage> {
     let key = reference_key(scene, gbuffer, &format!("{params:?}"));
-    let bar = progress_bar(quiet, gbuffer.height as u64, "mesh truth (rows)");
-    let truth = cached(cache, "truth", key, (gbuffer.width, gbuffer.height), || ray_traced_ao_with_progress(&scene.mesh, &scene.camera, gbuffer, params, &|| bar.inc(1)))?;
-    bar.finish_and_clear();
+    progress.stage("mesh truth (rows)", gbuffer.height as u64);
+    let truth = cached(cache, "truth", key, (gbuffer.width, gbuffer.height), || ray_traced_ao_with_progress(&scene.mesh, &scene.camera, gbuffer, params, &|| progress.advance(1)))?;
+    progress.finish();
     Ok(truth)
-}
-
-fn progress_bar(quiet: bool, len: u64, message: &'static str) -> indicatif::ProgressBar {
-    let bar = if quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(len) };
-    bar.set_message(message);
-    bar
 }
 
 /// A point is dominated when another is no worse in error, better in one of error and time,
@@ -204,7 +198,7 @@ pub fn mark_pareto(rows: &mut [TradeoffRow]) {
     }
 }
 
-pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Result<TradeoffReport> {
+pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progress: &dyn Progress) -> Result<TradeoffReport> {
     let schedule = options.schedule;
     if (options.sizes.is_empty() && options.presets.is_empty()) || schedule.rounds == 0 || schedule.frames == 0 || options.rays == 0 {
         return Err(Error::InvalidParameter("tradeoff needs at least one size, one round, one frame and one truth ray".into()));
@@ -245,15 +239,13 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
     let size = (gbuffer.width, gbuffer.height);
     let mask: Vec<bool> = gbuffer.texels.iter().map(|t| t[3] > 0.0).collect();
     let truth_params = TruthParams { radius, rays: options.rays, seed: options.seed };
-    if !options.quiet {
-        eprintln!("references: {}×{}, truths with {} rays a pixel (cached in {})", options.width, options.height, options.rays, options.cache.display());
-    }
-    let mesh_truth = cached_truth(scene, &gbuffer, &truth_params, &options.cache, options.quiet)?;
+    progress.message(&format!("references: {}×{}, truths with {} rays a pixel (cached in {})", options.width, options.height, options.rays, options.cache.display()));
+    let mesh_truth = cached_truth(scene, &gbuffer, &truth_params, &options.cache, progress)?;
     let depth_truth_of = |thickness: Thickness| {
         let key = reference_key(scene, &gbuffer, &format!("{truth_params:?}{thickness:?}"));
-        let bar = progress_bar(options.quiet, gbuffer.height as u64, "depth truth (rows)");
-        let image = cached(&options.cache, "depth-truth", key, size, || depth_traced_ao(&gbuffer, &truth_params, thickness, &|| bar.inc(1)));
-        bar.finish_and_clear();
+        progress.stage("depth truth (rows)", gbuffer.height as u64);
+        let image = cached(&options.cache, "depth-truth", key, size, || depth_traced_ao(&gbuffer, &truth_params, thickness, &|| progress.advance(1)));
+        progress.finish();
         image
     };
     let depth_truth = depth_truth_of(Thickness::Fixed(options.depth_thickness * radius))?;
@@ -271,10 +263,10 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions) -> Re
     let own_reference = |t: Technique| &own_references[Technique::ALL.iter().position(|&x| x == t).unwrap_or(0)].ao;
 
     // Times, interleaved over every configuration.
-    let bar = progress_bar(options.quiet, configs.len() as u64 * schedule.total_frames(), "timing (frames)");
+    progress.stage("timing (frames)", configs.len() as u64 * schedule.total_frames());
     let to_time: Vec<Timed> = configs.iter().map(|&params| Timed { params, floor: false }).collect();
-    let timed = measure_interleaved(&mut renderer, &to_time, schedule, &|_| bar.inc(1))?;
-    bar.finish_and_clear();
+    let timed = measure_interleaved(&mut renderer, &to_time, schedule, &|_| progress.advance(1))?;
+    progress.finish();
 
     // Errors, from one more frame of each configuration.
     let rgb = |image: &[f32]| RgbImage::from_grey(options.width, options.height, image);

@@ -2,6 +2,7 @@
 //! measured by the benchmark itself, never asserted here.)
 
 use sepao::bench::{table1, Table1Options};
+use sepao::progress::Silent;
 use sepao::{TapLayout, Technique, Variant};
 
 #[test]
@@ -15,12 +16,11 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
         frames: 1,
         warmup: 0,
         out: Some(out.clone()),
-        quiet: true,
         plot: true,
         validation: true,
         ..Table1Options::default()
     };
-    let report = table1(&options).expect("table1");
+    let report = table1(&options, &Silent).expect("table1");
     assert_eq!(report.results.len(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
     assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
     for r in &report.results {
@@ -75,12 +75,11 @@ fn the_radius_sweep_with_the_depth_mip_runs_end_to_end() {
         frames: 1,
         warmup: 0,
         out: Some(out.clone()),
-        quiet: true,
         plot: true,
         validation: true,
         ..Table1Options::default()
     };
-    let report = table1(&options).expect("table1 --radius-px --depth-mip");
+    let report = table1(&options, &Silent).expect("table1 --radius-px --depth-mip");
     assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
     assert_eq!(report.results.len(), 2 * 2 * 2 * 2);
     for r in &report.results {
@@ -109,7 +108,7 @@ fn the_radius_sweep_with_the_depth_mip_runs_end_to_end() {
 fn a_radius_that_is_not_a_positive_number_of_pixels_is_refused_before_any_device_opens() {
     for bad in [0.0, -8.0, f32::NAN, f32::INFINITY] {
         let options = Table1Options { radius_px: vec![16.0, bad], device: Some("no such device".into()), ..Table1Options::default() };
-        let err = table1(&options).expect_err("a bad radius").to_string();
+        let err = table1(&options, &Silent).expect_err("a bad radius").to_string();
         assert!(err.contains("--radius-px") && err.contains("positive number of pixels"), "{bad}: {err}");
     }
 }
@@ -129,11 +128,10 @@ fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
         frames: 1,
         warmup: 0,
         out: Some(out.clone()),
-        quiet: true,
         validation: true,
         ..Table1Options::default()
     };
-    let report = table1(&options).expect("table1 --floors");
+    let report = table1(&options, &Silent).expect("table1 --floors");
     assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
     assert_eq!(report.results.len(), Technique::ALL.len() * 2, "the floor twins are not results of their own");
     for r in &report.results {
