@@ -6,7 +6,7 @@ use super::{PassTiming, StampWriter};
 use crate::error::{Error, Result};
 use crate::shaders;
 use crate::technique::Technique;
-use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, PipelineLayout, TexelBuffer, TimestampPool};
+use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, ImageUse, PipelineLayout, TexelBuffer, TimestampPool};
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -263,15 +263,8 @@ impl AoPasses {
         let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip);
         for img in used.into_iter().chain(mip).chain(&self.placeholders) {
-            img.transition(
-                cmd,
-                vk::ImageLayout::UNDEFINED,
-                vk::ImageLayout::GENERAL,
-                vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
-                vk::AccessFlags::empty(),
-                vk::PipelineStageFlags::COMPUTE_SHADER,
-                vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
-            );
+            // the previous frame's passes and readbacks may still read it
+            img.discard(cmd, ImageUse::ComputeAndTransferRead, ImageUse::ComputeStorage);
         }
         Ok(())
     }

@@ -6,7 +6,7 @@ use super::renderer::read_image;
 use crate::reference::GBuffer;
 use crate::scene::{Camera, Intrinsics, Scene};
 use crate::shaders;
-use crate::vk::{Buffer, CommandBuffer, Device, GraphicsPipeline, Image, PipelineLayout};
+use crate::vk::{Buffer, CommandBuffer, Device, GraphicsPipeline, Image, ImageUse, PipelineLayout};
 use ash::vk;
 use std::sync::Arc;
 
@@ -83,25 +83,10 @@ impl GbufferPass {
         let (width, height) = (self.gbuffer.width, self.gbuffer.height);
         let targets: Vec<&Image> = std::iter::once(&self.gbuffer).chain(self.albedo.as_ref()).collect();
         for image in &targets {
-            image.transition(
-                cmd,
-                vk::ImageLayout::UNDEFINED,
-                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
-                vk::AccessFlags::empty(),
-                vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
-                vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
-            );
+            // the previous frame's passes and readback may still read it
+            image.discard(cmd, ImageUse::ComputeAndTransferRead, ImageUse::ColourTarget);
         }
-        self.depth.transition(
-            cmd,
-            vk::ImageLayout::UNDEFINED,
-            vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
-            vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS,
-            vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS,
-            vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_READ | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
-        );
+        self.depth.discard(cmd, ImageUse::DepthTarget, ImageUse::DepthTarget);
         let colour: Vec<vk::RenderingAttachmentInfo> = targets
             .iter()
             .map(|image| {
@@ -132,15 +117,7 @@ impl GbufferPass {
         unsafe { device.raw().cmd_end_rendering(cmd.raw()) };
         cmd.end_label();
         for image in &targets {
-            image.transition(
-                cmd,
-                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                vk::ImageLayout::GENERAL,
-                vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
-                vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
-                vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
-                vk::AccessFlags::SHADER_READ | vk::AccessFlags::TRANSFER_READ,
-            );
+            image.transition(cmd, ImageUse::ColourTarget, ImageUse::ComputeAndTransferRead);
         }
     }
 

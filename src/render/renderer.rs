@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::reference::GBuffer;
 use crate::scene::{Camera, Intrinsics, Scene};
 use crate::technique::{AoParams, Technique};
-use crate::vk::{Buffer, CommandBuffer, Device, Image, TimestampPool};
+use crate::vk::{Buffer, CommandBuffer, Device, Image, ImageUse, TimestampPool};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 use serde::Serialize;
@@ -96,25 +96,9 @@ pub fn check_resolution(device: &Device, width: u32, height: u32) -> Result<()> 
 pub fn read_image<T: Copy + Default>(device: &Arc<Device>, image: &Image, readback: &Buffer, count: usize) -> Result<Vec<T>> {
     let cmd = device.command_buffer("readback")?;
     cmd.begin()?;
-    image.transition(
-        &cmd,
-        vk::ImageLayout::GENERAL,
-        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-        vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
-        vk::AccessFlags::SHADER_WRITE | vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
-        vk::PipelineStageFlags::TRANSFER,
-        vk::AccessFlags::TRANSFER_READ,
-    );
-    image.copy_to_buffer(&cmd, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback);
-    image.transition(
-        &cmd,
-        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-        vk::ImageLayout::GENERAL,
-        vk::PipelineStageFlags::TRANSFER,
-        vk::AccessFlags::empty(),
-        vk::PipelineStageFlags::COMPUTE_SHADER,
-        vk::AccessFlags::SHADER_READ,
-    );
+    image.transition(&cmd, ImageUse::Written, ImageUse::TransferSrc);
+    image.copy_to_buffer(&cmd, ImageUse::TransferSrc.layout(), readback);
+    image.transition(&cmd, ImageUse::TransferSrc, ImageUse::ComputeRead);
     cmd.memory_barrier(vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE, vk::PipelineStageFlags::HOST, vk::AccessFlags::HOST_READ);
     cmd.end()?;
     device.submit_and_wait(&cmd)?;

@@ -7,7 +7,7 @@ use super::StampWriter;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Light, LightKind, Scene};
 use crate::shaders;
-use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, GraphicsPipeline, Image, PipelineLayout, Sampler};
+use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, GraphicsPipeline, Image, ImageUse, PipelineLayout, Sampler};
 use ash::vk;
 use glam::{Mat4, Vec3, Vec4};
 use std::sync::Arc;
@@ -100,15 +100,8 @@ impl ShadowMaps {
     pub fn record(&self, cmd: &CommandBuffer, mesh: &MeshBuffers, stamps: &mut StampWriter) -> Result<()> {
         let d = self.device.raw();
         for (_, image, view_proj) in &self.maps {
-            image.transition(
-                cmd,
-                vk::ImageLayout::UNDEFINED,
-                vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
-                vk::PipelineStageFlags::COMPUTE_SHADER,
-                vk::AccessFlags::empty(),
-                vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS,
-                vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_READ | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            );
+            // the previous frame's shading may still sample it
+            image.discard(cmd, ImageUse::ComputeSampledDepth, ImageUse::DepthTarget);
             let depth = vk::RenderingAttachmentInfo::default()
                 .image_view(image.view())
                 .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
@@ -127,15 +120,7 @@ impl ShadowMaps {
             // SAFETY: ends the scope begun above.
             unsafe { d.cmd_end_rendering(cmd.raw()) };
             cmd.end_label();
-            image.transition(
-                cmd,
-                vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
-                vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
-                vk::PipelineStageFlags::LATE_FRAGMENT_TESTS,
-                vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
-                vk::PipelineStageFlags::COMPUTE_SHADER,
-                vk::AccessFlags::SHADER_READ,
-            );
+            image.transition(cmd, ImageUse::DepthTarget, ImageUse::ComputeSampledDepth);
             stamps.stamp(cmd, "shadow_map")?;
         }
         Ok(())
@@ -288,15 +273,8 @@ impl ShadingPass {
 
     pub fn record(&self, cmd: &CommandBuffer, stamps: &mut StampWriter) -> Result<()> {
         let d = self.device.raw();
-        self.output.transition(
-            cmd,
-            vk::ImageLayout::UNDEFINED,
-            vk::ImageLayout::GENERAL,
-            vk::PipelineStageFlags::TRANSFER,
-            vk::AccessFlags::empty(),
-            vk::PipelineStageFlags::COMPUTE_SHADER,
-            vk::AccessFlags::SHADER_WRITE,
-        );
+        // the previous frame's readback may still copy it
+        self.output.discard(cmd, ImageUse::TransferSrc, ImageUse::ComputeStorage);
         cmd.begin_label("shading");
         let push = bytemuck::bytes_of(&self.push);
         // SAFETY: recording; everything bound is owned by self or by the frame that owns self.

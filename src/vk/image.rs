@@ -1,5 +1,6 @@
 //! 2D images with their memory and a view.
 
+use super::barrier::{image_barrier, ImageUse};
 use super::{Buffer, CommandBuffer, Device};
 use crate::error::{Error, Result, VkResultExt};
 use ash::vk;
@@ -116,31 +117,24 @@ impl Image {
         aspect_of(self.format)
     }
 
-    /// Records a layout transition with the given scopes.
-    #[allow(clippy::too_many_arguments)]
-    pub fn transition(
-        &self,
-        cmd: &CommandBuffer,
-        old: vk::ImageLayout,
-        new: vk::ImageLayout,
-        src_stage: vk::PipelineStageFlags,
-        src_access: vk::AccessFlags,
-        dst_stage: vk::PipelineStageFlags,
-        dst_access: vk::AccessFlags,
-    ) {
-        let barrier = [vk::ImageMemoryBarrier::default()
-            .old_layout(old)
-            .new_layout(new)
-            .src_access_mask(src_access)
-            .dst_access_mask(dst_access)
-            .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-            .image(self.raw)
-            .subresource_range(subresource_levels(self.aspect(), 0, self.mip_levels))];
+    /// Records the barrier from one use of the image to the next, keeping its contents.
+    pub fn transition(&self, cmd: &CommandBuffer, before: ImageUse, after: ImageUse) {
+        self.barrier(cmd, before, after, false);
+    }
+
+    /// Records the barrier into `after`, discarding the contents: the next use overwrites the
+    /// image. `before` is how it was last used (its stages are waited for: no write overtakes
+    /// an earlier read).
+    pub fn discard(&self, cmd: &CommandBuffer, before: ImageUse, after: ImageUse) {
+        self.barrier(cmd, before, after, true);
+    }
+
+    fn barrier(&self, cmd: &CommandBuffer, before: ImageUse, after: ImageUse, discard: bool) {
+        let barrier = [image_barrier(self.raw, subresource_levels(self.aspect(), 0, self.mip_levels), before, after, discard)];
         // SAFETY: recording; the image is alive for as long as the command buffer is used
         // (owners keep images beside the command buffers that use them).
         unsafe {
-            self.device.raw.cmd_pipeline_barrier(cmd.raw, src_stage, dst_stage, vk::DependencyFlags::empty(), &[], &[], &barrier)
+            self.device.raw.cmd_pipeline_barrier(cmd.raw, before.stages(), after.stages(), vk::DependencyFlags::empty(), &[], &[], &barrier)
         };
     }
 

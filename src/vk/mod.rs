@@ -16,6 +16,7 @@
 //! `unsafe` blocks are small and each carries a `SAFETY:` line; the invariant they lean on is
 //! nearly always this rule.
 
+mod barrier;
 mod buffer;
 mod commands;
 mod device;
@@ -24,6 +25,7 @@ mod instance;
 mod pipeline;
 mod timestamps;
 
+pub use barrier::ImageUse;
 pub use buffer::{Buffer, TexelBuffer};
 pub use commands::CommandBuffer;
 pub use device::{Device, DeviceInfo};
