@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 use crate::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::progress::Progress;
-use crate::render::{FrameTimings, Kernel, Plan, Renderer};
+use crate::render::{FrameTimings, Kernel, PassId, Plan, Renderer};
 use crate::scene::Scene;
 use crate::technique::{AoParams, TapLayout, Technique, Variant};
 pub use crate::timing::Spread;
@@ -98,7 +98,8 @@ impl Default for Table1Options {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct PassStats {
-    pub name: String,
+    #[serde(rename = "name")]
+    pub pass: PassId,
     pub ms: Spread,
     /// Estimator taps per pixel of this pass (blur: its window).
     pub taps_per_pixel: u64,
@@ -194,10 +195,6 @@ pub fn paper_ms(technique: Technique, variant: Variant, size: u32) -> Option<f64
 
 
 
-/// The AO passes alone: every pass but the G-buffer and the blur.
-pub fn is_ao_pass(name: &str) -> bool {
-    name != "gbuffer" && name != "ao_blur"
-}
 
 /// Runs the benchmark, reporting its frames to `progress`.
 pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1Report> {
@@ -272,21 +269,20 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
     let pixels = options.width as f64 * options.height as f64;
     let mut results = Vec::new();
     for ((params, (frames, floor_frames)), &radius_px) in configs.iter().zip(&timed).zip(&radii_px) {
-        let series = |keep: &dyn Fn(&str) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
+        let series = |keep: &dyn Fn(PassId) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
         let plan = Plan::new(params, renderer.intrinsics, options.width, options.height);
         let pass_ms = |frames: &[FrameTimings], i: usize| Spread::of(&frames.iter().filter_map(|f| f.passes[i].gpu_ms).collect::<Vec<_>>());
         let mut passes = Vec::new();
-        for (i, name) in frames[0].passes.iter().map(|p| p.name.clone()).enumerate() {
+        for (i, id) in frames[0].passes.iter().map(|p| p.pass).enumerate() {
             let ms = pass_ms(frames, i);
-            // The frame's first stamp is the G-buffer's; pass i is the plan's pass i - 1.
-            let pass = i.checked_sub(1).and_then(|j| plan.passes.get(j));
+            let pass = plan.passes.iter().find(|p| p.id == id);
             let taps = pass.map_or(0, |p| Plan::taps_per_pixel(p, params.technique));
             let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
             let has_floor = pass.is_some_and(|p| matches!(p.kernel, Kernel::Full | Kernel::Line | Kernel::Transport));
             let floor_ms = floor_frames.as_deref().filter(|_| has_floor).map(|f| pass_ms(f, i).median);
-            passes.push(PassStats { name, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f) });
+            passes.push(PassStats { pass: id, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f) });
         }
-        let ao = series(&is_ao_pass);
+        let ao = series(&PassId::is_ao);
         let per_round = ao.chunks(schedule.frames as usize).map(|round| Spread::of(round).median).collect();
         results.push(ConfigResult {
             technique: params.technique,
@@ -298,7 +294,7 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
             depth_mip: params.depth_mip,
             mip_error: if params.depth_mip { Some(mip_error(&mut renderer, params)?) } else { None },
             ao_ms: Spread::of(&ao),
-            ao_blur_ms: Spread::of(&series(&|n| n != "gbuffer")),
+            ao_blur_ms: Spread::of(&series(&|p| p != PassId::Gbuffer)),
             frame_ms: Spread::of(&series(&|_| true)),
             passes,
             ao_ms_per_round: per_round,
@@ -510,7 +506,7 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         if floors { "---|---|" } else { "" }
     );
     for c in &r.results {
-        for p in c.passes.iter().filter(|p| p.name != "gbuffer") {
+        for p in c.passes.iter().filter(|p| p.pass != PassId::Gbuffer) {
             let floor = match (floors, p.floor_ms, p.over_floor) {
                 (false, ..) => String::new(),
                 (true, Some(f), Some(x)) => format!(" {f:.2} | {x:.2}× |"),
@@ -524,7 +520,7 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
                 c.variant,
                 if c.depth_mip { " + MIP" } else { "" },
                 c.size,
-                p.name,
+                p.pass,
                 p.ms.median,
                 p.taps_per_pixel,
                 p.ns_per_tap,
@@ -620,7 +616,7 @@ fn mip_markdown(r: &Table1Report, options: &Table1Options) -> String {
                 for &k in &options.sizes {
                     for &px in &radii {
                         let (Some(off), Some(on)) = (find_config(r, layout, t, v, k, px, false), find_config(r, layout, t, v, k, px, true)) else { continue };
-                        let prefilter = on.passes.iter().find(|p| p.name == "depth_mip").map_or(f64::NAN, |p| p.ms.median);
+                        let prefilter = on.passes.iter().find(|p| p.pass == PassId::DepthMip).map_or(f64::NAN, |p| p.ms.median);
                         let speedup = match find_config(r, layout, t, Variant::Full, k, px, true) {
                             Some(full) if v != Variant::Full => {
                                 let x = speedup_per_round(full, on);

@@ -581,7 +581,7 @@ fn run(cli: Cli) -> Result<()> {
             output::write_json(&out.join("report.json"), &report)?;
             drop(frame);
             for p in &timings.passes {
-                println!("{:>16}: {}", p.name, p.gpu_ms.map(|m| format!("{m:.3} ms")).unwrap_or("n/a".into()));
+                println!("{:>16}: {}", p.pass.name(), p.gpu_ms.map(|m| format!("{m:.3} ms")).unwrap_or("n/a".into()));
             }
             println!("wrote {}", out.display());
             Ok(())

@@ -23,7 +23,7 @@ use crate::error::{Error, Result};
 use crate::metrics::{flip, psnr, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::reference::{dense_reference, GBuffer};
-use crate::render::Renderer;
+use crate::render::{PassId, Renderer};
 use crate::scene::Scene;
 use crate::render::Plan;
 use crate::technique::{AoParams, Preset, TapLayout, Technique, Variant};
@@ -287,7 +287,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             _ => return Err(Error::Other("tradeoff: each technique's full form must come first".into())),
         };
         let perceptual = yee(&rgb(full), &rgb(&ao), &YeeOptions::default());
-        let times: Vec<f64> = frames.iter().filter_map(|f| f.sum_ms(|n| n != "gbuffer")).collect();
+        let times: Vec<f64> = frames.iter().filter_map(|f| f.sum_ms(|p| p != PassId::Gbuffer)).collect();
         rows.push(TradeoffRow {
             technique: params.technique,
             variant: params.variant,

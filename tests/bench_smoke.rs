@@ -3,6 +3,7 @@
 
 use sepao::bench::{table1, Table1Options};
 use sepao::progress::Silent;
+use sepao::render::PassId;
 use sepao::{TapLayout, Technique, Variant};
 
 #[test]
@@ -25,11 +26,11 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
     assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
     for r in &report.results {
         assert_eq!(r.ao_ms_per_round.len(), 2, "one median per round");
-        let pass_ms = |pred: &dyn Fn(&str) -> bool| r.passes.iter().filter(|p| pred(&p.name)).map(|p| p.ms.median).sum::<f64>();
+        let pass_ms = |pred: &dyn Fn(PassId) -> bool| r.passes.iter().filter(|p| pred(p.pass)).map(|p| p.ms.median).sum::<f64>();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
         assert!(r.ao_ms.median > 0.0 && r.ao_ms.median.is_finite());
-        assert!(close(r.ao_ms.median, pass_ms(&|n| n != "gbuffer" && n != "ao_blur")), "{r:?}");
-        assert!(close(r.ao_blur_ms.median, pass_ms(&|n| n != "gbuffer")), "{r:?}");
+        assert!(close(r.ao_ms.median, pass_ms(&|p| p != PassId::Gbuffer && p != PassId::AoBlur)), "{r:?}");
+        assert!(close(r.ao_blur_ms.median, pass_ms(&|p| p != PassId::Gbuffer)), "{r:?}");
         assert!(close(r.frame_ms.median, pass_ms(&|_| true)), "{r:?}");
         assert!(r.ao_memory_bytes > 0);
         let expected_passes = if r.variant == Variant::Full { 3 } else { 4 }; // gbuffer, AO pass(es), blur
@@ -88,7 +89,7 @@ fn the_radius_sweep_with_the_depth_mip_runs_end_to_end() {
         let other = report.results.iter().find(|o| o.radius_px != Some(px)).unwrap();
         let ratio = r.radius / other.radius;
         assert!((ratio - px / other.radius_px.unwrap()).abs() < 1e-4, "R does not scale with the pixels asked for: {ratio}");
-        let has_prefilter = r.passes.iter().any(|p| p.name == "depth_mip");
+        let has_prefilter = r.passes.iter().any(|p| p.pass == PassId::DepthMip);
         assert_eq!(has_prefilter, r.depth_mip, "{:?}", r.passes);
         match (r.depth_mip, r.mip_error) {
             (true, Some(e)) => assert!(e.rmse.is_finite() && e.rmse >= 0.0),
@@ -136,7 +137,7 @@ fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
     assert_eq!(report.results.len(), Technique::ALL.len() * 2, "the floor twins are not results of their own");
     for r in &report.results {
         for p in &r.passes {
-            let ao_pass = p.name != "gbuffer" && p.name != "ao_blur";
+            let ao_pass = p.pass != PassId::Gbuffer && p.pass != PassId::AoBlur;
             assert_eq!(p.floor_ms.is_some(), ao_pass, "{}: {p:?}", r.variant);
             if let (Some(f), Some(x)) = (p.floor_ms, p.over_floor) {
                 assert!(f > 0.0 && f.is_finite() && (x - p.ms.median / f).abs() < 1e-9, "{p:?}");

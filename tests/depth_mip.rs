@@ -7,14 +7,14 @@ mod common;
 
 use common::*;
 use sepao::reference::tap_step;
-use sepao::render::{Plan, Renderer};
+use sepao::render::{PassId, Plan, Renderer};
 use sepao::scene::plane_scene;
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
 /// The covered pixels whose farthest tap reads level `level` or above: h·s ≥ 2^(level + 3) px.
 fn pixels_reaching_level(c: &Compared, params: &AoParams, renderer: &Renderer, level: u32) -> usize {
     let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
-    let push = plan.passes.iter().find(|p| p.name != "depth_mip").expect("an AO pass").push;
+    let push = plan.passes.iter().find(|p| p.id != PassId::DepthMip).expect("an AO pass").push;
     let quarter_px = 4i64 << (level + 3);
     c.gbuffer.texels.iter().filter(|t| t[3] > 0.0 && push.half_taps as i64 * tap_step(&push, t[3]) as i64 >= quarter_px).count()
 }

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use sepao::render::{Effect, EffectsFrame};
+use sepao::render::{Effect, EffectsFrame, PassId};
 use sepao::scene::{Light, LightKind, Scene};
 use sepao::AoParams;
 use std::process::Command;
@@ -35,10 +35,11 @@ fn each_effect_runs_exactly_its_passes() {
     ];
     for &effects in cases {
         let mut frame = EffectsFrame::new(&device, &scene, 64, 48, effects, &params).unwrap();
-        let names = frame.record().unwrap();
+        let passes = frame.record().unwrap();
         let timings = frame.run().unwrap();
-        let ran: Vec<&str> = timings.passes.iter().map(|p| p.name.as_str()).collect();
-        assert_eq!(ran, names, "the timed passes are the recorded ones");
+        let ran: Vec<PassId> = timings.passes.iter().map(|p| p.pass).collect();
+        assert_eq!(ran, passes, "the timed passes are the recorded ones");
+        let names: Vec<&str> = passes.iter().map(|p| p.name()).collect();
         let count = |n: &str| names.iter().filter(|&&x| x == n).count();
         let has = |e| effects.contains(&e);
         assert_eq!(count("gbuffer"), 1, "{effects:?}: {names:?}");

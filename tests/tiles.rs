@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use sepao::render::{Effect, EffectsFrame};
+use sepao::render::{Effect, EffectsFrame, PassId};
 use sepao::{AoParams, Technique, Variant};
 use std::time::Duration;
 
@@ -21,24 +21,24 @@ fn banded_frames_equal_one_submission_and_report_every_row() {
         frame.record().unwrap();
         let whole = frame.run().unwrap();
         let one = frame.outputs().unwrap();
-        let ao_passes: Vec<String> = whole.passes.iter().map(|p| p.name.clone()).filter(|n| n.starts_with("ao_") || n == "depth_mip").collect();
+        let ao_passes: Vec<PassId> = whole.passes.iter().map(|p| p.pass).filter(|&p| p.is_ao() || p == PassId::AoBlur).collect();
         // A budget no band can meet: one row of workgroups a band. A generous one: the first
         // band is one row, the rest of the pass one more.
         for (budget, what) in [(Duration::from_nanos(1), "one row a band"), (Duration::from_secs(30), "two bands a pass")] {
-            let mut seen: Vec<(String, u32, u32)> = Vec::new();
-            let banded = frame.run_tiled(budget, &mut |pass, done, rows| seen.push((pass.to_string(), done, rows))).unwrap();
-            let names: Vec<&str> = banded.passes.iter().map(|p| p.name.as_str()).collect();
-            assert_eq!(names, whole.passes.iter().map(|p| p.name.as_str()).collect::<Vec<_>>(), "{what}: the same passes");
+            let mut seen: Vec<(PassId, u32, u32)> = Vec::new();
+            let banded = frame.run_tiled(budget, &mut |pass, done, rows| seen.push((pass, done, rows))).unwrap();
+            let ids = |t: &sepao::render::FrameTimings| t.passes.iter().map(|p| p.pass).collect::<Vec<_>>();
+            assert_eq!(ids(&banded), ids(&whole), "{what}: the same passes");
             let tiled = frame.outputs().unwrap();
             let label = format!("{technique} {variant}{} ({what})", if depth_mip { " + MIP" } else { "" });
             assert_eq!(tiled.ao, one.ao, "{label}: the banded AO differs");
             assert_eq!(tiled.final_rgba, one.final_rgba, "{label}: the banded shading differs");
-            for pass in &ao_passes {
-                let bands: Vec<&(String, u32, u32)> = seen.iter().filter(|s| &s.0 == pass).collect();
+            for &pass in &ao_passes {
+                let bands: Vec<&(PassId, u32, u32)> = seen.iter().filter(|s| s.0 == pass).collect();
                 let rows = bands.last().unwrap_or_else(|| panic!("{label}: no progress for {pass}")).2;
                 assert_eq!(bands.last().unwrap().1, rows, "{label}: {pass} ended before its last row");
                 assert!(bands.windows(2).all(|w| w[0].1 < w[1].1), "{label}: {pass} went backwards");
-                if pass != "depth_mip" {
+                if pass != PassId::DepthMip {
                     // 150 rows at the device's workgroup height
                     let expected = if budget < Duration::from_millis(1) { rows as usize } else { 2.min(rows as usize) };
                     assert_eq!(bands.len(), expected, "{label}: {pass} ran in {} bands of {rows} rows", bands.len());

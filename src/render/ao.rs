@@ -2,7 +2,7 @@
 //! the frame table, and the recording of a [`Plan`].
 
 use super::plan::{Kernel, Pass, Plan, DEPTH_MIP_LEVELS};
-use super::{PassTiming, StampWriter};
+use super::{PassId, PassTiming, StampWriter};
 use crate::error::{Error, Result};
 use crate::shaders;
 use crate::technique::Technique;
@@ -251,9 +251,9 @@ impl AoPasses {
     /// Everything a recording of `plan` needs: its images, its pipelines, and its frame table in
     /// place (call only while no submission of an earlier recording is pending). Returns each
     /// pass's name and dispatches.
-    fn ready(&mut self, plan: &Plan, technique: Technique) -> Result<Vec<(&'static str, Vec<Dispatch>)>> {
+    fn ready(&mut self, plan: &Plan, technique: Technique) -> Result<Vec<(PassId, Vec<Dispatch>)>> {
         self.ensure_images(plan)?;
-        let passes = plan.passes.iter().map(|p| Ok((p.name, self.dispatches(p, technique, plan.floor)?))).collect::<Result<Vec<_>>>()?;
+        let passes = plan.passes.iter().map(|p| Ok((p.id, self.dispatches(p, technique, plan.floor)?))).collect::<Result<Vec<_>>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
         Ok(passes)
     }
@@ -288,16 +288,16 @@ impl AoPasses {
     pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<()> {
         let passes = self.ready(plan, technique)?;
         self.record_layouts(cmd, plan)?;
-        for (i, (name, dispatches)) in passes.iter().enumerate() {
+        for (i, &(pass, ref dispatches)) in passes.iter().enumerate() {
             if i > 0 {
                 cmd.compute_to_compute();
             }
-            cmd.begin_label(name);
+            cmd.begin_label(pass.name());
             for dispatch in dispatches {
                 self.record_dispatch(cmd, dispatch, 0..dispatch.groups[1]);
             }
             cmd.end_label();
-            stamps.stamp(cmd, name)?;
+            stamps.stamp(cmd, pass)?;
         }
         Ok(())
     }
@@ -316,7 +316,7 @@ impl AoPasses {
         plan: &Plan,
         technique: Technique,
         budget: Duration,
-        progress: &mut dyn FnMut(&str, u32, u32),
+        progress: &mut dyn FnMut(PassId, u32, u32),
     ) -> Result<Vec<PassTiming>> {
         let passes = self.ready(plan, technique)?;
         cmd.begin()?;
@@ -324,7 +324,7 @@ impl AoPasses {
         cmd.end()?;
         self.device.submit_and_wait(cmd)?;
         let mut timings = Vec::new();
-        for (name, dispatches) in &passes {
+        for &(pass, ref dispatches) in &passes {
             let banded = dispatches.len() == 1;
             let rows = if banded { dispatches[0].groups[1] } else { 1 };
             let (mut done, mut band_rows, mut gpu_ms) = (0, 1, stamps.map(|_| 0.0));
@@ -337,7 +337,7 @@ impl AoPasses {
                 }
                 // the previous submissions' writes (the G-buffer, earlier passes and bands) → this band
                 cmd.compute_to_compute();
-                cmd.begin_label(name);
+                cmd.begin_label(pass.name());
                 for dispatch in dispatches {
                     self.record_dispatch(cmd, dispatch, if banded { band.clone() } else { 0..dispatch.groups[1] });
                 }
@@ -353,10 +353,10 @@ impl AoPasses {
                     *ms += t.intervals_ms(&t.read_ns(2)?)[0];
                 }
                 done = band.end;
-                progress(name, done, rows);
+                progress(pass, done, rows);
                 band_rows = ((budget.as_secs_f64() / per_row.max(1e-9)) as u32).clamp(1, (rows - done).max(1));
             }
-            timings.push(PassTiming { name: name.to_string(), gpu_ms });
+            timings.push(PassTiming { pass, gpu_ms });
         }
         Ok(timings)
     }

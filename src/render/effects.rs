@@ -18,7 +18,7 @@ use super::gbuffer::{GbufferPass, MeshBuffers};
 use super::plan::Plan;
 use super::renderer::{check_resolution, read_image, FrameTimings};
 use super::shading::{ShadingPass, ShadowMaps};
-use super::{StampWriter, MAX_PASSES};
+use super::{PassId, StampWriter, MAX_PASSES};
 use crate::error::{Error, Result};
 use crate::reference::GBuffer;
 use crate::scene::Scene;
@@ -119,7 +119,7 @@ pub struct EffectsFrame {
     gbuffer: GbufferPass,
     mesh: MeshBuffers,
     readback: Buffer,
-    names: Vec<&'static str>,
+    names: Vec<PassId>,
     device: Arc<Device>,
     scene_camera: crate::scene::Camera,
     pub effects: Vec<Effect>,
@@ -182,12 +182,12 @@ impl EffectsFrame {
     }
 
     /// Records the frame: G-buffer, AO passes, shadow maps, shading — those that exist.
-    pub fn record(&mut self) -> Result<Vec<&'static str>> {
+    pub fn record(&mut self) -> Result<Vec<PassId>> {
         let cmd = &self.cmd;
         cmd.begin()?;
         let mut stamps = StampWriter::begin(self.timestamps.as_ref(), cmd);
         self.gbuffer.record(&self.device, cmd, &self.mesh, &self.scene_camera);
-        stamps.stamp(cmd, "gbuffer")?;
+        stamps.stamp(cmd, PassId::Gbuffer)?;
         if let Some((passes, plan, params)) = &mut self.ao {
             passes.record(cmd, plan, params.technique, &mut stamps)?;
         }
@@ -199,7 +199,7 @@ impl EffectsFrame {
             shading.record(cmd, &mut stamps)?;
         }
         cmd.end()?;
-        self.names = stamps.names;
+        self.names = stamps.passes;
         Ok(self.names.clone())
     }
 
@@ -216,16 +216,16 @@ impl EffectsFrame {
     /// GPU's watchdog asks (it resets a device whose submission runs for seconds); the images
     /// are the same. `progress` hears (pass, rows done, rows) after every band. Call
     /// [`EffectsFrame::record`] again before the next [`EffectsFrame::run`].
-    pub fn run_tiled(&mut self, budget: std::time::Duration, progress: &mut dyn FnMut(&str, u32, u32)) -> Result<FrameTimings> {
+    pub fn run_tiled(&mut self, budget: std::time::Duration, progress: &mut dyn FnMut(PassId, u32, u32)) -> Result<FrameTimings> {
         self.names.clear();
         let EffectsFrame { cmd, timestamps, shading, shadows, ao, gbuffer, mesh, device, scene_camera, .. } = self;
         let stamps_pool = timestamps.as_ref();
         cmd.begin()?;
         let mut stamps = StampWriter::begin(stamps_pool, cmd);
         gbuffer.record(device, cmd, mesh, scene_camera);
-        stamps.stamp(cmd, "gbuffer")?;
+        stamps.stamp(cmd, PassId::Gbuffer)?;
         cmd.end()?;
-        let mut passes = FrameTimings::run(device, cmd, stamps_pool, &stamps.names)?.passes;
+        let mut passes = FrameTimings::run(device, cmd, stamps_pool, &stamps.passes)?.passes;
         if let Some((ao_passes, plan, params)) = ao {
             passes.extend(ao_passes.run_tiled(cmd, stamps_pool, plan, params.technique, budget, progress)?);
         }
@@ -240,7 +240,7 @@ impl EffectsFrame {
                 shading.record(cmd, &mut stamps)?;
             }
             cmd.end()?;
-            passes.extend(FrameTimings::run(device, cmd, stamps_pool, &stamps.names)?.passes);
+            passes.extend(FrameTimings::run(device, cmd, stamps_pool, &stamps.passes)?.passes);
         }
         Ok(FrameTimings { passes })
     }

@@ -2,6 +2,7 @@
 //! renderer records this plan and the CPU reference executes the very same plan, so the two
 //! cannot drift apart in anything but the kernels' arithmetic.
 
+use super::PassId;
 use crate::pattern::FrameTable;
 use crate::scene::Intrinsics;
 use crate::technique::{AoParams, TapLayout, Technique, Variant};
@@ -72,7 +73,7 @@ pub const TRANSPORT_WHOLE_LINES: i32 = 3;
 /// One pass of a plan.
 #[derive(Clone, Copy, Debug)]
 pub struct Pass {
-    pub name: &'static str,
+    pub id: PassId,
     pub kernel: Kernel,
     pub push: AoPush,
 }
@@ -123,31 +124,31 @@ impl Plan {
         };
         let h = params.half_taps();
         let weighted = params.technique.weighted_sums();
-        let line_x = |mode: i32| Pass { name: "ao_line_x", kernel: Kernel::Line, push: push_for(h, mode) };
-        let pass_y = |name: &'static str, mode: i32| Pass { name, kernel: Kernel::Transport, push: push_for(h, mode) };
+        let line_x = |mode: i32| Pass { id: PassId::AoLineX, kernel: Kernel::Line, push: push_for(h, mode) };
+        let pass_y = |id: PassId, mode: i32| Pass { id, kernel: Kernel::Transport, push: push_for(h, mode) };
         let mut passes = Vec::new();
         if params.depth_mip {
-            passes.push(Pass { name: "depth_mip", kernel: Kernel::DepthMip, push: push_for(h, DEPTH_MIP_LEVELS as i32) });
+            passes.push(Pass { id: PassId::DepthMip, kernel: Kernel::DepthMip, push: push_for(h, DEPTH_MIP_LEVELS as i32) });
         }
         passes.extend(match params.variant {
-            Variant::Full => vec![Pass { name: "ao_full", kernel: Kernel::Full, push: push_for(h, 0) }],
+            Variant::Full => vec![Pass { id: PassId::AoFull, kernel: Kernel::Full, push: push_for(h, 0) }],
             // Weighted-sum estimators: pass 1 writes its polar sums and its near occupancy (the
             // cell transport); HBAO: its OCC (the adjacent lines' transport).
             Variant::Separable | Variant::SeparableGlobal => {
                 let pass1 = if weighted { LINE_WRITES_SUMS | LINE_WRITES_NEAR } else { 0 };
-                vec![line_x(pass1), pass_y("ao_transport_y", TRANSPORT_SEPARABLE)]
+                vec![line_x(pass1), pass_y(PassId::AoTransportY, TRANSPORT_SEPARABLE)]
             }
-            Variant::SeparableNaive => vec![line_x(0), pass_y("ao_naive_y", TRANSPORT_NAIVE)],
-            Variant::SeparablePolar => vec![line_x(LINE_WRITES_SUMS), pass_y("ao_polar_y", TRANSPORT_POLAR)],
-            Variant::SeparableWholeLines => vec![line_x(0), pass_y("ao_whole_lines_y", TRANSPORT_WHOLE_LINES)],
-            Variant::SingleAxis => vec![Pass { name: "ao_line", kernel: Kernel::Line, push: push_for(h, LINE_WRITES_AO) }],
+            Variant::SeparableNaive => vec![line_x(0), pass_y(PassId::AoNaiveY, TRANSPORT_NAIVE)],
+            Variant::SeparablePolar => vec![line_x(LINE_WRITES_SUMS), pass_y(PassId::AoPolarY, TRANSPORT_POLAR)],
+            Variant::SeparableWholeLines => vec![line_x(0), pass_y(PassId::AoWholeLinesY, TRANSPORT_WHOLE_LINES)],
+            Variant::SingleAxis => vec![Pass { id: PassId::AoLine, kernel: Kernel::Line, push: push_for(h, LINE_WRITES_AO) }],
             // Twice the taps over the same radius: h' = k steps per half-line.
             Variant::SingleAxis2k => {
-                vec![Pass { name: "ao_line_2k", kernel: Kernel::Line, push: push_for(params.size, LINE_WRITES_AO) }]
+                vec![Pass { id: PassId::AoLine2k, kernel: Kernel::Line, push: push_for(params.size, LINE_WRITES_AO) }]
             }
         });
         if params.blur {
-            passes.push(Pass { name: "ao_blur", kernel: Kernel::Blur, push: push_for(h, 0) });
+            passes.push(Pass { id: PassId::AoBlur, kernel: Kernel::Blur, push: push_for(h, 0) });
         }
         Plan { passes, frames, floor: false }
     }

@@ -5,7 +5,7 @@
 use super::ao::AoPasses;
 use super::gbuffer::{GbufferPass, MeshBuffers};
 use super::plan::Plan;
-use super::StampWriter;
+use super::{PassId, StampWriter};
 use crate::error::{Error, Result};
 use crate::reference::GBuffer;
 use crate::scene::{Camera, Intrinsics, Scene};
@@ -21,7 +21,8 @@ pub const MAX_PASSES: u32 = 16;
 
 #[derive(Clone, Debug, Serialize)]
 pub struct PassTiming {
-    pub name: String,
+    #[serde(rename = "name")]
+    pub pass: PassId,
     /// GPU time from timestamps; `None` where the device has none.
     pub gpu_ms: Option<f64>,
 }
@@ -32,27 +33,27 @@ pub struct FrameTimings {
 }
 
 impl FrameTimings {
-    /// Sum of the passes whose names satisfy `keep`.
-    pub fn sum_ms(&self, keep: impl Fn(&str) -> bool) -> Option<f64> {
-        self.passes.iter().filter(|p| keep(&p.name)).map(|p| p.gpu_ms).sum()
+    /// Sum of the passes that satisfy `keep`.
+    pub fn sum_ms(&self, keep: impl Fn(PassId) -> bool) -> Option<f64> {
+        self.passes.iter().filter(|p| keep(p.pass)).map(|p| p.gpu_ms).sum()
     }
 
     /// Submits `cmd`, waits, and reads the timestamps of the passes `names`.
-    pub fn run(device: &Device, cmd: &CommandBuffer, stamps: Option<&TimestampPool>, names: &[&'static str]) -> Result<FrameTimings> {
+    pub fn run(device: &Device, cmd: &CommandBuffer, stamps: Option<&TimestampPool>, names: &[PassId]) -> Result<FrameTimings> {
         device.submit_and_wait(cmd)?;
         let passes = match stamps {
             Some(t) => {
                 let ns = t.read_ns(names.len() as u32 + 1)?;
-                names.iter().zip(t.intervals_ms(&ns)).map(|(n, ms)| PassTiming { name: n.to_string(), gpu_ms: Some(ms) }).collect()
+                names.iter().zip(t.intervals_ms(&ns)).map(|(&pass, ms)| PassTiming { pass, gpu_ms: Some(ms) }).collect()
             }
-            None => names.iter().map(|n| PassTiming { name: n.to_string(), gpu_ms: None }).collect(),
+            None => names.iter().map(|&pass| PassTiming { pass, gpu_ms: None }).collect(),
         };
         Ok(FrameTimings { passes })
     }
 }
 
 struct Recorded {
-    pass_names: Vec<&'static str>,
+    pass_names: Vec<PassId>,
     plan: Plan,
 }
 
@@ -140,8 +141,8 @@ impl Renderer {
     }
 
     /// Records a whole frame (G-buffer, then the variant's AO passes) with a timestamp after
-    /// each pass. Returns the names of the passes, in order.
-    pub fn record(&mut self, params: &AoParams) -> Result<Vec<&'static str>> {
+    /// each pass. Returns the passes, in order.
+    pub fn record(&mut self, params: &AoParams) -> Result<Vec<PassId>> {
         params.validate()?;
         let plan = Plan::new(params, self.intrinsics, self.width, self.height);
         self.record_plan(plan, params.technique)
@@ -149,16 +150,16 @@ impl Renderer {
 
     /// Records a frame of a plan as it is: one from [`Plan::new`], or its floor twin
     /// ([`Plan::floor_twin`]).
-    pub fn record_plan(&mut self, plan: Plan, technique: Technique) -> Result<Vec<&'static str>> {
+    pub fn record_plan(&mut self, plan: Plan, technique: Technique) -> Result<Vec<PassId>> {
         let Renderer { cmd, timestamps, ao, gbuffer, mesh, device, camera, .. } = self;
         let ao = ensure_ao(ao, device, gbuffer)?;
         cmd.begin()?;
         let mut stamps = StampWriter::begin(timestamps.as_ref(), cmd);
         gbuffer.record(device, cmd, mesh, camera);
-        stamps.stamp(cmd, "gbuffer")?;
+        stamps.stamp(cmd, PassId::Gbuffer)?;
         ao.record(cmd, &plan, technique, &mut stamps)?;
         cmd.end()?;
-        let names = stamps.names;
+        let names = stamps.passes;
         self.recorded = Some(Recorded { pass_names: names.clone(), plan });
         Ok(names)
     }

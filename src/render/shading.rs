@@ -3,7 +3,7 @@
 //! ambient light scaled by the AO, tone mapping, sRGB.
 
 use super::gbuffer::{begin_rendering, GbufferPass, MeshBuffers, DEPTH_FORMAT};
-use super::StampWriter;
+use super::{PassId, StampWriter};
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Light, LightKind, Scene};
 use crate::shaders;
@@ -121,7 +121,7 @@ impl ShadowMaps {
             unsafe { d.cmd_end_rendering(cmd.raw()) };
             cmd.end_label();
             image.transition(cmd, ImageUse::DepthTarget, ImageUse::ComputeSampledDepth);
-            stamps.stamp(cmd, "shadow_map")?;
+            stamps.stamp(cmd, PassId::ShadowMap)?;
         }
         Ok(())
     }
@@ -285,7 +285,7 @@ impl ShadingPass {
             d.cmd_dispatch(cmd.raw(), self.output.width.div_ceil(self.workgroup[0]), self.output.height.div_ceil(self.workgroup[1]), 1);
         }
         cmd.end_label();
-        stamps.stamp(cmd, "shading")
+        stamps.stamp(cmd, PassId::Shading)
     }
 }
 
