@@ -10,7 +10,7 @@ use crate::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 #[derive(Clone, Debug, Serialize)]
@@ -29,11 +29,40 @@ pub struct VariantError {
     pub mean_ao: f64,
 }
 
-/// Renders every variant of every technique and measures it against `full`. Writes each AO
-/// image as `<technique>_<variant>.png` into `out` when given.
-pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &AoParams, out: Option<&Path>) -> Result<(Vec<VariantError>, String)> {
+/// What the ablation found: a row per variant, its table, and every variant's AO image.
+#[derive(Clone, Debug, Serialize)]
+pub struct AblationReport {
+    pub rows: Vec<VariantError>,
+    #[serde(skip)]
+    pub markdown: String,
+    #[serde(skip)]
+    images: Vec<(Technique, Variant, Vec<f32>)>,
+    #[serde(skip)]
+    size: (u32, u32),
+}
+
+impl crate::report::Report for AblationReport {
+    /// ablation.md, ablation.json, and each variant's AO as `<technique>_<variant>.png`.
+    fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        output::create_dir(dir)?;
+        let mut files = vec![crate::report::write_text(dir, "ablation.md", &self.markdown)?];
+        let json = dir.join("ablation.json");
+        output::write_json(&json, &self.rows)?;
+        files.push(json);
+        for (technique, variant, ao) in &self.images {
+            let png = dir.join(format!("{technique}_{variant}.png"));
+            output::write_ao_png(&png, ao, self.size.0, self.size.1, 1.0)?;
+            files.push(png);
+        }
+        Ok(files)
+    }
+}
+
+/// Renders every variant of every technique and measures it against `full`.
+pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &AoParams) -> Result<AblationReport> {
     let mut renderer = Renderer::new(device, scene, width, height)?;
     let mut rows = Vec::new();
+    let mut all_images = Vec::new();
     for technique in Technique::ALL {
         let mut images = Vec::new();
         for variant in Variant::all_for(technique) {
@@ -43,10 +72,6 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &
             renderer.run()?;
             let ao = renderer.read_ao()?;
             output::check_finite("ao", &ao, width)?;
-            if let Some(dir) = out {
-                output::create_dir(dir)?;
-                output::write_ao_png(&dir.join(format!("{technique}_{variant}.png")), &ao, width, height, 1.0)?;
-            }
             images.push((variant, ao));
         }
         let mask: Vec<bool> = renderer.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
@@ -67,6 +92,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &
                 mean_ao: ao.iter().map(|&v| v as f64).sum::<f64>() / ao.len() as f64,
             });
         }
+        all_images.extend(images.into_iter().map(|(variant, ao)| (technique, variant, ao)));
     }
     let mut md = String::new();
     let _ = writeln!(
@@ -89,5 +115,5 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &
             r.mean_ao
         );
     }
-    Ok((rows, md))
+    Ok(AblationReport { rows, markdown: md, images: all_images, size: (width, height) })
 }

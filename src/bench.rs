@@ -12,6 +12,7 @@
 use crate::error::{Error, Result};
 use crate::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
+use crate::report::{write_text, Report};
 use crate::progress::Progress;
 use crate::render::{FrameTimings, Kernel, PassId, Plan, Renderer};
 use crate::scene::Scene;
@@ -21,7 +22,7 @@ use crate::timing::{measure_interleaved, Schedule, Timed};
 use crate::vk::{DeviceInfo, InstanceOptions};
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Options of `sepao table1` (and `cargo bench`); the command line's defaults are these
 /// `Default`s (`Table1Args` in src/main.rs).
@@ -170,6 +171,9 @@ pub struct Table1Report {
     pub markdown: String,
     #[serde(skip)]
     pub csv: String,
+    /// Whether [`Report::write`] draws the plot too (`Table1Options::plot`).
+    #[serde(skip)]
+    pub plot: bool,
 }
 
 /// The paper's GTX 480 figures (ms, 1024×768, ~50k triangles): (full, separable) per size.
@@ -317,6 +321,7 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
         validation_messages: Vec::new(),
         markdown: String::new(),
         csv: String::new(),
+        plot: options.plot,
     };
     report.markdown = if options.radius_px.is_empty() { markdown(&report, options) } else { radius_markdown(&report, options) };
     if options.depth_mip {
@@ -328,25 +333,42 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
     drop(device);
     report.validation_messages = log.messages();
     if let Some(dir) = &options.out {
-        output::create_dir(dir)?;
-        let write = |name: &str, text: &str| {
-            let path = dir.join(name);
-            std::fs::write(&path, text).map_err(|source| Error::Io { path, source })
-        };
-        write("table1.md", &report.markdown)?;
-        write("table1.csv", &report.csv)?;
-        output::write_json(&dir.join("table1.json"), &report)?;
-    }
-    if options.plot {
-        let dir = options.out.clone().unwrap_or_else(|| PathBuf::from("."));
-        output::create_dir(&dir)?;
-        if options.radius_px.is_empty() {
-            crate::plot::time_vs_size(&report, &dir.join("time_vs_size.png"))?;
-        } else {
-            crate::plot::time_vs_radius(&report, &dir.join("time_vs_radius.png"))?;
-        }
+        report.write(dir)?;
+    } else if options.plot {
+        report.write_plot(Path::new("."))?;
     }
     Ok(report)
+}
+
+impl Table1Report {
+    /// The plot: time against size, or against radius for a radius sweep.
+    fn write_plot(&self, dir: &Path) -> Result<PathBuf> {
+        output::create_dir(dir)?;
+        if self.results.iter().any(|c| c.radius_px.is_some()) {
+            let path = dir.join("time_vs_radius.png");
+            crate::plot::time_vs_radius(self, &path)?;
+            Ok(path)
+        } else {
+            let path = dir.join("time_vs_size.png");
+            crate::plot::time_vs_size(self, &path)?;
+            Ok(path)
+        }
+    }
+}
+
+impl Report for Table1Report {
+    /// table1.md, table1.csv, table1.json, and the plot when it was asked for.
+    fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        output::create_dir(dir)?;
+        let mut files = vec![write_text(dir, "table1.md", &self.markdown)?, write_text(dir, "table1.csv", &self.csv)?];
+        let json = dir.join("table1.json");
+        output::write_json(&json, self)?;
+        files.push(json);
+        if self.plot {
+            files.push(self.write_plot(dir)?);
+        }
+        Ok(files)
+    }
 }
 
 /// The final AO of `with_mip` against the same configuration without the MIP.

@@ -33,6 +33,7 @@ pub mod pattern;
 pub mod plot;
 pub mod progress;
 pub mod reference;
+pub mod report;
 pub mod render;
 pub mod scene;
 pub mod shaders;

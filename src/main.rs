@@ -4,6 +4,7 @@ use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use sepao::bench::{self, Table1Options};
 use sepao::output;
+use sepao::report::Report;
 use sepao::scene::Scene;
 use sepao::vk::{self, InstanceOptions};
 use sepao::render::{Effect, EffectsFrame};
@@ -432,13 +433,8 @@ fn run(cli: Cli) -> Result<()> {
             let presets = presets.unwrap_or_default();
             let options = sepao::tradeoff::TradeoffOptions { sizes, presets, width, height, radius, layout, schedule, rays, seed: 1, depth_thickness, cache };
             let report = sepao::tradeoff::run(&device, &scene, &options, &Bar::new(quiet))?;
-            output::create_dir(&out)?;
-            let md = report.markdown();
-            std::fs::write(out.join("tradeoff.md"), &md).with_context(|| format!("{}", out.display()))?;
-            std::fs::write(out.join("tradeoff.csv"), report.csv()).with_context(|| format!("{}", out.display()))?;
-            output::write_json(&out.join("tradeoff.json"), &report)?;
-            sepao::plot::tradeoff(&report, &out.join("tradeoff.png"))?;
-            print!("{md}");
+            report.write(&out)?;
+            print!("{}", report.markdown());
             Ok(())
         }
         Command::Figures { scene, width, height, size, radius, out, device } => {
@@ -591,12 +587,11 @@ fn run(cli: Cli) -> Result<()> {
             let base = AoParams { size, radius: radius.unwrap_or(scene.suggested_radius), pattern, blur: !no_blur, ..AoParams::default() };
             base.validate()?;
             let device = device.open()?;
-            let (rows, md) = sepao::ablation::run(&device, &scene, width, height, &base, out.as_deref())?;
+            let report = sepao::ablation::run(&device, &scene, width, height, &base)?;
             if let Some(dir) = &out {
-                std::fs::write(dir.join("ablation.md"), &md).with_context(|| format!("{}", dir.display()))?;
-                output::write_json(&dir.join("ablation.json"), &rows)?;
+                report.write(dir)?;
             }
-            print!("{md}");
+            print!("{}", report.markdown);
             Ok(())
         }
         Command::Table1(args) => {

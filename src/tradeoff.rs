@@ -428,3 +428,20 @@ impl TradeoffReport {
         s
     }
 }
+
+impl crate::report::Report for TradeoffReport {
+    /// tradeoff.md, tradeoff.csv, tradeoff.json and tradeoff.png (the frontiers).
+    fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        crate::output::create_dir(dir)?;
+        let mut files = vec![
+            crate::report::write_text(dir, "tradeoff.md", &self.markdown())?,
+            crate::report::write_text(dir, "tradeoff.csv", &self.csv())?,
+        ];
+        let json = dir.join("tradeoff.json");
+        crate::output::write_json(&json, self)?;
+        let png = dir.join("tradeoff.png");
+        crate::plot::tradeoff(self, &png)?;
+        files.extend([json, png]);
+        Ok(files)
+    }
+}

@@ -134,3 +134,22 @@ fn figures_writes_the_three_figures() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn ablation_writes_its_table_json_and_every_variants_image() {
+    let dir = std::env::temp_dir().join(format!("sepao-ablation-{}", std::process::id()));
+    let o = sepao(&["ablation", "--width", "48", "--height", "36", "--size", "5", "--out", dir.to_str().unwrap(), "--validation"]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "ablation failed:\n{stderr}");
+    assert!(!stderr.contains("vulkan:"), "validation messages:\n{stderr}");
+    let md = std::fs::read_to_string(dir.join("ablation.md")).unwrap();
+    let rows: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("ablation.json")).unwrap()).unwrap();
+    let expected: Vec<(Technique, Variant)> = Technique::ALL.iter().flat_map(|&t| Variant::all_for(t).map(move |v| (t, v))).collect();
+    assert_eq!(rows.as_array().unwrap().len(), expected.len());
+    for (t, v) in expected {
+        assert!(md.contains(&format!("| {t} | {v} |")), "{t} {v} missing from the table:\n{md}");
+        let png = image::open(dir.join(format!("{t}_{v}.png"))).unwrap_or_else(|e| panic!("{t}_{v}.png: {e}"));
+        assert_eq!((png.width(), png.height()), (48, 36));
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
