@@ -10,8 +10,8 @@
 // Background pixels stay 1 and are never averaged in (their weight is 0).
 #include "ao_common.glsl"
 
-layout(set = 0, binding = 3, r32f) uniform readonly image2D u_ao_raw;
-layout(set = 0, binding = 4, r32f) uniform writeonly image2D u_ao;
+layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform readonly image2D u_ao_raw;
+layout(set = 0, binding = BINDING_AO, r32f) uniform writeonly image2D u_ao;
 
 float box_weight(int o, int r, bool even) { return (even && abs(o) == r && r > 0) ? 0.5 : 1.0; }
 

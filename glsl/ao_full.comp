@@ -14,7 +14,7 @@
 #include "ao_common.glsl"
 #include "estimator.glsl"
 
-layout(set = 0, binding = 3, r32f) uniform writeonly image2D u_ao_raw;
+layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 
 void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {}
 #include "line_walk.glsl"

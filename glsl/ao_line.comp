@@ -15,9 +15,9 @@
 #include "ao_common.glsl"
 #include "estimator.glsl"
 
-layout(set = 0, binding = 2, r32f) uniform writeonly image2D u_occ_line;
-layout(set = 0, binding = 3, r32f) uniform writeonly image2D u_ao_raw;
-layout(set = 0, binding = 5, rg32f) uniform writeonly image2D u_line_sums;
+layout(set = 0, binding = BINDING_OCC_LINE, r32f) uniform writeonly image2D u_occ_line;
+layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
+layout(set = 0, binding = BINDING_LINE_SUMS, rg32f) uniform writeonly image2D u_line_sums;
 
 const int LINE_AXIS_Y = 1;
 const int LINE_WRITES_AO = 2;

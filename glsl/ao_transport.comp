@@ -40,9 +40,9 @@
 #include "ao_common.glsl"
 #include "estimator.glsl"
 
-layout(set = 0, binding = 2, r32f) uniform readonly image2D u_occ_line;
-layout(set = 0, binding = 3, r32f) uniform writeonly image2D u_ao_raw;
-layout(set = 0, binding = 5, rg32f) uniform readonly image2D u_line_sums;
+layout(set = 0, binding = BINDING_OCC_LINE, r32f) uniform readonly image2D u_occ_line;
+layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
+layout(set = 0, binding = BINDING_LINE_SUMS, rg32f) uniform readonly image2D u_line_sums;
 
 const int TRANSPORT_SEPARABLE = 0;
 const int TRANSPORT_NAIVE = 1;

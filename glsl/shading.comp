@@ -17,10 +17,11 @@
 //     L = albedo · ambient · AO^power + Σ_i vis_i · E_i · max(0, n·l_i) · (albedo + k_s (n·h_i)^s)
 // (Lambert plus Blinn-Phong with shininess s; AO = 1 without AO), then Reinhard tone mapping
 // per channel, L / (1 + L), and the sRGB transfer function.
-// Workgroup: specialisation constants 0 and 1, the AO kernels' choice (src/render/ao.rs,
-// workgroup_size); 16 × 16 unless set.
+// Workgroup: specialisation constants SPEC_WORKGROUP_X/Y, the AO kernels' choice
+// (src/render/ao.rs, workgroup_size); 16 × 16 unless set.
 layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
-layout(local_size_x_id = 0, local_size_y_id = 1) in;
+#include "ao_layout.glsl"
+layout(local_size_x_id = SPEC_WORKGROUP_X, local_size_y_id = SPEC_WORKGROUP_Y) in;   // as the AO kernels'
 
 const int MAX_LIGHTS = 8;
 const int MAX_SHADOW_MAPS = 4;

@@ -4,7 +4,7 @@
 use super::plan::{Kernel, Pass, Plan, DEPTH_MIP_LEVELS};
 use super::{PassId, PassTiming, StampWriter};
 use crate::error::{Error, Result};
-use crate::shaders;
+use crate::shaders::{self, layout};
 use crate::technique::Technique;
 use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, ImageUse, PipelineLayout, TexelBuffer, TimestampPool};
 use ash::vk;
@@ -33,13 +33,13 @@ const FRAME_TABLE_CAPACITY: u64 = 64 * 63 * 8;
 /// The images between the AO passes, each at its binding of the AO set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum AoImage {
-    /// Pass 1's OCC_x, or its near occupancy (binding 2).
+    /// Pass 1's OCC_x, or its near occupancy (`BINDING_OCC_LINE`).
     OccLine,
-    /// Pass 1's polar-weighted sums (binding 5).
+    /// Pass 1's polar-weighted sums (`BINDING_LINE_SUMS`).
     LineSums,
-    /// The unblurred AO (binding 3).
+    /// The unblurred AO (`BINDING_AO_RAW`).
     Raw,
-    /// The blurred AO (binding 4).
+    /// The blurred AO (`BINDING_AO`).
     Blurred,
 }
 
@@ -48,10 +48,10 @@ impl AoImage {
 
     fn binding(self) -> u32 {
         match self {
-            AoImage::OccLine => 2,
-            AoImage::Raw => 3,
-            AoImage::Blurred => 4,
-            AoImage::LineSums => 5,
+            AoImage::OccLine => layout::BINDING_OCC_LINE,
+            AoImage::Raw => layout::BINDING_AO_RAW,
+            AoImage::Blurred => layout::BINDING_AO,
+            AoImage::LineSums => layout::BINDING_LINE_SUMS,
         }
     }
 
@@ -82,10 +82,10 @@ impl AoImage {
     }
 }
 
-/// The depth MIP's bindings: every level, sampled by the AO kernels (binding 6), and each level
-/// alone, written by the prefilter (binding 7, an array of `DEPTH_MIP_LEVELS`).
-const DEPTH_MIP_BINDING: u32 = 6;
-const DEPTH_MIP_LEVELS_BINDING: u32 = 7;
+/// The depth MIP's bindings: every level, sampled by the AO kernels, and each level alone,
+/// written by the prefilter (an array of `DEPTH_MIP_LEVELS`).
+const DEPTH_MIP_BINDING: u32 = layout::BINDING_GBUFFER_MIP;
+const DEPTH_MIP_LEVELS_BINDING: u32 = layout::BINDING_GBUFFER_LEVELS;
 const DEPTH_MIP_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
 /// The side of the depth MIP image's level 0 (G-buffer level 1) for an image side `n`: large
@@ -130,8 +130,8 @@ impl AoPasses {
     pub fn new(device: &Arc<Device>, gbuffer: &Image) -> Result<AoPasses> {
         let frame_table = TexelBuffer::new(device, "frame table", FRAME_TABLE_CAPACITY, vk::Format::R32G32_SINT)?;
         let mut bindings = vec![
-            (0, vk::DescriptorType::STORAGE_IMAGE, 1),
-            (1, vk::DescriptorType::UNIFORM_TEXEL_BUFFER, 1),
+            (layout::BINDING_GBUFFER, vk::DescriptorType::STORAGE_IMAGE, 1),
+            (layout::BINDING_FRAMES, vk::DescriptorType::UNIFORM_TEXEL_BUFFER, 1),
             (DEPTH_MIP_BINDING, vk::DescriptorType::SAMPLED_IMAGE, 1),
             (DEPTH_MIP_LEVELS_BINDING, vk::DescriptorType::STORAGE_IMAGE, DEPTH_MIP_LEVELS),
         ];
@@ -144,7 +144,7 @@ impl AoPasses {
         };
         let layout = PipelineLayout::new(device, "ao layout", &[&set_layout], Some(push))?;
         let set = DescriptorSet::new(device, "ao set", &set_layout)?;
-        set.write(&[(0, Binding::StorageImage(gbuffer)), (1, Binding::UniformTexelBuffer(&frame_table))]);
+        set.write(&[(layout::BINDING_GBUFFER, Binding::StorageImage(gbuffer)), (layout::BINDING_FRAMES, Binding::UniformTexelBuffer(&frame_table))]);
         let placeholder = |format| {
             Image::new(device, "ao placeholder (never read)", 1, 1, format, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED)
         };
@@ -214,7 +214,15 @@ impl AoPasses {
         let (name, words) = shaders::kernel(pass.kernel, technique, floor)?;
         let label = format!("{name} mode {} h {} dirs {} m {} mip {}", constants[0], constants[1], constants[2], constants[3], constants[4]);
         let [wx, wy] = self.workgroup.map(|n| n as i32);
-        let all = [constants[0], constants[1], constants[2], constants[3], wx, wy, constants[4]];
+        let all = [
+            (layout::SPEC_MODE, push.mode),
+            (layout::SPEC_HALF_TAPS, push.half_taps),
+            (layout::SPEC_DIR_COUNT, push.dir_count),
+            (layout::SPEC_PATTERN, push.pattern),
+            (layout::SPEC_WORKGROUP_X, wx),
+            (layout::SPEC_WORKGROUP_Y, wy),
+            (layout::SPEC_MIP_LEVELS, push.mip_levels),
+        ];
         let pipeline = ComputePipeline::specialised(&self.device, &label, &self.layout, words, &all)?;
         let raw = pipeline.raw;
         self.kernels.insert(key, pipeline);

@@ -239,7 +239,8 @@ impl ShadingPass {
             (true, true) => shaders::SHADING_COMP_AO_SHADOWS,
         };
         let workgroup = super::workgroup_size(&device.info);
-        let pipeline = ComputePipeline::specialised(device, "shading", &layout, words, &workgroup.map(|n| n as i32))?;
+        let constants = [(shaders::layout::SPEC_WORKGROUP_X, workgroup[0] as i32), (shaders::layout::SPEC_WORKGROUP_Y, workgroup[1] as i32)];
+        let pipeline = ComputePipeline::specialised(device, "shading", &layout, words, &constants)?;
         let set = DescriptorSet::new(device, "shading set", &set_layout)?;
         let sampler = if with_shadows { Some(Sampler::shadow(device, "shadow sampler")?) } else { None };
         let maps: Vec<&Image> = match shadows {

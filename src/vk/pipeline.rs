@@ -98,12 +98,15 @@ impl ComputePipeline {
         Self::specialised(device, name, layout, words, &[])
     }
 
-    /// A compute pipeline with `int` specialisation constants: constant_id i = `constants[i]`.
-    pub fn specialised(device: &Arc<Device>, name: &str, layout: &PipelineLayout, words: &[u32], constants: &[i32]) -> Result<Self> {
+    /// A compute pipeline with `int` specialisation constants, as (constant_id, value) pairs.
+    pub fn specialised(device: &Arc<Device>, name: &str, layout: &PipelineLayout, words: &[u32], constants: &[(u32, i32)]) -> Result<Self> {
         let module = ShaderModule::new(device, name, words)?;
-        let entries: Vec<vk::SpecializationMapEntry> =
-            (0..constants.len()).map(|i| vk::SpecializationMapEntry { constant_id: i as u32, offset: 4 * i as u32, size: 4 }).collect();
-        let data: Vec<u8> = constants.iter().flat_map(|c| c.to_ne_bytes()).collect();
+        let entries: Vec<vk::SpecializationMapEntry> = constants
+            .iter()
+            .enumerate()
+            .map(|(i, &(id, _))| vk::SpecializationMapEntry { constant_id: id, offset: 4 * i as u32, size: 4 })
+            .collect();
+        let data: Vec<u8> = constants.iter().flat_map(|(_, c)| c.to_ne_bytes()).collect();
         let specialization = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
         let mut stage = vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::COMPUTE).module(module.raw).name(c"main");
         if !constants.is_empty() {
