@@ -96,7 +96,7 @@ fn main() -> Result<()> {
         }
     }
     // The per-technique kernels by (file, technique, floor twin), so that the Rust side names a
-    // technique once (src/technique.rs) and finds its SPIR-V here.
+    // technique once (src/ao/technique.rs) and finds its SPIR-V here.
     generated.push_str("pub fn per_technique(file: &str, technique: &str, floor: bool) -> Option<&'static [u32]> {\n    match (file, technique, floor) {\n");
     for kernel in PER_TECHNIQUE {
         for technique in TECHNIQUES {

@@ -6,7 +6,7 @@ use crate::metrics::{axis_anisotropy, flip, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::render::Renderer;
 use crate::scene::Scene;
-use crate::technique::{AoParams, Technique, Variant};
+use crate::ao::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
 use serde::Serialize;
 use std::fmt::Write as _;

@@ -12,7 +12,7 @@ use crate::metrics::{yee, RgbImage, YeeOptions};
 use crate::plot::{ensure_font, save_rgb};
 use crate::render::{Effect, EffectsFrame};
 use crate::scene::Scene;
-use crate::technique::{AoParams, Technique, Variant};
+use crate::ao::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};

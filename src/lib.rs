@@ -23,13 +23,13 @@
 #![warn(unsafe_op_in_unsafe_fn)]
 
 pub mod ablation;
+pub mod ao;
 pub mod bench;
 pub mod compare;
 pub mod error;
 pub mod figures;
 pub mod metrics;
 pub mod output;
-pub mod pattern;
 pub mod plot;
 pub mod progress;
 pub mod reference;
@@ -37,14 +37,15 @@ pub mod report;
 pub mod render;
 pub mod scene;
 pub mod shaders;
-pub mod technique;
 pub mod timing;
 pub mod tradeoff;
 pub mod truth;
 pub mod vk;
 
 pub use error::{Error, Result};
-pub use technique::{AoParams, Preset, TapLayout, Technique, Variant};
+pub use ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
+/// The AO's data modules, also at their former paths.
+pub use ao::{pattern, technique};
 
 use std::sync::Arc;
 

@@ -2,7 +2,7 @@
 //! and a JSON report.
 
 use crate::error::{Error, Result};
-use crate::reference::GBuffer;
+use crate::ao::GBuffer;
 use image::{ImageBuffer, Luma, Rgb};
 use std::path::Path;
 

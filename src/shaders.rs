@@ -1,8 +1,8 @@
 //! The SPIR-V that build.rs compiled from `glsl/`, as aligned `u32` words.
 
 use crate::error::{Error, Result};
-use crate::render::Kernel;
-use crate::technique::Technique;
+use crate::ao::plan::Kernel;
+use crate::ao::technique::Technique;
 
 #[allow(dead_code)]
 mod generated {
@@ -30,8 +30,8 @@ pub fn kernel(kernel: Kernel, technique: Technique, floor: bool) -> Result<(Stri
 #[cfg(test)]
 mod tests {
     use super::kernel;
-    use crate::render::Kernel;
-    use crate::technique::Technique;
+    use crate::ao::plan::Kernel;
+    use crate::ao::technique::Technique;
 
     /// Every technique's name finds its three kernels and their floor twins in the table
     /// build.rs generated (a technique missing from build.rs's TECHNIQUES fails here).

@@ -8,7 +8,7 @@
 
 use crate::error::Result;
 use crate::render::{FrameTimings, Plan, Renderer};
-use crate::technique::AoParams;
+use crate::ao::technique::AoParams;
 use serde::Serialize;
 
 /// Median, min and max of a sample, and its median absolute deviation.

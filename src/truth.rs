@@ -17,7 +17,7 @@
 //! whatever the thread count, and both truths trace the same rays. Work is spread over rows
 //! with `rayon`; the mesh truth traces against a CWBVH (`obvhs`) in view space.
 
-use crate::reference::GBuffer;
+use crate::ao::GBuffer;
 use crate::scene::{Camera, Mesh};
 use glam::{Vec3, Vec3A};
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;

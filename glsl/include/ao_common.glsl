@@ -49,7 +49,7 @@ layout(set = 0, binding = BINDING_FRAMES) uniform itextureBuffer u_frames;
 // l has at least ⌈size / 2^l⌉ texels. Bound to a 1×1 placeholder when no plan has a MIP.
 layout(set = 0, binding = BINDING_GBUFFER_MIP) uniform texture2D u_gbuffer_mip;
 
-// The per-dispatch parameters (`AoPush` in src/render/plan.rs, field for field). Kernels read
+// The per-dispatch parameters (`AoPush` in src/ao/plan.rs, field for field). Kernels read
 // them through `pc`, a private copy that main() fills first (load_params): on lavapipe a
 // push-constant read is a bounds-checked per-lane load that the JIT does not hoist out of
 // loops, so reading the block inside the tap loops cost a gather and a division per tap.
@@ -141,7 +141,7 @@ ivec2 line_tap(ivec2 p, int s4, ivec2 e, int t) { return tap_pixel(p, t * s4 * e
 
 // The depth MIP level a tap reads, for an offset of reach4 quarter pixels (see the header).
 const int MIP_LOG_OFFSET = 3;
-const int DEPTH_MIP_MAX_LEVELS = 5;   // DEPTH_MIP_LEVELS in src/render/plan.rs
+const int DEPTH_MIP_MAX_LEVELS = 5;   // DEPTH_MIP_LEVELS in src/ao/plan.rs
 int mip_level(int reach4) { return clamp(findMSB(reach4 >> 2) - MIP_LOG_OFFSET, 0, KERNEL_MIP_LEVELS); }
 // The pixel whose G-buffer texel level `level` holds for the block of q: src_l(q >> l).
 ivec2 mip_snap(ivec2 q, int level) {

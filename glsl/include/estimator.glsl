@@ -23,7 +23,7 @@
 // neither applies to it. It says instead how its lines combine (the full form's star):
 //     vec2  est_line_sums(Acc);    (numerator, weight): lines combine as Σ num / Σ weight
 // Adding a technique: write estimator_<name>.glsl with this interface, add a branch here, and
-// register it in src/technique.rs (docs/shaders.md lists every place).
+// register it in src/ao/technique.rs (docs/shaders.md lists every place).
 #if defined(FLOOR_KERNEL)
 // The benchmark's floor twin (estimator_floor.glsl): the technique's estimator comes in under
 // other names, for its layout flags (EST_CENTER_TAP, EST_STAR_LAYOUT, EST_WEIGHTED_SUMS) only.

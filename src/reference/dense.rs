@@ -18,9 +18,9 @@
 
 use super::estimators::Estimator;
 use super::{per_pixel, with_estimator, GBuffer, KernelContext};
-use crate::pattern::FrameTable;
-use crate::render::AoPush;
-use crate::technique::Technique;
+use crate::ao::pattern::FrameTable;
+use crate::ao::plan::AoPush;
+use crate::ao::technique::Technique;
 use glam::IVec2;
 
 /// Widest window (in taps per half side) and longest half-line of the dense integration.

@@ -9,24 +9,16 @@ mod estimators;
 pub use dense::{dense_reference, dense_reference_at};
 pub use estimators::{Crytek, Estimator, Floor, Gtao, Hbao, Vo};
 
-use crate::pattern::FrameTable;
-use crate::render::{
+pub use crate::ao::GBuffer;
+use crate::ao::pattern::FrameTable;
+use crate::ao::plan::{
     AoPush, Kernel, Plan, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
     TRANSPORT_WHOLE_LINES,
 };
-use crate::scene::Intrinsics;
-use crate::technique::Technique;
+use crate::ao::technique::Technique;
 use glam::{IVec2, Vec2, Vec3};
 use rayon::prelude::*;
 
-/// A G-buffer as the GPU wrote it: (n.x, n.y, n.z, linear depth) per pixel, row-major.
-#[derive(Clone, Debug)]
-pub struct GBuffer {
-    pub width: u32,
-    pub height: u32,
-    pub intrinsics: Intrinsics,
-    pub texels: Vec<[f32; 4]>,
-}
 
 /// One G-buffer sample (`Surface` in ao_common.glsl).
 #[derive(Clone, Copy, Debug)]

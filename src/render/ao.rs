@@ -1,11 +1,11 @@
 //! The AO passes on the GPU: the compute pipelines of the machinery, the images between passes,
 //! the frame table, and the recording of a [`Plan`].
 
-use super::plan::{Kernel, Pass, Plan, DEPTH_MIP_LEVELS};
+use crate::ao::plan::{Kernel, Pass, Plan, DEPTH_MIP_LEVELS};
 use super::{PassId, PassTiming, StampWriter};
 use crate::error::{Error, Result};
 use crate::shaders::{self, layout};
-use crate::technique::Technique;
+use crate::ao::technique::Technique;
 use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, ImageUse, PipelineLayout, TexelBuffer, TimestampPool};
 use ash::vk;
 use std::collections::HashMap;

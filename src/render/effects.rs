@@ -15,91 +15,18 @@
 
 use super::ao::AoPasses;
 use super::gbuffer::{GbufferPass, MeshBuffers};
-use super::plan::Plan;
+use crate::ao::plan::Plan;
 use super::renderer::{check_resolution, read_image, FrameTimings};
 use super::shading::{ShadingPass, ShadowMaps};
 use super::{PassId, StampWriter, MAX_PASSES};
 use crate::error::{Error, Result};
-use crate::reference::GBuffer;
-use crate::scene::Scene;
-use crate::technique::AoParams;
+use crate::ao::GBuffer;
+use crate::scene::{Effect, Scene};
+use crate::ao::technique::AoParams;
 use crate::vk::{Buffer, CommandBuffer, Device, TimestampPool};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
-use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::str::FromStr;
 use std::sync::Arc;
-
-/// What a scene can call for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Effect {
-    /// Ambient occlusion, with the scene's technique and variant.
-    Ao,
-    /// The geometry-aware blur of the AO.
-    Blur,
-    /// The final shading: ambient (× AO), tone mapping, sRGB `final.png`.
-    Shading,
-    /// Direct light (Lambert + Blinn-Phong) from the scene's lights, in the final shading.
-    Direct,
-    /// Shadow maps for the lights that ask for them.
-    Shadows,
-}
-
-impl Effect {
-    pub const ALL: [Effect; 5] = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Effect::Ao => "ao",
-            Effect::Blur => "blur",
-            Effect::Shading => "shading",
-            Effect::Direct => "direct",
-            Effect::Shadows => "shadows",
-        }
-    }
-
-    /// The effect this one needs, if any.
-    pub fn needs(self) -> Option<Effect> {
-        match self {
-            Effect::Blur => Some(Effect::Ao),
-            Effect::Direct => Some(Effect::Shading),
-            Effect::Shadows => Some(Effect::Direct),
-            Effect::Ao | Effect::Shading => None,
-        }
-    }
-
-    /// Checks that every effect's prerequisite is present; returns the first offender.
-    pub fn check_set(effects: &[Effect]) -> std::result::Result<(), (Effect, Effect)> {
-        for &e in effects {
-            if let Some(needed) = e.needs() {
-                if !effects.contains(&needed) {
-                    return Err((e, needed));
-                }
-            }
-        }
-        Ok(())
-    }
-}
-
-impl fmt::Display for Effect {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Effect {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Effect> {
-        Effect::ALL.into_iter().find(|e| e.name() == s).ok_or_else(|| {
-            Error::InvalidParameter(format!(
-                "unknown effect {s:?}; expected one of: {}",
-                Effect::ALL.iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
-            ))
-        })
-    }
-}
 
 /// What a frame produced, read back.
 pub struct FrameOutputs {

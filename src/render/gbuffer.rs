@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use super::renderer::read_image;
-use crate::reference::GBuffer;
+use crate::ao::GBuffer;
 use crate::scene::{Camera, Intrinsics, Scene};
 use crate::shaders;
 use crate::vk::{Buffer, CommandBuffer, Device, GraphicsPipeline, Image, ImageUse, PipelineLayout};

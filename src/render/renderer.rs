@@ -4,12 +4,12 @@
 
 use super::ao::AoPasses;
 use super::gbuffer::{GbufferPass, MeshBuffers};
-use super::plan::Plan;
+use crate::ao::plan::Plan;
 use super::{PassId, StampWriter};
 use crate::error::{Error, Result};
-use crate::reference::GBuffer;
+use crate::ao::GBuffer;
 use crate::scene::{Camera, Intrinsics, Scene};
-use crate::technique::{AoParams, Technique};
+use crate::ao::technique::{AoParams, Technique};
 use crate::vk::{Buffer, CommandBuffer, Device, Image, ImageUse, TimestampPool};
 use ash::vk;
 use gpu_allocator::MemoryLocation;

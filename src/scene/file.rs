@@ -46,8 +46,8 @@
 use super::builtin::{cuboid, cylinder, grid, sphere, torus};
 use super::{Camera, Light, LightKind, Mesh, Scene, SceneSettings};
 use crate::error::{Error, Result};
-use crate::render::Effect;
-use crate::technique::{TapLayout, Technique, Variant};
+use super::Effect;
+use crate::ao::technique::{TapLayout, Technique, Variant};
 use glam::{EulerRot, Mat3, Quat, Vec3};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};

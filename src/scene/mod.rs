@@ -1,6 +1,7 @@
 //! Scenes: triangle meshes (from OBJ files or generated in code) and a camera that frames them.
 
 mod builtin;
+mod effect;
 mod file;
 mod obj;
 
@@ -8,6 +9,8 @@ pub use builtin::{
     arch, box_corner_scene, builtin_descriptions, grid, builtin_mesh_plane_and_sphere, builtin_names, builtin_scene, closed_box_scene, default_scene, floating_sphere_scene, interior_scene, plane_scene, sphere_on_plane_scene,
     thin_object_scene,
 };
+pub use crate::ao::Intrinsics;
+pub use effect::Effect;
 pub use file::load_scene_file;
 pub use obj::load_obj;
 
@@ -164,12 +167,6 @@ impl Camera {
     }
 }
 
-/// Focal length and principal point, in pixels.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Intrinsics {
-    pub focal: f32,
-    pub principal: [f32; 2],
-}
 
 /// A light of the final shading.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -194,7 +191,7 @@ pub struct Light {
 #[derive(Clone, Debug, Default)]
 pub struct SceneSettings {
     /// The effects the scene calls for (`None`: the command's default, AO and blur).
-    pub effects: Option<Vec<crate::render::Effect>>,
+    pub effects: Option<Vec<Effect>>,
     pub resolution: Option<(u32, u32)>,
     /// The AO settings; fields left out keep the command's defaults.
     pub technique: Option<crate::Technique>,

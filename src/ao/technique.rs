@@ -194,7 +194,7 @@ impl Preset {
         let target = self.samples() as i64;
         (3..=MAX_KERNEL_SIZE)
             .step_by(2)
-            .min_by_key(|&k| ((crate::render::Plan::ao_taps_per_pixel(technique, variant, k) as i64 - target).abs(), k))
+            .min_by_key(|&k| ((super::plan::Plan::ao_taps_per_pixel(technique, variant, k) as i64 - target).abs(), k))
             .unwrap_or(3)
     }
 }

@@ -2,10 +2,9 @@
 //! renderer records this plan and the CPU reference executes the very same plan, so the two
 //! cannot drift apart in anything but the kernels' arithmetic.
 
-use super::PassId;
-use crate::pattern::FrameTable;
-use crate::scene::Intrinsics;
-use crate::technique::{AoParams, TapLayout, Technique, Variant};
+use super::pattern::FrameTable;
+use super::technique::{AoParams, TapLayout, Technique, Variant};
+use super::{Intrinsics, PassId};
 
 /// The push constants of every AO kernel (`AoPush` in glsl/include/ao_common.glsl).
 #[repr(C)]

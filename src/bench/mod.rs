@@ -9,6 +9,8 @@
 //! region. A speed-up is reported with its own spread: the ratio of the two forms' medians in
 //! each round, over the rounds.
 
+pub mod plots;
+
 use crate::error::{Error, Result};
 use crate::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
@@ -16,7 +18,7 @@ use crate::report::{write_text, Report};
 use crate::progress::Progress;
 use crate::render::{FrameTimings, Kernel, PassId, Plan, Renderer};
 use crate::scene::Scene;
-use crate::technique::{AoParams, TapLayout, Technique, Variant};
+use crate::ao::technique::{AoParams, TapLayout, Technique, Variant};
 pub use crate::timing::Spread;
 use crate::timing::{measure_interleaved, Schedule, Timed};
 use crate::vk::{DeviceInfo, InstanceOptions};
@@ -346,11 +348,11 @@ impl Table1Report {
         output::create_dir(dir)?;
         if self.results.iter().any(|c| c.radius_px.is_some()) {
             let path = dir.join("time_vs_radius.png");
-            crate::plot::time_vs_radius(self, &path)?;
+            plots::time_vs_radius(self, &path)?;
             Ok(path)
         } else {
             let path = dir.join("time_vs_size.png");
-            crate::plot::time_vs_size(self, &path)?;
+            plots::time_vs_size(self, &path)?;
             Ok(path)
         }
     }

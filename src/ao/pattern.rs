@@ -11,7 +11,7 @@
 //! half turn maps onto itself needs them over [0, π), or one diagonal family is never probed and
 //! a scene's AO differs from its mirror image's ([`FrameLayout`]).
 
-use crate::technique::{AoParams, Variant};
+use super::technique::{AoParams, Variant};
 use std::f64::consts::PI;
 
 /// Directions are stored in units of 1/4096 (`DIR_ONE_SHIFT` in ao_common.glsl).

@@ -19,6 +19,8 @@
 //! Times are measured in interleaved rounds (`timing`), and a point is dominated only by one
 //! that is no worse in error and faster by more than the two points' spreads together.
 
+pub mod plots;
+
 use crate::error::{Error, Result};
 use crate::metrics::{flip, psnr, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
@@ -26,7 +28,7 @@ use crate::reference::{dense_reference, GBuffer};
 use crate::render::{PassId, Renderer};
 use crate::scene::Scene;
 use crate::render::Plan;
-use crate::technique::{AoParams, Preset, TapLayout, Technique, Variant};
+use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
 use crate::progress::Progress;
 use crate::timing::{measure_interleaved, Schedule, Spread, Timed};
 use crate::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
@@ -440,7 +442,7 @@ impl crate::report::Report for TradeoffReport {
         let json = dir.join("tradeoff.json");
         crate::output::write_json(&json, self)?;
         let png = dir.join("tradeoff.png");
-        crate::plot::tradeoff(self, &png)?;
+        plots::tradeoff(self, &png)?;
         files.extend([json, png]);
         Ok(files)
     }
