@@ -37,6 +37,7 @@ pub mod report;
 pub mod render;
 pub mod scene;
 pub mod shaders;
+pub mod still;
 pub mod timing;
 pub mod tradeoff;
 pub mod truth;

@@ -3,13 +3,12 @@
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use sepao::bench::{self, Table1Options};
-use sepao::output;
 use sepao::report::Report;
 use sepao::scene::Scene;
 use sepao::vk::{self, InstanceOptions};
-use sepao::render::{Effect, EffectsFrame};
+use sepao::render::Effect;
+use sepao::still::{Still, StillOptions};
 use sepao::{AoParams, Technique, Variant};
-use serde::Serialize;
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -368,31 +367,6 @@ enum Command {
     },
 }
 
-#[derive(Serialize)]
-struct RenderReport<'a> {
-    device: &'a vk::DeviceInfo,
-    scene: &'a str,
-    width: u32,
-    height: u32,
-    triangles: usize,
-    camera: sepao::scene::Camera,
-    effects: Vec<String>,
-    /// The AO technique and variant, when the frame ran AO.
-    technique: Option<Technique>,
-    variant: Option<Variant>,
-    params: Option<AoParams>,
-    /// The preset the size came from, if one was given, and the AO's taps per pixel.
-    preset: Option<sepao::Preset>,
-    samples_per_pixel: Option<u64>,
-    /// The power ao.png and the shading raise the AO to (the stats below are of the raw AO).
-    ao_power: f32,
-    passes: &'a [sepao::render::PassTiming],
-    /// Device memory of the frame's images.
-    image_memory_bytes: u64,
-    ao_min: Option<f32>,
-    ao_mean: Option<f32>,
-    ao_max: Option<f32>,
-}
 
 fn main() {
     let cli = Cli::parse();
@@ -462,121 +436,35 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, submit_ms, out, device } => {
-            let mut scene = Scene::load(&scene)?;
-            if camera != 1 {
-                let count = 1 + scene.extra_cameras.len();
-                let chosen = scene.extra_cameras.get(camera.wrapping_sub(2)).copied().ok_or_else(|| {
-                    sepao::Error::InvalidParameter(format!("--camera {camera}: the scene has {count} camera(s), numbered from 1"))
-                })?;
-                scene.camera = chosen;
-            }
-            let point = |what: &str, v: Option<Vec<f32>>| -> sepao::Result<Option<[f32; 3]>> {
-                match v {
-                    None => Ok(None),
-                    Some(v) if v.len() == 3 && v.iter().all(|c| c.is_finite()) => Ok(Some([v[0], v[1], v[2]])),
-                    Some(v) => Err(sepao::Error::InvalidParameter(format!("--{what} {v:?}: give three finite numbers, x,y,z"))),
-                }
-            };
-            if let Some(e) = point("eye", eye)? {
-                scene.camera.eye = e;
-            }
-            if let Some(t) = point("target", target)? {
-                scene.camera.target = t;
-            }
-            if let Some(f) = fov {
-                if !(f.is_finite() && f > 0.0 && f < 180.0) {
-                    return Err(sepao::Error::InvalidParameter(format!("--fov {f}: the field of view must be between 0 and 180 degrees")).into());
-                }
-                scene.camera.fov_y_deg = f;
-            }
-            if scene.camera.eye == scene.camera.target {
-                return Err(sepao::Error::InvalidParameter("--eye and --target are the same point".into()).into());
-            }
-            let settings = &scene.settings;
-            let (width, height) = (
-                width.or(settings.resolution.map(|r| r.0)).unwrap_or(1024),
-                height.or(settings.resolution.map(|r| r.1)).unwrap_or(768),
-            );
-            let effects = effects.or_else(|| settings.effects.clone()).unwrap_or_else(|| {
-                if no_blur { vec![Effect::Ao] } else { vec![Effect::Ao, Effect::Blur] }
-            });
-            let defaults = AoParams::default();
-            let technique = technique.or(settings.technique).unwrap_or(defaults.technique);
-            let variant = variant.or(settings.variant).unwrap_or(defaults.variant);
-            let params = AoParams {
-                technique,
-                variant,
-                size: preset.map(|p| p.size_for(technique, variant)).or(size).or(settings.size).unwrap_or(defaults.size),
-                radius: radius.or(settings.radius).unwrap_or(scene.suggested_radius),
-                pattern: pattern.or(settings.pattern).unwrap_or(defaults.pattern),
-                layout: layout.or(settings.layout).unwrap_or(defaults.layout),
-                depth_mip: depth_mip || settings.depth_mip.unwrap_or(defaults.depth_mip),
-                blur: effects.contains(&Effect::Blur),
-                ..defaults
-            };
-            if effects.contains(&Effect::Ao) {
-                params.validate()?;
-            }
-            if let Some(p) = power {
-                if !(p.is_finite() && p > 0.0) {
-                    return Err(sepao::Error::InvalidParameter(format!("--power {p}: must be a positive, finite number")).into());
-                }
-                scene.settings.power = Some(p);
-            }
             if !(submit_ms.is_finite() && submit_ms > 0.0) {
                 return Err(sepao::Error::InvalidParameter(format!("--submit-ms {submit_ms}: must be a positive number of milliseconds")).into());
             }
-            let ao_power = scene.settings.ao_power();
-            let device = device.open()?;
-            let mut frame = EffectsFrame::new(&device, &scene, width, height, &effects, &params)?;
-            // Long passes run in bands of rows, each its own submission, with a bar across them.
-            let bar = indicatif::ProgressBar::new(0);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} rows of workgroups  {msg}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            let timings = frame.run_tiled(std::time::Duration::from_secs_f64(submit_ms / 1e3), &mut |pass, done, rows| {
-                bar.set_length(rows as u64);
-                bar.set_position(done as u64);
-                bar.set_message(pass.to_string());
-            })?;
-            bar.finish_and_clear();
-            let outputs = frame.outputs()?;
-            output::create_dir(&out)?;
-            if let Some(ao) = &outputs.ao {
-                output::write_ao_png(&out.join("ao.png"), ao, width, height, ao_power)?;
-                output::write_ao_exr(&out.join("ao.exr"), ao, width, height)?;
-            }
-            if let Some(rgba) = &outputs.final_rgba {
-                output::write_rgba_png(&out.join("final.png"), rgba, width, height)?;
-            }
-            output::write_normals_png(&out.join("normals.png"), &outputs.gbuffer)?;
-            output::write_depth_png(&out.join("depth.png"), &outputs.gbuffer)?;
-            let stat = |f: fn(&[f32]) -> f32| outputs.ao.as_deref().map(f);
-            let ao_params = frame.ao_params();
-            let report = RenderReport {
-                device: &device.info,
-                scene: &scene.name,
+            let options = StillOptions {
+                scene,
                 width,
                 height,
-                triangles: scene.mesh.triangle_count(),
-                camera: scene.camera,
-                effects: effects.iter().map(|e| e.to_string()).collect(),
-                technique: ao_params.map(|p| p.technique),
-                variant: ao_params.map(|p| p.variant),
-                params: ao_params,
+                technique,
+                variant,
+                size,
                 preset,
-                samples_per_pixel: ao_params.map(|p| sepao::render::Plan::ao_taps_per_pixel(p.technique, p.variant, p.size)),
-                ao_power,
-                passes: &timings.passes,
-                image_memory_bytes: frame.image_memory_bytes(),
-                ao_min: stat(|a| a.iter().copied().fold(f32::INFINITY, f32::min)),
-                ao_mean: stat(|a| a.iter().sum::<f32>() / a.len() as f32),
-                ao_max: stat(|a| a.iter().copied().fold(f32::NEG_INFINITY, f32::max)),
+                power,
+                radius,
+                pattern,
+                layout,
+                depth_mip,
+                effects,
+                no_blur,
+                camera,
+                eye,
+                target,
+                fov,
+                submit: std::time::Duration::from_secs_f64(submit_ms / 1e3),
             };
-            output::write_json(&out.join("report.json"), &report)?;
-            drop(frame);
-            for p in &timings.passes {
+            let still = Still::new(&options)?;
+            let device = device.open()?;
+            let report = still.render(&device, &Bar::new(false))?;
+            report.write(&out)?;
+            for p in &report.summary.passes {
                 println!("{:>16}: {}", p.pass.name(), p.gpu_ms.map(|m| format!("{m:.3} ms")).unwrap_or("n/a".into()));
             }
             println!("wrote {}", out.display());

@@ -1,0 +1,236 @@
+//! One frame of the effects a scene calls for, as `sepao render` makes it: the scene file's
+//! settings with the command line's overrides, checked before any device opens; the frame run
+//! in bands of rows (`EffectsFrame::run_tiled`); and a report that writes the images and
+//! `report.json`.
+
+use crate::ao::plan::Plan;
+use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
+use crate::error::{Error, Result};
+use crate::output;
+use crate::progress::Progress;
+use crate::render::{EffectsFrame, FrameOutputs, PassId, PassTiming};
+use crate::report::Report;
+use crate::scene::{Camera, Effect, Scene};
+use crate::vk::{Device, DeviceInfo};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Duration;
+
+/// What `sepao render` is asked for: every `None` falls back to the scene file's setting, then
+/// to the default.
+#[derive(Clone, Debug)]
+pub struct StillOptions {
+    /// A built-in scene, an OBJ file or a scene file (.toml).
+    pub scene: String,
+    pub width: Option<u32>,
+    pub height: Option<u32>,
+    pub technique: Option<Technique>,
+    pub variant: Option<Variant>,
+    pub size: Option<u32>,
+    /// A quality preset instead of a size.
+    pub preset: Option<Preset>,
+    /// The AO's strength in the shading and in ao.png (AO^power).
+    pub power: Option<f32>,
+    pub radius: Option<f32>,
+    pub pattern: Option<u32>,
+    pub layout: Option<TapLayout>,
+    /// On, whatever the scene file says.
+    pub depth_mip: bool,
+    pub effects: Option<Vec<Effect>>,
+    /// Leave the blur out of the default effects.
+    pub no_blur: bool,
+    /// Which of a scene file's cameras (1 = the first).
+    pub camera: usize,
+    pub eye: Option<Vec<f32>>,
+    pub target: Option<Vec<f32>>,
+    pub fov: Option<f32>,
+    /// The longest one submission should run (the AO passes run in bands of rows sized to it).
+    pub submit: Duration,
+}
+
+/// A frame ready to render: the scene with its camera, and every setting resolved and checked.
+pub struct Still {
+    scene: Scene,
+    width: u32,
+    height: u32,
+    effects: Vec<Effect>,
+    params: AoParams,
+    preset: Option<Preset>,
+    submit: Duration,
+}
+
+impl Still {
+    /// Loads the scene and resolves the settings: every mistake is an error here, before a
+    /// device is opened.
+    pub fn new(options: &StillOptions) -> Result<Still> {
+        let invalid = |message: String| Error::InvalidParameter(message);
+        let mut scene = Scene::load(&options.scene)?;
+        if options.camera != 1 {
+            let count = 1 + scene.extra_cameras.len();
+            let camera = options.camera;
+            scene.camera = scene.extra_cameras.get(camera.wrapping_sub(2)).copied().ok_or_else(|| invalid(format!("--camera {camera}: the scene has {count} camera(s), numbered from 1")))?;
+        }
+        let point = |what: &str, v: &Option<Vec<f32>>| -> Result<Option<[f32; 3]>> {
+            match v {
+                None => Ok(None),
+                Some(v) if v.len() == 3 && v.iter().all(|c| c.is_finite()) => Ok(Some([v[0], v[1], v[2]])),
+                Some(v) => Err(invalid(format!("--{what} {v:?}: give three finite numbers, x,y,z"))),
+            }
+        };
+        if let Some(e) = point("eye", &options.eye)? {
+            scene.camera.eye = e;
+        }
+        if let Some(t) = point("target", &options.target)? {
+            scene.camera.target = t;
+        }
+        if let Some(f) = options.fov {
+            if !(f.is_finite() && f > 0.0 && f < 180.0) {
+                return Err(invalid(format!("--fov {f}: the field of view must be between 0 and 180 degrees")));
+            }
+            scene.camera.fov_y_deg = f;
+        }
+        if scene.camera.eye == scene.camera.target {
+            return Err(invalid("--eye and --target are the same point".into()));
+        }
+        let settings = &scene.settings;
+        let width = options.width.or(settings.resolution.map(|r| r.0)).unwrap_or(1024);
+        let height = options.height.or(settings.resolution.map(|r| r.1)).unwrap_or(768);
+        let effects = options.effects.clone().or_else(|| settings.effects.clone()).unwrap_or_else(|| {
+            if options.no_blur { vec![Effect::Ao] } else { vec![Effect::Ao, Effect::Blur] }
+        });
+        let defaults = AoParams::default();
+        let technique = options.technique.or(settings.technique).unwrap_or(defaults.technique);
+        let variant = options.variant.or(settings.variant).unwrap_or(defaults.variant);
+        let params = AoParams {
+            technique,
+            variant,
+            size: options.preset.map(|p| p.size_for(technique, variant)).or(options.size).or(settings.size).unwrap_or(defaults.size),
+            radius: options.radius.or(settings.radius).unwrap_or(scene.suggested_radius),
+            pattern: options.pattern.or(settings.pattern).unwrap_or(defaults.pattern),
+            layout: options.layout.or(settings.layout).unwrap_or(defaults.layout),
+            depth_mip: options.depth_mip || settings.depth_mip.unwrap_or(defaults.depth_mip),
+            blur: effects.contains(&Effect::Blur),
+            ..defaults
+        };
+        if effects.contains(&Effect::Ao) {
+            params.validate()?;
+        }
+        if let Some(p) = options.power {
+            if !(p.is_finite() && p > 0.0) {
+                return Err(invalid(format!("--power {p}: must be a positive, finite number")));
+            }
+            scene.settings.power = Some(p);
+        }
+        if options.submit.is_zero() {
+            return Err(invalid("--submit-ms: must be a positive number of milliseconds".into()));
+        }
+        Ok(Still { scene, width, height, effects, params, preset: options.preset, submit: options.submit })
+    }
+
+    /// Renders the frame on `device`, reporting the AO passes' bands to `progress` (one stage a
+    /// pass, its rows of workgroups the steps).
+    pub fn render(&self, device: &Arc<Device>, progress: &dyn Progress) -> Result<StillReport> {
+        let (width, height) = (self.width, self.height);
+        let mut frame = EffectsFrame::new(device, &self.scene, width, height, &self.effects, &self.params)?;
+        let mut current: Option<(PassId, u32)> = None;
+        let timings = frame.run_tiled(self.submit, &mut |pass, done, rows| {
+            let before = match current {
+                Some((p, d)) if p == pass => d,
+                _ => {
+                    progress.stage(pass.name(), rows as u64);
+                    0
+                }
+            };
+            progress.advance((done - before) as u64);
+            current = Some((pass, done));
+        })?;
+        progress.finish();
+        let outputs = frame.outputs()?;
+        let ao_power = self.scene.settings.ao_power();
+        let stat = |f: fn(&[f32]) -> f32| outputs.ao.as_deref().map(f);
+        let ao_params = frame.ao_params();
+        let summary = StillSummary {
+            device: device.info.clone(),
+            scene: self.scene.name.clone(),
+            width,
+            height,
+            triangles: self.scene.mesh.triangle_count(),
+            camera: self.scene.camera,
+            effects: self.effects.iter().map(|e| e.to_string()).collect(),
+            technique: ao_params.map(|p| p.technique),
+            variant: ao_params.map(|p| p.variant),
+            params: ao_params,
+            preset: self.preset,
+            samples_per_pixel: ao_params.map(|p| Plan::ao_taps_per_pixel(p.technique, p.variant, p.size)),
+            ao_power,
+            passes: timings.passes,
+            image_memory_bytes: frame.image_memory_bytes(),
+            ao_min: stat(|a| a.iter().copied().fold(f32::INFINITY, f32::min)),
+            ao_mean: stat(|a| a.iter().sum::<f32>() / a.len() as f32),
+            ao_max: stat(|a| a.iter().copied().fold(f32::NEG_INFINITY, f32::max)),
+        };
+        Ok(StillReport { summary, outputs })
+    }
+}
+
+/// `report.json`: what was rendered, how, and what each pass took.
+#[derive(Clone, Debug, Serialize)]
+pub struct StillSummary {
+    pub device: DeviceInfo,
+    pub scene: String,
+    pub width: u32,
+    pub height: u32,
+    pub triangles: usize,
+    pub camera: Camera,
+    pub effects: Vec<String>,
+    /// The AO technique and variant, when the frame ran AO.
+    pub technique: Option<Technique>,
+    pub variant: Option<Variant>,
+    pub params: Option<AoParams>,
+    /// The preset the size came from, if one was given, and the AO's taps per pixel.
+    pub preset: Option<Preset>,
+    pub samples_per_pixel: Option<u64>,
+    /// The power ao.png and the shading raise the AO to (the stats below are of the raw AO).
+    pub ao_power: f32,
+    /// Each pass's GPU time in this one frame (a single frame, not a benchmark).
+    pub passes: Vec<PassTiming>,
+    /// Device memory of the frame's images.
+    pub image_memory_bytes: u64,
+    pub ao_min: Option<f32>,
+    pub ao_mean: Option<f32>,
+    pub ao_max: Option<f32>,
+}
+
+/// A rendered frame: its summary and its images.
+pub struct StillReport {
+    pub summary: StillSummary,
+    pub outputs: FrameOutputs,
+}
+
+impl Report for StillReport {
+    /// ao.png (16-bit grey, raised to the display power) and ao.exr (the raw AO) with AO,
+    /// final.png with shading, normals.png, depth.png and report.json.
+    fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        output::create_dir(dir)?;
+        let (w, h) = (self.summary.width, self.summary.height);
+        let mut files = Vec::new();
+        if let Some(ao) = &self.outputs.ao {
+            files.push(dir.join("ao.png"));
+            output::write_ao_png(&dir.join("ao.png"), ao, w, h, self.summary.ao_power)?;
+            files.push(dir.join("ao.exr"));
+            output::write_ao_exr(&dir.join("ao.exr"), ao, w, h)?;
+        }
+        if let Some(rgba) = &self.outputs.final_rgba {
+            files.push(dir.join("final.png"));
+            output::write_rgba_png(&dir.join("final.png"), rgba, w, h)?;
+        }
+        for (name, write) in [("normals.png", output::write_normals_png as fn(&Path, &_) -> Result<()>), ("depth.png", output::write_depth_png)] {
+            files.push(dir.join(name));
+            write(&dir.join(name), &self.outputs.gbuffer)?;
+        }
+        files.push(dir.join("report.json"));
+        output::write_json(&dir.join("report.json"), &self.summary)?;
+        Ok(files)
+    }
+}
