@@ -3,7 +3,7 @@
 use super::Device;
 use crate::error::{Error, Result, VkResultExt};
 use ash::vk;
-use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::vulkan::Allocation;
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
@@ -23,18 +23,7 @@ impl Buffer {
         device.set_name(raw, name);
         // SAFETY: `raw` is a live buffer of this device.
         let requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
-        let allocation = device
-            .allocator
-            .lock()
-            .map_err(|_| Error::Other("allocator lock poisoned".into()))?
-            .allocate(&AllocationCreateDesc {
-                name,
-                requirements,
-                location,
-                linear: true,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-            .map_err(|source| Error::Allocation { what: format!("buffer {name:?} ({size} bytes)"), source })?;
+        let allocation = device.allocate(name, requirements, location, true, || format!("buffer {name:?} ({size} bytes)"))?;
         // SAFETY: the allocation satisfies the buffer's requirements and is not bound elsewhere.
         unsafe { device.raw.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }.call("vkBindBufferMemory")?;
         buffer.allocation = Some(allocation);
@@ -98,9 +87,7 @@ impl Drop for Buffer {
         // SAFETY: no submission using the buffer is pending (every submission is waited for).
         unsafe { self.device.raw.destroy_buffer(self.raw, None) };
         if let Some(allocation) = self.allocation.take() {
-            if let Ok(mut allocator) = self.device.allocator.lock() {
-                let _ = allocator.free(allocation);
-            }
+            self.device.free(allocation);
         }
     }
 }

@@ -5,7 +5,8 @@ use super::instance::Instance;
 use super::commands::CommandBuffer;
 use crate::error::{Error, Result, VkResultExt};
 use ash::vk;
-use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme, Allocator, AllocatorCreateDesc};
+use gpu_allocator::MemoryLocation;
 use serde::Serialize;
 use std::mem::ManuallyDrop;
 use std::sync::{Arc, Mutex};
@@ -246,6 +247,23 @@ impl Device {
     }
 
     /// Allocates a primary command buffer from the device's pool.
+    /// Memory for a buffer or an image, from the allocator: the one allocation path. `what`
+    /// names the object in the error (its kind, name and size).
+    pub(crate) fn allocate(&self, name: &str, requirements: vk::MemoryRequirements, location: MemoryLocation, linear: bool, what: impl FnOnce() -> String) -> Result<Allocation> {
+        self.allocator
+            .lock()
+            .map_err(|_| Error::Other("allocator lock poisoned".into()))?
+            .allocate(&AllocationCreateDesc { name, requirements, location, linear, allocation_scheme: AllocationScheme::GpuAllocatorManaged })
+            .map_err(|source| Error::Allocation { what: what(), source })
+    }
+
+    /// Gives memory from [`Device::allocate`] back (its buffer or image destroyed first).
+    pub(crate) fn free(&self, allocation: Allocation) {
+        if let Ok(mut allocator) = self.allocator.lock() {
+            let _ = allocator.free(allocation);
+        }
+    }
+
     pub fn command_buffer(self: &Arc<Self>, name: &str) -> Result<CommandBuffer> {
         CommandBuffer::new(self, name)
     }

@@ -2,9 +2,9 @@
 
 use super::barrier::{image_barrier, ImageUse};
 use super::{Buffer, CommandBuffer, Device};
-use crate::error::{Error, Result, VkResultExt};
+use crate::error::{Result, VkResultExt};
 use ash::vk;
-use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::vulkan::Allocation;
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
@@ -75,18 +75,7 @@ impl Image {
         device.set_name(raw, name);
         // SAFETY: `raw` is a live image of this device.
         let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
-        let allocation = device
-            .allocator
-            .lock()
-            .map_err(|_| Error::Other("allocator lock poisoned".into()))?
-            .allocate(&AllocationCreateDesc {
-                name,
-                requirements,
-                location: MemoryLocation::GpuOnly,
-                linear: false,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-            .map_err(|source| Error::Allocation { what: format!("image {name:?} ({width}×{height})"), source })?;
+        let allocation = device.allocate(name, requirements, MemoryLocation::GpuOnly, false, || format!("image {name:?} ({width}×{height})"))?;
         image.memory_bytes = requirements.size;
         // SAFETY: the allocation satisfies the image's requirements.
         unsafe { device.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) }.call("vkBindImageMemory")?;
@@ -174,9 +163,7 @@ impl Drop for Image {
             self.device.raw.destroy_image(self.raw, None);
         }
         if let Some(allocation) = self.allocation.take() {
-            if let Ok(mut allocator) = self.device.allocator.lock() {
-                let _ = allocator.free(allocation);
-            }
+            self.device.free(allocation);
         }
     }
 }
