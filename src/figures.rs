@@ -80,20 +80,21 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, size: u
     let power = scene.settings.ao_power();
     let base = AoParams { size, radius, ..AoParams::default() };
     base.validate()?;
-    let ao_of = |technique: Technique, variant: Variant| -> Result<Vec<f32>> {
-        let params = AoParams { technique, variant, ..base };
-        let mut frame = EffectsFrame::new(device, scene, width, height, &[Effect::Ao, Effect::Blur], &params)?;
+    // Two frames serve every panel: one for the AO, one for the final shading; each panel
+    // re-records its frame with its own variant (`EffectsFrame::set_ao`).
+    let ao_frame = std::cell::RefCell::new(EffectsFrame::new(device, scene, width, height, &[Effect::Ao, Effect::Blur], &base)?);
+    let effects = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
+    let final_frame = std::cell::RefCell::new(EffectsFrame::new(device, scene, width, height, &effects, &base)?);
+    let run = |frame: &std::cell::RefCell<EffectsFrame>, technique: Technique, variant: Variant| -> Result<crate::render::FrameOutputs> {
+        let mut frame = frame.borrow_mut();
+        frame.set_ao(&AoParams { technique, variant, ..base })?;
         frame.record()?;
         frame.run()?;
-        frame.outputs()?.ao.ok_or_else(|| Error::Other("no AO".into()))
+        frame.outputs()
     };
+    let ao_of = |technique: Technique, variant: Variant| -> Result<Vec<f32>> { run(&ao_frame, technique, variant)?.ao.ok_or_else(|| Error::Other("no AO".into())) };
     let final_of = |technique: Technique, variant: Variant| -> Result<Vec<u8>> {
-        let params = AoParams { technique, variant, ..base };
-        let effects = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
-        let mut frame = EffectsFrame::new(device, scene, width, height, &effects, &params)?;
-        frame.record()?;
-        frame.run()?;
-        frame.outputs()?.final_rgba.ok_or_else(|| Error::Other("no shading".into()))
+        run(&final_frame, technique, variant)?.final_rgba.ok_or_else(|| Error::Other("no shading".into()))
     };
     let yee_grey = |a: &[f32], b: &[f32]| yee(&RgbImage::from_grey(width, height, a), &RgbImage::from_grey(width, height, b), &YeeOptions::default());
     let (mut fig2, mut fig3, mut fig4) = (Vec::new(), Vec::new(), Vec::new());

@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use sepao::render::{Effect, EffectsFrame, PassId};
 use sepao::scene::{Light, LightKind, Scene};
-use sepao::AoParams;
+use sepao::{AoParams, Technique, Variant};
 use std::process::Command;
 
 fn scene_with_two_lights() -> Scene {
@@ -246,4 +246,32 @@ fn the_example_scene_files_render_as_they_say() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("three finite numbers"));
     let _ = std::fs::remove_dir_all(out);
+}
+
+/// One frame re-recorded with another variant (`set_ao`) gives what a fresh frame of that
+/// variant gives, AO and final shading bit for bit: the figures render every panel that way.
+#[test]
+fn a_frame_re_recorded_with_another_variant_equals_a_fresh_one() {
+    let (device, log) = validated_device();
+    let scene = default_scene();
+    let effects = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct];
+    let first = AoParams { technique: Technique::Crytek, variant: Variant::Full, size: 5, radius: scene.suggested_radius, ..AoParams::default() };
+    let mut frame = EffectsFrame::new(&device, &scene, 64, 48, &effects, &first).unwrap();
+    frame.record().unwrap();
+    frame.run().unwrap();
+    for (technique, variant) in [(Technique::Hbao, Variant::SeparableNaive), (Technique::Vo, Variant::SeparablePolar), (Technique::Gtao, Variant::Separable)] {
+        let params = AoParams { technique, variant, ..first };
+        frame.set_ao(&params).unwrap();
+        frame.record().unwrap();
+        frame.run().unwrap();
+        let reused = frame.outputs().unwrap();
+        let mut fresh = EffectsFrame::new(&device, &scene, 64, 48, &effects, &params).unwrap();
+        fresh.record().unwrap();
+        fresh.run().unwrap();
+        let fresh = fresh.outputs().unwrap();
+        assert_eq!(reused.ao, fresh.ao, "{technique} {variant}: the re-recorded AO differs");
+        assert_eq!(reused.final_rgba, fresh.final_rgba, "{technique} {variant}: the re-recorded shading differs");
+    }
+    drop(frame);
+    finish(device, log);
 }

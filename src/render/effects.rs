@@ -108,6 +108,21 @@ impl EffectsFrame {
         })
     }
 
+    /// Changes the AO settings of a frame that runs AO (its effects, the blur among them, stay
+    /// as they are): the next [`EffectsFrame::record`] records the new plan, with the pipelines
+    /// and images already built kept, so one frame serves a series of variants (the figures).
+    pub fn set_ao(&mut self, params: &AoParams) -> Result<()> {
+        let has_blur = self.effects.contains(&Effect::Blur);
+        let (passes, plan, current) = self.ao.as_mut().ok_or_else(|| Error::InvalidParameter("set_ao on a frame without the ao effect".into()))?;
+        let params = AoParams { blur: has_blur, ..*params };
+        params.validate()?;
+        let next = Plan::new(&params, self.scene_camera.intrinsics(self.width, self.height), self.width, self.height);
+        passes.prepare(&next, params.technique)?;
+        (*plan, *current) = (next, params);
+        self.names.clear();
+        Ok(())
+    }
+
     /// Records the frame: G-buffer, AO passes, shadow maps, shading — those that exist.
     pub fn record(&mut self) -> Result<Vec<PassId>> {
         let cmd = &self.cmd;
