@@ -15,7 +15,7 @@
 
 // Indexed by a specialisation constant only: an array of storage images indexed otherwise
 // needs a device feature.
-layout(set = 0, binding = BINDING_GBUFFER_LEVELS, rgba32f) uniform writeonly image2D u_gbuffer_levels[DEPTH_MIP_MAX_LEVELS];
+layout(set = 0, binding = BINDING_GBUFFER_LEVELS, rgba32f) uniform writeonly image2D u_gbuffer_levels[DEPTH_MIP_LEVELS];
 
 void main() {
     load_params();

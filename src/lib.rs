@@ -45,8 +45,6 @@ pub mod vk;
 
 pub use error::{Error, Result};
 pub use ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
-/// The AO's data modules, also at their former paths.
-pub use ao::{pattern, technique};
 
 use std::sync::Arc;
 

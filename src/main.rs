@@ -436,9 +436,6 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, submit_ms, out, device } => {
-            if !(submit_ms.is_finite() && submit_ms > 0.0) {
-                return Err(sepao::Error::InvalidParameter(format!("--submit-ms {submit_ms}: must be a positive number of milliseconds")).into());
-            }
             let options = StillOptions {
                 scene,
                 width,
@@ -458,7 +455,7 @@ fn run(cli: Cli) -> Result<()> {
                 eye,
                 target,
                 fov,
-                submit: std::time::Duration::from_secs_f64(submit_ms / 1e3),
+                submit_ms,
             };
             let still = Still::new(&options)?;
             let device = device.open()?;

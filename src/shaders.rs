@@ -9,6 +9,8 @@ mod generated {
     include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 }
 pub use generated::*;
+/// Also here, beside the SPIR-V that uses it.
+pub use crate::ao::layout;
 
 /// The SPIR-V of one AO kernel for one technique (the blur and the depth MIP's prefilter are
 /// shared by all), or its floor twin (`floor`: the same taps without the estimator's maths,

@@ -45,8 +45,9 @@ pub struct StillOptions {
     pub eye: Option<Vec<f32>>,
     pub target: Option<Vec<f32>>,
     pub fov: Option<f32>,
-    /// The longest one submission should run (the AO passes run in bands of rows sized to it).
-    pub submit: Duration,
+    /// The longest one submission should run, in ms (the AO passes run in bands of rows sized
+    /// to it).
+    pub submit_ms: f64,
 }
 
 /// A frame ready to render: the scene with its camera, and every setting resolved and checked.
@@ -122,10 +123,11 @@ impl Still {
             }
             scene.settings.power = Some(p);
         }
-        if options.submit.is_zero() {
-            return Err(invalid("--submit-ms: must be a positive number of milliseconds".into()));
+        let ms = options.submit_ms;
+        if !(ms.is_finite() && ms > 0.0) {
+            return Err(invalid(format!("--submit-ms {ms}: must be a positive number of milliseconds")));
         }
-        Ok(Still { scene, width, height, effects, params, preset: options.preset, submit: options.submit })
+        Ok(Still { scene, width, height, effects, params, preset: options.preset, submit: Duration::from_secs_f64(ms / 1e3) })
     }
 
     /// Renders the frame on `device`, reporting the AO passes' bands to `progress` (one stage a

@@ -77,11 +77,13 @@ pub struct Timed {
 /// pipelines the first time; later rounds find them built. `tick` is called once per frame.
 /// Returns each configuration's timed frames, in round order.
 pub fn measure_interleaved(renderer: &mut Renderer, configs: &[Timed], schedule: Schedule, tick: &dyn Fn(&AoParams)) -> Result<Vec<Vec<FrameTimings>>> {
+    for config in configs {
+        config.params.validate()?;
+    }
     let mut timed: Vec<Vec<FrameTimings>> = configs.iter().map(|_| Vec::with_capacity(schedule.timed_frames() as usize)).collect();
     for _ in 0..schedule.rounds {
         for (config, frames) in configs.iter().zip(&mut timed) {
             let params = &config.params;
-            params.validate()?;
             let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
             renderer.record_plan(if config.floor { plan.floor_twin() } else { plan }, params.technique)?;
             for _ in 0..schedule.warmup {

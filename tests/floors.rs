@@ -36,10 +36,14 @@ fn floor_twins_fetch_the_taps_of_their_passes() {
                 assert_all_finite("gpu floor", &gpu);
                 let (worst, at) = max_abs_diff(&gpu, &cpu, renderer.width);
                 let label = format!("{technique} {variant} {layout}{}", if depth_mip { " + MIP" } else { "" });
-                eprintln!("{label}: floor GPU - CPU max {worst:.2e}");
-                assert!(worst <= 1e-6, "{label}: the floor twin's GPU and CPU differ by {worst} at {at:?}");
                 let distinct: std::collections::BTreeSet<u32> = gpu.iter().map(|v| v.to_bits()).collect();
-                assert!(distinct.len() > 100, "{label}: the floor twin's output takes only {} values", distinct.len());
+                eprintln!("{label}: floor GPU - CPU max {worst:.2e}, {} distinct values", distinct.len());
+                // the suite's GPU = CPU bound for sums of taps (tests/common), whatever the
+                // technique: a floor's arithmetic is a sum; the floors measured at most 6e-8
+                assert!(worst <= pixel_tolerance(Technique::Crytek), "{label}: the floor twin's GPU and CPU differ by {worst} at {at:?}");
+                // measured: at least 4 184 distinct values over the 6 912 pixels (the rest are
+                // background, 1); the test asks for half that
+                assert!(distinct.len() >= 2092, "{label}: the floor twin's output takes only {} values", distinct.len());
             }
         }
     }

@@ -23,7 +23,8 @@ fn banded_frames_equal_one_submission_and_report_every_row() {
         let one = frame.outputs().unwrap();
         let ao_passes: Vec<PassId> = whole.passes.iter().map(|p| p.pass).filter(|&p| p.is_ao() || p == PassId::AoBlur).collect();
         // A budget no band can meet: one row of workgroups a band. A generous one: the first
-        // band is one row, the rest of the pass one more.
+        // band is one row, the rest of the pass one more (a whole pass at this size takes a few
+        // ms on lavapipe, 4 ms for the longest here, so 30 s leaves a margin of thousands).
         for (budget, what) in [(Duration::from_nanos(1), "one row a band"), (Duration::from_secs(30), "two bands a pass")] {
             let mut seen: Vec<(PassId, u32, u32)> = Vec::new();
             let banded = frame.run_tiled(budget, &mut |pass, done, rows| seen.push((pass, done, rows))).unwrap();

@@ -140,9 +140,8 @@ ivec2 tap_pixel(ivec2 p, ivec2 offset_fixed) {
 ivec2 line_tap(ivec2 p, int s4, ivec2 e, int t) { return tap_pixel(p, t * s4 * e); }
 
 // The depth MIP level a tap reads, for an offset of reach4 quarter pixels (see the header).
-const int MIP_LOG_OFFSET = 3;
-const int DEPTH_MIP_MAX_LEVELS = 5;   // DEPTH_MIP_LEVELS in src/ao/plan.rs
-int mip_level(int reach4) { return clamp(findMSB(reach4 >> 2) - MIP_LOG_OFFSET, 0, KERNEL_MIP_LEVELS); }
+// DEPTH_MIP_LOG_OFFSET and DEPTH_MIP_LEVELS: build.rs's table, through ao_layout.glsl
+int mip_level(int reach4) { return clamp(findMSB(reach4 >> 2) - DEPTH_MIP_LOG_OFFSET, 0, KERNEL_MIP_LEVELS); }
 // The pixel whose G-buffer texel level `level` holds for the block of q: src_l(q >> l).
 ivec2 mip_snap(ivec2 q, int level) {
     if (level == 0) return q;

@@ -7,6 +7,12 @@ pub mod pattern;
 pub mod plan;
 pub mod technique;
 
+/// The AO set's bindings, the specialisation-constant ids and the depth MIP's constants, from
+/// build.rs's one table (the shaders read the same table as `ao_layout.glsl`).
+pub mod layout {
+    include!(concat!(env!("OUT_DIR"), "/ao_layout.rs"));
+}
+
 use serde::Serialize;
 
 /// Focal length and principal point, in pixels.
@@ -27,33 +33,20 @@ pub struct GBuffer {
 
 /// Which pass a timestamp closes: what timings, reports and tests look a pass up by (its
 /// `name` is what reports print and JSON carries).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum PassId {
-    #[serde(rename = "gbuffer")]
     Gbuffer,
-    #[serde(rename = "depth_mip")]
     DepthMip,
-    #[serde(rename = "ao_full")]
     AoFull,
-    #[serde(rename = "ao_line")]
     AoLine,
-    #[serde(rename = "ao_line_2k")]
     AoLine2k,
-    #[serde(rename = "ao_line_x")]
     AoLineX,
-    #[serde(rename = "ao_transport_y")]
     AoTransportY,
-    #[serde(rename = "ao_naive_y")]
     AoNaiveY,
-    #[serde(rename = "ao_polar_y")]
     AoPolarY,
-    #[serde(rename = "ao_whole_lines_y")]
     AoWholeLinesY,
-    #[serde(rename = "ao_blur")]
     AoBlur,
-    #[serde(rename = "shadow_map")]
     ShadowMap,
-    #[serde(rename = "shading")]
     Shading,
 }
 
@@ -80,6 +73,13 @@ impl PassId {
     /// prefilter; not the G-buffer, the blur, the shadow maps or the shading.
     pub fn is_ao(self) -> bool {
         !matches!(self, PassId::Gbuffer | PassId::AoBlur | PassId::ShadowMap | PassId::Shading)
+    }
+}
+
+/// As its name.
+impl Serialize for PassId {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
     }
 }
 

@@ -30,9 +30,9 @@ pub struct AoPush {
 pub const TAP_LAYOUT_WORLD: i32 = 0;
 pub const TAP_LAYOUT_PIXEL: i32 = 1;
 
-/// Levels of the depth MIP beyond the G-buffer (`DEPTH_MIP_MAX_LEVELS` in ao_common.glsl): a
-/// tap at d ≥ 16 px reads level ⌊log2 d⌋ - 3, so level 5 serves offsets from 256 px.
-pub const DEPTH_MIP_LEVELS: u32 = 5;
+/// Levels of the depth MIP beyond the G-buffer: a tap at d ≥ 16 px reads level ⌊log2 d⌋ - 3, so
+/// level 5 serves offsets from 256 px (build.rs's table).
+pub const DEPTH_MIP_LEVELS: u32 = super::layout::DEPTH_MIP_LEVELS;
 
 impl AoPush {
     /// The push-constant bytes (`Pod` checks at compile time that the struct has no padding).
@@ -52,7 +52,8 @@ pub enum Kernel {
     Transport,
     /// ao_blur.comp: the geometry-aware blur.
     Blur,
-    /// depth_mip.comp: the depth MIP's prefilter, every level (`mode` = the level count).
+    /// depth_mip.comp: the depth MIP's prefilter, a dispatch for each of the `mip_levels`
+    /// levels (each with its level as `mode`).
     DepthMip,
 }
 
@@ -127,7 +128,7 @@ impl Plan {
         let pass_y = |id: PassId, mode: i32| Pass { id, kernel: Kernel::Transport, push: push_for(h, mode) };
         let mut passes = Vec::new();
         if params.depth_mip {
-            passes.push(Pass { id: PassId::DepthMip, kernel: Kernel::DepthMip, push: push_for(h, DEPTH_MIP_LEVELS as i32) });
+            passes.push(Pass { id: PassId::DepthMip, kernel: Kernel::DepthMip, push: push_for(h, 0) });
         }
         passes.extend(match params.variant {
             Variant::Full => vec![Pass { id: PassId::AoFull, kernel: Kernel::Full, push: push_for(h, 0) }],

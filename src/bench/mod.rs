@@ -232,7 +232,7 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
     if device.info.timestamp_valid_bits == 0 {
         return Err(Error::Other(format!("device {:?} has no timestamps on its queue; Table 1 needs them", device.info.name)));
     }
-    let median_depth = median_depth(&mut renderer)?;
+    let (median_depth, covered) = coverage(&mut renderer)?;
     // A radius sweep runs in the world layout: in the pixel one the taps do not depend on R.
     let sweep: Vec<(f32, Option<f32>)> = if options.radius_px.is_empty() {
         vec![(radius, None)]
@@ -298,7 +298,7 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
             radius: params.radius,
             radius_px,
             depth_mip: params.depth_mip,
-            mip_error: if params.depth_mip { Some(mip_error(&mut renderer, params)?) } else { None },
+            mip_error: if params.depth_mip { Some(mip_error(&mut renderer, params, &covered)?) } else { None },
             ao_ms: Spread::of(&ao),
             ao_blur_ms: Spread::of(&series(&|p| p != PassId::Gbuffer)),
             frame_ms: Spread::of(&series(&|_| true)),
@@ -373,8 +373,9 @@ impl Report for Table1Report {
     }
 }
 
-/// The final AO of `with_mip` against the same configuration without the MIP.
-fn mip_error(renderer: &mut Renderer, with_mip: &AoParams) -> Result<MipError> {
+/// The final AO of `with_mip` against the same configuration without the MIP, over the covered
+/// pixels.
+fn mip_error(renderer: &mut Renderer, with_mip: &AoParams, covered: &[bool]) -> Result<MipError> {
     let mut frame = |params: &AoParams| -> Result<Vec<f32>> {
         renderer.record(params)?;
         renderer.run()?;
@@ -382,22 +383,24 @@ fn mip_error(renderer: &mut Renderer, with_mip: &AoParams) -> Result<MipError> {
     };
     let without = frame(&AoParams { depth_mip: false, ..*with_mip })?;
     let with = frame(with_mip)?;
-    let mask: Vec<bool> = renderer.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
     let (w, h) = (renderer.width, renderer.height);
     let perceptual = yee(&RgbImage::from_grey(w, h, &without), &RgbImage::from_grey(w, h, &with), &YeeOptions::default());
-    Ok(MipError { rmse: rmse(&with, &without, &mask), yee_failing_pixels: perceptual.failing_pixels, yee_visible: perceptual.visible })
+    Ok(MipError { rmse: rmse(&with, &without, covered), yee_failing_pixels: perceptual.failing_pixels, yee_visible: perceptual.visible })
 }
 
-/// The median linear depth over the pixels a G-buffer pass of the scene covers.
-fn median_depth(renderer: &mut Renderer) -> Result<f32> {
+/// The scene's G-buffer, read once: the median linear depth over the pixels it covers, and which
+/// pixels those are.
+fn coverage(renderer: &mut Renderer) -> Result<(f32, Vec<bool>)> {
     renderer.record(&AoParams { size: 3, blur: false, ..AoParams::default() })?;
     renderer.run()?;
-    let mut depths: Vec<f32> = renderer.read_gbuffer()?.texels.iter().map(|t| t[3]).filter(|&z| z > 0.0).collect();
+    let texels = renderer.read_gbuffer()?.texels;
+    let covered: Vec<bool> = texels.iter().map(|t| t[3] > 0.0).collect();
+    let mut depths: Vec<f32> = texels.iter().map(|t| t[3]).filter(|&z| z > 0.0).collect();
     if depths.is_empty() {
         return Err(Error::Other("the scene covers no pixel from its camera: nothing to time".into()));
     }
     depths.sort_by(|a, b| a.total_cmp(b));
-    Ok(depths[depths.len() / 2])
+    Ok((depths[depths.len() / 2], covered))
 }
 
 /// One configuration of a run, by all that tells it apart.
@@ -406,8 +409,8 @@ fn find_config(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k:
 }
 
 /// A configuration of Table 1 proper (without the depth MIP).
-pub fn find<'a>(r: &'a Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32) -> Option<&'a ConfigResult> {
-    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && !c.depth_mip)
+pub fn find(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32) -> Option<&ConfigResult> {
+    find_config(r, layout, t, v, k, None, false)
 }
 
 fn markdown(r: &Table1Report, options: &Table1Options) -> String {

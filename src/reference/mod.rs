@@ -37,7 +37,7 @@ impl Surface {
 const MAX_STEP_PX: f32 = 1024.0;
 const STEP_SUBPIXEL: f32 = 4.0;
 const TAP_SHIFT: i32 = 14;
-const MIP_LOG_OFFSET: i32 = 3;
+const MIP_LOG_OFFSET: i32 = crate::ao::layout::DEPTH_MIP_LOG_OFFSET as i32;
 
 /// `tap_step` of ao_common.glsl: a pass's tap step, in quarter pixels, for a centre at linear
 /// depth `depth` (world layout: (R f / h) / z, capped; pixel layout: one pixel).

@@ -82,10 +82,6 @@ impl AoImage {
     }
 }
 
-/// The depth MIP's bindings: every level, sampled by the AO kernels, and each level alone,
-/// written by the prefilter (an array of `DEPTH_MIP_LEVELS`).
-const DEPTH_MIP_BINDING: u32 = layout::BINDING_GBUFFER_MIP;
-const DEPTH_MIP_LEVELS_BINDING: u32 = layout::BINDING_GBUFFER_LEVELS;
 const DEPTH_MIP_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
 /// The side of the depth MIP image's level 0 (G-buffer level 1) for an image side `n`: large
@@ -132,8 +128,8 @@ impl AoPasses {
         let mut bindings = vec![
             (layout::BINDING_GBUFFER, vk::DescriptorType::STORAGE_IMAGE, 1),
             (layout::BINDING_FRAMES, vk::DescriptorType::UNIFORM_TEXEL_BUFFER, 1),
-            (DEPTH_MIP_BINDING, vk::DescriptorType::SAMPLED_IMAGE, 1),
-            (DEPTH_MIP_LEVELS_BINDING, vk::DescriptorType::STORAGE_IMAGE, DEPTH_MIP_LEVELS),
+            (layout::BINDING_GBUFFER_MIP, vk::DescriptorType::SAMPLED_IMAGE, 1),
+            (layout::BINDING_GBUFFER_LEVELS, vk::DescriptorType::STORAGE_IMAGE, DEPTH_MIP_LEVELS),
         ];
         bindings.extend(AoImage::ALL.map(|i| (i.binding(), vk::DescriptorType::STORAGE_IMAGE, 1)));
         let set_layout = DescriptorSetLayout::with_counts(device, "ao set layout", &bindings, vk::ShaderStageFlags::COMPUTE)?;
@@ -155,7 +151,7 @@ impl AoPasses {
         }
         let mip_placeholder = &placeholders[2];
         let mip_views = [mip_placeholder.view(); DEPTH_MIP_LEVELS as usize];
-        set.write(&[(DEPTH_MIP_BINDING, Binding::SampledImage(mip_placeholder)), (DEPTH_MIP_LEVELS_BINDING, Binding::StorageImageViews(&mip_views))]);
+        set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(mip_placeholder)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&mip_views))]);
         Ok(AoPasses {
             kernels: HashMap::new(),
             workgroup: workgroup_size(&device.info),
@@ -187,7 +183,7 @@ impl AoPasses {
             let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
             let mip = Image::with_mips(&self.device, "depth mip", w, h, DEPTH_MIP_FORMAT, usage, DEPTH_MIP_LEVELS)?;
             let views: Vec<vk::ImageView> = (0..DEPTH_MIP_LEVELS).map(|l| mip.level_view(l)).collect();
-            self.set.write(&[(DEPTH_MIP_BINDING, Binding::SampledImage(&mip)), (DEPTH_MIP_LEVELS_BINDING, Binding::StorageImageViews(&views))]);
+            self.set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(&mip)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&views))]);
             self.depth_mip = Some(mip);
         }
         Ok(())
@@ -204,7 +200,13 @@ impl AoPasses {
     /// 6 the depth MIP's levels.
     fn kernel(&mut self, pass: &Pass, technique: Technique, floor: bool) -> Result<vk::Pipeline> {
         let push = &pass.push;
-        let constants = [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels];
+        // The shared kernels are keyed (and specialised) on the constants they read alone, so
+        // one pipeline serves every plan: the blur reads the pattern, the prefilter its level.
+        let constants = match pass.kernel {
+            Kernel::Blur => [0, 0, 0, push.pattern, 0],
+            Kernel::DepthMip => [push.mode, 0, 0, 0, 0],
+            _ => [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels],
+        };
         let shared = matches!(pass.kernel, Kernel::Blur | Kernel::DepthMip);
         let floor = floor && !shared;
         let key = (pass.kernel, (!shared).then_some(technique), floor, constants);
@@ -215,13 +217,13 @@ impl AoPasses {
         let label = format!("{name} mode {} h {} dirs {} m {} mip {}", constants[0], constants[1], constants[2], constants[3], constants[4]);
         let [wx, wy] = self.workgroup.map(|n| n as i32);
         let all = [
-            (layout::SPEC_MODE, push.mode),
-            (layout::SPEC_HALF_TAPS, push.half_taps),
-            (layout::SPEC_DIR_COUNT, push.dir_count),
-            (layout::SPEC_PATTERN, push.pattern),
+            (layout::SPEC_MODE, constants[0]),
+            (layout::SPEC_HALF_TAPS, constants[1]),
+            (layout::SPEC_DIR_COUNT, constants[2]),
+            (layout::SPEC_PATTERN, constants[3]),
             (layout::SPEC_WORKGROUP_X, wx),
             (layout::SPEC_WORKGROUP_Y, wy),
-            (layout::SPEC_MIP_LEVELS, push.mip_levels),
+            (layout::SPEC_MIP_LEVELS, constants[4]),
         ];
         let pipeline = ComputePipeline::specialised(&self.device, &label, &self.layout, words, &all)?;
         let raw = pipeline.raw;
@@ -238,7 +240,7 @@ impl AoPasses {
         if pass.kernel != Kernel::DepthMip {
             return Ok(vec![Dispatch { pipeline: self.kernel(pass, technique, floor)?, push: pass.push, groups: groups(width, height) }]);
         }
-        (1..=pass.push.mode as u32)
+        (1..=pass.push.mip_levels as u32)
             .map(|level| {
                 let side = |n: u32| depth_mip_base(n) >> (level - 1);
                 let level_pass = Pass { push: super::AoPush { mode: level as i32, ..pass.push }, ..*pass };
@@ -385,11 +387,6 @@ impl AoPasses {
         let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip).map_or(0, |m| m.memory_bytes);
         table + images + mip
-    }
-
-    /// Device memory allocated for the images between the passes, over every plan recorded so far.
-    pub fn allocated_image_bytes(&self) -> u64 {
-        self.images.iter().flatten().chain(&self.depth_mip).map(|i| i.memory_bytes).sum()
     }
 }
 

@@ -13,7 +13,7 @@ pub use crate::scene::Effect;
 pub use effects::{EffectsFrame, FrameOutputs};
 pub use gbuffer::{GbufferPass, MeshBuffers};
 pub use crate::ao::plan::{
-    AoPush, Kernel, Pass, Plan, PlanImages, DEPTH_MIP_LEVELS, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE,
+    AoPush, Kernel, Pass, Plan, PlanImages, DEPTH_MIP_LEVELS, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TRANSPORT_NAIVE,
     TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
 };
 pub use renderer::{check_resolution, read_image, FrameTimings, PassTiming, Renderer, MAX_PASSES};
