@@ -19,10 +19,7 @@ layout(set = 0, binding = BINDING_OCC_LINE, r32f) uniform writeonly image2D u_oc
 layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 layout(set = 0, binding = BINDING_LINE_SUMS, rg32f) uniform writeonly image2D u_line_sums;
 
-const int LINE_AXIS_Y = 1;
-const int LINE_WRITES_AO = 2;
-const int LINE_WRITES_SUMS = 4;
-const int LINE_WRITES_NEAR = 8;
+// LINE_AXIS_Y and LINE_WRITES_*: the mode bits, from build.rs's MODES table (ao_layout.glsl).
 
 void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {}
 #include "line_walk.glsl"

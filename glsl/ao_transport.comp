@@ -44,10 +44,7 @@ layout(set = 0, binding = BINDING_OCC_LINE, r32f) uniform readonly image2D u_occ
 layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 layout(set = 0, binding = BINDING_LINE_SUMS, rg32f) uniform readonly image2D u_line_sums;
 
-const int TRANSPORT_SEPARABLE = 0;
-const int TRANSPORT_NAIVE = 1;
-const int TRANSPORT_POLAR = 2;
-const int TRANSPORT_WHOLE_LINES = 3;
+// TRANSPORT_*: the modes, from build.rs's MODES table (ao_layout.glsl).
 
 // A polar-weighted y walk for the weighted-sum forms; a plain one for the others.
 const bool POLAR = EST_WEIGHTED_SUMS != 0 && (KERNEL_MODE == TRANSPORT_SEPARABLE || KERNEL_MODE == TRANSPORT_POLAR);

@@ -4,7 +4,7 @@
 use crate::error::Result;
 use crate::metrics::{axis_anisotropy, flip, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
-use crate::render::Renderer;
+use crate::gpu::Frame;
 use crate::scene::Scene;
 use crate::ao::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
@@ -60,7 +60,7 @@ impl crate::report::Report for AblationReport {
 
 /// Renders every variant of every technique and measures it against `full`.
 pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &AoParams) -> Result<AblationReport> {
-    let mut renderer = Renderer::new(device, scene, width, height)?;
+    let mut renderer = Frame::ao_only(device, scene, width, height)?;
     let mut rows = Vec::new();
     let mut all_images = Vec::new();
     for technique in Technique::ALL {
@@ -68,7 +68,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &
         for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, ..*base };
             params.validate()?;
-            renderer.record(&params)?;
+            renderer.record_ao(&params)?;
             renderer.run()?;
             let ao = renderer.read_ao()?;
             output::check_finite("ao", &ao, width)?;

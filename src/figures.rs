@@ -10,7 +10,7 @@
 use crate::error::{Error, Result};
 use crate::metrics::{yee, RgbImage, YeeOptions};
 use crate::plot::{ensure_font, save_rgb};
-use crate::render::{Effect, EffectsFrame};
+use crate::gpu::{Effect, Frame};
 use crate::scene::Scene;
 use crate::ao::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
@@ -81,11 +81,11 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, size: u
     let base = AoParams { size, radius, ..AoParams::default() };
     base.validate()?;
     // Two frames serve every panel: one for the AO, one for the final shading; each panel
-    // re-records its frame with its own variant (`EffectsFrame::set_ao`).
-    let ao_frame = std::cell::RefCell::new(EffectsFrame::new(device, scene, width, height, &[Effect::Ao, Effect::Blur], &base)?);
+    // re-records its frame with its own variant (`Frame::set_ao`).
+    let ao_frame = std::cell::RefCell::new(Frame::new(device, scene, width, height, &[Effect::Ao, Effect::Blur], &base)?);
     let effects = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
-    let final_frame = std::cell::RefCell::new(EffectsFrame::new(device, scene, width, height, &effects, &base)?);
-    let run = |frame: &std::cell::RefCell<EffectsFrame>, technique: Technique, variant: Variant| -> Result<crate::render::FrameOutputs> {
+    let final_frame = std::cell::RefCell::new(Frame::new(device, scene, width, height, &effects, &base)?);
+    let run = |frame: &std::cell::RefCell<Frame>, technique: Technique, variant: Variant| -> Result<crate::gpu::FrameOutputs> {
         let mut frame = frame.borrow_mut();
         frame.set_ao(&AoParams { technique, variant, ..base })?;
         frame.record()?;

@@ -18,7 +18,7 @@
 //!   accuracy/time trade-off; image comparison; the paper's Figs. 2–4.
 //!
 //! Frames that do more than AO (shadow maps, the final shading) are built from a scene's
-//! effects by [`render::EffectsFrame`]; scene files are read by [`scene::load_scene_file`].
+//! effects by [`render::Frame`]; scene files are read by [`scene::load_scene_file`].
 
 #![warn(unsafe_op_in_unsafe_fn)]
 
@@ -34,7 +34,7 @@ pub mod plot;
 pub mod progress;
 pub mod reference;
 pub mod report;
-pub mod render;
+pub mod gpu;
 pub mod scene;
 pub mod shaders;
 pub mod still;

@@ -6,7 +6,7 @@ use sepao::bench::{self, Table1Options};
 use sepao::report::Report;
 use sepao::scene::Scene;
 use sepao::vk::{self, InstanceOptions};
-use sepao::render::Effect;
+use sepao::gpu::Effect;
 use sepao::still::{Still, StillOptions};
 use sepao::{AoParams, Technique, Variant};
 use std::path::PathBuf;

@@ -1,6 +1,6 @@
 //! One frame of the effects a scene calls for, as `sepao render` makes it: the scene file's
 //! settings with the command line's overrides, checked before any device opens; the frame run
-//! in bands of rows (`EffectsFrame::run_tiled`); and a report that writes the images and
+//! in bands of rows (`Frame::run_tiled`); and a report that writes the images and
 //! `report.json`.
 
 use crate::ao::plan::Plan;
@@ -8,7 +8,7 @@ use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
 use crate::error::{Error, Result};
 use crate::output;
 use crate::progress::Progress;
-use crate::render::{EffectsFrame, FrameOutputs, PassId, PassTiming};
+use crate::gpu::{Frame, FrameOutputs, PassId, PassTiming};
 use crate::report::Report;
 use crate::scene::{Camera, Effect, Scene};
 use crate::vk::{Device, DeviceInfo};
@@ -134,7 +134,7 @@ impl Still {
     /// pass, its rows of workgroups the steps).
     pub fn render(&self, device: &Arc<Device>, progress: &dyn Progress) -> Result<StillReport> {
         let (width, height) = (self.width, self.height);
-        let mut frame = EffectsFrame::new(device, &self.scene, width, height, &self.effects, &self.params)?;
+        let mut frame = Frame::new(device, &self.scene, width, height, &self.effects, &self.params)?;
         let mut current: Option<(PassId, u32)> = None;
         let timings = frame.run_tiled(self.submit, &mut |pass, done, rows| {
             let before = match current {

@@ -7,7 +7,7 @@
 //! median over all its timed frames, and its spread is the median absolute deviation.
 
 use crate::error::Result;
-use crate::render::{FrameTimings, Plan, Renderer};
+use crate::gpu::{Frame, FrameTimings, Plan};
 use crate::ao::technique::AoParams;
 use serde::Serialize;
 
@@ -76,7 +76,7 @@ pub struct Timed {
 /// between submissions is inside a timed interval). Recording builds a configuration's
 /// pipelines the first time; later rounds find them built. `tick` is called once per frame.
 /// Returns each configuration's timed frames, in round order.
-pub fn measure_interleaved(renderer: &mut Renderer, configs: &[Timed], schedule: Schedule, tick: &dyn Fn(&AoParams)) -> Result<Vec<Vec<FrameTimings>>> {
+pub fn measure_interleaved(renderer: &mut Frame, configs: &[Timed], schedule: Schedule, tick: &dyn Fn(&AoParams)) -> Result<Vec<Vec<FrameTimings>>> {
     for config in configs {
         config.params.validate()?;
     }
@@ -85,7 +85,7 @@ pub fn measure_interleaved(renderer: &mut Renderer, configs: &[Timed], schedule:
         for (config, frames) in configs.iter().zip(&mut timed) {
             let params = &config.params;
             let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
-            renderer.record_plan(if config.floor { plan.floor_twin() } else { plan }, params.technique)?;
+            renderer.record_plan(if config.floor { plan.floor_twin() } else { plan })?;
             for _ in 0..schedule.warmup {
                 renderer.run()?;
                 tick(params);

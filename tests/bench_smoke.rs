@@ -3,7 +3,7 @@
 
 use sepao::bench::{table1, Table1Options};
 use sepao::progress::Silent;
-use sepao::render::PassId;
+use sepao::gpu::PassId;
 use sepao::{TapLayout, Technique, Variant};
 
 #[test]

@@ -155,7 +155,7 @@ fn render_takes_a_preset_and_a_power() {
     let k = sepao::Preset::High.size_for(sepao::Technique::Gtao, sepao::Variant::Full);
     assert_eq!(report["params"]["size"], k);
     assert_eq!(report["preset"], "high");
-    assert_eq!(report["samples_per_pixel"], sepao::render::Plan::ao_taps_per_pixel(sepao::Technique::Gtao, sepao::Variant::Full, k));
+    assert_eq!(report["samples_per_pixel"], sepao::gpu::Plan::ao_taps_per_pixel(sepao::Technique::Gtao, sepao::Variant::Full, k));
     // The power darkens ao.png, and leaves the raw AO (ao.exr, the report's statistics) alone.
     let (plain, plain_report) = run(&["--power", "1"], "p1");
     let (strong, strong_report) = run(&["--power", "3"], "p3");

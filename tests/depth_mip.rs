@@ -7,12 +7,12 @@ mod common;
 
 use common::*;
 use sepao::reference::tap_step;
-use sepao::render::{PassId, Plan, Renderer};
+use sepao::gpu::{PassId, Plan, Frame};
 use sepao::scene::plane_scene;
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
 /// The covered pixels whose farthest tap reads level `level` or above: h·s ≥ 2^(level + 3) px.
-fn pixels_reaching_level(c: &Compared, params: &AoParams, renderer: &Renderer, level: u32) -> usize {
+fn pixels_reaching_level(c: &Compared, params: &AoParams, renderer: &Frame, level: u32) -> usize {
     let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
     let push = plan.passes.iter().find(|p| p.id != PassId::DepthMip).expect("an AO pass").push;
     let quarter_px = 4i64 << (level + 3);
@@ -30,7 +30,7 @@ fn pixels_reaching_level(c: &Compared, params: &AoParams, renderer: &Renderer, l
 fn the_depth_mip_matches_the_cpu_reference() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Renderer::new(&device, &scene, 128, 96).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, 128, 96).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             let main_forms = matches!(variant, Variant::Full | Variant::Separable);
@@ -61,7 +61,7 @@ fn the_depth_mip_matches_the_cpu_reference() {
 fn without_far_taps_the_depth_mip_changes_nothing() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Renderer::new(&device, &scene, 128, 96).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, 128, 96).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, size: 5, radius: 0.5 * scene.suggested_radius, depth_mip: true, ..AoParams::default() };
@@ -84,7 +84,7 @@ fn an_open_plane_reads_unoccluded_through_the_depth_mip() {
     let (device, log) = validated_device();
     for angle in [0.0, 60.0, 85.0] {
         let scene = plane_scene(angle);
-        let mut renderer = Renderer::new(&device, &scene, 64, 48).unwrap();
+        let mut renderer = Frame::ao_only(&device, &scene, 64, 48).unwrap();
         for technique in Technique::ALL {
             for variant in Variant::all_for(technique) {
                 let params = AoParams { technique, variant, size: 9, radius: 4.0, depth_mip: true, ..AoParams::default() };
@@ -109,12 +109,12 @@ fn only_plans_with_the_depth_mip_allocate_and_count_it() {
     let (device, log) = validated_device();
     let scene = default_scene();
     let (w, h) = (128, 96);
-    let mut renderer = Renderer::new(&device, &scene, w, h).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, w, h).unwrap();
     let plain = AoParams { radius: scene.suggested_radius, ..AoParams::default() };
     let mip = AoParams { depth_mip: true, ..plain };
-    renderer.record(&plain).unwrap();
+    renderer.record_ao(&plain).unwrap();
     let before = renderer.ao_memory_bytes(&plain).unwrap();
-    renderer.record(&mip).unwrap();
+    renderer.record_ao(&mip).unwrap();
     let with = renderer.ao_memory_bytes(&mip).unwrap();
     assert_eq!(renderer.ao_memory_bytes(&plain).unwrap(), before, "the plan without the MIP counts it");
     let gbuffer_bytes = (w * h * 16) as u64;

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use sepao::render::{Effect, EffectsFrame, PassId};
+use sepao::gpu::{Effect, Frame, PassId};
 use sepao::scene::{Light, LightKind, Scene};
 use sepao::{AoParams, Technique, Variant};
 use std::process::Command;
@@ -34,7 +34,7 @@ fn each_effect_runs_exactly_its_passes() {
         &[Ao, Blur, Shading, Direct, Shadows],
     ];
     for &effects in cases {
-        let mut frame = EffectsFrame::new(&device, &scene, 64, 48, effects, &params).unwrap();
+        let mut frame = Frame::new(&device, &scene, 64, 48, effects, &params).unwrap();
         let passes = frame.record().unwrap();
         let timings = frame.run().unwrap();
         let ran: Vec<PassId> = timings.passes.iter().map(|p| p.pass).collect();
@@ -66,7 +66,7 @@ fn each_effect_adds_only_its_own_images() {
     let (device, log) = validated_device();
     let scene = scene_with_two_lights();
     let params = AoParams::default();
-    let memory = |effects: &[Effect]| EffectsFrame::new(&device, &scene, 64, 48, effects, &params).unwrap().image_memory_bytes();
+    let memory = |effects: &[Effect]| Frame::new(&device, &scene, 64, 48, effects, &params).unwrap().image_memory_bytes();
     let ao = memory(&[Ao]);
     let blurred = memory(&[Ao, Blur]);
     let shading = memory(&[Shading]);
@@ -89,7 +89,7 @@ fn ao_darkens_the_ambient_term_of_the_final_shading() {
     let scene = sepao::scene::box_corner_scene();
     let params = AoParams { size: 9, radius: 0.5, ..AoParams::default() };
     let mean = |effects: &[Effect]| {
-        let mut frame = EffectsFrame::new(&device, &scene, 64, 48, effects, &params).unwrap();
+        let mut frame = Frame::new(&device, &scene, 64, 48, effects, &params).unwrap();
         frame.record().unwrap();
         frame.run().unwrap();
         let rgba = frame.outputs().unwrap().final_rgba.unwrap();
@@ -249,29 +249,41 @@ fn the_example_scene_files_render_as_they_say() {
 }
 
 /// One frame re-recorded with another variant (`set_ao`) gives what a fresh frame of that
-/// variant gives, AO and final shading bit for bit: the figures render every panel that way.
+/// variant gives, AO and final shading bit for bit: the figures render every panel that way. The
+/// last plan does not blur, so the shading must follow the AO to another image.
 #[test]
 fn a_frame_re_recorded_with_another_variant_equals_a_fresh_one() {
     let (device, log) = validated_device();
     let scene = default_scene();
     let effects = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct];
     let first = AoParams { technique: Technique::Crytek, variant: Variant::Full, size: 5, radius: scene.suggested_radius, ..AoParams::default() };
-    let mut frame = EffectsFrame::new(&device, &scene, 64, 48, &effects, &first).unwrap();
+    let mut frame = Frame::new(&device, &scene, 64, 48, &effects, &first).unwrap();
     frame.record().unwrap();
     frame.run().unwrap();
-    for (technique, variant) in [(Technique::Hbao, Variant::SeparableNaive), (Technique::Vo, Variant::SeparablePolar), (Technique::Gtao, Variant::Separable)] {
-        let params = AoParams { technique, variant, ..first };
+    let unblurred = [Effect::Ao, Effect::Shading, Effect::Direct];
+    for (technique, variant, blur) in [
+        (Technique::Hbao, Variant::SeparableNaive, true),
+        (Technique::Vo, Variant::SeparablePolar, true),
+        (Technique::Gtao, Variant::Separable, true),
+        (Technique::Crytek, Variant::SeparablePolar, false),
+    ] {
+        let params = AoParams { technique, variant, blur, ..first };
         frame.set_ao(&params).unwrap();
         frame.record().unwrap();
         frame.run().unwrap();
         let reused = frame.outputs().unwrap();
-        let mut fresh = EffectsFrame::new(&device, &scene, 64, 48, &effects, &params).unwrap();
+        let mut fresh = Frame::new(&device, &scene, 64, 48, if blur { &effects } else { &unblurred }, &params).unwrap();
         fresh.record().unwrap();
         fresh.run().unwrap();
         let fresh = fresh.outputs().unwrap();
-        assert_eq!(reused.ao, fresh.ao, "{technique} {variant}: the re-recorded AO differs");
-        assert_eq!(reused.final_rgba, fresh.final_rgba, "{technique} {variant}: the re-recorded shading differs");
+        assert_eq!(reused.ao, fresh.ao, "{technique} {variant} blur {blur}: the re-recorded AO differs");
+        assert_eq!(reused.final_rgba, fresh.final_rgba, "{technique} {variant} blur {blur}: the re-recorded shading differs");
     }
+    // a frame built without the blur takes no plan that blurs
+    let mut plain = Frame::new(&device, &scene, 64, 48, &unblurred, &first).unwrap();
+    let refused = plain.set_ao(&AoParams { blur: true, ..first });
+    assert!(matches!(refused, Err(sepao::Error::InvalidParameter(_))), "{:?}", refused.err());
+    drop(plain);
     drop(frame);
     finish(device, log);
 }

@@ -9,16 +9,16 @@ mod common;
 
 use common::*;
 use sepao::reference::run_plan;
-use sepao::render::{Plan, Renderer};
+use sepao::gpu::{Plan, Frame};
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
-fn compare_floor(renderer: &mut Renderer, params: &AoParams) -> (Vec<f32>, Vec<f32>) {
+fn compare_floor(renderer: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<f32>) {
     let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height).floor_twin();
-    renderer.record_plan(plan.clone(), params.technique).expect("record the floor twin");
+    renderer.record_plan(plan.clone()).expect("record the floor twin");
     renderer.run().expect("run");
     let gbuffer = renderer.read_gbuffer().expect("read gbuffer");
     let gpu = renderer.read_ao_raw().expect("read ao raw");
-    let cpu = run_plan(&gbuffer, &plan, params.technique).ao_raw;
+    let cpu = run_plan(&gbuffer, &plan).ao_raw;
     (gpu, cpu)
 }
 
@@ -26,7 +26,7 @@ fn compare_floor(renderer: &mut Renderer, params: &AoParams) -> (Vec<f32>, Vec<f
 fn floor_twins_fetch_the_taps_of_their_passes() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Renderer::new(&device, &scene, 96, 72).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, 96, 72).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             for (layout, depth_mip) in [(TapLayout::World, false), (TapLayout::Pixel, false), (TapLayout::World, true)] {

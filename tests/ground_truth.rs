@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use sepao::reference::GBuffer;
-use sepao::render::Renderer;
+use sepao::gpu::Frame;
 use sepao::scene::{self, Camera, Intrinsics};
 use sepao::truth::{ray_traced_ao, TruthParams};
 use sepao::{AoParams, Technique, Variant};
@@ -44,7 +44,7 @@ fn the_box_corner_matches_the_ray_traced_truth() {
     let (device, log) = validated_device();
     let scene = scene::box_corner_scene();
     let (w, h) = (64, 48);
-    let mut renderer = Renderer::new(&device, &scene, w, h).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, w, h).unwrap();
     let mut first = true;
     for technique in Technique::ALL {
         for variant in [Variant::Full, Variant::Separable] {

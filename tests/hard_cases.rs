@@ -5,14 +5,14 @@
 mod common;
 
 use common::*;
-use sepao::render::Renderer;
+use sepao::gpu::Frame;
 use sepao::scene::{self, Scene};
 use sepao::{AoParams, Technique, Variant};
 
 /// Every technique × variant of `scene` at `w × h`: GPU = CPU, all finite, AO within [0, 1].
 /// Returns the CPU's final images, in `Technique::ALL × Variant::all_for` order.
 fn run_all(device: &std::sync::Arc<sepao::vk::Device>, scene: &Scene, w: u32, h: u32, base: AoParams) -> Vec<(AoParams, Compared)> {
-    let mut renderer = Renderer::new(device, scene, w, h).unwrap();
+    let mut renderer = Frame::ao_only(device, scene, w, h).unwrap();
     let mut out = Vec::new();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {

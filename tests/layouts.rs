@@ -7,14 +7,14 @@ mod common;
 
 use common::*;
 use sepao::reference::tap_step;
-use sepao::render::{Plan, Renderer};
+use sepao::gpu::{Plan, Frame};
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
 #[test]
 fn the_pixel_layout_matches_the_cpu_reference() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Renderer::new(&device, &scene, 96, 72).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, 96, 72).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, layout: TapLayout::Pixel, ..AoParams::default() };
@@ -40,7 +40,7 @@ fn the_layouts_agree_where_the_world_step_is_one_pixel() {
     let (device, log) = validated_device();
     let scene = default_scene();
     let (w, h) = (256, 192);
-    let mut renderer = Renderer::new(&device, &scene, w, h).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, w, h).unwrap();
     for technique in Technique::ALL {
         for variant in [Variant::Full, Variant::SingleAxis, Variant::SingleAxis2k, Variant::SeparableNaive, Variant::SeparablePolar] {
             if !variant.applies_to(technique) {

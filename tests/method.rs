@@ -6,13 +6,13 @@ mod common;
 
 use common::*;
 use sepao::metrics::rmse;
-use sepao::render::Renderer;
+use sepao::gpu::Frame;
 use sepao::scene;
 use sepao::{AoParams, Technique, Variant};
 
 /// The final (blurred) AO of `params`, and the mask of the pixels with geometry.
-fn render(renderer: &mut Renderer, params: &AoParams) -> (Vec<f32>, Vec<bool>) {
-    renderer.record(params).unwrap();
+fn render(renderer: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<bool>) {
+    renderer.record_ao(params).unwrap();
     renderer.run().unwrap();
     let mask = renderer.read_gbuffer().unwrap().texels.iter().map(|t| t[3] > 0.0).collect();
     (renderer.read_ao().unwrap(), mask)
@@ -61,8 +61,8 @@ fn the_ao_of_a_mirrored_scene_is_the_mirrored_ao() {
     let (device, log) = validated_device();
     let scene = default_scene();
     let (w, h) = (256, 192);
-    let mut original = Renderer::new(&device, &scene, w, h).unwrap();
-    let mut mirrored = Renderer::new(&device, &scene.mirrored_x(), w, h).unwrap();
+    let mut original = Frame::ao_only(&device, &scene, w, h).unwrap();
+    let mut mirrored = Frame::ao_only(&device, &scene.mirrored_x(), w, h).unwrap();
     for technique in Technique::ALL {
         let mut residual = |variant| {
             let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, ..AoParams::default() };
@@ -106,7 +106,7 @@ fn mirror_mask(mask: &[bool], w: u32) -> Vec<bool> {
 fn the_transport_changes_the_image_at_creases() {
     let (device, log) = validated_device();
     let corner = scene::box_corner_scene();
-    let mut r = Renderer::new(&device, &corner, 128, 96).unwrap();
+    let mut r = Frame::ao_only(&device, &corner, 128, 96).unwrap();
     for technique in Technique::ALL {
         let without = if technique.weighted_sums() { Variant::SeparablePolar } else { Variant::SeparableNaive };
         for blur in [false, true] {
@@ -140,7 +140,7 @@ fn the_transport_changes_the_image_at_creases() {
 fn separable_stays_as_close_to_full_as_measured() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut r = Renderer::new(&device, &scene, 256, 192).unwrap();
+    let mut r = Frame::ao_only(&device, &scene, 256, 192).unwrap();
     for technique in Technique::ALL {
         for blur in [false, true] {
             let base = AoParams { technique, size: 9, radius: scene.suggested_radius, blur, ..AoParams::default() };

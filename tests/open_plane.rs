@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use sepao::render::Renderer;
+use sepao::gpu::Frame;
 use sepao::scene::plane_scene;
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
@@ -13,7 +13,7 @@ fn an_open_plane_reads_unoccluded_from_face_on_to_grazing() {
     let (device, log) = validated_device();
     for angle in [0.0, 30.0, 60.0, 75.0, 85.0] {
         let scene = plane_scene(angle);
-        let mut renderer = Renderer::new(&device, &scene, 64, 48).unwrap();
+        let mut renderer = Frame::ao_only(&device, &scene, 64, 48).unwrap();
         for technique in Technique::ALL {
             for (variant, layout) in Variant::all_for(technique).flat_map(|v| TapLayout::ALL.map(|l| (v, l))) {
                 let params = AoParams { technique, variant, size: 9, radius: 0.5, layout, ..AoParams::default() };

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use sepao::render::Renderer;
+use sepao::gpu::Frame;
 use sepao::scene::Scene;
 use sepao::{AoParams, Technique, Variant};
 
@@ -12,7 +12,7 @@ use sepao::{AoParams, Technique, Variant};
 fn every_technique_and_variant_matches_the_cpu_reference_on_the_default_scene() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Renderer::new(&device, &scene, 96, 72).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, 96, 72).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, ..AoParams::default() };
@@ -49,7 +49,7 @@ fn an_obj_written_by_the_test_matches_the_cpu_reference() {
     assert_eq!(scene.mesh.triangle_count(), 2 + 6 * 2);
 
     let (device, log) = validated_device();
-    let mut renderer = Renderer::new(&device, &scene, 80, 60).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, 80, 60).unwrap();
     for variant in [Variant::Full, Variant::Separable] {
         let params = AoParams { technique: Technique::Crytek, variant, size: 9, radius: 0.8, ..AoParams::default() };
         let c = assert_matches_reference(&mut renderer, &params);
@@ -64,7 +64,7 @@ fn an_obj_written_by_the_test_matches_the_cpu_reference() {
 fn odd_resolutions_and_extreme_sizes_match_the_cpu_reference() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Renderer::new(&device, &scene, 257, 131).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, 257, 131).unwrap();
     for technique in Technique::ALL {
         for (variant, size) in [(Variant::Full, 3), (Variant::Separable, 3), (Variant::Separable, 63), (Variant::SingleAxis2k, 63)] {
             let params = AoParams { technique, variant, size, radius: scene.suggested_radius, ..AoParams::default() };
@@ -73,7 +73,7 @@ fn odd_resolutions_and_extreme_sizes_match_the_cpu_reference() {
     }
     drop(renderer);
     // The full form at k = 63 (3969 taps a pixel) on a smaller image, to keep the suite short.
-    let mut renderer = Renderer::new(&device, &scene, 67, 37).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, 67, 37).unwrap();
     for technique in Technique::ALL {
         let params = AoParams { technique, variant: Variant::Full, size: 63, radius: scene.suggested_radius, ..AoParams::default() };
         assert_matches_reference(&mut renderer, &params);

@@ -214,8 +214,8 @@ fn the_depth_truth_of_an_open_plane_is_unoccluded_to_grazing() {
     let log = device.validation_log();
     for angle in [0.0f32, 60.0, 85.0] {
         let scene = scene::plane_scene(angle);
-        let mut renderer = sepao::render::Renderer::new(&device, &scene, 64, 48).unwrap();
-        renderer.record(&sepao::AoParams { size: 3, radius: 0.5, ..Default::default() }).unwrap();
+        let mut renderer = sepao::gpu::Frame::ao_only(&device, &scene, 64, 48).unwrap();
+        renderer.record_ao(&sepao::AoParams { size: 3, radius: 0.5, ..Default::default() }).unwrap();
         renderer.run().unwrap();
         let gbuffer = renderer.read_gbuffer().unwrap();
         let params = TruthParams { radius: 0.5, rays: 256, seed: 1 };
@@ -327,7 +327,7 @@ fn wedge_gbuffer(beta: f32, delta: f32) -> (GBuffer, (u32, u32)) {
 #[test]
 fn gtao_full_reaches_the_cosine_weighted_visibility_of_a_corner_and_a_wedge() {
     use sepao::reference::run_plan;
-    use sepao::render::Plan;
+    use sepao::gpu::Plan;
     use sepao::{AoParams, Variant};
     for beta_deg in [90.0f32, 135.0] {
         let beta = beta_deg.to_radians();
@@ -336,7 +336,7 @@ fn gtao_full_reaches_the_cosine_weighted_visibility_of_a_corner_and_a_wedge() {
         let (gbuffer, p) = wedge_gbuffer(beta, delta);
         let params = AoParams { technique: Technique::Gtao, variant: Variant::Full, size: 63, radius: R, pattern: 1, blur: false, ..AoParams::default() };
         let plan = Plan::new(&params, gbuffer.intrinsics, gbuffer.width, gbuffer.height);
-        let ao = run_plan(&gbuffer, &plan, Technique::Gtao).ao_raw[(p.1 * gbuffer.width + p.0) as usize] as f64;
+        let ao = run_plan(&gbuffer, &plan).ao_raw[(p.1 * gbuffer.width + p.0) as usize] as f64;
         eprintln!("GTAO full k = 63, wedge {beta_deg}°: AO {ao:.5} against {expected:.5} (on the crease: {:.5})", (1.0 - (beta as f64).cos()) / 2.0);
         assert!((ao - expected).abs() < 0.005, "wedge {beta_deg}°: AO {ao} against {expected}");
     }

@@ -1,4 +1,4 @@
-//! Long work split into bands (#15 §4): `EffectsFrame::run_tiled` runs the AO passes in bands of
+//! Long work split into bands (#15 §4): `Frame::run_tiled` runs the AO passes in bands of
 //! workgroup rows, each its own submission, sized so that none runs much past a budget (what a
 //! desktop GPU's watchdog requires). The images are bit-equal to one submission's, whatever the
 //! bands, and the progress reaches every row of every pass.
@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use sepao::render::{Effect, EffectsFrame, PassId};
+use sepao::gpu::{Effect, Frame, PassId};
 use sepao::{AoParams, Technique, Variant};
 use std::time::Duration;
 
@@ -17,7 +17,7 @@ fn banded_frames_equal_one_submission_and_report_every_row() {
     let effects = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
     for (technique, variant, depth_mip) in [(Technique::Crytek, Variant::Separable, false), (Technique::Hbao, Variant::Full, true), (Technique::Gtao, Variant::SeparableNaive, false)] {
         let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, depth_mip, ..AoParams::default() };
-        let mut frame = EffectsFrame::new(&device, &scene, 200, 150, &effects, &params).unwrap();
+        let mut frame = Frame::new(&device, &scene, 200, 150, &effects, &params).unwrap();
         frame.record().unwrap();
         let whole = frame.run().unwrap();
         let one = frame.outputs().unwrap();
@@ -28,7 +28,7 @@ fn banded_frames_equal_one_submission_and_report_every_row() {
         for (budget, what) in [(Duration::from_nanos(1), "one row a band"), (Duration::from_secs(30), "two bands a pass")] {
             let mut seen: Vec<(PassId, u32, u32)> = Vec::new();
             let banded = frame.run_tiled(budget, &mut |pass, done, rows| seen.push((pass, done, rows))).unwrap();
-            let ids = |t: &sepao::render::FrameTimings| t.passes.iter().map(|p| p.pass).collect::<Vec<_>>();
+            let ids = |t: &sepao::gpu::FrameTimings| t.passes.iter().map(|p| p.pass).collect::<Vec<_>>();
             assert_eq!(ids(&banded), ids(&whole), "{what}: the same passes");
             let tiled = frame.outputs().unwrap();
             let label = format!("{technique} {variant}{} ({what})", if depth_mip { " + MIP" } else { "" });

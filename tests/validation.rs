@@ -5,7 +5,7 @@ mod common;
 
 use ash::vk;
 use common::*;
-use sepao::render::Renderer;
+use sepao::gpu::Frame;
 use sepao::AoParams;
 
 #[test]
@@ -27,9 +27,9 @@ fn the_validation_log_catches_an_invalid_call() {
 fn a_render_and_its_teardown_raise_no_validation_message() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Renderer::new(&device, &scene, 48, 32).unwrap();
+    let mut renderer = Frame::ao_only(&device, &scene, 48, 32).unwrap();
     for variant in sepao::Variant::ALL {
-        renderer.record(&AoParams { variant, ..AoParams::default() }).unwrap();
+        renderer.record_ao(&AoParams { variant, ..AoParams::default() }).unwrap();
         renderer.run().unwrap();
         renderer.run().unwrap(); // the same command buffer twice: cross-frame hazards
         renderer.read_ao().unwrap();

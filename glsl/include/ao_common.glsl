@@ -125,8 +125,7 @@ ivec2 perp(ivec2 e) { return ivec2(-e.y, e.x); }
 // Tap step s in 1/4 px for a centre at depth z. World layout: the window is scaled to the sphere
 // of radius R around P, s = (R f / h) / z, capped. Pixel layout, the paper's Eq. (1): one tap a
 // pixel, s = 1, so k is the window's side in pixels and R only bounds which occluders count.
-const int TAP_LAYOUT_WORLD = 0;
-const int TAP_LAYOUT_PIXEL = 1;
+// TAP_LAYOUT_WORLD and TAP_LAYOUT_PIXEL: build.rs's MODES table (ao_layout.glsl).
 int tap_step(float depth) {
     if (pc.tap_layout == TAP_LAYOUT_PIXEL) return STEP_SUBPIXEL;
     return int(min(pc.step_scale / depth, MAX_STEP_PX) * float(STEP_SUBPIXEL));

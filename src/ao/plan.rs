@@ -26,9 +26,11 @@ pub struct AoPush {
     pub mip_levels: i32,
 }
 
-/// `AoPush::tap_layout`: the tap step is `step_scale / z` pixels (world) or one pixel.
-pub const TAP_LAYOUT_WORLD: i32 = 0;
-pub const TAP_LAYOUT_PIXEL: i32 = 1;
+/// The kernels' modes: build.rs's `MODES` table, shared with the GLSL through ao_layout.glsl.
+pub use super::layout::{
+    LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
+    TRANSPORT_WHOLE_LINES,
+};
 
 /// Levels of the depth MIP beyond the G-buffer: a tap at d ≥ 16 px reads level ⌊log2 d⌋ - 3, so
 /// level 5 serves offsets from 256 px (build.rs's table).
@@ -57,18 +59,6 @@ pub enum Kernel {
     DepthMip,
 }
 
-/// `ao_line.comp` mode bits: the line's axis is ey instead of ex; the line writes AO (single
-/// axis); it writes its polar-weighted sums; it writes the occupancy of its three middle taps.
-/// With none of the last three it writes its OCC.
-pub const LINE_AXIS_Y: i32 = 1;
-pub const LINE_WRITES_AO: i32 = 2;
-pub const LINE_WRITES_SUMS: i32 = 4;
-pub const LINE_WRITES_NEAR: i32 = 8;
-/// `ao_transport.comp` modes.
-pub const TRANSPORT_SEPARABLE: i32 = 0;
-pub const TRANSPORT_NAIVE: i32 = 1;
-pub const TRANSPORT_POLAR: i32 = 2;
-pub const TRANSPORT_WHOLE_LINES: i32 = 3;
 
 /// One pass of a plan.
 #[derive(Clone, Copy, Debug)]
@@ -94,6 +84,8 @@ pub struct PlanImages {
 /// A variant's passes, and its frame table.
 #[derive(Clone, Debug)]
 pub struct Plan {
+    /// What the plan was made from; its technique's estimator is what the AO passes run.
+    pub params: AoParams,
     pub passes: Vec<Pass>,
     pub frames: FrameTable,
     /// The AO passes run their floor twins (the benchmark's `--floors`): the same taps, without
@@ -150,7 +142,7 @@ impl Plan {
         if params.blur {
             passes.push(Pass { id: PassId::AoBlur, kernel: Kernel::Blur, push: push_for(h, 0) });
         }
-        Plan { passes, frames, floor: false }
+        Plan { params: *params, passes, frames, floor: false }
     }
 
     /// The same passes with the AO kernels' floor twins.

@@ -16,7 +16,8 @@ use crate::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::report::{write_text, Report};
 use crate::progress::Progress;
-use crate::render::{FrameTimings, Kernel, PassId, Plan, Renderer};
+use crate::ao::plan::Kernel;
+use crate::gpu::{Frame, FrameTimings, PassId, Plan};
 use crate::scene::Scene;
 use crate::ao::technique::{AoParams, TapLayout, Technique, Variant};
 pub use crate::timing::Spread;
@@ -228,7 +229,7 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
     }
     let instance_options = InstanceOptions { validation: options.validation, sync_validation: options.validation, print_messages: true };
     let device = crate::open_device(&instance_options, options.device.as_deref())?;
-    let mut renderer = Renderer::new(&device, &scene, options.width, options.height)?;
+    let mut renderer = Frame::ao_only(&device, &scene, options.width, options.height)?;
     if device.info.timestamp_valid_bits == 0 {
         return Err(Error::Other(format!("device {:?} has no timestamps on its queue; Table 1 needs them", device.info.name)));
     }
@@ -317,7 +318,7 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
         radius,
         median_depth,
         pattern: options.pattern,
-        workgroup: crate::render::workgroup_size(&device.info),
+        workgroup: crate::gpu::workgroup_size(&device.info),
         schedule,
         results,
         validation_messages: Vec::new(),
@@ -375,9 +376,9 @@ impl Report for Table1Report {
 
 /// The final AO of `with_mip` against the same configuration without the MIP, over the covered
 /// pixels.
-fn mip_error(renderer: &mut Renderer, with_mip: &AoParams, covered: &[bool]) -> Result<MipError> {
+fn mip_error(renderer: &mut Frame, with_mip: &AoParams, covered: &[bool]) -> Result<MipError> {
     let mut frame = |params: &AoParams| -> Result<Vec<f32>> {
-        renderer.record(params)?;
+        renderer.record_ao(params)?;
         renderer.run()?;
         renderer.read_ao()
     };
@@ -390,8 +391,8 @@ fn mip_error(renderer: &mut Renderer, with_mip: &AoParams, covered: &[bool]) -> 
 
 /// The scene's G-buffer, read once: the median linear depth over the pixels it covers, and which
 /// pixels those are.
-fn coverage(renderer: &mut Renderer) -> Result<(f32, Vec<bool>)> {
-    renderer.record(&AoParams { size: 3, blur: false, ..AoParams::default() })?;
+fn coverage(renderer: &mut Frame) -> Result<(f32, Vec<bool>)> {
+    renderer.record_ao(&AoParams { size: 3, blur: false, ..AoParams::default() })?;
     renderer.run()?;
     let texels = renderer.read_gbuffer()?.texels;
     let covered: Vec<bool> = texels.iter().map(|t| t[3] > 0.0).collect();
@@ -625,7 +626,7 @@ fn mip_markdown(r: &Table1Report, options: &Table1Options) -> String {
          (in parentheses). Speed-up: full / the form, both with the MIP (median of per-round ratios). Error: the final (blurred) AO with \
          the MIP against the same configuration without it, RMSE over covered pixels, and the pixels Yee's model calls visibly \
          different (of {}).\n",
-        crate::render::DEPTH_MIP_LEVELS,
+        crate::ao::plan::DEPTH_MIP_LEVELS,
         r.width * r.height
     );
     let sweep = !options.radius_px.is_empty();

@@ -15,7 +15,6 @@ use crate::ao::plan::{
     AoPush, Kernel, Plan, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
     TRANSPORT_WHOLE_LINES,
 };
-use crate::ao::technique::Technique;
 use glam::{IVec2, Vec2, Vec3};
 use rayon::prelude::*;
 
@@ -398,9 +397,10 @@ macro_rules! with_estimator {
 }
 pub(crate) use with_estimator;
 
-/// Runs a plan on the CPU, for a technique, over a G-buffer the GPU produced (a floor plan with
-/// the technique's floor twin).
-pub fn run_plan(gbuffer: &GBuffer, plan: &Plan, technique: Technique) -> ReferenceOutput {
+/// Runs a plan on the CPU, with its technique's estimator, over a G-buffer the GPU produced (a
+/// floor plan with the technique's floor twin).
+pub fn run_plan(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutput {
+    let technique = plan.params.technique;
     if plan.floor {
         with_estimator!(technique, run_floor_plan(gbuffer, plan))
     } else {

@@ -25,9 +25,9 @@ use crate::error::{Error, Result};
 use crate::metrics::{flip, psnr, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::reference::{dense_reference, GBuffer};
-use crate::render::{PassId, Renderer};
+use crate::gpu::{Frame, PassId};
 use crate::scene::Scene;
-use crate::render::Plan;
+use crate::gpu::Plan;
 use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
 use crate::progress::Progress;
 use crate::timing::{measure_interleaved, Schedule, Spread, Timed};
@@ -209,7 +209,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         return Err(Error::InvalidParameter(format!("depth thickness {}: must be a positive fraction of R", options.depth_thickness)));
     }
     let radius = options.radius.unwrap_or(scene.suggested_radius);
-    let mut renderer = Renderer::new(device, scene, options.width, options.height)?;
+    let mut renderer = Frame::ao_only(device, scene, options.width, options.height)?;
     let base = AoParams { radius, layout: options.layout, ..AoParams::default() };
     // Groups of configurations: one per size, or per preset; each technique's full form first.
     let groups: Vec<(Option<Preset>, Option<u32>)> = if options.presets.is_empty() {
@@ -235,7 +235,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     }
 
     // The references: one G-buffer, whatever the AO parameters.
-    renderer.record(&configs[0])?;
+    renderer.record_ao(&configs[0])?;
     renderer.run()?;
     let gbuffer = renderer.read_gbuffer()?;
     let size = (gbuffer.width, gbuffer.height);
@@ -276,7 +276,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     let mut rows = Vec::new();
     let mut full_image: Option<(Technique, Vec<f32>)> = None;
     for ((params, frames), preset) in configs.iter().zip(&timed).zip(&presets) {
-        renderer.record(params)?;
+        renderer.record_ao(params)?;
         renderer.run()?;
         let ao = renderer.read_ao()?;
         output::check_finite("ao", &ao, options.width)?;

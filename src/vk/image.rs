@@ -144,6 +144,21 @@ impl Image {
     pub fn view(&self) -> vk::ImageView {
         self.view
     }
+
+    /// Copies the whole image, written by compute and left in GENERAL, into `readback` (at
+    /// least `count` values of `T`), waits, and returns those first `count` values. The image
+    /// is left ready for compute to read.
+    pub fn read_back<T: Copy + Default>(&self, readback: &Buffer, count: usize) -> Result<Vec<T>> {
+        let cmd = self.device.command_buffer("readback")?;
+        cmd.begin()?;
+        self.transition(&cmd, ImageUse::Written, ImageUse::TransferSrc);
+        self.copy_to_buffer(&cmd, ImageUse::TransferSrc.layout(), readback);
+        self.transition(&cmd, ImageUse::TransferSrc, ImageUse::ComputeRead);
+        cmd.memory_barrier(vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE, vk::PipelineStageFlags::HOST, vk::AccessFlags::HOST_READ);
+        cmd.end()?;
+        self.device.submit_and_wait(&cmd)?;
+        readback.read::<T>(count)
+    }
 }
 
 fn subresource_levels(aspect: vk::ImageAspectFlags, base: u32, count: u32) -> vk::ImageSubresourceRange {

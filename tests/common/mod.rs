@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use sepao::reference::{run_plan, GBuffer};
-use sepao::render::{Plan, Renderer};
+use sepao::gpu::{Plan, Frame};
 use sepao::scene::Scene;
 use sepao::vk::{Device, InstanceOptions, ValidationLog};
 use sepao::{AoParams, Technique};
@@ -56,14 +56,14 @@ pub struct Compared {
     pub gbuffer: GBuffer,
 }
 
-pub fn compare(renderer: &mut Renderer, params: &AoParams) -> Compared {
-    renderer.record(params).expect("record");
+pub fn compare(renderer: &mut Frame, params: &AoParams) -> Compared {
+    renderer.record_ao(params).expect("record");
     renderer.run().expect("run");
     let gbuffer = renderer.read_gbuffer().expect("read gbuffer");
     let gpu_raw = renderer.read_ao_raw().expect("read ao raw");
     let gpu = renderer.read_ao().expect("read ao");
     let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
-    let reference = run_plan(&gbuffer, &plan, params.technique);
+    let reference = run_plan(&gbuffer, &plan);
     Compared { gpu_raw, cpu_raw: reference.ao_raw.clone(), gpu, cpu: reference.ao().to_vec(), gbuffer }
 }
 
@@ -89,7 +89,7 @@ pub const STEP_FLIP_MAX: f32 = 0.05;
 
 /// Asserts GPU = CPU, for the unblurred and the final image: every pixel within
 /// [`pixel_tolerance`] but for the step-flip budget.
-pub fn assert_matches_reference(renderer: &mut Renderer, params: &AoParams) -> Compared {
+pub fn assert_matches_reference(renderer: &mut Frame, params: &AoParams) -> Compared {
     let c = compare(renderer, params);
     assert_all_finite("gpu ao", &c.gpu);
     assert_all_finite("cpu ao", &c.cpu);

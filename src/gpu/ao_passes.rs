@@ -2,7 +2,8 @@
 //! the frame table, and the recording of a [`Plan`].
 
 use crate::ao::plan::{Kernel, Pass, Plan, DEPTH_MIP_LEVELS};
-use super::{PassId, PassTiming, StampWriter};
+use super::stamps::{PassTiming, StampWriter};
+use crate::ao::PassId;
 use crate::error::{Error, Result};
 use crate::shaders::{self, layout};
 use crate::ao::technique::Technique;
@@ -30,7 +31,8 @@ pub fn workgroup_size(info: &DeviceInfo) -> [u32; 2] {
 /// Frame table capacity: 8 × 8 cells × 63 directions.
 const FRAME_TABLE_CAPACITY: u64 = 64 * 63 * 8;
 
-/// The images between the AO passes, each at its binding of the AO set.
+/// The images between the AO passes, each at its binding of the AO set; the discriminant is
+/// its slot in `AoPasses::images`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum AoImage {
     /// Pass 1's OCC_x, or its near occupancy (`BINDING_OCC_LINE`).
@@ -84,6 +86,15 @@ impl AoImage {
 
 const DEPTH_MIP_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
+/// The formats of the AO set's images, one placeholder each.
+const PLACEHOLDER_FORMATS: [vk::Format; 3] = [AO_FORMAT, vk::Format::R32G32_SFLOAT, DEPTH_MIP_FORMAT];
+
+/// The placeholder of `format` (one of `PLACEHOLDER_FORMATS`, in that order).
+fn placeholder_of(placeholders: &[Image; 3], format: vk::Format) -> &Image {
+    let i = PLACEHOLDER_FORMATS.iter().position(|&f| f == format).expect("every AO image's format has a placeholder");
+    &placeholders[i]
+}
+
 /// The side of the depth MIP image's level 0 (G-buffer level 1) for an image side `n`: large
 /// enough that each level l, of side base >> (l - 1), holds ⌈n / 2^l⌉ texels (ao_common.glsl).
 pub fn depth_mip_base(n: u32) -> u32 {
@@ -93,7 +104,7 @@ pub fn depth_mip_base(n: u32) -> u32 {
 /// One compute dispatch of a pass: its pipeline, push constants and grid of workgroups.
 struct Dispatch {
     pipeline: vk::Pipeline,
-    push: super::AoPush,
+    push: crate::ao::plan::AoPush,
     groups: [u32; 2],
 }
 
@@ -107,8 +118,8 @@ pub struct AoPasses {
     layout: PipelineLayout,
     _set_layout: DescriptorSetLayout,
     frame_table: TexelBuffer,
-    /// The images between the passes, allocated the first time a plan uses them (in
-    /// `AoImage::ALL` order).
+    /// The images between the passes, allocated the first time a plan uses them (indexed by
+    /// `AoImage`).
     images: [Option<Image>; 4],
     /// The depth MIP, allocated the first time a plan uses it.
     depth_mip: Option<Image>,
@@ -136,7 +147,7 @@ impl AoPasses {
         let push = vk::PushConstantRange {
             stage_flags: vk::ShaderStageFlags::COMPUTE,
             offset: 0,
-            size: std::mem::size_of::<super::AoPush>() as u32,
+            size: std::mem::size_of::<crate::ao::plan::AoPush>() as u32,
         };
         let layout = PipelineLayout::new(device, "ao layout", &[&set_layout], Some(push))?;
         let set = DescriptorSet::new(device, "ao set", &set_layout)?;
@@ -144,12 +155,13 @@ impl AoPasses {
         let placeholder = |format| {
             Image::new(device, "ao placeholder (never read)", 1, 1, format, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED)
         };
-        let placeholders = [placeholder(AO_FORMAT)?, placeholder(vk::Format::R32G32_SFLOAT)?, placeholder(DEPTH_MIP_FORMAT)?];
+        let placeholders = PLACEHOLDER_FORMATS.map(placeholder);
+        let [r32, rg32, rgba32] = placeholders;
+        let placeholders = [r32?, rg32?, rgba32?];
         for which in AoImage::ALL {
-            let image = &placeholders[usize::from(which.format() != AO_FORMAT)];
-            set.write(&[(which.binding(), Binding::StorageImage(image))]);
+            set.write(&[(which.binding(), Binding::StorageImage(placeholder_of(&placeholders, which.format())))]);
         }
-        let mip_placeholder = &placeholders[2];
+        let mip_placeholder = placeholder_of(&placeholders, DEPTH_MIP_FORMAT);
         let mip_views = [mip_placeholder.view(); DEPTH_MIP_LEVELS as usize];
         set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(mip_placeholder)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&mip_views))]);
         Ok(AoPasses {
@@ -171,11 +183,11 @@ impl AoPasses {
     /// submission of an earlier recording is pending (it rewrites the set).
     fn ensure_images(&mut self, plan: &Plan) -> Result<()> {
         let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-        for (slot, which) in AoImage::ALL.into_iter().enumerate() {
-            if which.used_by(plan) && self.images[slot].is_none() {
+        for which in AoImage::ALL {
+            if which.used_by(plan) && self.images[which as usize].is_none() {
                 let image = Image::new(&self.device, which.name(), self.size.0, self.size.1, which.format(), storage)?;
                 self.set.write(&[(which.binding(), Binding::StorageImage(&image))]);
-                self.images[slot] = Some(image);
+                self.images[which as usize] = Some(image);
             }
         }
         if plan.images().depth_mip && self.depth_mip.is_none() {
@@ -190,8 +202,7 @@ impl AoPasses {
     }
 
     fn image(&self, which: AoImage) -> Result<&Image> {
-        let slot = AoImage::ALL.iter().position(|&i| i == which).unwrap_or(0);
-        self.images[slot].as_ref().ok_or_else(|| Error::Other(format!("{}: no plan that uses it was recorded", which.name())))
+        self.images[which as usize].as_ref().ok_or_else(|| Error::Other(format!("{}: no plan that uses it was recorded", which.name())))
     }
 
     /// The pipeline of a pass: its mode, half taps, directions per cell and pattern side are
@@ -243,17 +254,17 @@ impl AoPasses {
         (1..=pass.push.mip_levels as u32)
             .map(|level| {
                 let side = |n: u32| depth_mip_base(n) >> (level - 1);
-                let level_pass = Pass { push: super::AoPush { mode: level as i32, ..pass.push }, ..*pass };
+                let level_pass = Pass { push: crate::ao::plan::AoPush { mode: level as i32, ..pass.push }, ..*pass };
                 Ok(Dispatch { pipeline: self.kernel(&level_pass, technique, false)?, push: level_pass.push, groups: groups(side(width), side(height)) })
             })
             .collect()
     }
 
     /// Builds every pipeline of a plan and allocates its images ahead of time.
-    pub fn prepare(&mut self, plan: &Plan, technique: Technique) -> Result<()> {
+    pub fn prepare(&mut self, plan: &Plan) -> Result<()> {
         self.ensure_images(plan)?;
         for pass in &plan.passes {
-            self.dispatches(pass, technique, plan.floor)?;
+            self.dispatches(pass, plan.params.technique, plan.floor)?;
         }
         Ok(())
     }
@@ -261,9 +272,9 @@ impl AoPasses {
     /// Everything a recording of `plan` needs: its images, its pipelines, and its frame table in
     /// place (call only while no submission of an earlier recording is pending). Returns each
     /// pass's name and dispatches.
-    fn ready(&mut self, plan: &Plan, technique: Technique) -> Result<Vec<(PassId, Vec<Dispatch>)>> {
+    fn ready(&mut self, plan: &Plan) -> Result<Vec<(PassId, Vec<Dispatch>)>> {
         self.ensure_images(plan)?;
-        let passes = plan.passes.iter().map(|p| Ok((p.id, self.dispatches(p, technique, plan.floor)?))).collect::<Result<Vec<_>>>()?;
+        let passes = plan.passes.iter().map(|p| Ok((p.id, self.dispatches(p, plan.params.technique, plan.floor)?))).collect::<Result<Vec<_>>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
         Ok(passes)
     }
@@ -295,8 +306,8 @@ impl AoPasses {
 
     /// Records the plan's passes after the G-buffer pass, a timestamp after each. Writes the
     /// plan's frame table now: call only while no submission of an earlier recording is pending.
-    pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, technique: Technique, stamps: &mut StampWriter) -> Result<()> {
-        let passes = self.ready(plan, technique)?;
+    pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, stamps: &mut StampWriter) -> Result<()> {
+        let passes = self.ready(plan)?;
         self.record_layouts(cmd, plan)?;
         for (i, &(pass, ref dispatches)) in passes.iter().enumerate() {
             if i > 0 {
@@ -324,11 +335,10 @@ impl AoPasses {
         cmd: &CommandBuffer,
         stamps: Option<&TimestampPool>,
         plan: &Plan,
-        technique: Technique,
         budget: Duration,
         progress: &mut dyn FnMut(PassId, u32, u32),
     ) -> Result<Vec<PassTiming>> {
-        let passes = self.ready(plan, technique)?;
+        let passes = self.ready(plan)?;
         cmd.begin()?;
         self.record_layouts(cmd, plan)?;
         cmd.end()?;

@@ -1,0 +1,336 @@
+//! `Frame`: one scene at one resolution on the GPU, built once from the effects it is asked
+//! for, with its command buffer, timestamps and readback. A frame records its passes once and
+//! can then be submitted any number of times; it re-records for another AO plan
+//! ([`Frame::set_ao`]) with the pipelines and images it already built kept, so one frame
+//! serves a whole series of variants (Table 1, the trade-off, the figures).
+//!
+//! Only the passes that lead to a requested output are created, recorded and timed, and only
+//! their images allocated:
+//!
+//! | effect | needs | passes it adds | writes |
+//! |---|---|---|---|
+//! | `ao` | – | the AO passes of the plan | AO image (`ao.png`) |
+//! | `blur` | `ao` | `ao_blur`, in plans that blur | the blurred AO |
+//! | `shading` | – | `shading` (and the G-buffer's albedo target) | `final.png` |
+//! | `direct` | `shading` | (direct light inside `shading`) | – |
+//! | `shadows` | `direct` | one `shadow_map` pass per light with `shadows = true` | shadow maps |
+//!
+//! The G-buffer pass runs whenever anything does. Ambient light in `shading` is scaled by the
+//! AO when `ao` is requested, and unscaled otherwise.
+
+use super::ao_passes::AoPasses;
+use super::gbuffer::GbufferPass;
+use super::mesh::MeshBuffers;
+use super::shading::ShadingPass;
+use super::shadow_maps::ShadowMaps;
+use super::stamps::{FrameTimings, StampWriter, MAX_PASSES};
+use crate::ao::plan::Plan;
+use crate::ao::technique::AoParams;
+use crate::ao::{GBuffer, PassId};
+use crate::error::{Error, Result};
+use crate::scene::{Camera, Effect, Intrinsics, Light, Scene};
+use crate::vk::{Buffer, CommandBuffer, Device, TimestampPool};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// What a frame produced, read back.
+pub struct FrameOutputs {
+    pub gbuffer: GBuffer,
+    /// The AO image (blurred where the plan blurs), when `ao` ran.
+    pub ao: Option<Vec<f32>>,
+    /// The final shading, RGBA8 sRGB, when `shading` ran.
+    pub final_rgba: Option<Vec<u8>>,
+}
+
+pub struct Frame {
+    cmd: CommandBuffer,
+    timestamps: Option<TimestampPool>,
+    readback: Buffer,
+    mesh: MeshBuffers,
+    gbuffer: GbufferPass,
+    /// The AO passes, when the effects include `ao`.
+    ao: Option<AoPasses>,
+    /// The plan the AO passes record, once one is set.
+    plan: Option<Plan>,
+    shadows: Option<ShadowMaps>,
+    shading: Option<ShadingPass>,
+    /// The passes of the current recording, in order; empty until [`Frame::record`].
+    recorded: Vec<PassId>,
+    effects: Vec<Effect>,
+    device: Arc<Device>,
+    pub width: u32,
+    pub height: u32,
+    pub camera: Camera,
+    pub intrinsics: Intrinsics,
+    pub triangle_count: usize,
+}
+
+/// Checks a resolution against the device's limits.
+pub fn check_resolution(device: &Device, width: u32, height: u32) -> Result<()> {
+    let limit = device.info.max_image_dimension_2d;
+    if width == 0 || height == 0 {
+        return Err(Error::InvalidParameter(format!("resolution {width}×{height}: width and height must be at least 1")));
+    }
+    if width > limit || height > limit {
+        return Err(Error::InvalidParameter(format!(
+            "resolution {width}×{height}: exceeds the device limit maxImageDimension2D = {limit} of {:?}",
+            device.info.name
+        )));
+    }
+    // The readback buffer holds the G-buffer: 16 bytes a pixel.
+    if (width as u64) * (height as u64) * 16 > (1u64 << 32) {
+        return Err(Error::InvalidParameter(format!("resolution {width}×{height}: over 4 GiB of G-buffer")));
+    }
+    Ok(())
+}
+
+impl Frame {
+    /// The frame of `effects`, its AO (when `ao` is among them) planned from `params` with the
+    /// blur where `blur` is requested.
+    pub fn new(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, effects: &[Effect], params: &AoParams) -> Result<Frame> {
+        if effects.is_empty() {
+            return Err(Error::InvalidParameter("no effects: a frame needs at least one of ao, shading".into()));
+        }
+        if let Err((e, needed)) = Effect::check_set(effects) {
+            return Err(Error::InvalidParameter(format!("effect {e:?} needs {needed:?}, which is not requested")));
+        }
+        let has = |e| effects.contains(&e);
+        let mut frame = Frame::build(device, scene, width, height, effects)?;
+        if has(Effect::Ao) {
+            frame.set_ao(&AoParams { blur: has(Effect::Blur), ..*params })?;
+        }
+        if has(Effect::Shading) {
+            // Without `direct`, the shading has no lights: ambient (× AO) alone.
+            let lights: &[Light] = if has(Effect::Direct) { &scene.lights } else { &[] };
+            let ao_image = match (&frame.ao, &frame.plan) {
+                (Some(passes), Some(plan)) => Some(passes.output(plan)?),
+                _ => None,
+            };
+            let shading = ShadingPass::new(device, scene, lights, &frame.gbuffer, ao_image, frame.shadows.as_ref())?;
+            frame.shading = Some(shading);
+        }
+        Ok(frame)
+    }
+
+    /// The G-buffer and the AO passes alone, the blur available: what the experiments time
+    /// and compare. No plan is set: record one with [`Frame::record_ao`] or
+    /// [`Frame::record_plan`].
+    pub fn ao_only(device: &Arc<Device>, scene: &Scene, width: u32, height: u32) -> Result<Frame> {
+        Frame::build(device, scene, width, height, &[Effect::Ao, Effect::Blur])
+    }
+
+    /// Everything but the shading, which binds the AO image of the frame's first plan.
+    fn build(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, effects: &[Effect]) -> Result<Frame> {
+        check_resolution(device, width, height)?;
+        let has = |e| effects.contains(&e);
+        let mesh = MeshBuffers::new(device, scene)?;
+        let gbuffer = GbufferPass::new(device, width, height, has(Effect::Shading))?;
+        let ao = if has(Effect::Ao) { Some(AoPasses::new(device, &gbuffer.gbuffer)?) } else { None };
+        let shadows = if has(Effect::Shadows) && scene.lights.iter().any(|l| l.shadows) { Some(ShadowMaps::new(device, scene)?) } else { None };
+        let readback = Buffer::new(device, "readback", width as u64 * height as u64 * 16, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
+        Ok(Frame {
+            cmd: device.command_buffer("frame")?,
+            timestamps: TimestampPool::new(device, "pass timestamps", MAX_PASSES + 1)?,
+            readback,
+            mesh,
+            gbuffer,
+            ao,
+            plan: None,
+            shadows,
+            shading: None,
+            recorded: Vec::new(),
+            effects: effects.to_vec(),
+            device: device.clone(),
+            width,
+            height,
+            camera: scene.camera,
+            intrinsics: scene.camera.intrinsics(width, height),
+            triangle_count: scene.mesh.triangle_count(),
+        })
+    }
+
+    /// The effects the frame was built for.
+    pub fn effects(&self) -> &[Effect] {
+        &self.effects
+    }
+
+    /// Plans the AO from `params` (its `blur` as given: a frame built without the `blur`
+    /// effect takes only plans that do not blur). The next [`Frame::record`] records it.
+    pub fn set_ao(&mut self, params: &AoParams) -> Result<()> {
+        params.validate()?;
+        self.set_plan(Plan::new(params, self.intrinsics, self.width, self.height))
+    }
+
+    /// Sets the plan the AO passes record as it is: one from [`Plan::new`], or its floor twin
+    /// ([`Plan::floor_twin`]). Builds the plan's pipelines and allocates its images now; call
+    /// only while no submission of an earlier recording is pending.
+    pub fn set_plan(&mut self, plan: Plan) -> Result<()> {
+        let passes = self.ao.as_mut().ok_or_else(|| Error::InvalidParameter("an AO plan for a frame built without the ao effect".into()))?;
+        if plan.images().ao_blurred && !self.effects.contains(&Effect::Blur) {
+            return Err(Error::InvalidParameter("a plan that blurs, for a frame built without the blur effect".into()));
+        }
+        passes.prepare(&plan)?;
+        if let Some(shading) = &self.shading {
+            shading.bind_ao(passes.output(&plan)?)?;
+        }
+        self.plan = Some(plan);
+        self.recorded.clear();
+        Ok(())
+    }
+
+    /// [`Frame::set_ao`], then [`Frame::record`].
+    pub fn record_ao(&mut self, params: &AoParams) -> Result<Vec<PassId>> {
+        self.set_ao(params)?;
+        self.record()
+    }
+
+    /// [`Frame::set_plan`], then [`Frame::record`].
+    pub fn record_plan(&mut self, plan: Plan) -> Result<Vec<PassId>> {
+        self.set_plan(plan)?;
+        self.record()
+    }
+
+    /// Records the frame, a timestamp after each pass: the G-buffer, the AO passes of the
+    /// plan, the shadow maps, the shading — those that exist. Returns the passes, in order.
+    pub fn record(&mut self) -> Result<Vec<PassId>> {
+        self.check_plan()?;
+        self.cmd.begin()?;
+        let mut stamps = StampWriter::begin(self.timestamps.as_ref(), &self.cmd);
+        self.record_gbuffer(&mut stamps)?;
+        if let (Some(passes), Some(plan)) = (self.ao.as_mut(), &self.plan) {
+            passes.record(&self.cmd, plan, &mut stamps)?;
+        }
+        self.record_lighting(&mut stamps)?;
+        self.cmd.end()?;
+        self.recorded = stamps.passes;
+        Ok(self.recorded.clone())
+    }
+
+    /// A frame with AO records only once it has a plan.
+    fn check_plan(&self) -> Result<()> {
+        match (&self.ao, &self.plan) {
+            (Some(_), None) => Err(Error::Other("a frame with AO recorded before any AO plan was set".into())),
+            _ => Ok(()),
+        }
+    }
+
+    /// The G-buffer pass, stamped.
+    fn record_gbuffer(&self, stamps: &mut StampWriter) -> Result<()> {
+        self.gbuffer.record(&self.device, &self.cmd, &self.mesh, &self.camera);
+        stamps.stamp(&self.cmd, PassId::Gbuffer)
+    }
+
+    /// What follows the AO: the shadow maps and the shading, where they exist.
+    fn record_lighting(&self, stamps: &mut StampWriter) -> Result<()> {
+        if let Some(shadows) = &self.shadows {
+            shadows.record(&self.cmd, &self.mesh, stamps)?;
+        }
+        if let Some(shading) = &self.shading {
+            self.cmd.compute_to_compute();
+            shading.record(&self.cmd, stamps)?;
+        }
+        Ok(())
+    }
+
+    /// Submits the recorded frame, waits, and reads its pass timings.
+    pub fn run(&self) -> Result<FrameTimings> {
+        if self.recorded.is_empty() {
+            return Err(Error::Other("Frame::run before Frame::record".into()));
+        }
+        FrameTimings::run(&self.device, &self.cmd, self.timestamps.as_ref(), &self.recorded)
+    }
+
+    /// Runs the frame as [`Frame::run`] does, but in several submissions: the G-buffer, then
+    /// the AO passes split into bands of workgroup rows none of which runs much past `budget`
+    /// ([`AoPasses::run_tiled`]), then the shadows and the shading. What a desktop GPU's
+    /// watchdog asks (it resets a device whose submission runs for seconds); the images are
+    /// the same. `progress` hears (pass, rows done, rows) after every band. Call
+    /// [`Frame::record`] again before the next [`Frame::run`].
+    pub fn run_tiled(&mut self, budget: Duration, progress: &mut dyn FnMut(PassId, u32, u32)) -> Result<FrameTimings> {
+        self.check_plan()?;
+        self.recorded.clear();
+        let mut passes = self.submit_stage(Frame::record_gbuffer)?.passes;
+        if let (Some(ao), Some(plan)) = (self.ao.as_mut(), &self.plan) {
+            passes.extend(ao.run_tiled(&self.cmd, self.timestamps.as_ref(), plan, budget, progress)?);
+        }
+        if self.shadows.is_some() || self.shading.is_some() {
+            passes.extend(self.submit_stage(Frame::record_lighting)?.passes);
+        }
+        Ok(FrameTimings { passes })
+    }
+
+    /// Records `stage` alone into the command buffer, submits it, waits, and reads its timings.
+    fn submit_stage(&self, stage: fn(&Frame, &mut StampWriter) -> Result<()>) -> Result<FrameTimings> {
+        self.cmd.begin()?;
+        let mut stamps = StampWriter::begin(self.timestamps.as_ref(), &self.cmd);
+        stage(self, &mut stamps)?;
+        self.cmd.end()?;
+        FrameTimings::run(&self.device, &self.cmd, self.timestamps.as_ref(), &stamps.passes)
+    }
+
+    fn pixels(&self) -> usize {
+        self.width as usize * self.height as usize
+    }
+
+    /// The G-buffer of the last run frame.
+    pub fn read_gbuffer(&self) -> Result<GBuffer> {
+        self.gbuffer.read(&self.readback, self.intrinsics)
+    }
+
+    fn recorded_ao(&self) -> Result<(&AoPasses, &Plan)> {
+        match (&self.ao, &self.plan) {
+            (Some(ao), Some(plan)) => Ok((ao, plan)),
+            _ => Err(Error::Other("no AO plan was set".into())),
+        }
+    }
+
+    /// The final AO image of the last run frame (blurred where the plan blurs), row-major.
+    pub fn read_ao(&self) -> Result<Vec<f32>> {
+        let (ao, plan) = self.recorded_ao()?;
+        ao.output(plan)?.read_back(&self.readback, self.pixels())
+    }
+
+    /// The unblurred AO of the last run frame.
+    pub fn read_ao_raw(&self) -> Result<Vec<f32>> {
+        let (ao, _) = self.recorded_ao()?;
+        ao.raw()?.read_back(&self.readback, self.pixels())
+    }
+
+    /// Reads back everything the last run frame produced.
+    pub fn outputs(&self) -> Result<FrameOutputs> {
+        let gbuffer = self.read_gbuffer()?;
+        let ao = if self.ao.is_some() { Some(self.read_ao()?) } else { None };
+        let final_rgba = match &self.shading {
+            Some(s) => Some(s.output.read_back::<u8>(&self.readback, self.pixels() * 4)?),
+            None => None,
+        };
+        Ok(FrameOutputs { gbuffer, ao, final_rgba })
+    }
+
+    /// The AO parameters of the current plan, when the frame runs AO.
+    pub fn ao_params(&self) -> Option<AoParams> {
+        self.plan.as_ref().map(|p| p.params)
+    }
+
+    /// Device memory the AO passes of `params` use (their images and the frame table), once a
+    /// plan of `params` has been set.
+    pub fn ao_memory_bytes(&self, params: &AoParams) -> Result<u64> {
+        let plan = Plan::new(params, self.intrinsics, self.width, self.height);
+        let ao = self.ao.as_ref().ok_or_else(|| Error::Other("ao_memory_bytes of a frame without the ao effect".into()))?;
+        Ok(ao.plan_memory_bytes(&plan))
+    }
+
+    /// Device memory of the images the current recording uses: the G-buffer's, the plan's,
+    /// the shadow maps' and the shading's (what exists is what the effects asked for).
+    pub fn image_memory_bytes(&self) -> u64 {
+        let ao = match (&self.ao, &self.plan) {
+            (Some(passes), Some(plan)) => passes.plan_memory_bytes(plan),
+            _ => 0,
+        };
+        let shadows = self.shadows.as_ref().map_or(0, |s| s.maps.iter().map(|m| m.1.memory_bytes).sum());
+        let shading = self.shading.as_ref().map_or(0, |s| s.output.memory_bytes);
+        self.gbuffer.memory_bytes() + ao + shadows + shading
+    }
+}
