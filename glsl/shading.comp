@@ -18,7 +18,7 @@
 // (Lambert plus Blinn-Phong with shininess s; AO = 1 without AO), then Reinhard tone mapping
 // per channel, L / (1 + L), and the sRGB transfer function.
 // Workgroup: specialisation constants SPEC_WORKGROUP_X/Y, the AO kernels' choice
-// (src/render/ao.rs, workgroup_size); 16 × 16 unless set.
+// (src/gpu/ao_passes.rs, workgroup_size); 16 × 16 unless set.
 layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
 #include "ao_layout.glsl"
 layout(local_size_x_id = SPEC_WORKGROUP_X, local_size_y_id = SPEC_WORKGROUP_Y) in;   // as the AO kernels'

@@ -5,42 +5,34 @@
 //! screen-space AO techniques (Crytek SSAO, volumetric obscurance, HBAO), each in full (≈k²
 //! taps) and separable (≈2k taps) form, plus the paper's ablations.
 //!
-//! The layout follows the architecture:
+//! The layout follows the architecture; dependencies point down this list, never up:
+//! - [`experiments`]: Table 1, one rendered frame, the ablation, the accuracy/time trade-off
+//!   and the paper's figures, each Options → Report, with the timing and plotting they share;
+//! - [`eval`]: the image metrics (RMSE, PSNR, SSIM, FLIP, Yee 2004) and `sepao compare`;
+//! - [`gpu`]: one [`gpu::Frame`] that owns the passes (G-buffer, the AO passes of a plan,
+//!   shadow maps, shading), the command buffer, timestamps and readback;
+//! - [`cpu`]: the CPU twin of every kernel, which the tests check the GPU against, and the
+//!   ray-traced truths;
+//! - [`ao`]: what the AO is, with no GPU code: techniques, variants, parameters, the
+//!   interleaved frames, the plan of passes, the bindings and modes both sides share;
+//! - [`scene`]: meshes (OBJ through `tobj`, or built in), cameras, lights and effects;
+//!   scene files are read by [`scene::load_scene_file`];
 //! - [`vk`]: the thin Vulkan layer on `ash` and `gpu-allocator` (ownership rule in its docs);
-//! - [`scene`]: meshes (OBJ through `tobj`, or built in) and cameras;
-//! - [`render`]: the G-buffer pass and the AO passes of each variant's [`render::Plan`];
-//! - `glsl/`: the kernels themselves — the reference a reader copies (see docs/shaders.md);
-//! - [`reference`]: the CPU twin of every kernel, which the tests check the GPU against;
-//! - [`pattern`]: the interleaved frames shared by both;
-//! - [`output`], [`bench`] and [`plot`]: images, reports, the Table 1 benchmark and its plot;
-//! - [`metrics`], [`ablation`], [`truth`], [`tradeoff`], [`compare`], [`figures`]: RMSE, PSNR,
-//!   SSIM, FLIP and Yee 2004; the variants against `full`; the ray-traced ground truth; the
-//!   accuracy/time trade-off; image comparison; the paper's Figs. 2–4.
-//!
-//! Frames that do more than AO (shadow maps, the final shading) are built from a scene's
-//! effects by [`render::Frame`]; scene files are read by [`scene::load_scene_file`].
+//! - [`output`], [`progress`], [`error`]: images in and out, progress reporting, errors;
+//! - `glsl/`: the kernels themselves — the reference a reader copies (see docs/shaders.md).
 
 #![warn(unsafe_op_in_unsafe_fn)]
 
-pub mod ablation;
 pub mod ao;
-pub mod bench;
-pub mod compare;
+pub mod cpu;
 pub mod error;
-pub mod figures;
-pub mod metrics;
-pub mod output;
-pub mod plot;
-pub mod progress;
-pub mod reference;
-pub mod report;
+pub mod eval;
+pub mod experiments;
 pub mod gpu;
+pub mod output;
+pub mod progress;
 pub mod scene;
 pub mod shaders;
-pub mod still;
-pub mod timing;
-pub mod tradeoff;
-pub mod truth;
 pub mod vk;
 
 pub use error::{Error, Result};

@@ -2,14 +2,13 @@
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
-use sepao::bench::{self, Table1Options};
-use sepao::report::Report;
-use sepao::scene::Scene;
+use sepao::experiments::render::{Still, StillOptions};
+use sepao::experiments::report::Report;
+use sepao::experiments::table1::{self, Table1Options};
+use sepao::scene::{Effect, Scene};
 use sepao::vk::{self, InstanceOptions};
-use sepao::gpu::Effect;
-use sepao::still::{Still, StillOptions};
 use sepao::{AoParams, Technique, Variant};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
 #[command(name = "sepao", version, about = "Separable Approximation of Ambient Occlusion (Huang et al., EG 2011) on Vulkan")]
@@ -18,7 +17,7 @@ struct Cli {
     command: Command,
 }
 
-#[derive(Args, Clone)]
+#[derive(Args, Clone, Debug)]
 struct DeviceArgs {
     /// Vulkan device: an index or part of a name (see `sepao info`); default: a GPU, else lavapipe.
     #[arg(long)]
@@ -33,8 +32,8 @@ struct DeviceArgs {
 /// library's (`Table1Options::default()`), so they are written once.
 #[derive(Clone, Debug, clap::Args)]
 struct Table1Args {
-    /// A built-in scene or an OBJ file.
-    #[arg(long, default_value_t = Table1Options::default().scene)]
+    /// A built-in scene (see `sepao scenes`), an OBJ file or a scene file (.toml).
+    #[arg(long, default_value = "default")]
     scene: String,
     #[arg(long, default_value_t = Table1Options::default().width)]
     width: u32,
@@ -90,36 +89,28 @@ struct Table1Args {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
-    /// Vulkan device: an index or part of a name.
-    #[arg(long)]
-    device: Option<String>,
-    /// Run with the validation layer (slower; for tests).
-    #[arg(long)]
-    validation: bool,
+    #[command(flatten)]
+    device: DeviceArgs,
 }
 
-impl From<Table1Args> for Table1Options {
-    fn from(a: Table1Args) -> Table1Options {
+impl From<&Table1Args> for Table1Options {
+    fn from(a: &Table1Args) -> Table1Options {
         Table1Options {
-            scene: a.scene,
             width: a.width,
             height: a.height,
-            sizes: a.sizes,
-            techniques: a.techniques,
-            variants: a.variants,
-            layouts: a.layouts,
+            sizes: a.sizes.clone(),
+            techniques: a.techniques.clone(),
+            variants: a.variants.clone(),
+            layouts: a.layouts.clone(),
             rounds: a.rounds,
             frames: a.frames,
             warmup: a.warmup,
             radius: a.radius,
-            radius_px: a.radius_px,
+            radius_px: a.radius_px.clone(),
             depth_mip: a.depth_mip,
             floors: a.floors,
             pattern: a.pattern,
-            out: a.out,
             plot: a.plot,
-            device: a.device,
-            validation: a.validation,
         }
     }
 }
@@ -403,10 +394,10 @@ fn run(cli: Cli) -> Result<()> {
         Command::Tradeoff { scene, sizes, presets, width, height, radius, layout, rounds, frames, warmup, rays, depth_thickness, cache, out, quiet, device } => {
             let scene = Scene::load(&scene)?;
             let device = device.open()?;
-            let schedule = sepao::timing::Schedule { rounds, warmup, frames };
+            let schedule = sepao::experiments::timing::Schedule { rounds, warmup, frames };
             let presets = presets.unwrap_or_default();
-            let options = sepao::tradeoff::TradeoffOptions { sizes, presets, width, height, radius, layout, schedule, rays, seed: 1, depth_thickness, cache };
-            let report = sepao::tradeoff::run(&device, &scene, &options, &Bar::new(quiet))?;
+            let options = sepao::experiments::tradeoff::TradeoffOptions { sizes, presets, width, height, radius, layout, schedule, rays, seed: 1, depth_thickness, cache };
+            let report = sepao::experiments::tradeoff::run(&device, &scene, &options, &Bar::new(quiet))?;
             report.write(&out)?;
             print!("{}", report.markdown());
             Ok(())
@@ -415,13 +406,13 @@ fn run(cli: Cli) -> Result<()> {
             let scene = Scene::load(&scene)?;
             let device = device.open()?;
             let radius = radius.unwrap_or(scene.suggested_radius);
-            for path in sepao::figures::run(&device, &scene, width, height, size, radius, &out)? {
+            for path in sepao::experiments::figures::run(&device, &scene, width, height, size, radius, &out)? {
                 println!("wrote {}", path.display());
             }
             Ok(())
         }
         Command::Compare { a, b, diff, json } => {
-            let report = sepao::compare::compare_files(&a, &b, diff.as_deref())?;
+            let report = sepao::eval::compare::compare_files(&a, &b, diff.as_deref())?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
             } else {
@@ -472,7 +463,7 @@ fn run(cli: Cli) -> Result<()> {
             let base = AoParams { size, radius: radius.unwrap_or(scene.suggested_radius), pattern, blur: !no_blur, ..AoParams::default() };
             base.validate()?;
             let device = device.open()?;
-            let report = sepao::ablation::run(&device, &scene, width, height, &base)?;
+            let report = sepao::experiments::ablation::run(&device, &scene, width, height, &base)?;
             if let Some(dir) = &out {
                 report.write(dir)?;
             }
@@ -480,12 +471,17 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Table1(args) => {
-            let bar = Bar::new(args.quiet);
-            let report = bench::table1(&args.into(), &bar).context("table1")?;
-            print!("{}", report.markdown);
-            if !report.validation_messages.is_empty() {
-                anyhow::bail!("the validation layer reported {} message(s) (printed above as `vulkan: …`)", report.validation_messages.len());
+            let scene = Scene::load(&args.scene)?;
+            let options = Table1Options::from(&args);
+            options.check(&scene)?;
+            let device = args.device.open()?;
+            let report = table1::run(&device, &scene, &options, &Bar::new(args.quiet)).context("table1")?;
+            match &args.out {
+                Some(dir) => drop(report.write(dir)?),
+                None if args.plot => drop(report.write_plot(Path::new("."))?),
+                None => {}
             }
+            print!("{}", report.markdown);
             Ok(())
         }
     }

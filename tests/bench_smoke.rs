@@ -1,10 +1,25 @@
 //! The benchmark's code path at a tiny size and one frame, so that it cannot rot. (Timings are
 //! measured by the benchmark itself, never asserted here.)
 
-use sepao::bench::{table1, Table1Options};
-use sepao::progress::Silent;
+mod common;
+
+use common::{finish, validated_device};
+use sepao::experiments::report::Report;
+use sepao::experiments::table1::{run, Table1Options, Table1Report};
 use sepao::gpu::PassId;
+use sepao::progress::Silent;
+use sepao::scene::Scene;
 use sepao::{TapLayout, Technique, Variant};
+
+/// Runs Table 1 on the default scene under the validation layer and writes its report to `out`.
+fn table1(options: &Table1Options, out: &std::path::Path) -> Table1Report {
+    let (device, log) = validated_device();
+    let scene = Scene::load("default").unwrap();
+    let report = run(&device, &scene, options, &Silent).expect("table1");
+    report.write(out).expect("write the report");
+    finish(device, log);
+    report
+}
 
 #[test]
 fn table1_runs_end_to_end_and_writes_its_three_files() {
@@ -16,14 +31,11 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
         rounds: 2,
         frames: 1,
         warmup: 0,
-        out: Some(out.clone()),
         plot: true,
-        validation: true,
         ..Table1Options::default()
     };
-    let report = table1(&options, &Silent).expect("table1");
+    let report = table1(&options, &out);
     assert_eq!(report.results.len(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
-    assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
     for r in &report.results {
         assert_eq!(r.ao_ms_per_round.len(), 2, "one median per round");
         let pass_ms = |pred: &dyn Fn(PassId) -> bool| r.passes.iter().filter(|p| pred(p.pass)).map(|p| p.ms.median).sum::<f64>();
@@ -75,13 +87,10 @@ fn the_radius_sweep_with_the_depth_mip_runs_end_to_end() {
         rounds: 2,
         frames: 1,
         warmup: 0,
-        out: Some(out.clone()),
         plot: true,
-        validation: true,
         ..Table1Options::default()
     };
-    let report = table1(&options, &Silent).expect("table1 --radius-px --depth-mip");
-    assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
+    let report = table1(&options, &out);
     assert_eq!(report.results.len(), 2 * 2 * 2 * 2);
     for r in &report.results {
         assert_eq!(r.layout, TapLayout::World, "a radius sweep runs in the world layout");
@@ -107,9 +116,11 @@ fn the_radius_sweep_with_the_depth_mip_runs_end_to_end() {
 
 #[test]
 fn a_radius_that_is_not_a_positive_number_of_pixels_is_refused_before_any_device_opens() {
+    let scene = Scene::load("default").unwrap();
     for bad in [0.0, -8.0, f32::NAN, f32::INFINITY] {
-        let options = Table1Options { radius_px: vec![16.0, bad], device: Some("no such device".into()), ..Table1Options::default() };
-        let err = table1(&options, &Silent).expect_err("a bad radius").to_string();
+        let options = Table1Options { radius_px: vec![16.0, bad], ..Table1Options::default() };
+        // what the command line calls before it opens a device
+        let err = options.check(&scene).expect_err("a bad radius").to_string();
         assert!(err.contains("--radius-px") && err.contains("positive number of pixels"), "{bad}: {err}");
     }
 }
@@ -128,12 +139,9 @@ fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
         rounds: 2,
         frames: 1,
         warmup: 0,
-        out: Some(out.clone()),
-        validation: true,
         ..Table1Options::default()
     };
-    let report = table1(&options, &Silent).expect("table1 --floors");
-    assert!(report.validation_messages.is_empty(), "validation: {:#?}", report.validation_messages);
+    let report = table1(&options, &out);
     assert_eq!(report.results.len(), Technique::ALL.len() * 2, "the floor twins are not results of their own");
     for r in &report.results {
         for p in &r.passes {

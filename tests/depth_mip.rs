@@ -6,14 +6,14 @@
 mod common;
 
 use common::*;
-use sepao::reference::tap_step;
+use sepao::cpu::tap_step;
 use sepao::gpu::{PassId, Plan, Frame};
 use sepao::scene::plane_scene;
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
 /// The covered pixels whose farthest tap reads level `level` or above: h·s ≥ 2^(level + 3) px.
-fn pixels_reaching_level(c: &Compared, params: &AoParams, renderer: &Frame, level: u32) -> usize {
-    let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
+fn pixels_reaching_level(c: &Compared, params: &AoParams, frame: &Frame, level: u32) -> usize {
+    let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
     let push = plan.passes.iter().find(|p| p.id != PassId::DepthMip).expect("an AO pass").push;
     let quarter_px = 4i64 << (level + 3);
     c.gbuffer.texels.iter().filter(|t| t[3] > 0.0 && push.half_taps as i64 * tap_step(&push, t[3]) as i64 >= quarter_px).count()
@@ -30,7 +30,7 @@ fn pixels_reaching_level(c: &Compared, params: &AoParams, renderer: &Frame, leve
 fn the_depth_mip_matches_the_cpu_reference() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Frame::ao_only(&device, &scene, 128, 96).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, 128, 96).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             let main_forms = matches!(variant, Variant::Full | Variant::Separable);
@@ -39,19 +39,19 @@ fn the_depth_mip_matches_the_cpu_reference() {
                     continue;
                 }
                 let params = AoParams { technique, variant, size, radius: scale * scene.suggested_radius, layout, depth_mip: true, ..AoParams::default() };
-                let with = assert_matches_reference(&mut renderer, &params);
+                let with = assert_matches_reference(&mut frame, &params);
                 let covered = with.gbuffer.texels.iter().filter(|t| t[3] > 0.0).count();
-                let reaching: Vec<usize> = (1..=5).map(|l| pixels_reaching_level(&with, &params, &renderer, l)).collect();
+                let reaching: Vec<usize> = (1..=5).map(|l| pixels_reaching_level(&with, &params, &frame, l)).collect();
                 eprintln!("{technique} {variant} {layout} R ×{scale}: of {covered} covered pixels, {reaching:?} reach levels 1–5");
                 let deep = reaching[deepest as usize - 1];
                 assert!(deep * 20 >= covered, "{technique} {variant} {layout}: only {deep} of {covered} pixels reach level {deepest}");
-                let without = compare(&mut renderer, &AoParams { depth_mip: false, ..params });
+                let without = compare(&mut frame, &AoParams { depth_mip: false, ..params });
                 let changed = with.gpu_raw.iter().zip(&without.gpu_raw).filter(|(a, b)| a != b).count();
                 assert!(changed > 0, "{technique} {variant} {layout}: the depth MIP changed no pixel");
             }
         }
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }
 
@@ -61,19 +61,19 @@ fn the_depth_mip_matches_the_cpu_reference() {
 fn without_far_taps_the_depth_mip_changes_nothing() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Frame::ao_only(&device, &scene, 128, 96).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, 128, 96).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, size: 5, radius: 0.5 * scene.suggested_radius, depth_mip: true, ..AoParams::default() };
-            let with = compare(&mut renderer, &params);
-            assert_eq!(pixels_reaching_level(&with, &params, &renderer, 1), 0, "{technique} {variant}: a tap reaches 16 px");
-            let without = compare(&mut renderer, &AoParams { depth_mip: false, ..params });
+            let with = compare(&mut frame, &params);
+            assert_eq!(pixels_reaching_level(&with, &params, &frame, 1), 0, "{technique} {variant}: a tap reaches 16 px");
+            let without = compare(&mut frame, &AoParams { depth_mip: false, ..params });
             for (i, (a, b)) in with.gpu.iter().zip(&without.gpu).enumerate() {
                 assert_eq!(a.to_bits(), b.to_bits(), "{technique} {variant}: pixel {i}: {a} with the MIP, {b} without");
             }
         }
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }
 
@@ -84,12 +84,12 @@ fn an_open_plane_reads_unoccluded_through_the_depth_mip() {
     let (device, log) = validated_device();
     for angle in [0.0, 60.0, 85.0] {
         let scene = plane_scene(angle);
-        let mut renderer = Frame::ao_only(&device, &scene, 64, 48).unwrap();
+        let mut frame = Frame::ao_only(&device, &scene, 64, 48).unwrap();
         for technique in Technique::ALL {
             for variant in Variant::all_for(technique) {
                 let params = AoParams { technique, variant, size: 9, radius: 4.0, depth_mip: true, ..AoParams::default() };
-                let c = compare(&mut renderer, &params);
-                let reaching = pixels_reaching_level(&c, &params, &renderer, 1);
+                let c = compare(&mut frame, &params);
+                let reaching = pixels_reaching_level(&c, &params, &frame, 1);
                 assert!(reaching > 0, "{angle}° {technique} {variant}: no tap reaches the MIP");
                 for (what, image) in [("gpu", &c.gpu), ("cpu", &c.cpu)] {
                     assert_all_finite(what, image);
@@ -109,17 +109,17 @@ fn only_plans_with_the_depth_mip_allocate_and_count_it() {
     let (device, log) = validated_device();
     let scene = default_scene();
     let (w, h) = (128, 96);
-    let mut renderer = Frame::ao_only(&device, &scene, w, h).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, w, h).unwrap();
     let plain = AoParams { radius: scene.suggested_radius, ..AoParams::default() };
     let mip = AoParams { depth_mip: true, ..plain };
-    renderer.record_ao(&plain).unwrap();
-    let before = renderer.ao_memory_bytes(&plain).unwrap();
-    renderer.record_ao(&mip).unwrap();
-    let with = renderer.ao_memory_bytes(&mip).unwrap();
-    assert_eq!(renderer.ao_memory_bytes(&plain).unwrap(), before, "the plan without the MIP counts it");
+    frame.record_ao(&plain).unwrap();
+    let before = frame.ao_memory_bytes(&plain).unwrap();
+    frame.record_ao(&mip).unwrap();
+    let with = frame.ao_memory_bytes(&mip).unwrap();
+    assert_eq!(frame.ao_memory_bytes(&plain).unwrap(), before, "the plan without the MIP counts it");
     let gbuffer_bytes = (w * h * 16) as u64;
     let extra = with - before;
     assert!(extra >= gbuffer_bytes / 4 && extra <= gbuffer_bytes, "the MIP takes {extra} bytes against a G-buffer of {gbuffer_bytes}");
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }

@@ -8,16 +8,16 @@
 mod common;
 
 use common::*;
-use sepao::reference::run_plan;
+use sepao::cpu::run_plan;
 use sepao::gpu::{Plan, Frame};
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
-fn compare_floor(renderer: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<f32>) {
-    let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height).floor_twin();
-    renderer.record_plan(plan.clone()).expect("record the floor twin");
-    renderer.run().expect("run");
-    let gbuffer = renderer.read_gbuffer().expect("read gbuffer");
-    let gpu = renderer.read_ao_raw().expect("read ao raw");
+fn compare_floor(frame: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<f32>) {
+    let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height).floor_twin();
+    frame.record_plan(plan.clone()).expect("record the floor twin");
+    frame.run().expect("run");
+    let gbuffer = frame.read_gbuffer().expect("read gbuffer");
+    let gpu = frame.read_ao_raw().expect("read ao raw");
     let cpu = run_plan(&gbuffer, &plan).ao_raw;
     (gpu, cpu)
 }
@@ -26,15 +26,15 @@ fn compare_floor(renderer: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<f32>
 fn floor_twins_fetch_the_taps_of_their_passes() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Frame::ao_only(&device, &scene, 96, 72).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, 96, 72).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             for (layout, depth_mip) in [(TapLayout::World, false), (TapLayout::Pixel, false), (TapLayout::World, true)] {
                 let radius = if depth_mip { 4.0 * scene.suggested_radius } else { scene.suggested_radius };
                 let params = AoParams { technique, variant, size: 9, radius, layout, depth_mip, blur: false, ..AoParams::default() };
-                let (gpu, cpu) = compare_floor(&mut renderer, &params);
+                let (gpu, cpu) = compare_floor(&mut frame, &params);
                 assert_all_finite("gpu floor", &gpu);
-                let (worst, at) = max_abs_diff(&gpu, &cpu, renderer.width);
+                let (worst, at) = max_abs_diff(&gpu, &cpu, frame.width);
                 let label = format!("{technique} {variant} {layout}{}", if depth_mip { " + MIP" } else { "" });
                 let distinct: std::collections::BTreeSet<u32> = gpu.iter().map(|v| v.to_bits()).collect();
                 eprintln!("{label}: floor GPU - CPU max {worst:.2e}, {} distinct values", distinct.len());
@@ -47,6 +47,6 @@ fn floor_twins_fetch_the_taps_of_their_passes() {
             }
         }
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }

@@ -3,10 +3,10 @@
 mod common;
 
 use common::*;
-use sepao::reference::GBuffer;
+use sepao::cpu::GBuffer;
 use sepao::gpu::Frame;
 use sepao::scene::{self, Camera, Intrinsics};
-use sepao::truth::{ray_traced_ao, TruthParams};
+use sepao::cpu::truth::{ray_traced_ao, TruthParams};
 use sepao::{AoParams, Technique, Variant};
 
 /// A point on a plane under a sphere of radius r centred at height d: the sphere covers a cap
@@ -44,12 +44,12 @@ fn the_box_corner_matches_the_ray_traced_truth() {
     let (device, log) = validated_device();
     let scene = scene::box_corner_scene();
     let (w, h) = (64, 48);
-    let mut renderer = Frame::ao_only(&device, &scene, w, h).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, w, h).unwrap();
     let mut first = true;
     for technique in Technique::ALL {
         for variant in [Variant::Full, Variant::Separable] {
             let params = AoParams { technique, variant, size: 15, radius: scene.suggested_radius, ..AoParams::default() };
-            let c = compare(&mut renderer, &params);
+            let c = compare(&mut frame, &params);
             assert_all_finite("ao", &c.gpu);
             let truth = ray_traced_ao(&scene.mesh, &scene.camera, &c.gbuffer, &TruthParams { radius: params.radius, rays: 512, seed: 1 });
             if first {
@@ -78,7 +78,7 @@ fn the_box_corner_matches_the_ray_traced_truth() {
             assert!(mean <= 0.06, "{technique} {variant}: mean |SSAO - truth| {mean}");
         }
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }
 

@@ -12,12 +12,12 @@ use sepao::{AoParams, Technique, Variant};
 /// Every technique × variant of `scene` at `w × h`: GPU = CPU, all finite, AO within [0, 1].
 /// Returns the CPU's final images, in `Technique::ALL × Variant::all_for` order.
 fn run_all(device: &std::sync::Arc<sepao::vk::Device>, scene: &Scene, w: u32, h: u32, base: AoParams) -> Vec<(AoParams, Compared)> {
-    let mut renderer = Frame::ao_only(device, scene, w, h).unwrap();
+    let mut frame = Frame::ao_only(device, scene, w, h).unwrap();
     let mut out = Vec::new();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, ..base };
-            let c = assert_matches_reference(&mut renderer, &params);
+            let c = assert_matches_reference(&mut frame, &params);
             for image in [&c.gpu, &c.gpu_raw, &c.cpu, &c.cpu_raw] {
                 assert_all_finite(&format!("{} {technique} {variant}", scene.name), image);
                 assert!(image.iter().all(|v| (-1e-6..=1.0 + 1e-6).contains(v)), "{} {technique} {variant}: AO out of [0, 1]", scene.name);

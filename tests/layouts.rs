@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use sepao::reference::tap_step;
+use sepao::cpu::tap_step;
 use sepao::gpu::{Plan, Frame};
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
@@ -14,17 +14,17 @@ use sepao::{AoParams, TapLayout, Technique, Variant};
 fn the_pixel_layout_matches_the_cpu_reference() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Frame::ao_only(&device, &scene, 96, 72).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, 96, 72).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, layout: TapLayout::Pixel, ..AoParams::default() };
-            let c = assert_matches_reference(&mut renderer, &params);
+            let c = assert_matches_reference(&mut frame, &params);
             // Four pixels each side still reach the creases of this scene at 96×72.
             let darkest = c.cpu.iter().copied().fold(1.0f32, f32::min);
             assert!(darkest < 0.9, "{technique} {variant}: no occlusion (min AO {darkest})");
         }
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }
 
@@ -40,7 +40,7 @@ fn the_layouts_agree_where_the_world_step_is_one_pixel() {
     let (device, log) = validated_device();
     let scene = default_scene();
     let (w, h) = (256, 192);
-    let mut renderer = Frame::ao_only(&device, &scene, w, h).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, w, h).unwrap();
     for technique in Technique::ALL {
         for variant in [Variant::Full, Variant::SingleAxis, Variant::SingleAxis2k, Variant::SeparableNaive, Variant::SeparablePolar] {
             if !variant.applies_to(technique) {
@@ -50,9 +50,9 @@ fn the_layouts_agree_where_the_world_step_is_one_pixel() {
             let size = if variant == Variant::SingleAxis2k { 21 } else { 41 };
             let world = AoParams { technique, variant, size, radius: scene.suggested_radius, blur: false, ..AoParams::default() };
             let pixel = AoParams { layout: TapLayout::Pixel, ..world };
-            let a = compare(&mut renderer, &world);
-            let b = compare(&mut renderer, &pixel);
-            let plan = Plan::new(&world, renderer.intrinsics, w, h);
+            let a = compare(&mut frame, &world);
+            let b = compare(&mut frame, &pixel);
+            let plan = Plan::new(&world, frame.intrinsics, w, h);
             let push = &plan.passes[0].push;
             let covered = a.gbuffer.texels.iter().filter(|t| t[3] > 0.0).count();
             let one_pixel: Vec<usize> = (0..a.gbuffer.texels.len())
@@ -70,6 +70,6 @@ fn the_layouts_agree_where_the_world_step_is_one_pixel() {
             assert!(a.gpu_raw.iter().zip(&b.gpu_raw).any(|(x, y)| x != y), "{technique} {variant}: the layouts gave the same image");
         }
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }

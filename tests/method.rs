@@ -5,17 +5,17 @@
 mod common;
 
 use common::*;
-use sepao::metrics::rmse;
+use sepao::eval::metrics::rmse;
 use sepao::gpu::Frame;
 use sepao::scene;
 use sepao::{AoParams, Technique, Variant};
 
 /// The final (blurred) AO of `params`, and the mask of the pixels with geometry.
-fn render(renderer: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<bool>) {
-    renderer.record_ao(params).unwrap();
-    renderer.run().unwrap();
-    let mask = renderer.read_gbuffer().unwrap().texels.iter().map(|t| t[3] > 0.0).collect();
-    (renderer.read_ao().unwrap(), mask)
+fn render(frame: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<bool>) {
+    frame.record_ao(params).unwrap();
+    frame.run().unwrap();
+    let mask = frame.read_gbuffer().unwrap().texels.iter().map(|t| t[3] > 0.0).collect();
+    (frame.read_ao().unwrap(), mask)
 }
 
 /// The image mirrored left to right.

@@ -12,17 +12,17 @@ use sepao::{AoParams, Technique, Variant};
 fn every_technique_and_variant_matches_the_cpu_reference_on_the_default_scene() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Frame::ao_only(&device, &scene, 96, 72).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, 96, 72).unwrap();
     for technique in Technique::ALL {
         for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, ..AoParams::default() };
-            let c = assert_matches_reference(&mut renderer, &params);
+            let c = assert_matches_reference(&mut frame, &params);
             // The comparison means something only if there is occlusion to get right.
             let darkest = c.cpu.iter().copied().fold(1.0f32, f32::min);
             assert!(darkest < 0.9, "{technique} {variant}: no occlusion in the default scene (min AO {darkest})");
         }
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }
 
@@ -49,13 +49,13 @@ fn an_obj_written_by_the_test_matches_the_cpu_reference() {
     assert_eq!(scene.mesh.triangle_count(), 2 + 6 * 2);
 
     let (device, log) = validated_device();
-    let mut renderer = Frame::ao_only(&device, &scene, 80, 60).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, 80, 60).unwrap();
     for variant in [Variant::Full, Variant::Separable] {
         let params = AoParams { technique: Technique::Crytek, variant, size: 9, radius: 0.8, ..AoParams::default() };
-        let c = assert_matches_reference(&mut renderer, &params);
+        let c = assert_matches_reference(&mut frame, &params);
         assert!(c.cpu.iter().any(|&a| a < 0.9), "{variant}: the box casts no contact occlusion");
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -64,20 +64,20 @@ fn an_obj_written_by_the_test_matches_the_cpu_reference() {
 fn odd_resolutions_and_extreme_sizes_match_the_cpu_reference() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Frame::ao_only(&device, &scene, 257, 131).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, 257, 131).unwrap();
     for technique in Technique::ALL {
         for (variant, size) in [(Variant::Full, 3), (Variant::Separable, 3), (Variant::Separable, 63), (Variant::SingleAxis2k, 63)] {
             let params = AoParams { technique, variant, size, radius: scene.suggested_radius, ..AoParams::default() };
-            assert_matches_reference(&mut renderer, &params);
+            assert_matches_reference(&mut frame, &params);
         }
     }
-    drop(renderer);
+    drop(frame);
     // The full form at k = 63 (3969 taps a pixel) on a smaller image, to keep the suite short.
-    let mut renderer = Frame::ao_only(&device, &scene, 67, 37).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, 67, 37).unwrap();
     for technique in Technique::ALL {
         let params = AoParams { technique, variant: Variant::Full, size: 63, radius: scene.suggested_radius, ..AoParams::default() };
-        assert_matches_reference(&mut renderer, &params);
+        assert_matches_reference(&mut frame, &params);
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }

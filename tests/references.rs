@@ -9,9 +9,9 @@
 //! floor: depth 1000 R, so that the perspective moves the wall by 0.2 % at most, and R spanning
 //! 48 pixels), so that they hold exactly the height field described.
 
-use sepao::reference::{dense_reference_at, GBuffer};
+use sepao::cpu::{dense_reference_at, GBuffer};
 use sepao::scene::{self, grid, Camera, Intrinsics, Mesh};
-use sepao::truth::{depth_traced_ao_at, ray_traced_ao, Thickness, TruthParams};
+use sepao::cpu::truth::{depth_traced_ao_at, ray_traced_ao, Thickness, TruthParams};
 use sepao::Technique;
 use std::f64::consts::PI;
 
@@ -214,13 +214,13 @@ fn the_depth_truth_of_an_open_plane_is_unoccluded_to_grazing() {
     let log = device.validation_log();
     for angle in [0.0f32, 60.0, 85.0] {
         let scene = scene::plane_scene(angle);
-        let mut renderer = sepao::gpu::Frame::ao_only(&device, &scene, 64, 48).unwrap();
-        renderer.record_ao(&sepao::AoParams { size: 3, radius: 0.5, ..Default::default() }).unwrap();
-        renderer.run().unwrap();
-        let gbuffer = renderer.read_gbuffer().unwrap();
+        let mut frame = sepao::gpu::Frame::ao_only(&device, &scene, 64, 48).unwrap();
+        frame.record_ao(&sepao::AoParams { size: 3, radius: 0.5, ..Default::default() }).unwrap();
+        frame.run().unwrap();
+        let gbuffer = frame.read_gbuffer().unwrap();
         let params = TruthParams { radius: 0.5, rays: 256, seed: 1 };
         for thickness in [Thickness::Infinite, Thickness::Fixed(0.25)] {
-            let truth = sepao::truth::depth_traced_ao(&gbuffer, &params, thickness, &|| {});
+            let truth = sepao::cpu::truth::depth_traced_ao(&gbuffer, &params, thickness, &|| {});
             let min = truth.ao.iter().copied().fold(1.0f32, f32::min);
             eprintln!("depth truth, open plane at {angle}°, {thickness:?}: min AO {min}");
             assert_eq!(min, 1.0, "{angle}° {thickness:?}: the open plane occludes itself ({min})");
@@ -326,7 +326,7 @@ fn wedge_gbuffer(beta: f32, delta: f32) -> (GBuffer, (u32, u32)) {
 /// 0.457 where the truth is 0.180; docs/metrics.md.)
 #[test]
 fn gtao_full_reaches_the_cosine_weighted_visibility_of_a_corner_and_a_wedge() {
-    use sepao::reference::run_plan;
+    use sepao::cpu::run_plan;
     use sepao::gpu::Plan;
     use sepao::{AoParams, Variant};
     for beta_deg in [90.0f32, 135.0] {

@@ -27,13 +27,13 @@ fn the_validation_log_catches_an_invalid_call() {
 fn a_render_and_its_teardown_raise_no_validation_message() {
     let (device, log) = validated_device();
     let scene = default_scene();
-    let mut renderer = Frame::ao_only(&device, &scene, 48, 32).unwrap();
+    let mut frame = Frame::ao_only(&device, &scene, 48, 32).unwrap();
     for variant in sepao::Variant::ALL {
-        renderer.record_ao(&AoParams { variant, ..AoParams::default() }).unwrap();
-        renderer.run().unwrap();
-        renderer.run().unwrap(); // the same command buffer twice: cross-frame hazards
-        renderer.read_ao().unwrap();
+        frame.record_ao(&AoParams { variant, ..AoParams::default() }).unwrap();
+        frame.run().unwrap();
+        frame.run().unwrap(); // the same command buffer twice: cross-frame hazards
+        frame.read_ao().unwrap();
     }
-    drop(renderer);
+    drop(frame);
     finish(device, log);
 }

@@ -3,8 +3,8 @@
 //! the same visible/invisible verdict on every pair, and, where either count exceeds 100, a
 //! failing-pixel count within 25 % of the reference's.
 
-use sepao::compare::load_image;
-use sepao::metrics::{yee, YeeOptions};
+use sepao::eval::compare::load_image;
+use sepao::eval::metrics::{yee, YeeOptions};
 use std::path::PathBuf;
 
 #[test]

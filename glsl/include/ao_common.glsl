@@ -1,7 +1,7 @@
 // ao_common.glsl — what every AO compute kernel shares: bindings, push constants, G-buffer
 // access, view-space reconstruction, the interleaved frames and the integer tap layout.
 //
-// Conventions (the same in the Rust CPU reference, src/reference/):
+// Conventions (the same in the Rust CPU reference, src/cpu/):
 //   * View space is right-handed: camera at the origin looking down -z, +y up.
 //   * Pixel (x, y) has y pointing down the image; its centre is (x + 0.5, y + 0.5).
 //   * G-buffer texel = (n.x, n.y, n.z, z): the unit view-space normal, turned to face the camera,
@@ -36,7 +36,7 @@
 #extension GL_EXT_samplerless_texture_functions : require   // texelFetch on the depth MIP
 
 // Workgroup size: specialisation constants SPEC_WORKGROUP_X/Y, chosen per device by the host
-// (src/render/ao.rs, workgroup_size); 16 × 16 unless set.
+// (src/gpu/ao_passes.rs, workgroup_size); 16 × 16 unless set.
 layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
 layout(local_size_x_id = SPEC_WORKGROUP_X, local_size_y_id = SPEC_WORKGROUP_Y) in;
 

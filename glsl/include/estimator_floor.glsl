@@ -7,7 +7,7 @@
 // its normal's x to two sums,
 //     (num_t, den_t) = (z_q, 1 + n_q.x),   OCC = s / (1 + s),  s = 10^-3 (Σ num + Σ den)
 // (the value means nothing; it is finite, in [0, 1), and the same on the CPU twin, `Floor` in
-// src/reference/estimators.rs, which is how the tests know the taps are the same). A pass's
+// src/cpu/estimators.rs, which is how the tests know the taps are the same). A pass's
 // time over its floor's is then what its arithmetic costs on top of its memory traffic.
 
 struct Acc { vec2 sums; };

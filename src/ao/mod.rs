@@ -1,6 +1,6 @@
 //! What the AO is, whatever runs it: techniques, variants and parameters, the interleaved
 //! frames, the plans of passes, the pass identities, the camera's intrinsics and the G-buffer as
-//! data. No GPU code: the Vulkan renderer (`render/`) and the CPU twin (`reference/`) both
+//! data. No GPU code: the GPU frame (`gpu/`) and the CPU twin (`cpu/`) both
 //! depend on this module, and it depends on neither.
 
 pub mod pattern;

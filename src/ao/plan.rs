@@ -1,5 +1,5 @@
 //! The passes of each variant, as data: which kernel runs with which push constants. The GPU
-//! renderer records this plan and the CPU reference executes the very same plan, so the two
+//! frame records this plan and the CPU reference executes the very same plan, so the two
 //! cannot drift apart in anything but the kernels' arithmetic.
 
 use super::pattern::FrameTable;

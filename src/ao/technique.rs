@@ -6,7 +6,7 @@ use std::fmt;
 use std::str::FromStr;
 
 /// A screen-space AO technique: the per-tap estimator the machinery is parameterised by
-/// (`glsl/include/estimator_*.glsl`, and its CPU twin in `reference::estimators`).
+/// (`glsl/include/estimator_*.glsl`, and its CPU twin in `cpu::estimators`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Technique {

@@ -1,4 +1,4 @@
-//! The effects a scene can call for (the frame that renders them is `render::Frame`).
+//! The effects a scene can call for (the frame that renders them is `gpu::Frame`).
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};

@@ -57,7 +57,7 @@ impl Buffer {
 
     /// Reads the buffer's start as `count` values of `T` (host-visible buffers only). The
     /// caller has made the device's writes available to the host (a TRANSFER → HOST barrier
-    /// before the submission's fence, as `render::read_image` records); this makes them
+    /// before the submission's fence, as `Image::read_back` records); this makes them
     /// visible, for memory that is not host-coherent (GpuToCpu may be cached, not coherent).
     pub fn read<T: Copy + Default>(&self, count: usize) -> Result<Vec<T>> {
         let allocation = self.allocation.as_ref().ok_or_else(|| Error::Other("buffer has no memory".into()))?;

@@ -2,7 +2,7 @@
 //! the check that the validation layer said nothing — while running and at teardown.
 #![allow(dead_code)]
 
-use sepao::reference::{run_plan, GBuffer};
+use sepao::cpu::{run_plan, GBuffer};
 use sepao::gpu::{Plan, Frame};
 use sepao::scene::Scene;
 use sepao::vk::{Device, InstanceOptions, ValidationLog};
@@ -56,13 +56,13 @@ pub struct Compared {
     pub gbuffer: GBuffer,
 }
 
-pub fn compare(renderer: &mut Frame, params: &AoParams) -> Compared {
-    renderer.record_ao(params).expect("record");
-    renderer.run().expect("run");
-    let gbuffer = renderer.read_gbuffer().expect("read gbuffer");
-    let gpu_raw = renderer.read_ao_raw().expect("read ao raw");
-    let gpu = renderer.read_ao().expect("read ao");
-    let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
+pub fn compare(frame: &mut Frame, params: &AoParams) -> Compared {
+    frame.record_ao(params).expect("record");
+    frame.run().expect("run");
+    let gbuffer = frame.read_gbuffer().expect("read gbuffer");
+    let gpu_raw = frame.read_ao_raw().expect("read ao raw");
+    let gpu = frame.read_ao().expect("read ao");
+    let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
     let reference = run_plan(&gbuffer, &plan);
     Compared { gpu_raw, cpu_raw: reference.ao_raw.clone(), gpu, cpu: reference.ao().to_vec(), gbuffer }
 }
@@ -89,12 +89,12 @@ pub const STEP_FLIP_MAX: f32 = 0.05;
 
 /// Asserts GPU = CPU, for the unblurred and the final image: every pixel within
 /// [`pixel_tolerance`] but for the step-flip budget.
-pub fn assert_matches_reference(renderer: &mut Frame, params: &AoParams) -> Compared {
-    let c = compare(renderer, params);
+pub fn assert_matches_reference(frame: &mut Frame, params: &AoParams) -> Compared {
+    let c = compare(frame, params);
     assert_all_finite("gpu ao", &c.gpu);
     assert_all_finite("cpu ao", &c.cpu);
-    let w = renderer.width;
-    let label = format!("{} {} k={} {} layout at {}×{}", params.technique, params.variant, params.size, params.layout, renderer.width, renderer.height);
+    let w = frame.width;
+    let label = format!("{} {} k={} {} layout at {}×{}", params.technique, params.variant, params.size, params.layout, frame.width, frame.height);
     let tolerance = pixel_tolerance(params.technique);
     for (what, gpu, cpu) in [("unblurred", &c.gpu_raw, &c.cpu_raw), ("final", &c.gpu, &c.cpu)] {
         let (worst, at) = max_abs_diff(gpu, cpu, w);

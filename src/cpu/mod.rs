@@ -1,13 +1,17 @@
-//! The CPU reference: every AO kernel of `glsl/` written again in Rust, line for line, with the
-//! same G-buffer in, the same frame table and the same plan of passes. The tests check the GPU
-//! against it. The tap positions are integer arithmetic on both sides and every estimator is
-//! continuous in its inputs, so the two agree to float rounding (see ao_common.glsl).
+//! The CPU side. Here: the twin of every AO kernel of `glsl/`, written again in Rust line for
+//! line, with the same G-buffer in, the same frame table and the same plan of passes; the tests
+//! check the GPU against it. The tap positions are integer arithmetic on both sides and every
+//! estimator is continuous in its inputs, so the two agree to float rounding (see
+//! ao_common.glsl). Beside it: each technique's own quantity integrated densely ([`dense`]) and
+//! the ray-traced truths ([`truth`]), the references the estimates are judged against.
 
 mod dense;
 mod estimators;
+pub mod truth;
 
 pub use dense::{dense_reference, dense_reference_at};
 pub use estimators::{Crytek, Estimator, Floor, Gtao, Hbao, Vo};
+pub(crate) use estimators::with_estimator;
 
 pub use crate::ao::GBuffer;
 use crate::ao::pattern::FrameTable;
@@ -383,19 +387,6 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutpu
     out
 }
 
-/// Calls `$f::<E>($args)` with `E` the CPU twin of `$technique`'s estimator: the one place that
-/// maps a technique to its estimator.
-macro_rules! with_estimator {
-    ($technique:expr, $f:ident($($args:expr),*)) => {
-        match $technique {
-            crate::Technique::Crytek => $f::<$crate::reference::Crytek>($($args),*),
-            crate::Technique::Vo => $f::<$crate::reference::Vo>($($args),*),
-            crate::Technique::Hbao => $f::<$crate::reference::Hbao>($($args),*),
-            crate::Technique::Gtao => $f::<$crate::reference::Gtao>($($args),*),
-        }
-    };
-}
-pub(crate) use with_estimator;
 
 /// Runs a plan on the CPU, with its technique's estimator, over a G-buffer the GPU produced (a
 /// floor plan with the technique's floor twin).

@@ -76,7 +76,7 @@ pub struct Timed {
 /// between submissions is inside a timed interval). Recording builds a configuration's
 /// pipelines the first time; later rounds find them built. `tick` is called once per frame.
 /// Returns each configuration's timed frames, in round order.
-pub fn measure_interleaved(renderer: &mut Frame, configs: &[Timed], schedule: Schedule, tick: &dyn Fn(&AoParams)) -> Result<Vec<Vec<FrameTimings>>> {
+pub fn measure_interleaved(frame: &mut Frame, configs: &[Timed], schedule: Schedule, tick: &dyn Fn(&AoParams)) -> Result<Vec<Vec<FrameTimings>>> {
     for config in configs {
         config.params.validate()?;
     }
@@ -84,14 +84,14 @@ pub fn measure_interleaved(renderer: &mut Frame, configs: &[Timed], schedule: Sc
     for _ in 0..schedule.rounds {
         for (config, frames) in configs.iter().zip(&mut timed) {
             let params = &config.params;
-            let plan = Plan::new(params, renderer.intrinsics, renderer.width, renderer.height);
-            renderer.record_plan(if config.floor { plan.floor_twin() } else { plan })?;
+            let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
+            frame.record_plan(if config.floor { plan.floor_twin() } else { plan })?;
             for _ in 0..schedule.warmup {
-                renderer.run()?;
+                frame.run()?;
                 tick(params);
             }
             for _ in 0..schedule.frames {
-                frames.push(renderer.run()?);
+                frames.push(frame.run()?);
                 tick(params);
             }
         }

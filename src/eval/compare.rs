@@ -1,7 +1,7 @@
 //! `sepao compare`: every metric for two image files, the way a user checks two renders.
 
 use crate::error::{Error, Result};
-use crate::metrics::{flip, psnr, rmse, ssim, yee, RgbImage, YeeOptions};
+use crate::eval::metrics::{flip, psnr, rmse, ssim, yee, RgbImage, YeeOptions};
 use serde::Serialize;
 use std::path::Path;
 

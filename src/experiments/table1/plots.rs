@@ -3,7 +3,7 @@
 use super::Table1Report;
 use crate::ao::technique::{TapLayout, Technique, Variant};
 use crate::error::Result;
-use crate::plot::{draw_legend, draw_line, ensure_font, plot_err, save_rgb};
+use crate::experiments::plot::{draw_legend, draw_line, ensure_font, plot_err, save_rgb};
 use plotters::prelude::*;
 use std::path::Path;
 

@@ -1,6 +1,6 @@
 //! Each technique's own quantity, integrated densely: the reference that a technique's variants
 //! are judged against when the question is how well they estimate what the technique defines,
-//! apart from what it defines (which the mesh and depth truths judge, in `crate::truth`).
+//! apart from what it defines (which the mesh and depth truths judge, in `crate::cpu::truth`).
 //!
 //! - Column estimators (Crytek, VO): the estimator's taps over every pixel of the projected
 //!   window around P, [-r, r]² with r = R f / z_p (so every column whose chord through the

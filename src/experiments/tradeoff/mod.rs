@@ -2,14 +2,14 @@
 //! against four references, each of which answers another question (docs/metrics.md):
 //!
 //! - `full` at the same size: how far the cheaper forms are from the paper's reference;
-//! - the technique's own quantity, integrated densely (`reference::dense_reference`): how well a
+//! - the technique's own quantity, integrated densely (`cpu::dense_reference`): how well a
 //!   configuration estimates what its technique defines — the estimation error alone;
-//! - the depth-buffer truth (`truth::depth_traced_ao`): cosine-weighted visibility as far as
+//! - the depth-buffer truth (`cpu::truth::depth_traced_ao`): cosine-weighted visibility as far as
 //!   the depth buffer shows it — the best a screen-space method can do. Its height field is a
 //!   shell `depth_thickness` R thick behind every visible surface; the same with everything
 //!   behind a surface solid (what Crytek and VO literally assume, and what darkens a wall behind
 //!   thin pillars) is reported beside it;
-//! - the mesh truth (`truth::ray_traced_ao`): what AO is.
+//! - the mesh truth (`cpu::truth::ray_traced_ao`): what AO is.
 //!
 //! A technique whose quantity is not cosine-weighted visibility (Crytek and VO measure occupied
 //! volume, HBAO a solid angle with its own falloff) is off against the truths by a difference of
@@ -22,16 +22,16 @@
 pub mod plots;
 
 use crate::error::{Error, Result};
-use crate::metrics::{flip, psnr, rmse, yee, RgbImage, YeeOptions};
+use crate::eval::metrics::{flip, psnr, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
-use crate::reference::{dense_reference, GBuffer};
+use crate::cpu::{dense_reference, GBuffer};
 use crate::gpu::{Frame, PassId};
 use crate::scene::Scene;
 use crate::gpu::Plan;
 use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
 use crate::progress::Progress;
-use crate::timing::{measure_interleaved, Schedule, Spread, Timed};
-use crate::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
+use crate::experiments::timing::{measure_interleaved, Schedule, Spread, Timed};
+use crate::cpu::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
 use crate::vk::Device;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -209,7 +209,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         return Err(Error::InvalidParameter(format!("depth thickness {}: must be a positive fraction of R", options.depth_thickness)));
     }
     let radius = options.radius.unwrap_or(scene.suggested_radius);
-    let mut renderer = Frame::ao_only(device, scene, options.width, options.height)?;
+    let mut frame = Frame::ao_only(device, scene, options.width, options.height)?;
     let base = AoParams { radius, layout: options.layout, ..AoParams::default() };
     // Groups of configurations: one per size, or per preset; each technique's full form first.
     let groups: Vec<(Option<Preset>, Option<u32>)> = if options.presets.is_empty() {
@@ -235,9 +235,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     }
 
     // The references: one G-buffer, whatever the AO parameters.
-    renderer.record_ao(&configs[0])?;
-    renderer.run()?;
-    let gbuffer = renderer.read_gbuffer()?;
+    frame.record_ao(&configs[0])?;
+    frame.run()?;
+    let gbuffer = frame.read_gbuffer()?;
     let size = (gbuffer.width, gbuffer.height);
     let mask: Vec<bool> = gbuffer.texels.iter().map(|t| t[3] > 0.0).collect();
     let truth_params = TruthParams { radius, rays: options.rays, seed: options.seed };
@@ -267,7 +267,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     // Times, interleaved over every configuration.
     progress.stage("timing (frames)", configs.len() as u64 * schedule.total_frames());
     let to_time: Vec<Timed> = configs.iter().map(|&params| Timed { params, floor: false }).collect();
-    let timed = measure_interleaved(&mut renderer, &to_time, schedule, &|_| progress.advance(1))?;
+    let timed = measure_interleaved(&mut frame, &to_time, schedule, &|_| progress.advance(1))?;
     progress.finish();
 
     // Errors, from one more frame of each configuration.
@@ -276,9 +276,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     let mut rows = Vec::new();
     let mut full_image: Option<(Technique, Vec<f32>)> = None;
     for ((params, frames), preset) in configs.iter().zip(&timed).zip(&presets) {
-        renderer.record_ao(params)?;
-        renderer.run()?;
-        let ao = renderer.read_ao()?;
+        frame.record_ao(params)?;
+        frame.run()?;
+        let ao = frame.read_ao()?;
         output::check_finite("ao", &ao, options.width)?;
         if params.variant == Variant::Full {
             full_image = Some((params.technique, ao.clone()));
@@ -431,13 +431,13 @@ impl TradeoffReport {
     }
 }
 
-impl crate::report::Report for TradeoffReport {
+impl crate::experiments::report::Report for TradeoffReport {
     /// tradeoff.md, tradeoff.csv, tradeoff.json and tradeoff.png (the frontiers).
     fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
         crate::output::create_dir(dir)?;
         let mut files = vec![
-            crate::report::write_text(dir, "tradeoff.md", &self.markdown())?,
-            crate::report::write_text(dir, "tradeoff.csv", &self.csv())?,
+            crate::experiments::report::write_text(dir, "tradeoff.md", &self.markdown())?,
+            crate::experiments::report::write_text(dir, "tradeoff.csv", &self.csv())?,
         ];
         let json = dir.join("tradeoff.json");
         crate::output::write_json(&json, self)?;

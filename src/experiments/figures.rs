@@ -8,8 +8,8 @@
 //!   difference, black = visible), and the same three for the final shading.
 
 use crate::error::{Error, Result};
-use crate::metrics::{yee, RgbImage, YeeOptions};
-use crate::plot::{ensure_font, save_rgb};
+use crate::eval::metrics::{yee, RgbImage, YeeOptions};
+use crate::experiments::plot::{ensure_font, save_rgb};
 use crate::gpu::{Effect, Frame};
 use crate::scene::Scene;
 use crate::ao::technique::{AoParams, Technique, Variant};

@@ -3,7 +3,7 @@
 use super::TradeoffReport;
 use crate::ao::technique::{Technique, Variant};
 use crate::error::Result;
-use crate::plot::{ensure_font, pixel_marker, plot_err, save_rgb, technique_colour};
+use crate::experiments::plot::{ensure_font, pixel_marker, plot_err, save_rgb, technique_colour};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -20,7 +20,7 @@ pub fn tradeoff(report: &TradeoffReport, path: &Path) -> Result<()> {
         let caption = format!("Error against time — {} at {}×{}, scene {}", report.device, report.width, report.height, report.scene);
         let root = root.titled(&caption, ("sans-serif", 22)).map_err(plot_err)?;
         let panels = root.split_evenly((1, 2));
-        type Pick = fn(&crate::tradeoff::TradeoffRow) -> (f64, bool);
+        type Pick = fn(&crate::experiments::tradeoff::TradeoffRow) -> (f64, bool);
         let views: [(&str, Pick); 2] = [
             ("RMSE against the technique's own reference", |r| (r.rmse_vs_own_reference, r.pareto_own)),
             ("RMSE against the mesh truth", |r| (r.rmse_vs_mesh_truth, r.pareto_mesh)),
@@ -35,9 +35,9 @@ pub fn tradeoff(report: &TradeoffReport, path: &Path) -> Result<()> {
 
 fn tradeoff_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
-    report: &crate::tradeoff::TradeoffReport,
+    report: &crate::experiments::tradeoff::TradeoffReport,
     y_label: &str,
-    pick: fn(&crate::tradeoff::TradeoffRow) -> (f64, bool),
+    pick: fn(&crate::experiments::tradeoff::TradeoffRow) -> (f64, bool),
 ) -> Result<()> {
     let rows = &report.rows;
     let max_t = rows.iter().map(|r| r.ao_blur_ms.median).fold(1e-3, f64::max) * 1.08;

@@ -2,7 +2,7 @@
 //! the full form on one scene, by RMSE and by the axis-aligned structure of its error.
 
 use crate::error::Result;
-use crate::metrics::{axis_anisotropy, flip, rmse, yee, RgbImage, YeeOptions};
+use crate::eval::metrics::{axis_anisotropy, flip, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::gpu::Frame;
 use crate::scene::Scene;
@@ -41,11 +41,11 @@ pub struct AblationReport {
     size: (u32, u32),
 }
 
-impl crate::report::Report for AblationReport {
+impl crate::experiments::report::Report for AblationReport {
     /// ablation.md, ablation.json, and each variant's AO as `<technique>_<variant>.png`.
     fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
         output::create_dir(dir)?;
-        let mut files = vec![crate::report::write_text(dir, "ablation.md", &self.markdown)?];
+        let mut files = vec![crate::experiments::report::write_text(dir, "ablation.md", &self.markdown)?];
         let json = dir.join("ablation.json");
         output::write_json(&json, &self.rows)?;
         files.push(json);
@@ -60,7 +60,7 @@ impl crate::report::Report for AblationReport {
 
 /// Renders every variant of every technique and measures it against `full`.
 pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &AoParams) -> Result<AblationReport> {
-    let mut renderer = Frame::ao_only(device, scene, width, height)?;
+    let mut frame = Frame::ao_only(device, scene, width, height)?;
     let mut rows = Vec::new();
     let mut all_images = Vec::new();
     for technique in Technique::ALL {
@@ -68,13 +68,13 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &
         for variant in Variant::all_for(technique) {
             let params = AoParams { technique, variant, ..*base };
             params.validate()?;
-            renderer.record_ao(&params)?;
-            renderer.run()?;
-            let ao = renderer.read_ao()?;
+            frame.record_ao(&params)?;
+            frame.run()?;
+            let ao = frame.read_ao()?;
             output::check_finite("ao", &ao, width)?;
             images.push((variant, ao));
         }
-        let mask: Vec<bool> = renderer.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
+        let mask: Vec<bool> = frame.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
         let full = images.iter().find(|(v, _)| *v == Variant::Full).map(|(_, ao)| ao.clone()).unwrap_or_default();
         let full_rgb = RgbImage::from_grey(width, height, &full);
         for (variant, ao) in &images {

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::output;
 use crate::progress::Progress;
 use crate::gpu::{Frame, FrameOutputs, PassId, PassTiming};
-use crate::report::Report;
+use crate::experiments::report::Report;
 use crate::scene::{Camera, Effect, Scene};
 use crate::vk::{Device, DeviceInfo};
 use serde::Serialize;

@@ -12,17 +12,18 @@
 pub mod plots;
 
 use crate::error::{Error, Result};
-use crate::metrics::{rmse, yee, RgbImage, YeeOptions};
+use crate::eval::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
-use crate::report::{write_text, Report};
+use crate::experiments::report::{write_text, Report};
 use crate::progress::Progress;
 use crate::ao::plan::Kernel;
 use crate::gpu::{Frame, FrameTimings, PassId, Plan};
 use crate::scene::Scene;
 use crate::ao::technique::{AoParams, TapLayout, Technique, Variant};
-pub use crate::timing::Spread;
-use crate::timing::{measure_interleaved, Schedule, Timed};
-use crate::vk::{DeviceInfo, InstanceOptions};
+pub use crate::experiments::timing::Spread;
+use crate::experiments::timing::{measure_interleaved, Schedule, Timed};
+use crate::vk::{Device, DeviceInfo};
+use std::sync::Arc;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -31,8 +32,6 @@ use std::path::{Path, PathBuf};
 /// `Default`s (`Table1Args` in src/main.rs).
 #[derive(Clone, Debug)]
 pub struct Table1Options {
-    /// A built-in scene or an OBJ file.
-    pub scene: String,
     pub width: u32,
     pub height: u32,
     /// Kernel sizes, comma-separated (odd, 3 … 63).
@@ -64,20 +63,13 @@ pub struct Table1Options {
     pub floors: bool,
     /// Interleaved pattern side.
     pub pattern: u32,
-    /// Write table1.md, table1.csv and table1.json here.
-    pub out: Option<PathBuf>,
-    /// Also write time_vs_size.png (into --out, or the current folder).
+    /// [`Report::write`] draws the plot too: time_vs_size.png, or time_vs_radius.png.
     pub plot: bool,
-    /// Vulkan device: an index or part of a name.
-    pub device: Option<String>,
-    /// Run with the validation layer (slower; for tests).
-    pub validation: bool,
 }
 
 impl Default for Table1Options {
     fn default() -> Self {
         Table1Options {
-            scene: "default".into(),
             width: 1024,
             height: 768,
             sizes: vec![5, 11, 21],
@@ -92,10 +84,7 @@ impl Default for Table1Options {
             depth_mip: false,
             floors: false,
             pattern: 4,
-            out: None,
             plot: false,
-            device: None,
-            validation: false,
         }
     }
 }
@@ -164,12 +153,10 @@ pub struct Table1Report {
     /// this over the focal length.
     pub median_depth: f32,
     pub pattern: u32,
-    /// The AO kernels' workgroup on this device (`render::workgroup_size`).
+    /// The AO kernels' workgroup on this device (`gpu::workgroup_size`).
     pub workgroup: [u32; 2],
     pub schedule: Schedule,
     pub results: Vec<ConfigResult>,
-    /// What the validation layer said (only with `--validation`; empty is the expectation).
-    pub validation_messages: Vec<String>,
     #[serde(skip)]
     pub markdown: String,
     #[serde(skip)]
@@ -203,42 +190,48 @@ pub fn paper_ms(technique: Technique, variant: Variant, size: u32) -> Option<f64
 
 
 
-/// Runs the benchmark, reporting its frames to `progress`.
-pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1Report> {
-    if options.frames == 0 || options.rounds == 0 {
-        return Err(Error::InvalidParameter("--rounds and --frames must be at least 1".into()));
-    }
-    if options.sizes.is_empty() || options.techniques.is_empty() || options.variants.is_empty() || options.layouts.is_empty() {
-        return Err(Error::InvalidParameter("nothing to run: give at least one size, technique, variant and layout".into()));
-    }
-    if options.radius.is_some() && !options.radius_px.is_empty() {
-        return Err(Error::InvalidParameter("--radius and --radius-px: give one (a radius sweep sets R itself)".into()));
-    }
-    if options.radius_px.iter().any(|&px| !(px.is_finite() && px > 0.0)) {
-        return Err(Error::InvalidParameter(format!("--radius-px {:?}: every radius must be a positive number of pixels", options.radius_px)));
-    }
-    let scene = Scene::load(&options.scene)?;
-    let radius = options.radius.unwrap_or(scene.suggested_radius);
-    // Every parameter is checked before a device is opened.
-    for &size in &options.sizes {
-        for &technique in &options.techniques {
-            for &variant in options.variants.iter().filter(|v| v.applies_to(technique)) {
-                AoParams { technique, variant, size, radius, pattern: options.pattern, ..AoParams::default() }.validate()?;
+impl Table1Options {
+    /// Checks every parameter, against the scene's suggested radius where none is given: what
+    /// the command line calls before it opens a device, and [`run`] again.
+    pub fn check(&self, scene: &Scene) -> Result<()> {
+        if self.frames == 0 || self.rounds == 0 {
+            return Err(Error::InvalidParameter("--rounds and --frames must be at least 1".into()));
+        }
+        if self.sizes.is_empty() || self.techniques.is_empty() || self.variants.is_empty() || self.layouts.is_empty() {
+            return Err(Error::InvalidParameter("nothing to run: give at least one size, technique, variant and layout".into()));
+        }
+        if self.radius.is_some() && !self.radius_px.is_empty() {
+            return Err(Error::InvalidParameter("--radius and --radius-px: give one (a radius sweep sets R itself)".into()));
+        }
+        if self.radius_px.iter().any(|&px| !(px.is_finite() && px > 0.0)) {
+            return Err(Error::InvalidParameter(format!("--radius-px {:?}: every radius must be a positive number of pixels", self.radius_px)));
+        }
+        let radius = self.radius.unwrap_or(scene.suggested_radius);
+        for &size in &self.sizes {
+            for &technique in &self.techniques {
+                for &variant in self.variants.iter().filter(|v| v.applies_to(technique)) {
+                    AoParams { technique, variant, size, radius, pattern: self.pattern, ..AoParams::default() }.validate()?;
+                }
             }
         }
+        Ok(())
     }
-    let instance_options = InstanceOptions { validation: options.validation, sync_validation: options.validation, print_messages: true };
-    let device = crate::open_device(&instance_options, options.device.as_deref())?;
-    let mut renderer = Frame::ao_only(&device, &scene, options.width, options.height)?;
+}
+
+/// Runs the benchmark on `device`, reporting its frames to `progress`.
+pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progress: &dyn Progress) -> Result<Table1Report> {
+    options.check(scene)?;
+    let radius = options.radius.unwrap_or(scene.suggested_radius);
+    let mut frame = Frame::ao_only(device, scene, options.width, options.height)?;
     if device.info.timestamp_valid_bits == 0 {
         return Err(Error::Other(format!("device {:?} has no timestamps on its queue; Table 1 needs them", device.info.name)));
     }
-    let (median_depth, covered) = coverage(&mut renderer)?;
+    let (median_depth, covered) = coverage(&mut frame)?;
     // A radius sweep runs in the world layout: in the pixel one the taps do not depend on R.
     let sweep: Vec<(f32, Option<f32>)> = if options.radius_px.is_empty() {
         vec![(radius, None)]
     } else {
-        options.radius_px.iter().map(|&px| (px * median_depth / renderer.intrinsics.focal, Some(px))).collect()
+        options.radius_px.iter().map(|&px| (px * median_depth / frame.intrinsics.focal, Some(px))).collect()
     };
     let layouts: &[TapLayout] = if options.radius_px.is_empty() { &options.layouts } else { &[TapLayout::World] };
     let mut configs: Vec<(AoParams, Option<f32>)> = Vec::new();
@@ -265,7 +258,7 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
 
     let schedule = Schedule { rounds: options.rounds, warmup: options.warmup, frames: options.frames };
     progress.stage("frames", to_time.len() as u64 * schedule.total_frames());
-    let mut timed = measure_interleaved(&mut renderer, &to_time, schedule, &|p| {
+    let mut timed = measure_interleaved(&mut frame, &to_time, schedule, &|p| {
         progress.message(&format!("{} {} k={} {}", p.technique, p.variant, p.size, p.layout));
         progress.advance(1)
     })?
@@ -277,7 +270,7 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
     let mut results = Vec::new();
     for ((params, (frames, floor_frames)), &radius_px) in configs.iter().zip(&timed).zip(&radii_px) {
         let series = |keep: &dyn Fn(PassId) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
-        let plan = Plan::new(params, renderer.intrinsics, options.width, options.height);
+        let plan = Plan::new(params, frame.intrinsics, options.width, options.height);
         let pass_ms = |frames: &[FrameTimings], i: usize| Spread::of(&frames.iter().filter_map(|f| f.passes[i].gpu_ms).collect::<Vec<_>>());
         let mut passes = Vec::new();
         for (i, id) in frames[0].passes.iter().map(|p| p.pass).enumerate() {
@@ -299,13 +292,13 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
             radius: params.radius,
             radius_px,
             depth_mip: params.depth_mip,
-            mip_error: if params.depth_mip { Some(mip_error(&mut renderer, params, &covered)?) } else { None },
+            mip_error: if params.depth_mip { Some(mip_error(&mut frame, params, &covered)?) } else { None },
             ao_ms: Spread::of(&ao),
             ao_blur_ms: Spread::of(&series(&|p| p != PassId::Gbuffer)),
             frame_ms: Spread::of(&series(&|_| true)),
             passes,
             ao_ms_per_round: per_round,
-            ao_memory_bytes: renderer.ao_memory_bytes(params)?,
+            ao_memory_bytes: frame.ao_memory_bytes(params)?,
         });
     }
 
@@ -314,14 +307,13 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
         scene: scene.name.clone(),
         width: options.width,
         height: options.height,
-        triangles: renderer.triangle_count,
+        triangles: frame.triangle_count,
         radius,
         median_depth,
         pattern: options.pattern,
         workgroup: crate::gpu::workgroup_size(&device.info),
         schedule,
         results,
-        validation_messages: Vec::new(),
         markdown: String::new(),
         csv: String::new(),
         plot: options.plot,
@@ -331,21 +323,12 @@ pub fn table1(options: &Table1Options, progress: &dyn Progress) -> Result<Table1
         report.markdown.push_str(&mip_markdown(&report, options));
     }
     report.csv = csv(&report);
-    drop(renderer);
-    let log = device.validation_log();
-    drop(device);
-    report.validation_messages = log.messages();
-    if let Some(dir) = &options.out {
-        report.write(dir)?;
-    } else if options.plot {
-        report.write_plot(Path::new("."))?;
-    }
     Ok(report)
 }
 
 impl Table1Report {
     /// The plot: time against size, or against radius for a radius sweep.
-    fn write_plot(&self, dir: &Path) -> Result<PathBuf> {
+    pub fn write_plot(&self, dir: &Path) -> Result<PathBuf> {
         output::create_dir(dir)?;
         if self.results.iter().any(|c| c.radius_px.is_some()) {
             let path = dir.join("time_vs_radius.png");
@@ -376,25 +359,25 @@ impl Report for Table1Report {
 
 /// The final AO of `with_mip` against the same configuration without the MIP, over the covered
 /// pixels.
-fn mip_error(renderer: &mut Frame, with_mip: &AoParams, covered: &[bool]) -> Result<MipError> {
-    let mut frame = |params: &AoParams| -> Result<Vec<f32>> {
-        renderer.record_ao(params)?;
-        renderer.run()?;
-        renderer.read_ao()
+fn mip_error(frame: &mut Frame, with_mip: &AoParams, covered: &[bool]) -> Result<MipError> {
+    let mut final_ao = |params: &AoParams| -> Result<Vec<f32>> {
+        frame.record_ao(params)?;
+        frame.run()?;
+        frame.read_ao()
     };
-    let without = frame(&AoParams { depth_mip: false, ..*with_mip })?;
-    let with = frame(with_mip)?;
-    let (w, h) = (renderer.width, renderer.height);
+    let without = final_ao(&AoParams { depth_mip: false, ..*with_mip })?;
+    let with = final_ao(with_mip)?;
+    let (w, h) = (frame.width, frame.height);
     let perceptual = yee(&RgbImage::from_grey(w, h, &without), &RgbImage::from_grey(w, h, &with), &YeeOptions::default());
     Ok(MipError { rmse: rmse(&with, &without, covered), yee_failing_pixels: perceptual.failing_pixels, yee_visible: perceptual.visible })
 }
 
 /// The scene's G-buffer, read once: the median linear depth over the pixels it covers, and which
 /// pixels those are.
-fn coverage(renderer: &mut Frame) -> Result<(f32, Vec<bool>)> {
-    renderer.record_ao(&AoParams { size: 3, blur: false, ..AoParams::default() })?;
-    renderer.run()?;
-    let texels = renderer.read_gbuffer()?.texels;
+fn coverage(frame: &mut Frame) -> Result<(f32, Vec<bool>)> {
+    frame.record_ao(&AoParams { size: 3, blur: false, ..AoParams::default() })?;
+    frame.run()?;
+    let texels = frame.read_gbuffer()?.texels;
     let covered: Vec<bool> = texels.iter().map(|t| t[3] > 0.0).collect();
     let mut depths: Vec<f32> = texels.iter().map(|t| t[3]).filter(|&z| z > 0.0).collect();
     if depths.is_empty() {

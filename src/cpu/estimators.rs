@@ -294,3 +294,17 @@ impl<E: Estimator> Estimator for Floor<E> {
 fn floor_tap_sums(tap: &Surface) -> Vec2 {
     Vec2::new(tap.depth, 1.0 + tap.normal.x)
 }
+
+/// Calls `$f::<E>($args)` with `E` the CPU twin of `$technique`'s estimator: the one place that
+/// maps a technique to its estimator.
+macro_rules! with_estimator {
+    ($technique:expr, $f:ident($($args:expr),*)) => {
+        match $technique {
+            crate::Technique::Crytek => $f::<$crate::cpu::Crytek>($($args),*),
+            crate::Technique::Vo => $f::<$crate::cpu::Vo>($($args),*),
+            crate::Technique::Hbao => $f::<$crate::cpu::Hbao>($($args),*),
+            crate::Technique::Gtao => $f::<$crate::cpu::Gtao>($($args),*),
+        }
+    };
+}
+pub(crate) use with_estimator;
