@@ -198,6 +198,7 @@ fn scene_file_mistakes_name_the_file_and_the_line() {
         ("unknown_technique.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\ntechnique = \"ssdo\"\n"), ":5:", "unknown technique"),
         ("unknown_layout.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\nsize = 9\nlayout = \"screen\"\n"), ":6:", "unknown layout"),
         ("depth_mip_not_a_bool.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\ndepth_mip = \"yes\"\n"), ":5:", "invalid type"),
+        ("power_zero.toml", format!("effects = [\"ao\"]\n{mesh}[ao]\npower = 0.0\n"), ":5:", "[ao] power 0: must be a positive, finite number"),
     ];
     for (name, text, line, what) in cases {
         let path = dir.join(name);

@@ -1,7 +1,7 @@
 //! What every plot shares, drawn with plotters into an RGB buffer and saved with `image`: the
 //! font (DejaVu Sans, embedded through the `dejavu` crate, so nothing depends on the system's
 //! fonts), a technique's colour, a variant's marker, lines and legends. The plots themselves
-//! live with the experiment they draw (`bench/plots.rs`, `tradeoff/plots.rs`).
+//! live with the experiment they draw (`table1/plots.rs`, `tradeoff/plots.rs`).
 
 use crate::error::{Error, Result};
 use crate::ao::technique::{Technique, Variant};
@@ -29,11 +29,31 @@ pub(crate) fn plot_err<E: std::fmt::Display>(e: E) -> Error {
     Error::Other(format!("plot: {e}"))
 }
 
-pub(crate) type Chart<'a> = ChartContext<'a, BitMapBackend<'a>, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+pub(crate) type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+
+/// One panel of a figure.
+pub(crate) type Panel<'b> = DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>;
+
+/// A `w × h` PNG of `count` panels side by side under `caption`: the canvas, the font, the
+/// split and the saving every plot shares. `draw` fills panel i.
+pub(crate) fn panels_png(path: &Path, (w, h): (u32, u32), caption: &str, count: usize, mut draw: impl FnMut(&Panel, usize) -> Result<()>) -> Result<()> {
+    ensure_font();
+    let mut buffer = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        let root = root.titled(caption, ("sans-serif", 22)).map_err(plot_err)?;
+        for (i, panel) in root.split_evenly((1, count.max(1))).iter().enumerate().take(count) {
+            draw(panel, i)?;
+        }
+        root.present().map_err(plot_err)?;
+    }
+    save_rgb(path, w, h, buffer)
+}
 
 /// One line of a time plot, with a dot at each point and its legend entry: solid, or dashed
 /// (the pixel layout, the depth MIP), the legend's sample drawn as two segments apart.
-pub(crate) fn draw_line<'a>(chart: &mut Chart<'a>, data: &[(f64, f64)], colour: RGBAColor, label: String, dashed: bool) -> Result<()> {
+pub(crate) fn draw_line<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, data: &[(f64, f64)], colour: RGBAColor, label: String, dashed: bool) -> Result<()> {
     let style = colour.stroke_width(2);
     let series = if dashed {
         chart.draw_series(DashedLineSeries::new(data.iter().copied(), 8, 5, style))
@@ -48,7 +68,7 @@ pub(crate) fn draw_line<'a>(chart: &mut Chart<'a>, data: &[(f64, f64)], colour: 
     Ok(())
 }
 
-pub(crate) fn draw_legend<'a>(chart: &mut Chart<'a>) -> Result<()> {
+pub(crate) fn draw_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> Result<()> {
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)

@@ -118,10 +118,7 @@ impl Still {
             params.validate()?;
         }
         if let Some(p) = options.power {
-            if !(p.is_finite() && p > 0.0) {
-                return Err(invalid(format!("--power {p}: must be a positive, finite number")));
-            }
-            scene.settings.power = Some(p);
+            scene.settings.set_ao_power(p).map_err(|e| invalid(format!("--power {e}")))?;
         }
         let ms = options.submit_ms;
         if !(ms.is_finite() && ms > 0.0) {

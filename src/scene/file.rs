@@ -80,7 +80,7 @@ struct AoEntry {
     pattern: Option<u32>,
     layout: Option<Spanned<String>>,
     depth_mip: Option<bool>,
-    power: Option<f32>,
+    power: Option<Spanned<f32>>,
 }
 
 #[derive(Deserialize)]
@@ -228,11 +228,8 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
         if let Some(l) = &ao.layout {
             settings.layout = Some(l.get_ref().parse::<TapLayout>().map_err(|e| ctx.error_at(l.span().start, e))?);
         }
-        if let Some(power) = ao.power {
-            if !(power.is_finite() && power > 0.0) {
-                return Err(Error::Other(format!("{}: [ao] power {power}: must be a positive, finite number", path.display())));
-            }
-            settings.power = Some(power);
+        if let Some(power) = &ao.power {
+            settings.set_ao_power(*power.get_ref()).map_err(|e| ctx.error_at(power.span().start, format!("[ao] power {e}")))?;
         }
     }
 

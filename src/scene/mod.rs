@@ -212,6 +212,16 @@ impl SceneSettings {
     pub fn ao_power(&self) -> f32 {
         self.power.unwrap_or(1.0)
     }
+
+    /// Sets the power, which must be positive and finite; the error says what is wrong with
+    /// it, for the caller to say where it came from (a scene file's line, `--power`).
+    pub fn set_ao_power(&mut self, power: f32) -> std::result::Result<(), String> {
+        if !(power.is_finite() && power > 0.0) {
+            return Err(format!("{power}: must be a positive, finite number"));
+        }
+        self.power = Some(power);
+        Ok(())
+    }
 }
 
 /// A mesh with the camera to render it from, its lights, and its settings.

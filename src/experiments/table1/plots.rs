@@ -3,24 +3,18 @@
 use super::Table1Report;
 use crate::ao::technique::{TapLayout, Technique, Variant};
 use crate::error::Result;
-use crate::experiments::plot::{draw_legend, draw_line, ensure_font, plot_err, save_rgb};
+use crate::experiments::plot::{draw_legend, draw_line, panels_png, plot_err};
 use plotters::prelude::*;
 use std::path::Path;
 
 /// `time_vs_size.png`: AO time against kernel size, full (O(k²)) and separable (O(k)), one
 /// panel per technique.
 pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
-    ensure_font();
-    let (w, h) = (1500u32, 520u32);
-    let mut buffer = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_err)?;
-        let caption = format!("AO passes' time vs kernel size — {} at {}×{}", report.device.name, report.width, report.height);
-        let root = root.titled(&caption, ("sans-serif", 22)).map_err(plot_err)?;
-        let techniques: Vec<Technique> = Technique::ALL.into_iter().filter(|t| report.results.iter().any(|r| r.technique == *t)).collect();
-        let panels = root.split_evenly((1, techniques.len().max(1)));
-        for (panel, technique) in panels.iter().zip(&techniques) {
+    let caption = format!("AO passes' time vs kernel size — {} at {}×{}", report.device.name, report.width, report.height);
+    let techniques = techniques_of(report);
+    panels_png(path, (1500, 520), &caption, techniques.len(), |panel, i| {
+        let technique = &techniques[i];
+        {
             let series = |variant: Variant, layout: TapLayout| -> Vec<(f64, f64)> {
                 let mut v: Vec<(f64, f64)> = report
                     .results
@@ -55,31 +49,28 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
             for (data, colour, label, layout) in lines {
                 draw_line(&mut chart, &data, colour.to_rgba(), label, layout == TapLayout::Pixel)?;
             }
-            draw_legend(&mut chart)?;
+            draw_legend(&mut chart)
         }
-        root.present().map_err(plot_err)?;
-    }
-    save_rgb(path, w, h, buffer)
+    })
+}
+
+/// The techniques a report measured, in `Technique::ALL` order: one panel each.
+fn techniques_of(report: &Table1Report) -> Vec<Technique> {
+    Technique::ALL.into_iter().filter(|t| report.results.iter().any(|r| r.technique == *t)).collect()
 }
 
 /// A radius sweep: per technique, the AO passes' time against R's projection in pixels, one line
 /// per variant and size (log-scaled radius axis), dashed with the depth MIP.
 pub fn time_vs_radius(report: &Table1Report, path: &Path) -> Result<()> {
-    ensure_font();
-    let (w, h) = (1500u32, 520u32);
-    let mut buffer = vec![0u8; (w * h * 3) as usize];
+    let caption = format!("AO passes' time vs radius (world layout) — {} at {}×{}", report.device.name, report.width, report.height);
+    let techniques = techniques_of(report);
     {
-        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_err)?;
-        let caption = format!("AO passes' time vs radius (world layout) — {} at {}×{}", report.device.name, report.width, report.height);
-        let root = root.titled(&caption, ("sans-serif", 22)).map_err(plot_err)?;
-        let techniques: Vec<Technique> = Technique::ALL.into_iter().filter(|t| report.results.iter().any(|r| r.technique == *t)).collect();
-        let panels = root.split_evenly((1, techniques.len().max(1)));
         let swept: Vec<_> = report.results.iter().filter(|r| r.radius_px.is_some()).collect();
         let px_range = swept.iter().filter_map(|r| r.radius_px).fold((f32::INFINITY, 0.0f32), |(lo, hi), p| (lo.min(p), hi.max(p)));
         // The radius axis is log2(px), labelled in pixels.
         let (lo, hi) = if px_range.0.is_finite() { ((px_range.0 as f64).log2() - 0.5, (px_range.1 as f64).log2() + 0.5) } else { (0.0, 1.0) };
-        for (panel, technique) in panels.iter().zip(&techniques) {
+        panels_png(path, (1500, 520), &caption, techniques.len(), |panel, i| {
+            let technique = &techniques[i];
             let mine: Vec<_> = swept.iter().filter(|r| r.technique == *technique).collect();
             let max_ms = mine.iter().map(|r| r.ao_ms.median).fold(1e-3, f64::max) * 1.1;
             let mut chart = ChartBuilder::on(panel)
@@ -115,9 +106,7 @@ pub fn time_vs_radius(report: &Table1Report, path: &Path) -> Result<()> {
                     draw_line(&mut chart, &data, Palette99::pick(n).to_rgba(), label, mip)?;
                 }
             }
-            draw_legend(&mut chart)?;
-        }
-        root.present().map_err(plot_err)?;
+            draw_legend(&mut chart)
+        })
     }
-    save_rgb(path, w, h, buffer)
 }

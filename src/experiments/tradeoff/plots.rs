@@ -3,7 +3,7 @@
 use super::TradeoffReport;
 use crate::ao::technique::{Technique, Variant};
 use crate::error::Result;
-use crate::experiments::plot::{ensure_font, pixel_marker, plot_err, save_rgb, technique_colour};
+use crate::experiments::plot::{panels_png, pixel_marker, plot_err, technique_colour};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -11,26 +11,13 @@ use std::path::Path;
 /// variant), in two panels: against each technique's own reference, with that frontier, and
 /// against the mesh truth, with its frontier.
 pub fn tradeoff(report: &TradeoffReport, path: &Path) -> Result<()> {
-    ensure_font();
-    let (w, h) = (1800u32, 760u32);
-    let mut buffer = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_err)?;
-        let caption = format!("Error against time — {} at {}×{}, scene {}", report.device, report.width, report.height, report.scene);
-        let root = root.titled(&caption, ("sans-serif", 22)).map_err(plot_err)?;
-        let panels = root.split_evenly((1, 2));
-        type Pick = fn(&crate::experiments::tradeoff::TradeoffRow) -> (f64, bool);
-        let views: [(&str, Pick); 2] = [
-            ("RMSE against the technique's own reference", |r| (r.rmse_vs_own_reference, r.pareto_own)),
-            ("RMSE against the mesh truth", |r| (r.rmse_vs_mesh_truth, r.pareto_mesh)),
-        ];
-        for (panel, (label, pick)) in panels.iter().zip(views) {
-            tradeoff_panel(panel, report, label, pick)?;
-        }
-        root.present().map_err(plot_err)?;
-    }
-    save_rgb(path, w, h, buffer)
+    let caption = format!("Error against time — {} at {}×{}, scene {}", report.device, report.width, report.height, report.scene);
+    type Pick = fn(&crate::experiments::tradeoff::TradeoffRow) -> (f64, bool);
+    let views: [(&str, Pick); 2] = [
+        ("RMSE against the technique's own reference", |r| (r.rmse_vs_own_reference, r.pareto_own)),
+        ("RMSE against the mesh truth", |r| (r.rmse_vs_mesh_truth, r.pareto_mesh)),
+    ];
+    panels_png(path, (1800, 760), &caption, views.len(), |panel, i| tradeoff_panel(panel, report, views[i].0, views[i].1))
 }
 
 fn tradeoff_panel<DB: DrawingBackend>(
