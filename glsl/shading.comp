@@ -32,10 +32,10 @@ struct Light {
     mat4 shadow_view_proj;       // view space → the light's clip space
 };
 
-layout(set = 0, binding = 0, rgba32f) uniform readonly image2D u_gbuffer;
-layout(set = 0, binding = 1, rgba8) uniform readonly image2D u_albedo;
-layout(set = 0, binding = 2, rgba8) uniform writeonly image2D u_final;
-layout(set = 0, binding = 3, std140) uniform Lights {
+layout(set = 0, binding = SHADING_BINDING_GBUFFER, rgba32f) uniform readonly image2D u_gbuffer;
+layout(set = 0, binding = SHADING_BINDING_ALBEDO, rgba8) uniform readonly image2D u_albedo;
+layout(set = 0, binding = SHADING_BINDING_FINAL, rgba8) uniform writeonly image2D u_final;
+layout(set = 0, binding = SHADING_BINDING_LIGHTS, std140) uniform Lights {
     vec4 ambient;        // rgb: ambient radiance
     vec4 sky;            // rgb: background colour
     vec4 specular;       // rgb: k_s; w: shininess
@@ -43,10 +43,10 @@ layout(set = 0, binding = 3, std140) uniform Lights {
     Light lights[MAX_LIGHTS];
 } u_lights;
 #ifdef HAS_AO
-layout(set = 0, binding = 4, r32f) uniform readonly image2D u_ao;
+layout(set = 0, binding = SHADING_BINDING_AO, r32f) uniform readonly image2D u_ao;
 #endif
 #ifdef HAS_SHADOWS
-layout(set = 0, binding = 5) uniform sampler2DShadow u_shadow[MAX_SHADOW_MAPS];
+layout(set = 0, binding = SHADING_BINDING_SHADOW_MAPS) uniform sampler2DShadow u_shadow[MAX_SHADOW_MAPS];
 #endif
 
 layout(push_constant) uniform ShadingPush {

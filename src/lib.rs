@@ -5,7 +5,8 @@
 //! screen-space AO techniques (Crytek SSAO, volumetric obscurance, HBAO), each in full (≈k²
 //! taps) and separable (≈2k taps) form, plus the paper's ablations.
 //!
-//! The layout follows the architecture; dependencies point down this list, never up:
+//! The layout follows the architecture; each module depends only on those below it in this
+//! list (checked by `tests/module_graph.rs`):
 //! - [`experiments`]: Table 1, one rendered frame, the ablation, the accuracy/time trade-off
 //!   and the paper's figures, each Options → Report, with the timing and plotting they share;
 //! - [`eval`]: the image metrics (RMSE, PSNR, SSIM, FLIP, Yee 2004) and `sepao compare`;
@@ -13,12 +14,13 @@
 //!   shadow maps, shading), the command buffer, timestamps and readback;
 //! - [`cpu`]: the CPU twin of every kernel, which the tests check the GPU against, and the
 //!   ray-traced truths;
-//! - [`ao`]: what the AO is, with no GPU code: techniques, variants, parameters, the
-//!   interleaved frames, the plan of passes, the bindings and modes both sides share;
 //! - [`scene`]: meshes (OBJ through `tobj`, or built in), cameras, lights and effects;
 //!   scene files are read by [`scene::load_scene_file`];
+//! - [`output`], [`shaders`]: images in and out; the SPIR-V `build.rs` compiled;
+//! - [`ao`]: what the AO is, with no GPU code: techniques, variants, parameters, the
+//!   interleaved frames, the plan of passes, the bindings and modes both sides share;
 //! - [`vk`]: the thin Vulkan layer on `ash` and `gpu-allocator` (ownership rule in its docs);
-//! - [`output`], [`progress`], [`error`]: images in and out, progress reporting, errors;
+//! - [`progress`], [`error`]: progress reporting, errors;
 //! - `glsl/`: the kernels themselves — the reference a reader copies (see docs/shaders.md).
 
 #![warn(unsafe_op_in_unsafe_fn)]

@@ -405,8 +405,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Figures { scene, width, height, size, radius, out, device } => {
             let scene = Scene::load(&scene)?;
             let device = device.open()?;
-            let radius = radius.unwrap_or(scene.suggested_radius);
-            for path in sepao::experiments::figures::run(&device, &scene, width, height, size, radius, &out)? {
+            let options = sepao::experiments::figures::FiguresOptions { width, height, size, radius };
+            for path in sepao::experiments::figures::run(&device, &scene, &options)?.write(&out)? {
                 println!("wrote {}", path.display());
             }
             Ok(())
@@ -463,7 +463,8 @@ fn run(cli: Cli) -> Result<()> {
             let base = AoParams { size, radius: radius.unwrap_or(scene.suggested_radius), pattern, blur: !no_blur, ..AoParams::default() };
             base.validate()?;
             let device = device.open()?;
-            let report = sepao::experiments::ablation::run(&device, &scene, width, height, &base)?;
+            let options = sepao::experiments::ablation::AblationOptions { width, height, base };
+            let report = sepao::experiments::ablation::run(&device, &scene, &options)?;
             if let Some(dir) = &out {
                 report.write(dir)?;
             }

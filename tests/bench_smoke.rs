@@ -6,7 +6,7 @@ mod common;
 use common::{finish, validated_device};
 use sepao::experiments::report::Report;
 use sepao::experiments::table1::{run, Table1Options, Table1Report};
-use sepao::gpu::PassId;
+use sepao::ao::PassId;
 use sepao::progress::Silent;
 use sepao::scene::Scene;
 use sepao::{TapLayout, Technique, Variant};

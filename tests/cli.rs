@@ -155,7 +155,7 @@ fn render_takes_a_preset_and_a_power() {
     let k = sepao::Preset::High.size_for(sepao::Technique::Gtao, sepao::Variant::Full);
     assert_eq!(report["params"]["size"], k);
     assert_eq!(report["preset"], "high");
-    assert_eq!(report["samples_per_pixel"], sepao::gpu::Plan::ao_taps_per_pixel(sepao::Technique::Gtao, sepao::Variant::Full, k));
+    assert_eq!(report["samples_per_pixel"], sepao::ao::plan::Plan::ao_taps_per_pixel(sepao::Technique::Gtao, sepao::Variant::Full, k));
     // The power darkens ao.png, and leaves the raw AO (ao.exr, the report's statistics) alone.
     let (plain, plain_report) = run(&["--power", "1"], "p1");
     let (strong, strong_report) = run(&["--power", "3"], "p3");
@@ -170,4 +170,14 @@ fn render_takes_a_preset_and_a_power() {
     assert_fails_with(&sepao(&["render", "--preset", "extreme"]), &["extreme"]);
     assert_fails_with(&sepao(&["render", "--submit-ms", "0", "--out", dir.join("bad").to_str().unwrap()]), &["--submit-ms 0", "positive"]);
     let _ = std::fs::remove_dir_all(dir);
+}
+
+/// `sepao table1` checks its options before it opens a device: a bad radius with a device that
+/// does not exist names the radius, not the device.
+#[test]
+fn table1_checks_its_options_before_it_opens_a_device() {
+    let out = sepao(&["table1", "--radius-px", "16,0", "--device", "no such device", "--quiet"]);
+    assert_fails_with(&out, &["--radius-px", "positive number of pixels"]);
+    let out = sepao(&["table1", "--sizes", "4", "--device", "no such device", "--quiet"]);
+    assert_fails_with(&out, &["size"]);
 }

@@ -7,7 +7,9 @@ mod common;
 
 use common::*;
 use sepao::cpu::tap_step;
-use sepao::gpu::{PassId, Plan, Frame};
+use sepao::gpu::Frame;
+use sepao::ao::PassId;
+use sepao::ao::plan::Plan;
 use sepao::scene::plane_scene;
 use sepao::{AoParams, TapLayout, Technique, Variant};
 

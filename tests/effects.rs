@@ -4,7 +4,9 @@
 mod common;
 
 use common::*;
-use sepao::gpu::{Effect, Frame, PassId};
+use sepao::gpu::Frame;
+use sepao::ao::PassId;
+use sepao::scene::Effect;
 use sepao::scene::{Light, LightKind, Scene};
 use sepao::{AoParams, Technique, Variant};
 use std::process::Command;
@@ -60,8 +62,8 @@ fn each_effect_runs_exactly_its_passes() {
 
 #[test]
 fn each_effect_adds_only_its_own_images() {
-    // Image memory the frame's passes use (`image_memory_bytes`; the AO passes allocate their
-    // three images together, see the README's caveats, and report those their plan uses).
+    // Image memory the frame's passes use (`image_memory_bytes`: the AO passes count the images
+    // their plan uses, each allocated the first time a plan needs it).
     use Effect::*;
     let (device, log) = validated_device();
     let scene = scene_with_two_lights();

@@ -9,7 +9,8 @@ mod common;
 
 use common::*;
 use sepao::cpu::run_plan;
-use sepao::gpu::{Plan, Frame};
+use sepao::gpu::Frame;
+use sepao::ao::plan::Plan;
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
 fn compare_floor(frame: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<f32>) {

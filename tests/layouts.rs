@@ -7,7 +7,8 @@ mod common;
 
 use common::*;
 use sepao::cpu::tap_step;
-use sepao::gpu::{Plan, Frame};
+use sepao::gpu::Frame;
+use sepao::ao::plan::Plan;
 use sepao::{AoParams, TapLayout, Technique, Variant};
 
 #[test]

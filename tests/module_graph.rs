@@ -1,13 +1,27 @@
-//! The layout's one rule (#14): dependencies between the top-level modules of `src/` point one
-//! way. Every `crate::<module>` a file names (in code or in a doc link) is an edge from the
-//! file's top-level module to that one; the graph must have no cycle.
+//! The layout's one rule (#14): the top-level modules of `src/` depend only on modules below
+//! them in the README's layout table (`LAYERS`, top first), so dependencies point one way and
+//! no import cycle can form. Every `crate::<module>` a file names (in code or in a doc link) is
+//! an edge from the file's top-level module to that one.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// Names `lib.rs` re-exports at the crate root, and the module each comes from.
-const ROOT_REEXPORTS: &[(&str, &str)] =
-    &[("Result", "error"), ("Error", "error"), ("AoParams", "ao"), ("Preset", "ao"), ("TapLayout", "ao"), ("Technique", "ao"), ("Variant", "ao")];
+/// The top-level modules, highest first, as the README's layout table lists them.
+const LAYERS: &[&str] = &["experiments", "eval", "gpu", "cpu", "scene", "output", "shaders", "ao", "vk", "progress", "error"];
+
+/// What `lib.rs` re-exports at the crate root (`pub use module::…` lines): name → module.
+fn root_reexports(lib: &str) -> BTreeMap<String, String> {
+    let mut names = BTreeMap::new();
+    for line in lib.lines().filter_map(|l| l.strip_prefix("pub use ")) {
+        let (module, rest) = line.split_once("::").expect("a `pub use module::…` line");
+        let list = rest.trim_end_matches(';');
+        let list = list.rsplit_once("::").map_or(list, |(_, tail)| tail);
+        for name in list.trim_matches(|c| c == '{' || c == '}').split(',') {
+            names.insert(name.trim().to_string(), module.trim().to_string());
+        }
+    }
+    names
+}
 
 fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -33,6 +47,7 @@ fn crate_paths(text: &str) -> Vec<&str> {
 
 fn module_graph() -> BTreeMap<String, BTreeSet<String>> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let reexports = root_reexports(&std::fs::read_to_string(src.join("lib.rs")).unwrap());
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
@@ -45,8 +60,8 @@ fn module_graph() -> BTreeMap<String, BTreeSet<String>> {
         let text = std::fs::read_to_string(&file).unwrap();
         let edges = graph.entry(first.clone()).or_default();
         for name in crate_paths(&text) {
-            let target = ROOT_REEXPORTS.iter().find(|(n, _)| *n == name).map_or(name, |(_, m)| m);
-            if target != first && !target.is_empty() && target != "open_device" {
+            let target = reexports.get(name).map_or(name, String::as_str);
+            if target != first {
                 edges.insert(target.to_string());
             }
         }
@@ -90,15 +105,19 @@ fn the_cycle_finder_finds_a_cycle() {
 }
 
 #[test]
-fn no_import_cycle_between_the_top_level_modules() {
+fn every_dependency_points_down_the_layers() {
     let graph = module_graph();
     for (module, deps) in &graph {
         eprintln!("{module} -> {}", deps.iter().cloned().collect::<Vec<_>>().join(", "));
     }
-    // the layout's folders are all there, and the experiments sit on top of the rest
-    for folder in ["ao", "cpu", "eval", "experiments", "gpu", "scene", "vk"] {
-        assert!(graph.contains_key(folder), "src/{folder}/ is missing");
+    let layer = |m: &str| LAYERS.iter().position(|&l| l == m);
+    let modules: BTreeSet<&str> = graph.keys().map(String::as_str).collect();
+    assert_eq!(modules, LAYERS.iter().copied().collect(), "the top-level modules are not the layers the README lists");
+    for (module, deps) in &graph {
+        for dep in deps {
+            let (from, to) = (layer(module).unwrap(), layer(dep).unwrap_or_else(|| panic!("src/{module} names crate::{dep}, which is no top-level module")));
+            assert!(to > from, "src/{module} depends on {dep}, which the layout lists above it");
+        }
     }
-    assert!(graph.values().all(|deps| !deps.contains("experiments")), "a module depends on the experiments");
     assert_eq!(find_cycle(&graph), None, "an import cycle between top-level modules");
 }

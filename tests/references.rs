@@ -327,7 +327,7 @@ fn wedge_gbuffer(beta: f32, delta: f32) -> (GBuffer, (u32, u32)) {
 #[test]
 fn gtao_full_reaches_the_cosine_weighted_visibility_of_a_corner_and_a_wedge() {
     use sepao::cpu::run_plan;
-    use sepao::gpu::Plan;
+    use sepao::ao::plan::Plan;
     use sepao::{AoParams, Variant};
     for beta_deg in [90.0f32, 135.0] {
         let beta = beta_deg.to_radians();

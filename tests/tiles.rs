@@ -6,7 +6,9 @@
 mod common;
 
 use common::*;
-use sepao::gpu::{Effect, Frame, PassId};
+use sepao::gpu::Frame;
+use sepao::ao::PassId;
+use sepao::scene::Effect;
 use sepao::{AoParams, Technique, Variant};
 use std::time::Duration;
 

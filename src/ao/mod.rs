@@ -7,8 +7,9 @@ pub mod pattern;
 pub mod plan;
 pub mod technique;
 
-/// The AO set's bindings, the specialisation-constant ids and the depth MIP's constants, from
-/// build.rs's one table (the shaders read the same table as `ao_layout.glsl`).
+/// The AO set's bindings, the specialisation-constant ids, the depth MIP's constants and the
+/// kernels' modes, from build.rs's tables (`AO_BINDINGS`, `SPEC_IDS`, `DEPTH_MIP`, `MODES`),
+/// which the shaders read too, as `ao_layout.glsl`.
 pub mod layout {
     include!(concat!(env!("OUT_DIR"), "/ao_layout.rs"));
 }

@@ -26,9 +26,9 @@ pub struct AoPush {
     pub mip_levels: i32,
 }
 
-/// The kernels' modes: build.rs's `MODES` table, shared with the GLSL through ao_layout.glsl.
-pub use super::layout::{
-    LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
+// The kernels' modes: build.rs's `MODES` table, shared with the GLSL through ao_layout.glsl.
+use super::layout::{
+    LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
     TRANSPORT_WHOLE_LINES,
 };
 
@@ -58,7 +58,6 @@ pub enum Kernel {
     /// levels (each with its level as `mode`).
     DepthMip,
 }
-
 
 /// One pass of a plan.
 #[derive(Clone, Copy, Debug)]

@@ -15,10 +15,8 @@ pub(crate) use estimators::with_estimator;
 
 pub use crate::ao::GBuffer;
 use crate::ao::pattern::FrameTable;
-use crate::ao::plan::{
-    AoPush, Kernel, Plan, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
-    TRANSPORT_WHOLE_LINES,
-};
+use crate::ao::layout::{LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES};
+use crate::ao::plan::{AoPush, Kernel, Plan};
 use glam::{IVec2, Vec2, Vec3};
 use rayon::prelude::*;
 

@@ -58,8 +58,19 @@ impl crate::experiments::report::Report for AblationReport {
     }
 }
 
+/// The ablation's frame: its resolution, and the parameters every variant shares (size, radius,
+/// pattern, blur).
+#[derive(Clone, Copy, Debug)]
+pub struct AblationOptions {
+    pub width: u32,
+    pub height: u32,
+    pub base: AoParams,
+}
+
 /// Renders every variant of every technique and measures it against `full`.
-pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, base: &AoParams) -> Result<AblationReport> {
+pub fn run(device: &Arc<Device>, scene: &Scene, options: &AblationOptions) -> Result<AblationReport> {
+    let AblationOptions { width, height, base } = options;
+    let (width, height) = (*width, *height);
     let mut frame = Frame::ao_only(device, scene, width, height)?;
     let mut rows = Vec::new();
     let mut all_images = Vec::new();

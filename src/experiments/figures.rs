@@ -10,7 +10,9 @@
 use crate::error::{Error, Result};
 use crate::eval::metrics::{yee, RgbImage, YeeOptions};
 use crate::experiments::plot::{ensure_font, save_rgb};
-use crate::gpu::{Effect, Frame};
+use crate::experiments::report::Report;
+use crate::gpu::Frame;
+use crate::scene::Effect;
 use crate::scene::Scene;
 use crate::ao::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
@@ -74,9 +76,49 @@ fn compose(path: &Path, title: &str, rows: &[Vec<Panel>], w: u32, h: u32) -> Res
     save_rgb(path, cw, ch, canvas)
 }
 
-/// Renders the three figures into `out`; returns their paths.
-pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, size: u32, radius: f32, out: &Path) -> Result<Vec<PathBuf>> {
-    crate::output::create_dir(out)?;
+/// What `sepao figures` renders: every panel at `width × height`, with the variants at size k
+/// and radius R (the scene's suggestion where none is given).
+#[derive(Clone, Copy, Debug)]
+pub struct FiguresOptions {
+    pub width: u32,
+    pub height: u32,
+    pub size: u32,
+    pub radius: Option<f32>,
+}
+
+/// One figure: its file name, its title and its rows of panels.
+struct Figure {
+    file: &'static str,
+    title: String,
+    rows: Vec<Vec<Panel>>,
+}
+
+/// The three figures, rendered; [`Report::write`] lays them out as PNGs.
+pub struct FiguresReport {
+    figures: Vec<Figure>,
+    panel_size: (u32, u32),
+}
+
+impl Report for FiguresReport {
+    /// fig2_frames.png, fig3_axes.png, fig4_perceptual.png.
+    fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        crate::output::create_dir(dir)?;
+        let (w, h) = self.panel_size;
+        self.figures
+            .iter()
+            .map(|f| {
+                let path = dir.join(f.file);
+                compose(&path, &f.title, &f.rows, w, h)?;
+                Ok(path)
+            })
+            .collect()
+    }
+}
+
+/// Renders the three figures' panels.
+pub fn run(device: &Arc<Device>, scene: &Scene, options: &FiguresOptions) -> Result<FiguresReport> {
+    let FiguresOptions { width, height, size, radius } = *options;
+    let radius = radius.unwrap_or(scene.suggested_radius);
     let power = scene.settings.ao_power();
     let base = AoParams { size, radius, ..AoParams::default() };
     base.validate()?;
@@ -125,16 +167,15 @@ pub fn run(device: &Arc<Device>, scene: &Scene, width: u32, height: u32, size: u
             mask_panel(format!("difference: {} px visible", final_diff.failing_pixels), &final_diff.failed),
         ]);
     }
-    let paths = [out.join("fig2_frames.png"), out.join("fig3_axes.png"), out.join("fig4_perceptual.png")];
     let scene_note = format!("scene {}, {}×{}, k = {}, R = {}", scene.name, width, height, size, radius);
-    compose(&paths[0], &format!("Fig. 2 — per-pixel against global frames ({scene_note})"), &fig2, width, height)?;
-    compose(&paths[1], &format!("Fig. 3 — one axis against two ({scene_note})"), &fig3, width, height)?;
-    compose(
-        &paths[2],
-        &format!("Fig. 4 — reference, separable, perceptual difference (Yee 2004: white = none, black = visible) ({scene_note})"),
-        &fig4,
-        width,
-        height,
-    )?;
-    Ok(paths.to_vec())
+    let figures = vec![
+        Figure { file: "fig2_frames.png", title: format!("Fig. 2 — per-pixel against global frames ({scene_note})"), rows: fig2 },
+        Figure { file: "fig3_axes.png", title: format!("Fig. 3 — one axis against two ({scene_note})"), rows: fig3 },
+        Figure {
+            file: "fig4_perceptual.png",
+            title: format!("Fig. 4 — reference, separable, perceptual difference (Yee 2004: white = none, black = visible) ({scene_note})"),
+            rows: fig4,
+        },
+    ];
+    Ok(FiguresReport { figures, panel_size: (width, height) })
 }

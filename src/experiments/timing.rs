@@ -7,7 +7,8 @@
 //! median over all its timed frames, and its spread is the median absolute deviation.
 
 use crate::error::Result;
-use crate::gpu::{Frame, FrameTimings, Plan};
+use crate::gpu::{Frame, FrameTimings};
+use crate::ao::plan::Plan;
 use crate::ao::technique::AoParams;
 use serde::Serialize;
 

@@ -32,6 +32,7 @@ use crate::scene::{Camera, Effect, Intrinsics, Light, Scene};
 use crate::vk::{Buffer, CommandBuffer, Device, TimestampPool};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
+use std::cell::Cell;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -58,6 +59,8 @@ pub struct Frame {
     shading: Option<ShadingPass>,
     /// The passes of the current recording, in order; empty until [`Frame::record`].
     recorded: Vec<PassId>,
+    /// A frame of the current plan has run: its images hold what the reads return.
+    ran: Cell<bool>,
     effects: Vec<Effect>,
     device: Arc<Device>,
     pub width: u32,
@@ -141,6 +144,7 @@ impl Frame {
             shadows,
             shading: None,
             recorded: Vec::new(),
+            ran: Cell::new(false),
             effects: effects.to_vec(),
             device: device.clone(),
             width,
@@ -149,11 +153,6 @@ impl Frame {
             intrinsics: scene.camera.intrinsics(width, height),
             triangle_count: scene.mesh.triangle_count(),
         })
-    }
-
-    /// The effects the frame was built for.
-    pub fn effects(&self) -> &[Effect] {
-        &self.effects
     }
 
     /// Plans the AO from `params` (its `blur` as given: a frame built without the `blur`
@@ -177,6 +176,7 @@ impl Frame {
         }
         self.plan = Some(plan);
         self.recorded.clear();
+        self.ran.set(false);
         Ok(())
     }
 
@@ -196,6 +196,8 @@ impl Frame {
     /// plan, the shadow maps, the shading — those that exist. Returns the passes, in order.
     pub fn record(&mut self) -> Result<Vec<PassId>> {
         self.check_plan()?;
+        // a recording that fails half-way leaves nothing to run
+        self.recorded.clear();
         self.cmd.begin()?;
         let mut stamps = StampWriter::begin(self.timestamps.as_ref(), &self.cmd);
         self.record_gbuffer(&mut stamps)?;
@@ -239,7 +241,9 @@ impl Frame {
         if self.recorded.is_empty() {
             return Err(Error::Other("Frame::run before Frame::record".into()));
         }
-        FrameTimings::run(&self.device, &self.cmd, self.timestamps.as_ref(), &self.recorded)
+        let timings = FrameTimings::run(&self.device, &self.cmd, self.timestamps.as_ref(), &self.recorded)?;
+        self.ran.set(true);
+        Ok(timings)
     }
 
     /// Runs the frame as [`Frame::run`] does, but in several submissions: the G-buffer, then
@@ -258,6 +262,7 @@ impl Frame {
         if self.shadows.is_some() || self.shading.is_some() {
             passes.extend(self.submit_stage(Frame::record_lighting)?.passes);
         }
+        self.ran.set(true);
         Ok(FrameTimings { passes })
     }
 
@@ -279,22 +284,24 @@ impl Frame {
         self.gbuffer.read(&self.readback, self.intrinsics)
     }
 
-    fn recorded_ao(&self) -> Result<(&AoPasses, &Plan)> {
+    /// The AO passes and the plan of the last run frame.
+    fn ran_ao(&self) -> Result<(&AoPasses, &Plan)> {
         match (&self.ao, &self.plan) {
-            (Some(ao), Some(plan)) => Ok((ao, plan)),
+            (Some(ao), Some(plan)) if self.ran.get() => Ok((ao, plan)),
+            (Some(_), Some(_)) => Err(Error::Other("the AO read back before a frame of its plan ran".into())),
             _ => Err(Error::Other("no AO plan was set".into())),
         }
     }
 
     /// The final AO image of the last run frame (blurred where the plan blurs), row-major.
     pub fn read_ao(&self) -> Result<Vec<f32>> {
-        let (ao, plan) = self.recorded_ao()?;
+        let (ao, plan) = self.ran_ao()?;
         ao.output(plan)?.read_back(&self.readback, self.pixels())
     }
 
     /// The unblurred AO of the last run frame.
     pub fn read_ao_raw(&self) -> Result<Vec<f32>> {
-        let (ao, _) = self.recorded_ao()?;
+        let (ao, _) = self.ran_ao()?;
         ao.raw()?.read_back(&self.readback, self.pixels())
     }
 

@@ -4,10 +4,11 @@
 
 use super::gbuffer::GbufferPass;
 use super::shadow_maps::{ShadowMaps, MAX_SHADOW_MAPS};
-use super::{PassId, StampWriter};
+use super::stamps::StampWriter;
+use crate::ao::PassId;
 use crate::error::{Error, Result};
 use crate::scene::{Light, LightKind, Scene};
-use crate::shaders;
+use crate::shaders::{self, layout};
 use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, Image, ImageUse, PipelineLayout, Sampler};
 use ash::vk;
 use glam::{Mat4, Vec3};
@@ -58,7 +59,7 @@ pub struct ShadingPass {
     push: ShadingPush,
     /// The workgroup the pipeline was built with.
     workgroup: [u32; 2],
-    /// Built to scale the ambient light by an AO image (binding 4).
+    /// Built to scale the ambient light by an AO image (`SHADING_BINDING_AO`).
     reads_ao: bool,
     device: Arc<Device>,
 }
@@ -110,17 +111,17 @@ impl ShadingPass {
         let lights = Buffer::with_data(device, "lights", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&block))?;
 
         let mut bindings = vec![
-            (0, vk::DescriptorType::STORAGE_IMAGE, 1),
-            (1, vk::DescriptorType::STORAGE_IMAGE, 1),
-            (2, vk::DescriptorType::STORAGE_IMAGE, 1),
-            (3, vk::DescriptorType::UNIFORM_BUFFER, 1),
+            (layout::SHADING_BINDING_GBUFFER, vk::DescriptorType::STORAGE_IMAGE, 1),
+            (layout::SHADING_BINDING_ALBEDO, vk::DescriptorType::STORAGE_IMAGE, 1),
+            (layout::SHADING_BINDING_FINAL, vk::DescriptorType::STORAGE_IMAGE, 1),
+            (layout::SHADING_BINDING_LIGHTS, vk::DescriptorType::UNIFORM_BUFFER, 1),
         ];
         if ao.is_some() {
-            bindings.push((4, vk::DescriptorType::STORAGE_IMAGE, 1));
+            bindings.push((layout::SHADING_BINDING_AO, vk::DescriptorType::STORAGE_IMAGE, 1));
         }
         let with_shadows = shadows.is_some_and(|s| !s.maps.is_empty());
         if with_shadows {
-            bindings.push((5, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, MAX_SHADOW_MAPS as u32));
+            bindings.push((layout::SHADING_BINDING_SHADOW_MAPS, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, MAX_SHADOW_MAPS as u32));
         }
         let set_layout = DescriptorSetLayout::with_counts(device, "shading set layout", &bindings, vk::ShaderStageFlags::COMPUTE)?;
         let push_range = vk::PushConstantRange { stage_flags: vk::ShaderStageFlags::COMPUTE, offset: 0, size: std::mem::size_of::<ShadingPush>() as u32 };
@@ -132,7 +133,7 @@ impl ShadingPass {
             (true, true) => shaders::SHADING_COMP_AO_SHADOWS,
         };
         let workgroup = super::workgroup_size(&device.info);
-        let constants = [(shaders::layout::SPEC_WORKGROUP_X, workgroup[0] as i32), (shaders::layout::SPEC_WORKGROUP_Y, workgroup[1] as i32)];
+        let constants = [(layout::SPEC_WORKGROUP_X, workgroup[0] as i32), (layout::SPEC_WORKGROUP_Y, workgroup[1] as i32)];
         let pipeline = ComputePipeline::specialised(device, "shading", &layout, words, &constants)?;
         let set = DescriptorSet::new(device, "shading set", &set_layout)?;
         let sampler = if with_shadows { Some(Sampler::shadow(device, "shadow sampler")?) } else { None };
@@ -142,16 +143,16 @@ impl ShadingPass {
             _ => Vec::new(),
         };
         let mut writes = vec![
-            (0, Binding::StorageImage(&gbuffer.gbuffer)),
-            (1, Binding::StorageImage(albedo)),
-            (2, Binding::StorageImage(&output)),
-            (3, Binding::UniformBuffer(&lights)),
+            (layout::SHADING_BINDING_GBUFFER, Binding::StorageImage(&gbuffer.gbuffer)),
+            (layout::SHADING_BINDING_ALBEDO, Binding::StorageImage(albedo)),
+            (layout::SHADING_BINDING_FINAL, Binding::StorageImage(&output)),
+            (layout::SHADING_BINDING_LIGHTS, Binding::UniformBuffer(&lights)),
         ];
         if let Some(ao) = ao {
-            writes.push((4, Binding::StorageImage(ao)));
+            writes.push((layout::SHADING_BINDING_AO, Binding::StorageImage(ao)));
         }
         if let Some(sampler) = &sampler {
-            writes.push((5, Binding::ShadowMaps(&maps, sampler)));
+            writes.push((layout::SHADING_BINDING_SHADOW_MAPS, Binding::ShadowMaps(&maps, sampler)));
         }
         set.write(&writes);
         let intrinsics = scene.camera.intrinsics(width, height);
@@ -172,7 +173,7 @@ impl ShadingPass {
         if !self.reads_ao {
             return Err(Error::Other("the shading was built without AO: it has no AO image to rebind".into()));
         }
-        self.set.write(&[(4, Binding::StorageImage(ao))]);
+        self.set.write(&[(layout::SHADING_BINDING_AO, Binding::StorageImage(ao))]);
         Ok(())
     }
 

@@ -3,7 +3,8 @@
 
 use super::gbuffer::DEPTH_FORMAT;
 use super::mesh::{begin_rendering, MeshBuffers};
-use super::{PassId, StampWriter};
+use super::stamps::StampWriter;
+use crate::ao::PassId;
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Light, LightKind, Scene};
 use crate::shaders;

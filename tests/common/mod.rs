@@ -3,7 +3,8 @@
 #![allow(dead_code)]
 
 use sepao::cpu::{run_plan, GBuffer};
-use sepao::gpu::{Plan, Frame};
+use sepao::gpu::Frame;
+use sepao::ao::plan::Plan;
 use sepao::scene::Scene;
 use sepao::vk::{Device, InstanceOptions, ValidationLog};
 use sepao::{AoParams, Technique};

@@ -1,5 +1,6 @@
 //! The paper's Table 1: GPU time of the full and the separable form, per technique and size,
-//! from timestamp queries. `sepao table1` and `cargo bench` both call [`table1`].
+//! from timestamp queries: [`run`], which `sepao table1` calls (and `cargo bench`, through the
+//! binary).
 //!
 //! The configurations are timed in interleaved rounds (`timing::measure_interleaved`): in each
 //! round every configuration is recorded, runs `warmup` frames untimed and `frames` frames
@@ -17,7 +18,9 @@ use crate::output;
 use crate::experiments::report::{write_text, Report};
 use crate::progress::Progress;
 use crate::ao::plan::Kernel;
-use crate::gpu::{Frame, FrameTimings, PassId, Plan};
+use crate::gpu::{Frame, FrameTimings};
+use crate::ao::PassId;
+use crate::ao::plan::Plan;
 use crate::scene::Scene;
 use crate::ao::technique::{AoParams, TapLayout, Technique, Variant};
 pub use crate::experiments::timing::Spread;
