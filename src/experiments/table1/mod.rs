@@ -133,6 +133,14 @@ pub struct ConfigResult {
     pub ao_memory_bytes: u64,
 }
 
+/// The 5th, 50th and 95th percentiles of a quantity over the covered pixels.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Percentiles {
+    pub p5: f32,
+    pub median: f32,
+    pub p95: f32,
+}
+
 /// What the depth MIP changes in a configuration's final AO image (blurred), against the same
 /// configuration without it, over the covered pixels.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -155,6 +163,10 @@ pub struct Table1Report {
     /// The median linear depth of the covered pixels: a radius sweep's R is its pixels times
     /// this over the focal length.
     pub median_depth: f32,
+    /// R's projection R f / z over the covered pixels, in pixels (for `radius`): how much of
+    /// the screen the world layout's window spans, and how far past the pixel layout's k it
+    /// reaches.
+    pub radius_projection_px: Percentiles,
     pub pattern: u32,
     /// The AO kernels' workgroup on this device (`gpu::workgroup_size`).
     pub workgroup: [u32; 2],
@@ -229,7 +241,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
     if device.info.timestamp_valid_bits == 0 {
         return Err(Error::Other(format!("device {:?} has no timestamps on its queue; Table 1 needs them", device.info.name)));
     }
-    let (median_depth, covered) = coverage(&mut frame)?;
+    let (depths, covered) = coverage(&mut frame)?;
+    let median_depth = depths[depths.len() / 2];
+    let radius_projection_px = radius_projection(radius, frame.intrinsics.focal, &depths);
     // A radius sweep runs in the world layout: in the pixel one the taps do not depend on R.
     let sweep: Vec<(f32, Option<f32>)> = if options.radius_px.is_empty() {
         vec![(radius, None)]
@@ -313,6 +327,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
         triangles: frame.triangle_count,
         radius,
         median_depth,
+        radius_projection_px,
         pattern: options.pattern,
         workgroup: crate::gpu::workgroup_size(&device.info),
         schedule,
@@ -377,7 +392,7 @@ fn mip_error(frame: &mut Frame, with_mip: &AoParams, covered: &[bool]) -> Result
 
 /// The scene's G-buffer, read once: the median linear depth over the pixels it covers, and which
 /// pixels those are.
-fn coverage(frame: &mut Frame) -> Result<(f32, Vec<bool>)> {
+fn coverage(frame: &mut Frame) -> Result<(Vec<f32>, Vec<bool>)> {
     frame.record_ao(&AoParams { size: 3, blur: false, ..AoParams::default() })?;
     frame.run()?;
     let texels = frame.read_gbuffer()?.texels;
@@ -387,7 +402,14 @@ fn coverage(frame: &mut Frame) -> Result<(f32, Vec<bool>)> {
         return Err(Error::Other("the scene covers no pixel from its camera: nothing to time".into()));
     }
     depths.sort_by(|a, b| a.total_cmp(b));
-    Ok((depths[depths.len() / 2], covered))
+    Ok((depths, covered))
+}
+
+/// R f / z over the covered pixels' sorted depths: far pixels project R smallest, so the 5th
+/// percentile of the projection is the 95th of the depth.
+fn radius_projection(radius: f32, focal: f32, depths: &[f32]) -> Percentiles {
+    let at = |q: f64| depths[((depths.len() - 1) as f64 * q).round() as usize];
+    Percentiles { p5: radius * focal / at(0.95), median: radius * focal / at(0.5), p95: radius * focal / at(0.05) }
 }
 
 /// One configuration of a run, by all that tells it apart.
@@ -405,7 +427,8 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
     let _ = writeln!(s, "## Table 1 — {} ({}, driver {})", r.device.name, r.device.kind, r.device.driver_version);
     let _ = writeln!(
         s,
-        "\n{}×{}, scene `{}` ({} triangles), radius {}, pattern {}×{}, workgroups {}×{}; every configuration timed in {} interleaved rounds \
+        "\n{}×{}, scene `{}` ({} triangles), radius {} (R f / z over the covered pixels: median {:.0} px, 5–95 % {:.0}–{:.0} px), \
+         pattern {}×{}, workgroups {}×{}; every configuration timed in {} interleaved rounds \
          of {} warm-up and {} timed frame(s): median of the {} timed frames (min–max in brackets). \
          Times are the AO passes alone.\n",
         r.width,
@@ -413,6 +436,9 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         r.scene,
         r.triangles,
         r.radius,
+        r.radius_projection_px.median,
+        r.radius_projection_px.p5,
+        r.radius_projection_px.p95,
         r.pattern,
         r.pattern,
         r.workgroup[0],
@@ -680,4 +706,16 @@ fn csv(r: &Table1Report) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::radius_projection;
+
+    #[test]
+    fn radius_projection_takes_far_pixels_for_its_low_percentile() {
+        // f = 8, R = 1: depths 1, 2, 4 project to 8, 4, 2 px
+        let p = radius_projection(1.0, 8.0, &[1.0, 2.0, 4.0]);
+        assert_eq!((p.p5, p.median, p.p95), (2.0, 4.0, 8.0));
+    }
 }
