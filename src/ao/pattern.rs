@@ -1,4 +1,4 @@
-//! The interleaved sampling pattern [KH01]: per-pixel randomised local frames.
+//! The interleaved sampling pattern \[KH01\]: per-pixel randomised local frames.
 //!
 //! The screen is tiled by an m × m pattern; cell c = (x mod m) + m (y mod m) gets a rotation
 //! angle from the Bayer ordering of the cell, so neighbouring pixels get well-spread angles and

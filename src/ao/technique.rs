@@ -10,13 +10,13 @@ use std::str::FromStr;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Technique {
-    /// Crytek SSAO [Mit07]: point samples, a depth comparison.
+    /// Crytek SSAO \[Mit07\]: point samples, a depth comparison.
     Crytek,
-    /// Volumetric obscurance [LS10]: line samples, the occupied fraction of each column.
+    /// Volumetric obscurance \[LS10\]: line samples, the occupied fraction of each column.
     Vo,
-    /// Horizon-based AO [BSD08]: horizon angles marched along screen directions.
+    /// Horizon-based AO \[BSD08\]: horizon angles marched along screen directions.
     Hbao,
-    /// Ground-truth-based AO [JWPJ16]: cosine-weighted visibility between two horizons per
+    /// Ground-truth-based AO \[JWPJ16\]: cosine-weighted visibility between two horizons per
     /// slice, integrated in closed form.
     Gtao,
 }
@@ -36,10 +36,10 @@ impl Technique {
     /// The name with its reference, for tables.
     pub fn cited(self) -> &'static str {
         match self {
-            Technique::Crytek => "Crytek [Mit07]",
-            Technique::Vo => "Vol. Obs. [LS10]",
-            Technique::Hbao => "HBAO [BSD08]",
-            Technique::Gtao => "GTAO [JWPJ16]",
+            Technique::Crytek => "Crytek \[Mit07\]",
+            Technique::Vo => "Vol. Obs. \[LS10\]",
+            Technique::Hbao => "HBAO \[BSD08\]",
+            Technique::Gtao => "GTAO \[JWPJ16\]",
         }
     }
 

@@ -2,7 +2,7 @@
 //! line, with the same G-buffer in, the same frame table and the same plan of passes; the tests
 //! check the GPU against it. The tap positions are integer arithmetic on both sides and every
 //! estimator is continuous in its inputs, so the two agree to float rounding (see
-//! ao_common.glsl). Beside it: each technique's own quantity integrated densely ([`dense`]) and
+//! ao_common.glsl). Beside it: each technique's own quantity integrated densely ([`dense_reference`]) and
 //! the ray-traced truths ([`truth`]), the references the estimates are judged against.
 
 mod dense;
