@@ -36,10 +36,10 @@ impl Technique {
     /// The name with its reference, for tables.
     pub fn cited(self) -> &'static str {
         match self {
-            Technique::Crytek => "Crytek \[Mit07\]",
-            Technique::Vo => "Vol. Obs. \[LS10\]",
-            Technique::Hbao => "HBAO \[BSD08\]",
-            Technique::Gtao => "GTAO \[JWPJ16\]",
+            Technique::Crytek => "Crytek [Mit07]",
+            Technique::Vo => "Vol. Obs. [LS10]",
+            Technique::Hbao => "HBAO [BSD08]",
+            Technique::Gtao => "GTAO [JWPJ16]",
         }
     }
 
