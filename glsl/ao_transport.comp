@@ -31,7 +31,7 @@
 //     OCC(p) = (OCC_x(p) + OCC_y(p)) / 2
 // mode 2 (separable-polar), weighted-sum estimators: the polar cross, no transport:
 //     OCC(p) = (N_x + N_y) / (D_x + D_y)
-// mode 3 (separable-whole-lines, the transport before #11): each neighbour's whole line stands
+// mode 3 (separable-whole-lines, the paper's transport read literally): each neighbour's whole line stands
 //     for row t of p's window, weighted by similarity and by the row's share of the ball:
 //     OCC(p) = (OCC_x(p) + OCC_y(p) + Σ_{t≠0} w_t OCC_x(q_t)) / (2 + Σ_{t≠0} w_t),
 //     w_t = geometric_weight(p, q_t) · (1 - β_t²),   β_t = t / (h + 1)

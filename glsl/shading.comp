@@ -23,8 +23,7 @@ layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
 #include "ao_layout.glsl"
 layout(local_size_x_id = SPEC_WORKGROUP_X, local_size_y_id = SPEC_WORKGROUP_Y) in;   // as the AO kernels'
 
-const int MAX_LIGHTS = 8;
-const int MAX_SHADOW_MAPS = 4;
+// MAX_LIGHTS and MAX_SHADOW_MAPS: build.rs's SHADING_LIMITS (ao_layout.glsl).
 
 struct Light {
     vec4 position_or_direction;  // xyz: view-space position (point) or direction *to* the light (directional); w: 1 point, 0 directional

@@ -46,6 +46,12 @@ pub fn read_ao_exr(path: &Path) -> Result<(Vec<f32>, u32, u32)> {
     Ok((img.pixels().map(|p| p.0[0]).collect(), w, h))
 }
 
+/// An RGB8 image as a PNG (a plot, a figure).
+pub fn write_rgb_png(path: &Path, rgb: Vec<u8>, width: u32, height: u32) -> Result<()> {
+    let img: ImageBuffer<Rgb<u8>, _> = ImageBuffer::from_raw(width, height, rgb).ok_or_else(|| Error::Other(format!("{}: buffer size", path.display())))?;
+    img.save(path).map_err(write_err(path))
+}
+
 /// An RGBA8 image (already sRGB-encoded) as a PNG.
 pub fn write_rgba_png(path: &Path, rgba: &[u8], width: u32, height: u32) -> Result<()> {
     let img: ImageBuffer<image::Rgba<u8>, _> =

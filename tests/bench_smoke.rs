@@ -147,6 +147,7 @@ fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
         for p in &r.passes {
             let ao_pass = p.pass != PassId::Gbuffer && p.pass != PassId::AoBlur;
             assert_eq!(p.floor_ms.is_some(), ao_pass, "{}: {p:?}", r.variant);
+            assert_eq!(p.over_floor.is_some(), p.floor_ms.is_some(), "{}: {p:?}", r.variant);
             if let (Some(f), Some(x)) = (p.floor_ms, p.over_floor) {
                 assert!(f > 0.0 && f.is_finite() && (x - p.ms.median / f).abs() < 1e-9, "{p:?}");
             }

@@ -178,6 +178,8 @@ fn render_takes_a_preset_and_a_power() {
 fn table1_checks_its_options_before_it_opens_a_device() {
     let out = sepao(&["table1", "--radius-px", "16,0", "--device", "no such device", "--quiet"]);
     assert_fails_with(&out, &["--radius-px", "positive number of pixels"]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("no such device"), "the device was opened first");
     let out = sepao(&["table1", "--sizes", "4", "--device", "no such device", "--quiet"]);
-    assert_fails_with(&out, &["size"]);
+    assert_fails_with(&out, &["size 4", "odd"]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("no such device"), "the device was opened first");
 }

@@ -105,7 +105,8 @@ fn an_open_plane_reads_unoccluded_through_the_depth_mip() {
 }
 
 /// The MIP image is allocated by the first plan that uses it and counted in that plan's memory
-/// alone: its level 1 is a quarter of the G-buffer, the chain about a third.
+/// alone: its five levels of rgba32f, of sides `depth_mip_base(n) >> (l - 1)`, hold about a third
+/// of the G-buffer's bytes.
 #[test]
 fn only_plans_with_the_depth_mip_allocate_and_count_it() {
     let (device, log) = validated_device();
@@ -114,14 +115,21 @@ fn only_plans_with_the_depth_mip_allocate_and_count_it() {
     let mut frame = Frame::ao_only(&device, &scene, w, h).unwrap();
     let plain = AoParams { radius: scene.suggested_radius, ..AoParams::default() };
     let mip = AoParams { depth_mip: true, ..plain };
+    let plan_of = |params: &AoParams| Plan::new(params, frame.intrinsics, w, h);
+    let (plain_plan, mip_plan) = (plan_of(&plain), plan_of(&mip));
     frame.record_ao(&plain).unwrap();
-    let before = frame.ao_memory_bytes(&plain).unwrap();
+    let before = frame.ao_memory_bytes(&plain_plan).unwrap();
     frame.record_ao(&mip).unwrap();
-    let with = frame.ao_memory_bytes(&mip).unwrap();
-    assert_eq!(frame.ao_memory_bytes(&plain).unwrap(), before, "the plan without the MIP counts it");
-    let gbuffer_bytes = (w * h * 16) as u64;
+    let with = frame.ao_memory_bytes(&mip_plan).unwrap();
+    assert_eq!(frame.ao_memory_bytes(&plain_plan).unwrap(), before, "the plan without the MIP counts it");
+    // the levels' texels: 64×48, 32×24, 16×12, 8×6, 4×3 at 16 bytes
+    let base = |n: u32| n.div_ceil(32) * 16;
+    let texel_bytes: u64 = (0..5).map(|l| ((base(w) >> l) * (base(h) >> l)) as u64 * 16).sum();
     let extra = with - before;
-    assert!(extra >= gbuffer_bytes / 4 && extra <= gbuffer_bytes, "the MIP takes {extra} bytes against a G-buffer of {gbuffer_bytes}");
+    eprintln!("depth MIP: {extra} bytes allocated for {texel_bytes} bytes of texels (G-buffer {})", w * h * 16);
+    // An allocation holds at least its texels; past them only the driver's alignment (measured
+    // on lavapipe: 65 792 bytes for 65 472, 320 bytes of it), bounded here by a 4 KiB page a level.
+    assert!(extra >= texel_bytes && extra <= texel_bytes + 5 * 4096, "the MIP takes {extra} bytes for {texel_bytes} bytes of texels");
     drop(frame);
     finish(device, log);
 }

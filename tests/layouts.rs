@@ -35,7 +35,7 @@ fn the_pixel_layout_matches_the_cpu_reference() {
 /// (The transports also read neighbours' lines, whose steps differ.) At 256 × 192 with k = 41,
 /// h = 20 steps a half-line, the step is one pixel where R f / z lies in [20, 25) px: measured,
 /// 7 447 of the 46 281 covered pixels (16 %), and 7 853 for the line of 2k taps at k = 21
-/// (h' = k = 21); the test asks for at least 1 %.
+/// (h' = k = 21); the test asks for half the least measured share, 8 %.
 #[test]
 fn the_layouts_agree_where_the_world_step_is_one_pixel() {
     let (device, log) = validated_device();
@@ -63,7 +63,7 @@ fn the_layouts_agree_where_the_world_step_is_one_pixel() {
                 })
                 .collect();
             eprintln!("{technique} {variant}: world step of one pixel at {} of {covered} covered pixels", one_pixel.len());
-            assert!(one_pixel.len() * 100 >= covered, "{technique} {variant}: only {} pixels with a one-pixel step", one_pixel.len());
+            assert!(one_pixel.len() * 100 >= covered * 8, "{technique} {variant}: only {} pixels with a one-pixel step", one_pixel.len());
             for &i in &one_pixel {
                 assert_eq!(a.gpu_raw[i].to_bits(), b.gpu_raw[i].to_bits(), "{technique} {variant}: pixel {i}: world {} against pixel {}", a.gpu_raw[i], b.gpu_raw[i]);
             }

@@ -6,8 +6,28 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// The top-level modules, highest first, as the README's layout table lists them.
+/// The top-level modules, highest first, as the README's layout table lists them (checked
+/// against the README below).
 const LAYERS: &[&str] = &["experiments", "eval", "gpu", "cpu", "scene", "output", "shaders", "ao", "vk", "progress", "error"];
+
+/// The `src/` modules the README's layout table names, in its order: each row's first cell, as
+/// `src/name/` or `src/name.rs`, several to a row where the cell lists several (`main.rs`
+/// aside: it is the binary, not a module).
+fn readme_layers() -> Vec<String> {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let table = readme.split("## Layout").nth(1).expect("a Layout section").split("\n## ").next().unwrap();
+    let mut modules = Vec::new();
+    for row in table.lines().filter(|l| l.starts_with("| `src/")) {
+        let first_cell = row.split('|').nth(1).unwrap();
+        for path in first_cell.split('`').filter(|p| p.starts_with("src/")) {
+            let name = path.trim_start_matches("src/").trim_end_matches('/').trim_end_matches(".rs");
+            if name != "main" {
+                modules.push(name.to_string());
+            }
+        }
+    }
+    modules
+}
 
 /// What `lib.rs` re-exports at the crate root (`pub use module::…` lines): name → module.
 fn root_reexports(lib: &str) -> BTreeMap<String, String> {
@@ -112,7 +132,8 @@ fn every_dependency_points_down_the_layers() {
     }
     let layer = |m: &str| LAYERS.iter().position(|&l| l == m);
     let modules: BTreeSet<&str> = graph.keys().map(String::as_str).collect();
-    assert_eq!(modules, LAYERS.iter().copied().collect(), "the top-level modules are not the layers the README lists");
+    assert_eq!(modules, LAYERS.iter().copied().collect(), "the top-level modules are not the layers listed");
+    assert_eq!(readme_layers(), LAYERS, "the README's layout table lists the modules in another order than LAYERS");
     for (module, deps) in &graph {
         for dep in deps {
             let (from, to) = (layer(module).unwrap(), layer(dep).unwrap_or_else(|| panic!("src/{module} names crate::{dep}, which is no top-level module")));

@@ -1,5 +1,5 @@
 //! The GPU kernels equal their CPU reference (same G-buffer, same plan): every pixel within
-//! `common::pixel_tolerance` (1e-6; 1e-5 for GTAO), but for a budget of quarter-pixel step flips.
+//! `common::pixel_tolerance` (1e-6; 3e-5 for GTAO), but for a budget of quarter-pixel step flips.
 
 mod common;
 

@@ -9,6 +9,8 @@
 //! floor: depth 1000 R, so that the perspective moves the wall by 0.2 % at most, and R spanning
 //! 48 pixels), so that they hold exactly the height field described.
 
+mod common;
+
 use sepao::cpu::{dense_reference_at, GBuffer};
 use sepao::scene::{self, grid, Camera, Intrinsics, Mesh};
 use sepao::cpu::truth::{depth_traced_ao_at, ray_traced_ao, Thickness, TruthParams};
@@ -209,14 +211,11 @@ fn the_own_references_next_to_a_plateau_are_their_quadratures() {
 /// when this was written: every pixel exactly 1 at 0°, 60° and 85°.
 #[test]
 fn the_depth_truth_of_an_open_plane_is_unoccluded_to_grazing() {
-    let options = sepao::vk::InstanceOptions { validation: true, sync_validation: true, print_messages: true };
-    let device = sepao::open_device(&options, None).expect("a Vulkan device");
-    let log = device.validation_log();
+    let (device, log) = common::validated_device();
     for angle in [0.0f32, 60.0, 85.0] {
         let scene = scene::plane_scene(angle);
         let mut frame = sepao::gpu::Frame::ao_only(&device, &scene, 64, 48).unwrap();
-        frame.record_ao(&sepao::AoParams { size: 3, radius: 0.5, ..Default::default() }).unwrap();
-        frame.run().unwrap();
+        frame.run_gbuffer().unwrap();
         let gbuffer = frame.read_gbuffer().unwrap();
         let params = TruthParams { radius: 0.5, rays: 256, seed: 1 };
         for thickness in [Thickness::Infinite, Thickness::Fixed(0.25)] {
@@ -226,8 +225,7 @@ fn the_depth_truth_of_an_open_plane_is_unoccluded_to_grazing() {
             assert_eq!(min, 1.0, "{angle}° {thickness:?}: the open plane occludes itself ({min})");
         }
     }
-    drop(device);
-    assert!(log.messages().is_empty(), "{:?}", log.messages());
+    common::finish(device, log);
 }
 
 /// The cosine-weighted fraction of the hemisphere over a floor point P, δR from the crease of a

@@ -9,7 +9,7 @@
 # from 8 to 256 px), and one frame of every effect, on the device named (default: the first GPU,
 # else lavapipe). Writes docs/results/<device-slug>/ (or --out): info.txt, build.txt,
 # table1.{md,csv,json}, time_vs_size.png, radius/table1.{md,csv,json}, radius/time_vs_radius.png
-# and render/report.json.
+# and render/{report.json,final.png}.
 #
 # --quick runs a reduced Table 1 and sweep (k = 5, 256×192, two rounds): the smoke test of this script,
 # which tests/gpu_bench_script.rs runs on lavapipe. SEPAO_BIN=path skips the build and uses that

@@ -59,6 +59,31 @@ pub enum Kernel {
     DepthMip,
 }
 
+impl Kernel {
+    /// The blur and the depth MIP's prefilter serve every technique: one SPIR-V each, and no
+    /// floor twin.
+    pub fn is_shared(self) -> bool {
+        matches!(self, Kernel::Blur | Kernel::DepthMip)
+    }
+
+    /// The per-technique kernels, each built also as its floor twin (`FLOOR_KERNEL`).
+    pub fn has_floor_twin(self) -> bool {
+        !self.is_shared()
+    }
+
+    /// The specialisation constants the kernel reads, from a pass's push constants: (mode, half
+    /// taps, directions per cell, pattern side, MIP levels), as `SPEC_MODE` … `SPEC_MIP_LEVELS`.
+    /// The shared kernels keep only theirs (the blur its pattern, the prefilter its level in
+    /// `mode`) and zeros, so one pipeline of each serves every plan.
+    pub fn spec_constants(self, push: &AoPush) -> [i32; 5] {
+        match self {
+            Kernel::Blur => [0, 0, 0, push.pattern, 0],
+            Kernel::DepthMip => [push.mode, 0, 0, 0, 0],
+            Kernel::Full | Kernel::Line | Kernel::Transport => [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels],
+        }
+    }
+}
+
 /// One pass of a plan.
 #[derive(Clone, Copy, Debug)]
 pub struct Pass {

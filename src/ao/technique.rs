@@ -2,8 +2,6 @@
 
 use crate::error::{Error, Result};
 use serde::Serialize;
-use std::fmt;
-use std::str::FromStr;
 
 /// A screen-space AO technique: the per-tap estimator the machinery is parameterised by
 /// (`glsl/include/estimator_*.glsl`, and its CPU twin in `cpu::estimators`).
@@ -79,8 +77,8 @@ pub enum Variant {
     /// area element), summed as one ratio: the cross as an unbiased sample of the window, no
     /// transport. Weighted-sum estimators (Crytek, VO) only.
     SeparablePolar,
-    /// The transport as it was before issue #11: each neighbour's whole pass-1 line stands for a
-    /// row of the window, averaged with the pixel's two lines (an ablation).
+    /// The paper's transport read literally: each neighbour's whole pass-1 line stands for a row
+    /// of the window, averaged with the pixel's two lines (an ablation).
     SeparableWholeLines,
     /// One line of k taps (Fig. 3, left).
     SingleAxis,
@@ -131,19 +129,20 @@ impl Variant {
     }
 }
 
+/// `Display` and `FromStr` through a type's `name()` and `ALL`, the error listing the names.
 macro_rules! impl_name_traits {
     ($ty:ty, $what:literal) => {
-        impl fmt::Display for $ty {
-            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        impl ::std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
                 f.write_str(self.name())
             }
         }
-        impl FromStr for $ty {
-            type Err = Error;
-            fn from_str(s: &str) -> Result<Self> {
+        impl ::std::str::FromStr for $ty {
+            type Err = $crate::error::Error;
+            fn from_str(s: &str) -> $crate::error::Result<Self> {
                 <$ty>::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| {
                     let names: Vec<_> = <$ty>::ALL.iter().map(|v| v.name()).collect();
-                    Error::InvalidParameter(format!(
+                    $crate::error::Error::InvalidParameter(format!(
                         concat!("unknown ", $what, " {:?}; expected one of: {}"),
                         s,
                         names.join(", ")
@@ -153,6 +152,7 @@ macro_rules! impl_name_traits {
         }
     };
 }
+pub(crate) use impl_name_traits;
 /// A quality preset, in depth samples per pixel, the ladder users of XeGTAO and bevy know: XeGTAO
 /// counts slices × steps × 2 sides (Low 1 × 2 × 2, Medium 2 × 2 × 2, High 3 × 3 × 2, Ultra
 /// 9 × 3 × 2). A preset maps, per technique and variant, to the kernel size whose AO passes take

@@ -18,7 +18,7 @@
 
 use super::estimators::Estimator;
 use super::{per_pixel, with_estimator, GBuffer, KernelContext};
-use crate::ao::pattern::FrameTable;
+use crate::ao::pattern::{FrameTable, DIR_ONE};
 use crate::ao::plan::AoPush;
 use crate::ao::technique::Technique;
 use glam::IVec2;
@@ -43,7 +43,7 @@ pub fn dense_reference_at(gbuffer: &GBuffer, technique: Technique, radius: f32, 
 
 /// The dense integration needs no frames; the context wants a table all the same.
 fn unrotated() -> FrameTable {
-    FrameTable { pattern: 1, dir_count: 1, dirs: vec![[4096, 0]] }
+    FrameTable { pattern: 1, dir_count: 1, dirs: vec![[DIR_ONE as i32, 0]] }
 }
 
 fn context<'a>(gbuffer: &'a GBuffer, frames: &'a FrameTable, radius: f32) -> KernelContext<'a> {
@@ -87,7 +87,7 @@ fn window<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     let r = radius_px(ctx, c.depth).min(1e6);
     let stride = (r / MAX_HALF_TAPS as f32).ceil().max(1.0) as i32;
     let n = (r / stride as f32).ceil() as i32;
-    let mut acc = E::begin(&c, IVec2::new(4096, 0));
+    let mut acc = E::begin(&c, IVec2::new(DIR_ONE as i32, 0));
     for dy in -n..=n {
         for dx in -n..=n {
             let q = clamp_to_image(ctx, p + IVec2::new(dx, dy) * stride);
@@ -110,7 +110,7 @@ fn star<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     for j in 0..HALF_LINES / 2 {
         let theta = std::f32::consts::PI * j as f32 / (HALF_LINES / 2) as f32;
         let e = glam::Vec2::new(theta.cos(), theta.sin());
-        let mut acc = E::begin(&c, IVec2::new((e.x * 4096.0).round() as i32, (e.y * 4096.0).round() as i32));
+        let mut acc = E::begin(&c, IVec2::new((e.x * DIR_ONE as f32).round() as i32, (e.y * DIR_ONE as f32).round() as i32));
         for t in 1..=taps {
             for (side, sign) in [(0, 1.0f32), (1, -1.0)] {
                 let offset = e * (sign * step * t as f32);

@@ -205,8 +205,8 @@ fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     1.0 - occ
 }
 
-/// What ao_line.comp writes at one pixel: the value of binding 2 (OCC or the near occupancy)
-/// or binding 3 (AO), and the polar sums of binding 5.
+/// What ao_line.comp writes at one pixel: the value of `BINDING_OCC_LINE` (OCC or the near
+/// occupancy) or `BINDING_AO_RAW` (AO), and the polar sums of `BINDING_LINE_SUMS`.
 #[derive(Clone, Copy, Default)]
 struct LineOut {
     value: f32,
@@ -353,8 +353,7 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutpu
     let (w, h) = (gbuffer.width, gbuffer.height);
     let mut out = ReferenceOutput::default();
     for pass in &plan.passes {
-        // The blur and the prefilter have no floor twin.
-        let ctx = KernelContext { gbuffer, frames: &plan.frames, push: pass.push, floor: plan.floor && pass.kernel != Kernel::Blur };
+        let ctx = KernelContext { gbuffer, frames: &plan.frames, push: pass.push, floor: plan.floor && pass.kernel.has_floor_twin() };
         match pass.kernel {
             Kernel::Full => out.ao_raw = per_pixel(w, h, |p| full_pixel::<E>(&ctx, p)),
             Kernel::Line => {

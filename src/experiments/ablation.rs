@@ -74,18 +74,18 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &AblationOptions) -> Re
     let mut frame = Frame::ao_only(device, scene, width, height)?;
     let mut rows = Vec::new();
     let mut all_images = Vec::new();
+    // The covered pixels, from the scene's G-buffer, the same for every variant.
+    frame.run_gbuffer()?;
+    let mask: Vec<bool> = frame.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
     for technique in Technique::ALL {
         let mut images = Vec::new();
         for variant in Variant::all_for(technique) {
-            let params = AoParams { technique, variant, ..*base };
-            params.validate()?;
-            frame.record_ao(&params)?;
+            frame.record_ao(&AoParams { technique, variant, ..*base })?;
             frame.run()?;
             let ao = frame.read_ao()?;
             output::check_finite("ao", &ao, width)?;
             images.push((variant, ao));
         }
-        let mask: Vec<bool> = frame.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
         let full = images.iter().find(|(v, _)| *v == Variant::Full).map(|(_, ao)| ao.clone()).unwrap_or_default();
         let full_rgb = RgbImage::from_grey(width, height, &full);
         for (variant, ao) in &images {

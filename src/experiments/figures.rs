@@ -9,7 +9,7 @@
 
 use crate::error::{Error, Result};
 use crate::eval::metrics::{yee, RgbImage, YeeOptions};
-use crate::experiments::plot::{ensure_font, save_rgb};
+use crate::experiments::plot::ensure_font;
 use crate::experiments::report::Report;
 use crate::gpu::Frame;
 use crate::scene::Effect;
@@ -73,7 +73,7 @@ fn compose(path: &Path, title: &str, rows: &[Vec<Panel>], w: u32, h: u32) -> Res
         }
         root.present().map_err(err)?;
     }
-    save_rgb(path, cw, ch, canvas)
+    crate::output::write_rgb_png(path, canvas, cw, ch)
 }
 
 /// What `sepao figures` renders: every panel at `width × height`, with the variants at size k
@@ -127,16 +127,19 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &FiguresOptions) -> Res
     let ao_frame = std::cell::RefCell::new(Frame::new(device, scene, width, height, &[Effect::Ao, Effect::Blur], &base)?);
     let effects = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
     let final_frame = std::cell::RefCell::new(Frame::new(device, scene, width, height, &effects, &base)?);
-    let run = |frame: &std::cell::RefCell<Frame>, technique: Technique, variant: Variant| -> Result<crate::gpu::FrameOutputs> {
+    let run = |frame: &std::cell::RefCell<Frame>, technique: Technique, variant: Variant| -> Result<()> {
         let mut frame = frame.borrow_mut();
-        frame.set_ao(&AoParams { technique, variant, ..base })?;
-        frame.record()?;
+        frame.record_ao(&AoParams { technique, variant, ..base })?;
         frame.run()?;
-        frame.outputs()
+        Ok(())
     };
-    let ao_of = |technique: Technique, variant: Variant| -> Result<Vec<f32>> { run(&ao_frame, technique, variant)?.ao.ok_or_else(|| Error::Other("no AO".into())) };
+    let ao_of = |technique: Technique, variant: Variant| -> Result<Vec<f32>> {
+        run(&ao_frame, technique, variant)?;
+        ao_frame.borrow().read_ao()
+    };
     let final_of = |technique: Technique, variant: Variant| -> Result<Vec<u8>> {
-        run(&final_frame, technique, variant)?.final_rgba.ok_or_else(|| Error::Other("no shading".into()))
+        run(&final_frame, technique, variant)?;
+        final_frame.borrow().read_final()
     };
     let yee_grey = |a: &[f32], b: &[f32]| yee(&RgbImage::from_grey(width, height, a), &RgbImage::from_grey(width, height, b), &YeeOptions::default());
     let (mut fig2, mut fig3, mut fig4) = (Vec::new(), Vec::new(), Vec::new());

@@ -19,11 +19,6 @@ pub(crate) fn ensure_font() {
     });
 }
 
-/// Saves an RGB8 buffer of `w × h` pixels as a PNG.
-pub(crate) fn save_rgb(path: &Path, w: u32, h: u32, buffer: Vec<u8>) -> Result<()> {
-    let img = image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| Error::Other(format!("{}: buffer size", path.display())))?;
-    img.save(path).map_err(|source| Error::ImageWrite { path: path.to_path_buf(), source })
-}
 
 pub(crate) fn plot_err<E: std::fmt::Display>(e: E) -> Error {
     Error::Other(format!("plot: {e}"))
@@ -48,7 +43,7 @@ pub(crate) fn panels_png(path: &Path, (w, h): (u32, u32), caption: &str, count: 
         }
         root.present().map_err(plot_err)?;
     }
-    save_rgb(path, w, h, buffer)
+    crate::output::write_rgb_png(path, buffer, w, h)
 }
 
 /// One line of a time plot, with a dot at each point and its legend entry: solid, or dashed

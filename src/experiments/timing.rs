@@ -9,7 +9,6 @@
 use crate::error::Result;
 use crate::gpu::{Frame, FrameTimings};
 use crate::ao::plan::Plan;
-use crate::ao::technique::AoParams;
 use serde::Serialize;
 
 /// Median, min and max of a sample, and its median absolute deviation.
@@ -65,35 +64,25 @@ impl Schedule {
     }
 }
 
-/// One configuration to time: its parameters, and whether its AO passes run their floor twins
-/// (`Plan::floor_twin`).
-#[derive(Clone, Copy, Debug)]
-pub struct Timed {
-    pub params: AoParams,
-    pub floor: bool,
-}
-
-/// Times every configuration in interleaved rounds (GPU timestamps only: nothing the host does
-/// between submissions is inside a timed interval). Recording builds a configuration's
-/// pipelines the first time; later rounds find them built. `tick` is called once per frame.
-/// Returns each configuration's timed frames, in round order.
-pub fn measure_interleaved(frame: &mut Frame, configs: &[Timed], schedule: Schedule, tick: &dyn Fn(&AoParams)) -> Result<Vec<Vec<FrameTimings>>> {
-    for config in configs {
-        config.params.validate()?;
+/// Times every plan in interleaved rounds (GPU timestamps only: nothing the host does between
+/// submissions is inside a timed interval). Recording builds a plan's pipelines the first time;
+/// later rounds find them built. `tick` is called once per frame. Returns each plan's timed
+/// frames, in round order.
+pub fn measure_interleaved(frame: &mut Frame, plans: &[Plan], schedule: Schedule, tick: &dyn Fn(&Plan)) -> Result<Vec<Vec<FrameTimings>>> {
+    for plan in plans {
+        plan.params.validate()?;
     }
-    let mut timed: Vec<Vec<FrameTimings>> = configs.iter().map(|_| Vec::with_capacity(schedule.timed_frames() as usize)).collect();
+    let mut timed: Vec<Vec<FrameTimings>> = plans.iter().map(|_| Vec::with_capacity(schedule.timed_frames() as usize)).collect();
     for _ in 0..schedule.rounds {
-        for (config, frames) in configs.iter().zip(&mut timed) {
-            let params = &config.params;
-            let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
-            frame.record_plan(if config.floor { plan.floor_twin() } else { plan })?;
+        for (plan, frames) in plans.iter().zip(&mut timed) {
+            frame.record_plan(plan.clone())?;
             for _ in 0..schedule.warmup {
                 frame.run()?;
-                tick(params);
+                tick(plan);
             }
             for _ in 0..schedule.frames {
                 frames.push(frame.run()?);
-                tick(params);
+                tick(plan);
             }
         }
     }

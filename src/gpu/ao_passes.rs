@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 const AO_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 
-/// The AO kernels' workgroup (specialisation constants 4 and 5). On a CPU device (lavapipe),
+/// The AO kernels' workgroup (`SPEC_WORKGROUP_X/Y`). On a CPU device (lavapipe),
 /// 32 × 32 invocations: every kernel is a loop over SIMD vectors per workgroup, and fewer,
 /// larger workgroups cut the per-dispatch overhead (docs/shaders.md has the measurement).
 /// Elsewhere 16 × 16, the usual shape for a GPU, within the limits Vulkan guarantees (128
@@ -99,6 +99,12 @@ fn placeholder_of(placeholders: &[Image; 3], format: vk::Format) -> &Image {
 /// enough that each level l, of side base >> (l - 1), holds ⌈n / 2^l⌉ texels (ao_common.glsl).
 pub fn depth_mip_base(n: u32) -> u32 {
     n.div_ceil(1 << DEPTH_MIP_LEVELS) << (DEPTH_MIP_LEVELS - 1)
+}
+
+/// A plan made ready by [`AoPasses::prepare`]: the plan, and each pass's dispatches.
+pub struct PreparedPlan {
+    pub plan: Plan,
+    passes: Vec<(PassId, Vec<Dispatch>)>,
 }
 
 /// One compute dispatch of a pass: its pipeline, push constants and grid of workgroups.
@@ -205,21 +211,15 @@ impl AoPasses {
         self.images[which as usize].as_ref().ok_or_else(|| Error::Other(format!("{}: no plan that uses it was recorded", which.name())))
     }
 
-    /// The pipeline of a pass: its mode, half taps, directions per cell and pattern side are
-    /// specialisation constants 0–3 (`KERNEL_*` in ao_common.glsl), so each configuration
-    /// compiles only its own code path, with known loop trip counts; 4 and 5 are the workgroup,
-    /// 6 the depth MIP's levels.
+    /// The pipeline of a pass: its mode, half taps, directions per cell, pattern side and MIP
+    /// levels are specialisation constants (`SPEC_MODE` … `SPEC_MIP_LEVELS`, read as `KERNEL_*`
+    /// in ao_common.glsl), so each configuration compiles only its own code path, with known
+    /// loop trip counts; `SPEC_WORKGROUP_X/Y` are the workgroup. Pipelines are keyed on the
+    /// constants the kernel reads ([`Kernel::spec_constants`]).
     fn kernel(&mut self, pass: &Pass, technique: Technique, floor: bool) -> Result<vk::Pipeline> {
-        let push = &pass.push;
-        // The shared kernels are keyed (and specialised) on the constants they read alone, so
-        // one pipeline serves every plan: the blur reads the pattern, the prefilter its level.
-        let constants = match pass.kernel {
-            Kernel::Blur => [0, 0, 0, push.pattern, 0],
-            Kernel::DepthMip => [push.mode, 0, 0, 0, 0],
-            _ => [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels],
-        };
-        let shared = matches!(pass.kernel, Kernel::Blur | Kernel::DepthMip);
-        let floor = floor && !shared;
+        let constants = pass.kernel.spec_constants(&pass.push);
+        let shared = pass.kernel.is_shared();
+        let floor = floor && pass.kernel.has_floor_twin();
         let key = (pass.kernel, (!shared).then_some(technique), floor, constants);
         if let Some(p) = self.kernels.get(&key) {
             return Ok(p.raw);
@@ -260,23 +260,15 @@ impl AoPasses {
             .collect()
     }
 
-    /// Builds every pipeline of a plan and allocates its images ahead of time.
-    pub fn prepare(&mut self, plan: &Plan) -> Result<()> {
-        self.ensure_images(plan)?;
-        for pass in &plan.passes {
-            self.dispatches(pass, plan.params.technique, plan.floor)?;
-        }
-        Ok(())
-    }
-
-    /// Everything a recording of `plan` needs: its images, its pipelines, and its frame table in
-    /// place (call only while no submission of an earlier recording is pending). Returns each
-    /// pass's name and dispatches.
-    fn ready(&mut self, plan: &Plan) -> Result<Vec<(PassId, Vec<Dispatch>)>> {
-        self.ensure_images(plan)?;
+    /// Makes a plan ready to record: allocates and binds its images, builds its pipelines,
+    /// writes its frame table (so call only while no submission of an earlier recording is
+    /// pending), and keeps each pass's dispatches for [`AoPasses::record`] and
+    /// [`AoPasses::run_tiled`].
+    pub fn prepare(&mut self, plan: Plan) -> Result<PreparedPlan> {
+        self.ensure_images(&plan)?;
         let passes = plan.passes.iter().map(|p| Ok((p.id, self.dispatches(p, plan.params.technique, plan.floor)?))).collect::<Result<Vec<_>>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
-        Ok(passes)
+        Ok(PreparedPlan { plan, passes })
     }
 
     /// The images a plan uses (and the placeholders), into GENERAL for the passes.
@@ -304,12 +296,11 @@ impl AoPasses {
         }
     }
 
-    /// Records the plan's passes after the G-buffer pass, a timestamp after each. Writes the
-    /// plan's frame table now: call only while no submission of an earlier recording is pending.
-    pub fn record(&mut self, cmd: &CommandBuffer, plan: &Plan, stamps: &mut StampWriter) -> Result<()> {
-        let passes = self.ready(plan)?;
-        self.record_layouts(cmd, plan)?;
-        for (i, &(pass, ref dispatches)) in passes.iter().enumerate() {
+    /// Records the plan's passes after the G-buffer pass, a timestamp after each. The plan must
+    /// be the last one prepared (its frame table is the one in place).
+    pub fn record(&self, cmd: &CommandBuffer, prepared: &PreparedPlan, stamps: &mut StampWriter) -> Result<()> {
+        self.record_layouts(cmd, &prepared.plan)?;
+        for (i, &(pass, ref dispatches)) in prepared.passes.iter().enumerate() {
             if i > 0 {
                 cmd.compute_to_compute();
             }
@@ -329,28 +320,29 @@ impl AoPasses {
     /// each next band as many rows as the budget allows at the rate the band before it ran.
     /// (The depth MIP's levels, small, run as one band.) `progress` hears (pass, rows done,
     /// rows) after every band. Returns each pass's GPU time, its bands' sum, where the device has
-    /// timestamps. The images come out as [`AoPasses::record`]'s do.
+    /// timestamps. The images come out as [`AoPasses::record`]'s do; the plan must be the last
+    /// one prepared.
     pub fn run_tiled(
-        &mut self,
+        &self,
         cmd: &CommandBuffer,
         stamps: Option<&TimestampPool>,
-        plan: &Plan,
+        prepared: &PreparedPlan,
         budget: Duration,
         progress: &mut dyn FnMut(PassId, u32, u32),
     ) -> Result<Vec<PassTiming>> {
-        let passes = self.ready(plan)?;
-        cmd.begin()?;
-        self.record_layouts(cmd, plan)?;
-        cmd.end()?;
-        self.device.submit_and_wait(cmd)?;
         let mut timings = Vec::new();
-        for &(pass, ref dispatches) in &passes {
+        let mut first_band = true;
+        for &(pass, ref dispatches) in &prepared.passes {
             let banded = dispatches.len() == 1;
             let rows = if banded { dispatches[0].groups[1] } else { 1 };
             let (mut done, mut band_rows, mut gpu_ms) = (0, 1, stamps.map(|_| 0.0));
             while done < rows {
                 let band = done..(done + band_rows).min(rows);
                 cmd.begin()?;
+                if first_band {
+                    self.record_layouts(cmd, &prepared.plan)?;
+                    first_band = false;
+                }
                 if let Some(t) = stamps {
                     t.reset(cmd, 2);
                     t.write(cmd, 0);

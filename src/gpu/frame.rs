@@ -18,7 +18,7 @@
 //! The G-buffer pass runs whenever anything does. Ambient light in `shading` is scaled by the
 //! AO when `ao` is requested, and unscaled otherwise.
 
-use super::ao_passes::AoPasses;
+use super::ao_passes::{AoPasses, PreparedPlan};
 use super::gbuffer::GbufferPass;
 use super::mesh::MeshBuffers;
 use super::shading::ShadingPass;
@@ -54,7 +54,7 @@ pub struct Frame {
     /// The AO passes, when the effects include `ao`.
     ao: Option<AoPasses>,
     /// The plan the AO passes record, once one is set.
-    plan: Option<Plan>,
+    plan: Option<PreparedPlan>,
     shadows: Option<ShadowMaps>,
     shading: Option<ShadingPass>,
     /// The passes of the current recording, in order; empty until [`Frame::record`].
@@ -108,7 +108,7 @@ impl Frame {
             // Without `direct`, the shading has no lights: ambient (× AO) alone.
             let lights: &[Light] = if has(Effect::Direct) { &scene.lights } else { &[] };
             let ao_image = match (&frame.ao, &frame.plan) {
-                (Some(passes), Some(plan)) => Some(passes.output(plan)?),
+                (Some(passes), Some(prepared)) => Some(passes.output(&prepared.plan)?),
                 _ => None,
             };
             let shading = ShadingPass::new(device, scene, lights, &frame.gbuffer, ao_image, frame.shadows.as_ref())?;
@@ -170,11 +170,11 @@ impl Frame {
         if plan.images().ao_blurred && !self.effects.contains(&Effect::Blur) {
             return Err(Error::InvalidParameter("a plan that blurs, for a frame built without the blur effect".into()));
         }
-        passes.prepare(&plan)?;
+        let prepared = passes.prepare(plan)?;
         if let Some(shading) = &self.shading {
-            shading.bind_ao(passes.output(&plan)?)?;
+            shading.bind_ao(passes.output(&prepared.plan)?)?;
         }
-        self.plan = Some(plan);
+        self.plan = Some(prepared);
         self.recorded.clear();
         self.ran.set(false);
         Ok(())
@@ -201,8 +201,8 @@ impl Frame {
         self.cmd.begin()?;
         let mut stamps = StampWriter::begin(self.timestamps.as_ref(), &self.cmd);
         self.record_gbuffer(&mut stamps)?;
-        if let (Some(passes), Some(plan)) = (self.ao.as_mut(), &self.plan) {
-            passes.record(&self.cmd, plan, &mut stamps)?;
+        if let (Some(passes), Some(prepared)) = (&self.ao, &self.plan) {
+            passes.record(&self.cmd, prepared, &mut stamps)?;
         }
         self.record_lighting(&mut stamps)?;
         self.cmd.end()?;
@@ -256,14 +256,22 @@ impl Frame {
         self.check_plan()?;
         self.recorded.clear();
         let mut passes = self.submit_stage(Frame::record_gbuffer)?.passes;
-        if let (Some(ao), Some(plan)) = (self.ao.as_mut(), &self.plan) {
-            passes.extend(ao.run_tiled(&self.cmd, self.timestamps.as_ref(), plan, budget, progress)?);
+        if let (Some(ao), Some(prepared)) = (&self.ao, &self.plan) {
+            passes.extend(ao.run_tiled(&self.cmd, self.timestamps.as_ref(), prepared, budget, progress)?);
         }
         if self.shadows.is_some() || self.shading.is_some() {
             passes.extend(self.submit_stage(Frame::record_lighting)?.passes);
         }
         self.ran.set(true);
         Ok(FrameTimings { passes })
+    }
+
+    /// Runs the G-buffer pass alone and waits: the scene's geometry, for what must be known
+    /// before a plan is chosen (a radius from the median depth, the references' G-buffer).
+    /// Call [`Frame::record`] again before the next [`Frame::run`].
+    pub fn run_gbuffer(&mut self) -> Result<FrameTimings> {
+        self.recorded.clear();
+        self.submit_stage(Frame::record_gbuffer)
     }
 
     /// Records `stage` alone into the command buffer, submits it, waits, and reads its timings.
@@ -287,7 +295,7 @@ impl Frame {
     /// The AO passes and the plan of the last run frame.
     fn ran_ao(&self) -> Result<(&AoPasses, &Plan)> {
         match (&self.ao, &self.plan) {
-            (Some(ao), Some(plan)) if self.ran.get() => Ok((ao, plan)),
+            (Some(ao), Some(prepared)) if self.ran.get() => Ok((ao, &prepared.plan)),
             (Some(_), Some(_)) => Err(Error::Other("the AO read back before a frame of its plan ran".into())),
             _ => Err(Error::Other("no AO plan was set".into())),
         }
@@ -305,35 +313,37 @@ impl Frame {
         ao.raw()?.read_back(&self.readback, self.pixels())
     }
 
+    /// The final shading of the last run frame, RGBA8 sRGB, row-major.
+    pub fn read_final(&self) -> Result<Vec<u8>> {
+        let shading = self.shading.as_ref().ok_or_else(|| Error::Other("no final shading: the frame was built without the shading effect".into()))?;
+        shading.output.read_back(&self.readback, self.pixels() * 4)
+    }
+
     /// Reads back everything the last run frame produced.
     pub fn outputs(&self) -> Result<FrameOutputs> {
         let gbuffer = self.read_gbuffer()?;
         let ao = if self.ao.is_some() { Some(self.read_ao()?) } else { None };
-        let final_rgba = match &self.shading {
-            Some(s) => Some(s.output.read_back::<u8>(&self.readback, self.pixels() * 4)?),
-            None => None,
-        };
+        let final_rgba = if self.shading.is_some() { Some(self.read_final()?) } else { None };
         Ok(FrameOutputs { gbuffer, ao, final_rgba })
     }
 
     /// The AO parameters of the current plan, when the frame runs AO.
     pub fn ao_params(&self) -> Option<AoParams> {
-        self.plan.as_ref().map(|p| p.params)
+        self.plan.as_ref().map(|p| p.plan.params)
     }
 
-    /// Device memory the AO passes of `params` use (their images and the frame table), once a
-    /// plan of `params` has been set.
-    pub fn ao_memory_bytes(&self, params: &AoParams) -> Result<u64> {
-        let plan = Plan::new(params, self.intrinsics, self.width, self.height);
+    /// Device memory the AO passes of `plan` use (their images and the frame table), once it
+    /// has been set.
+    pub fn ao_memory_bytes(&self, plan: &Plan) -> Result<u64> {
         let ao = self.ao.as_ref().ok_or_else(|| Error::Other("ao_memory_bytes of a frame without the ao effect".into()))?;
-        Ok(ao.plan_memory_bytes(&plan))
+        Ok(ao.plan_memory_bytes(plan))
     }
 
     /// Device memory of the images the current recording uses: the G-buffer's, the plan's,
     /// the shadow maps' and the shading's (what exists is what the effects asked for).
     pub fn image_memory_bytes(&self) -> u64 {
         let ao = match (&self.ao, &self.plan) {
-            (Some(passes), Some(plan)) => passes.plan_memory_bytes(plan),
+            (Some(passes), Some(prepared)) => passes.plan_memory_bytes(&prepared.plan),
             _ => 0,
         };
         let shadows = self.shadows.as_ref().map_or(0, |s| s.maps.iter().map(|m| m.1.memory_bytes).sum());

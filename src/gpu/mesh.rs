@@ -42,8 +42,8 @@ impl MeshBuffers {
 }
 
 /// Two column-major matrices as push-constant bytes.
-pub fn matrices_push(a: [f32; 16], b: [f32; 16]) -> Vec<u8> {
-    a.iter().chain(b.iter()).flat_map(|f| f.to_ne_bytes()).collect()
+pub fn matrices_push(a: [f32; 16], b: [f32; 16]) -> [u8; 128] {
+    bytemuck::cast([a, b])
 }
 
 /// Begins dynamic rendering over the whole `width × height` target, with viewport and scissor.

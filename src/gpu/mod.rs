@@ -11,6 +11,6 @@ mod shading;
 mod shadow_maps;
 mod stamps;
 
-pub use ao_passes::{workgroup_size, AoPasses};
+pub use ao_passes::workgroup_size;
 pub use frame::{Frame, FrameOutputs};
-pub use stamps::{FrameTimings, PassTiming, StampWriter, MAX_PASSES};
+pub use stamps::{FrameTimings, PassTiming};

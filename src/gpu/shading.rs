@@ -14,7 +14,8 @@ use ash::vk;
 use glam::{Mat4, Vec3};
 use std::sync::Arc;
 
-pub const MAX_LIGHTS: usize = 8;
+/// build.rs's `SHADING_LIMITS`, which shading.comp's `Lights` block is sized by.
+pub const MAX_LIGHTS: usize = layout::MAX_LIGHTS as usize;
 const FINAL_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 /// Depth bias of the shadow test, in the light's normalised depth.
 const SHADOW_BIAS: f32 = 0.002;
@@ -179,8 +180,8 @@ impl ShadingPass {
 
     pub fn record(&self, cmd: &CommandBuffer, stamps: &mut StampWriter) -> Result<()> {
         let d = self.device.raw();
-        // the previous frame's readback may still copy it
-        self.output.discard(cmd, ImageUse::TransferSrc, ImageUse::ComputeStorage);
+        // the previous frame's shading may still write it, or its readback still copy it
+        self.output.discard(cmd, ImageUse::ComputeAndTransferRead, ImageUse::ComputeStorage);
         cmd.begin_label("shading");
         let push = bytemuck::bytes_of(&self.push);
         // SAFETY: recording; everything bound is owned by self or by the frame that owns self.

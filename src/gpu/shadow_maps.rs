@@ -13,7 +13,8 @@ use ash::vk;
 use glam::{Mat4, Vec3, Vec4};
 use std::sync::Arc;
 
-pub const MAX_SHADOW_MAPS: usize = 4;
+/// build.rs's `SHADING_LIMITS`, which shading.comp's array is sized by.
+pub const MAX_SHADOW_MAPS: usize = crate::ao::layout::MAX_SHADOW_MAPS as usize;
 pub const SHADOW_MAP_SIZE: u32 = 2048;
 
 /// A light's view-projection (world → the light's Vulkan clip space), fitted to the scene's
@@ -107,7 +108,7 @@ impl ShadowMaps {
                 .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } });
             cmd.begin_label("shadow_map");
             begin_rendering(&self.device, cmd, image.width, image.height, &[], Some(&depth));
-            let push: Vec<u8> = view_proj.to_cols_array().iter().flat_map(|f| f.to_ne_bytes()).collect();
+            let push: [u8; 64] = bytemuck::cast(view_proj.to_cols_array());
             // SAFETY: recording inside the rendering scope; pipeline and layout outlive it.
             unsafe {
                 d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);

@@ -1,9 +1,6 @@
 //! The effects a scene can call for (the frame that renders them is `gpu::Frame`).
 
-use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::str::FromStr;
 
 /// What a scene can call for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -57,21 +54,5 @@ impl Effect {
     }
 }
 
-impl fmt::Display for Effect {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Effect {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Effect> {
-        Effect::ALL.into_iter().find(|e| e.name() == s).ok_or_else(|| {
-            Error::InvalidParameter(format!(
-                "unknown effect {s:?}; expected one of: {}",
-                Effect::ALL.iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
-            ))
-        })
-    }
-}
+crate::ao::technique::impl_name_traits!(Effect, "effect");
 

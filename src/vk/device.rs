@@ -246,7 +246,6 @@ impl Device {
         Ok(f(*pool))
     }
 
-    /// Allocates a primary command buffer from the device's pool.
     /// Memory for a buffer or an image, from the allocator: the one allocation path. `what`
     /// names the object in the error (its kind, name and size).
     pub(crate) fn allocate(&self, name: &str, requirements: vk::MemoryRequirements, location: MemoryLocation, linear: bool, what: impl FnOnce() -> String) -> Result<Allocation> {
@@ -264,6 +263,7 @@ impl Device {
         }
     }
 
+    /// Allocates a primary command buffer from the device's pool.
     pub fn command_buffer(self: &Arc<Self>, name: &str) -> Result<CommandBuffer> {
         CommandBuffer::new(self, name)
     }

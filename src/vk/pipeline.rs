@@ -35,12 +35,6 @@ pub struct DescriptorSetLayout {
 }
 
 impl DescriptorSetLayout {
-    /// A layout of `bindings` (binding, type), each one descriptor, visible to `stages`.
-    pub fn new(device: &Arc<Device>, name: &str, bindings: &[(u32, vk::DescriptorType)], stages: vk::ShaderStageFlags) -> Result<Self> {
-        let counted: Vec<_> = bindings.iter().map(|&(b, t)| (b, t, 1)).collect();
-        Self::with_counts(device, name, &counted, stages)
-    }
-
     /// A layout of `bindings` (binding, type, descriptor count), visible to `stages`.
     pub fn with_counts(device: &Arc<Device>, name: &str, bindings: &[(u32, vk::DescriptorType, u32)], stages: vk::ShaderStageFlags) -> Result<Self> {
         let raw_bindings: Vec<_> = bindings
@@ -94,10 +88,6 @@ pub struct ComputePipeline {
 }
 
 impl ComputePipeline {
-    pub fn new(device: &Arc<Device>, name: &str, layout: &PipelineLayout, words: &[u32]) -> Result<Self> {
-        Self::specialised(device, name, layout, words, &[])
-    }
-
     /// A compute pipeline with `int` specialisation constants, as (constant_id, value) pairs.
     pub fn specialised(device: &Arc<Device>, name: &str, layout: &PipelineLayout, words: &[u32], constants: &[(u32, i32)]) -> Result<Self> {
         let module = ShaderModule::new(device, name, words)?;

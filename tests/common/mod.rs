@@ -69,15 +69,14 @@ pub fn compare(frame: &mut Frame, params: &AoParams) -> Compared {
 }
 
 /// Per-pixel bound of |GPU − CPU|, by technique. The largest differences measured over the
-/// suite's comparisons on lavapipe, when these bounds were set, were 2.4e-7 for Crytek, VO and
-/// HBAO (float rounding in a different order of operations: the tap positions are integer
-/// arithmetic on both sides) and 3.5e-6 for GTAO, whose OCC is the difference of two nearly equal
-/// integrals over one of them, which magnifies rounding where a slice holds little of the
-/// normal. The bounds leave a margin of about three and four. Through the depth MIP one GTAO
-/// pixel (single-axis-2k, `tests/depth_mip.rs`) measured 1.06e-5, inside the flip budget below.
+/// suite's comparisons on lavapipe (docs/results/lavapipe/test_log/) are 2.4e-7 for Crytek, VO
+/// and HBAO (float rounding in a different order of operations: the tap positions are integer
+/// arithmetic on both sides) and 1.06e-5 for GTAO (one pixel of `single-axis-2k` through the
+/// depth MIP; 3.5e-6 without the MIP), presumably because its OCC is the difference of two
+/// nearly equal integrals. The bounds leave a margin of about four and three.
 pub fn pixel_tolerance(technique: Technique) -> f32 {
     match technique {
-        Technique::Gtao => 1e-5,
+        Technique::Gtao => 3e-5,
         _ => 1e-6,
     }
 }

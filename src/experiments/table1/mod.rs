@@ -17,14 +17,13 @@ use crate::eval::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::experiments::report::{write_text, Report};
 use crate::progress::Progress;
-use crate::ao::plan::Kernel;
 use crate::gpu::{Frame, FrameTimings};
 use crate::ao::PassId;
 use crate::ao::plan::Plan;
 use crate::scene::Scene;
 use crate::ao::technique::{AoParams, TapLayout, Technique, Variant};
-pub use crate::experiments::timing::Spread;
-use crate::experiments::timing::{measure_interleaved, Schedule, Timed};
+use crate::experiments::timing::Spread;
+use crate::experiments::timing::{measure_interleaved, Schedule};
 use crate::vk::{Device, DeviceInfo};
 use std::sync::Arc;
 use serde::Serialize;
@@ -182,7 +181,7 @@ pub struct Table1Report {
 }
 
 /// The paper's GTX 480 figures (ms, 1024×768, ~50k triangles): (full, separable) per size.
-pub fn paper_ms(technique: Technique, variant: Variant, size: u32) -> Option<f64> {
+fn paper_ms(technique: Technique, variant: Variant, size: u32) -> Option<f64> {
     let row = match (technique, size) {
         (Technique::Crytek, 5) => (3.2, 3.4),
         (Technique::Crytek, 11) => (13.9, 5.8),
@@ -237,12 +236,12 @@ impl Table1Options {
 pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progress: &dyn Progress) -> Result<Table1Report> {
     options.check(scene)?;
     let radius = options.radius.unwrap_or(scene.suggested_radius);
-    let mut frame = Frame::ao_only(device, scene, options.width, options.height)?;
     if device.info.timestamp_valid_bits == 0 {
         return Err(Error::Other(format!("device {:?} has no timestamps on its queue; Table 1 needs them", device.info.name)));
     }
+    let mut frame = Frame::ao_only(device, scene, options.width, options.height)?;
     let (depths, covered) = coverage(&mut frame)?;
-    let median_depth = depths[depths.len() / 2];
+    let median_depth = quantile(&depths, 0.5);
     let radius_projection_px = radius_projection(radius, frame.intrinsics.focal, &depths);
     // A radius sweep runs in the world layout: in the pixel one the taps do not depend on R.
     let sweep: Vec<(f32, Option<f32>)> = if options.radius_px.is_empty() {
@@ -269,13 +268,14 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
     }
     let radii_px: Vec<Option<f32>> = configs.iter().map(|c| c.1).collect();
     let configs: Vec<AoParams> = configs.into_iter().map(|c| c.0).collect();
+    let plans: Vec<Plan> = configs.iter().map(|params| Plan::new(params, frame.intrinsics, options.width, options.height)).collect();
     // Each configuration, then (with --floors) its floor twin, in the same rounds.
-    let to_time: Vec<Timed> =
-        configs.iter().flat_map(|&params| std::iter::once(Timed { params, floor: false }).chain(options.floors.then_some(Timed { params, floor: true }))).collect();
+    let to_time: Vec<Plan> = plans.iter().flat_map(|plan| std::iter::once(plan.clone()).chain(options.floors.then(|| plan.clone().floor_twin()))).collect();
 
     let schedule = Schedule { rounds: options.rounds, warmup: options.warmup, frames: options.frames };
     progress.stage("frames", to_time.len() as u64 * schedule.total_frames());
-    let mut timed = measure_interleaved(&mut frame, &to_time, schedule, &|p| {
+    let mut timed = measure_interleaved(&mut frame, &to_time, schedule, &|plan| {
+        let p = &plan.params;
         progress.message(&format!("{} {} k={} {}", p.technique, p.variant, p.size, p.layout));
         progress.advance(1)
     })?
@@ -285,9 +285,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
         configs.iter().map(|_| (timed.next().unwrap_or_default(), if options.floors { timed.next() } else { None })).collect();
     let pixels = options.width as f64 * options.height as f64;
     let mut results = Vec::new();
-    for ((params, (frames, floor_frames)), &radius_px) in configs.iter().zip(&timed).zip(&radii_px) {
+    for (((params, plan), (frames, floor_frames)), &radius_px) in configs.iter().zip(&plans).zip(&timed).zip(&radii_px) {
         let series = |keep: &dyn Fn(PassId) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
-        let plan = Plan::new(params, frame.intrinsics, options.width, options.height);
         let pass_ms = |frames: &[FrameTimings], i: usize| Spread::of(&frames.iter().filter_map(|f| f.passes[i].gpu_ms).collect::<Vec<_>>());
         let mut passes = Vec::new();
         for (i, id) in frames[0].passes.iter().map(|p| p.pass).enumerate() {
@@ -295,7 +294,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
             let pass = plan.passes.iter().find(|p| p.id == id);
             let taps = pass.map_or(0, |p| Plan::taps_per_pixel(p, params.technique));
             let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
-            let has_floor = pass.is_some_and(|p| matches!(p.kernel, Kernel::Full | Kernel::Line | Kernel::Transport));
+            let has_floor = pass.is_some_and(|p| p.kernel.has_floor_twin());
             let floor_ms = floor_frames.as_deref().filter(|_| has_floor).map(|f| pass_ms(f, i).median);
             passes.push(PassStats { pass: id, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f) });
         }
@@ -315,7 +314,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
             frame_ms: Spread::of(&series(&|_| true)),
             passes,
             ao_ms_per_round: per_round,
-            ao_memory_bytes: frame.ao_memory_bytes(params)?,
+            ao_memory_bytes: frame.ao_memory_bytes(plan)?,
         });
     }
 
@@ -393,8 +392,7 @@ fn mip_error(frame: &mut Frame, with_mip: &AoParams, covered: &[bool]) -> Result
 /// The scene's G-buffer, read once: the median linear depth over the pixels it covers, and which
 /// pixels those are.
 fn coverage(frame: &mut Frame) -> Result<(Vec<f32>, Vec<bool>)> {
-    frame.record_ao(&AoParams { size: 3, blur: false, ..AoParams::default() })?;
-    frame.run()?;
+    frame.run_gbuffer()?;
     let texels = frame.read_gbuffer()?.texels;
     let covered: Vec<bool> = texels.iter().map(|t| t[3] > 0.0).collect();
     let mut depths: Vec<f32> = texels.iter().map(|t| t[3]).filter(|&z| z > 0.0).collect();
@@ -408,8 +406,13 @@ fn coverage(frame: &mut Frame) -> Result<(Vec<f32>, Vec<bool>)> {
 /// R f / z over the covered pixels' sorted depths: far pixels project R smallest, so the 5th
 /// percentile of the projection is the 95th of the depth.
 fn radius_projection(radius: f32, focal: f32, depths: &[f32]) -> Percentiles {
-    let at = |q: f64| depths[((depths.len() - 1) as f64 * q).round() as usize];
-    Percentiles { p5: radius * focal / at(0.95), median: radius * focal / at(0.5), p95: radius * focal / at(0.05) }
+    let at = |q| radius * focal / quantile(depths, q);
+    Percentiles { p5: at(0.95), median: at(0.5), p95: at(0.05) }
+}
+
+/// The value at quantile `q` of sorted, non-empty `values`: index ⌊q n⌋ (the upper median).
+fn quantile(values: &[f32], q: f64) -> f32 {
+    values[((values.len() as f64 * q) as usize).min(values.len() - 1)]
 }
 
 /// One configuration of a run, by all that tells it apart.
@@ -418,7 +421,7 @@ fn find_config(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k:
 }
 
 /// A configuration of Table 1 proper (without the depth MIP).
-pub fn find(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32) -> Option<&ConfigResult> {
+fn find(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32) -> Option<&ConfigResult> {
     find_config(r, layout, t, v, k, None, false)
 }
 
@@ -683,7 +686,7 @@ fn mip_markdown(r: &Table1Report, options: &Table1Options) -> String {
 }
 
 /// The speed-up full / separable in each round, from each configuration's median of that round.
-pub fn speedup_per_round(full: &ConfigResult, separable: &ConfigResult) -> Spread {
+fn speedup_per_round(full: &ConfigResult, separable: &ConfigResult) -> Spread {
     let ratios: Vec<f64> = full.ao_ms_per_round.iter().zip(&separable.ao_ms_per_round).map(|(f, s)| f / s).collect();
     Spread::of(&ratios)
 }

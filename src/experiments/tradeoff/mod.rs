@@ -31,7 +31,7 @@ use crate::scene::Scene;
 use crate::ao::plan::Plan;
 use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
 use crate::progress::Progress;
-use crate::experiments::timing::{measure_interleaved, Schedule, Spread, Timed};
+use crate::experiments::timing::{measure_interleaved, Schedule, Spread};
 use crate::cpu::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
 use crate::vk::Device;
 use serde::Serialize;
@@ -173,7 +173,7 @@ fn cached(cache: &Path, kind: &str, key: u64, (width, height): (u32, u32), compu
 }
 
 /// The mesh truth for this G-buffer, from the cache when it holds it.
-pub fn cached_truth(scene: &Scene, gbuffer: &GBuffer, params: &TruthParams, cache: &Path, progress: &dyn Progress) -> Result<TruthImage> {
+fn cached_truth(scene: &Scene, gbuffer: &GBuffer, params: &TruthParams, cache: &Path, progress: &dyn Progress) -> Result<TruthImage> {
     let key = reference_key(scene, gbuffer, &format!("{params:?}"));
     progress.stage("mesh truth (rows)", gbuffer.height as u64);
     let truth = cached(cache, "truth", key, (gbuffer.width, gbuffer.height), || ray_traced_ao_with_progress(&scene.mesh, &scene.camera, gbuffer, params, &|| progress.advance(1)))?;
@@ -191,7 +191,7 @@ fn dominated(points: &[(Technique, f64, f64, f64)], i: usize, same_group: bool) 
 
 /// Marks the frontiers: on the own-reference error over all rows and within each technique, and
 /// on the mesh-truth error over all rows.
-pub fn mark_pareto(rows: &mut [TradeoffRow]) {
+fn mark_pareto(rows: &mut [TradeoffRow]) {
     let own: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_blur_ms.median, r.ao_blur_ms.mad, r.rmse_vs_own_reference)).collect();
     let mesh: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_blur_ms.median, r.ao_blur_ms.mad, r.rmse_vs_mesh_truth)).collect();
     for i in 0..rows.len() {
@@ -236,8 +236,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     }
 
     // The references: one G-buffer, whatever the AO parameters.
-    frame.record_ao(&configs[0])?;
-    frame.run()?;
+    frame.run_gbuffer()?;
     let gbuffer = frame.read_gbuffer()?;
     let size = (gbuffer.width, gbuffer.height);
     let mask: Vec<bool> = gbuffer.texels.iter().map(|t| t[3] > 0.0).collect();
@@ -267,7 +266,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
 
     // Times, interleaved over every configuration.
     progress.stage("timing (frames)", configs.len() as u64 * schedule.total_frames());
-    let to_time: Vec<Timed> = configs.iter().map(|&params| Timed { params, floor: false }).collect();
+    let to_time: Vec<Plan> = configs.iter().map(|params| Plan::new(params, frame.intrinsics, options.width, options.height)).collect();
     let timed = measure_interleaved(&mut frame, &to_time, schedule, &|_| progress.advance(1))?;
     progress.finish();
 
