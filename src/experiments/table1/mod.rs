@@ -201,9 +201,6 @@ fn paper_ms(technique: Technique, variant: Variant, size: u32) -> Option<f64> {
     }
 }
 
-
-
-
 impl Table1Options {
     /// Checks every parameter, against the scene's suggested radius where none is given: what
     /// the command line calls before it opens a device, and [`run`] again.
@@ -220,15 +217,36 @@ impl Table1Options {
         if self.radius_px.iter().any(|&px| !(px.is_finite() && px > 0.0)) {
             return Err(Error::InvalidParameter(format!("--radius-px {:?}: every radius must be a positive number of pixels", self.radius_px)));
         }
-        let radius = self.radius.unwrap_or(scene.suggested_radius);
-        for &size in &self.sizes {
-            for &technique in &self.techniques {
-                for &variant in self.variants.iter().filter(|v| v.applies_to(technique)) {
-                    AoParams { technique, variant, size, radius, pattern: self.pattern, ..AoParams::default() }.validate()?;
+        // A sweep's radii need the G-buffer; every other parameter is checked here.
+        for (params, _) in self.configs(&[(self.radius.unwrap_or(scene.suggested_radius), None)]) {
+            params.validate()?;
+        }
+        Ok(())
+    }
+
+    /// Every configuration to time, at each (R, R f / z in pixels) of `radii`: layout × radius ×
+    /// size × technique × the variants that apply to it, each then with the depth MIP where
+    /// asked. A radius sweep runs in the world layout: in the pixel one the taps do not depend
+    /// on R.
+    fn configs(&self, radii: &[(f32, Option<f32>)]) -> Vec<(AoParams, Option<f32>)> {
+        let layouts: &[TapLayout] = if self.radius_px.is_empty() { &self.layouts } else { &[TapLayout::World] };
+        let mut configs = Vec::new();
+        for &layout in layouts {
+            for &(radius, radius_px) in radii {
+                for &size in &self.sizes {
+                    for &technique in &self.techniques {
+                        for &variant in self.variants.iter().filter(|v| v.applies_to(technique)) {
+                            let params = AoParams { technique, variant, size, radius, pattern: self.pattern, blur: true, layout, ..AoParams::default() };
+                            configs.push((params, radius_px));
+                            if self.depth_mip {
+                                configs.push((AoParams { depth_mip: true, ..params }, radius_px));
+                            }
+                        }
+                    }
                 }
             }
         }
-        Ok(())
+        configs
     }
 }
 
@@ -243,29 +261,12 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
     let (depths, covered) = coverage(&mut frame)?;
     let median_depth = quantile(&depths, 0.5);
     let radius_projection_px = radius_projection(radius, frame.intrinsics.focal, &depths);
-    // A radius sweep runs in the world layout: in the pixel one the taps do not depend on R.
     let sweep: Vec<(f32, Option<f32>)> = if options.radius_px.is_empty() {
         vec![(radius, None)]
     } else {
         options.radius_px.iter().map(|&px| (px * median_depth / frame.intrinsics.focal, Some(px))).collect()
     };
-    let layouts: &[TapLayout] = if options.radius_px.is_empty() { &options.layouts } else { &[TapLayout::World] };
-    let mut configs: Vec<(AoParams, Option<f32>)> = Vec::new();
-    for &layout in layouts {
-        for &(radius, radius_px) in &sweep {
-            for &size in &options.sizes {
-                for &technique in &options.techniques {
-                    for &variant in options.variants.iter().filter(|v| v.applies_to(technique)) {
-                        let params = AoParams { technique, variant, size, radius, pattern: options.pattern, blur: true, layout, ..AoParams::default() };
-                        configs.push((params, radius_px));
-                        if options.depth_mip {
-                            configs.push((AoParams { depth_mip: true, ..params }, radius_px));
-                        }
-                    }
-                }
-            }
-        }
-    }
+    let configs = options.configs(&sweep);
     let radii_px: Vec<Option<f32>> = configs.iter().map(|c| c.1).collect();
     let configs: Vec<AoParams> = configs.into_iter().map(|c| c.0).collect();
     let plans: Vec<Plan> = configs.iter().map(|params| Plan::new(params, frame.intrinsics, options.width, options.height)).collect();
