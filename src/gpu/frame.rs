@@ -170,13 +170,16 @@ impl Frame {
         if plan.images().ao_blurred && !self.effects.contains(&Effect::Blur) {
             return Err(Error::InvalidParameter("a plan that blurs, for a frame built without the blur effect".into()));
         }
+        // Until the new plan is in place the frame has none: preparing overwrites the frame
+        // table, so a failure half-way must not leave the old plan to record.
+        self.plan = None;
+        self.recorded.clear();
+        self.ran.set(false);
         let prepared = passes.prepare(plan)?;
         if let Some(shading) = &self.shading {
             shading.bind_ao(passes.output(&prepared.plan)?)?;
         }
         self.plan = Some(prepared);
-        self.recorded.clear();
-        self.ran.set(false);
         Ok(())
     }
 
