@@ -19,8 +19,9 @@ struct Cli {
 
 #[derive(Args, Clone, Debug)]
 struct DeviceArgs {
-    /// Vulkan device: an index or part of a name (see `sepao info`); default: a GPU, else lavapipe.
-    #[arg(long)]
+    /// Vulkan device: an index or part of a name (see `sepao info`); default: the environment's
+    /// SEPAO_DEVICE, else a GPU, else lavapipe.
+    #[arg(long, env = "SEPAO_DEVICE")]
     device: Option<String>,
     /// Enable the Khronos validation layer (with synchronisation validation) and print its
     /// messages; any message makes the command fail.
@@ -294,6 +295,10 @@ enum Command {
         cache: PathBuf,
         #[arg(long, default_value = "out/tradeoff")]
         out: PathBuf,
+        /// Measure nothing: read a stored tradeoff.json, mark its frontiers by the current rule
+        /// and write the report (tables, CSV, JSON, plot) to --out.
+        #[arg(long, value_name = "TRADEOFF_JSON", conflicts_with_all = ["scene", "sizes", "presets", "width", "height", "radius", "layout", "rounds", "frames", "warmup", "rays", "depth_thickness", "cache"])]
+        from: Option<PathBuf>,
         #[arg(long)]
         quiet: bool,
         #[command(flatten)]
@@ -391,7 +396,13 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Tradeoff { scene, sizes, presets, width, height, radius, layout, rounds, frames, warmup, rays, depth_thickness, cache, out, quiet, device } => {
+        Command::Tradeoff { from: Some(stored), out, .. } => {
+            let report = sepao::experiments::tradeoff::TradeoffReport::read(&stored)?;
+            report.write(&out)?;
+            print!("{}", report.markdown());
+            Ok(())
+        }
+        Command::Tradeoff { scene, sizes, presets, width, height, radius, layout, rounds, frames, warmup, rays, depth_thickness, cache, out, from: None, quiet, device } => {
             let scene = Scene::load(&scene)?;
             let device = device.open()?;
             let schedule = sepao::experiments::timing::Schedule { rounds, warmup, frames };

@@ -1,16 +1,15 @@
 //! The accuracy tooling end to end: `tradeoff` at a tiny size writes its files with a Pareto
 //! frontier, and `compare` reports every metric for two image files.
 
-use sepao::{Technique, Variant};
-use std::process::Command;
+mod common;
 
-fn sepao(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sepao")).args(args).output().unwrap()
-}
+use common::{sepao, Scratch};
+
+use sepao::{Technique, Variant};
 
 #[test]
 fn tradeoff_writes_table_csv_and_plot() {
-    let dir = std::env::temp_dir().join(format!("sepao-tradeoff-{}", std::process::id()));
+    let dir = Scratch::new("tradeoff");
     let cache = dir.join("cache");
     let args = [
         "tradeoff", "--sizes", "3", "--width", "40", "--height", "30", "--rounds", "2", "--frames", "1", "--warmup", "0", "--rays", "64", "--quiet",
@@ -32,23 +31,46 @@ fn tradeoff_writes_table_csv_and_plot() {
     let rows: Vec<&str> = lines.collect();
     let configs: usize = Technique::ALL.iter().map(|&t| Variant::all_for(t).count()).sum();
     assert_eq!(rows.len(), configs);
-    // The frontier marks exactly the rows no other row dominates: no worse against the own
-    // reference and faster by more than both spreads (over all rows, and within each technique);
-    // likewise on the mesh truth. Checked here from the JSON's full-precision figures.
+    // Each frontier is a staircase (the rule itself is tested on known cases beside it, in
+    // tradeoff::frontier): sorted by time its errors fall and neighbours are apart by more than
+    // their spreads, and the most accurate row is on it. Checked on the JSON's full precision.
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("tradeoff.json")).unwrap()).unwrap();
     let report_rows = json["rows"].as_array().unwrap();
     assert_eq!(report_rows.len(), configs);
     assert_eq!(json["schedule"]["rounds"], 2);
-    let point = |r: &serde_json::Value, error: &str| {
-        (r["technique"].as_str().unwrap().to_string(), r["ao_blur_ms"]["median"].as_f64().unwrap(), r["ao_blur_ms"]["mad"].as_f64().unwrap(), r[error].as_f64().unwrap())
-    };
-    for (error, mark, within) in [("rmse_vs_own_reference", "pareto_own", false), ("rmse_vs_own_reference", "pareto_own_in_technique", true), ("rmse_vs_mesh_truth", "pareto_mesh", false)] {
-        let points: Vec<_> = report_rows.iter().map(|r| point(r, error)).collect();
-        for (r, (tech, t, spread, e)) in report_rows.iter().zip(&points) {
-            let dominated = points.iter().any(|o| (!within || &o.0 == tech) && o.3 <= *e && t - o.1 > spread + o.2);
-            assert_eq!(r[mark] == true, !dominated, "{mark} wrong for {tech} {} k {}", r["variant"], r["size"]);
+    let time = |r: &serde_json::Value| r["ao_blur_ms"]["median"].as_f64().unwrap();
+    let spread = |r: &serde_json::Value| r["ao_blur_ms"]["mad"].as_f64().unwrap();
+    for (error, mark) in [("rmse_vs_own_reference", "pareto_own"), ("rmse_vs_mesh_truth", "pareto_mesh")] {
+        let mut on: Vec<&serde_json::Value> = report_rows.iter().filter(|r| r[mark] == true).collect();
+        on.sort_by(|a, b| time(a).total_cmp(&time(b)));
+        assert!(!on.is_empty(), "{mark}: empty frontier");
+        for w in on.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            assert!(b[error].as_f64() < a[error].as_f64(), "{mark}: errors must fall along the frontier: {a} then {b}");
+            assert!(time(b) > time(a) + spread(a) + spread(b), "{mark}: frontier neighbours within noise: {a} then {b}");
+        }
+        let best = report_rows.iter().min_by(|a, b| a[error].as_f64().unwrap().total_cmp(&b[error].as_f64().unwrap()).then(time(a).total_cmp(&time(b)))).unwrap();
+        assert_eq!(best[mark], true, "{mark}: the most accurate row must be on the frontier");
+    }
+    // `--from` measures nothing and derives the frontiers again: a stored report with every mark
+    // cleared gets the same marks back.
+    let mut cleared = json.clone();
+    for r in cleared["rows"].as_array_mut().unwrap() {
+        for mark in ["pareto_own", "pareto_own_in_technique", "pareto_mesh"] {
+            r[mark] = serde_json::Value::Bool(false);
         }
     }
+    let stored = dir.join("cleared.json");
+    std::fs::write(&stored, serde_json::to_string(&cleared).unwrap()).unwrap();
+    let again = dir.join("again");
+    let o = sepao(&["tradeoff", "--from", stored.to_str().unwrap(), "--quiet", "--out", again.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let remarked: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(again.join("tradeoff.json")).unwrap()).unwrap();
+    assert_eq!(remarked, json, "the frontiers derived again differ from the run's");
+    assert!(image::open(again.join("tradeoff.png")).is_ok());
+    // And it refuses measurement options, which it would ignore.
+    let o = sepao(&["tradeoff", "--from", stored.to_str().unwrap(), "--sizes", "5"]);
+    assert!(!o.status.success());
     assert!(image::open(dir.join("tradeoff.png")).is_ok());
     // The references were cached (mesh truth, two depth truths, an own reference per technique): a second
     // run reads them back.
@@ -56,14 +78,13 @@ fn tradeoff_writes_table_csv_and_plot() {
     let o = sepao(&args);
     assert!(o.status.success());
     assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 3 + Technique::ALL.len());
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 /// `tradeoff --presets` runs every technique and variant at the size its preset maps it to, and
 /// says so in its rows.
 #[test]
 fn tradeoff_runs_at_presets() {
-    let dir = std::env::temp_dir().join(format!("sepao-tradeoff-presets-{}", std::process::id()));
+    let dir = Scratch::new("tradeoff-presets");
     let cache = dir.join("cache");
     let args = [
         "tradeoff", "--presets", "low,high", "--width", "24", "--height", "18", "--rounds", "1", "--frames", "1", "--warmup", "0", "--rays", "16", "--quiet",
@@ -75,19 +96,33 @@ fn tradeoff_runs_at_presets() {
     let rows = json["rows"].as_array().unwrap();
     let configs: usize = Technique::ALL.iter().map(|&t| Variant::all_for(t).count()).sum();
     assert_eq!(rows.len(), 2 * configs);
-    for r in rows {
-        let technique: Technique = r["technique"].as_str().unwrap().parse().unwrap();
-        let variant: Variant = r["variant"].as_str().unwrap().parse().unwrap();
-        let preset: sepao::Preset = r["preset"].as_str().unwrap().parse().unwrap();
-        assert_eq!(r["size"], preset.size_for(technique, variant), "{technique} {variant} {preset}");
-        assert!(r["samples_per_pixel"].as_u64().unwrap() > 0);
+    // (technique, variant, preset) → (k, samples a pixel), worked out by hand from the taps of
+    // each form: Crytek's full grid k², its polar cross 2 (k - 1), one line of 2k taps and the
+    // centre 2k + 1; HBAO's full star k (k - 1), its naive cross 2 (k - 1), its 2k line 2k (no
+    // centre tap). Low asks for 4 samples, High for 18; the smaller k wins a tie.
+    let expected = [
+        ("crytek", "full", "low", 3, 9),
+        ("crytek", "separable-polar", "low", 3, 4),
+        ("crytek", "single-axis-2k", "low", 3, 7),
+        ("crytek", "full", "high", 5, 25),
+        ("crytek", "separable-polar", "high", 9, 16),
+        ("crytek", "single-axis-2k", "high", 9, 19),
+        ("hbao", "full", "high", 5, 20),
+        ("hbao", "separable-naive", "high", 9, 16),
+        ("hbao", "single-axis-2k", "high", 9, 18),
+    ];
+    for (technique, variant, preset, k, spp) in expected {
+        let row = rows.iter().find(|r| r["technique"] == technique && r["variant"] == variant && r["preset"] == preset).unwrap_or_else(|| panic!("no row {technique} {variant} {preset}"));
+        assert_eq!((row["size"].as_u64(), row["samples_per_pixel"].as_u64()), (Some(k), Some(spp)), "{technique} {variant} {preset}");
     }
-    let _ = std::fs::remove_dir_all(dir);
+    for r in rows {
+        assert!(r["preset"].is_string() && r["samples_per_pixel"].as_u64().unwrap() > 0, "{r}");
+    }
 }
 
 #[test]
 fn compare_reports_every_metric_and_writes_the_difference() {
-    let dir = std::env::temp_dir().join(format!("sepao-compare-{}", std::process::id()));
+    let dir = Scratch::new("compare");
     std::fs::create_dir_all(&dir).unwrap();
     let (w, h) = (64u32, 48u32);
     let a = image::GrayImage::from_fn(w, h, |x, _| image::Luma([(x * 3) as u8 + 40]));
@@ -117,12 +152,11 @@ fn compare_reports_every_metric_and_writes_the_difference() {
     let o = sepao(&["compare", dir.join("a.png").to_str().unwrap(), dir.join("small.png").to_str().unwrap()]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("same size"));
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
 fn figures_writes_the_three_figures() {
-    let dir = std::env::temp_dir().join(format!("sepao-figures-{}", std::process::id()));
+    let dir = Scratch::new("figures");
     let o = sepao(&["figures", "--width", "48", "--height", "36", "--size", "5", "--validation", "--out", dir.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{stderr}");
@@ -132,12 +166,11 @@ fn figures_writes_the_three_figures() {
         assert_eq!(img.width(), columns * 48, "{name}");
         assert!(img.height() > 3 * 36, "{name}: three rows, one per technique");
     }
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
 fn ablation_writes_its_table_json_and_every_variants_image() {
-    let dir = std::env::temp_dir().join(format!("sepao-ablation-{}", std::process::id()));
+    let dir = Scratch::new("ablation");
     let o = sepao(&["ablation", "--width", "48", "--height", "36", "--size", "5", "--out", dir.to_str().unwrap(), "--validation"]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "ablation failed:\n{stderr}");
@@ -151,5 +184,4 @@ fn ablation_writes_its_table_json_and_every_variants_image() {
         let png = image::open(dir.join(format!("{t}_{v}.png"))).unwrap_or_else(|e| panic!("{t}_{v}.png: {e}"));
         assert_eq!((png.width(), png.height()), (48, 36));
     }
-    let _ = std::fs::remove_dir_all(dir);
 }

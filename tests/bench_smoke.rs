@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{finish, validated_device};
+use common::{Gpu, Scratch};
 use sepao::experiments::report::Report;
 use sepao::experiments::table1::{run, Table1Options, Table1Report};
 use sepao::ao::PassId;
@@ -13,17 +13,16 @@ use sepao::{TapLayout, Technique, Variant};
 
 /// Runs Table 1 on the default scene under the validation layer and writes its report to `out`.
 fn table1(options: &Table1Options, out: &std::path::Path) -> Table1Report {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = Scene::load("default").unwrap();
     let report = run(&device, &scene, options, &Silent).expect("table1");
     report.write(out).expect("write the report");
-    finish(device, log);
     report
 }
 
 #[test]
 fn table1_runs_end_to_end_and_writes_its_three_files() {
-    let out = std::env::temp_dir().join(format!("sepao-bench-smoke-{}", std::process::id()));
+    let out = Scratch::new("bench-smoke");
     let options = Table1Options {
         width: 40,
         height: 30,
@@ -67,7 +66,6 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
     assert!(json["device"]["name"].is_string());
     let plot = image::open(out.join("time_vs_size.png")).expect("time_vs_size.png");
     assert!(plot.width() > 100 && plot.height() > 100);
-    let _ = std::fs::remove_dir_all(out);
 }
 
 /// `--radius-px` with `--depth-mip`: every configuration at each radius, without and with the
@@ -75,7 +73,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
 /// error measured; the sweep's table, the MIP's table and the plot written.
 #[test]
 fn the_radius_sweep_with_the_depth_mip_runs_end_to_end() {
-    let out = std::env::temp_dir().join(format!("sepao-bench-radius-{}", std::process::id()));
+    let out = Scratch::new("bench-radius");
     let options = Table1Options {
         width: 48,
         height: 36,
@@ -111,7 +109,6 @@ fn the_radius_sweep_with_the_depth_mip_runs_end_to_end() {
     assert!(md.contains("### Depth MIP") && md.contains("| world | hbao | separable | 5 | 32 |"), "{md}");
     let plot = image::open(out.join("time_vs_radius.png")).expect("time_vs_radius.png");
     assert!(plot.width() > 100 && plot.height() > 100);
-    let _ = std::fs::remove_dir_all(out);
 }
 
 #[test]
@@ -129,7 +126,7 @@ fn a_radius_that_is_not_a_positive_number_of_pixels_is_refused_before_any_device
 /// G-buffer have none; the per-pass table carries the ratio.
 #[test]
 fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
-    let out = std::env::temp_dir().join(format!("sepao-bench-floors-{}", std::process::id()));
+    let out = Scratch::new("bench-floors");
     let options = Table1Options {
         width: 40,
         height: 30,
@@ -155,5 +152,4 @@ fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
     }
     let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
     assert!(md.contains("| floor ms | ÷ floor |"), "{md}");
-    let _ = std::fs::remove_dir_all(out);
 }

@@ -1,17 +1,14 @@
 //! Bad input ends with a clear error and a non-zero exit status, never a panic; and the happy
 //! path of `sepao render` writes every file it promises.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn sepao(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sepao")).args(args).output().expect("run sepao")
-}
+use common::{sepao, sepao_command, Scratch};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sepao-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+use std::process::Output;
+
+fn scratch(name: &str) -> Scratch {
+    Scratch::new(&format!("cli-{name}"))
 }
 
 /// Asserts a failure whose stderr names every one of `expected`, with no panic.
@@ -32,7 +29,6 @@ fn a_missing_or_unreadable_obj_is_a_clear_error() {
     let dir = scratch("unreadable");
     let out = sepao(&["render", "--validation", "--scene", dir.to_str().unwrap(), "--width", "8", "--height", "8"]);
     assert_fails_with(&out, &[dir.to_str().unwrap(), "directory"]);
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
@@ -58,7 +54,6 @@ fn malformed_objs_are_clear_errors_naming_file_and_line() {
         all.extend_from_slice(expected);
         assert_fails_with(&out, &all);
     }
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
@@ -89,7 +84,7 @@ fn bad_parameters_are_clear_errors() {
 #[test]
 fn no_vulkan_device_says_how_to_install_lavapipe() {
     for args in [&["info"][..], &["render", "--width", "8", "--height", "8"][..]] {
-        let out = Command::new(env!("CARGO_BIN_EXE_sepao"))
+        let out = sepao_command()
             .args(args)
             .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
             .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
@@ -121,7 +116,6 @@ fn render_writes_every_promised_file() {
     let (exr, w, h) = sepao::output::read_ao_exr(&dir.join("ao.exr")).unwrap();
     assert_eq!((w, h), (64, 48));
     assert!(exr.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v)));
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
@@ -135,7 +129,6 @@ fn render_with_the_depth_mip_runs_its_prefilter_first() {
     assert_eq!(report["params"]["depth_mip"], true);
     let passes: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
     assert_eq!(passes, ["gbuffer", "depth_mip", "ao_line_x", "ao_transport_y", "ao_blur"]);
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
@@ -150,12 +143,13 @@ fn render_takes_a_preset_and_a_power() {
         let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
         (out, report)
     };
-    // The preset picks the size whose taps are nearest its samples: GTAO's full star at High.
+    // The preset picks the size whose taps are nearest its samples: GTAO's full star of k
+    // slices with (k - 1) / 2 taps each side takes k (k - 1) taps, 6 at k = 3 and 20 at k = 5,
+    // so High's 18 samples map to k = 5.
     let (_, report) = run(&["--preset", "high"], "high");
-    let k = sepao::Preset::High.size_for(sepao::Technique::Gtao, sepao::Variant::Full);
-    assert_eq!(report["params"]["size"], k);
+    assert_eq!(report["params"]["size"], 5);
     assert_eq!(report["preset"], "high");
-    assert_eq!(report["samples_per_pixel"], sepao::ao::plan::Plan::ao_taps_per_pixel(sepao::Technique::Gtao, sepao::Variant::Full, k));
+    assert_eq!(report["samples_per_pixel"], 20);
     // The power darkens ao.png, and leaves the raw AO (ao.exr, the report's statistics) alone.
     let (plain, plain_report) = run(&["--power", "1"], "p1");
     let (strong, strong_report) = run(&["--power", "3"], "p3");
@@ -169,7 +163,6 @@ fn render_takes_a_preset_and_a_power() {
     assert_fails_with(&sepao(&["render", "--power", "0", "--out", dir.join("bad").to_str().unwrap()]), &["--power 0", "positive"]);
     assert_fails_with(&sepao(&["render", "--preset", "extreme"]), &["extreme"]);
     assert_fails_with(&sepao(&["render", "--submit-ms", "0", "--out", dir.join("bad").to_str().unwrap()]), &["--submit-ms 0", "positive"]);
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 /// `sepao table1` checks its options before it opens a device: a bad radius with a device that

@@ -1,25 +1,14 @@
 //! The depth MIP (#15 §2): taps 16 px or more from the centre read a point-sampled copy of the
 //! G-buffer, level ⌊log2 d⌋ − 3 (ao_common.glsl). The GPU equals its CPU twin with it, for every
-//! technique and variant, in both layouts; it changes nothing where no tap reaches 16 px; an
-//! open plane still reads unoccluded through it; and only the plans that use it allocate it.
+//! technique and variant, in both layouts; it changes nothing where no tap reaches 16 px; and
+//! only the plans that use it allocate it. (An open plane through it: tests/open_plane.rs.)
 
 mod common;
 
 use common::*;
-use sepao::cpu::tap_step;
 use sepao::gpu::Frame;
-use sepao::ao::PassId;
 use sepao::ao::plan::Plan;
-use sepao::scene::plane_scene;
-use sepao::{AoParams, TapLayout, Technique, Variant};
-
-/// The covered pixels whose farthest tap reads level `level` or above: h·s ≥ 2^(level + 3) px.
-fn pixels_reaching_level(c: &Compared, params: &AoParams, frame: &Frame, level: u32) -> usize {
-    let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
-    let push = plan.passes.iter().find(|p| p.id != PassId::DepthMip).expect("an AO pass").push;
-    let quarter_px = 4i64 << (level + 3);
-    c.gbuffer.texels.iter().filter(|t| t[3] > 0.0 && push.half_taps as i64 * tap_step(&push, t[3]) as i64 >= quarter_px).count()
-}
+use sepao::{AoParams, TapLayout, Variant};
 
 /// At 128 × 96 with k = 11 and R = 4× the scene's suggestion, the world layout's far taps read
 /// levels 1–3 (measured: 10 859, 6 911 and 1 392 of the 11 569 covered pixels reach each; 1 136
@@ -30,78 +19,45 @@ fn pixels_reaching_level(c: &Compared, params: &AoParams, frame: &Frame, level: 
 /// the levels are read.
 #[test]
 fn the_depth_mip_matches_the_cpu_reference() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 128, 96).unwrap();
-    for technique in Technique::ALL {
-        for variant in Variant::all_for(technique) {
-            let main_forms = matches!(variant, Variant::Full | Variant::Separable);
-            for (layout, size, scale, deepest) in [(TapLayout::World, 11, 4.0, 3), (TapLayout::World, 11, 16.0, 5), (TapLayout::Pixel, 41, 1.0, 1)] {
-                if scale != 4.0 && !main_forms {
-                    continue;
-                }
-                let params = AoParams { technique, variant, size, radius: scale * scene.suggested_radius, layout, depth_mip: true, ..AoParams::default() };
-                let with = assert_matches_reference(&mut frame, &params);
-                let covered = with.gbuffer.texels.iter().filter(|t| t[3] > 0.0).count();
-                let reaching: Vec<usize> = (1..=5).map(|l| pixels_reaching_level(&with, &params, &frame, l)).collect();
-                eprintln!("{technique} {variant} {layout} R ×{scale}: of {covered} covered pixels, {reaching:?} reach levels 1–5");
-                let deep = reaching[deepest as usize - 1];
-                assert!(deep * 20 >= covered, "{technique} {variant} {layout}: only {deep} of {covered} pixels reach level {deepest}");
-                let without = compare(&mut frame, &AoParams { depth_mip: false, ..params });
-                let changed = with.gpu_raw.iter().zip(&without.gpu_raw).filter(|(a, b)| a != b).count();
-                assert!(changed > 0, "{technique} {variant} {layout}: the depth MIP changed no pixel");
+    for (technique, variant) in configs() {
+        let main_forms = matches!(variant, Variant::Full | Variant::Separable);
+        for (layout, size, scale, deepest) in [(TapLayout::World, 11, 4.0, 3), (TapLayout::World, 11, 16.0, 5), (TapLayout::Pixel, 41, 1.0, 1)] {
+            if scale != 4.0 && !main_forms {
+                continue;
             }
+            let params = AoParams { technique, variant, size, radius: scale * scene.suggested_radius, layout, depth_mip: true, ..AoParams::default() };
+            let with = assert_matches_reference(&mut frame, &params);
+            let covered = with.gbuffer.texels.iter().filter(|t| t[3] > 0.0).count();
+            let reaching: Vec<usize> = (1..=5).map(|l| pixels_reaching_level(&with, &params, &frame, l)).collect();
+            eprintln!("{technique} {variant} {layout} R ×{scale}: of {covered} covered pixels, {reaching:?} reach levels 1–5");
+            let deep = reaching[deepest as usize - 1];
+            assert!(deep * 20 >= covered, "{technique} {variant} {layout}: only {deep} of {covered} pixels reach level {deepest}");
+            let without = compare(&mut frame, &AoParams { depth_mip: false, ..params });
+            let changed = with.gpu_raw.iter().zip(&without.gpu_raw).filter(|(a, b)| a != b).count();
+            assert!(changed > 0, "{technique} {variant} {layout}: the depth MIP changed no pixel");
         }
     }
-    drop(frame);
-    finish(device, log);
 }
 
 /// Where every tap lies within 16 px of its centre (R = half the suggestion, k = 5, at
 /// 128 × 96), every tap reads the G-buffer itself: bit-equal images.
 #[test]
 fn without_far_taps_the_depth_mip_changes_nothing() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 128, 96).unwrap();
-    for technique in Technique::ALL {
-        for variant in Variant::all_for(technique) {
-            let params = AoParams { technique, variant, size: 5, radius: 0.5 * scene.suggested_radius, depth_mip: true, ..AoParams::default() };
-            let with = compare(&mut frame, &params);
-            assert_eq!(pixels_reaching_level(&with, &params, &frame, 1), 0, "{technique} {variant}: a tap reaches 16 px");
-            let without = compare(&mut frame, &AoParams { depth_mip: false, ..params });
-            for (i, (a, b)) in with.gpu.iter().zip(&without.gpu).enumerate() {
-                assert_eq!(a.to_bits(), b.to_bits(), "{technique} {variant}: pixel {i}: {a} with the MIP, {b} without");
-            }
+    for (technique, variant) in configs() {
+        let params = AoParams { technique, variant, size: 5, radius: 0.5 * scene.suggested_radius, depth_mip: true, ..AoParams::default() };
+        let with = compare(&mut frame, &params);
+        assert_eq!(pixels_reaching_level(&with, &params, &frame, 1), 0, "{technique} {variant}: a tap reaches 16 px");
+        let without = compare(&mut frame, &AoParams { depth_mip: false, ..params });
+        for (i, (a, b)) in with.gpu.iter().zip(&without.gpu).enumerate() {
+            assert_eq!(a.to_bits(), b.to_bits(), "{technique} {variant}: pixel {i}: {a} with the MIP, {b} without");
         }
     }
-    drop(frame);
-    finish(device, log);
-}
-
-/// A coarse level holds real points of the plane (point samples, not averages), so an open
-/// plane stays unoccluded, face-on to grazing, with taps reaching past 16 px.
-#[test]
-fn an_open_plane_reads_unoccluded_through_the_depth_mip() {
-    let (device, log) = validated_device();
-    for angle in [0.0, 60.0, 85.0] {
-        let scene = plane_scene(angle);
-        let mut frame = Frame::ao_only(&device, &scene, 64, 48).unwrap();
-        for technique in Technique::ALL {
-            for variant in Variant::all_for(technique) {
-                let params = AoParams { technique, variant, size: 9, radius: 4.0, depth_mip: true, ..AoParams::default() };
-                let c = compare(&mut frame, &params);
-                let reaching = pixels_reaching_level(&c, &params, &frame, 1);
-                assert!(reaching > 0, "{angle}° {technique} {variant}: no tap reaches the MIP");
-                for (what, image) in [("gpu", &c.gpu), ("cpu", &c.cpu)] {
-                    assert_all_finite(what, image);
-                    let min = image.iter().copied().fold(f32::INFINITY, f32::min);
-                    assert!(min >= 0.99, "{angle}° {technique} {variant} {what}: AO {min} through the depth MIP");
-                }
-            }
-        }
-    }
-    finish(device, log);
 }
 
 /// The MIP image is allocated by the first plan that uses it and counted in that plan's memory
@@ -109,7 +65,7 @@ fn an_open_plane_reads_unoccluded_through_the_depth_mip() {
 /// of the G-buffer's bytes.
 #[test]
 fn only_plans_with_the_depth_mip_allocate_and_count_it() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = default_scene();
     let (w, h) = (128, 96);
     let mut frame = Frame::ao_only(&device, &scene, w, h).unwrap();
@@ -130,6 +86,4 @@ fn only_plans_with_the_depth_mip_allocate_and_count_it() {
     // An allocation holds at least its texels; past them only the driver's alignment (measured
     // on lavapipe: 65 792 bytes for 65 472, 320 bytes of it), bounded here by a 4 KiB page a level.
     assert!(extra >= texel_bytes && extra <= texel_bytes + 5 * 4096, "the MIP takes {extra} bytes for {texel_bytes} bytes of texels");
-    drop(frame);
-    finish(device, log);
 }

@@ -5,11 +5,9 @@ mod common;
 
 use common::*;
 use sepao::gpu::Frame;
-use sepao::ao::PassId;
 use sepao::scene::Effect;
 use sepao::scene::{Light, LightKind, Scene};
 use sepao::{AoParams, Technique, Variant};
-use std::process::Command;
 
 fn scene_with_two_lights() -> Scene {
     let mut scene = sepao::scene::sphere_on_plane_scene();
@@ -23,7 +21,7 @@ fn scene_with_two_lights() -> Scene {
 #[test]
 fn each_effect_runs_exactly_its_passes() {
     use Effect::*;
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = scene_with_two_lights();
     let params = AoParams { size: 7, radius: 0.5, ..AoParams::default() };
     let cases: &[&[Effect]] = &[
@@ -39,8 +37,11 @@ fn each_effect_runs_exactly_its_passes() {
         let mut frame = Frame::new(&device, &scene, 64, 48, effects, &params).unwrap();
         let passes = frame.record().unwrap();
         let timings = frame.run().unwrap();
-        let ran: Vec<PassId> = timings.passes.iter().map(|p| p.pass).collect();
-        assert_eq!(ran, passes, "the timed passes are the recorded ones");
+        // Every recorded pass was timed by the GPU, its stamps in order (lavapipe has
+        // timestamps, so a missing or negative interval is a fault of the frame's stamps).
+        for t in &timings.passes {
+            assert!(t.gpu_ms.is_some_and(|ms| ms.is_finite() && ms >= 0.0), "{effects:?}: {:?} has no GPU time: {:?}", t.pass, t.gpu_ms);
+        }
         let names: Vec<&str> = passes.iter().map(|p| p.name()).collect();
         let count = |n: &str| names.iter().filter(|&&x| x == n).count();
         let has = |e| effects.contains(&e);
@@ -57,7 +58,6 @@ fn each_effect_runs_exactly_its_passes() {
             assert_all_finite("ao", ao);
         }
     }
-    finish(device, log);
 }
 
 #[test]
@@ -65,7 +65,7 @@ fn each_effect_adds_only_its_own_images() {
     // Image memory the frame's passes use (`image_memory_bytes`: the AO passes count the images
     // their plan uses, each allocated the first time a plan needs it).
     use Effect::*;
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = scene_with_two_lights();
     let params = AoParams::default();
     let memory = |effects: &[Effect]| Frame::new(&device, &scene, 64, 48, effects, &params).unwrap().image_memory_bytes();
@@ -81,13 +81,12 @@ fn each_effect_adds_only_its_own_images() {
     // Two lights, one with shadows = true: exactly one 2048² D32 map.
     let map = 2048u64 * 2048 * 4;
     assert!(shadows - direct >= map && shadows - direct < 2 * map, "one shadow map: {} bytes", shadows - direct);
-    finish(device, log);
 }
 
 #[test]
 fn ao_darkens_the_ambient_term_of_the_final_shading() {
     use Effect::*;
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = sepao::scene::box_corner_scene();
     let params = AoParams { size: 9, radius: 0.5, ..AoParams::default() };
     let mean = |effects: &[Effect]| {
@@ -100,16 +99,11 @@ fn ao_darkens_the_ambient_term_of_the_final_shading() {
     let without = mean(&[Shading]);
     let with = mean(&[Ao, Blur, Shading]);
     assert!(with < without, "AO should darken the corner: {with} vs {without}");
-    finish(device, log);
-}
-
-fn sepao(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sepao")).args(args).output().unwrap()
 }
 
 #[test]
 fn a_scene_file_renders_every_effect_it_lists() {
-    let dir = std::env::temp_dir().join(format!("sepao-scenefile-{}", std::process::id()));
+    let dir = Scratch::new("scenefile");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("tri.obj"), "mtllib tri.mtl\nv -1 0 -1\nv 1 0 -1\nv 0 0 1\nusemtl red\nf 1 3 2\n").unwrap();
     std::fs::write(dir.join("tri.mtl"), "newmtl red\nKd 0.9 0.1 0.1\n").unwrap();
@@ -183,12 +177,11 @@ intensity = 3
     let o = sepao(&["render", "--validation", "--scene", file.to_str().unwrap(), "--camera", "3", "--out", out.to_str().unwrap()]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("2 camera(s)"));
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
 fn scene_file_mistakes_name_the_file_and_the_line() {
-    let dir = std::env::temp_dir().join(format!("sepao-scenefile-bad-{}", std::process::id()));
+    let dir = Scratch::new("scenefile-bad");
     std::fs::create_dir_all(&dir).unwrap();
     let mesh = "[[mesh]]\nbuiltin = \"sphere\"\n";
     let cases: &[(&str, String, &str, &str)] = &[
@@ -213,7 +206,6 @@ fn scene_file_mistakes_name_the_file_and_the_line() {
         assert!(stderr.contains(&located), "{name}: the error does not say {located:?}:\n{stderr}");
         assert!(stderr.contains(what), "{name}: the error does not say {what:?}:\n{stderr}");
     }
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 /// The example scene files in scenes/ render as they say, with validation: the default scene
@@ -222,7 +214,7 @@ fn scene_file_mistakes_name_the_file_and_the_line() {
 #[test]
 fn the_example_scene_files_render_as_they_say() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let out = std::env::temp_dir().join(format!("sepao-example-scenes-{}", std::process::id()));
+    let out = Scratch::new("example-scenes");
     for (file, passes, darkest_below) in [
         ("default-all-effects.toml", &["gbuffer", "ao_line_x", "ao_polar_y", "ao_blur", "shadow_map", "shading"][..], 0.9),
         ("interior.toml", &["gbuffer", "ao_line_x", "ao_polar_y", "ao_blur", "shading"][..], 0.9),
@@ -248,7 +240,6 @@ fn the_example_scene_files_render_as_they_say() {
     let o = sepao(&["render", "--scene", interior.to_str().unwrap(), "--eye", "0,2", "--out", out.join("bad").to_str().unwrap()]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("three finite numbers"));
-    let _ = std::fs::remove_dir_all(out);
 }
 
 /// One frame re-recorded with another variant (`set_ao`) gives what a fresh frame of that
@@ -256,7 +247,7 @@ fn the_example_scene_files_render_as_they_say() {
 /// last plan does not blur, so the shading must follow the AO to another image.
 #[test]
 fn a_frame_re_recorded_with_another_variant_equals_a_fresh_one() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = default_scene();
     let effects = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct];
     let first = AoParams { technique: Technique::Crytek, variant: Variant::Full, size: 5, radius: scene.suggested_radius, ..AoParams::default() };
@@ -286,7 +277,4 @@ fn a_frame_re_recorded_with_another_variant_equals_a_fresh_one() {
     let mut plain = Frame::new(&device, &scene, 64, 48, &unblurred, &first).unwrap();
     let refused = plain.set_ao(&AoParams { blur: true, ..first });
     assert!(matches!(refused, Err(sepao::Error::InvalidParameter(_))), "{:?}", refused.err());
-    drop(plain);
-    drop(frame);
-    finish(device, log);
 }

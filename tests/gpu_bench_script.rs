@@ -2,11 +2,15 @@
 //! runs (#15). It uses the binary cargo built for the tests (SEPAO_BIN) and runs every command
 //! under the validation layer (SEPAO_VALIDATION=1), so a validation message fails it.
 
+mod common;
+
+use common::Scratch;
+
 use std::process::Command;
 
 #[test]
 fn the_gpu_bench_script_writes_its_results() {
-    let out = std::env::temp_dir().join(format!("sepao-gpu-bench-{}", std::process::id()));
+    let out = Scratch::new("gpu-bench");
     let o = Command::new("bash")
         .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tools/gpu-bench.sh"))
         .args(["--quick", "--out", out.to_str().unwrap()])
@@ -27,5 +31,4 @@ fn the_gpu_bench_script_writes_its_results() {
     assert!(sweep.contains("## Cost against radius") && sweep.contains("### Depth MIP"), "{sweep}");
     let info = std::fs::read_to_string(out.join("info.txt")).unwrap();
     assert!(info.contains("Vulkan"), "{info}");
-    let _ = std::fs::remove_dir_all(out);
 }

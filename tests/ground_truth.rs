@@ -37,11 +37,15 @@ fn the_truth_matches_a_sphere_over_a_plane_within_one_percent() {
 /// - the occlusion is in the same places: Pearson correlation with the truth ≥ 0.8 over the
 ///   pixels with geometry (measured: 0.86–0.98);
 /// - the level is close: mean |SSAO - truth| ≤ 0.06 (measured: 0.029–0.046);
+/// - the crease is darker than the rest in SSAO too: its mean where the truth is below 0.85 is
+///   below its mean elsewhere (measured: 0.75–0.90 in the crease; a direction, no margin);
+/// - no pixel is off by more than 0.6 (measured max 0.30–0.51, at the crease's pixels where
+///   the depth buffer hides the occluder; the margin ≈ 20 % over the worst);
 /// - the truth's own noise is well below that: its rms standard error ≤ 0.02 (measured 0.017
 ///   with 512 rays), so what is measured is SSAO's error, not the truth's.
 #[test]
 fn the_box_corner_matches_the_ray_traced_truth() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = scene::box_corner_scene();
     let (w, h) = (64, 48);
     let mut frame = Frame::ao_only(&device, &scene, w, h).unwrap();
@@ -75,11 +79,14 @@ fn the_box_corner_matches_the_ray_traced_truth() {
             let dark_truth = dark.iter().map(|p| p.1).sum::<f64>() / dark.len() as f64;
             eprintln!("{technique} {variant}: mean |SSAO - truth| {mean:.4}, max {worst:.4}, correlation {corr:.3}, where truth < 0.85 ({} px): SSAO {dark_ssao:.3} truth {dark_truth:.3}", dark.len());
             assert!(corr >= 0.8, "{technique} {variant}: correlation with the truth {corr}");
+            // Where the truth is dark (the crease), SSAO is darker than where it is not.
+            let lit: Vec<&(f64, f64)> = pairs.iter().filter(|p| p.1 >= 0.85).collect();
+            let lit_ssao = lit.iter().map(|p| p.0).sum::<f64>() / lit.len() as f64;
+            assert!(!dark.is_empty() && dark_ssao < lit_ssao, "{technique} {variant}: SSAO {dark_ssao} where the truth is dark, {lit_ssao} elsewhere");
+            assert!(worst <= 0.6, "{technique} {variant}: max |SSAO - truth| {worst}");
             assert!(mean <= 0.06, "{technique} {variant}: mean |SSAO - truth| {mean}");
         }
     }
-    drop(frame);
-    finish(device, log);
 }
 
 fn pearson(pairs: &[(f64, f64)]) -> f64 {

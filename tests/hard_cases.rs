@@ -7,23 +7,21 @@ mod common;
 use common::*;
 use sepao::gpu::Frame;
 use sepao::scene::{self, Scene};
-use sepao::{AoParams, Technique, Variant};
+use sepao::AoParams;
 
 /// Every technique × variant of `scene` at `w × h`: GPU = CPU, all finite, AO within [0, 1].
 /// Returns the CPU's final images, in `Technique::ALL × Variant::all_for` order.
 fn run_all(device: &std::sync::Arc<sepao::vk::Device>, scene: &Scene, w: u32, h: u32, base: AoParams) -> Vec<(AoParams, Compared)> {
     let mut frame = Frame::ao_only(device, scene, w, h).unwrap();
     let mut out = Vec::new();
-    for technique in Technique::ALL {
-        for variant in Variant::all_for(technique) {
-            let params = AoParams { technique, variant, ..base };
-            let c = assert_matches_reference(&mut frame, &params);
-            for image in [&c.gpu, &c.gpu_raw, &c.cpu, &c.cpu_raw] {
-                assert_all_finite(&format!("{} {technique} {variant}", scene.name), image);
-                assert!(image.iter().all(|v| (-1e-6..=1.0 + 1e-6).contains(v)), "{} {technique} {variant}: AO out of [0, 1]", scene.name);
-            }
-            out.push((params, c));
+    for (technique, variant) in configs() {
+        let params = AoParams { technique, variant, ..base };
+        let c = assert_matches_reference(&mut frame, &params);
+        for image in [&c.gpu, &c.gpu_raw, &c.cpu, &c.cpu_raw] {
+            assert_all_finite(&format!("{} {technique} {variant}", scene.name), image);
+            assert!(image.iter().all(|v| (-1e-6..=1.0 + 1e-6).contains(v)), "{} {technique} {variant}: AO out of [0, 1]", scene.name);
         }
+        out.push((params, c));
     }
     out
 }
@@ -33,21 +31,8 @@ fn base(scene: &Scene) -> AoParams {
 }
 
 #[test]
-fn an_open_plane_is_unoccluded_up_to_89_degrees() {
-    let (device, log) = validated_device();
-    for angle in [0.0, 45.0, 85.0, 89.0] {
-        let scene = scene::plane_scene(angle);
-        for (params, c) in run_all(&device, &scene, 48, 36, base(&scene)) {
-            let min = c.gpu.iter().copied().fold(1.0f32, f32::min);
-            assert!(min >= 0.99, "{angle}° {} {}: AO {min}", params.technique, params.variant);
-        }
-    }
-    finish(device, log);
-}
-
-#[test]
 fn a_thin_object_leaves_no_halo_on_a_far_wall() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = scene::thin_object_scene();
     let (w, h) = (96, 72);
     for (params, c) in run_all(&device, &scene, w, h, base(&scene)) {
@@ -67,12 +52,11 @@ fn a_thin_object_leaves_no_halo_on_a_far_wall() {
         let near_min = c.gbuffer.texels.iter().zip(&c.gpu).filter(|(t, _)| t[3] > 0.0 && t[3] < 6.0).map(|(_, a)| *a).fold(1.0f32, f32::min);
         assert!(near_min < 0.95, "{} {}: the bracket shows no occlusion ({near_min})", params.technique, params.variant);
     }
-    finish(device, log);
 }
 
 #[test]
 fn background_is_unoccluded_and_darkens_nothing() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = scene::floating_sphere_scene();
     for (params, c) in run_all(&device, &scene, 64, 48, base(&scene)) {
         let mut background = 0;
@@ -87,7 +71,6 @@ fn background_is_unoccluded_and_darkens_nothing() {
         let min = c.gpu.iter().copied().fold(1.0f32, f32::min);
         assert!(min >= 0.99, "{} {}: a lone sphere darkened to {min}", params.technique, params.variant);
     }
-    finish(device, log);
 }
 
 /// Per-pixel agreement of two AO images of the same view: the largest difference and the
@@ -106,7 +89,7 @@ fn scaling_the_scene_with_the_radius_keeps_the_image() {
     // ulp of a quarter-pixel boundary and rounds the other way: the taps of that pixel then move
     // by one pixel, which changes its AO by a few hundredths at most. So: every pixel within
     // 1e-4, except at most 0.1 % of pixels, and none off by 0.05 or more.
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let reference = scene::sphere_on_plane_scene();
     let images = |scene: &Scene| run_all(&device, scene, 64, 48, base(scene)).into_iter().map(|(_, c)| c.gpu).collect::<Vec<_>>();
     let original = images(&reference);
@@ -128,12 +111,11 @@ fn scaling_the_scene_with_the_radius_keeps_the_image() {
         eprintln!("near 1e-4 / far 1e6, config {i}: max diff {max:.2e}, {:.3}% of pixels off by > 1e-4", off * 100.0);
         assert!(max < 0.05 && off <= 0.001, "near 1e-4 / far 1e6, config {i}: max diff {max}, {:.2}% off", off * 100.0);
     }
-    finish(device, log);
 }
 
 #[test]
 fn a_sub_pixel_radius_is_unoccluded_and_a_huge_one_stays_in_range() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = scene::box_corner_scene();
     // R = 1e-4: the projected radius is far below a pixel, every tap falls on the centre.
     for (params, c) in run_all(&device, &scene, 48, 36, AoParams { radius: 1e-4, ..base(&scene) }) {
@@ -143,12 +125,11 @@ fn a_sub_pixel_radius_is_unoccluded_and_a_huge_one_stays_in_range() {
     // R = 1e3: the window is far larger than the screen; taps are clamped to the image (run_all
     // checks the result is finite, in [0, 1] and equal to the reference).
     run_all(&device, &scene, 48, 36, AoParams { radius: 1e3, ..base(&scene) });
-    finish(device, log);
 }
 
 #[test]
 fn degenerate_triangles_and_zero_normals_give_finite_output() {
-    let dir = std::env::temp_dir().join(format!("sepao-degenerate-{}", std::process::id()));
+    let dir = Scratch::new("degenerate");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("degenerate.obj");
     // A floor with zero normals, a zero-area triangle, a needle, and a wall.
@@ -160,15 +141,13 @@ fn degenerate_triangles_and_zero_normals_give_finite_output() {
     )
     .unwrap();
     let scene = Scene::load(path.to_str().unwrap()).unwrap();
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     run_all(&device, &scene, 48, 36, AoParams { size: 7, radius: 0.5, ..AoParams::default() });
-    finish(device, log);
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
 fn inside_a_closed_box_ao_is_finite_and_in_range() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = scene::closed_box_scene();
     for (params, c) in run_all(&device, &scene, 64, 48, base(&scene)) {
         assert!(c.gbuffer.texels.iter().all(|t| t[3] > 0.0), "inside the box every pixel sees a wall");
@@ -179,15 +158,13 @@ fn inside_a_closed_box_ao_is_finite_and_in_range() {
         eprintln!("closed box {} {}: min AO {min}", params.technique, params.variant);
         assert!(min < 0.95, "{} {}: the box's edges show no occlusion ({min})", params.technique, params.variant);
     }
-    finish(device, log);
 }
 
 #[test]
 fn tiny_images_run_and_match_the_reference() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = default_scene();
     for (w, h) in [(1, 1), (1, 7), (7, 1), (3, 2)] {
         run_all(&device, &scene, w, h, base(&scene));
     }
-    finish(device, log);
 }

@@ -13,20 +13,16 @@ use sepao::{AoParams, TapLayout, Technique, Variant};
 
 #[test]
 fn the_pixel_layout_matches_the_cpu_reference() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 96, 72).unwrap();
-    for technique in Technique::ALL {
-        for variant in Variant::all_for(technique) {
-            let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, layout: TapLayout::Pixel, ..AoParams::default() };
-            let c = assert_matches_reference(&mut frame, &params);
-            // Four pixels each side still reach the creases of this scene at 96×72.
-            let darkest = c.cpu.iter().copied().fold(1.0f32, f32::min);
-            assert!(darkest < 0.9, "{technique} {variant}: no occlusion (min AO {darkest})");
-        }
+    for (technique, variant) in configs() {
+        let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, layout: TapLayout::Pixel, ..AoParams::default() };
+        let c = assert_matches_reference(&mut frame, &params);
+        // Four pixels each side still reach the creases of this scene at 96×72.
+        let darkest = c.cpu.iter().copied().fold(1.0f32, f32::min);
+        assert!(darkest < 0.9, "{technique} {variant}: no occlusion (min AO {darkest})");
     }
-    drop(frame);
-    finish(device, log);
 }
 
 /// Where the world layout's step rounds to exactly one pixel (4 quarter pixels) the two layouts
@@ -38,7 +34,7 @@ fn the_pixel_layout_matches_the_cpu_reference() {
 /// (h' = k = 21); the test asks for half the least measured share, 8 %.
 #[test]
 fn the_layouts_agree_where_the_world_step_is_one_pixel() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = default_scene();
     let (w, h) = (256, 192);
     let mut frame = Frame::ao_only(&device, &scene, w, h).unwrap();
@@ -71,6 +67,4 @@ fn the_layouts_agree_where_the_world_step_is_one_pixel() {
             assert!(a.gpu_raw.iter().zip(&b.gpu_raw).any(|(x, y)| x != y), "{technique} {variant}: the layouts gave the same image");
         }
     }
-    drop(frame);
-    finish(device, log);
 }

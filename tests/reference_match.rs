@@ -10,26 +10,22 @@ use sepao::{AoParams, Technique, Variant};
 
 #[test]
 fn every_technique_and_variant_matches_the_cpu_reference_on_the_default_scene() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 96, 72).unwrap();
-    for technique in Technique::ALL {
-        for variant in Variant::all_for(technique) {
-            let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, ..AoParams::default() };
-            let c = assert_matches_reference(&mut frame, &params);
-            // The comparison means something only if there is occlusion to get right.
-            let darkest = c.cpu.iter().copied().fold(1.0f32, f32::min);
-            assert!(darkest < 0.9, "{technique} {variant}: no occlusion in the default scene (min AO {darkest})");
-        }
+    for (technique, variant) in configs() {
+        let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, ..AoParams::default() };
+        let c = assert_matches_reference(&mut frame, &params);
+        // The comparison means something only if there is occlusion to get right.
+        let darkest = c.cpu.iter().copied().fold(1.0f32, f32::min);
+        assert!(darkest < 0.9, "{technique} {variant}: no occlusion in the default scene (min AO {darkest})");
     }
-    drop(frame);
-    finish(device, log);
 }
 
 #[test]
 fn an_obj_written_by_the_test_matches_the_cpu_reference() {
     // A box standing on a floor, with no normals in the file (they are computed).
-    let dir = std::env::temp_dir().join(format!("sepao-test-obj-{}", std::process::id()));
+    let dir = Scratch::new("test-obj");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("box_on_floor.obj");
     let mut obj = String::from("# floor\nv -4 0 -4\nv 4 0 -4\nv 4 0 4\nv -4 0 4\nf 1 3 2\nf 1 4 3\n");
@@ -48,21 +44,19 @@ fn an_obj_written_by_the_test_matches_the_cpu_reference() {
     let scene = Scene::load(path.to_str().unwrap()).unwrap();
     assert_eq!(scene.mesh.triangle_count(), 2 + 6 * 2);
 
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let mut frame = Frame::ao_only(&device, &scene, 80, 60).unwrap();
     for variant in [Variant::Full, Variant::Separable] {
         let params = AoParams { technique: Technique::Crytek, variant, size: 9, radius: 0.8, ..AoParams::default() };
         let c = assert_matches_reference(&mut frame, &params);
         assert!(c.cpu.iter().any(|&a| a < 0.9), "{variant}: the box casts no contact occlusion");
     }
-    drop(frame);
-    finish(device, log);
-    let _ = std::fs::remove_dir_all(dir);
+
 }
 
 #[test]
 fn odd_resolutions_and_extreme_sizes_match_the_cpu_reference() {
-    let (device, log) = validated_device();
+    let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 257, 131).unwrap();
     for technique in Technique::ALL {
@@ -78,6 +72,4 @@ fn odd_resolutions_and_extreme_sizes_match_the_cpu_reference() {
         let params = AoParams { technique, variant: Variant::Full, size: 63, radius: scene.suggested_radius, ..AoParams::default() };
         assert_matches_reference(&mut frame, &params);
     }
-    drop(frame);
-    finish(device, log);
 }

@@ -211,7 +211,7 @@ fn the_own_references_next_to_a_plateau_are_their_quadratures() {
 /// when this was written: every pixel exactly 1 at 0°, 60° and 85°.
 #[test]
 fn the_depth_truth_of_an_open_plane_is_unoccluded_to_grazing() {
-    let (device, log) = common::validated_device();
+    let device = common::Gpu::new();
     for angle in [0.0f32, 60.0, 85.0] {
         let scene = scene::plane_scene(angle);
         let mut frame = sepao::gpu::Frame::ao_only(&device, &scene, 64, 48).unwrap();
@@ -225,7 +225,6 @@ fn the_depth_truth_of_an_open_plane_is_unoccluded_to_grazing() {
             assert_eq!(min, 1.0, "{angle}° {thickness:?}: the open plane occludes itself ({min})");
         }
     }
-    common::finish(device, log);
 }
 
 /// The cosine-weighted fraction of the hemisphere over a floor point P, δR from the crease of a

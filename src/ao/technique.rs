@@ -1,11 +1,11 @@
 //! The AO techniques and the variants of the paper's experiments, and their parameters.
 
 use crate::error::{Error, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A screen-space AO technique: the per-tap estimator the machinery is parameterised by
 /// (`glsl/include/estimator_*.glsl`, and its CPU twin in `cpu::estimators`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Technique {
     /// Crytek SSAO \[Mit07\]: point samples, a depth comparison.
@@ -62,7 +62,7 @@ impl Technique {
 }
 
 /// Which evaluation of the AO integral: the reference, the paper's method, or an ablation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Variant {
     /// About k² taps in one pass: the reference.
@@ -157,7 +157,7 @@ pub(crate) use impl_name_traits;
 /// counts slices × steps × 2 sides (Low 1 × 2 × 2, Medium 2 × 2 × 2, High 3 × 3 × 2, Ultra
 /// 9 × 3 × 2). A preset maps, per technique and variant, to the kernel size whose AO passes take
 /// the nearest number of taps per pixel ([`Preset::size_for`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Preset {
     Low,
@@ -200,7 +200,7 @@ impl Preset {
 }
 
 /// Where the taps of a window lie.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TapLayout {
     /// The k×k window scaled to the sphere of radius R around P: the tap step is (R f / z) / h

@@ -9,10 +9,10 @@
 use crate::error::Result;
 use crate::gpu::{Frame, FrameTimings};
 use crate::ao::plan::Plan;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Median, min and max of a sample, and its median absolute deviation.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Spread {
     pub median: f64,
     pub min: f64,
@@ -45,7 +45,7 @@ impl Spread {
 
 /// How a set of configurations is timed: `rounds` rounds, in each of which every configuration
 /// is recorded, runs `warmup` untimed frames and then `frames` timed ones.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Schedule {
     pub rounds: u32,
     pub warmup: u32,

@@ -15,6 +15,10 @@ impl ValidationLog {
     pub fn messages(&self) -> Vec<String> {
         self.0.lock().map(|m| m.clone()).unwrap_or_default()
     }
+    /// The messages so far, leaving the log empty (for a check that expects some).
+    pub fn take(&self) -> Vec<String> {
+        self.0.lock().map(|mut m| std::mem::take(&mut *m)).unwrap_or_default()
+    }
     fn push(&self, message: String) {
         if let Ok(mut m) = self.0.lock() {
             m.push(message);

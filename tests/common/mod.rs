@@ -2,30 +2,98 @@
 //! the check that the validation layer said nothing — while running and at teardown.
 #![allow(dead_code)]
 
-use sepao::cpu::{run_plan, GBuffer};
+use sepao::cpu::{run_plan, tap_step, GBuffer};
 use sepao::gpu::Frame;
 use sepao::ao::plan::Plan;
+use sepao::ao::PassId;
 use sepao::scene::Scene;
 use sepao::vk::{Device, InstanceOptions, ValidationLog};
 use sepao::{AoParams, Technique};
 use std::sync::Arc;
 
-/// A device with the Khronos validation layer and synchronisation validation on. Tests must
-/// end with [`finish`], which drops the device and fails on any message.
-pub fn validated_device() -> (Arc<Device>, ValidationLog) {
-    let options = InstanceOptions { validation: true, sync_validation: true, print_messages: true };
-    let device = sepao::open_device(&options, None).expect("a Vulkan device with the validation layer (see README)");
-    let log = device.validation_log();
-    (device, log)
+/// The test's GPU: a device with the Khronos validation layer and synchronisation validation
+/// on, the one `SEPAO_TEST_DEVICE` names (an index or part of a name, as `--device` takes), else
+/// the library's default choice (a GPU, else lavapipe). It derefs to the device. When it drops
+/// (after everything the test declared later, which Rust drops first) it checks that nothing
+/// else holds the device, destroys it, and fails on any validation message, including objects
+/// still alive at vkDestroyDevice. A test that is already failing skips the checks.
+pub struct Gpu {
+    device: Option<Arc<Device>>,
+    pub log: ValidationLog,
 }
 
-/// Drops what the test held (device last) and asserts that validation reported nothing,
-/// including objects still alive at vkDestroyDevice.
-pub fn finish(device: Arc<Device>, log: ValidationLog) {
-    assert_eq!(Arc::strong_count(&device), 1, "something still holds the device");
-    drop(device);
-    let messages = log.messages();
-    assert!(messages.is_empty(), "validation layer reported {} message(s):\n{}", messages.len(), messages.join("\n"));
+impl Gpu {
+    pub fn new() -> Gpu {
+        let options = InstanceOptions { validation: true, sync_validation: true, print_messages: true };
+        let wanted = std::env::var("SEPAO_TEST_DEVICE").ok();
+        let device = sepao::open_device(&options, wanted.as_deref()).expect("a Vulkan device with the validation layer (see README)");
+        eprintln!("device: {}", device.info.name);
+        let log = device.validation_log();
+        Gpu { device: Some(device), log }
+    }
+}
+
+impl std::ops::Deref for Gpu {
+    type Target = Arc<Device>;
+    fn deref(&self) -> &Arc<Device> {
+        self.device.as_ref().expect("the device lives as long as the fixture")
+    }
+}
+
+impl Drop for Gpu {
+    fn drop(&mut self) {
+        let Some(device) = self.device.take() else { return };
+        if std::thread::panicking() {
+            return;
+        }
+        assert_eq!(Arc::strong_count(&device), 1, "something still holds the device");
+        drop(device);
+        let messages = self.log.messages();
+        assert!(messages.is_empty(), "validation layer reported {} message(s):\n{}", messages.len(), messages.join("\n"));
+    }
+}
+
+/// A folder of the test's own under the system's temporary folder, removed when it drops, also
+/// when the test fails.
+pub struct Scratch(pub std::path::PathBuf);
+
+impl Scratch {
+    /// `sepao-NAME-PID`, empty.
+    pub fn new(name: &str) -> Scratch {
+        let dir = std::env::temp_dir().join(format!("sepao-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("create a scratch folder");
+        Scratch(dir)
+    }
+
+    /// The folder as a command-line argument.
+    pub fn arg(&self) -> &str {
+        self.0.to_str().expect("a UTF-8 temporary folder")
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl AsRef<std::path::Path> for Scratch {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Every technique with every variant that applies to it.
+pub fn configs() -> impl Iterator<Item = (Technique, sepao::Variant)> {
+    Technique::ALL.into_iter().flat_map(|t| sepao::Variant::all_for(t).map(move |v| (t, v)))
 }
 
 /// Maximum absolute per-pixel difference, and where.
@@ -110,4 +178,27 @@ pub fn assert_matches_reference(frame: &mut Frame, params: &AoParams) -> Compare
 
 pub fn default_scene() -> Scene {
     Scene::load("default").expect("default scene")
+}
+
+/// The `sepao` binary with `args`, on the device `SEPAO_TEST_DEVICE` names (passed on as the
+/// binary's `SEPAO_DEVICE`), its output collected.
+pub fn sepao(args: &[&str]) -> std::process::Output {
+    sepao_command().args(args).output().expect("run the sepao binary")
+}
+
+/// The `sepao` binary as a `Command`, on the device `SEPAO_TEST_DEVICE` names.
+pub fn sepao_command() -> std::process::Command {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_sepao"));
+    if let Ok(device) = std::env::var("SEPAO_TEST_DEVICE") {
+        command.env("SEPAO_DEVICE", device);
+    }
+    command
+}
+
+/// The covered pixels whose farthest tap reads level `level` or above: h·s ≥ 2^(level + 3) px.
+pub fn pixels_reaching_level(c: &Compared, params: &AoParams, frame: &Frame, level: u32) -> usize {
+    let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
+    let push = plan.passes.iter().find(|p| p.id != PassId::DepthMip).expect("an AO pass").push;
+    let quarter_px = 4i64 << (level + 3);
+    c.gbuffer.texels.iter().filter(|t| t[3] > 0.0 && push.half_taps as i64 * tap_step(&push, t[3]) as i64 >= quarter_px).count()
 }

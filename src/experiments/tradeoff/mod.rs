@@ -16,9 +16,10 @@
 //! definition, whatever its accuracy; the own-reference error separates that out, and the
 //! Pareto frontier is computed on it (and shown on the mesh truth as well).
 //!
-//! Times are measured in interleaved rounds (`timing`), and a point is dominated only by one
-//! that is no worse in error and faster by more than the two points' spreads together.
+//! Times are measured in interleaved rounds (`timing`); the frontier treats two times within
+//! their spreads as equal (`frontier`).
 
+pub mod frontier;
 pub mod plots;
 
 use crate::error::{Error, Result};
@@ -34,7 +35,8 @@ use crate::progress::Progress;
 use crate::experiments::timing::{measure_interleaved, Schedule, Spread};
 use crate::cpu::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
 use crate::vk::Device;
-use serde::Serialize;
+use frontier::{frontier, frontier_within, Point};
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -61,7 +63,7 @@ pub struct TradeoffOptions {
     pub cache: PathBuf,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TradeoffRow {
     pub technique: Technique,
     pub variant: Variant,
@@ -73,6 +75,7 @@ pub struct TradeoffRow {
     /// GPU time of the AO passes and the blur (the image the errors are measured on).
     pub ao_blur_ms: Spread,
     pub rmse_vs_full: f64,
+    #[serde(deserialize_with = "psnr_from_json")]
     pub psnr_vs_full: f64,
     /// Yee 2004 against `full`: failing pixels and the verdict (visible above 100).
     pub yee_failing_pixels_vs_full: usize,
@@ -82,6 +85,7 @@ pub struct TradeoffRow {
     pub rmse_vs_depth_truth: f64,
     pub rmse_vs_depth_truth_solid: f64,
     pub rmse_vs_mesh_truth: f64,
+    #[serde(deserialize_with = "psnr_from_json")]
     pub psnr_vs_mesh_truth: f64,
     pub flip_vs_mesh_truth: f64,
     /// Not dominated (by time and RMSE against the own reference), over all configurations.
@@ -92,8 +96,18 @@ pub struct TradeoffRow {
     pub pareto_mesh: bool,
 }
 
+fn world_layout() -> TapLayout {
+    TapLayout::World
+}
+
+/// A PSNR as `tradeoff.json` stores it: JSON has no infinity, and serde_json writes the infinite
+/// PSNR of identical images (`full` against itself) as null.
+fn psnr_from_json<'de, D: serde::Deserializer<'de>>(deserializer: D) -> std::result::Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::INFINITY))
+}
+
 /// How far the depth buffer alone is from the mesh: the depth truths against the mesh truth.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ScreenSpaceLimit {
     /// The shell's thickness, as a fraction of R.
     pub thickness: f32,
@@ -101,13 +115,15 @@ pub struct ScreenSpaceLimit {
     pub rmse_solid: f64,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TradeoffReport {
     pub device: String,
     pub scene: String,
     pub width: u32,
     pub height: u32,
     pub radius: f32,
+    /// Reports written before the layout was an option have none: they are the world layout's.
+    #[serde(default = "world_layout")]
     pub layout: TapLayout,
     pub truth_rays: u32,
     pub schedule: Schedule,
@@ -181,23 +197,20 @@ fn cached_truth(scene: &Scene, gbuffer: &GBuffer, params: &TruthParams, cache: &
     Ok(truth)
 }
 
-/// A point is dominated when another is no worse in error, better in one of error and time,
-/// and faster by more than the two points' spreads (median absolute deviations) together, so
-/// that timing noise alone decides nothing. `points` are (group, time, spread, error).
-fn dominated(points: &[(Technique, f64, f64, f64)], i: usize, same_group: bool) -> bool {
-    let (gi, ti, si, ei) = points[i];
-    points.iter().enumerate().any(|(j, &(gj, tj, sj, ej))| j != i && (!same_group || gj == gi) && ej <= ei && ti - tj > si + sj)
-}
-
-/// Marks the frontiers: on the own-reference error over all rows and within each technique, and
-/// on the mesh-truth error over all rows.
-fn mark_pareto(rows: &mut [TradeoffRow]) {
-    let own: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_blur_ms.median, r.ao_blur_ms.mad, r.rmse_vs_own_reference)).collect();
-    let mesh: Vec<_> = rows.iter().map(|r| (r.technique, r.ao_blur_ms.median, r.ao_blur_ms.mad, r.rmse_vs_mesh_truth)).collect();
-    for i in 0..rows.len() {
-        rows[i].pareto_own = !dominated(&own, i, false);
-        rows[i].pareto_own_in_technique = !dominated(&own, i, true);
-        rows[i].pareto_mesh = !dominated(&mesh, i, false);
+/// Marks the frontiers (`frontier`): on the own-reference error over all rows and within each
+/// technique, and on the mesh-truth error over all rows.
+pub fn mark_pareto(rows: &mut [TradeoffRow]) {
+    let points = |error: fn(&TradeoffRow) -> f64| -> Vec<Point> {
+        rows.iter().map(|r| Point { time: r.ao_blur_ms.median, spread: r.ao_blur_ms.mad, error: error(r) }).collect()
+    };
+    let own = points(|r| r.rmse_vs_own_reference);
+    let mesh = points(|r| r.rmse_vs_mesh_truth);
+    let techniques: Vec<Technique> = rows.iter().map(|r| r.technique).collect();
+    let (own_all, own_within, mesh_all) = (frontier(&own), frontier_within(&own, &techniques), frontier(&mesh));
+    for (i, r) in rows.iter_mut().enumerate() {
+        r.pareto_own = own_all[i];
+        r.pareto_own_in_technique = own_within[i];
+        r.pareto_mesh = mesh_all[i];
     }
 }
 
@@ -381,7 +394,8 @@ impl TradeoffReport {
              surface (solid); the same rays traced against the mesh (mesh truth; {} rays a pixel, RMS standard error {:.4}). The screen-space \
              limit — the depth truth against the mesh truth — is RMSE {:.4} with the shell and {:.4} solid.\n\n\
              Pareto frontier by time and RMSE against the own reference: ★ over all configurations, ☆ within the technique; ◆ on the frontier \
-             by time and RMSE against the mesh truth. A point is dominated only by one no worse in error and faster by more than both spreads.\n",
+             by time and RMSE against the mesh truth. A point is dominated by one at least as accurate and not clearly slower (its time at most \
+             this point's time plus both spreads), and strictly better in one of the two: two times within their spreads count as equal.\n",
             self.device,
             self.scene,
             self.width,
@@ -427,7 +441,35 @@ impl TradeoffReport {
                 r.flip_vs_mesh_truth,
             );
         }
+        for (title, error, on) in [
+            ("own reference, over all configurations", (|r| r.rmse_vs_own_reference) as fn(&TradeoffRow) -> f64, (|r| r.pareto_own) as fn(&TradeoffRow) -> bool),
+            ("mesh truth, over all configurations", |r| r.rmse_vs_mesh_truth, |r| r.pareto_mesh),
+        ] {
+            let _ = writeln!(s, "\n### The frontier against the {title}\n\nFrom the fastest to the most accurate: at a time budget, the last row within it is the most accurate choice.\n");
+            let _ = writeln!(s, "| technique | variant | preset | k | ms | RMSE |");
+            let _ = writeln!(s, "|---|---|---|---|---|---|");
+            for r in self.frontier(on) {
+                let _ = writeln!(s, "| {} | {} | {} | {} | {:.1} ± {:.1} | {:.4} |", r.technique, r.variant, r.preset.map_or("–", |p| p.name()), r.size, r.ao_blur_ms.median, r.ao_blur_ms.mad, error(r));
+            }
+        }
         s
+    }
+
+    /// The rows `on` marks, by time.
+    pub fn frontier(&self, on: fn(&TradeoffRow) -> bool) -> Vec<&TradeoffRow> {
+        let mut rows: Vec<&TradeoffRow> = self.rows.iter().filter(|r| on(r)).collect();
+        rows.sort_by(|a, b| a.ao_blur_ms.median.total_cmp(&b.ao_blur_ms.median));
+        rows
+    }
+
+    /// A stored `tradeoff.json`, its frontiers marked again by the current rule: the measurements
+    /// are kept as they were, only what is derived from them is derived anew.
+    pub fn read(path: &Path) -> Result<TradeoffReport> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let mut report: TradeoffReport =
+            serde_json::from_str(&text).map_err(|e| Error::InvalidParameter(format!("{}: not a tradeoff.json this version can read: {e}", path.display())))?;
+        mark_pareto(&mut report.rows);
+        Ok(report)
     }
 }
 

@@ -1,54 +1,135 @@
 //! The trade-off's plot: error against time, with its frontiers.
 
-use super::TradeoffReport;
+use super::{TradeoffReport, TradeoffRow};
 use crate::ao::technique::{Technique, Variant};
 use crate::error::Result;
-use crate::experiments::plot::{panels_png, pixel_marker, plot_err, technique_colour};
+use crate::experiments::plot::{panels_png, pixel_marker, plot_err, technique_colour, Panel};
 use plotters::prelude::*;
 use std::path::Path;
 
-/// `tradeoff.png`: RMSE over GPU time, one marker per configuration (colour: technique, shape:
-/// variant), in two panels: against each technique's own reference, with that frontier, and
-/// against the mesh truth, with its frontier.
-pub fn tradeoff(report: &TradeoffReport, path: &Path) -> Result<()> {
-    let caption = format!("Error against time — {} at {}×{}, scene {}", report.device, report.width, report.height, report.scene);
-    type Pick = fn(&crate::experiments::tradeoff::TradeoffRow) -> (f64, bool);
-    let views: [(&str, Pick); 2] = [
-        ("RMSE against the technique's own reference", |r| (r.rmse_vs_own_reference, r.pareto_own)),
-        ("RMSE against the mesh truth", |r| (r.rmse_vs_mesh_truth, r.pareto_mesh)),
-    ];
-    panels_png(path, (1800, 760), &caption, views.len(), |panel, i| tradeoff_panel(panel, report, views[i].0, views[i].1))
+/// What one panel draws: its axis label, a row's error and whether the row is on the frontier.
+struct View {
+    y_label: &'static str,
+    error: fn(&TradeoffRow) -> f64,
+    on_frontier: fn(&TradeoffRow) -> bool,
 }
 
-fn tradeoff_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
-    report: &crate::experiments::tradeoff::TradeoffReport,
-    y_label: &str,
-    pick: fn(&crate::experiments::tradeoff::TradeoffRow) -> (f64, bool),
-) -> Result<()> {
+/// `tradeoff.png`: RMSE over GPU time, both on log axes, one marker per configuration (colour:
+/// technique, shape: variant) with its timing spread, in two panels: against each technique's
+/// own reference and against the mesh truth, each with its frontier drawn as a staircase, its
+/// points labelled.
+pub fn tradeoff(report: &TradeoffReport, path: &Path) -> Result<()> {
+    let caption = format!("Error against time — {} at {}×{}, scene {}", report.device, report.width, report.height, report.scene);
+    let views = [
+        View { y_label: "RMSE against the technique's own reference", error: |r| r.rmse_vs_own_reference, on_frontier: |r| r.pareto_own },
+        View { y_label: "RMSE against the mesh truth", error: |r| r.rmse_vs_mesh_truth, on_frontier: |r| r.pareto_mesh },
+    ];
+    panels_png(path, (1800, 820), &caption, views.len(), |panel, i| tradeoff_panel(panel, report, &views[i]))
+}
+
+/// A log axis's range around positive `values`, with a margin of `pad` (a factor) each side.
+fn log_range(values: impl Iterator<Item = f64>, pad: f64) -> std::ops::Range<f64> {
+    let (lo, hi) = values.filter(|v| v.is_finite() && *v > 0.0).fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if !lo.is_finite() {
+        return 1e-3..1.0;
+    }
+    let hi = hi.max(lo * 1.01);
+    lo / pad..hi * pad
+}
+
+/// The 1, 2, 5 × 10^n values within `range`, a log axis's labels; where that gives fewer than
+/// three (a range within a decade), the finer 1, 1.5, 2, 3, 4, 5, 7.
+fn ticks_125(range: &std::ops::Range<f64>) -> Vec<f64> {
+    let ticks = log_ticks(range, &[1.0, 2.0, 5.0]);
+    if ticks.len() >= 3 {
+        return ticks;
+    }
+    log_ticks(range, &[1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 7.0])
+}
+
+fn log_ticks(range: &std::ops::Range<f64>, mantissas: &[f64]) -> Vec<f64> {
+    let mut ticks = Vec::new();
+    let mut decade = 10f64.powi(range.start.log10().floor() as i32);
+    while decade <= range.end {
+        for &m in mantissas {
+            // Rounded to the decade's digits, so that 0.1 × 3 prints as 0.3, not 0.30000000000000004.
+            let v = format!("{:.12e}", m * decade).parse::<f64>().unwrap_or(m * decade);
+            if range.contains(&v) {
+                ticks.push(v);
+            }
+        }
+        decade *= 10.0;
+    }
+    ticks
+}
+
+/// The staircase through `frontier` (sorted by time): from each point level to the next one's
+/// time, then down to its error, and level from the last to `t_end`. At any time budget its
+/// height is the error of the most accurate frontier point within the budget.
+fn staircase(frontier: &[(f64, f64)], t_end: f64) -> Vec<(f64, f64)> {
+    let mut path = Vec::with_capacity(frontier.len() * 2 + 1);
+    for (i, &(t, e)) in frontier.iter().enumerate() {
+        if i > 0 {
+            path.push((t, frontier[i - 1].1));
+        }
+        path.push((t, e));
+    }
+    if let Some(&(_, e)) = frontier.last() {
+        path.push((t_end, e));
+    }
+    path
+}
+
+fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<()> {
     let rows = &report.rows;
-    let max_t = rows.iter().map(|r| r.ao_blur_ms.median).fold(1e-3, f64::max) * 1.08;
-    let max_e = rows.iter().map(|r| pick(r).0).fold(1e-4, f64::max) * 1.1;
-    let min_e = rows.iter().map(|r| pick(r).0).fold(f64::INFINITY, f64::min) * 0.9;
+    let point = |r: &TradeoffRow| (r.ao_blur_ms.median, (view.error)(r));
+    // Wide enough for every spread bar.
+    let x_range = log_range(rows.iter().flat_map(|r| [r.ao_blur_ms.median - r.ao_blur_ms.mad, r.ao_blur_ms.median + r.ao_blur_ms.mad]), 1.08);
+    // Room above the points for the legend.
+    let y_range = log_range(rows.iter().map(|r| (view.error)(r)), 1.25);
+    let y_range = y_range.start..y_range.end * 2.2;
+    let x_end = x_range.end;
     let mut chart = ChartBuilder::on(area)
         .margin(16)
         .x_label_area_size(44)
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..max_t, min_e.min(max_e * 0.5)..max_e)
+        .y_label_area_size(76)
+        .build_cartesian_2d(x_range.clone().log_scale().with_key_points(ticks_125(&x_range)), y_range.clone().log_scale().with_key_points(ticks_125(&y_range)))
         .map_err(plot_err)?;
-    chart.configure_mesh().x_desc("GPU time of AO + blur, ms (median)").y_desc(y_label).draw().map_err(plot_err)?;
-    let colour = technique_colour;
-    let mut frontier: Vec<(f64, f64)> = rows.iter().filter(|r| pick(r).1).map(|r| (r.ao_blur_ms.median, pick(r).0)).collect();
-    frontier.sort_by(|a, b| a.0.total_cmp(&b.0));
     chart
-        .draw_series(LineSeries::new(frontier, BLACK.stroke_width(2)))
+        .configure_mesh()
+        .x_desc("GPU time of AO + blur, ms (median; log scale)")
+        .y_desc(format!("{} (log scale)", view.y_label))
+        .x_label_formatter(&|v| format!("{v}"))
+        .y_label_formatter(&|v| format!("{v}"))
+        .draw()
+        .map_err(plot_err)?;
+    let mut frontier: Vec<&TradeoffRow> = rows.iter().filter(|r| (view.on_frontier)(r)).collect();
+    frontier.sort_by(|a, b| a.ao_blur_ms.median.total_cmp(&b.ao_blur_ms.median));
+    let steps = staircase(&frontier.iter().map(|r| point(r)).collect::<Vec<_>>(), x_end);
+    chart
+        .draw_series(LineSeries::new(steps, BLACK.stroke_width(2)))
         .map_err(plot_err)?
-        .label("Pareto frontier")
+        .label("Pareto frontier (times within both spreads count as equal)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    // Each point's timing spread (± its median absolute deviation), faint: two points whose
+    // bars overlap have times the frontier counts as equal.
+    for r in rows {
+        let (t, e) = point(r);
+        let colour = technique_colour(r.technique).mix(0.35);
+        chart.draw_series(std::iter::once(PathElement::new(vec![(t - r.ao_blur_ms.mad, e), (t + r.ao_blur_ms.mad, e)], colour.stroke_width(1)))).map_err(plot_err)?;
+    }
+    // Markers are pixel shapes placed at data coordinates, so they stay inside the plot.
+    for r in rows {
+        chart.draw_series(std::iter::once(EmptyElement::at(point(r)) + pixel_marker(r.variant, (0, 0), technique_colour(r.technique)))).map_err(plot_err)?;
+    }
+    // Each frontier point labelled, alternately above and below its step so neighbours don't collide.
+    let font = ("sans-serif", 14).into_font();
+    for (i, r) in frontier.iter().enumerate() {
+        let label = format!("{} {} k={}", r.technique, r.variant, r.size);
+        let offset = if i % 2 == 0 { (9, -20) } else { (9, 6) };
+        chart.draw_series(std::iter::once(EmptyElement::at(point(r)) + Text::new(label, offset, font.clone()))).map_err(plot_err)?;
+    }
     for variant in Variant::ALL {
-        for r in rows.iter().filter(|r| r.variant == variant) {
-            area.draw(&pixel_marker(variant, chart.backend_coord(&(r.ao_blur_ms.median, pick(r).0)), colour(r.technique))).map_err(plot_err)?;
-        }
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
             .map_err(plot_err)?
@@ -56,7 +137,7 @@ fn tradeoff_panel<DB: DrawingBackend>(
             .legend(move |(x, y)| pixel_marker(variant, (x + 10, y), BLACK));
     }
     for t in Technique::ALL {
-        let c = colour(t);
+        let c = technique_colour(t);
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
             .map_err(plot_err)?
@@ -71,4 +152,29 @@ fn tradeoff_panel<DB: DrawingBackend>(
         .draw()
         .map_err(plot_err)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_staircase_steps_down_at_each_frontier_time_and_ends_level() {
+        let path = staircase(&[(10.0, 0.04), (20.0, 0.02), (40.0, 0.01)], 100.0);
+        assert_eq!(path, [(10.0, 0.04), (20.0, 0.04), (20.0, 0.02), (40.0, 0.02), (40.0, 0.01), (100.0, 0.01)]);
+        assert!(staircase(&[], 1.0).is_empty());
+    }
+
+    #[test]
+    fn log_ticks_run_one_two_five_within_the_range() {
+        assert_eq!(ticks_125(&(0.003..0.3)), [0.005, 0.01, 0.02, 0.05, 0.1, 0.2]);
+        assert_eq!(ticks_125(&(9.0..210.0)), [10.0, 20.0, 50.0, 100.0, 200.0]);
+        assert_eq!(ticks_125(&(12.0..45.0)), [15.0, 20.0, 30.0, 40.0]);
+    }
+
+    #[test]
+    fn a_log_range_holds_every_positive_value_inside_its_margin() {
+        let r = log_range([0.002, 0.05, 0.0, f64::NAN].into_iter(), 1.25);
+        assert!(r.start < 0.002 && r.end > 0.05 && r.start > 0.0);
+    }
 }
