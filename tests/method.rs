@@ -133,7 +133,7 @@ fn the_transport_changes_the_image_at_creases() {
 
 /// On the default scene (256 × 192, k = 9), against `full`, blur off and on: `separable` stays
 /// within its measured RMSE plus 25 % (measured: Crytek 0.0255 and 0.0047, VO 0.0202 and
-/// 0.0036, HBAO 0.0201 and 0.0077, GTAO 0.0432 and 0.0192), and the orderings the README reports hold: `separable` is
+/// 0.0036, HBAO 0.0201 and 0.0077, GTAO 0.0432 and 0.0192), and the orderings docs/findings.md reports hold: `separable` is
 /// closer than `single-axis-2k` for every technique, and with the blur `separable-polar` is
 /// closer than `separable-naive` for Crytek and VO.
 #[test]

@@ -1,20 +1,20 @@
 //! The layout's one rule (#14): the top-level modules of `src/` depend only on modules below
-//! them in the README's layout table (`LAYERS`, top first), so dependencies point one way and
+//! them in docs/architecture.md's layout table (`LAYERS`, top first), so dependencies point one way and
 //! no import cycle can form. Every `crate::<module>` a file names (in code or in a doc link) is
 //! an edge from the file's top-level module to that one.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// The top-level modules, highest first, as the README's layout table lists them (checked
-/// against the README below).
+/// The top-level modules, highest first, as docs/architecture.md's layout table lists them (checked
+/// against that table below).
 const LAYERS: &[&str] = &["experiments", "eval", "gpu", "cpu", "scene", "output", "shaders", "ao", "vk", "progress", "error"];
 
-/// The `src/` modules the README's layout table names, in its order: each row's first cell, as
+/// The `src/` modules docs/architecture.md's layout table names, in its order: each row's first cell, as
 /// `src/name/` or `src/name.rs`, several to a row where the cell lists several (`main.rs`
 /// aside: it is the binary, not a module).
 fn readme_layers() -> Vec<String> {
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/architecture.md")).unwrap();
     let table = readme.split("## Layout").nth(1).expect("a Layout section").split("\n## ").next().unwrap();
     let mut modules = Vec::new();
     for row in table.lines().filter(|l| l.starts_with("| `src/")) {
@@ -133,7 +133,7 @@ fn every_dependency_points_down_the_layers() {
     let layer = |m: &str| LAYERS.iter().position(|&l| l == m);
     let modules: BTreeSet<&str> = graph.keys().map(String::as_str).collect();
     assert_eq!(modules, LAYERS.iter().copied().collect(), "the top-level modules are not the layers listed");
-    assert_eq!(readme_layers(), LAYERS, "the README's layout table lists the modules in another order than LAYERS");
+    assert_eq!(readme_layers(), LAYERS, "docs/architecture.md's layout table lists the modules in another order than LAYERS");
     for (module, deps) in &graph {
         for dep in deps {
             let (from, to) = (layer(module).unwrap(), layer(dep).unwrap_or_else(|| panic!("src/{module} names crate::{dep}, which is no top-level module")));
