@@ -304,6 +304,45 @@ enum Command {
         #[command(flatten)]
         device: DeviceArgs,
     },
+    /// The kernels of one plan as self-contained GLSL compute shaders (includes expanded,
+    /// constants inlined, its specialisation constants' defaults set), each with its SPIR-V,
+    /// the frame table as data, and a README of the passes, their bindings and barriers.
+    Shaders {
+        /// crytek, vo, hbao or gtao.
+        #[arg(long, default_value = "crytek")]
+        technique: Technique,
+        #[arg(long, default_value = "separable-polar")]
+        variant: Variant,
+        /// Kernel size k: odd, 3 … 63.
+        #[arg(long, default_value_t = 11, conflicts_with = "preset")]
+        size: u32,
+        /// A quality preset instead of --size (low, medium, high, ultra).
+        #[arg(long)]
+        preset: Option<sepao::Preset>,
+        /// AO radius R in scene units (it enters the push constants).
+        #[arg(long, default_value_t = sepao::AoParams::default().radius)]
+        radius: f32,
+        /// Interleaved pattern side m (1, 2, 4 or 8).
+        #[arg(long, default_value_t = sepao::AoParams::default().pattern)]
+        pattern: u32,
+        #[arg(long, default_value = "world")]
+        layout: sepao::TapLayout,
+        #[arg(long)]
+        depth_mip: bool,
+        /// Leave the blur pass out of the plan.
+        #[arg(long)]
+        no_blur: bool,
+        /// The image the dispatch sizes and push constants are written for.
+        #[arg(long, default_value_t = 1024)]
+        width: u32,
+        #[arg(long, default_value_t = 768)]
+        height: u32,
+        /// The vertical field of view of the push constants' focal length, degrees.
+        #[arg(long, default_value_t = 45.0)]
+        fov: f32,
+        #[arg(long, default_value = "out/shaders")]
+        out: PathBuf,
+    },
     /// The paper's Figs. 2, 3 and 4 on a scene, for every technique, as captioned PNGs.
     Figures {
         #[arg(long, default_value = "default")]
@@ -411,6 +450,15 @@ fn run(cli: Cli) -> Result<()> {
             let report = sepao::experiments::tradeoff::run(&device, &scene, &options, &Bar::new(quiet))?;
             report.write(&out)?;
             print!("{}", report.markdown());
+            Ok(())
+        }
+        Command::Shaders { technique, variant, size, preset, radius, pattern, layout, depth_mip, no_blur, width, height, fov, out } => {
+            let size = preset.map_or(size, |p| p.size_for(technique, variant));
+            let params = sepao::AoParams { technique, variant, size, radius, pattern, layout, depth_mip, blur: !no_blur, ..sepao::AoParams::default() };
+            let options = sepao::experiments::shader_export::ShaderExportOptions { params, width, height, fov_y_deg: fov, ..Default::default() };
+            for path in sepao::experiments::shader_export::export(&options)?.write(&out)? {
+                println!("wrote {}", path.display());
+            }
             Ok(())
         }
         Command::Figures { scene, width, height, size, radius, out, device } => {

@@ -9,6 +9,27 @@ mod generated {
     include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 }
 pub use generated::*;
+
+mod sources {
+    include!(concat!(env!("OUT_DIR"), "/glsl_sources.rs"));
+}
+
+/// The GLSL source of one file under `glsl/` (or the generated `ao_layout.glsl`), by bare name,
+/// as the build compiled it.
+pub fn glsl_source(name: &str) -> Option<&'static str> {
+    sources::GLSL_SOURCES.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
+}
+
+/// The GLSL file a kernel is compiled from.
+pub fn kernel_file(kernel: Kernel) -> &'static str {
+    match kernel {
+        Kernel::Blur => "ao_blur.comp",
+        Kernel::DepthMip => "depth_mip.comp",
+        Kernel::Full => "ao_full.comp",
+        Kernel::Line => "ao_line.comp",
+        Kernel::Transport => "ao_transport.comp",
+    }
+}
 /// Also here, beside the SPIR-V that uses it.
 pub use crate::ao::layout;
 
@@ -19,14 +40,30 @@ pub fn kernel(kernel: Kernel, technique: Technique, floor: bool) -> Result<(Stri
     let file = match kernel {
         Kernel::Blur => return Ok(("ao_blur".to_string(), AO_BLUR_COMP)),
         Kernel::DepthMip => return Ok(("depth_mip".to_string(), DEPTH_MIP_COMP)),
-        Kernel::Full => "ao_full.comp",
-        Kernel::Line => "ao_line.comp",
-        Kernel::Transport => "ao_transport.comp",
+        Kernel::Full | Kernel::Line | Kernel::Transport => kernel_file(kernel),
     };
     let words = per_technique(file, technique.name(), floor)
         .ok_or_else(|| Error::Other(format!("no SPIR-V for {file} with technique {} (build.rs's TECHNIQUES lists it?)", technique.name())))?;
     let name = format!("{kernel:?} {}{}", technique.name(), if floor { " floor" } else { "" }).to_lowercase();
     Ok((name, words))
+}
+
+/// Compiles a self-contained GLSL compute shader (no `#include`) to SPIR-V with the options
+/// build.rs compiles the built-in kernels with: Vulkan 1.1, optimised for performance, warnings
+/// as errors, debug info. `name` names the source in errors.
+pub fn compile_compute(name: &str, source: &str) -> Result<Vec<u32>> {
+    let fail = |what: String| Error::Other(format!("shaderc: {name}: {what}"));
+    let compiler = shaderc::Compiler::new().map_err(|e| fail(format!("no compiler: {e}")))?;
+    let mut options = shaderc::CompileOptions::new().map_err(|e| fail(format!("no compile options: {e}")))?;
+    options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_1 as u32);
+    options.set_optimization_level(shaderc::OptimizationLevel::Performance);
+    options.set_warnings_as_errors();
+    options.set_generate_debug_info();
+    let artifact = compiler.compile_into_spirv(source, shaderc::ShaderKind::Compute, name, "main", Some(&options)).map_err(|e| fail(e.to_string()))?;
+    if artifact.get_num_warnings() > 0 {
+        return Err(fail(artifact.get_warning_messages()));
+    }
+    Ok(artifact.as_binary().to_vec())
 }
 
 #[cfg(test)]

@@ -41,6 +41,26 @@ impl AoPush {
     pub fn as_bytes(&self) -> &[u8] {
         bytemuck::bytes_of(self)
     }
+
+    /// Every field as (name, byte offset, GLSL type, value), in the block's order: what an
+    /// engine must push (`sepao shaders` writes it into each kernel's header).
+    pub fn fields(&self) -> Vec<(&'static str, usize, &'static str, String)> {
+        use std::mem::offset_of;
+        vec![
+            ("size", offset_of!(AoPush, size), "ivec2", format!("({}, {})", self.size[0], self.size[1])),
+            ("principal", offset_of!(AoPush, principal), "vec2", format!("({:?}, {:?})", self.principal[0], self.principal[1])),
+            ("inv_focal", offset_of!(AoPush, inv_focal), "float", format!("{:?}", self.inv_focal)),
+            ("radius", offset_of!(AoPush, radius), "float", format!("{:?}", self.radius)),
+            ("step_scale", offset_of!(AoPush, step_scale), "float", format!("{:?}", self.step_scale)),
+            ("half_taps", offset_of!(AoPush, half_taps), "int", self.half_taps.to_string()),
+            ("pattern", offset_of!(AoPush, pattern), "int", self.pattern.to_string()),
+            ("dir_count", offset_of!(AoPush, dir_count), "int", self.dir_count.to_string()),
+            ("mode", offset_of!(AoPush, mode), "int", self.mode.to_string()),
+            ("weight_sigma", offset_of!(AoPush, weight_sigma), "float", format!("{:?}", self.weight_sigma)),
+            ("tap_layout", offset_of!(AoPush, tap_layout), "int", self.tap_layout.to_string()),
+            ("mip_levels", offset_of!(AoPush, mip_levels), "int", self.mip_levels.to_string()),
+        ]
+    }
 }
 
 /// A compute kernel of the AO machinery.
@@ -90,6 +110,83 @@ pub struct Pass {
     pub id: PassId,
     pub kernel: Kernel,
     pub push: AoPush,
+}
+
+/// An image a pass reads or writes, besides the G-buffer and the frame table that every AO pass
+/// reads; named as its binding in build.rs's table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PassImage {
+    /// `OCC_LINE`: pass 1's OCC, or its near occupancy (r32f).
+    OccLine,
+    /// `LINE_SUMS`: pass 1's polar-weighted sums (rg32f).
+    LineSums,
+    /// `AO_RAW`: the unblurred AO.
+    AoRaw,
+    /// `AO`: the blurred AO.
+    Ao,
+    /// `GBUFFER_MIP` / `GBUFFER_LEVELS`: the depth MIP.
+    DepthMip,
+}
+
+impl PassImage {
+    /// The binding's name in build.rs's table, where the image is written or read (the depth
+    /// MIP is written through its levels' storage views and read as one sampled image).
+    pub fn binding_name(self, written: bool) -> &'static str {
+        match self {
+            PassImage::OccLine => "OCC_LINE",
+            PassImage::LineSums => "LINE_SUMS",
+            PassImage::AoRaw => "AO_RAW",
+            PassImage::Ao => "AO",
+            PassImage::DepthMip if written => "GBUFFER_LEVELS",
+            PassImage::DepthMip => "GBUFFER_MIP",
+        }
+    }
+}
+
+impl Pass {
+    /// The images this pass writes, from its kernel and mode.
+    pub fn writes(&self) -> Vec<PassImage> {
+        let mode = self.push.mode;
+        match self.kernel {
+            Kernel::Full | Kernel::Transport => vec![PassImage::AoRaw],
+            Kernel::Line if mode & LINE_WRITES_AO != 0 => vec![PassImage::AoRaw],
+            Kernel::Line => {
+                let mut images = Vec::new();
+                // the near occupancy, or (with neither sums nor near) the line's OCC
+                if mode & LINE_WRITES_NEAR != 0 || mode & LINE_WRITES_SUMS == 0 {
+                    images.push(PassImage::OccLine);
+                }
+                if mode & LINE_WRITES_SUMS != 0 {
+                    images.push(PassImage::LineSums);
+                }
+                images
+            }
+            Kernel::Blur => vec![PassImage::Ao],
+            Kernel::DepthMip => vec![PassImage::DepthMip],
+        }
+    }
+
+    /// The images this pass reads besides the G-buffer and the frame table, from its kernel,
+    /// mode and `technique` (ao_transport.comp: the polar forms read pass 1's sums, the cell
+    /// transport its near occupancy too, every other form pass 1's OCC).
+    pub fn reads(&self, technique: Technique) -> Vec<PassImage> {
+        let mut images = match self.kernel {
+            Kernel::Transport => {
+                let polar = technique.weighted_sums() && (self.push.mode == TRANSPORT_SEPARABLE || self.push.mode == TRANSPORT_POLAR);
+                match (polar, self.push.mode == TRANSPORT_SEPARABLE) {
+                    (true, true) => vec![PassImage::LineSums, PassImage::OccLine],
+                    (true, false) => vec![PassImage::LineSums],
+                    (false, _) => vec![PassImage::OccLine],
+                }
+            }
+            Kernel::Blur => vec![PassImage::AoRaw],
+            Kernel::Full | Kernel::Line | Kernel::DepthMip => Vec::new(),
+        };
+        if self.push.mip_levels > 0 && self.kernel != Kernel::DepthMip && self.kernel != Kernel::Blur {
+            images.push(PassImage::DepthMip);
+        }
+        images
+    }
 }
 
 /// The images a plan reads and writes besides the G-buffer.
@@ -174,14 +271,15 @@ impl Plan {
         Plan { floor: true, ..self }
     }
 
+    /// The images the plan's passes write ([`Pass::writes`]).
     pub fn images(&self) -> PlanImages {
-        let line_modes: Vec<i32> = self.passes.iter().filter(|p| p.kernel == Kernel::Line).map(|p| p.push.mode).collect();
+        let written: Vec<PassImage> = self.passes.iter().flat_map(Pass::writes).collect();
         PlanImages {
-            occ_line: line_modes.iter().any(|m| m & LINE_WRITES_AO == 0 && (m & LINE_WRITES_NEAR != 0 || m & LINE_WRITES_SUMS == 0)),
-            line_sums: line_modes.iter().any(|m| m & LINE_WRITES_SUMS != 0),
+            occ_line: written.contains(&PassImage::OccLine),
+            line_sums: written.contains(&PassImage::LineSums),
             ao_raw: true,
-            ao_blurred: self.passes.iter().any(|p| p.kernel == Kernel::Blur),
-            depth_mip: self.passes.iter().any(|p| p.kernel == Kernel::DepthMip),
+            ao_blurred: written.contains(&PassImage::Ao),
+            depth_mip: written.contains(&PassImage::DepthMip),
         }
     }
 
@@ -218,5 +316,35 @@ impl Plan {
                 (2 * r + 1) * (2 * r + 1)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan(technique: Technique, variant: Variant) -> Plan {
+        Plan::new(&AoParams { technique, variant, ..AoParams::default() }, Intrinsics { focal: 100.0, principal: [8.0, 8.0] }, 16, 16)
+    }
+
+    /// What each pass reads and writes, against ao_line.comp's and ao_transport.comp's modes:
+    /// the polar cross hands pass 2 its sums alone, the cell transport its sums and near
+    /// occupancy, the naive cross its OCC; the blur reads the raw AO and writes the AO.
+    #[test]
+    fn passes_read_and_write_what_their_modes_touch() {
+        use PassImage::*;
+        let polar = plan(Technique::Crytek, Variant::SeparablePolar);
+        assert_eq!(polar.passes[0].writes(), [LineSums]);
+        assert_eq!(polar.passes[1].reads(Technique::Crytek), [LineSums]);
+        let cell = plan(Technique::Vo, Variant::Separable);
+        assert_eq!(cell.passes[0].writes(), [OccLine, LineSums]);
+        assert_eq!(cell.passes[1].reads(Technique::Vo), [LineSums, OccLine]);
+        let naive = plan(Technique::Hbao, Variant::SeparableNaive);
+        assert_eq!(naive.passes[0].writes(), [OccLine]);
+        assert_eq!(naive.passes[1].reads(Technique::Hbao), [OccLine]);
+        assert_eq!((naive.passes[2].reads(Technique::Hbao), naive.passes[2].writes()), (vec![AoRaw], vec![Ao]));
+        let line = plan(Technique::Gtao, Variant::SingleAxis);
+        assert_eq!(line.passes[0].writes(), [AoRaw]);
+        assert_eq!(line.images(), PlanImages { occ_line: false, line_sums: false, ao_raw: true, ao_blurred: true, depth_mip: false });
     }
 }

@@ -9,6 +9,7 @@ pub mod figures;
 pub mod plot;
 pub mod render;
 pub mod report;
+pub mod shader_export;
 pub mod table1;
 pub mod timing;
 pub mod tradeoff;

@@ -118,6 +118,9 @@ pub struct AoPasses {
     /// Pipelines by kernel, technique (none for the shared kernels), floor twin or not, and
     /// specialisation constants (mode, half taps, directions, pattern, MIP levels).
     kernels: HashMap<(Kernel, Option<Technique>, bool, [i32; 5]), ComputePipeline>,
+    /// SPIR-V that replaces a kernel's built-in words (`sepao shaders`' emitted kernels, which a
+    /// test runs in place of the built-in ones).
+    spirv_overrides: HashMap<Kernel, Vec<u32>>,
     /// The workgroup every kernel is built with, from [`workgroup_size`].
     workgroup: [u32; 2],
     set: DescriptorSet,
@@ -172,6 +175,7 @@ impl AoPasses {
         set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(mip_placeholder)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&mip_views))]);
         Ok(AoPasses {
             kernels: HashMap::new(),
+            spirv_overrides: HashMap::new(),
             workgroup: workgroup_size(&device.info),
             set,
             layout,
@@ -224,7 +228,10 @@ impl AoPasses {
         if let Some(p) = self.kernels.get(&key) {
             return Ok(p.raw);
         }
-        let (name, words) = shaders::kernel(pass.kernel, technique, floor)?;
+        let (name, words) = match self.spirv_overrides.get(&pass.kernel) {
+            Some(words) => (format!("{:?} (replaced)", pass.kernel).to_lowercase(), words.as_slice()),
+            None => shaders::kernel(pass.kernel, technique, floor)?,
+        };
         let label = format!("{name} mode {} h {} dirs {} m {} mip {}", constants[0], constants[1], constants[2], constants[3], constants[4]);
         let [wx, wy] = self.workgroup.map(|n| n as i32);
         let all = [
@@ -240,6 +247,14 @@ impl AoPasses {
         let raw = pipeline.raw;
         self.kernels.insert(key, pipeline);
         Ok(raw)
+    }
+
+    /// Builds `kernel`'s pipelines from `words` from now on, for whatever technique a plan names
+    /// (the caller's SPIR-V must be that technique's), dropping the pipelines built so far from
+    /// the built-in SPIR-V. Plans prepared before keep theirs until prepared again.
+    pub fn replace_spirv(&mut self, kernel: Kernel, words: Vec<u32>) {
+        self.kernels.retain(|key, _| key.0 != kernel);
+        self.spirv_overrides.insert(kernel, words);
     }
 
     /// The dispatches of a pass: one over the image for an AO pass; one a level for the depth

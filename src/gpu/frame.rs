@@ -155,6 +155,20 @@ impl Frame {
         })
     }
 
+    /// Builds `kernel`'s pipelines from `words` instead of the built-in SPIR-V, from the next
+    /// `set_ao` / `set_plan` on. A frame without AO passes
+    /// refuses.
+    pub fn replace_kernel_spirv(&mut self, kernel: crate::ao::plan::Kernel, words: Vec<u32>) -> Result<()> {
+        let ao = self.ao.as_mut().ok_or_else(|| Error::InvalidParameter("this frame has no AO passes to replace a kernel of".into()))?;
+        ao.replace_spirv(kernel, words);
+        // The pipelines of the plan prepared (and recorded) before are gone: nothing may run
+        // until the next plan is set.
+        self.plan = None;
+        self.recorded.clear();
+        self.ran.set(false);
+        Ok(())
+    }
+
     /// Plans the AO from `params` (its `blur` as given: a frame built without the `blur`
     /// effect takes only plans that do not blur). The next [`Frame::record`] records it.
     pub fn set_ao(&mut self, params: &AoParams) -> Result<()> {
