@@ -21,6 +21,7 @@ use crate::ao::GBuffer;
 use crate::scene::{Camera, Mesh};
 use glam::{Vec3, Vec3A};
 use obvhs::cwbvh::builder::build_cwbvh_from_tris;
+use obvhs::cwbvh::CwBvh;
 use obvhs::ray::Ray;
 use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
@@ -131,6 +132,16 @@ fn trace_cosine_rays(gbuffer: &GBuffer, params: &TruthParams, lift: f32, progres
     TruthImage { width: w, height: h, ao: per_pixel.iter().map(|p| p.0).collect(), std_error: per_pixel.iter().map(|p| p.1).collect() }
 }
 
+/// The mesh's triangles in `camera`'s view space and the BVH the mesh truth traces them through.
+pub fn view_space_bvh(mesh: &Mesh, camera: &Camera) -> (Vec<Triangle>, CwBvh) {
+    let view = camera.view();
+    let to_view = |i: u32| Vec3A::from(view.transform_point3(mesh.positions[i as usize]));
+    let tris: Vec<Triangle> =
+        mesh.indices.chunks_exact(3).map(|t| Triangle { v0: to_view(t[0]), v1: to_view(t[1]), v2: to_view(t[2]) }).collect();
+    let bvh = build_cwbvh_from_tris(&tris, BvhBuildParams::medium_build(), &mut Duration::default());
+    (tris, bvh)
+}
+
 /// The mesh truth for the pixels of `gbuffer`, which `camera` rendered from `mesh`.
 pub fn ray_traced_ao(mesh: &Mesh, camera: &Camera, gbuffer: &GBuffer, params: &TruthParams) -> TruthImage {
     ray_traced_ao_with_progress(mesh, camera, gbuffer, params, &|| {})
@@ -138,11 +149,7 @@ pub fn ray_traced_ao(mesh: &Mesh, camera: &Camera, gbuffer: &GBuffer, params: &T
 
 /// As [`ray_traced_ao`], calling `progress` once per image row.
 pub fn ray_traced_ao_with_progress(mesh: &Mesh, camera: &Camera, gbuffer: &GBuffer, params: &TruthParams, progress: &(dyn Fn() + Sync)) -> TruthImage {
-    let view = camera.view();
-    let to_view = |i: u32| Vec3A::from(view.transform_point3(mesh.positions[i as usize]));
-    let tris: Vec<Triangle> =
-        mesh.indices.chunks_exact(3).map(|t| Triangle { v0: to_view(t[0]), v1: to_view(t[1]), v2: to_view(t[2]) }).collect();
-    let bvh = build_cwbvh_from_tris(&tris, BvhBuildParams::medium_build(), &mut Duration::default());
+    let (tris, bvh) = view_space_bvh(mesh, camera);
     let radius = params.radius;
     trace_cosine_rays(gbuffer, params, MESH_LIFT, progress, |origin, d| {
         let ray = Ray::new(Vec3A::from(origin), Vec3A::from(d), 0.0, radius);

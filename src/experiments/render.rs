@@ -11,6 +11,7 @@ use crate::progress::Progress;
 use crate::gpu::{Frame, FrameOutputs, PassTiming};
 use crate::ao::PassId;
 use crate::experiments::report::Report;
+use crate::scene::framing::FramingKind;
 use crate::scene::{Camera, Effect, Scene};
 use crate::vk::{Device, DeviceInfo};
 use serde::Serialize;
@@ -95,6 +96,11 @@ impl Still {
         if scene.camera.eye == scene.camera.target {
             return Err(invalid("--eye and --target are the same point".into()));
         }
+        if options.eye.is_some() || options.target.is_some() || options.fov.is_some() {
+            // Planes a scene file gave belong to its own eye: a moved camera gets its own.
+            scene.camera.fit_clip_planes(scene.mesh.bounds());
+            scene.framing = None;
+        }
         let settings = &scene.settings;
         let width = options.width.or(settings.resolution.map(|r| r.0)).unwrap_or(1024);
         let height = options.height.or(settings.resolution.map(|r| r.1)).unwrap_or(768);
@@ -150,6 +156,13 @@ impl Still {
         let ao_power = self.scene.settings.ao_power();
         let stat = |f: fn(&[f32]) -> f32| outputs.ao.as_deref().map(f);
         let ao_params = frame.ao_params();
+        let texels = &outputs.gbuffer.texels;
+        let coverage = texels.iter().filter(|t| t[3] > 0.0).count() as f64 / texels.len().max(1) as f64;
+        let ao_min = stat(|a| a.iter().copied().fold(f32::INFINITY, f32::min));
+        let warnings = blank_render_warnings(coverage, ao_min, &self.scene, ao_params.map(|p| p.radius));
+        for warning in &warnings {
+            eprintln!("warning: {warning}");
+        }
         let summary = StillSummary {
             device: device.info.clone(),
             scene: self.scene.name.clone(),
@@ -157,6 +170,8 @@ impl Still {
             height,
             triangles: self.scene.mesh.triangle_count(),
             camera: self.scene.camera,
+            framing: self.scene.framing,
+            coverage,
             effects: self.effects.iter().map(|e| e.to_string()).collect(),
             technique: ao_params.map(|p| p.technique),
             variant: ao_params.map(|p| p.variant),
@@ -166,9 +181,10 @@ impl Still {
             ao_power,
             passes: timings.passes,
             image_memory_bytes: frame.image_memory_bytes(),
-            ao_min: stat(|a| a.iter().copied().fold(f32::INFINITY, f32::min)),
+            ao_min,
             ao_mean: stat(|a| a.iter().sum::<f32>() / a.len() as f32),
             ao_max: stat(|a| a.iter().copied().fold(f32::NEG_INFINITY, f32::max)),
+            warnings,
         };
         Ok(StillReport { summary, outputs })
     }
@@ -183,6 +199,10 @@ pub struct StillSummary {
     pub height: u32,
     pub triangles: usize,
     pub camera: Camera,
+    /// The side the framing chose, when the camera is the framing's (no camera given).
+    pub framing: Option<FramingKind>,
+    /// The fraction of the pixels that show geometry.
+    pub coverage: f64,
     pub effects: Vec<String>,
     /// The AO technique and variant, when the frame ran AO.
     pub technique: Option<Technique>,
@@ -200,6 +220,48 @@ pub struct StillSummary {
     pub ao_min: Option<f32>,
     pub ao_mean: Option<f32>,
     pub ao_max: Option<f32>,
+    /// What [`blank_render_warnings`] found (also printed to stderr).
+    pub warnings: Vec<String>,
+}
+
+/// Below this fraction of its pixels showing geometry a frame counts as blank.
+pub const BLANK_COVERAGE: f64 = 0.01;
+/// AO above this at every pixel reads as white: no pixel is one 8-bit grey level below 1.
+pub const BLANK_AO: f32 = 1.0 - 1.0 / 255.0;
+
+/// The warnings for a frame that shows nothing: under [`BLANK_COVERAGE`] of the pixels covered,
+/// or (with AO) no pixel darker than [`BLANK_AO`]. Each names the likely causes and the flags
+/// or scene-file keys that fix them. A warning, not an error: an open plane or a lone convex
+/// object reads AO 1 rightly.
+pub fn blank_render_warnings(coverage: f64, ao_min: Option<f32>, scene: &Scene, radius: Option<f32>) -> Vec<String> {
+    let (lo, hi) = scene.mesh.bounds();
+    let camera = &scene.camera;
+    let bounds = format!("the scene's bounds run from {} to {}", fmt_point(lo), fmt_point(hi));
+    let place = format!("place it with --eye x,y,z --target x,y,z [--fov DEG] ({bounds}; the camera is at {} looking at {})", fmt_point(camera.eye.into()), fmt_point(camera.target.into()));
+    let planes = format!(
+        "the near plane lies beyond the geometry, or the far plane before it (near {}, far {}): in a scene file leave the [[camera]]'s near and far out, and they are derived from the eye and the bounds",
+        camera.near, camera.far
+    );
+    let mut warnings = Vec::new();
+    if coverage < BLANK_COVERAGE {
+        warnings.push(format!(
+            "only {:.2} % of the pixels show geometry. Likely causes:\n  - the camera is outside a closed model or looks away from it: {place};\n  - {planes};\n  - the model's scale does not suit the camera: give the scene file's [[mesh]] a scale, or move the eye (--eye) to the model.",
+            coverage * 100.0
+        ));
+    } else if ao_min.is_some_and(|a| a > BLANK_AO) {
+        let scale = match radius {
+            Some(r) => format!("the radius R = {r} does not suit the model's scale (diagonal {}): set --radius, or the scene file's [ao] radius", (hi - lo).length()),
+            None => "the AO radius does not suit the model's scale: set --radius".to_string(),
+        };
+        warnings.push(format!(
+            "the AO is 1 at every pixel (none below {BLANK_AO:.4}). Likely causes:\n  - the camera sees only the outside of a closed model: {place};\n  - {planes};\n  - {scale}."
+        ));
+    }
+    warnings
+}
+
+fn fmt_point(p: glam::Vec3) -> String {
+    format!("{},{},{}", p.x, p.y, p.z)
 }
 
 /// A rendered frame: its summary and its images.

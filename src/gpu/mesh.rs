@@ -7,7 +7,8 @@ use crate::vk::{Buffer, CommandBuffer, Device};
 use ash::vk;
 use std::sync::Arc;
 
-/// The mesh on the GPU: interleaved position, normal, albedo (36 bytes a vertex), and indices.
+/// The mesh on the GPU, in device-local memory: interleaved position, normal, albedo (36 bytes a
+/// vertex), and indices.
 pub struct MeshBuffers {
     pub vertices: Buffer,
     pub indices: Buffer,
@@ -23,9 +24,10 @@ impl MeshBuffers {
         if mesh.positions.iter().any(|p| !p.is_finite()) {
             return Err(Error::InvalidParameter(format!("scene {:?} has a vertex that is not finite", scene.name)));
         }
+        let input = vk::PipelineStageFlags::VERTEX_INPUT;
         Ok(MeshBuffers {
-            vertices: Buffer::with_data(device, "mesh vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &mesh.interleaved())?,
-            indices: Buffer::with_data(device, "mesh indices", vk::BufferUsageFlags::INDEX_BUFFER, &mesh.indices)?,
+            vertices: Buffer::device_local_with_data(device, "mesh vertices", vk::BufferUsageFlags::VERTEX_BUFFER, &mesh.interleaved(), input, vk::AccessFlags::VERTEX_ATTRIBUTE_READ)?,
+            indices: Buffer::device_local_with_data(device, "mesh indices", vk::BufferUsageFlags::INDEX_BUFFER, &mesh.indices, input, vk::AccessFlags::INDEX_READ)?,
             index_count: mesh.indices.len() as u32,
         })
     }

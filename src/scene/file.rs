@@ -30,10 +30,12 @@
 //!                                   # built-in scene: default-scene, interior-scene
 //! radius = 1.0                      # generator parameters, see MeshEntry
 //!
-//! [[camera]]                        # the first is used; at least one
+//! [[camera]]                        # the first is used; none: the framing (scene::framing)
 //! eye = [4, 3, 6]
 //! target = [0, 0.5, 0]
 //! fov_y_deg = 45
+//! near = 0.05                       # optional, both: derived from the eye and the bounds
+//! far = 100                         # (Camera::fit_clip_planes)
 //!
 //! [[light]]
 //! type = "directional"              # or "point", with position = [x, y, z]
@@ -186,31 +188,47 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
         mesh.append(&build_mesh(&ctx, &dir, entry)?);
     }
 
-    // Cameras.
-    let mut cameras: Vec<Camera> = file
-        .camera
-        .iter()
-        .map(|c| Camera {
-            eye: c.eye,
-            target: c.target,
-            up: c.up.unwrap_or([0.0, 1.0, 0.0]),
-            fov_y_deg: c.fov_y_deg.unwrap_or(45.0),
-            near: c.near.unwrap_or(0.05),
-            far: c.far.unwrap_or(100.0),
-        })
-        .collect();
-    for (i, c) in cameras.iter().enumerate() {
-        let finite = Vec3::from(c.eye).is_finite() && Vec3::from(c.target).is_finite() && Vec3::from(c.up).is_finite() && c.far.is_finite();
-        let ok = finite && c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0 && c.near > 0.0 && c.far > c.near && Vec3::from(c.eye) != Vec3::from(c.target);
-        if !ok {
+    // Cameras: near and far, where the file leaves them out, fitted to the bounds from the eye.
+    let bounds = mesh.bounds();
+    let mut cameras = Vec::new();
+    for (i, c) in file.camera.iter().enumerate() {
+        let fov_y_deg = c.fov_y_deg.unwrap_or(45.0);
+        let up = c.up.unwrap_or([0.0, 1.0, 0.0]);
+        let finite = Vec3::from(c.eye).is_finite() && Vec3::from(c.target).is_finite() && Vec3::from(up).is_finite();
+        let planes_ok = c.near.is_none_or(|n| n.is_finite() && n > 0.0) && c.far.is_none_or(|f| f.is_finite() && f > 0.0);
+        if !(finite && planes_ok && fov_y_deg > 0.0 && fov_y_deg < 180.0 && Vec3::from(c.eye) != Vec3::from(c.target)) {
             return Err(Error::Other(format!(
-                "{}: camera {} is invalid (needs finite numbers, 0 < fov_y_deg < 180, 0 < near < far, eye ≠ target)",
+                "{}: camera {} is invalid (needs finite numbers, 0 < fov_y_deg < 180, positive near and far, eye ≠ target)",
                 path.display(),
                 i + 1
             )));
         }
+        let mut camera = Camera::looking(Vec3::from(c.eye), Vec3::from(c.target), fov_y_deg, bounds);
+        camera.up = up;
+        let derived = (camera.near, camera.far);
+        camera.near = c.near.unwrap_or(camera.near);
+        camera.far = c.far.unwrap_or(camera.far);
+        if camera.near >= camera.far {
+            let source = |given: Option<f32>| if given.is_some() { "given" } else { "derived from the scene's bounds" };
+            return Err(Error::Other(format!(
+                "{}: camera {}: near {} ({}) is not nearer than far {} ({}); leave both out to derive them from the eye (near {:.4}, far {:.4} here)",
+                path.display(),
+                i + 1,
+                camera.near,
+                source(c.near),
+                camera.far,
+                source(c.far),
+                derived.0,
+                derived.1
+            )));
+        }
+        cameras.push(camera);
     }
-    let camera = if cameras.is_empty() { Camera::framing(&mesh) } else { cameras.remove(0) };
+    let framed = cameras.is_empty().then(|| super::framing::frame(&mesh));
+    let camera = match framed {
+        Some(f) => f.camera,
+        None => cameras.remove(0),
+    };
 
     // AO settings.
     let mut settings = SceneSettings { effects, resolution: file.resolution.map(|r| (r[0], r[1])), ..SceneSettings::default() };
@@ -237,6 +255,7 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
     let mut scene = Scene::new(file.name.clone().unwrap_or_else(|| path.display().to_string()), mesh, camera, (hi - lo).length() * 0.04);
     scene.extra_cameras = cameras;
     scene.settings = settings;
+    scene.framing = framed.map(|f| f.kind);
     for (name, value) in [("ambient", file.ambient), ("sky", file.sky)] {
         if value.is_some_and(|v| !v.iter().all(|x| x.is_finite() && *x >= 0.0)) {
             return Err(Error::Other(format!("{}: {name} must be three finite, non-negative numbers", path.display())));

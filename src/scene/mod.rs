@@ -3,6 +3,7 @@
 mod builtin;
 mod effect;
 mod file;
+pub mod framing;
 mod obj;
 
 pub use builtin::{
@@ -107,24 +108,64 @@ pub struct Camera {
     pub far: f32,
 }
 
+/// The near plane's floor, as a fraction of the scene's diagonal D, for an eye inside the
+/// bounds (or beside them, where they reach behind it). The G-buffer itself stores linear view
+/// depth λ = −z in 32-bit float (`GBUFFER_FORMAT`, written from the interpolated view-space
+/// position), relative precision 2⁻²⁴ whatever the planes; near and far only decide what is
+/// clipped and what the D32_SFLOAT depth *test* can tell apart. That test stores
+/// d = F (λ − N) / (λ (F − N)), whose float spacing is 2⁻²⁴ for d ≥ ½, so two surfaces at depth
+/// λ resolve when they are Δλ ≈ 2⁻²⁴ λ² / N apart (F ≫ N). At the far end of an interior
+/// (λ ≈ F ≤ D) with N = f D that is Δλ ≈ 2⁻²⁴ D / f: with f = 1e-3, 6e-5 D (1.3 mm in the
+/// built-in 22 m hall), finer than any geometry a scene separates, while the near plane cuts
+/// only what lies within 1/1000 of the scene's size from the eye. f = 1e-5 would blur the test
+/// to 0.6 % of D at the far wall.
+pub const NEAR_FRACTION: f32 = 1e-3;
+
+/// How far inside the nearest corner's depth the near plane lies, and how far beyond the
+/// farthest corner the far plane, so that rounding never clips the bounds' own faces.
+const CLIP_MARGIN: f32 = 0.01;
+
 impl Camera {
-    /// A camera looking at the mesh's bounding sphere from the front and a little above.
+    /// The first view of a mesh with no camera given: from inside when the mesh is closed around
+    /// its middle (an interior), from outside when it is an object (`framing::frame`).
     pub fn framing(mesh: &Mesh) -> Camera {
-        let (lo, hi) = mesh.bounds();
-        let centre = (lo + hi) * 0.5;
-        let radius = ((hi - lo).length() * 0.5).max(1e-6);
-        let fov_y_deg = 45.0f32;
-        let distance = radius / (fov_y_deg.to_radians() * 0.5).sin();
-        let dir = Vec3::new(0.35, 0.45, 1.0).normalize();
-        let eye = centre + dir * distance;
-        Camera {
-            eye: eye.into(),
-            target: centre.into(),
-            up: [0.0, 1.0, 0.0],
-            fov_y_deg,
-            near: (distance - radius).max(distance * 1e-3),
-            far: distance + radius * 1.01,
+        framing::frame(mesh).camera
+    }
+
+    /// A camera at `eye` looking at `target`, +y up, with near and far fitted to `bounds`
+    /// ([`Camera::fit_clip_planes`]).
+    pub fn looking(eye: Vec3, target: Vec3, fov_y_deg: f32, bounds: (Vec3, Vec3)) -> Camera {
+        let mut camera = Camera { eye: eye.into(), target: target.into(), up: [0.0, 1.0, 0.0], fov_y_deg, near: 1.0, far: 2.0 };
+        camera.fit_clip_planes(bounds);
+        camera
+    }
+
+    /// Sets near and far from the eye and the scene's bounds (min, max): every place that sets a
+    /// camera calls this (the framing, `--eye/--target/--fov`, scene files without near/far).
+    /// - far: the distance to the farthest corner of the bounds (plus [`CLIP_MARGIN`]);
+    /// - near: the nearest corner's depth along the view direction, when the bounds lie wholly
+    ///   in front of the eye (no geometry in them can be nearer), else — the eye inside the
+    ///   bounds, or beside them — [`NEAR_FRACTION`] of the diagonal, which is also the floor.
+    ///
+    /// Both depend on the eye and the view direction only, not the field of view or aspect.
+    pub fn fit_clip_planes(&mut self, (lo, hi): (Vec3, Vec3)) {
+        let eye = Vec3::from(self.eye);
+        let forward = (Vec3::from(self.target) - eye).normalize_or_zero();
+        let diagonal = (hi - lo).length();
+        // A point (or empty, or overflowing) bounds has no size to take a fraction of.
+        let extent = if diagonal.is_finite() && diagonal > 0.0 { diagonal } else { eye.length().max(1.0) };
+        let (mut nearest, mut farthest) = (f32::INFINITY, 0.0f32);
+        for i in 0..8 {
+            let corner = Vec3::new(if i & 1 == 0 { lo.x } else { hi.x }, if i & 2 == 0 { lo.y } else { hi.y }, if i & 4 == 0 { lo.z } else { hi.z });
+            let d = corner - eye;
+            nearest = nearest.min(d.dot(forward));
+            farthest = farthest.max(d.length());
         }
+        // `max` ignores a NaN from empty bounds: the floor stands.
+        let near = (nearest * (1.0 - CLIP_MARGIN)).max(NEAR_FRACTION * extent);
+        let far = farthest * (1.0 + CLIP_MARGIN);
+        self.near = near;
+        self.far = if far.is_finite() && far > near { far } else { near / NEAR_FRACTION };
     }
 
     /// World → view: right-handed, the camera at the origin looking down -z, +y up.
@@ -240,6 +281,8 @@ pub struct Scene {
     /// Background colour of the final shading.
     pub sky: [f32; 3],
     pub settings: SceneSettings,
+    /// Which side the framing looked at, when no camera was given and `camera` is the framing's.
+    pub framing: Option<framing::FramingKind>,
 }
 
 impl Scene {
@@ -256,6 +299,7 @@ impl Scene {
             ambient: [0.32, 0.35, 0.42],
             sky: [0.62, 0.66, 0.72],
             settings: SceneSettings::default(),
+            framing: None,
         }
     }
 
@@ -312,10 +356,12 @@ impl Scene {
         }
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) || path.exists() {
             let mesh = load_obj(path)?;
-            let camera = Camera::framing(&mesh);
+            let framed = framing::frame(&mesh);
             let (lo, hi) = mesh.bounds();
             let suggested_radius = (hi - lo).length() * 0.04;
-            return Ok(Scene::new(spec, mesh, camera, suggested_radius));
+            let mut scene = Scene::new(spec, mesh, framed.camera, suggested_radius);
+            scene.framing = Some(framed.kind);
+            return Ok(scene);
         }
         Err(Error::InvalidParameter(format!(
             "scene {spec:?} is neither a built-in scene ({}), an OBJ file nor a scene file (.toml)",

@@ -38,6 +38,33 @@ impl Buffer {
         Ok(buffer)
     }
 
+    /// A device-local buffer holding `data`, copied there from a host-visible staging buffer
+    /// (freed on return), its write made visible to `dst_access` at `dst_stage` of every later
+    /// submission: on a discrete GPU the draw then reads video memory, not memory across the bus.
+    pub fn device_local_with_data<T: Copy>(
+        device: &Arc<Device>,
+        name: &str,
+        usage: vk::BufferUsageFlags,
+        data: &[T],
+        dst_stage: vk::PipelineStageFlags,
+        dst_access: vk::AccessFlags,
+    ) -> Result<Buffer> {
+        let bytes = std::mem::size_of_val(data) as u64;
+        let staging = Buffer::with_data(device, &format!("{name} staging"), vk::BufferUsageFlags::TRANSFER_SRC, data)?;
+        let buffer = Buffer::new(device, name, bytes, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
+        let cmd = device.command_buffer(&format!("{name} upload"))?;
+        cmd.begin()?;
+        let region = [vk::BufferCopy { src_offset: 0, dst_offset: 0, size: bytes.max(4) }];
+        // SAFETY: recording; both buffers are live and at least `bytes` (or 4) bytes long, and
+        // the staging buffer outlives the submission, which is waited for below.
+        unsafe { device.raw.cmd_copy_buffer(cmd.raw, staging.raw, buffer.raw, &region) };
+        // The barrier's second scope covers the commands of later submissions too.
+        cmd.memory_barrier(vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE, dst_stage, dst_access);
+        cmd.end()?;
+        device.submit_and_wait(&cmd)?;
+        Ok(buffer)
+    }
+
     /// Copies `data` into the start of a host-visible buffer.
     pub fn write<T: Copy>(&mut self, data: &[T]) -> Result<()> {
         let bytes = std::mem::size_of_val(data);

@@ -111,3 +111,18 @@ pub fn assert_matches_reference(frame: &mut Frame, params: &AoParams) -> Compare
 pub fn default_scene() -> Scene {
     Scene::load("default").expect("default scene")
 }
+
+/// Writes `mesh` as an OBJ as a user's export might come: positions and faces only (no
+/// normals), and a material library that does not exist.
+pub fn write_obj(path: &std::path::Path, mesh: &sepao::scene::Mesh) {
+    use std::io::Write;
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path).expect("create the OBJ"));
+    writeln!(out, "mtllib missing.mtl\nusemtl stone").unwrap();
+    for p in &mesh.positions {
+        writeln!(out, "v {} {} {}", p.x, p.y, p.z).unwrap();
+    }
+    for t in mesh.indices.chunks_exact(3) {
+        writeln!(out, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).unwrap();
+    }
+    out.flush().unwrap();
+}
