@@ -11,8 +11,9 @@
 //!   a room (the probes near an open side of a hall are not). The eye is then the room probe with clearance, and the heading (eight around +y, at
 //!   two pitches) whose view scores best: covered fraction² × depth spread (1 − p10 / p90 of the
 //!   depths its rays hit), so that it looks along the room rather than at a near wall.
-//! - An object is seen from the front and a little above, from the distance at which every
-//!   vertex fits a square frustum of the field of view (so any landscape frame holds it).
+//! - An object is seen from the distance at which every vertex fits a square frustum of the field
+//!   of view (so any landscape frame holds it), from the front and a little above, or from
+//!   another quarter or higher up where that view scores better by the same measure.
 //!
 //! Near and far follow from the eye ([`Camera::fit_clip_planes`]).
 
@@ -65,8 +66,11 @@ pub const INTERIOR_FOV: f32 = 60.0;
 pub const OBJECT_FOV: f32 = 45.0;
 /// Rays across a candidate view (4:3), to score it.
 const VIEW_RAYS: (u32, u32) = (16, 12);
-/// The object view's direction from the target to the eye: the front, a little above.
+/// The object view's first candidate direction from the target to the eye: the front, a
+/// little above (24°).
 const OBJECT_DIRECTION: Vec3 = Vec3::new(0.35, 0.45, 1.0);
+/// The other candidates' elevation, degrees: a flat object (a terrain) shows more from above.
+const OBJECT_HIGH_ELEVATION: f32 = 50.0;
 
 /// The mesh's triangles in a BVH, with the side each one faces.
 struct Tracer {
@@ -191,7 +195,7 @@ pub fn frame(mesh: &Mesh) -> Framing {
     // A flat point, or bounds too large for f32 to measure, have no inside to look for.
     let tracer = if diagonal.is_finite() && diagonal > 0.0 { Tracer::new(mesh) } else { None };
     let Some(tracer) = tracer else {
-        return Framing { camera: outside(mesh, bounds), kind: FramingKind::Object, rooms: 0, probes: 0 };
+        return Framing { camera: outside(mesh, bounds, OBJECT_DIRECTION.normalize()), kind: FramingKind::Object, rooms: 0, probes: 0 };
     };
     let lattice: Vec<Vec3> = (0..LATTICE[0])
         .flat_map(|i| (0..LATTICE[1]).flat_map(move |j| (0..LATTICE[2]).map(move |k| (i, j, k))))
@@ -203,7 +207,7 @@ pub fn frame(mesh: &Mesh) -> Framing {
     let probes: Vec<Probe> = lattice.par_iter().map(|&at| probe(&tracer, at)).collect();
     let rooms = probes.iter().filter(|p| p.in_room()).count();
     if rooms * 3 < probes.len() {
-        return Framing { camera: outside(mesh, bounds), kind: FramingKind::Object, rooms, probes: probes.len() };
+        return Framing { camera: best_outside(&tracer, mesh, bounds), kind: FramingKind::Object, rooms, probes: probes.len() };
     }
     let seeing: Vec<&Probe> = probes.iter().filter(|p| p.may_see_from(diagonal)).collect();
     let eyes = if seeing.is_empty() { probes.iter().filter(|p| p.in_room()).collect() } else { seeing };
@@ -231,14 +235,36 @@ pub fn frame(mesh: &Mesh) -> Framing {
     Framing { camera: Camera::looking(eye, target, INTERIOR_FOV, bounds), kind: FramingKind::Interior, rooms, probes: probes.len() }
 }
 
-/// The object view: along [`OBJECT_DIRECTION`], from the nearest distance at which every vertex
-/// fits a square frustum of [`OBJECT_FOV`], the eye shifted sideways so that the vertices'
-/// extent is centred in the image, with a margin of 5 % of the bounds' radius.
-fn outside(mesh: &Mesh, bounds: (Vec3, Vec3)) -> Camera {
+/// The best-scoring object view over the candidates: [`OBJECT_DIRECTION`] and its mirror images
+/// in the other three quarters around +y, each also at [`OBJECT_HIGH_ELEVATION`]; the first
+/// wins a tie.
+fn best_outside(tracer: &Tracer, mesh: &Mesh, bounds: (Vec3, Vec3)) -> Camera {
+    let diagonal = (bounds.1 - bounds.0).length();
+    let first = OBJECT_DIRECTION.normalize();
+    let azimuth = first.x.atan2(first.z);
+    let candidates = [first.y.asin(), OBJECT_HIGH_ELEVATION.to_radians()].into_iter().flat_map(|elevation| {
+        (0..4).map(move |quarter| {
+            let a = azimuth + quarter as f32 * std::f32::consts::FRAC_PI_2;
+            Vec3::new(elevation.cos() * a.sin(), elevation.sin(), elevation.cos() * a.cos())
+        })
+    });
+    let views: Vec<(f32, Camera)> = candidates
+        .map(|back| {
+            let camera = outside(mesh, bounds, back);
+            let forward = (Vec3::from(camera.target) - Vec3::from(camera.eye)).normalize();
+            (score_view(tracer, camera.eye.into(), forward, OBJECT_FOV, diagonal).0, camera)
+        })
+        .collect();
+    views.iter().fold(views[0], |best, v| if v.0 > best.0 { *v } else { best }).1
+}
+
+/// The object view along `back` (from the target to the eye): from the nearest distance at which
+/// every vertex fits a square frustum of [`OBJECT_FOV`], the eye shifted sideways so that the
+/// vertices' extent is centred in the image, with a margin of 5 % of the bounds' radius.
+fn outside(mesh: &Mesh, bounds: (Vec3, Vec3), back: Vec3) -> Camera {
     let (lo, hi) = bounds;
     let centre = (lo + hi) * 0.5;
     let radius = ((hi - lo).length() * 0.5).max(1e-6);
-    let back = OBJECT_DIRECTION.normalize();
     let side = Vec3::Y.cross(back).normalize();
     let up = back.cross(side);
     let tan = (OBJECT_FOV.to_radians() * 0.5).tan();
