@@ -191,7 +191,7 @@ fn the_first_view_of_an_interior_obj_is_from_inside_and_sees_varied_depths() {
     let (p10, p90) = (depth_quantile(&report, 0.1), depth_quantile(&report, 0.9));
     eprintln!("interior framing: eye {:?} target {:?}, coverage {:.4}, depth p10 {p10:.2} p90 {p90:.2}, AO min {:?}", s.camera.eye, s.camera.target, s.coverage, s.ao_min);
     assert!(s.coverage >= 0.95, "{:.4} of the pixels covered", s.coverage);
-    // Measured: p90 / p10 = RATIO_MEASURED.
+    // Measured at 128×96: p10 1.65, p90 14.47 (8.8×).
     assert!(p90 >= 3.0 * p10, "depths p10 {p10} to p90 {p90}: the view looks at a near wall");
     assert!(s.ao_min.unwrap() < 0.7, "AO min {:?}", s.ao_min);
     assert!(s.warnings.is_empty(), "warned: {:?}", s.warnings);
@@ -219,7 +219,7 @@ fn the_first_view_of_an_object_is_from_outside_and_holds_it_whole() {
         let border = (0..w * h).filter(|&i| (i % w == 0 || i % w == w - 1 || i / w == 0 || i / w == h - 1) && g.texels[i][3] > 0.0).count();
         eprintln!("{name}: eye {:?}, coverage {:.4}, border pixels covered {border}, AO min {:?}", s.camera.eye, s.coverage, s.ao_min);
         if *name == "sphere.obj" {
-            // Measured SPHERE_MEASURED; a disc that fills the height of a 4:3 frame covers π/4/(4/3) = 0.59.
+            // Measured 0.545; a disc that fills the height of a 4:3 frame covers π/4/(4/3) = 0.59.
             assert!(s.coverage >= 0.45, "{name}: {:.4} of the pixels covered", s.coverage);
             assert_eq!(border, 0, "{name}: the sphere touches the image border");
         } else {
