@@ -123,7 +123,7 @@ pub const NEAR_FRACTION: f32 = 1e-3;
 
 /// How far inside the nearest corner's depth the near plane lies, and how far beyond the
 /// farthest corner the far plane, so that rounding never clips the bounds' own faces.
-const CLIP_MARGIN: f32 = 0.01;
+pub const CLIP_MARGIN: f32 = 0.01;
 
 impl Camera {
     /// The first view of a mesh with no camera given: from inside when the mesh is closed around
