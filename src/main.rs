@@ -32,7 +32,7 @@ struct DeviceArgs {
 /// library's (`Table1Options::default()`), so they are written once.
 #[derive(Clone, Debug, clap::Args)]
 struct Table1Args {
-    /// A built-in scene (see `sepao scenes`), an OBJ file or a scene file (.toml).
+    /// A built-in scene (see `sepao scenes`), an OBJ file, a glTF 2.0 file (.gltf, .glb) or a scene file (.toml).
     #[arg(long, default_value = "default")]
     scene: String,
     #[arg(long, default_value_t = Table1Options::default().width)]
@@ -177,7 +177,7 @@ enum Command {
     /// Render a scene: the effects it calls for (default: AO and its blur). Writes ao.png and
     /// ao.exr (with AO), final.png (with shading), normals.png, depth.png and report.json.
     Render {
-        /// A built-in scene (see `sepao scenes`), an OBJ file or a scene file (.toml).
+        /// A built-in scene (see `sepao scenes`), an OBJ file, a glTF 2.0 file (.gltf, .glb) or a scene file (.toml).
         #[arg(long, default_value = "default")]
         scene: String,
         /// Default: the scene file's resolution, else 1024.
@@ -227,7 +227,7 @@ enum Command {
         /// Leave the blur out of the default effects.
         #[arg(long)]
         no_blur: bool,
-        /// Which of a scene file's cameras to render from (1 = the first).
+        /// Which of a scene file's or glTF file's cameras to render from (1 = the first).
         #[arg(long, default_value_t = 1)]
         camera: usize,
         /// Put the camera here instead (x,y,z in scene units). An OBJ given to --scene is

@@ -1,4 +1,4 @@
-//! Property tests over the OBJ and scene-file loaders: whatever the bytes, they return a mesh
+//! Property tests over the OBJ, glTF and scene-file loaders: whatever the bytes, they return a mesh
 //! (or scene) or an error naming the file, never panic, and what they return is usable (finite,
 //! indices in range, at least one triangle).
 //! Bounded: a few hundred cases, a few seconds in CI.
@@ -112,5 +112,115 @@ proptest! {
             }
         }
         check_scene(text.as_bytes(), &scratch(), case);
+    }
+}
+
+/// A valid glTF with its buffer embedded as a data URI: a quad under a rotated, scaled node, a
+/// material, and a perspective camera without zfar.
+const VALID_GLTF: &str = r#"{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,2]}],"nodes":[{"children":[1],"rotation":[0,0.7071068,0,0.7071068]},{"mesh":0,"scale":[2,1,0.5],"translation":[0,0,1]},{"camera":0,"translation":[0,0.5,3]}],"cameras":[{"type":"perspective","perspective":{"yfov":0.8,"znear":0.1}}],"materials":[{"pbrMetallicRoughness":{"baseColorFactor":[0.5,0.6,0.7,1]}}],"meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1},"indices":2,"material":0}]}],"accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},{"bufferView":1,"componentType":5126,"count":4,"type":"VEC3"},{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}],"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":48},{"buffer":0,"byteOffset":96,"byteLength":12}],"buffers":[{"byteLength":108,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAACAPwAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/AAABAAIAAQADAAIA"}]}"#;
+
+/// A valid GLB written by the library: two triangles, with normals, colours and a camera.
+/// Written once: the tests run in parallel threads over one scratch folder.
+fn valid_glb() -> Vec<u8> {
+    static GLB: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    GLB.get_or_init(write_valid_glb).clone()
+}
+
+fn write_valid_glb() -> Vec<u8> {
+    use glam::Vec3;
+    let mesh = sepao::scene::Mesh {
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(1.0, 1.0, 0.5)],
+        normals: vec![Vec3::Z; 4],
+        colors: vec![Vec3::new(0.2, 0.4, 0.6); 4],
+        indices: vec![0, 1, 2, 1, 3, 2],
+    };
+    let camera = sepao::scene::Camera { eye: [0.5, 0.5, 3.0], target: [0.5, 0.5, 0.0], up: [0.0, 1.0, 0.0], fov_y_deg: 45.0, near: 0.1, far: 10.0 };
+    let path = scratch().join("valid.glb");
+    sepao::scene::write_glb(&path, &mesh, &[camera]).unwrap();
+    std::fs::read(path).unwrap()
+}
+
+fn check_gltf(bytes: &[u8], dir: &std::path::Path, name: &str) {
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).unwrap();
+    match sepao::scene::load_gltf(&path) {
+        Ok(gltf) => {
+            let mesh = &gltf.mesh;
+            assert!(mesh.triangle_count() > 0);
+            assert!(mesh.positions.iter().all(|p| p.is_finite()));
+            assert_eq!(mesh.normals.len(), mesh.positions.len());
+            assert!(mesh.normals.iter().all(|n| n.is_finite()));
+            assert!(mesh.colors.iter().all(|c| c.is_finite()));
+            assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.positions.len()));
+            for c in &gltf.cameras {
+                assert!(glam::Vec3::from(c.eye).is_finite() && glam::Vec3::from(c.target).is_finite() && glam::Vec3::from(c.up).is_finite());
+                assert!(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0 && c.near > 0.0 && c.far > c.near && c.far.is_finite(), "{c:?}");
+            }
+        }
+        Err(e) => assert!(e.to_string().contains(path.to_str().unwrap()), "the error must name the file: {e}"),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    #[test]
+    fn gltf_with_arbitrary_bytes_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..400), case in 0usize..1_000_000, glb in any::<bool>()) {
+        // A GLB's magic in front, half the time, to get past the first check.
+        let mut data = if glb { b"glTF\x02\0\0\0".to_vec() } else { Vec::new() };
+        data.extend(bytes);
+        check_gltf(&data, &scratch(), &format!("case{case}.{}", if glb { "glb" } else { "gltf" }));
+    }
+
+    #[test]
+    fn mutated_glbs_never_panic(
+        edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<u8>(), 0u8..3), 1..8),
+        cut in proptest::option::of(any::<prop::sample::Index>()),
+        case in 0usize..1_000_000,
+    ) {
+        let mut bytes = valid_glb();
+        for (at, byte, how) in edits {
+            let at = at.index(bytes.len());
+            match how {
+                0 => bytes[at] = byte,
+                1 => bytes.insert(at, byte),
+                _ => { bytes.remove(at); }
+            }
+        }
+        if let Some(cut) = cut {
+            bytes.truncate(cut.index(bytes.len() + 1));
+        }
+        check_gltf(&bytes, &scratch(), &format!("case{case}.glb"));
+    }
+
+    #[test]
+    fn mutated_gltf_json_never_panics(
+        edits in proptest::collection::vec((0usize..VALID_GLTF.len(), prop::sample::select(vec![
+            "", "-", "0", "9", "1e39", "-1e39", "4294967295", "-1", "null", "true", "\"", "[", "]", "{", "}", ",", ":",
+            "\"VEC2\"", "\"SCALAR\"", "5126", "5121", "\"mode\":0,", "\"mode\":5,", "\"sparse\":{},", "\"targets\":[{}],",
+            "\"matrix\":[0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0],", "\"children\":[0],", "\"byteStride\":4,", "\"scale\":[0,0,0],",
+        ])), 1..5),
+        case in 0usize..1_000_000,
+    ) {
+        let mut text = VALID_GLTF.to_string();
+        for (at, insert) in edits {
+            let at = at.min(text.len());
+            if text.is_char_boundary(at) {
+                text.insert_str(at, insert);
+            }
+        }
+        check_gltf(text.as_bytes(), &scratch(), &format!("case{case}.gltf"));
+    }
+}
+
+#[test]
+fn the_fuzzers_seeds_load() {
+    let dir = scratch();
+    for (name, bytes) in [("seed.gltf", VALID_GLTF.as_bytes().to_vec()), ("seed.glb", valid_glb())] {
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let gltf = sepao::scene::load_gltf(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(gltf.mesh.triangle_count(), 2, "{name}");
+        assert_eq!(gltf.cameras.len(), 1, "{name}");
     }
 }

@@ -26,6 +26,14 @@
 //! diffuse = [0.8, 0.3, 0.2]         # overrides the MTL
 //!
 //! [[mesh]]
+//! gltf = "meshes/chair.glb"         # glTF 2.0 (.gltf or .glb), relative to this file: every
+//!                                   # triangle of its default scene, placed by its nodes, its
+//!                                   # base colours applied; then translate/rotate_deg/scale/
+//!                                   # diffuse as for obj. Its cameras are not read here (the
+//!                                   # scene's are the [[camera]] entries). An obj = "…" that
+//!                                   # names a .gltf or .glb is read as glTF too.
+//!
+//! [[mesh]]
 //! builtin = "sphere"                # sphere, box, plane, torus, cylinder, or the geometry of a
 //!                                   # built-in scene: default-scene, interior-scene
 //! radius = 1.0                      # generator parameters, see MeshEntry
@@ -95,6 +103,7 @@ enum Scale {
 #[serde(deny_unknown_fields)]
 struct MeshEntry {
     obj: Option<Spanned<String>>,
+    gltf: Option<Spanned<String>>,
     builtin: Option<Spanned<String>>,
     /// sphere, cylinder: radius (default 1); torus: tube radius `minor` and ring `radius`.
     radius: Option<f32>,
@@ -291,13 +300,23 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
 fn build_mesh(ctx: &Ctx, dir: &Path, entry: &Spanned<MeshEntry>) -> Result<Mesh> {
     let e = entry.get_ref();
     let at = entry.span().start;
-    let mut mesh = match (&e.obj, &e.builtin) {
-        (Some(obj), None) => {
+    // `gltf = "…"` names a file as `obj = "…"` does; an `obj` with a glTF extension is read as glTF.
+    let file_key = match (&e.obj, &e.gltf) {
+        (Some(_), Some(_)) => return Err(ctx.error_at(at, "a [[mesh]] has either obj or gltf, not both")),
+        (Some(obj), None) => Some((obj, super::is_gltf(Path::new(obj.get_ref())))),
+        (None, gltf) => gltf.as_ref().map(|g| (g, true)),
+    };
+    let mut mesh = match (file_key, &e.builtin) {
+        (Some((obj, is_gltf)), None) => {
             let file: PathBuf = dir.join(obj.get_ref());
             if !file.is_file() {
                 return Err(ctx.error_at(obj.span().start, format!("mesh file {:?} not found (looked for {})", obj.get_ref(), file.display())));
             }
-            super::load_obj(&file).map_err(|err| ctx.error_at(obj.span().start, err))?
+            if is_gltf {
+                super::load_gltf_noting(&file).map_err(|err| ctx.error_at(obj.span().start, err))?.mesh
+            } else {
+                super::load_obj(&file).map_err(|err| ctx.error_at(obj.span().start, err))?
+            }
         }
         (None, Some(name)) => {
             let positive = |v: Option<f32>| v.is_none_or(|v| v.is_finite() && v > 0.0);
@@ -328,8 +347,8 @@ fn build_mesh(ctx: &Ctx, dir: &Path, entry: &Spanned<MeshEntry>) -> Result<Mesh>
                 }
             }
         }
-        (Some(_), Some(_)) => return Err(ctx.error_at(at, "a [[mesh]] has either obj or builtin, not both")),
-        (None, None) => return Err(ctx.error_at(at, "a [[mesh]] needs obj = \"file.obj\" or builtin = \"…\"")),
+        (Some(_), Some(_)) => return Err(ctx.error_at(at, "a [[mesh]] has either a file (obj, gltf) or builtin, not both")),
+        (None, None) => return Err(ctx.error_at(at, "a [[mesh]] needs obj = \"file.obj\", gltf = \"file.glb\" or builtin = \"…\"")),
     };
     let scale = match e.scale {
         Some(Scale::Uniform(s)) => Vec3::splat(s),

@@ -3,6 +3,7 @@
 mod builtin;
 mod effect;
 mod file;
+mod gltf;
 mod obj;
 
 pub use builtin::{
@@ -12,6 +13,7 @@ pub use builtin::{
 pub use crate::ao::Intrinsics;
 pub use effect::Effect;
 pub use file::load_scene_file;
+pub use self::gltf::{load_gltf, write_glb, GltfScene};
 pub use obj::load_obj;
 
 use crate::error::{Error, Result};
@@ -301,7 +303,8 @@ impl Scene {
         s
     }
 
-    /// `spec` is a built-in scene name or the path of an OBJ file.
+    /// `spec` is a built-in scene name or the path of an OBJ, glTF (.gltf, .glb) or scene file
+    /// (.toml).
     pub fn load(spec: &str) -> Result<Scene> {
         if let Some(scene) = builtin_scene(spec) {
             return Ok(scene);
@@ -309,6 +312,15 @@ impl Scene {
         let path = Path::new(spec);
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) {
             return file::load_scene_file(path);
+        }
+        if is_gltf(path) {
+            let gltf = load_gltf_noting(path)?;
+            let mut cameras = gltf.cameras.into_iter();
+            let camera = cameras.next().unwrap_or_else(|| Camera::framing(&gltf.mesh));
+            let (lo, hi) = gltf.mesh.bounds();
+            let mut scene = Scene::new(spec, gltf.mesh, camera, (hi - lo).length() * 0.04);
+            scene.extra_cameras = cameras.collect();
+            return Ok(scene);
         }
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) || path.exists() {
             let mesh = load_obj(path)?;
@@ -318,8 +330,23 @@ impl Scene {
             return Ok(Scene::new(spec, mesh, camera, suggested_radius));
         }
         Err(Error::InvalidParameter(format!(
-            "scene {spec:?} is neither a built-in scene ({}), an OBJ file nor a scene file (.toml)",
+            "scene {spec:?} is neither a built-in scene ({}), an OBJ or glTF file (.obj, .gltf, .glb) nor a scene file (.toml)",
             builtin_names().join(", ")
         )))
     }
+}
+
+/// Whether the file's extension names glTF (.gltf, .glb).
+fn is_gltf(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
+/// Loads a glTF file and says on stderr, in one line, what it skipped (points, lines,
+/// orthographic cameras), so that a scene missing a part is not a silent surprise.
+fn load_gltf_noting(path: &Path) -> Result<GltfScene> {
+    let gltf = load_gltf(path)?;
+    if let Some(note) = gltf.skipped_note(path) {
+        eprintln!("{note}");
+    }
+    Ok(gltf)
 }
