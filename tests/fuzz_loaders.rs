@@ -140,6 +140,41 @@ fn write_valid_glb() -> Vec<u8> {
     std::fs::read(path).unwrap()
 }
 
+/// A GLB's JSON and BIN chunks, as the library writes them (JSON first, then BIN).
+fn split_glb(bytes: &[u8]) -> (Vec<u8>, Vec<u8>) {
+    let len = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
+    let json_len = len(12);
+    let bin_at = 20 + json_len;
+    (bytes[20..bin_at].to_vec(), bytes[bin_at + 8..bin_at + 8 + len(bin_at)].to_vec())
+}
+
+/// A GLB with these chunks, lengths and padding right.
+fn glb(json: &[u8], bin: &[u8]) -> Vec<u8> {
+    let (mut json, mut bin) = (json.to_vec(), bin.to_vec());
+    json.resize(json.len().next_multiple_of(4), b' ');
+    bin.resize(bin.len().next_multiple_of(4), 0);
+    let mut out = b"glTF".to_vec();
+    out.extend(2u32.to_le_bytes());
+    out.extend(((28 + json.len() + bin.len()) as u32).to_le_bytes());
+    out.extend((json.len() as u32).to_le_bytes());
+    out.extend(b"JSON");
+    out.extend(json);
+    out.extend((bin.len() as u32).to_le_bytes());
+    out.extend(b"BIN\0");
+    out.extend(bin);
+    out
+}
+
+/// JSON pointers to every value in the tree, containers included.
+fn collect_leaves(value: &serde_json::Value, at: String, out: &mut Vec<String>) {
+    match value {
+        serde_json::Value::Object(map) => map.iter().for_each(|(k, v)| collect_leaves(v, format!("{at}/{k}"), out)),
+        serde_json::Value::Array(items) => items.iter().enumerate().for_each(|(i, v)| collect_leaves(v, format!("{at}/{i}"), out)),
+        _ => {}
+    }
+    out.push(at);
+}
+
 fn check_gltf(bytes: &[u8], dir: &std::path::Path, name: &str) {
     let path = dir.join(name);
     std::fs::write(&path, bytes).unwrap();
@@ -176,21 +211,61 @@ proptest! {
     fn mutated_glbs_never_panic(
         edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<u8>(), 0u8..3), 1..8),
         cut in proptest::option::of(any::<prop::sample::Index>()),
+        repair in any::<bool>(),
         case in 0usize..1_000_000,
     ) {
-        let mut bytes = valid_glb();
-        for (at, byte, how) in edits {
-            let at = at.index(bytes.len());
-            match how {
-                0 => bytes[at] = byte,
-                1 => bytes.insert(at, byte),
-                _ => { bytes.remove(at); }
+        let bytes = if repair {
+            // Edits inside the chunks, the container's lengths then made right, so that the
+            // edits reach the JSON and the buffer rather than stop at the header.
+            let (mut json, mut bin) = split_glb(&valid_glb());
+            for (at, byte, how) in edits {
+                let chunk = if at.index(2) == 0 { &mut json } else { &mut bin };
+                let at = at.index(chunk.len());
+                match how {
+                    0 => chunk[at] = byte,
+                    1 => chunk.insert(at, byte),
+                    _ => { chunk.remove(at); }
+                }
             }
-        }
+            glb(&json, &bin)
+        } else {
+            let mut bytes = valid_glb();
+            for (at, byte, how) in edits {
+                let at = at.index(bytes.len());
+                match how {
+                    0 => bytes[at] = byte,
+                    1 => bytes.insert(at, byte),
+                    _ => { bytes.remove(at); }
+                }
+            }
+            bytes
+        };
+        let mut bytes = bytes;
         if let Some(cut) = cut {
             bytes.truncate(cut.index(bytes.len() + 1));
         }
         check_gltf(&bytes, &scratch(), &format!("case{case}.glb"));
+    }
+
+    #[test]
+    fn gltf_with_mutated_values_never_panics(
+        edits in proptest::collection::vec((any::<prop::sample::Index>(), prop::sample::select(vec![
+            "-1", "0", "1", "2", "3", "4", "5", "6", "7", "0.5", "1e9", "4294967295", "1e39", "-1e39", "5120", "5121", "5123", "5125", "5126",
+            "null", "[]", "{}", "\"VEC2\"", "\"VEC4\"", "\"SCALAR\"", "\"MAT4\"", "[0,0,0,0]", "[1,2,3]", "\"x.bin\"", "\"data:,\"",
+        ])), 1..6),
+        case in 0usize..1_000_000,
+    ) {
+        // Values replaced anywhere in the tree, so the document stays JSON and reaches the loader.
+        let mut doc: serde_json::Value = serde_json::from_str(VALID_GLTF).unwrap();
+        for (at, value) in edits {
+            let mut leaves = Vec::new();
+            collect_leaves(&doc, String::new(), &mut leaves);
+            let pointer = &leaves[at.index(leaves.len())];
+            if let Some(slot) = doc.pointer_mut(pointer) {
+                *slot = serde_json::from_str(value).unwrap();
+            }
+        }
+        check_gltf(&serde_json::to_vec(&doc).unwrap(), &scratch(), &format!("case{case}.gltf"));
     }
 
     #[test]
