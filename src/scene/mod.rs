@@ -1,4 +1,4 @@
-//! Scenes: triangle meshes (from OBJ files or generated in code) and a camera that frames them.
+//! Scenes: triangle meshes (from OBJ or glTF files, or generated in code) and a camera that frames them.
 
 mod builtin;
 mod effect;
