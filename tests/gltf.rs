@@ -187,6 +187,20 @@ fn a_gltf_with_an_external_bin_an_embedded_one_and_a_glb_load_the_same_mesh() {
         let mesh = load_gltf(path).unwrap().mesh;
         assert_eq!((&mesh.positions, &mesh.normals, &mesh.colors, &mesh.indices), (&reference.positions, &reference.normals, &reference.colors, &reference.indices), "{}", path.display());
     }
+    // What the loader does not read is passed over: extras of any JSON type, extensions the
+    // file uses but does not require, attributes it does not know.
+    let mut doc = quad_doc();
+    doc.nodes[0]["extras"] = json!("a string, which the specification allows");
+    doc.meshes[0]["primitives"][0]["attributes"]["_CUSTOM"] = json!(0);
+    doc.meshes[0]["primitives"][0]["extensions"] = json!({ "KHR_materials_variants": { "mappings": [] } });
+    let mut root = doc.json(json!({ "byteLength": doc.bin.len() }));
+    root["extensionsUsed"] = json!(["KHR_materials_variants"]);
+    root["extras"] = json!([1, 2, 3]);
+    let path = dir.join("extras.gltf");
+    let mut root_embedded = root.clone();
+    root_embedded["buffers"][0]["uri"] = json!(format!("data:application/gltf-buffer;base64,{}", base64(&doc.bin)));
+    std::fs::write(&path, serde_json::to_vec(&root_embedded).unwrap()).unwrap();
+    assert_eq!(load_gltf(&path).unwrap().mesh.positions, reference.positions);
     // `--scene` takes each of them by its extension.
     for path in [&external, &embedded, &glb] {
         let scene = Scene::load(path.to_str().unwrap()).unwrap();

@@ -90,23 +90,23 @@ fn split_container<'a>(path: &Path, bytes: &'a [u8]) -> Result<(Cow<'a, [u8]>, O
 }
 
 /// Every buffer's bytes: the GLB's BIN chunk, a base64 `data:` URI, or a file beside this one.
-fn load_buffers(path: &Path, root: &Root, blob: Option<&[u8]>) -> Result<Vec<Vec<u8>>> {
+fn load_buffers<'a>(path: &Path, root: &Root, blob: Option<&'a [u8]>) -> Result<Vec<Cow<'a, [u8]>>> {
     let dir = path.parent().unwrap_or(Path::new(""));
     let mut buffers = Vec::with_capacity(root.buffers.len());
     for (i, buffer) in root.buffers.iter().enumerate() {
         let what = format!("buffer {i}");
         let data = match buffer.uri.as_deref() {
             None => match (i, blob) {
-                (0, Some(blob)) => blob.to_vec(),
+                (0, Some(blob)) => Cow::Borrowed(blob),
                 (0, None) => return Err(gltf_error(path, format!("{what} has no uri and the file has no GLB BIN chunk"))),
                 _ => return Err(gltf_error(path, format!("{what} has no uri; only buffer 0 may be the GLB's BIN chunk"))),
             },
-            Some(uri) if uri.starts_with("data:") => decode_data_uri(uri).ok_or_else(|| gltf_error(path, format!("{what}: its data URI is not base64 data")))?,
+            Some(uri) if uri.starts_with("data:") => Cow::Owned(decode_data_uri(uri).ok_or_else(|| gltf_error(path, format!("{what}: its data URI is not base64 data")))?),
             Some(uri) if uri.contains("://") => return Err(gltf_error(path, format!("{what}: cannot read {uri:?} (only files beside the glTF and data URIs are read)"))),
             Some(uri) => {
                 let name = percent_decode(uri).ok_or_else(|| gltf_error(path, format!("{what}: URI {uri:?} is not valid percent-encoded UTF-8")))?;
                 let file = dir.join(&name);
-                std::fs::read(&file).map_err(|e| gltf_error(path, format!("{what}: cannot read {} ({e})", file.display())))?
+                Cow::Owned(std::fs::read(&file).map_err(|e| gltf_error(path, format!("{what}: cannot read {} ({e})", file.display())))?)
             }
         };
         let length = buffer.byte_length.0;
@@ -252,7 +252,7 @@ fn type_name(component: &Checked<::gltf::json::accessor::GenericComponentType>, 
 struct File<'a> {
     path: &'a Path,
     root: &'a Root,
-    buffers: Vec<Vec<u8>>,
+    buffers: Vec<Cow<'a, [u8]>>,
 }
 
 /// What is being read, for errors: "mesh 0 (\"Cube\") primitive 1".
@@ -595,7 +595,6 @@ fn triangles(mode: Mode, corners: &[u32]) -> Option<Vec<u32>> {
 
 /// The far plane of a glTF camera whose file leaves it open (an infinite projection): just
 /// beyond the farthest corner of the scene's bounds, and beyond the near plane.
-// TODO(merge): replace with the shared near/far derivation from the eye and the scene bounds.
 fn far_from_bounds(eye: Vec3, (lo, hi): (Vec3, Vec3), near: f32) -> f32 {
     let farthest = (0..8).map(|i| Vec3::new([lo.x, hi.x][i & 1], [lo.y, hi.y][(i >> 1) & 1], [lo.z, hi.z][i >> 2]).distance(eye)).fold(0.0f32, f32::max);
     (farthest * 1.01).max(near * 2.0)
