@@ -1,9 +1,10 @@
-//! Scenes: triangle meshes (from OBJ files or generated in code) and a camera that frames them.
+//! Scenes: triangle meshes (from OBJ or glTF files, or generated in code) and a camera that frames them.
 
 mod builtin;
 mod effect;
 mod file;
 pub mod framing;
+mod gltf;
 mod obj;
 
 pub use builtin::{
@@ -13,6 +14,7 @@ pub use builtin::{
 pub use crate::ao::Intrinsics;
 pub use effect::Effect;
 pub use file::load_scene_file;
+pub use self::gltf::{load_gltf, write_glb, GltfScene};
 pub use obj::load_obj;
 
 use crate::error::{Error, Result};
@@ -345,7 +347,8 @@ impl Scene {
         s
     }
 
-    /// `spec` is a built-in scene name or the path of an OBJ file.
+    /// `spec` is a built-in scene name or the path of an OBJ, glTF (.gltf, .glb) or scene file
+    /// (.toml).
     pub fn load(spec: &str) -> Result<Scene> {
         if let Some(scene) = builtin_scene(spec) {
             return Ok(scene);
@@ -353,6 +356,24 @@ impl Scene {
         let path = Path::new(spec);
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) {
             return file::load_scene_file(path);
+        }
+        if is_gltf(path) {
+            let gltf = load_gltf_noting(path)?;
+            let mut cameras = gltf.cameras.into_iter();
+            // The file's first camera, else the first view an OBJ gets (inside an interior,
+            // outside an object).
+            let (camera, kind) = match cameras.next() {
+                Some(camera) => (camera, None),
+                None => {
+                    let framed = framing::frame(&gltf.mesh);
+                    (framed.camera, Some(framed.kind))
+                }
+            };
+            let (lo, hi) = gltf.mesh.bounds();
+            let mut scene = Scene::new(spec, gltf.mesh, camera, (hi - lo).length() * 0.04);
+            scene.extra_cameras = cameras.collect();
+            scene.framing = kind;
+            return Ok(scene);
         }
         if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) || path.exists() {
             let mesh = load_obj(path)?;
@@ -364,8 +385,23 @@ impl Scene {
             return Ok(scene);
         }
         Err(Error::InvalidParameter(format!(
-            "scene {spec:?} is neither a built-in scene ({}), an OBJ file nor a scene file (.toml)",
+            "scene {spec:?} is neither a built-in scene ({}), an OBJ or glTF file (.obj, .gltf, .glb) nor a scene file (.toml)",
             builtin_names().join(", ")
         )))
     }
+}
+
+/// Whether the file's extension names glTF (.gltf, .glb).
+fn is_gltf(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
+/// Loads a glTF file and says on stderr, in one line, what it skipped (points, lines,
+/// orthographic cameras), so that a scene missing a part is not a silent surprise.
+fn load_gltf_noting(path: &Path) -> Result<GltfScene> {
+    let gltf = load_gltf(path)?;
+    if let Some(note) = gltf.skipped_note(path) {
+        eprintln!("{note}");
+    }
+    Ok(gltf)
 }
