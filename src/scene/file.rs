@@ -26,14 +26,24 @@
 //! diffuse = [0.8, 0.3, 0.2]         # overrides the MTL
 //!
 //! [[mesh]]
+//! gltf = "meshes/chair.glb"         # glTF 2.0 (.gltf or .glb), relative to this file: every
+//!                                   # triangle of its default scene, placed by its nodes, its
+//!                                   # base colours applied; then translate/rotate_deg/scale/
+//!                                   # diffuse as for obj. Its cameras are not read here (the
+//!                                   # scene's are the [[camera]] entries). An obj = "…" that
+//!                                   # names a .gltf or .glb is read as glTF too.
+//!
+//! [[mesh]]
 //! builtin = "sphere"                # sphere, box, plane, torus, cylinder, or the geometry of a
 //!                                   # built-in scene: default-scene, interior-scene
 //! radius = 1.0                      # generator parameters, see MeshEntry
 //!
-//! [[camera]]                        # the first is used; at least one
+//! [[camera]]                        # the first is used; none: the framing (scene::framing)
 //! eye = [4, 3, 6]
 //! target = [0, 0.5, 0]
 //! fov_y_deg = 45
+//! near = 0.05                       # optional, both: derived from the eye and the bounds
+//! far = 100                         # (Camera::fit_clip_planes)
 //!
 //! [[light]]
 //! type = "directional"              # or "point", with position = [x, y, z]
@@ -95,6 +105,7 @@ enum Scale {
 #[serde(deny_unknown_fields)]
 struct MeshEntry {
     obj: Option<Spanned<String>>,
+    gltf: Option<Spanned<String>>,
     builtin: Option<Spanned<String>>,
     /// sphere, cylinder: radius (default 1); torus: tube radius `minor` and ring `radius`.
     radius: Option<f32>,
@@ -186,31 +197,47 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
         mesh.append(&build_mesh(&ctx, &dir, entry)?);
     }
 
-    // Cameras.
-    let mut cameras: Vec<Camera> = file
-        .camera
-        .iter()
-        .map(|c| Camera {
-            eye: c.eye,
-            target: c.target,
-            up: c.up.unwrap_or([0.0, 1.0, 0.0]),
-            fov_y_deg: c.fov_y_deg.unwrap_or(45.0),
-            near: c.near.unwrap_or(0.05),
-            far: c.far.unwrap_or(100.0),
-        })
-        .collect();
-    for (i, c) in cameras.iter().enumerate() {
-        let finite = Vec3::from(c.eye).is_finite() && Vec3::from(c.target).is_finite() && Vec3::from(c.up).is_finite() && c.far.is_finite();
-        let ok = finite && c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0 && c.near > 0.0 && c.far > c.near && Vec3::from(c.eye) != Vec3::from(c.target);
-        if !ok {
+    // Cameras: near and far, where the file leaves them out, fitted to the bounds from the eye.
+    let bounds = mesh.bounds();
+    let mut cameras = Vec::new();
+    for (i, c) in file.camera.iter().enumerate() {
+        let fov_y_deg = c.fov_y_deg.unwrap_or(45.0);
+        let up = c.up.unwrap_or([0.0, 1.0, 0.0]);
+        let finite = Vec3::from(c.eye).is_finite() && Vec3::from(c.target).is_finite() && Vec3::from(up).is_finite();
+        let planes_ok = c.near.is_none_or(|n| n.is_finite() && n > 0.0) && c.far.is_none_or(|f| f.is_finite() && f > 0.0);
+        if !(finite && planes_ok && fov_y_deg > 0.0 && fov_y_deg < 180.0 && Vec3::from(c.eye) != Vec3::from(c.target)) {
             return Err(Error::Other(format!(
-                "{}: camera {} is invalid (needs finite numbers, 0 < fov_y_deg < 180, 0 < near < far, eye ≠ target)",
+                "{}: camera {} is invalid (needs finite numbers, 0 < fov_y_deg < 180, positive near and far, eye ≠ target)",
                 path.display(),
                 i + 1
             )));
         }
+        let mut camera = Camera::looking(Vec3::from(c.eye), Vec3::from(c.target), fov_y_deg, bounds);
+        camera.up = up;
+        let derived = (camera.near, camera.far);
+        camera.near = c.near.unwrap_or(camera.near);
+        camera.far = c.far.unwrap_or(camera.far);
+        if camera.near >= camera.far {
+            let source = |given: Option<f32>| if given.is_some() { "given" } else { "derived from the scene's bounds" };
+            return Err(Error::Other(format!(
+                "{}: camera {}: near {} ({}) is not nearer than far {} ({}); leave both out to derive them from the eye (near {:.4}, far {:.4} here)",
+                path.display(),
+                i + 1,
+                camera.near,
+                source(c.near),
+                camera.far,
+                source(c.far),
+                derived.0,
+                derived.1
+            )));
+        }
+        cameras.push(camera);
     }
-    let camera = if cameras.is_empty() { Camera::framing(&mesh) } else { cameras.remove(0) };
+    let framed = cameras.is_empty().then(|| super::framing::frame(&mesh));
+    let camera = match framed {
+        Some(f) => f.camera,
+        None => cameras.remove(0),
+    };
 
     // AO settings.
     let mut settings = SceneSettings { effects, resolution: file.resolution.map(|r| (r[0], r[1])), ..SceneSettings::default() };
@@ -237,6 +264,7 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
     let mut scene = Scene::new(file.name.clone().unwrap_or_else(|| path.display().to_string()), mesh, camera, (hi - lo).length() * 0.04);
     scene.extra_cameras = cameras;
     scene.settings = settings;
+    scene.framing = framed.map(|f| f.kind);
     for (name, value) in [("ambient", file.ambient), ("sky", file.sky)] {
         if value.is_some_and(|v| !v.iter().all(|x| x.is_finite() && *x >= 0.0)) {
             return Err(Error::Other(format!("{}: {name} must be three finite, non-negative numbers", path.display())));
@@ -291,13 +319,23 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
 fn build_mesh(ctx: &Ctx, dir: &Path, entry: &Spanned<MeshEntry>) -> Result<Mesh> {
     let e = entry.get_ref();
     let at = entry.span().start;
-    let mut mesh = match (&e.obj, &e.builtin) {
-        (Some(obj), None) => {
+    // `gltf = "…"` names a file as `obj = "…"` does; an `obj` with a glTF extension is read as glTF.
+    let file_key = match (&e.obj, &e.gltf) {
+        (Some(_), Some(_)) => return Err(ctx.error_at(at, "a [[mesh]] has either obj or gltf, not both")),
+        (Some(obj), None) => Some((obj, super::is_gltf(Path::new(obj.get_ref())))),
+        (None, gltf) => gltf.as_ref().map(|g| (g, true)),
+    };
+    let mut mesh = match (file_key, &e.builtin) {
+        (Some((obj, is_gltf)), None) => {
             let file: PathBuf = dir.join(obj.get_ref());
             if !file.is_file() {
                 return Err(ctx.error_at(obj.span().start, format!("mesh file {:?} not found (looked for {})", obj.get_ref(), file.display())));
             }
-            super::load_obj(&file).map_err(|err| ctx.error_at(obj.span().start, err))?
+            if is_gltf {
+                super::load_gltf_noting(&file).map_err(|err| ctx.error_at(obj.span().start, err))?.mesh
+            } else {
+                super::load_obj(&file).map_err(|err| ctx.error_at(obj.span().start, err))?
+            }
         }
         (None, Some(name)) => {
             let positive = |v: Option<f32>| v.is_none_or(|v| v.is_finite() && v > 0.0);
@@ -328,8 +366,8 @@ fn build_mesh(ctx: &Ctx, dir: &Path, entry: &Spanned<MeshEntry>) -> Result<Mesh>
                 }
             }
         }
-        (Some(_), Some(_)) => return Err(ctx.error_at(at, "a [[mesh]] has either obj or builtin, not both")),
-        (None, None) => return Err(ctx.error_at(at, "a [[mesh]] needs obj = \"file.obj\" or builtin = \"…\"")),
+        (Some(_), Some(_)) => return Err(ctx.error_at(at, "a [[mesh]] has either a file (obj, gltf) or builtin, not both")),
+        (None, None) => return Err(ctx.error_at(at, "a [[mesh]] needs obj = \"file.obj\", gltf = \"file.glb\" or builtin = \"…\"")),
     };
     let scale = match e.scale {
         Some(Scale::Uniform(s)) => Vec3::splat(s),

@@ -202,3 +202,18 @@ pub fn pixels_reaching_level(c: &Compared, params: &AoParams, frame: &Frame, lev
     let quarter_px = 4i64 << (level + 3);
     c.gbuffer.texels.iter().filter(|t| t[3] > 0.0 && push.half_taps as i64 * tap_step(&push, t[3]) as i64 >= quarter_px).count()
 }
+
+/// Writes `mesh` as an OBJ as a user's export might come: positions and faces only (no
+/// normals), and a material library that does not exist.
+pub fn write_obj(path: &std::path::Path, mesh: &sepao::scene::Mesh) {
+    use std::io::Write;
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path).expect("create the OBJ"));
+    writeln!(out, "mtllib missing.mtl\nusemtl stone").unwrap();
+    for p in &mesh.positions {
+        writeln!(out, "v {} {} {}", p.x, p.y, p.z).unwrap();
+    }
+    for t in mesh.indices.chunks_exact(3) {
+        writeln!(out, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).unwrap();
+    }
+    out.flush().unwrap();
+}
