@@ -1,6 +1,7 @@
 //! Writing what a render produced: AO as 16-bit PNG and 32-bit EXR, the G-buffer as pictures,
 //! and a JSON report.
 
+use crate::ao::is_covered;
 use crate::error::{Error, Result};
 use crate::ao::GBuffer;
 use image::{ImageBuffer, Luma, Rgb};
@@ -65,7 +66,7 @@ pub fn write_normals_png(path: &Path, g: &GBuffer) -> Result<()> {
         .texels
         .iter()
         .flat_map(|t| {
-            if t[3] > 0.0 {
+            if is_covered(t) {
                 [0, 1, 2].map(|i| ((t[i] * 0.5 + 0.5).clamp(0.0, 1.0) * 255.0).round() as u8)
             } else {
                 [0, 0, 0]
@@ -78,12 +79,12 @@ pub fn write_normals_png(path: &Path, g: &GBuffer) -> Result<()> {
 
 /// Linear depth as a 16-bit grey PNG: near white, far dark, background black.
 pub fn write_depth_png(path: &Path, g: &GBuffer) -> Result<()> {
-    let (lo, hi) = g.texels.iter().filter(|t| t[3] > 0.0).fold((f32::INFINITY, 0.0f32), |(lo, hi), t| (lo.min(t[3]), hi.max(t[3])));
+    let (lo, hi) = g.texels.iter().filter(|t| is_covered(t)).fold((f32::INFINITY, 0.0f32), |(lo, hi), t| (lo.min(t[3]), hi.max(t[3])));
     let span = (hi - lo).max(f32::MIN_POSITIVE);
     let pixels: Vec<u16> = g
         .texels
         .iter()
-        .map(|t| if t[3] > 0.0 { ((1.0 - (t[3] - lo) / span) * 60000.0 + 5535.0).round() as u16 } else { 0 })
+        .map(|t| if is_covered(t) { ((1.0 - (t[3] - lo) / span) * 60000.0 + 5535.0).round() as u16 } else { 0 })
         .collect();
     let img: ImageBuffer<Luma<u16>, _> = ImageBuffer::from_raw(g.width, g.height, pixels).ok_or_else(|| Error::Other("depth size".into()))?;
     img.save(path).map_err(write_err(path))

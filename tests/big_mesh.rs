@@ -10,6 +10,7 @@
 
 mod common;
 
+use sepao::ao::is_covered;
 use common::*;
 use glam::Vec3;
 use sepao::gpu::Frame;
@@ -77,7 +78,7 @@ fn a_million_triangle_obj_loads_builds_and_renders() {
     let t = Instant::now();
     let outputs = frame.outputs().unwrap();
     let readback_s = seconds(t);
-    let coverage = outputs.gbuffer.texels.iter().filter(|t| t[3] > 0.0).count() as f64 / outputs.gbuffer.texels.len() as f64;
+    let coverage = outputs.gbuffer.texels.iter().filter(|t| is_covered(t)).count() as f64 / outputs.gbuffer.texels.len() as f64;
     let gbuffer_ms = timings.passes.iter().find(|p| p.pass.name() == "gbuffer").and_then(|p| p.gpu_ms);
     let gpu_ms = timings.sum_ms(|_| true);
     // the fixture checks the validation log as it drops, before the command line's run

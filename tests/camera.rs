@@ -206,7 +206,7 @@ fn the_first_view_of_an_object_is_from_outside_and_holds_it_whole() {
         let s = &report.summary;
         let g = &report.outputs.gbuffer;
         let (w, h) = (g.width as usize, g.height as usize);
-        let border = (0..w * h).filter(|&i| (i % w == 0 || i % w == w - 1 || i / w == 0 || i / w == h - 1) && g.texels[i][3] > 0.0).count();
+        let border = (0..w * h).filter(|&i| (i % w == 0 || i % w == w - 1 || i / w == 0 || i / w == h - 1) && is_covered(&g.texels[i])).count();
         eprintln!("{name}: eye {:?}, coverage {:.4}, border pixels covered {border}, AO min {:?}", s.camera.eye, s.coverage, s.ao_min);
         if *name == "sphere.obj" {
             // Measured 0.545; a disc that fills the height of a 4:3 frame covers π/4/(4/3) = 0.59.

@@ -5,6 +5,7 @@
 
 mod common;
 
+use sepao::ao::is_covered;
 use common::*;
 use sepao::gpu::Frame;
 use sepao::ao::plan::Plan;
@@ -30,7 +31,7 @@ fn the_depth_mip_matches_the_cpu_reference() {
             }
             let params = AoParams { technique, variant, size, radius: scale * scene.suggested_radius, layout, depth_mip: true, ..AoParams::default() };
             let with = assert_matches_reference(&mut frame, &params);
-            let covered = with.gbuffer.texels.iter().filter(|t| t[3] > 0.0).count();
+            let covered = with.gbuffer.texels.iter().filter(|t| is_covered(t)).count();
             let reaching: Vec<usize> = (1..=5).map(|l| pixels_reaching_level(&with, &params, &frame, l)).collect();
             eprintln!("{technique} {variant} {layout} R ×{scale}: of {covered} covered pixels, {reaching:?} reach levels 1–5");
             let deep = reaching[deepest as usize - 1];

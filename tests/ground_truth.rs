@@ -2,6 +2,7 @@
 
 mod common;
 
+use sepao::ao::is_covered;
 use common::*;
 use sepao::cpu::GBuffer;
 use sepao::gpu::Frame;
@@ -63,7 +64,7 @@ fn the_box_corner_matches_the_ray_traced_truth() {
             }
             let (mut sum, mut n, mut worst) = (0.0f64, 0usize, 0.0f32);
             for (i, t) in c.gbuffer.texels.iter().enumerate() {
-                if t[3] > 0.0 {
+                if is_covered(t) {
                     let e = (c.gpu[i] - truth.ao[i]).abs();
                     sum += e as f64;
                     n += 1;
@@ -72,7 +73,7 @@ fn the_box_corner_matches_the_ray_traced_truth() {
             }
             let mean = sum / n as f64;
             let pairs: Vec<(f64, f64)> =
-                c.gbuffer.texels.iter().enumerate().filter(|(_, t)| t[3] > 0.0).map(|(i, _)| (c.gpu[i] as f64, truth.ao[i] as f64)).collect();
+                c.gbuffer.texels.iter().enumerate().filter(|(_, t)| is_covered(t)).map(|(i, _)| (c.gpu[i] as f64, truth.ao[i] as f64)).collect();
             let corr = pearson(&pairs);
             let dark: Vec<&(f64, f64)> = pairs.iter().filter(|p| p.1 < 0.85).collect();
             let dark_ssao = dark.iter().map(|p| p.0).sum::<f64>() / dark.len() as f64;

@@ -4,6 +4,7 @@
 
 mod common;
 
+use sepao::ao::is_covered;
 use common::*;
 use sepao::gpu::Frame;
 use sepao::scene::{self, Scene};
@@ -49,7 +50,7 @@ fn a_thin_object_leaves_no_halo_on_a_far_wall() {
         }
         assert!(wall_pixels > (w * h / 3) as usize, "the wall should fill much of the view ({wall_pixels} pixels)");
         // The bracket's inner crease is occluded: the case is not vacuous.
-        let near_min = c.gbuffer.texels.iter().zip(&c.gpu).filter(|(t, _)| t[3] > 0.0 && t[3] < 6.0).map(|(_, a)| *a).fold(1.0f32, f32::min);
+        let near_min = c.gbuffer.texels.iter().zip(&c.gpu).filter(|(t, _)| is_covered(t) && t[3] < 6.0).map(|(_, a)| *a).fold(1.0f32, f32::min);
         assert!(near_min < 0.95, "{} {}: the bracket shows no occlusion ({near_min})", params.technique, params.variant);
     }
 }
@@ -150,7 +151,7 @@ fn inside_a_closed_box_ao_is_finite_and_in_range() {
     let device = Gpu::new();
     let scene = scene::closed_box_scene();
     for (params, c) in run_all(&device, &scene, 64, 48, base(&scene)) {
-        assert!(c.gbuffer.texels.iter().all(|t| t[3] > 0.0), "inside the box every pixel sees a wall");
+        assert!(c.gbuffer.texels.iter().all(|t| is_covered(t)), "inside the box every pixel sees a wall");
         // Not vacuous: the box's edges are occluded, clearly below the open plane's 0.99 (measured
         // when this bound was set: 0.66–0.915 over every technique and variant; single-axis lines
         // that run along an edge read least).

@@ -5,6 +5,7 @@
 
 mod common;
 
+use sepao::ao::is_covered;
 use common::*;
 use sepao::cpu::tap_step;
 use sepao::gpu::Frame;
@@ -51,7 +52,7 @@ fn the_layouts_agree_where_the_world_step_is_one_pixel() {
             let b = compare(&mut frame, &pixel);
             let plan = Plan::new(&world, frame.intrinsics, w, h);
             let push = &plan.passes[0].push;
-            let covered = a.gbuffer.texels.iter().filter(|t| t[3] > 0.0).count();
+            let covered = a.gbuffer.texels.iter().filter(|t| is_covered(t)).count();
             let one_pixel: Vec<usize> = (0..a.gbuffer.texels.len())
                 .filter(|&i| {
                     let depth = a.gbuffer.texels[i][3];

@@ -14,7 +14,7 @@ use sepao::{AoParams, Technique, Variant};
 fn render(frame: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<bool>) {
     frame.record_ao(params).unwrap();
     frame.run().unwrap();
-    let mask = frame.read_gbuffer().unwrap().texels.iter().map(|t| t[3] > 0.0).collect();
+    let mask = frame.read_gbuffer().unwrap().coverage_mask();
     (frame.read_ao().unwrap(), mask)
 }
 

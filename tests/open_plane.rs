@@ -4,6 +4,7 @@
 
 mod common;
 
+use sepao::ao::is_covered;
 use common::*;
 use sepao::gpu::Frame;
 use sepao::scene::plane_scene;
@@ -40,7 +41,7 @@ fn an_open_plane_reads_unoccluded_from_face_on_to_grazing() {
                     let params = AoParams { technique, variant, size: 9, radius: case.radius, layout, depth_mip: case.depth_mip, ..AoParams::default() };
                     let what = format!("{angle}° {technique} {variant} {layout}{}", if case.depth_mip { " MIP" } else { "" });
                     let c = compare(&mut frame, &params);
-                    let covered = c.gbuffer.texels.iter().filter(|t| t[3] > 0.0).count();
+                    let covered = c.gbuffer.texels.iter().filter(|t| is_covered(t)).count();
                     assert!(covered > (w * h / 2) as usize, "{what}: the plane covers only {covered} pixels");
                     if case.depth_mip {
                         assert!(pixels_reaching_level(&c, &params, &frame, 1) > 0, "{what}: no tap reaches the MIP");

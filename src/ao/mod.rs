@@ -32,6 +32,18 @@ pub struct GBuffer {
     pub texels: Vec<[f32; 4]>,
 }
 
+/// Whether a G-buffer texel holds geometry: its linear depth is positive (0 is background).
+pub fn is_covered(texel: &[f32; 4]) -> bool {
+    texel[3] > 0.0
+}
+
+impl GBuffer {
+    /// For each pixel, whether it holds geometry ([`is_covered`]): the mask every metric reads.
+    pub fn coverage_mask(&self) -> Vec<bool> {
+        self.texels.iter().map(is_covered).collect()
+    }
+}
+
 /// Which pass a timestamp closes: what timings, reports and tests look a pass up by (its
 /// `name` is what reports print and JSON carries).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -7,6 +7,7 @@
 
 mod dense;
 mod estimators;
+pub mod reference_cache;
 pub mod truth;
 
 pub use dense::{dense_reference, dense_reference_at};

@@ -17,6 +17,7 @@
 //! whatever the thread count, and both truths trace the same rays. Work is spread over rows
 //! with `rayon`; the mesh truth traces against a CWBVH (`obvhs`) in view space.
 
+use crate::ao::is_covered;
 use crate::ao::GBuffer;
 use crate::scene::{Camera, Mesh};
 use glam::{Vec3, Vec3A};
@@ -91,7 +92,7 @@ fn trace_pixel(gbuffer: &GBuffer, index: usize, params: &TruthParams, lift: f32,
     let intr = gbuffer.intrinsics;
     let rays = params.rays.max(1); // `tradeoff` rejects 0 rays; a library caller passing 0 gets 1
     let t = gbuffer.texels[index];
-    if !(t[3] > 0.0) {
+    if !is_covered(&t) {
         return (1.0, 0.0);
     }
     let ray_dir = Vec3::new(((x as f32 + 0.5) - intr.principal[0]) / intr.focal, -((y as f32 + 0.5) - intr.principal[1]) / intr.focal, -1.0);

@@ -76,7 +76,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &AblationOptions) -> Re
     let mut all_images = Vec::new();
     // The covered pixels, from the scene's G-buffer, the same for every variant.
     frame.run_gbuffer()?;
-    let mask: Vec<bool> = frame.read_gbuffer()?.texels.iter().map(|t| t[3] > 0.0).collect();
+    let mask: Vec<bool> = frame.read_gbuffer()?.coverage_mask();
     for technique in Technique::ALL {
         let mut images = Vec::new();
         for variant in Variant::all_for(technique) {

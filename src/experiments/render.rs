@@ -3,6 +3,7 @@
 //! in bands of rows (`Frame::run_tiled`); and a report that writes the images and
 //! `report.json`.
 
+use crate::ao::is_covered;
 use crate::ao::plan::Plan;
 use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
 use crate::error::{Error, Result};
@@ -157,7 +158,7 @@ impl Still {
         let stat = |f: fn(&[f32]) -> f32| outputs.ao.as_deref().map(f);
         let ao_params = frame.ao_params();
         let texels = &outputs.gbuffer.texels;
-        let coverage = texels.iter().filter(|t| t[3] > 0.0).count() as f64 / texels.len().max(1) as f64;
+        let coverage = texels.iter().filter(|t| is_covered(t)).count() as f64 / texels.len().max(1) as f64;
         let ao_min = stat(|a| a.iter().copied().fold(f32::INFINITY, f32::min));
         let warnings = blank_render_warnings(coverage, ao_min, &self.scene, ao_params.map(|p| p.radius));
         for warning in &warnings {

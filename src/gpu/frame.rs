@@ -363,7 +363,7 @@ impl Frame {
             (Some(passes), Some(prepared)) => passes.plan_memory_bytes(&prepared.plan),
             _ => 0,
         };
-        let shadows = self.shadows.as_ref().map_or(0, |s| s.maps.iter().map(|m| m.1.memory_bytes).sum());
+        let shadows = self.shadows.as_ref().map_or(0, |s| s.maps.iter().map(|m| m.image.memory_bytes).sum());
         let shading = self.shading.as_ref().map_or(0, |s| s.output.memory_bytes);
         self.gbuffer.memory_bytes() + ao + shadows + shading
     }

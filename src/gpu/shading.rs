@@ -94,13 +94,13 @@ impl ShadingPass {
         };
         for (i, light) in lights.iter().enumerate() {
             let radiance = Vec3::from(light.color) * light.intensity;
-            let map = shadows.and_then(|s| s.maps.iter().position(|(li, _, _)| *li == i));
+            let map = shadows.and_then(|s| s.maps.iter().position(|m| m.light == i));
             let position_or_direction = match light.kind {
                 LightKind::Directional { direction } => (view * Vec3::from(direction).normalize().extend(0.0)).truncate().extend(0.0),
                 LightKind::Point { position } => view.transform_point3(Vec3::from(position)).extend(1.0),
             };
             let shadow_view_proj = match map {
-                Some(m) => shadows.map(|s| s.maps[m].2 * inverse_view).unwrap_or(Mat4::IDENTITY),
+                Some(m) => shadows.map(|s| s.maps[m].world_to_light_clip * inverse_view).unwrap_or(Mat4::IDENTITY),
                 None => Mat4::IDENTITY,
             };
             block.lights[i] = LightEntry {
@@ -140,7 +140,7 @@ impl ShadingPass {
         let sampler = if with_shadows { Some(Sampler::shadow(device, "shadow sampler")?) } else { None };
         let maps: Vec<&Image> = match shadows {
             // Unused slots repeat the first map, so every descriptor is valid.
-            Some(s) if with_shadows => (0..MAX_SHADOW_MAPS).map(|i| &s.maps[i.min(s.maps.len() - 1)].1).collect(),
+            Some(s) if with_shadows => (0..MAX_SHADOW_MAPS).map(|i| &s.maps[i.min(s.maps.len() - 1)].image).collect(),
             _ => Vec::new(),
         };
         let mut writes = vec![

@@ -61,12 +61,20 @@ pub fn light_view_proj(light: &Light, scene: &Scene) -> Mat4 {
     }
 }
 
+/// The depth map of one light that casts shadows.
+pub struct ShadowMap {
+    /// The light's index in the scene's lights.
+    pub light: usize,
+    pub image: Image,
+    /// World → the light's clip space.
+    pub world_to_light_clip: Mat4,
+}
+
 /// One depth map per light with shadows, rendered from the light.
 pub struct ShadowMaps {
     pipeline: GraphicsPipeline,
     layout: PipelineLayout,
-    /// (index of the light in the scene, its map, its world → clip matrix)
-    pub maps: Vec<(usize, Image, Mat4)>,
+    pub maps: Vec<ShadowMap>,
     device: Arc<Device>,
 }
 
@@ -85,7 +93,7 @@ impl ShadowMaps {
                 DEPTH_FORMAT,
                 vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
             )?;
-            maps.push((i, image, light_view_proj(light, scene)));
+            maps.push(ShadowMap { light: i, image, world_to_light_clip: light_view_proj(light, scene) });
         }
         let push = vk::PushConstantRange { stage_flags: vk::ShaderStageFlags::VERTEX, offset: 0, size: 64 };
         let layout = PipelineLayout::new(device, "shadow layout", &[], Some(push))?;
@@ -97,7 +105,7 @@ impl ShadowMaps {
     /// be sampled.
     pub fn record(&self, cmd: &CommandBuffer, mesh: &MeshBuffers, stamps: &mut StampWriter) -> Result<()> {
         let d = self.device.raw();
-        for (_, image, view_proj) in &self.maps {
+        for ShadowMap { image, world_to_light_clip: view_proj, .. } in &self.maps {
             // the previous frame's shading may still sample it
             image.discard(cmd, ImageUse::ComputeSampledDepth, ImageUse::DepthTarget);
             let depth = vk::RenderingAttachmentInfo::default()

@@ -6,6 +6,7 @@ use sepao::cpu::{run_plan, tap_step, GBuffer};
 use sepao::gpu::Frame;
 use sepao::ao::plan::Plan;
 use sepao::ao::PassId;
+pub use sepao::ao::is_covered;
 use sepao::scene::Scene;
 use sepao::vk::{Device, InstanceOptions, ValidationLog};
 use sepao::{AoParams, Technique};
@@ -200,7 +201,7 @@ pub fn pixels_reaching_level(c: &Compared, params: &AoParams, frame: &Frame, lev
     let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
     let push = plan.passes.iter().find(|p| p.id != PassId::DepthMip).expect("an AO pass").push;
     let quarter_px = 4i64 << (level + 3);
-    c.gbuffer.texels.iter().filter(|t| t[3] > 0.0 && push.half_taps as i64 * tap_step(&push, t[3]) as i64 >= quarter_px).count()
+    c.gbuffer.texels.iter().filter(|t| is_covered(t) && push.half_taps as i64 * tap_step(&push, t[3]) as i64 >= quarter_px).count()
 }
 
 /// Writes `mesh` as an OBJ as a user's export might come: positions and faces only (no

@@ -12,6 +12,7 @@
 
 pub mod plots;
 
+use crate::ao::is_covered;
 use crate::error::{Error, Result};
 use crate::eval::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
@@ -288,15 +289,18 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
     let mut results = Vec::new();
     for (((params, plan), (frames, floor_frames)), &radius_px) in configs.iter().zip(&plans).zip(&timed).zip(&radii_px) {
         let series = |keep: &dyn Fn(PassId) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
-        let pass_ms = |frames: &[FrameTimings], i: usize| Spread::of(&frames.iter().filter_map(|f| f.passes[i].gpu_ms).collect::<Vec<_>>());
+        // A plan's passes are distinct, so a pass is found by its identity in every frame.
+        let pass_ms = |frames: &[FrameTimings], id: PassId| {
+            Spread::of(&frames.iter().filter_map(|f| f.passes.iter().find(|p| p.pass == id).and_then(|p| p.gpu_ms)).collect::<Vec<_>>())
+        };
         let mut passes = Vec::new();
-        for (i, id) in frames[0].passes.iter().map(|p| p.pass).enumerate() {
-            let ms = pass_ms(frames, i);
+        for id in frames[0].passes.iter().map(|p| p.pass) {
+            let ms = pass_ms(frames, id);
             let pass = plan.passes.iter().find(|p| p.id == id);
             let taps = pass.map_or(0, |p| Plan::taps_per_pixel(p, params.technique));
             let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
             let has_floor = pass.is_some_and(|p| p.kernel.has_floor_twin());
-            let floor_ms = floor_frames.as_deref().filter(|_| has_floor).map(|f| pass_ms(f, i).median);
+            let floor_ms = floor_frames.as_deref().filter(|_| has_floor).map(|f| pass_ms(f, id).median);
             passes.push(PassStats { pass: id, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f) });
         }
         let ao = series(&PassId::is_ao);
@@ -395,7 +399,7 @@ fn mip_error(frame: &mut Frame, with_mip: &AoParams, covered: &[bool]) -> Result
 fn coverage(frame: &mut Frame) -> Result<(Vec<f32>, Vec<bool>)> {
     frame.run_gbuffer()?;
     let texels = frame.read_gbuffer()?.texels;
-    let covered: Vec<bool> = texels.iter().map(|t| t[3] > 0.0).collect();
+    let covered: Vec<bool> = texels.iter().map(|t| is_covered(t)).collect();
     let mut depths: Vec<f32> = texels.iter().map(|t| t[3]).filter(|&z| z > 0.0).collect();
     if depths.is_empty() {
         return Err(Error::Other("the scene covers no pixel from its camera: nothing to time".into()));

@@ -25,7 +25,8 @@ pub mod plots;
 use crate::error::{Error, Result};
 use crate::eval::metrics::{flip, psnr, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
-use crate::cpu::{dense_reference, GBuffer};
+use crate::cpu::dense_reference;
+use crate::cpu::reference_cache::ReferenceCache;
 use crate::gpu::Frame;
 use crate::ao::PassId;
 use crate::scene::Scene;
@@ -134,69 +135,6 @@ pub struct TradeoffReport {
     pub rows: Vec<TradeoffRow>,
 }
 
-/// Changed whenever a reference's algorithm changes, so that a cache never serves an image the
-/// current code would not compute.
-const REFERENCES_VERSION: u32 = 2;
-
-/// FNV-1a, 64 bits: a stable key for the cache (std's hasher may change between releases).
-fn fnv1a(bytes: &[u8], mut hash: u64) -> u64 {
-    for &b in bytes {
-        hash ^= b as u64;
-        hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    hash
-}
-
-/// Everything a reference depends on: the mesh (for the mesh truth), the G-buffer (points and
-/// normals: a mesh whose normals change alone gets a new reference), the camera, the
-/// resolution and the reference's own parameters.
-fn reference_key(scene: &Scene, gbuffer: &GBuffer, what: &str) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
-    h = fnv1a(&REFERENCES_VERSION.to_le_bytes(), h);
-    h = fnv1a(scene.name.as_bytes(), h);
-    for t in &gbuffer.texels {
-        for c in t {
-            h = fnv1a(&c.to_le_bytes(), h);
-        }
-    }
-    for p in &scene.mesh.positions {
-        for c in p.to_array() {
-            h = fnv1a(&c.to_le_bytes(), h);
-        }
-    }
-    for i in &scene.mesh.indices {
-        h = fnv1a(&i.to_le_bytes(), h);
-    }
-    fnv1a(format!("{:?}{}x{}{what}", scene.camera, gbuffer.width, gbuffer.height).as_bytes(), h)
-}
-
-/// A reference image from the cache, or computed and cached.
-fn cached(cache: &Path, kind: &str, key: u64, (width, height): (u32, u32), compute: impl FnOnce() -> TruthImage) -> Result<TruthImage> {
-    let path = cache.join(format!("{kind}-{key:016x}.bin"));
-    let n = width as usize * height as usize;
-    if let Ok(bytes) = std::fs::read(&path) {
-        if bytes.len() == n * 8 {
-            let floats: Vec<f32> = bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
-            let (ao, std_error) = floats.split_at(n);
-            return Ok(TruthImage { width, height, ao: ao.to_vec(), std_error: std_error.to_vec() });
-        }
-    }
-    let image = compute();
-    output::create_dir(cache)?;
-    let bytes: Vec<u8> = image.ao.iter().chain(&image.std_error).flat_map(|f| f.to_le_bytes()).collect();
-    std::fs::write(&path, bytes).map_err(|source| Error::Io { path: path.clone(), source })?;
-    Ok(image)
-}
-
-/// The mesh truth for this G-buffer, from the cache when it holds it.
-fn cached_truth(scene: &Scene, gbuffer: &GBuffer, params: &TruthParams, cache: &Path, progress: &dyn Progress) -> Result<TruthImage> {
-    let key = reference_key(scene, gbuffer, &format!("{params:?}"));
-    progress.stage("mesh truth (rows)", gbuffer.height as u64);
-    let truth = cached(cache, "truth", key, (gbuffer.width, gbuffer.height), || ray_traced_ao_with_progress(&scene.mesh, &scene.camera, gbuffer, params, &|| progress.advance(1)))?;
-    progress.finish();
-    Ok(truth)
-}
-
 /// Marks the frontiers (`frontier`): on the own-reference error over all rows and within each
 /// technique, and on the mesh-truth error over all rows.
 pub fn mark_pareto(rows: &mut [TradeoffRow]) {
@@ -251,15 +189,18 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     // The references: one G-buffer, whatever the AO parameters.
     frame.run_gbuffer()?;
     let gbuffer = frame.read_gbuffer()?;
-    let size = (gbuffer.width, gbuffer.height);
-    let mask: Vec<bool> = gbuffer.texels.iter().map(|t| t[3] > 0.0).collect();
+    let mask: Vec<bool> = gbuffer.coverage_mask();
     let truth_params = TruthParams { radius, rays: options.rays, seed: options.seed };
     progress.message(&format!("references: {}×{}, truths with {} rays a pixel (cached in {})", options.width, options.height, options.rays, options.cache.display()));
-    let mesh_truth = cached_truth(scene, &gbuffer, &truth_params, &options.cache, progress)?;
+    let cache = ReferenceCache::new(&options.cache, scene, &gbuffer);
+    progress.stage("mesh truth (rows)", gbuffer.height as u64);
+    let mesh_truth = cache.get_or_compute("truth", &format!("{truth_params:?}"), || {
+        ray_traced_ao_with_progress(&scene.mesh, &scene.camera, &gbuffer, &truth_params, &|| progress.advance(1))
+    })?;
+    progress.finish();
     let depth_truth_of = |thickness: Thickness| {
-        let key = reference_key(scene, &gbuffer, &format!("{truth_params:?}{thickness:?}"));
         progress.stage("depth truth (rows)", gbuffer.height as u64);
-        let image = cached(&options.cache, "depth-truth", key, size, || depth_traced_ao(&gbuffer, &truth_params, thickness, &|| progress.advance(1)));
+        let image = cache.get_or_compute("depth-truth", &format!("{truth_params:?}{thickness:?}"), || depth_traced_ao(&gbuffer, &truth_params, thickness, &|| progress.advance(1)));
         progress.finish();
         image
     };
@@ -268,8 +209,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     let own_references: Vec<TruthImage> = Technique::ALL
         .iter()
         .map(|&technique| {
-            let key = reference_key(scene, &gbuffer, &format!("dense {technique} {radius}"));
-            cached(&options.cache, "own-reference", key, size, || {
+            cache.get_or_compute("own-reference", &format!("dense {technique} {radius}"), || {
                 let ao = dense_reference(&gbuffer, technique, radius);
                 TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
             })
