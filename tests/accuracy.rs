@@ -46,6 +46,10 @@ fn tradeoff_writes_table_csv_and_plot() {
         assert!(!on.is_empty(), "{mark}: empty frontier");
         for w in on.windows(2) {
             let (a, b) = (w[0], w[1]);
+            // (an exact tie of time and error keeps both: neither dominates the other)
+            if time(a) == time(b) && a[error] == b[error] {
+                continue;
+            }
             assert!(b[error].as_f64() < a[error].as_f64(), "{mark}: errors must fall along the frontier: {a} then {b}");
             assert!(time(b) > time(a) + spread(a) + spread(b), "{mark}: frontier neighbours within noise: {a} then {b}");
         }

@@ -11,13 +11,17 @@ use std::process::Command;
 #[test]
 fn the_gpu_bench_script_writes_its_results() {
     let out = Scratch::new("gpu-bench");
-    let o = Command::new("bash")
+    let mut script = Command::new("bash");
+    script
         .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tools/gpu-bench.sh"))
         .args(["--quick", "--out", out.to_str().unwrap()])
         .env("SEPAO_BIN", env!("CARGO_BIN_EXE_sepao"))
-        .env("SEPAO_VALIDATION", "1")
-        .output()
-        .expect("bash");
+        .env("SEPAO_VALIDATION", "1");
+    // The binary the script runs takes its device from SEPAO_DEVICE, as every CLI test's does.
+    if let Ok(device) = std::env::var("SEPAO_TEST_DEVICE") {
+        script.env("SEPAO_DEVICE", device);
+    }
+    let o = script.output().expect("bash");
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "gpu-bench.sh failed:\n{stderr}");
     assert!(!stderr.contains("vulkan:"), "validation messages:\n{stderr}");

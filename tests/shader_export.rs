@@ -85,11 +85,16 @@ fn pipelines_from_the_emitted_spirv_give_bit_identical_ao() {
 
 #[test]
 fn the_frame_table_written_reads_back_as_the_plan_uploads_it() {
-    let dir = Scratch::new("shaders-frames");
-    for params in [
+    let scratch = Scratch::new("shaders-frames");
+    for (i, params) in [
         AoParams { technique: sepao::Technique::Gtao, variant: sepao::Variant::Full, size: 9, ..AoParams::default() },
         AoParams { variant: sepao::Variant::Separable, pattern: 8, ..AoParams::default() },
-    ] {
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        // a folder of its own, so that nothing the other plan wrote can stand in for this one's
+        let dir = scratch.join(format!("plan{i}"));
         let exported = export(&ShaderExportOptions { params, ..Default::default() }).unwrap();
         let files = exported.write(&dir).unwrap();
         assert!(files.iter().any(|f| f.ends_with("README.md")));
@@ -123,6 +128,8 @@ fn bad_input_is_a_clear_error() {
     assert!(!o.status.success() && stderr.contains(target.to_str().unwrap()) && !stderr.contains("panicked"), "{stderr}");
     let o = sepao(&["shaders", "--size", "4", "--out", dir.join("y").to_str().unwrap()]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("size 4"));
+    let o = sepao(&["shaders", "--fov", "400", "--out", dir.join("z").to_str().unwrap()]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("field of view 400"));
     // The happy path writes every file it names.
     let good = dir.join("good");
     let o = sepao(&["shaders", "--technique", "gtao", "--variant", "separable-naive", "--depth-mip", "--out", good.to_str().unwrap()]);

@@ -81,10 +81,10 @@ pub fn export(options: &ShaderExportOptions) -> Result<ShaderExport> {
     if options.workgroup.iter().any(|&n| n == 0) {
         return Err(Error::InvalidParameter(format!("workgroup {:?}: both sides must be at least 1", options.workgroup)));
     }
-    let focal = options.height as f32 * 0.5 / (options.fov_y_deg.to_radians() * 0.5).tan();
-    if !(focal.is_finite() && focal > 0.0) {
+    if !(options.fov_y_deg > 0.0 && options.fov_y_deg < 180.0) {
         return Err(Error::InvalidParameter(format!("field of view {}°: must lie between 0 and 180", options.fov_y_deg)));
     }
+    let focal = options.height as f32 * 0.5 / (options.fov_y_deg.to_radians() * 0.5).tan();
     let intrinsics = Intrinsics { focal, principal: [options.width as f32 * 0.5, options.height as f32 * 0.5] };
     let plan = Plan::new(&options.params, intrinsics, options.width, options.height);
     let kernels = plan.passes.iter().enumerate().map(|(i, pass)| emit_pass(options, &plan, i, pass)).collect::<Result<_>>()?;
@@ -138,7 +138,9 @@ fn emit_pass(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pa
 
 /// `file` with every `#include` expanded, and the `#if defined(…)`/`#ifdef`/`#ifndef` branches
 /// that `defines` (and the sources' own `#define`s) decide resolved, so that only this
-/// technique's code remains. Other conditionals pass through for the compiler.
+/// technique's code remains. Other conditionals (`#if EST_WEIGHTED_SUMS`) pass through for the
+/// compiler, and the expander reads every branch of them as taken: a `#define` or an
+/// `#include` inside one would count for the rest of the file (none of the sources has one).
 fn expand(file: &str, defines: &[String]) -> Result<String> {
     let mut defined: HashSet<String> = defines.iter().cloned().collect();
     let mut out = String::new();
@@ -154,17 +156,20 @@ struct Cond {
     decided: bool,
 }
 
-/// A preprocessor line's directive and argument: `#  ifdef X` → ("ifdef", "X").
+/// A preprocessor line's directive and argument, without a trailing `//` comment:
+/// `#  ifdef X // why` → ("ifdef", "X").
 fn directive(line: &str) -> Option<(&str, &str)> {
     let rest = line.trim_start().strip_prefix('#')?.trim_start();
     let end = rest.find(|c: char| !c.is_ascii_alphabetic()).unwrap_or(rest.len());
-    Some((&rest[..end], rest[end..].trim()))
+    let argument = &rest[end..];
+    let argument = argument.split_once("//").map_or(argument, |(a, _)| a);
+    Some((&rest[..end], argument.trim()))
 }
 
 /// `defined(NAME)` (or `defined NAME`) alone: whether NAME is defined; any other expression is
 /// the compiler's to evaluate (`None`).
 fn defined_test(expr: &str, defined: &HashSet<String>) -> Option<bool> {
-    let name = expr.strip_prefix("defined")?.trim();
+    let name = expr.strip_prefix("defined").filter(|rest| rest.starts_with(['(', ' ', '\t']))?.trim();
     let name = name.strip_prefix('(').and_then(|n| n.strip_suffix(')')).unwrap_or(name).trim();
     (!name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')).then(|| defined.contains(name))
 }
@@ -323,7 +328,7 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
     let _ = writeln!(s, "// Workgroup {}×{}×1.", wg[0], wg[1]);
     if pass.kernel == Kernel::DepthMip {
         let _ = writeln!(s, "// Dispatch: once a level l = 1 … {}, each a pipeline with MODE = l, over that level of side base >> (l - 1),", pass.push.mip_levels);
-        let _ = writeln!(s, "//   base = 32-aligned half of the image (depth_mip_base); for {w}×{h}:");
+        let _ = writeln!(s, "//   base = ⌈n / 32⌉ · 16 for an image side n (depth_mip_base); for {w}×{h}:");
         for l in 1..=pass.push.mip_levels as u32 {
             let g = dispatch_groups(Some(l), (w, h), wg);
             let _ = writeln!(s, "//   level {l}: {} × {} × 1 workgroups", g[0], g[1]);
@@ -371,18 +376,33 @@ impl ShaderExport {
         let _ = writeln!(s, "# {} `{}` at k = {}: the kernels of one plan\n", p.technique, p.variant, p.size);
         let _ = writeln!(
             s,
-            "Emitted by `sepao shaders --technique {} --variant {} --size {}{}{} --width {} --height {}`: R = {}, pattern {}×{}, {} layout, \
+            "Emitted by `sepao shaders --technique {} --variant {} --size {} --radius {} --pattern {} --layout {}{}{} --width {} --height {} --fov {}`: \
              {}×{} workgroups. Each `.comp` is self-contained (no include path), its header lists its specialisation constants, bindings, push \
              constants with their offsets and values, and its dispatch; each `.spv` is that file compiled (shaderc, Vulkan 1.1).\n",
-            p.technique, p.variant, p.size, if p.depth_mip { " --depth-mip" } else { "" }, if p.layout == crate::TapLayout::Pixel { " --layout pixel" } else { "" },
-            o.width, o.height, p.radius, p.pattern, p.pattern, p.layout, o.workgroup[0], o.workgroup[1]
+            p.technique,
+            p.variant,
+            p.size,
+            p.radius,
+            p.pattern,
+            p.layout,
+            if p.depth_mip { " --depth-mip" } else { "" },
+            if p.blur { "" } else { " --no-blur" },
+            o.width,
+            o.height,
+            o.fov_y_deg,
+            o.workgroup[0],
+            o.workgroup[1]
         );
         let _ = writeln!(s, "## The passes, in order\n");
         let _ = writeln!(s, "Before the first: the G-buffer (below), written and made visible to compute reads. Every image is in GENERAL layout.\n");
         let _ = writeln!(s, "| # | file | pass | reads | writes | declares |\n|---|---|---|---|---|---|");
         for (i, (k, pass)) in self.kernels.iter().zip(&self.plan.passes).enumerate() {
             let names = |images: Vec<crate::ao::plan::PassImage>| images.iter().map(|m| format!("`{}`", m.binding_name(true))).collect::<Vec<_>>().join(", ");
-            let mut reads = if pass.kernel == Kernel::DepthMip { vec!["`GBUFFER`".to_string()] } else { vec!["`GBUFFER`".to_string(), "`FRAMES`".to_string()] };
+            // Every pass reads the G-buffer; the AO kernels also their frames.
+            let mut reads = vec!["`GBUFFER`".to_string()];
+            if matches!(pass.kernel, Kernel::Full | Kernel::Line | Kernel::Transport) {
+                reads.push("`FRAMES`".to_string());
+            }
             reads.extend(pass.reads(p.technique).iter().map(|m| format!("`{}`", m.binding_name(false))));
             let declared = k.bindings.iter().map(|b| format!("{} {}", b.binding, b.name)).collect::<Vec<_>>().join(", ");
             let _ = writeln!(s, "| {} | `{}` | {} | {} | {} | {declared} |", i + 1, k.file_name, k.pass.name(), reads.join(", "), names(pass.writes()));
@@ -439,12 +459,12 @@ impl crate::experiments::report::Report for ShaderExport {
             let comp = dir.join(&k.file_name);
             io(&comp, k.glsl.as_bytes())?;
             let spv = comp.with_extension("spv");
-            io(&spv, bytemuck::cast_slice(&k.spirv))?;
+            io(&spv, &k.spirv.iter().flat_map(|w| w.to_le_bytes()).collect::<Vec<u8>>())?;
             files.extend([comp, spv]);
         }
         let frames = self.frames();
         let bin = dir.join("frames.bin");
-        io(&bin, bytemuck::cast_slice(&frames.dirs.iter().flat_map(|d| [d[0].to_le(), d[1].to_le()]).collect::<Vec<i32>>()))?;
+        io(&bin, &frames.dirs.iter().flat_map(|d| [d[0], d[1]]).flat_map(i32::to_le_bytes).collect::<Vec<u8>>())?;
         let json = dir.join("frames.json");
         #[derive(Serialize)]
         struct FramesJson<'a> {

@@ -250,8 +250,9 @@ impl AoPasses {
     }
 
     /// Builds `kernel`'s pipelines from `words` from now on, for whatever technique a plan names
-    /// (the caller's SPIR-V must be that technique's), dropping the pipelines built so far from
-    /// the built-in SPIR-V. Plans prepared before keep theirs until prepared again.
+    /// and for floor twins too (the caller's SPIR-V must be what the plan needs), and destroys
+    /// the pipelines of that kernel built so far: a plan prepared before must be prepared again
+    /// before it is recorded (`Frame::replace_kernel_spirv` drops its plan for that reason).
     pub fn replace_spirv(&mut self, kernel: Kernel, words: Vec<u32>) {
         self.kernels.retain(|key, _| key.0 != kernel);
         self.spirv_overrides.insert(kernel, words);

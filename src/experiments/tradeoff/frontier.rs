@@ -11,7 +11,9 @@
 //! and strictly better in one of the two (`e_j < e_i` or `t_j < t_i`). The frontier is the set
 //! of points nothing dominates. Sorted by time its errors strictly fall (a point slower than a
 //! frontier point and no more accurate is dominated by it), and two neighbours on it are clearly
-//! apart in time (otherwise the more accurate would dominate the other): a staircase.
+//! apart in time (otherwise the more accurate would dominate the other): a staircase. The one
+//! exception is a tie: two points of exactly the same time and error dominate neither the
+//! other, and both stay.
 //!
 //! The relation is not transitive: `k` can dominate `j`, which dominates `i`, while `i` is
 //! clearly faster than `k`. Such an `i` is off the frontier, although no frontier point
@@ -59,10 +61,20 @@ mod tests {
 
     #[test]
     fn a_time_within_noise_does_not_save_a_worse_point() {
-        // The stored default-scene run's case: GTAO single-axis k = 5 at 14.96 ms with 0.070
-        // beside VO single-axis k = 5 at 13.87 ms with 0.016; and a point faster within noise.
-        assert_eq!(frontier(&[p(14.96, 0.7, 0.070), p(13.87, 0.6, 0.016)]), [false, true]);
+        // The worse point is faster, but by less than both spreads (0.37 < 1.3).
+        assert_eq!(frontier(&[p(13.50, 0.7, 0.070), p(13.87, 0.6, 0.016)]), [false, true]);
+        // The stored default-scene run's case: HBAO separable k = 21 at 23.97 ms with 0.0117
+        // beside VO separable-polar k = 11 at 24.31 ms with 0.0038.
         assert_eq!(frontier(&[p(23.97, 3.2, 0.0117), p(24.31, 0.6, 0.0038)]), [false, true]);
+        // And one faster by more than both spreads stays: 1.5 > 1.3.
+        assert_eq!(frontier(&[p(12.37, 0.7, 0.070), p(13.87, 0.6, 0.016)]), [true, true]);
+    }
+
+    #[test]
+    fn the_issues_first_pair_is_dominated() {
+        // The stored run's GTAO single-axis k = 5 at 14.96 ms with 0.070, beside VO single-axis
+        // k = 5 at 13.87 ms with 0.016: the old rule kept it, as it was not clearly slower.
+        assert_eq!(frontier(&[p(14.96, 0.7, 0.070), p(13.87, 0.6, 0.016)]), [false, true]);
     }
 
     #[test]
