@@ -63,6 +63,24 @@ fn log_ticks(range: &std::ops::Range<f64>, mantissas: &[f64]) -> Vec<f64> {
     ticks
 }
 
+/// A label's box in pixels: (left, top, right, bottom).
+type Rect = (i32, i32, i32, i32);
+
+/// The box a 14 px label takes at `offset` from the point at `at` (about 7.5 px a character).
+fn label_rect(label: &str, at: (i32, i32), offset: (i32, i32)) -> Rect {
+    let width = (label.chars().count() as f64 * 7.5).ceil() as i32;
+    (at.0 + offset.0, at.1 + offset.1, at.0 + offset.0 + width, at.1 + offset.1 + 15)
+}
+
+/// The first of a few offsets around the point (above right, below right, higher, lower, then
+/// to the left) whose label box meets none of `placed`; the first if every one does.
+fn label_offset(label: &str, at: (i32, i32), placed: &[Rect]) -> (i32, i32) {
+    let width = (label.chars().count() as f64 * 7.5).ceil() as i32;
+    let candidates = [(9, -20), (9, 6), (9, -36), (9, 22), (-9 - width, -20), (-9 - width, 6)];
+    let overlaps = |a: Rect, b: Rect| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
+    candidates.into_iter().find(|&o| !placed.iter().any(|&p| overlaps(label_rect(label, at, o), p))).unwrap_or(candidates[0])
+}
+
 /// The staircase through `frontier` (sorted by time): from each point level to the next one's
 /// time, then down to its error, and level from the last to `t_end`. At any time budget its
 /// height is the error of the most accurate frontier point within the budget.
@@ -122,11 +140,14 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
     for r in rows {
         chart.draw_series(std::iter::once(EmptyElement::at(point(r)) + pixel_marker(r.variant, (0, 0), technique_colour(r.technique)))).map_err(plot_err)?;
     }
-    // Each frontier point labelled, alternately above and below its step so neighbours don't collide.
+    // Each frontier point labelled where its label overlaps no label placed before it.
     let font = ("sans-serif", 14).into_font();
-    for (i, r) in frontier.iter().enumerate() {
+    let mut placed: Vec<Rect> = Vec::new();
+    for r in &frontier {
         let label = format!("{} {} k={}", r.technique, r.variant, r.size);
-        let offset = if i % 2 == 0 { (9, -20) } else { (9, 6) };
+        let at = chart.backend_coord(&point(r));
+        let offset = label_offset(&label, at, &placed);
+        placed.push(label_rect(&label, at, offset));
         chart.draw_series(std::iter::once(EmptyElement::at(point(r)) + Text::new(label, offset, font.clone()))).map_err(plot_err)?;
     }
     for variant in Variant::ALL {
@@ -163,6 +184,16 @@ mod tests {
         let path = staircase(&[(10.0, 0.04), (20.0, 0.02), (40.0, 0.01)], 100.0);
         assert_eq!(path, [(10.0, 0.04), (20.0, 0.04), (20.0, 0.02), (40.0, 0.02), (40.0, 0.01), (100.0, 0.01)]);
         assert!(staircase(&[], 1.0).is_empty());
+    }
+
+    #[test]
+    fn a_label_moves_off_one_placed_before_it() {
+        let first = label_rect("vo full k=11", (100, 100), (9, -20));
+        let offset = label_offset("vo full k=21", (110, 102), &[first]);
+        assert_ne!(offset, (9, -20));
+        let second = label_rect("vo full k=21", (110, 102), offset);
+        assert!(!(first.0 < second.2 && second.0 < first.2 && first.1 < second.3 && second.1 < first.3), "{first:?} {second:?}");
+        assert_eq!(label_offset("far away", (500, 500), &[first]), (9, -20));
     }
 
     #[test]
