@@ -150,19 +150,7 @@ fn split_glb(bytes: &[u8]) -> (Vec<u8>, Vec<u8>) {
 
 /// A GLB with these chunks, lengths and padding right.
 fn glb(json: &[u8], bin: &[u8]) -> Vec<u8> {
-    let (mut json, mut bin) = (json.to_vec(), bin.to_vec());
-    json.resize(json.len().next_multiple_of(4), b' ');
-    bin.resize(bin.len().next_multiple_of(4), 0);
-    let mut out = b"glTF".to_vec();
-    out.extend(2u32.to_le_bytes());
-    out.extend(((28 + json.len() + bin.len()) as u32).to_le_bytes());
-    out.extend((json.len() as u32).to_le_bytes());
-    out.extend(b"JSON");
-    out.extend(json);
-    out.extend((bin.len() as u32).to_le_bytes());
-    out.extend(b"BIN\0");
-    out.extend(bin);
-    out
+    sepao::scene::glb_container(json, bin).unwrap()
 }
 
 /// JSON pointers to every value in the tree, containers included.

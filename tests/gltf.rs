@@ -114,20 +114,8 @@ impl Doc {
     }
 
     fn glb_bytes(&self) -> Vec<u8> {
-        let mut text = serde_json::to_vec(&self.json(json!({ "byteLength": self.bin.len() }))).unwrap();
-        text.resize(text.len().next_multiple_of(4), b' ');
-        let mut bin = self.bin.clone();
-        bin.resize(bin.len().next_multiple_of(4), 0);
-        let mut out = b"glTF".to_vec();
-        out.extend(2u32.to_le_bytes());
-        out.extend(((12 + 8 + text.len() + 8 + bin.len()) as u32).to_le_bytes());
-        out.extend((text.len() as u32).to_le_bytes());
-        out.extend(b"JSON");
-        out.extend(text);
-        out.extend((bin.len() as u32).to_le_bytes());
-        out.extend(b"BIN\0");
-        out.extend(bin);
-        out
+        let text = serde_json::to_vec(&self.json(json!({ "byteLength": self.bin.len() }))).unwrap();
+        sepao::scene::glb_container(&text, &self.bin).unwrap()
     }
 
     fn write_glb(&self, dir: &Path, name: &str) -> PathBuf {

@@ -644,22 +644,30 @@ pub fn write_glb(path: &Path, mesh: &Mesh, cameras: &[Camera]) -> Result<()> {
     if !json_cameras.is_empty() {
         json["cameras"] = serde_json::Value::Array(json_cameras);
     }
-    let mut text = serde_json::to_vec(&json).map_err(|e| Error::Other(format!("write_glb: {e}")))?;
-    text.resize(text.len().next_multiple_of(4), b' ');
-    bin.resize(bin.len().next_multiple_of(4), 0);
-    let total = 12 + 8 + text.len() + 8 + bin.len();
-    let length = u32::try_from(total).map_err(|_| Error::InvalidParameter(format!("write_glb: {total} bytes is beyond GLB's 4 GiB")))?;
+    let text = serde_json::to_vec(&json).map_err(|e| Error::Other(format!("write_glb: {e}")))?;
+    let out = glb_container(&text, &bin)?;
+    std::fs::write(path, out).map_err(|source| Error::Io { path: path.to_path_buf(), source })
+}
+
+/// A GLB container of a JSON chunk and a BIN chunk, each padded to 4 bytes (the JSON with
+/// spaces, the binary with zeros) and the lengths in the header and chunk headers set.
+pub fn glb_container(json: &[u8], bin: &[u8]) -> Result<Vec<u8>> {
+    let (json_len, bin_len) = (json.len().next_multiple_of(4), bin.len().next_multiple_of(4));
+    let total = 12 + 8 + json_len + 8 + bin_len;
+    let length = u32::try_from(total).map_err(|_| Error::InvalidParameter(format!("GLB: {total} bytes is beyond the format's 4 GiB")))?;
     let mut out = Vec::with_capacity(total);
     out.extend_from_slice(b"glTF");
     out.extend(2u32.to_le_bytes());
     out.extend(length.to_le_bytes());
-    out.extend((text.len() as u32).to_le_bytes());
+    out.extend((json_len as u32).to_le_bytes());
     out.extend_from_slice(b"JSON");
-    out.extend(text);
-    out.extend((bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(json);
+    out.resize(20 + json_len, b' ');
+    out.extend((bin_len as u32).to_le_bytes());
     out.extend_from_slice(b"BIN\0");
-    out.extend(bin);
-    std::fs::write(path, out).map_err(|source| Error::Io { path: path.to_path_buf(), source })
+    out.extend_from_slice(bin);
+    out.resize(total, 0);
+    Ok(out)
 }
 
 #[cfg(test)]

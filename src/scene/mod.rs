@@ -14,7 +14,7 @@ pub use builtin::{
 pub use crate::ao::Intrinsics;
 pub use effect::Effect;
 pub use file::load_scene_file;
-pub use self::gltf::{load_gltf, write_glb, GltfScene};
+pub use self::gltf::{glb_container, load_gltf, write_glb, GltfScene};
 pub use obj::load_obj;
 
 use crate::error::{Error, Result};

@@ -73,7 +73,7 @@ mod tests {
     #[test]
     fn the_issues_first_pair_is_dominated() {
         // The stored run's GTAO single-axis k = 5 at 14.96 ms with 0.070, beside VO single-axis
-        // k = 5 at 13.87 ms with 0.016: the old rule kept it, as it was not clearly slower.
+        // k = 5 at 13.87 ms with 0.016: slower within noise and less accurate.
         assert_eq!(frontier(&[p(14.96, 0.7, 0.070), p(13.87, 0.6, 0.016)]), [false, true]);
     }
 
