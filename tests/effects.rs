@@ -278,3 +278,43 @@ fn a_frame_re_recorded_with_another_variant_equals_a_fresh_one() {
     let refused = plain.set_ao(&AoParams { blur: true, ..first });
     assert!(matches!(refused, Err(sepao::Error::InvalidParameter(_))), "{:?}", refused.err());
 }
+
+/// The camera is per-frame data: a frame moved to another camera (and another field of view)
+/// renders exactly what a frame built for that camera renders, with the shadows' and lights'
+/// view-space data rewritten, and keeps no trace of the first camera.
+#[test]
+fn a_moved_camera_renders_what_a_frame_built_for_it_renders() {
+    use Effect::*;
+    let device = Gpu::new();
+    let scene = scene_with_two_lights();
+    let params = AoParams { size: 7, radius: 0.5, ..AoParams::default() };
+    let effects = [Ao, Blur, Shading, Direct, Shadows];
+    let mut moved_scene = scene.clone();
+    moved_scene.camera.eye = [-2.5, 1.8, 3.2];
+    moved_scene.camera.fov_y_deg = 50.0;
+    moved_scene.camera.fit_clip_planes(moved_scene.mesh.bounds());
+
+    let mut fresh = Frame::new(&device, &moved_scene, 64, 48, &effects, &params).unwrap();
+    fresh.record().unwrap();
+    fresh.run().unwrap();
+    let expected = fresh.outputs().unwrap();
+
+    let mut frame = Frame::new(&device, &scene, 64, 48, &effects, &params).unwrap();
+    frame.record().unwrap();
+    frame.run().unwrap();
+    let before = frame.read_final().unwrap();
+    frame.set_camera(moved_scene.camera).unwrap();
+    assert!(frame.run().is_err(), "a frame whose camera moved must be recorded again before it runs");
+    frame.record().unwrap();
+    frame.run().unwrap();
+    let moved = frame.outputs().unwrap();
+    assert_ne!(before, moved.final_rgba.clone().unwrap(), "the camera moved: the image must change");
+    assert_eq!(moved.final_rgba, expected.final_rgba, "final shading");
+    assert_eq!(moved.ao, expected.ao, "AO");
+    assert_eq!(moved.gbuffer.texels, expected.gbuffer.texels, "G-buffer");
+
+    let mut bad = moved_scene.camera;
+    bad.eye[0] = f32::NAN;
+    let error = frame.set_camera(bad).unwrap_err().to_string();
+    assert!(error.contains("finite"), "{error}");
+}

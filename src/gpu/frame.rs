@@ -169,6 +169,32 @@ impl Frame {
         Ok(())
     }
 
+    /// Moves the camera: the next [`Frame::record`] draws from `camera`. Nothing is rebuilt:
+    /// the G-buffer pass takes the camera as push constants at record time and the shading
+    /// rewrites its lights' uniform block. A camera with another field of view changes the
+    /// intrinsics the AO plan was made for, so the plan is made again from the same parameters
+    /// (which keeps every pipeline and image). Call only while no submission is pending.
+    pub fn set_camera(&mut self, camera: Camera) -> Result<()> {
+        let finite = camera.eye.iter().chain(&camera.target).chain(&camera.up).all(|v| v.is_finite());
+        if !finite || !(camera.fov_y_deg > 0.0 && camera.fov_y_deg < 180.0) || !(camera.near > 0.0 && camera.far > camera.near) {
+            return Err(Error::InvalidParameter(format!("camera {camera:?}: eye, target and up must be finite, fov in (0°, 180°), 0 < near < far")));
+        }
+        let intrinsics = camera.intrinsics(self.width, self.height);
+        self.recorded.clear();
+        self.ran.set(false);
+        self.camera = camera;
+        if let Some(shading) = &mut self.shading {
+            shading.set_view(camera.view(), intrinsics)?;
+        }
+        if intrinsics != self.intrinsics {
+            self.intrinsics = intrinsics;
+            if let Some(params) = self.ao_params() {
+                self.set_ao(&params)?;
+            }
+        }
+        Ok(())
+    }
+
     /// Plans the AO from `params` (its `blur` as given: a frame built without the `blur`
     /// effect takes only plans that do not blur). The next [`Frame::record`] records it.
     pub fn set_ao(&mut self, params: &AoParams) -> Result<()> {

@@ -7,7 +7,7 @@ use super::shadow_maps::{ShadowMaps, MAX_SHADOW_MAPS};
 use super::stamps::StampWriter;
 use crate::ao::PassId;
 use crate::error::{Error, Result};
-use crate::scene::{Light, LightKind, Scene};
+use crate::scene::{Intrinsics, Light, LightKind, Scene};
 use crate::shaders::{self, layout};
 use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, Image, ImageUse, PipelineLayout, Sampler};
 use ash::vk;
@@ -49,13 +49,55 @@ struct ShadingPush {
     ao_power: f32,
 }
 
+/// What the `Lights` block is computed from, in world space.
+struct LightSources {
+    ambient: [f32; 3],
+    sky: [f32; 3],
+    lights: Vec<Light>,
+    /// (light index, world → light clip) of each shadow map, in the maps' order.
+    shadow_maps: Vec<(usize, Mat4)>,
+}
+
+impl LightSources {
+    /// The block for a camera with view matrix `view`: lights in view space, and each shadow
+    /// map's view → light clip.
+    fn block(&self, view: Mat4) -> LightsBlock {
+        let inverse_view = view.inverse();
+        let mut block = LightsBlock {
+            ambient: [self.ambient[0], self.ambient[1], self.ambient[2], 0.0],
+            sky: [self.sky[0], self.sky[1], self.sky[2], 0.0],
+            specular: [0.04, 0.04, 0.04, 32.0],
+            counts: [self.lights.len() as i32, 0, 0, 0],
+            lights: [LightEntry::default(); MAX_LIGHTS],
+        };
+        for (i, light) in self.lights.iter().enumerate() {
+            let radiance = Vec3::from(light.color) * light.intensity;
+            let map = self.shadow_maps.iter().position(|&(l, _)| l == i);
+            let position_or_direction = match light.kind {
+                LightKind::Directional { direction } => (view * Vec3::from(direction).normalize().extend(0.0)).truncate().extend(0.0),
+                LightKind::Point { position } => view.transform_point3(Vec3::from(position)).extend(1.0),
+            };
+            let shadow_view_proj = map.map_or(Mat4::IDENTITY, |m| self.shadow_maps[m].1 * inverse_view);
+            block.lights[i] = LightEntry {
+                position_or_direction: position_or_direction.into(),
+                radiance: [radiance.x, radiance.y, radiance.z, map.map_or(-1.0, |m| m as f32)],
+                shadow_view_proj: shadow_view_proj.to_cols_array(),
+            };
+        }
+        block
+    }
+}
+
 pub struct ShadingPass {
     pipeline: ComputePipeline,
     layout: PipelineLayout,
     set: DescriptorSet,
     _set_layout: DescriptorSetLayout,
     _sampler: Option<Sampler>,
-    _lights: Buffer,
+    /// The `Lights` block, host-visible: rewritten when the camera moves.
+    lights: Buffer,
+    /// What the block is computed from, kept so a new view can rewrite it.
+    light_sources: LightSources,
     pub output: Image,
     push: ShadingPush,
     /// The workgroup the pipeline was built with.
@@ -82,33 +124,13 @@ impl ShadingPass {
         }
         let output = Image::new(device, "final shading", width, height, FINAL_FORMAT, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC)?;
 
-        // Lights, in view space.
-        let view = scene.camera.view();
-        let inverse_view = view.inverse();
-        let mut block = LightsBlock {
-            ambient: [scene.ambient[0], scene.ambient[1], scene.ambient[2], 0.0],
-            sky: [scene.sky[0], scene.sky[1], scene.sky[2], 0.0],
-            specular: [0.04, 0.04, 0.04, 32.0],
-            counts: [lights.len() as i32, 0, 0, 0],
-            lights: [LightEntry::default(); MAX_LIGHTS],
+        let light_sources = LightSources {
+            ambient: scene.ambient,
+            sky: scene.sky,
+            lights: lights.to_vec(),
+            shadow_maps: shadows.map(|s| s.maps.iter().map(|m| (m.light, m.world_to_light_clip)).collect()).unwrap_or_default(),
         };
-        for (i, light) in lights.iter().enumerate() {
-            let radiance = Vec3::from(light.color) * light.intensity;
-            let map = shadows.and_then(|s| s.maps.iter().position(|m| m.light == i));
-            let position_or_direction = match light.kind {
-                LightKind::Directional { direction } => (view * Vec3::from(direction).normalize().extend(0.0)).truncate().extend(0.0),
-                LightKind::Point { position } => view.transform_point3(Vec3::from(position)).extend(1.0),
-            };
-            let shadow_view_proj = match map {
-                Some(m) => shadows.map(|s| s.maps[m].world_to_light_clip * inverse_view).unwrap_or(Mat4::IDENTITY),
-                None => Mat4::IDENTITY,
-            };
-            block.lights[i] = LightEntry {
-                position_or_direction: position_or_direction.into(),
-                radiance: [radiance.x, radiance.y, radiance.z, map.map_or(-1.0, |m| m as f32)],
-                shadow_view_proj: shadow_view_proj.to_cols_array(),
-            };
-        }
+        let block = light_sources.block(scene.camera.view());
         let lights = Buffer::with_data(device, "lights", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&block))?;
 
         let mut bindings = vec![
@@ -164,7 +186,30 @@ impl ShadingPass {
             shadow_bias: SHADOW_BIAS,
             ao_power: scene.settings.ao_power(),
         };
-        Ok(ShadingPass { pipeline, layout, set, _set_layout: set_layout, _sampler: sampler, _lights: lights, output, push, workgroup, reads_ao: ao.is_some(), device: device.clone() })
+        Ok(ShadingPass {
+            pipeline,
+            layout,
+            set,
+            _set_layout: set_layout,
+            _sampler: sampler,
+            lights,
+            light_sources,
+            output,
+            push,
+            workgroup,
+            reads_ao: ao.is_some(),
+            device: device.clone(),
+        })
+    }
+
+    /// Moves the camera the pass shades for: rewrites the `Lights` block (lights in view
+    /// space) and the push constants' intrinsics, nothing else. Call only while no submission
+    /// of an earlier recording is pending.
+    pub fn set_view(&mut self, view: Mat4, intrinsics: Intrinsics) -> Result<()> {
+        self.push.principal = intrinsics.principal;
+        self.push.inv_focal = 1.0 / intrinsics.focal;
+        let block = self.light_sources.block(view);
+        self.lights.write(std::slice::from_ref(&block))
     }
 
     /// Points the ambient term at another AO image (the frame's AO was re-planned, and its
