@@ -72,6 +72,10 @@ pub enum Error {
         source: image::ImageError,
     },
 
+    /// A window or its presentation: no display, a surface the device cannot present to.
+    #[error("{0}")]
+    Presentation(String),
+
     #[error("{0}")]
     Other(String),
 }

@@ -7,6 +7,8 @@
 //!
 //! The layout follows the architecture; each module depends only on those below it in this
 //! list (checked by `tests/module_graph.rs`):
+//! - [`viewer`]: `sepao view`, the scene live in a window (winit, a swapchain, an egui panel),
+//!   the variant beside the full form, every pass's GPU time;
 //! - [`experiments`]: Table 1, one rendered frame, the ablation, the accuracy/time trade-off
 //!   and the paper's figures, each Options → Report, with the timing and plotting they share;
 //! - [`eval`]: the image metrics (RMSE, PSNR, SSIM, FLIP, Yee 2004) and `sepao compare`;
@@ -35,6 +37,7 @@ pub mod output;
 pub mod progress;
 pub mod scene;
 pub mod shaders;
+pub mod viewer;
 pub mod vk;
 
 pub use error::{Error, Result};

@@ -29,6 +29,86 @@ struct DeviceArgs {
     validation: bool,
 }
 
+/// The scene and its AO, as `render` and `view` take them.
+#[derive(Args, Clone, Debug)]
+struct SceneArgs {
+    /// A built-in scene (see `sepao scenes`), an OBJ file, a glTF 2.0 file (.gltf, .glb) or a scene file (.toml).
+    #[arg(long, default_value = "default")]
+    scene: String,
+    /// Default: the scene file's resolution, else 1024.
+    #[arg(long)]
+    width: Option<u32>,
+    /// Default: the scene file's resolution, else 768.
+    #[arg(long)]
+    height: Option<u32>,
+    /// crytek, vo, hbao or gtao (default: the scene file's, else crytek).
+    #[arg(long)]
+    technique: Option<Technique>,
+    /// full, separable, separable-global, separable-naive, separable-polar (Crytek and VO),
+    /// separable-whole-lines, single-axis or single-axis-2k (default: the scene file's, else
+    /// separable).
+    #[arg(long)]
+    variant: Option<Variant>,
+    /// Kernel size k: odd, 3 … 63 (default: the scene file's, else 11).
+    #[arg(long, conflicts_with = "preset")]
+    size: Option<u32>,
+    /// A quality preset instead of --size: low, medium, high or ultra (4, 8, 18, 54 samples
+    /// a pixel), mapped to the technique and variant's kernel size.
+    #[arg(long)]
+    preset: Option<sepao::Preset>,
+    /// The AO's strength in the shading and in ao.png: AO^power (default: the scene's; 2.2
+    /// for the default and interior scenes, else 1). ao.exr and report.json keep the raw AO.
+    #[arg(long)]
+    power: Option<f32>,
+    /// AO radius in scene units (default: the scene file's, else the scene's suggestion).
+    #[arg(long)]
+    radius: Option<f32>,
+    /// Interleaved pattern side m (1, 2, 4 or 8).
+    #[arg(long)]
+    pattern: Option<u32>,
+    /// Where the taps lie: world (the window scaled to R's projection) or pixel (one tap a
+    /// pixel, the paper's Eq. (1); R only bounds which occluders count). Default: the scene
+    /// file's, else world.
+    #[arg(long)]
+    layout: Option<sepao::TapLayout>,
+    /// Taps 16 px or more from the centre read a depth MIP (SAO's point-sampled chain, built
+    /// by a prefilter pass) instead of the G-buffer (default: the scene file's, else off).
+    #[arg(long)]
+    depth_mip: bool,
+    /// The effects, comma-separated: ao, blur, shading, direct, shadows (default: the scene
+    /// file's, else ao,blur).
+    #[arg(long, value_delimiter = ',')]
+    effects: Option<Vec<Effect>>,
+    /// Leave the blur out of the default effects.
+    #[arg(long)]
+    no_blur: bool,
+    /// Which of a scene file's or glTF file's cameras to render from (1 = the first).
+    #[arg(long, default_value_t = 1)]
+    camera: usize,
+    /// Put the camera here instead (x,y,z in scene units). An OBJ given to --scene is
+    /// framed from outside its bounding box; to look at a closed interior (a room, an
+    /// atrium) from within, give --eye and --target.
+    #[arg(long, value_delimiter = ',', num_args = 1)]
+    eye: Option<Vec<f32>>,
+    /// Look at this point (x,y,z).
+    #[arg(long, value_delimiter = ',', num_args = 1)]
+    target: Option<Vec<f32>>,
+    /// Vertical field of view, degrees.
+    #[arg(long)]
+    fov: Option<f32>,
+}
+
+impl SceneArgs {
+    fn options(self, submit_ms: f64) -> StillOptions {
+        let SceneArgs { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov } = self;
+        StillOptions { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, submit_ms }
+    }
+}
+
+fn parse_scale(text: &str) -> Result<sepao::viewer::settings::RenderScale, String> {
+    sepao::viewer::settings::RenderScale::parse(text).map_err(|e| e.to_string())
+}
+
 /// `sepao table1`'s command line: [`Table1Options`] with `--quiet`; its defaults are the
 /// library's (`Table1Options::default()`), so they are written once.
 #[derive(Clone, Debug, clap::Args)]
@@ -164,7 +244,7 @@ fn validation_message_count() -> usize {
 
 impl DeviceArgs {
     fn open(&self) -> sepao::Result<std::sync::Arc<vk::Device>> {
-        let options = InstanceOptions { validation: self.validation, sync_validation: self.validation, print_messages: true };
+        let options = InstanceOptions { validation: self.validation, sync_validation: self.validation, print_messages: true, ..Default::default() };
         let device = sepao::open_device(&options, self.device.as_deref())?;
         if self.validation {
             watch_validation(device.validation_log());
@@ -178,70 +258,8 @@ enum Command {
     /// Render a scene: the effects it calls for (default: AO and its blur). Writes ao.png and
     /// ao.exr (with AO), final.png (with shading), normals.png, depth.png and report.json.
     Render {
-        /// A built-in scene (see `sepao scenes`), an OBJ file, a glTF 2.0 file (.gltf, .glb) or a scene file (.toml).
-        #[arg(long, default_value = "default")]
-        scene: String,
-        /// Default: the scene file's resolution, else 1024.
-        #[arg(long)]
-        width: Option<u32>,
-        /// Default: the scene file's resolution, else 768.
-        #[arg(long)]
-        height: Option<u32>,
-        /// crytek, vo, hbao or gtao (default: the scene file's, else crytek).
-        #[arg(long)]
-        technique: Option<Technique>,
-        /// full, separable, separable-global, separable-naive, separable-polar (Crytek and VO),
-        /// separable-whole-lines, single-axis or single-axis-2k (default: the scene file's, else
-        /// separable).
-        #[arg(long)]
-        variant: Option<Variant>,
-        /// Kernel size k: odd, 3 … 63 (default: the scene file's, else 11).
-        #[arg(long, conflicts_with = "preset")]
-        size: Option<u32>,
-        /// A quality preset instead of --size: low, medium, high or ultra (4, 8, 18, 54 samples
-        /// a pixel), mapped to the technique and variant's kernel size.
-        #[arg(long)]
-        preset: Option<sepao::Preset>,
-        /// The AO's strength in the shading and in ao.png: AO^power (default: the scene's; 2.2
-        /// for the default and interior scenes, else 1). ao.exr and report.json keep the raw AO.
-        #[arg(long)]
-        power: Option<f32>,
-        /// AO radius in scene units (default: the scene file's, else the scene's suggestion).
-        #[arg(long)]
-        radius: Option<f32>,
-        /// Interleaved pattern side m (1, 2, 4 or 8).
-        #[arg(long)]
-        pattern: Option<u32>,
-        /// Where the taps lie: world (the window scaled to R's projection) or pixel (one tap a
-        /// pixel, the paper's Eq. (1); R only bounds which occluders count). Default: the scene
-        /// file's, else world.
-        #[arg(long)]
-        layout: Option<sepao::TapLayout>,
-        /// Taps 16 px or more from the centre read a depth MIP (SAO's point-sampled chain, built
-        /// by a prefilter pass) instead of the G-buffer (default: the scene file's, else off).
-        #[arg(long)]
-        depth_mip: bool,
-        /// The effects, comma-separated: ao, blur, shading, direct, shadows (default: the scene
-        /// file's, else ao,blur).
-        #[arg(long, value_delimiter = ',')]
-        effects: Option<Vec<Effect>>,
-        /// Leave the blur out of the default effects.
-        #[arg(long)]
-        no_blur: bool,
-        /// Which of a scene file's or glTF file's cameras to render from (1 = the first).
-        #[arg(long, default_value_t = 1)]
-        camera: usize,
-        /// Put the camera here instead (x,y,z in scene units). An OBJ given to --scene is
-        /// framed from outside its bounding box; to look at a closed interior (a room, an
-        /// atrium) from within, give --eye and --target.
-        #[arg(long, value_delimiter = ',', num_args = 1)]
-        eye: Option<Vec<f32>>,
-        /// Look at this point (x,y,z).
-        #[arg(long, value_delimiter = ',', num_args = 1)]
-        target: Option<Vec<f32>>,
-        /// Vertical field of view, degrees.
-        #[arg(long)]
-        fov: Option<f32>,
+        #[command(flatten)]
+        scene: SceneArgs,
         /// The longest a submission should run, in ms: each AO pass runs in bands of workgroup
         /// rows sized to it (a desktop GPU's watchdog resets a device whose submission runs for
         /// a couple of seconds). The image does not depend on it.
@@ -249,6 +267,31 @@ enum Command {
         submit_ms: f64,
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
+    /// The scene live in a window: the effects it calls for, a controls panel, the variant
+    /// beside the full form (split screen, difference, Yee map) and every pass's GPU time.
+    /// Keys: WASD/arrows move, Q/E down and up, Shift faster, drag to look (or orbit), scroll,
+    /// P prints the camera, F1 hides the panel, Esc quits.
+    View {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// Present as fast as frames come (MAILBOX, else IMMEDIATE, where the surface offers
+        /// them) instead of FIFO.
+        #[arg(long)]
+        no_vsync: bool,
+        /// The render resolution as a fraction of the window's: 1, 1/2 or 1/4 (upscaled to the
+        /// window).
+        #[arg(long, default_value = "1", value_parser = parse_scale)]
+        scale: sepao::viewer::settings::RenderScale,
+        /// Frames the rolling medians of the timings are over.
+        #[arg(long, default_value_t = 30)]
+        median_frames: usize,
+        /// Drive the viewer with a fixed sequence of steps (see docs/commands.md); the exit
+        /// code says whether it reached its `quit`.
+        #[arg(long)]
+        script: Option<PathBuf>,
         #[command(flatten)]
         device: DeviceArgs,
     },
@@ -419,7 +462,7 @@ fn main() {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Info { validation } => {
-            let instance = vk::Instance::new(&InstanceOptions { validation, sync_validation: validation, print_messages: true })?;
+            let instance = vk::Instance::new(&InstanceOptions { validation, sync_validation: validation, print_messages: true, ..Default::default() })?;
             if validation {
                 watch_validation(instance.validation_log());
             }
@@ -485,28 +528,8 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, submit_ms, out, device } => {
-            let options = StillOptions {
-                scene,
-                width,
-                height,
-                technique,
-                variant,
-                size,
-                preset,
-                power,
-                radius,
-                pattern,
-                layout,
-                depth_mip,
-                effects,
-                no_blur,
-                camera,
-                eye,
-                target,
-                fov,
-                submit_ms,
-            };
+        Command::Render { scene, submit_ms, out, device } => {
+            let options = scene.options(submit_ms);
             let still = Still::new(&options)?;
             let device = device.open()?;
             let report = still.render(&device, &Bar::new(false))?;
@@ -515,6 +538,22 @@ fn run(cli: Cli) -> Result<()> {
                 println!("{:>16}: {}", p.pass.name(), p.gpu_ms.map(|m| format!("{m:.3} ms")).unwrap_or("n/a".into()));
             }
             println!("wrote {}", out.display());
+            Ok(())
+        }
+        Command::View { scene, no_vsync, scale, median_frames, script, device } => {
+            let options = sepao::viewer::ViewOptions {
+                still: scene.options(500.0),
+                device: device.device,
+                validation: device.validation,
+                vsync: !no_vsync,
+                scale,
+                median_frames,
+                script,
+            };
+            let outcome = sepao::viewer::run(&options)?;
+            if let Some(log) = outcome.validation {
+                watch_validation(log);
+            }
             Ok(())
         }
         Command::Ablation { scene, width, height, size, radius, pattern, no_blur, out, device } => {

@@ -8,7 +8,7 @@ use std::path::Path;
 
 /// The top-level modules, highest first, as docs/architecture.md's layout table lists them (checked
 /// against that table below).
-const LAYERS: &[&str] = &["experiments", "eval", "gpu", "cpu", "scene", "output", "shaders", "ao", "vk", "progress", "error"];
+const LAYERS: &[&str] = &["viewer", "experiments", "eval", "gpu", "cpu", "scene", "output", "shaders", "ao", "vk", "progress", "error"];
 
 /// The `src/` modules docs/architecture.md's layout table names, in its order: each row's first cell, as
 /// `src/name/` or `src/name.rs`, several to a row where the cell lists several (`main.rs`

@@ -135,6 +135,29 @@ impl Still {
         Ok(Still { scene, width, height, effects, params, preset: options.preset, submit: Duration::from_secs_f64(ms / 1e3) })
     }
 
+    /// The scene, with the camera the options chose.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The resolution (width, height).
+    pub fn resolution(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    pub fn effects(&self) -> &[Effect] {
+        &self.effects
+    }
+
+    /// The AO parameters (its size the preset's, when a preset was given).
+    pub fn params(&self) -> AoParams {
+        self.params
+    }
+
+    pub fn preset(&self) -> Option<Preset> {
+        self.preset
+    }
+
     /// Renders the frame on `device`, reporting the AO passes' bands to `progress` (one stage a
     /// pass, its rows of workgroups the steps).
     pub fn render(&self, device: &Arc<Device>, progress: &dyn Progress) -> Result<StillReport> {

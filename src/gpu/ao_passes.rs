@@ -287,9 +287,14 @@ impl AoPasses {
         Ok(PreparedPlan { plan, passes })
     }
 
-    /// The images a plan uses (and the placeholders), into GENERAL for the passes.
+    /// Every image bound in the set (the plan's, those an earlier plan allocated, and the
+    /// placeholders), into GENERAL for the passes: a kernel's bindings are all bound, whichever
+    /// its mode reads.
     fn record_layouts(&self, cmd: &CommandBuffer, plan: &Plan) -> Result<()> {
-        let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;
+        for which in AoImage::ALL.into_iter().filter(|i| i.used_by(plan)) {
+            self.image(which)?;
+        }
+        let used: Vec<&Image> = self.images.iter().flatten().collect();
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip);
         for img in used.into_iter().chain(mip).chain(&self.placeholders) {
             // the previous frame's passes and readbacks may still read it

@@ -29,7 +29,7 @@ use crate::ao::technique::AoParams;
 use crate::ao::{GBuffer, PassId};
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Effect, Intrinsics, Light, Scene};
-use crate::vk::{Buffer, CommandBuffer, Device, TimestampPool};
+use crate::vk::{Buffer, CommandBuffer, Device, Image, TimestampPool};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::cell::Cell;
@@ -368,6 +368,32 @@ impl Frame {
         let ao = if self.ao.is_some() { Some(self.read_ao()?) } else { None };
         let final_rgba = if self.shading.is_some() { Some(self.read_final()?) } else { None };
         Ok(FrameOutputs { gbuffer, ao, final_rgba })
+    }
+
+    /// The final shading's image (RGBA8, sRGB-encoded), when the frame shades: for a pass
+    /// that reads it after a run (the viewer's picture), in GENERAL.
+    pub fn final_image(&self) -> Option<&Image> {
+        self.shading.as_ref().map(|s| &s.output)
+    }
+
+    /// The current plan's AO image (blurred where the plan blurs), when the frame runs AO.
+    pub fn ao_image(&self) -> Option<&Image> {
+        match (&self.ao, &self.plan) {
+            (Some(ao), Some(prepared)) => ao.output(&prepared.plan).ok(),
+            _ => None,
+        }
+    }
+
+    /// The strength of the AO in the shading (ambient × AO^power), from the next recording on.
+    pub fn set_ao_power(&mut self, power: f32) -> Result<()> {
+        if !(power.is_finite() && power > 0.0) {
+            return Err(Error::InvalidParameter(format!("AO power {power}: must be a positive number")));
+        }
+        if let Some(shading) = &mut self.shading {
+            shading.set_ao_power(power);
+            self.recorded.clear();
+        }
+        Ok(())
     }
 
     /// The AO parameters of the current plan, when the frame runs AO.

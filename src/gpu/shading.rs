@@ -212,6 +212,11 @@ impl ShadingPass {
         self.lights.write(std::slice::from_ref(&block))
     }
 
+    /// The AO's strength: ambient × AO^power.
+    pub fn set_ao_power(&mut self, power: f32) {
+        self.push.ao_power = power;
+    }
+
     /// Points the ambient term at another AO image (the frame's AO was re-planned, and its
     /// final image may be another). Call only while no submission of an earlier recording is
     /// pending: it rewrites the set.

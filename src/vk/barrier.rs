@@ -28,6 +28,15 @@ pub enum ImageUse {
     DepthTarget,
     /// Copied from (a readback).
     TransferSrc,
+    /// Copied or blitted to.
+    TransferDst,
+    /// Rendered to as a colour attachment with blending (read and written).
+    ColourTargetBlended,
+    /// A swapchain image just acquired: its contents are undefined, and the acquire semaphore
+    /// was waited for at the transfer stage, which the first barrier waits on.
+    Acquired,
+    /// Handed to the presentation engine.
+    Present,
 }
 
 impl ImageUse {
@@ -38,6 +47,10 @@ impl ImageUse {
             ImageUse::ColourTarget => vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             ImageUse::DepthTarget => vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
             ImageUse::TransferSrc => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            ImageUse::TransferDst => vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            ImageUse::ColourTargetBlended => vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            ImageUse::Acquired => vk::ImageLayout::UNDEFINED,
+            ImageUse::Present => vk::ImageLayout::PRESENT_SRC_KHR,
         }
     }
 
@@ -49,7 +62,9 @@ impl ImageUse {
             ImageUse::Written => S::COMPUTE_SHADER | S::COLOR_ATTACHMENT_OUTPUT,
             ImageUse::ColourTarget => S::COLOR_ATTACHMENT_OUTPUT,
             ImageUse::DepthTarget => S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
-            ImageUse::TransferSrc => S::TRANSFER,
+            ImageUse::TransferSrc | ImageUse::TransferDst | ImageUse::Acquired => S::TRANSFER,
+            ImageUse::ColourTargetBlended => S::COLOR_ATTACHMENT_OUTPUT,
+            ImageUse::Present => S::BOTTOM_OF_PIPE,
         }
     }
 
@@ -63,6 +78,9 @@ impl ImageUse {
             ImageUse::ColourTarget => A::COLOR_ATTACHMENT_WRITE,
             ImageUse::DepthTarget => A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
             ImageUse::TransferSrc => A::TRANSFER_READ,
+            ImageUse::TransferDst => A::TRANSFER_WRITE,
+            ImageUse::ColourTargetBlended => A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE,
+            ImageUse::Acquired | ImageUse::Present => A::empty(),
         }
     }
 

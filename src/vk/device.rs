@@ -34,6 +34,10 @@ pub struct Device {
     pub(crate) instance: Arc<Instance>,
     pub(crate) raw: ash::Device,
     pub(crate) queue: vk::Queue,
+    pub(crate) queue_family: u32,
+    pub(crate) physical: vk::PhysicalDevice,
+    /// `VK_KHR_swapchain` is enabled: the device was opened to present to a surface.
+    pub(crate) presents: bool,
     pub(crate) allocator: ManuallyDrop<Mutex<Allocator>>,
     pub(crate) debug_utils: Option<ash::ext::debug_utils::Device>,
     command_pool: Mutex<vk::CommandPool>,
@@ -136,11 +140,35 @@ impl Device {
     /// Picks a device: `wanted` is an index or a case-insensitive part of the name; without it,
     /// a real GPU first (discrete, then integrated), else a CPU driver such as lavapipe.
     pub fn new(instance: Arc<Instance>, wanted: Option<&str>) -> Result<Arc<Device>> {
+        Device::open(instance, wanted, None)
+    }
+
+    /// [`Device::new`] for a device that presents to `surface` (its queue can, and
+    /// `VK_KHR_swapchain` is enabled). When the device picked cannot present there but another
+    /// can, that one is opened instead and the returned note says so.
+    pub fn presenting(instance: Arc<Instance>, wanted: Option<&str>, surface: &super::Surface) -> Result<(Arc<Device>, Option<String>)> {
         let all = candidates(&instance)?;
+        let can_present = |c: &Candidate| c.supported && c.queue_family.is_some_and(|f| surface.supported_by(c.physical, f));
+        let first = Device::pick(&all, wanted)?;
+        if can_present(first) {
+            return Ok((Device::open(instance, wanted, Some(surface))?, None));
+        }
+        let Some(other) = all.iter().filter(|c| can_present(c)).min_by_key(|c| (c.rank, c.info.index)) else {
+            return Err(Error::Presentation(format!(
+                "no Vulkan device can present to this window's surface ({:?} cannot); render offline with `sepao render` instead",
+                first.info.name
+            )));
+        };
+        let note = format!("device {:?} cannot present to this window: using {:?} instead", first.info.name, other.info.name);
+        Ok((Device::open(instance, Some(&other.info.index.to_string()), Some(surface))?, Some(note)))
+    }
+
+    /// The candidate `wanted` names, or the best one.
+    fn pick<'a>(all: &'a [Candidate], wanted: Option<&str>) -> Result<&'a Candidate> {
         if all.is_empty() {
             return Err(Error::NoDevice);
         }
-        let chosen = match wanted {
+        Ok(match wanted {
             Some(w) => {
                 let by_index = w.parse::<usize>().ok().and_then(|i| all.iter().position(|c| c.info.index == i));
                 let by_name = || all.iter().position(|c| c.info.name.to_lowercase().contains(&w.to_lowercase()));
@@ -155,7 +183,12 @@ impl Device {
                 .filter(|c| c.queue_family.is_some() && c.supported)
                 .min_by_key(|c| (c.rank, c.info.index))
                 .unwrap_or(&all[0]),
-        };
+        })
+    }
+
+    fn open(instance: Arc<Instance>, wanted: Option<&str>, surface: Option<&super::Surface>) -> Result<Arc<Device>> {
+        let all = candidates(&instance)?;
+        let chosen = Device::pick(&all, wanted)?;
         if !chosen.supported {
             return Err(Error::Other(format!(
                 "device {:?} (Vulkan {}) lacks Vulkan 1.3 with dynamic rendering and extended storage-image formats, which sepao needs; \
@@ -170,8 +203,12 @@ impl Device {
         let queue_info = [vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities)];
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true);
         let base_features = vk::PhysicalDeviceFeatures::default().shader_storage_image_extended_formats(true);
-        let create_info =
-            vk::DeviceCreateInfo::default().queue_create_infos(&queue_info).enabled_features(&base_features).push_next(&mut features13);
+        let extensions = if surface.is_some() { vec![ash::khr::swapchain::NAME.as_ptr()] } else { vec![] };
+        let create_info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .enabled_extension_names(&extensions)
+            .enabled_features(&base_features)
+            .push_next(&mut features13);
         // SAFETY: physical belongs to instance; create_info points to locals alive across the call.
         let raw = unsafe { instance.raw.create_device(physical, &create_info, None) }.call("vkCreateDevice")?;
         // SAFETY: family and index 0 were requested above.
@@ -203,6 +240,9 @@ impl Device {
             instance,
             raw,
             queue,
+            queue_family,
+            physical,
+            presents: surface.is_some(),
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             debug_utils,
             command_pool: Mutex::new(vk::CommandPool::null()),
@@ -270,9 +310,20 @@ impl Device {
 
     /// Submits recorded work and waits for it with a fence.
     pub fn submit_and_wait(&self, cmd: &CommandBuffer) -> Result<()> {
+        self.submit_with_semaphores_and_wait(cmd, &[], &[])
+    }
+
+    /// Submits recorded work that first waits for `wait` (each at its stage) and signals
+    /// `signal` when done, then waits for it with the fence: a presented frame's submission.
+    pub(crate) fn submit_with_semaphores_and_wait(&self, cmd: &CommandBuffer, wait: &[(vk::Semaphore, vk::PipelineStageFlags)], signal: &[vk::Semaphore]) -> Result<()> {
         let fence = self.fence.lock().map_err(|_| Error::Other("poisoned lock".into()))?;
         let buffers = [cmd.raw];
-        let submit = [vk::SubmitInfo::default().command_buffers(&buffers)];
+        let (wait_semaphores, wait_stages): (Vec<_>, Vec<_>) = wait.iter().copied().unzip();
+        let submit = [vk::SubmitInfo::default()
+            .command_buffers(&buffers)
+            .wait_semaphores(&wait_semaphores)
+            .wait_dst_stage_mask(&wait_stages)
+            .signal_semaphores(signal)];
         // SAFETY: the fence is unsignalled and unused between submissions (each one is waited
         // for under the lock held here); the command buffer is recorded and not pending.
         unsafe {
@@ -280,6 +331,18 @@ impl Device {
             self.raw.queue_submit(self.queue, &submit, *fence).call("vkQueueSubmit")?;
             self.raw.wait_for_fences(&[*fence], true, u64::MAX).call("vkWaitForFences")
         }
+    }
+
+    /// Runs `f` with the queue while holding the submission lock: for the queue calls other
+    /// than submissions (a present), which need the queue externally synchronised too.
+    pub(crate) fn with_queue<R>(&self, f: impl FnOnce(vk::Queue) -> R) -> Result<R> {
+        let _submissions = self.fence.lock().map_err(|_| Error::Other("poisoned lock".into()))?;
+        Ok(f(self.queue))
+    }
+
+    /// The queue family the device's one queue is from.
+    pub fn queue_family_index(&self) -> u32 {
+        self.queue_family
     }
 }
 

@@ -161,6 +161,25 @@ impl Image {
     }
 }
 
+impl Image {
+    /// Fills level 0 of the image from `data` (tightly packed texels) through a staging
+    /// buffer, waits, and leaves the image in GENERAL for compute to read.
+    pub fn upload<T: Copy>(&self, data: &[T]) -> Result<()> {
+        let staging = Buffer::with_data(&self.device, "image upload", vk::BufferUsageFlags::TRANSFER_SRC, data)?;
+        let cmd = self.device.command_buffer("image upload")?;
+        cmd.begin()?;
+        self.discard(&cmd, ImageUse::ComputeRead, ImageUse::TransferDst);
+        let region = [vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers { aspect_mask: self.aspect(), mip_level: 0, base_array_layer: 0, layer_count: 1 })
+            .image_extent(vk::Extent3D { width: self.width, height: self.height, depth: 1 })];
+        // SAFETY: recording; the staging buffer holds the whole level (callers size `data` from the image).
+        unsafe { self.device.raw.cmd_copy_buffer_to_image(cmd.raw, staging.raw, self.raw, ImageUse::TransferDst.layout(), &region) };
+        self.transition(&cmd, ImageUse::TransferDst, ImageUse::ComputeRead);
+        cmd.end()?;
+        self.device.submit_and_wait(&cmd)
+    }
+}
+
 fn subresource_levels(aspect: vk::ImageAspectFlags, base: u32, count: u32) -> vk::ImageSubresourceRange {
     vk::ImageSubresourceRange { aspect_mask: aspect, base_mip_level: base, level_count: count, base_array_layer: 0, layer_count: 1 }
 }

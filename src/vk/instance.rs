@@ -34,13 +34,16 @@ pub struct InstanceOptions {
     pub sync_validation: bool,
     /// Print validation messages to stderr as they arrive.
     pub print_messages: bool,
+    /// The display a window will present on (the viewer): enables the surface extensions it
+    /// needs ([`super::Surface`]).
+    pub presentation: Option<raw_window_handle::RawDisplayHandle>,
 }
 
 pub struct Instance {
     // Field order is not drop order here: `Drop` below destroys explicitly.
-    /// Keeps the Vulkan loader loaded for as long as the instance lives.
-    #[allow(dead_code)]
-    entry: ash::Entry,
+    /// Keeps the Vulkan loader loaded for as long as the instance lives (and loads the surface
+    /// functions).
+    pub(crate) entry: ash::Entry,
     pub(crate) raw: ash::Instance,
     pub(crate) debug_utils: Option<ash::ext::debug_utils::Instance>,
     messenger: vk::DebugUtilsMessengerEXT,
@@ -83,7 +86,23 @@ impl Instance {
             .engine_name(c"sepao")
             .api_version(vk::API_VERSION_1_3);
         let layer_names = if validation { vec![VALIDATION_LAYER.as_ptr()] } else { vec![] };
-        let extension_names = if has_debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
+        let mut extension_names = if has_debug_utils { vec![ash::ext::debug_utils::NAME.as_ptr()] } else { vec![] };
+        if let Some(display) = options.presentation {
+            let surface = ash_window::enumerate_required_extensions(display).map_err(|result| Error::Presentation(format!(
+                "this Vulkan loader cannot present to the display ({result:?}): no surface extension for it"
+            )))?;
+            let missing: Vec<String> = surface
+                .iter()
+                // SAFETY: ash-window returns pointers to static NUL-terminated names.
+                .map(|&name| unsafe { CStr::from_ptr(name) })
+                .filter(|name| !extensions.iter().any(|e| e.extension_name_as_c_str().ok() == Some(*name)))
+                .map(|name| name.to_string_lossy().into_owned())
+                .collect();
+            if !missing.is_empty() {
+                return Err(Error::Presentation(format!("the Vulkan loader lacks the surface extension(s) {} that presenting to this display needs", missing.join(", "))));
+            }
+            extension_names.extend_from_slice(surface);
+        }
 
         let log = ValidationLog::default();
         let sink = Box::into_raw(Box::new(Sink { log: log.clone(), print: options.print_messages }));

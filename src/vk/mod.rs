@@ -23,6 +23,7 @@ mod device;
 mod image;
 mod instance;
 mod pipeline;
+mod present;
 mod timestamps;
 
 pub use barrier::ImageUse;
@@ -33,4 +34,5 @@ pub use image::Image;
 pub use instance::{Instance, InstanceOptions, ValidationLog};
 pub use pipeline::{Binding, ComputePipeline, DescriptorSet, DescriptorSetLayout, GraphicsPipeline, PipelineLayout, Sampler, VERTEX_STRIDE};
 pub use device::list_devices;
+pub use present::{Acquired, Semaphore, Surface, Swapchain, SwapchainRequest};
 pub use timestamps::TimestampPool;

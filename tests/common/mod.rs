@@ -25,7 +25,7 @@ pub struct Gpu {
 
 impl Gpu {
     pub fn new() -> Gpu {
-        let options = InstanceOptions { validation: true, sync_validation: true, print_messages: true };
+        let options = InstanceOptions { validation: true, sync_validation: true, print_messages: true, ..Default::default() };
         let wanted = std::env::var("SEPAO_TEST_DEVICE").ok();
         let device = sepao::open_device(&options, wanted.as_deref()).expect("a Vulkan device with the validation layer (see README)");
         eprintln!("device: {}", device.info.name);

@@ -1,0 +1,71 @@
+#version 450
+// view_compose.comp — the picture `sepao view` presents: the chosen variant's frame, or the full
+// form and the variant side by side, or their difference, or the Yee map of the two, scaled
+// from the render resolution to the window.
+//
+// Inputs, each at the render resolution src_size: the variant's and the full form's final
+// shading (rgba8, sRGB-encoded, as final.png) and AO (r32f, 1 = open), and the Yee map (r32f,
+// 1 where the difference is visible). Output: u_out at the window's size, rgba16f, holding the
+// values to display — sRGB-encoded as final.png and ao.png store them, or linear when the
+// swapchain's format encodes (pc.linear_out), so the presented bytes are the files' bytes.
+//
+// Per window pixel q, the render pixel read is p = ⌊q · src_size / out_size⌋ (nearest: at a
+// render scale of 1 the window shows the render's pixels exactly). A pixel's value c(p) is its
+// final colour, or AO(p)^power as grey (what ao.png stores) when pc.show_ao is set. Then, by mode:
+//     VIEW_MODE_ONE:         c_variant(p)
+//     VIEW_MODE_SPLIT:       c_full(p) left of the divider x = pc.split_x, c_variant(p) right of it,
+//                            and a 2-pixel divider line
+//     VIEW_MODE_DIFFERENCE:  min(1, |c_variant(p) − c_full(p)| × pc.gain)
+//     VIEW_MODE_YEE:         red where the Yee map is 1, else c_variant(p) dimmed to half
+layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
+#include "ao_layout.glsl"
+
+layout(set = 0, binding = VIEW_BINDING_FINAL_VARIANT, rgba8) uniform readonly image2D u_final_variant;
+layout(set = 0, binding = VIEW_BINDING_AO_VARIANT, r32f) uniform readonly image2D u_ao_variant;
+layout(set = 0, binding = VIEW_BINDING_FINAL_FULL, rgba8) uniform readonly image2D u_final_full;
+layout(set = 0, binding = VIEW_BINDING_AO_FULL, r32f) uniform readonly image2D u_ao_full;
+layout(set = 0, binding = VIEW_BINDING_YEE, r32f) uniform readonly image2D u_yee;
+layout(set = 0, binding = VIEW_BINDING_OUT, rgba16f) uniform writeonly image2D u_out;
+
+layout(push_constant) uniform ComposePush {
+    ivec2 out_size;
+    ivec2 src_size;
+    int mode;        // VIEW_MODE_*
+    int show_ao;     // 1: the AO as grey; 0: the final shading
+    int linear_out;  // 1: write linear values (the swapchain encodes sRGB itself)
+    float split_x;   // the divider, in window pixels
+    float gain;      // the difference's gain
+    float ao_power;  // grey = AO^power
+} pc;
+
+vec3 srgb_decode(vec3 encoded) {
+    vec3 lo = encoded / 12.92;
+    vec3 hi = pow((encoded + 0.055) / 1.055, vec3(2.4));
+    return mix(hi, lo, lessThanEqual(encoded, vec3(0.04045)));
+}
+
+vec3 picture(bool full, ivec2 p) {
+    if (pc.show_ao != 0) {
+        float ao = full ? imageLoad(u_ao_full, p).r : imageLoad(u_ao_variant, p).r;
+        return vec3(pow(clamp(ao, 0.0, 1.0), pc.ao_power));
+    }
+    return full ? imageLoad(u_final_full, p).rgb : imageLoad(u_final_variant, p).rgb;
+}
+
+void main() {
+    ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+    if (any(greaterThanEqual(q, pc.out_size))) return;
+    ivec2 p = min(q * pc.src_size / pc.out_size, pc.src_size - 1);
+    vec3 c;
+    if (pc.mode == VIEW_MODE_SPLIT) {
+        float x = float(q.x) + 0.5;
+        c = abs(x - pc.split_x) < 1.0 ? vec3(1.0) : picture(x < pc.split_x, p);
+    } else if (pc.mode == VIEW_MODE_DIFFERENCE) {
+        c = min(abs(picture(false, p) - picture(true, p)) * pc.gain, vec3(1.0));
+    } else if (pc.mode == VIEW_MODE_YEE) {
+        c = imageLoad(u_yee, p).r > 0.5 ? vec3(1.0, 0.1, 0.1) : 0.5 * picture(false, p);
+    } else {
+        c = picture(false, p);
+    }
+    imageStore(u_out, q, vec4(pc.linear_out != 0 ? srgb_decode(c) : c, 1.0));
+}

@@ -1,0 +1,236 @@
+//! The controls panel (egui): every setting of [`Settings`], the camera, the Yee map on demand,
+//! and the timings. It edits a copy of the settings; the viewer checks the copy and applies it
+//! to the frames, so the panel and a script change the frames the same way.
+
+use super::navigation::Navigation;
+use super::settings::{Compare, Picture, RenderScale, Settings};
+use crate::ao::technique::{Preset, TapLayout, Technique, Variant, MAX_KERNEL_SIZE, PATTERN_SIZES};
+use crate::scene::Effect;
+
+/// What the panel shows besides the settings.
+#[derive(Clone, Debug, Default)]
+pub struct PanelInfo {
+    pub device: String,
+    pub present_mode: String,
+    pub window: (u32, u32),
+    pub render: (u32, u32),
+    /// (pass, variant's median ms, full's median ms).
+    pub passes: Vec<(String, Option<f64>, Option<f64>)>,
+    /// The AO passes' medians summed: (variant, full).
+    pub ao_totals: (Option<f64>, Option<f64>),
+    pub frame_ms: Option<f64>,
+    pub median_frames: usize,
+    /// The last Yee map: failing fraction, visible?, CPU ms, still current?
+    pub yee: Option<(f64, bool, f64, bool)>,
+    pub cameras: usize,
+    pub navigation: Option<Navigation>,
+    /// The last setting refused, and why.
+    pub refused: Option<String>,
+    /// The suggested radius, to size the radius slider.
+    pub radius_hint: f32,
+}
+
+/// What the panel asks for beyond a change of settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    PrintCamera,
+    Yee,
+    Camera(usize),
+    Navigation(Navigation),
+}
+
+/// Draws the panel into `ui`'s context; edits `settings` and returns the actions asked for.
+pub fn draw(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) -> Vec<Action> {
+    let mut actions = Vec::new();
+    egui::Window::new("sepao view").default_pos([8.0, 8.0]).resizable(false).show(ui.ctx(), |ui| {
+        ao_controls(ui, settings, info);
+        ui.separator();
+        picture_controls(ui, settings);
+        ui.separator();
+        camera_controls(ui, info, &mut actions);
+        if let Some(refused) = &info.refused {
+            ui.colored_label(egui::Color32::from_rgb(255, 120, 100), refused);
+        }
+        ui.separator();
+        timings(ui, settings, info, &mut actions);
+    });
+    actions
+}
+
+fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
+    let has_ao = settings.has(Effect::Ao);
+    ui.add_enabled_ui(has_ao, |ui| {
+        egui::Grid::new("ao").num_columns(2).show(ui, |ui| {
+            let params = &mut settings.params;
+            ui.label("technique");
+            egui::ComboBox::from_id_salt("technique").selected_text(params.technique.name()).show_ui(ui, |ui| {
+                for t in Technique::ALL {
+                    ui.selectable_value(&mut params.technique, t, t.name());
+                }
+            });
+            // A variant that does not exist for the new technique falls back to `separable`.
+            if !params.variant.applies_to(params.technique) {
+                params.variant = Variant::Separable;
+            }
+            ui.end_row();
+            ui.label("variant");
+            egui::ComboBox::from_id_salt("variant").selected_text(params.variant.name()).show_ui(ui, |ui| {
+                for v in Variant::all_for(params.technique) {
+                    ui.selectable_value(&mut params.variant, v, v.name());
+                }
+            });
+            ui.end_row();
+            ui.label("preset");
+            let preset_name = settings.preset.map_or("none (k)", Preset::name);
+            egui::ComboBox::from_id_salt("preset").selected_text(preset_name).show_ui(ui, |ui| {
+                ui.selectable_value(&mut settings.preset, None, "none (k)");
+                for p in Preset::ALL {
+                    ui.selectable_value(&mut settings.preset, Some(p), p.name());
+                }
+            });
+            ui.end_row();
+            ui.label("k");
+            let params = &mut settings.params;
+            let mut size = settings.preset.map_or(params.size, |p| p.size_for(params.technique, params.variant));
+            let slider = ui.add_enabled(settings.preset.is_none(), egui::Slider::new(&mut size, 3..=MAX_KERNEL_SIZE).step_by(2.0));
+            if slider.changed() {
+                params.size = size | 1;
+            }
+            ui.end_row();
+            ui.label("R");
+            let hint = info.radius_hint.max(1e-3);
+            ui.add(egui::Slider::new(&mut params.radius, hint * 0.05..=hint * 10.0).logarithmic(true));
+            ui.end_row();
+            ui.label("AO power");
+            ui.add(egui::Slider::new(&mut settings.power, 0.5..=4.0));
+            ui.end_row();
+            let params = &mut settings.params;
+            ui.label("layout");
+            ui.horizontal(|ui| {
+                for l in TapLayout::ALL {
+                    ui.radio_value(&mut params.layout, l, l.name());
+                }
+            });
+            ui.end_row();
+            ui.label("pattern m");
+            ui.horizontal(|ui| {
+                for m in PATTERN_SIZES {
+                    ui.radio_value(&mut params.pattern, m, m.to_string());
+                }
+            });
+            ui.end_row();
+            ui.label("");
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut params.depth_mip, "depth MIP");
+                ui.checkbox(&mut params.blur, "blur");
+            });
+            ui.end_row();
+        });
+    });
+    ui.horizontal(|ui| {
+        ui.label("effects");
+        for effect in [Effect::Ao, Effect::Shading, Effect::Direct, Effect::Shadows] {
+            let mut on = settings.has(effect);
+            if ui.checkbox(&mut on, effect.name()).changed() {
+                settings.effects.retain(|&e| e != effect);
+                if on {
+                    settings.effects.push(effect);
+                    settings.effects.sort_by_key(|e| Effect::ALL.iter().position(|a| a == e));
+                }
+            }
+        }
+    });
+}
+
+fn picture_controls(ui: &mut egui::Ui, settings: &mut Settings) {
+    ui.horizontal(|ui| {
+        ui.label("picture");
+        ui.radio_value(&mut settings.picture, Picture::Final, "final");
+        ui.radio_value(&mut settings.picture, Picture::Ao, "AO");
+    });
+    ui.horizontal(|ui| {
+        ui.label("against full");
+        for c in Compare::ALL {
+            ui.radio_value(&mut settings.compare, c, c.name());
+        }
+    });
+    ui.add_enabled(settings.compare == Compare::Split, egui::Slider::new(&mut settings.split, 0.0..=1.0).text("divider"));
+    ui.add_enabled(settings.compare == Compare::Difference, egui::Slider::new(&mut settings.gain, 1.0..=64.0).logarithmic(true).text("gain"));
+    ui.horizontal(|ui| {
+        ui.label("render scale");
+        for s in RenderScale::ALL {
+            ui.radio_value(&mut settings.scale, s, s.name());
+        }
+    });
+}
+
+fn camera_controls(ui: &mut egui::Ui, info: &PanelInfo, actions: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
+        if let Some(mut mode) = info.navigation {
+            let before = mode;
+            ui.radio_value(&mut mode, Navigation::Fly, "fly");
+            ui.radio_value(&mut mode, Navigation::Orbit, "orbit");
+            if mode != before {
+                actions.push(Action::Navigation(mode));
+            }
+        }
+        if ui.button("print camera (P)").clicked() {
+            actions.push(Action::PrintCamera);
+        }
+    });
+    if info.cameras > 1 {
+        ui.horizontal(|ui| {
+            ui.label("scene camera");
+            for i in 1..=info.cameras {
+                if ui.button(i.to_string()).clicked() {
+                    actions.push(Action::Camera(i));
+                }
+            }
+        });
+    }
+}
+
+fn timings(ui: &mut egui::Ui, settings: &Settings, info: &PanelInfo, actions: &mut Vec<Action>) {
+    let ms = |v: Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.2}"));
+    ui.label(format!(
+        "{} · {} · window {}×{} · render {}×{}",
+        info.device, info.present_mode, info.window.0, info.window.1, info.render.0, info.render.1
+    ));
+    egui::Grid::new("timings").num_columns(3).striped(true).show(ui, |ui| {
+        ui.strong(format!("GPU ms (median of {})", info.median_frames));
+        ui.strong("variant");
+        ui.strong("full");
+        ui.end_row();
+        for (pass, variant, full) in &info.passes {
+            ui.label(pass);
+            ui.label(ms(*variant));
+            ui.label(ms(*full));
+            ui.end_row();
+        }
+        ui.strong("AO passes");
+        ui.label(ms(info.ao_totals.0));
+        ui.label(ms(info.ao_totals.1));
+        ui.end_row();
+    });
+    if let (Some(v), Some(f)) = info.ao_totals {
+        if v > 0.0 {
+            ui.strong(format!("full / variant: {:.2}×", f / v));
+        }
+    }
+    let fps = info.frame_ms.filter(|&m| m > 0.0).map(|m| 1e3 / m);
+    ui.label(format!("frame {} ms · {} frames/s", ms(info.frame_ms), fps.map_or("–".into(), |f| format!("{f:.1}"))));
+    ui.horizontal(|ui| {
+        let enabled = settings.has(Effect::Ao);
+        if ui.add_enabled(enabled, egui::Button::new("Yee map")).clicked() {
+            actions.push(Action::Yee);
+        }
+        if let Some((fraction, visible, cpu_ms, current)) = info.yee {
+            ui.label(format!(
+                "{:.2} % of pixels differ{} ({cpu_ms:.0} ms on the CPU){}",
+                fraction * 100.0,
+                if visible { ", visibly" } else { "" },
+                if current { "" } else { " — stale" }
+            ));
+        }
+    });
+}
