@@ -513,6 +513,8 @@ impl Viewer {
         if changes.rebuild || resized || changes.replan {
             self.variant_times.clear();
             self.full_times.clear();
+            self.frame_times = Rolling::new(self.frame_times.capacity());
+            self.last_present = None;
             self.refused = None;
         }
         if let Some(yee) = &mut self.yee {

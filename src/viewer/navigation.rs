@@ -52,6 +52,9 @@ pub struct Navigator {
     /// Scene units per second.
     speed: f32,
     pub held: Held,
+    /// The camera jumped to, until the first move: given back as it was, since rebuilding it
+    /// from the angles above rounds its eye and target.
+    exact: Option<Camera>,
 }
 
 impl Navigator {
@@ -69,6 +72,7 @@ impl Navigator {
             bounds,
             speed: diagonal / CROSSING_SECONDS,
             held: Held::default(),
+            exact: None,
         };
         navigator.jump_to(camera);
         navigator
@@ -85,6 +89,7 @@ impl Navigator {
         self.yaw = forward.x.atan2(-forward.z);
         self.fov_y_deg = camera.fov_y_deg;
         self.up = camera.up;
+        self.exact = Some(*camera);
     }
 
     fn forward(&self) -> Vec3 {
@@ -101,6 +106,9 @@ impl Navigator {
 
     /// The camera now, its near and far planes fitted to the scene's bounds.
     pub fn camera(&self) -> Camera {
+        if let Some(camera) = self.exact {
+            return camera;
+        }
         let mut camera = Camera::looking(self.eye, self.target(), self.fov_y_deg, self.bounds);
         camera.up = self.up;
         camera
@@ -109,12 +117,14 @@ impl Navigator {
     /// Moves by `forward`, `right` and `up` scene units, along the view (fly) or panning the
     /// eye and the target together (orbit).
     pub fn walk(&mut self, [forward, right, up]: [f32; 3]) {
+        self.exact = None;
         self.eye += self.forward() * forward + self.right() * right + Vec3::Y * up;
     }
 
     /// Turns by `yaw` and `pitch` radians: the view about the eye (fly), or the eye about the
     /// target (orbit).
     pub fn look(&mut self, yaw: f32, pitch: f32) {
+        self.exact = None;
         let target = self.target();
         self.yaw += yaw;
         self.pitch = (self.pitch + pitch).clamp(-MAX_PITCH, MAX_PITCH);
@@ -137,6 +147,7 @@ impl Navigator {
         let factor = 0.9f32.powf(lines);
         match self.mode {
             Navigation::Orbit => {
+                self.exact = None;
                 let target = self.target();
                 self.distance = (self.distance * factor).max(1e-3);
                 self.eye = target - self.forward() * self.distance;

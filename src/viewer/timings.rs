@@ -40,6 +40,10 @@ impl Window {
         self.values.len()
     }
 
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
     pub fn is_empty(&self) -> bool {
         self.values.is_empty()
     }

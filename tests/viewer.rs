@@ -1,0 +1,366 @@
+//! `sepao view` in a real window, on an X server of its own (Xvfb), driven by `--script`
+//! with the validation layer and synchronisation validation on: what it shows is checked
+//! against `sepao render`'s files, once through the viewer's own screenshot and once from
+//! outside the program (the X server's root window).
+
+mod common;
+
+use common::*;
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::time::{Duration, Instant};
+use x11rb::connection::Connection;
+use x11rb::protocol::xproto::{self, ConnectionExt as _};
+
+/// An Xvfb server on a display of its own, stopped when dropped.
+struct XServer {
+    child: Child,
+    display: String,
+}
+
+static NEXT_DISPLAY: AtomicU32 = AtomicU32::new(0);
+
+impl XServer {
+    fn start() -> XServer {
+        // A display number no other test process is likely to hold: from the pid, then the
+        // next free one. -noreset: the server would otherwise reset, refusing connections for a
+        // moment, when the readiness check below disconnects.
+        let base = 200 + (std::process::id() % 400) * 8;
+        loop {
+            let n = base + NEXT_DISPLAY.fetch_add(1, Ordering::SeqCst);
+            if Path::new(&format!("/tmp/.X{n}-lock")).exists() {
+                continue;
+            }
+            let child = Command::new("Xvfb")
+                .args([format!(":{n}").as_str(), "-screen", "0", "1280x1024x24", "-nolisten", "tcp", "-noreset"])
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .expect("Xvfb (Debian's xvfb, which tools/ensure-deps.sh installs)");
+            let mut server = XServer { child, display: format!(":{n}") };
+            let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
+            let deadline = Instant::now() + Duration::from_secs(20);
+            while Instant::now() < deadline {
+                if socket.exists() && x11rb::connect(Some(&server.display)).is_ok() {
+                    return server;
+                }
+                if let Ok(Some(_)) = server.child.try_wait() {
+                    break; // lost a race for the display: try the next one
+                }
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            server.stop();
+        }
+    }
+
+    /// Stops the server with SIGTERM, so that it removes its lock file and socket.
+    fn stop(&mut self) {
+        let terminated = Command::new("kill").arg(self.child.id().to_string()).status().is_ok_and(|s| s.success());
+        if !terminated {
+            let _ = self.child.kill();
+        }
+        let _ = self.child.wait();
+    }
+
+    /// The pixels of `rect` (x, y, w, h) of the root window, RGB8, as the X server holds them.
+    fn grab(&self, (x, y, w, h): (i16, i16, u16, u16)) -> Vec<u8> {
+        let (conn, screen) = x11rb::connect(Some(&self.display)).unwrap();
+        let root = conn.setup().roots[screen].root;
+        let reply = conn.get_image(xproto::ImageFormat::Z_PIXMAP, root, x, y, w, h, !0).unwrap().reply().unwrap();
+        assert_eq!(reply.depth, 24, "the test's Xvfb is 24-bit");
+        // 24-bit ZPixmap: 32 bits a pixel, B, G, R, pad (little-endian).
+        reply.data.chunks_exact(4).flat_map(|p| [p[2], p[1], p[0]]).collect()
+    }
+
+    /// The top-level windows named `name`.
+    fn windows_named(&self, name: &str) -> Vec<xproto::Window> {
+        let Ok((conn, screen)) = x11rb::connect(Some(&self.display)) else { return Vec::new() };
+        let root = conn.setup().roots[screen].root;
+        let tree = conn.query_tree(root).unwrap().reply().unwrap();
+        tree.children
+            .into_iter()
+            .filter(|&w| {
+                let title = conn.get_property(false, w, xproto::AtomEnum::WM_NAME, xproto::AtomEnum::ANY, 0, 256).ok().and_then(|c| c.reply().ok());
+                title.is_some_and(|t| t.value == name.as_bytes())
+            })
+            .collect()
+    }
+
+    /// Asks `window` to close, as a window manager's close button does (WM_DELETE_WINDOW).
+    fn close(&self, window: xproto::Window) {
+        let (conn, _) = x11rb::connect(Some(&self.display)).unwrap();
+        let atom = |name: &[u8]| conn.intern_atom(false, name).unwrap().reply().unwrap().atom;
+        let (protocols, delete) = (atom(b"WM_PROTOCOLS"), atom(b"WM_DELETE_WINDOW"));
+        let event = xproto::ClientMessageEvent::new(32, window, protocols, [delete, x11rb::CURRENT_TIME, 0, 0, 0]);
+        conn.send_event(false, window, xproto::EventMask::NO_EVENT, event).unwrap();
+        conn.flush().unwrap();
+    }
+}
+
+impl Drop for XServer {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+/// `sepao view` on `x`'s display, with validation (synchronisation included).
+fn viewer(x: &XServer, args: &[&str]) -> Command {
+    let mut command = sepao_command();
+    command.arg("view").args(args).arg("--validation").env("DISPLAY", &x.display).env_remove("WAYLAND_DISPLAY");
+    command
+}
+
+fn read_png_rgb(path: &Path) -> (u32, u32, Vec<u8>) {
+    let image = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgb8();
+    (image.width(), image.height(), image.into_raw())
+}
+
+/// The largest difference between two RGB8 images' channels, and how many channels differ.
+fn difference(a: &[u8], b: &[u8]) -> (u8, usize) {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).fold((0, 0), |(max, n), (&x, &y)| (max.max(x.abs_diff(y)), n + (x != y) as usize))
+}
+
+const SCENE_ARGS: &[&str] = &["--effects", "ao,blur,shading,direct,shadows", "--technique", "vo", "--size", "7"];
+const VARIANT: &[&str] = &["--variant", "separable-polar"];
+
+fn render_final(scratch: &Scratch, name: &str, width: u32, height: u32, variant: &[&str]) -> PathBuf {
+    let out = scratch.0.join(name);
+    let output = sepao_command()
+        .args(["render", "--width", &width.to_string(), "--height", &height.to_string(), "--out", out.to_str().unwrap()])
+        .args(SCENE_ARGS)
+        .args(variant)
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "render: {}", String::from_utf8_lossy(&output.stderr));
+    out.join("final.png")
+}
+
+/// The tolerance between what the viewer presents and `render`'s final.png, per channel. At a
+/// render scale of 1 the compose pass reads each pixel's own bytes, and the blit from the
+/// 16-bit float picture to the 8-bit swapchain rounds back to them (view_compose.comp), so the
+/// images are the same: measured 0 on lavapipe, the viewer's screenshot and the root window
+/// both. The bound is that measurement, with no margin: a difference means a changed picture.
+const SCREENSHOT_TOLERANCE: u8 = 0;
+
+#[test]
+fn the_scripted_sequence_shows_on_screen_what_render_writes_and_keeps_presenting_after_a_resize() {
+    let scratch = Scratch::new("viewer-sequence");
+    let x = XServer::start();
+    let expected = render_final(&scratch, "render-320", 320, 240, VARIANT);
+    let expected_resized = render_final(&scratch, "render-400", 400, 300, VARIANT);
+    let expected_full = render_final(&scratch, "render-400-full", 400, 300, &["--variant", "full"]);
+    let shot = |name: &str| scratch.0.join(name).to_str().unwrap().to_string();
+    let script = scratch.0.join("sequence.txt");
+    std::fs::write(
+        &script,
+        format!(
+            "set panel off\nframes 3\nscreenshot {}\npause root\nset variant full\nframes 2\nset variant separable-polar\nresize 400 300\nframes 2\nscreenshot {}\n\
+             set compare split\nframes 2\nscreenshot {}\nset panel on\nframes 2\nscreenshot {}\nquit\n",
+            shot("first.png"),
+            shot("resized.png"),
+            shot("split.png"),
+            shot("panel.png")
+        ),
+    )
+    .unwrap();
+    let mut child = viewer(&x, &["--width", "320", "--height", "240", "--script", script.to_str().unwrap()])
+        .args(SCENE_ARGS)
+        .args(VARIANT)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let mut root = None;
+    for line in BufReader::new(child.stdout.take().unwrap()).lines() {
+        let line = line.unwrap();
+        if let Some(rest) = line.strip_prefix("paused root window ") {
+            let n: Vec<i32> = rest.split_whitespace().map(|v| v.parse().unwrap()).collect();
+            root = Some((n[2] as u32, n[3] as u32, x.grab((n[0] as i16, n[1] as i16, n[2] as u16, n[3] as u16))));
+            writeln!(stdin, "go on").unwrap();
+        }
+    }
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "the sequence did not complete: {stderr}");
+    assert!(!stderr.contains("vulkan:"), "validation messages: {stderr}");
+
+    let (w, h, render) = read_png_rgb(&expected);
+    let (sw, sh, viewer_shot) = read_png_rgb(&scratch.0.join("first.png"));
+    assert_eq!((sw, sh), (w, h));
+    let (max, count) = difference(&viewer_shot, &render);
+    println!("viewer screenshot against render's final.png: max channel difference {max}, {count} channels differ");
+    assert!(max <= SCREENSHOT_TOLERANCE, "the viewer's screenshot differs from final.png by up to {max} ({count} channels)");
+    let (rw, rh, root_pixels) = root.expect("the script's pause was reached");
+    assert_eq!((rw, rh), (w, h), "the window's size on the X server");
+    let (max, count) = difference(&root_pixels, &render);
+    println!("root window against render's final.png: max channel difference {max}, {count} channels differ");
+    assert!(max <= SCREENSHOT_TOLERANCE, "what the X server shows differs from final.png by up to {max} ({count} channels)");
+
+    // After the resize, frames come at the new size and still show the render.
+    let (rw, rh, resized) = read_png_rgb(&scratch.0.join("resized.png"));
+    let (ew, eh, expected_resized) = read_png_rgb(&expected_resized);
+    assert_eq!((rw, rh), (ew, eh), "presenting at the new size");
+    assert!(difference(&resized, &expected_resized).0 <= SCREENSHOT_TOLERANCE, "after the resize");
+
+    // The split screen: the full form left of the divider, the variant right of it, a
+    // white line between.
+    let (_, _, split) = read_png_rgb(&scratch.0.join("split.png"));
+    let (_, _, full) = read_png_rgb(&expected_full);
+    let row = |img: &[u8], y: usize, x0: usize, x1: usize| img[(y * 400 + x0) * 3..(y * 400 + x1) * 3].to_vec();
+    for y in 0..300 {
+        assert!(difference(&row(&split, y, 0, 198), &row(&full, y, 0, 198)).0 <= SCREENSHOT_TOLERANCE, "left of the divider, row {y}, is the full form");
+        assert!(difference(&row(&split, y, 202, 400), &row(&expected_resized, y, 202, 400)).0 <= SCREENSHOT_TOLERANCE, "right of it, row {y}, the variant");
+        assert_eq!(row(&split, y, 199, 201), vec![255; 6], "the divider, row {y}");
+    }
+    assert_ne!(difference(&full, &expected_resized).1, 0, "full and the variant differ, so the split shows both");
+    // The panel is drawn over the picture.
+    let (_, _, panel) = read_png_rgb(&scratch.0.join("panel.png"));
+    assert!(difference(&panel, &split).1 > 1000, "the panel shows");
+}
+
+/// Every control of the panel, set through the script (the same `Settings::set` the panel's
+/// edits go through): each must change the presented image or the passes that run.
+#[test]
+fn each_control_changes_the_image_or_the_passes() {
+    let scratch = Scratch::new("viewer-controls");
+    let x = XServer::start();
+    // (setting, value, what it changes), applied one after the other.
+    let controls: &[(&str, &str, &str)] = &[
+        ("technique", "hbao", "image"),
+        ("variant", "separable-naive", "image"),
+        ("size", "13", "image"),
+        ("preset", "low", "image"),
+        ("preset", "none", "image"),
+        ("radius", "1.5", "image"),
+        ("power", "1", "image"),
+        ("pattern", "2", "image"),
+        ("layout", "pixel", "image"),
+        ("layout", "world", "image"),
+        ("depth-mip", "on", "passes"),
+        ("blur", "off", "image"),
+        ("effect.shadows", "off", "image"),
+        ("effect.direct", "off", "image"),
+        ("effect.ao", "off", "image"),
+        ("effect.ao", "on", "image"),
+        ("picture", "ao", "image"),
+        ("effect.shading", "off", "passes"),
+        ("compare", "split", "image"),
+        ("split", "0.25", "image"),
+        ("compare", "difference", "image"),
+        ("gain", "32", "image"),
+        ("compare", "yee", "image"),
+        ("compare", "one", "image"),
+        ("scale", "1/2", "image"),
+        ("scale", "1/4", "image"),
+        ("panel", "on", "image"),
+    ];
+    let mut script = String::from("set panel off\nframes 2\n");
+    let step = |i: usize| (scratch.0.join(format!("{i:02}.png")), scratch.0.join(format!("{i:02}.json")));
+    let (png, json) = step(0);
+    script += &format!("screenshot {}\ntimings {}\n", png.display(), json.display());
+    for (i, (name, value, _)) in controls.iter().enumerate() {
+        let (png, json) = step(i + 1);
+        script += &format!("set {name} {value}\nframes 2\nscreenshot {}\ntimings {}\n", png.display(), json.display());
+    }
+    script += "quit\n";
+    let path = scratch.0.join("controls.txt");
+    std::fs::write(&path, script).unwrap();
+    let output = viewer(&x, &["--width", "192", "--height", "144", "--script", path.to_str().unwrap()]).args(SCENE_ARGS).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    assert!(!stderr.contains("vulkan:"), "validation messages: {stderr}");
+    let passes = |path: &Path| -> Vec<String> {
+        let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        report["variant_passes"].as_array().unwrap().iter().map(|p| p["pass"].as_str().unwrap().to_string()).collect()
+    };
+    let mut before = (read_png_rgb(&step(0).0).2, passes(&step(0).1));
+    for (i, (name, value, what)) in controls.iter().enumerate() {
+        let (png, json) = step(i + 1);
+        let after = (read_png_rgb(&png).2, passes(&json));
+        match *what {
+            "image" => assert!(after.0 != before.0, "set {name} {value} left the image as it was"),
+            _ => assert!(after.1 != before.1, "set {name} {value} left the passes as they were: {:?}", after.1),
+        }
+        before = after;
+    }
+}
+
+#[test]
+fn closing_the_window_mid_stream_ends_cleanly_without_validation_messages() {
+    let x = XServer::start();
+    let mut child = viewer(&x, &["--width", "160", "--height", "120"]).args(SCENE_ARGS).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let window = loop {
+        if let Some(&w) = x.windows_named("sepao view").first() {
+            break w;
+        }
+        assert!(Instant::now() < deadline, "no viewer window appeared");
+        if child.try_wait().unwrap().is_some() {
+            let output = child.wait_with_output().unwrap();
+            panic!("the viewer ended before its window appeared: {}", String::from_utf8_lossy(&output.stderr));
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    // Let it present for a while, then close it while frames are coming.
+    std::thread::sleep(Duration::from_secs(2));
+    x.close(window);
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while child.try_wait().unwrap().is_none() {
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            let output = child.wait_with_output().unwrap();
+            panic!("the viewer did not close: {}", String::from_utf8_lossy(&output.stderr));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "{stderr}");
+    assert!(!stderr.contains("vulkan:") && !stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn without_a_display_the_error_names_both_variables_and_suggests_render() {
+    let no_server = XServer::start();
+    let unused = no_server.display.clone();
+    drop(no_server); // a display nothing listens on any more
+    for display in [None, Some(unused.as_str())] {
+        let mut command = sepao_command();
+        command.args(["view", "--width", "64", "--height", "48"]).env_remove("WAYLAND_DISPLAY").env_remove("DISPLAY");
+        if let Some(d) = display {
+            command.env("DISPLAY", d);
+        }
+        let output = command.output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{display:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{display:?}: {stderr}");
+        for says in ["DISPLAY", "WAYLAND_DISPLAY", "sepao render"] {
+            assert!(stderr.contains(says), "{display:?}: the error should name {says}: {stderr}");
+        }
+    }
+}
+
+#[test]
+fn a_script_with_a_mistake_is_refused_before_a_window_opens() {
+    let scratch = Scratch::new("viewer-bad-script");
+    let path = scratch.0.join("bad.txt");
+    std::fs::write(&path, "frames 2\nset variant nonsense\nquit\n").unwrap();
+    let x = XServer::start();
+    // The bad value is found when the step runs; a bad step, before anything opens.
+    std::fs::write(scratch.0.join("worse.txt"), "frames 2\nzoom 3\nquit\n").unwrap();
+    let output = viewer(&x, &["--width", "64", "--height", "48", "--script", scratch.0.join("worse.txt").to_str().unwrap()]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("worse.txt:2: no step \"zoom\""), "{stderr}");
+    assert!(x.windows_named("sepao view").is_empty());
+    let output = viewer(&x, &["--width", "64", "--height", "48", "--script", path.to_str().unwrap()]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("bad.txt:2:") && stderr.contains("nonsense"), "{stderr}");
+    assert!(!stderr.contains("panicked") && !stderr.contains("vulkan:"), "{stderr}");
+}
