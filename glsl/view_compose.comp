@@ -14,7 +14,7 @@
 // final colour, or AO(p)^power as grey (what ao.png stores) when pc.show_ao is set. Then, by mode:
 //     VIEW_MODE_ONE:         c_variant(p)
 //     VIEW_MODE_SPLIT:       c_full(p) left of the divider x = pc.split_x, c_variant(p) right of it,
-//                            and a 2-pixel divider line
+//                            and a 2-pixel orange divider line (seen on white AO and on dark shading alike)
 //     VIEW_MODE_DIFFERENCE:  min(1, |c_variant(p) − c_full(p)| × pc.gain)
 //     VIEW_MODE_YEE:         red where the Yee map is 1, else c_variant(p) dimmed to half
 layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
@@ -59,7 +59,7 @@ void main() {
     vec3 c;
     if (pc.mode == VIEW_MODE_SPLIT) {
         float x = float(q.x) + 0.5;
-        c = abs(x - pc.split_x) < 1.0 ? vec3(1.0) : picture(x < pc.split_x, p);
+        c = abs(x - pc.split_x) < 1.0 ? vec3(1.0, 128.0 / 255.0, 0.0) : picture(x < pc.split_x, p);
     } else if (pc.mode == VIEW_MODE_DIFFERENCE) {
         c = min(abs(picture(false, p) - picture(true, p)) * pc.gain, vec3(1.0));
     } else if (pc.mode == VIEW_MODE_YEE) {

@@ -95,7 +95,9 @@ impl XServer {
         let (protocols, delete) = (atom(b"WM_PROTOCOLS"), atom(b"WM_DELETE_WINDOW"));
         let event = xproto::ClientMessageEvent::new(32, window, protocols, [delete, x11rb::CURRENT_TIME, 0, 0, 0]);
         conn.send_event(false, window, xproto::EventMask::NO_EVENT, event).unwrap();
-        conn.flush().unwrap();
+        // A round trip before the connection closes: a server that sees a client go may drop
+        // the requests it has not processed yet.
+        conn.get_input_focus().unwrap().reply().unwrap();
     }
 }
 
@@ -207,15 +209,15 @@ fn the_scripted_sequence_shows_on_screen_what_render_writes_and_keeps_presenting
     assert_eq!((rw, rh), (ew, eh), "presenting at the new size");
     assert!(difference(&resized, &expected_resized).0 <= SCREENSHOT_TOLERANCE, "after the resize");
 
-    // The split screen: the full form left of the divider, the variant right of it, a
-    // white line between.
+    // The split screen: the full form left of the divider, the variant right of it, an
+    // orange line between.
     let (_, _, split) = read_png_rgb(&scratch.0.join("split.png"));
     let (_, _, full) = read_png_rgb(&expected_full);
     let row = |img: &[u8], y: usize, x0: usize, x1: usize| img[(y * 400 + x0) * 3..(y * 400 + x1) * 3].to_vec();
     for y in 0..300 {
         assert!(difference(&row(&split, y, 0, 198), &row(&full, y, 0, 198)).0 <= SCREENSHOT_TOLERANCE, "left of the divider, row {y}, is the full form");
         assert!(difference(&row(&split, y, 202, 400), &row(&expected_resized, y, 202, 400)).0 <= SCREENSHOT_TOLERANCE, "right of it, row {y}, the variant");
-        assert_eq!(row(&split, y, 199, 201), vec![255; 6], "the divider, row {y}");
+        assert_eq!(row(&split, y, 199, 201), [255, 128, 0, 255, 128, 0], "the divider, row {y}");
     }
     assert_ne!(difference(&full, &expected_resized).1, 0, "full and the variant differ, so the split shows both");
     // The panel is drawn over the picture.
@@ -306,8 +308,13 @@ fn closing_the_window_mid_stream_ends_cleanly_without_validation_messages() {
         }
         std::thread::sleep(Duration::from_millis(100));
     };
-    // Let it present for a while, then close it while frames are coming.
-    std::thread::sleep(Duration::from_secs(2));
+    // Close it once frames show (the window is no longer black), while more are coming.
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while x.grab((0, 0, 160, 120)).iter().all(|&c| c == 0) {
+        assert!(Instant::now() < deadline, "no frame was presented");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    std::thread::sleep(Duration::from_millis(500));
     x.close(window);
     let deadline = Instant::now() + Duration::from_secs(30);
     while child.try_wait().unwrap().is_none() {
@@ -316,7 +323,7 @@ fn closing_the_window_mid_stream_ends_cleanly_without_validation_messages() {
             let output = child.wait_with_output().unwrap();
             panic!("the viewer did not close: {}", String::from_utf8_lossy(&output.stderr));
         }
-        std::thread::sleep(Duration::from_millis(50));
+        std::thread::sleep(Duration::from_millis(20));
     }
     let output = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
