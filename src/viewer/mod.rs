@@ -365,6 +365,12 @@ impl Viewer {
     /// One frame: the script's next steps, the controls' changes, the frames, the panel, the
     /// present. False when the script quits.
     fn redraw(&mut self, mut script: Option<&mut ScriptRunner>) -> Result<bool> {
+        let size = self.window.inner_size();
+        if size.width == 0 || size.height == 0 {
+            // Minimised: nothing to present, so nothing is rendered until the window returns.
+            std::thread::sleep(Duration::from_millis(50));
+            return Ok(true);
+        }
         if let Some(runner) = script.as_deref_mut() {
             if !self.run_script(runner)? {
                 return Ok(false);
