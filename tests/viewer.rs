@@ -292,6 +292,29 @@ fn each_control_changes_the_image_or_the_passes() {
     }
 }
 
+/// FIFO by default; `--no-vsync` takes MAILBOX or IMMEDIATE where the surface offers them
+/// (lavapipe's X11 surface offers both; a surface with neither would print a note and keep FIFO).
+#[test]
+fn the_present_mode_is_fifo_unless_no_vsync_asks_otherwise() {
+    let scratch = Scratch::new("viewer-present-mode");
+    let x = XServer::start();
+    for (flags, fifo) in [(&[][..], true), (&["--no-vsync"][..], false)] {
+        let json = scratch.0.join(format!("{fifo}.json"));
+        let script = scratch.0.join(format!("{fifo}.txt"));
+        std::fs::write(&script, format!("frames 2\ntimings {}\nquit\n", json.display())).unwrap();
+        let output = viewer(&x, &["--width", "64", "--height", "48", "--script", script.to_str().unwrap()]).args(flags).output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(output.status.success() && !stderr.contains("vulkan:"), "{flags:?}: {stderr}");
+        let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let mode = report["present_mode"].as_str().unwrap().to_string();
+        if fifo {
+            assert_eq!(mode, "FIFO", "{flags:?}");
+        } else {
+            assert!(["MAILBOX", "IMMEDIATE"].contains(&mode.as_str()) || stderr.contains("neither MAILBOX nor IMMEDIATE"), "{flags:?}: {mode}, {stderr}");
+        }
+    }
+}
+
 #[test]
 fn closing_the_window_mid_stream_ends_cleanly_without_validation_messages() {
     let x = XServer::start();

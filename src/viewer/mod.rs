@@ -666,6 +666,7 @@ impl Viewer {
             window: [size.width, size.height],
             render: [self.variant.width, self.variant.height],
             scale: self.settings.scale.name().to_string(),
+            present_mode: self.screen.present_mode().map_or("none".into(), |m| format!("{m:?}")),
             technique: params.technique.name().to_string(),
             variant: params.variant.name().to_string(),
             size: params.size,

@@ -107,6 +107,8 @@ pub struct TimingsReport {
     pub window: [u32; 2],
     pub render: [u32; 2],
     pub scale: String,
+    /// The swapchain's present mode (FIFO, MAILBOX, IMMEDIATE).
+    pub present_mode: String,
     pub technique: String,
     pub variant: String,
     pub size: u32,
