@@ -77,6 +77,7 @@ const SHARED: &[(&str, &str, &[&str])] = &[
     ("shading.comp", "SHADOWS", &["HAS_SHADOWS"]),
     ("shading.comp", "AO_SHADOWS", &["HAS_AO", "HAS_SHADOWS"]),
     ("view_compose.comp", "", &[]),
+    ("view_compose.comp", "LINEAR", &["PICTURE_LINEAR"]),
 ];
 
 fn main() -> Result<()> {

@@ -5,9 +5,12 @@
 //
 // Inputs, each at the render resolution src_size: the variant's and the full form's final
 // shading (rgba8, sRGB-encoded, as final.png) and AO (r32f, 1 = open), and the Yee map (r32f,
-// 1 where the difference is visible). Output: u_out at the window's size, rgba16f, holding the
-// values to display — sRGB-encoded as final.png and ao.png store them, or linear when the
-// swapchain's format encodes (pc.linear_out), so the presented bytes are the files' bytes.
+// 1 where the difference is visible). Output: u_out at the window's size, holding the values to
+// display. Built twice (build.rs): for an 8-bit UNORM swapchain u_out is rgba8 and holds the
+// sRGB-encoded values final.png and ao.png store, so the blit onto the swapchain only swizzles
+// and the presented bytes are the files' bytes; with PICTURE_LINEAR (an _SRGB swapchain, which
+// encodes what is written to it) u_out is rgba16f and holds linear values, which the blit
+// encodes back (exact on lavapipe; a GPU's sRGB encoding may round an 8-bit value by one).
 //
 // Per window pixel q, the render pixel read is p = ⌊q · src_size / out_size⌋ (nearest: at a
 // render scale of 1 the window shows the render's pixels exactly). A pixel's value c(p) is its
@@ -25,14 +28,18 @@ layout(set = 0, binding = VIEW_BINDING_AO_VARIANT, r32f) uniform readonly image2
 layout(set = 0, binding = VIEW_BINDING_FINAL_FULL, rgba8) uniform readonly image2D u_final_full;
 layout(set = 0, binding = VIEW_BINDING_AO_FULL, r32f) uniform readonly image2D u_ao_full;
 layout(set = 0, binding = VIEW_BINDING_YEE, r32f) uniform readonly image2D u_yee;
+#ifdef PICTURE_LINEAR
 layout(set = 0, binding = VIEW_BINDING_OUT, rgba16f) uniform writeonly image2D u_out;
+#else
+layout(set = 0, binding = VIEW_BINDING_OUT, rgba8) uniform writeonly image2D u_out;
+#endif
 
 layout(push_constant) uniform ComposePush {
     ivec2 out_size;
     ivec2 src_size;
     int mode;        // VIEW_MODE_*
     int show_ao;     // 1: the AO as grey; 0: the final shading
-    int linear_out;  // 1: write linear values (the swapchain encodes sRGB itself)
+    int pad;
     float split_x;   // the divider, in window pixels
     float gain;      // the difference's gain
     float ao_power;  // grey = AO^power
@@ -67,5 +74,9 @@ void main() {
     } else {
         c = picture(false, p);
     }
-    imageStore(u_out, q, vec4(pc.linear_out != 0 ? srgb_decode(c) : c, 1.0));
+#ifdef PICTURE_LINEAR
+    imageStore(u_out, q, vec4(srgb_decode(c), 1.0));
+#else
+    imageStore(u_out, q, vec4(c, 1.0));
+#endif
 }

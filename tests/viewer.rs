@@ -28,7 +28,7 @@ impl XServer {
         // next free one. -noreset: the server would otherwise reset, refusing connections for a
         // moment, when the readiness check below disconnects.
         let base = 200 + (std::process::id() % 400) * 8;
-        loop {
+        for _attempt in 0..20 {
             let n = base + NEXT_DISPLAY.fetch_add(1, Ordering::SeqCst);
             if Path::new(&format!("/tmp/.X{n}-lock")).exists() {
                 continue;
@@ -53,6 +53,7 @@ impl XServer {
             }
             server.stop();
         }
+        panic!("no Xvfb could be started on 20 display numbers from :{base}: run `Xvfb :{base}` by hand to see why");
     }
 
     /// Stops the server with SIGTERM, so that it removes its lock file and socket.
@@ -105,6 +106,26 @@ impl Drop for XServer {
     fn drop(&mut self) {
         self.stop();
     }
+}
+
+/// Waits for `child` at most `seconds`, then kills it: a viewer that hangs fails its test
+/// instead of holding CI.
+fn finish(mut child: Child, seconds: u64) -> std::process::Output {
+    let deadline = Instant::now() + Duration::from_secs(seconds);
+    while child.try_wait().unwrap().is_none() {
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            let output = child.wait_with_output().unwrap();
+            panic!("the viewer ran past {seconds} s: {}", String::from_utf8_lossy(&output.stderr));
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+/// `sepao view` with a script, its output once it ends (at most `seconds`).
+fn run_viewer(mut command: Command, seconds: u64) -> std::process::Output {
+    finish(command.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap(), seconds)
 }
 
 /// `sepao view` on `x`'s display, with validation (synchronisation included).
@@ -182,11 +203,21 @@ fn the_scripted_sequence_shows_on_screen_what_render_writes_and_keeps_presenting
         let line = line.unwrap();
         if let Some(rest) = line.strip_prefix("paused root window ") {
             let n: Vec<i32> = rest.split_whitespace().map(|v| v.parse().unwrap()).collect();
-            root = Some((n[2] as u32, n[3] as u32, x.grab((n[0] as i16, n[1] as i16, n[2] as u16, n[3] as u16))));
+            let rect = (n[0] as i16, n[1] as i16, n[2] as u16, n[3] as u16);
+            // The last present may still be on its way to the X server (a FIFO present is
+            // handed to the driver's present thread): look again for up to 5 s.
+            let (_, _, wanted) = read_png_rgb(&expected);
+            let deadline = Instant::now() + Duration::from_secs(5);
+            let mut pixels = x.grab(rect);
+            while pixels != wanted && Instant::now() < deadline {
+                std::thread::sleep(Duration::from_millis(100));
+                pixels = x.grab(rect);
+            }
+            root = Some((n[2] as u32, n[3] as u32, pixels));
             writeln!(stdin, "go on").unwrap();
         }
     }
-    let output = child.wait_with_output().unwrap();
+    let output = finish(child, 300);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "the sequence did not complete: {stderr}");
     assert!(!stderr.contains("vulkan:"), "validation messages: {stderr}");
@@ -231,48 +262,55 @@ fn the_scripted_sequence_shows_on_screen_what_render_writes_and_keeps_presenting
 fn each_control_changes_the_image_or_the_passes() {
     let scratch = Scratch::new("viewer-controls");
     let x = XServer::start();
-    // (setting, value, what it changes), applied one after the other.
-    let controls: &[(&str, &str, &str)] = &[
-        ("technique", "hbao", "image"),
-        ("variant", "separable-naive", "image"),
-        ("size", "13", "image"),
-        ("preset", "low", "image"),
-        ("preset", "none", "image"),
-        ("radius", "1.5", "image"),
-        ("power", "1", "image"),
-        ("pattern", "2", "image"),
-        ("layout", "pixel", "image"),
-        ("layout", "world", "image"),
-        ("depth-mip", "on", "passes"),
-        ("blur", "off", "image"),
-        ("effect.shadows", "off", "image"),
-        ("effect.direct", "off", "image"),
-        ("effect.ao", "off", "image"),
-        ("effect.ao", "on", "image"),
-        ("picture", "ao", "image"),
-        ("effect.shading", "off", "passes"),
-        ("compare", "split", "image"),
-        ("split", "0.25", "image"),
-        ("compare", "difference", "image"),
-        ("gain", "32", "image"),
-        ("compare", "yee", "image"),
-        ("compare", "one", "image"),
-        ("scale", "1/2", "image"),
-        ("scale", "1/4", "image"),
-        ("panel", "on", "image"),
+    // (step, what it changes), applied one after the other: each panel control through
+    // `set`, and the navigation as the keys and the mouse move it.
+    let controls: &[(&str, &str)] = &[
+        ("set technique hbao", "image"),
+        ("set variant separable-naive", "image"),
+        ("set size 13", "image"),
+        ("set preset low", "image"),
+        ("set preset none", "image"),
+        ("set radius 1.5", "image"),
+        ("set power 1", "image"),
+        ("set pattern 2", "image"),
+        ("set layout pixel", "image"),
+        ("set layout world", "image"),
+        ("set depth-mip on", "passes"),
+        ("set blur off", "image"),
+        ("set effect.shadows off", "image"),
+        ("set effect.direct off", "image"),
+        ("set effect.ao off", "image"),
+        ("set effect.ao on", "image"),
+        ("set picture ao", "image"),
+        ("set effect.shading off", "passes"),
+        ("walk 0.5 0 0", "image"),
+        ("look 15 -5", "image"),
+        ("navigation orbit\nlook 30 0", "image"),
+        ("camera 1", "image"),
+        ("set compare split", "image"),
+        ("set split 0.25", "image"),
+        ("set compare difference", "image"),
+        ("set gain 32", "image"),
+        ("set compare yee", "image"),
+        ("set compare one", "image"),
+        ("set scale 1/2", "image"),
+        ("set scale 1/4", "image"),
+        ("set panel on", "image"),
     ];
     let mut script = String::from("set panel off\nframes 2\n");
     let step = |i: usize| (scratch.0.join(format!("{i:02}.png")), scratch.0.join(format!("{i:02}.json")));
     let (png, json) = step(0);
     script += &format!("screenshot {}\ntimings {}\n", png.display(), json.display());
-    for (i, (name, value, _)) in controls.iter().enumerate() {
+    for (i, (control, _)) in controls.iter().enumerate() {
         let (png, json) = step(i + 1);
-        script += &format!("set {name} {value}\nframes 2\nscreenshot {}\ntimings {}\n", png.display(), json.display());
+        script += &format!("{control}\nframes 2\nscreenshot {}\ntimings {}\n", png.display(), json.display());
     }
     script += "quit\n";
     let path = scratch.0.join("controls.txt");
     std::fs::write(&path, script).unwrap();
-    let output = viewer(&x, &["--width", "192", "--height", "144", "--script", path.to_str().unwrap()]).args(SCENE_ARGS).output().unwrap();
+    let mut command = viewer(&x, &["--width", "192", "--height", "144", "--script", path.to_str().unwrap()]);
+    command.args(SCENE_ARGS);
+    let output = run_viewer(command, 600);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "{stderr}");
     assert!(!stderr.contains("vulkan:"), "validation messages: {stderr}");
@@ -281,12 +319,12 @@ fn each_control_changes_the_image_or_the_passes() {
         report["variant_passes"].as_array().unwrap().iter().map(|p| p["pass"].as_str().unwrap().to_string()).collect()
     };
     let mut before = (read_png_rgb(&step(0).0).2, passes(&step(0).1));
-    for (i, (name, value, what)) in controls.iter().enumerate() {
+    for (i, (control, what)) in controls.iter().enumerate() {
         let (png, json) = step(i + 1);
         let after = (read_png_rgb(&png).2, passes(&json));
         match *what {
-            "image" => assert!(after.0 != before.0, "set {name} {value} left the image as it was"),
-            _ => assert!(after.1 != before.1, "set {name} {value} left the passes as they were: {:?}", after.1),
+            "image" => assert!(after.0 != before.0, "{control} left the image as it was"),
+            _ => assert!(after.1 != before.1, "{control} left the passes as they were: {:?}", after.1),
         }
         before = after;
     }
@@ -302,7 +340,9 @@ fn the_present_mode_is_fifo_unless_no_vsync_asks_otherwise() {
         let json = scratch.0.join(format!("{fifo}.json"));
         let script = scratch.0.join(format!("{fifo}.txt"));
         std::fs::write(&script, format!("frames 2\ntimings {}\nquit\n", json.display())).unwrap();
-        let output = viewer(&x, &["--width", "64", "--height", "48", "--script", script.to_str().unwrap()]).args(flags).output().unwrap();
+        let mut command = viewer(&x, &["--width", "64", "--height", "48", "--script", script.to_str().unwrap()]);
+        command.args(flags);
+        let output = run_viewer(command, 120);
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(output.status.success() && !stderr.contains("vulkan:"), "{flags:?}: {stderr}");
         let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
@@ -359,13 +399,16 @@ fn without_a_display_the_error_names_both_variables_and_suggests_render() {
     let no_server = XServer::start();
     let unused = no_server.display.clone();
     drop(no_server); // a display nothing listens on any more
+    let scratch = Scratch::new("viewer-no-display");
+    let quit = scratch.0.join("quit.txt");
+    std::fs::write(&quit, "frames 1\nquit\n").unwrap();
     for display in [None, Some(unused.as_str())] {
         let mut command = sepao_command();
-        command.args(["view", "--width", "64", "--height", "48"]).env_remove("WAYLAND_DISPLAY").env_remove("DISPLAY");
+        command.args(["view", "--width", "64", "--height", "48", "--script", quit.to_str().unwrap()]).env_remove("WAYLAND_DISPLAY").env_remove("DISPLAY");
         if let Some(d) = display {
             command.env("DISPLAY", d);
         }
-        let output = command.output().unwrap();
+        let output = run_viewer(command, 120);
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(1), "{display:?}: {stderr}");
         assert!(!stderr.contains("panicked"), "{display:?}: {stderr}");
@@ -378,17 +421,21 @@ fn without_a_display_the_error_names_both_variables_and_suggests_render() {
 #[test]
 fn a_script_with_a_mistake_is_refused_before_a_window_opens() {
     let scratch = Scratch::new("viewer-bad-script");
-    let path = scratch.0.join("bad.txt");
-    std::fs::write(&path, "frames 2\nset variant nonsense\nquit\n").unwrap();
-    let x = XServer::start();
-    // The bad value is found when the step runs; a bad step, before anything opens.
+    // A bad step is found before anything opens: with no display at all, the error is the
+    // script's, not the display's.
     std::fs::write(scratch.0.join("worse.txt"), "frames 2\nzoom 3\nquit\n").unwrap();
-    let output = viewer(&x, &["--width", "64", "--height", "48", "--script", scratch.0.join("worse.txt").to_str().unwrap()]).output().unwrap();
+    let mut command = sepao_command();
+    command.args(["view", "--width", "64", "--height", "48", "--script", scratch.0.join("worse.txt").to_str().unwrap()]).env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
+    let output = run_viewer(command, 60);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("worse.txt:2: no step \"zoom\""), "{stderr}");
-    assert!(x.windows_named("sepao view").is_empty());
-    let output = viewer(&x, &["--width", "64", "--height", "48", "--script", path.to_str().unwrap()]).output().unwrap();
+    assert!(!stderr.contains("needs a display"), "{stderr}");
+    // A bad value is found when its step runs, and ends the run with its line.
+    let path = scratch.0.join("bad.txt");
+    std::fs::write(&path, "frames 2\nset variant nonsense\nquit\n").unwrap();
+    let x = XServer::start();
+    let output = run_viewer(viewer(&x, &["--width", "64", "--height", "48", "--script", path.to_str().unwrap()]), 120);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("bad.txt:2:") && stderr.contains("nonsense"), "{stderr}");

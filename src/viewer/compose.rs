@@ -10,9 +10,12 @@ use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, Descript
 use ash::vk;
 use std::sync::Arc;
 
-/// The format the picture is composed in: 16-bit float keeps an 8-bit value exact through the
-/// blit to either an UNORM or an sRGB swapchain (view_compose.comp's header).
-pub const PICTURE_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// The format the picture is composed in for a swapchain that does (true) or does not encode
+/// sRGB itself: linear 16-bit float for the one, the display's 8-bit values for the other
+/// (view_compose.comp's header).
+pub fn picture_format(linear: bool) -> vk::Format {
+    if linear { vk::Format::R16G16B16A16_SFLOAT } else { vk::Format::R8G8B8A8_UNORM }
+}
 const WORKGROUP: u32 = 16;
 
 #[repr(C)]
@@ -22,14 +25,16 @@ struct ComposePush {
     src_size: [i32; 2],
     mode: i32,
     show_ao: i32,
-    linear_out: i32,
+    pad: i32,
     split_x: f32,
     gain: f32,
     ao_power: f32,
 }
 
 pub struct ComposePass {
+    /// For an 8-bit picture, and for a linear one.
     pipeline: ComputePipeline,
+    linear_pipeline: ComputePipeline,
     layout: PipelineLayout,
     set: DescriptorSet,
     _set_layout: DescriptorSetLayout,
@@ -64,19 +69,23 @@ impl ComposePass {
         let push = vk::PushConstantRange { stage_flags: vk::ShaderStageFlags::COMPUTE, offset: 0, size: std::mem::size_of::<ComposePush>() as u32 };
         let layout = PipelineLayout::new(device, "view compose layout", &[&set_layout], Some(push))?;
         let pipeline = ComputePipeline::specialised(device, "view compose", &layout, shaders::VIEW_COMPOSE_COMP, &[])?;
+        let linear_pipeline = ComputePipeline::specialised(device, "view compose (linear)", &layout, shaders::VIEW_COMPOSE_COMP_LINEAR, &[])?;
         let set = DescriptorSet::new(device, "view compose set", &set_layout)?;
         let blank_rgba = Image::new(device, "blank rgba", 1, 1, vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST)?;
         blank_rgba.upload(&[0u8; 4])?;
         let blank_grey = Image::new(device, "blank grey", 1, 1, vk::Format::R32_SFLOAT, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST)?;
         blank_grey.upload(&[0f32])?;
-        Ok(ComposePass { pipeline, layout, set, _set_layout: set_layout, blank_rgba, blank_grey, device: device.clone() })
+        Ok(ComposePass { pipeline, linear_pipeline, layout, set, _set_layout: set_layout, blank_rgba, blank_grey, device: device.clone() })
     }
 
     /// Records the picture of `settings` from `sources` into `out` (window-sized, in
-    /// [`PICTURE_FORMAT`]); leaves `out` ready to be blitted from. The frames' images were
-    /// written by submissions before this one.
-    pub fn record(&self, cmd: &CommandBuffer, sources: &Sources, settings: &Settings, out: &Image, linear_out: bool) -> Result<()> {
+    /// [`picture_format`]`(linear)`); leaves `out` ready to be blitted from. The frames' images
+    /// were written by submissions before this one.
+    pub fn record(&self, cmd: &CommandBuffer, sources: &Sources, settings: &Settings, out: &Image, linear: bool) -> Result<()> {
         let variant = sources.variant;
+        // A map of another size (made before a resize) is never read: the picture reads the map
+        // at the frame's pixels.
+        let yee = sources.yee.filter(|m| (m.width, m.height) == (variant.width, variant.height));
         let (variant_final, variant_ao) = (variant.final_image().unwrap_or(&self.blank_rgba), variant.ao_image().unwrap_or(&self.blank_grey));
         let full_final = sources.full.and_then(Frame::final_image).unwrap_or(&self.blank_rgba);
         let full_ao = sources.full.and_then(Frame::ao_image).unwrap_or(&self.blank_grey);
@@ -85,10 +94,10 @@ impl ComposePass {
             (layout::VIEW_BINDING_AO_VARIANT, Binding::StorageImage(variant_ao)),
             (layout::VIEW_BINDING_FINAL_FULL, Binding::StorageImage(full_final)),
             (layout::VIEW_BINDING_AO_FULL, Binding::StorageImage(full_ao)),
-            (layout::VIEW_BINDING_YEE, Binding::StorageImage(sources.yee.unwrap_or(&self.blank_grey))),
+            (layout::VIEW_BINDING_YEE, Binding::StorageImage(yee.unwrap_or(&self.blank_grey))),
             (layout::VIEW_BINDING_OUT, Binding::StorageImage(out)),
         ]);
-        let mode = match (settings.compare, sources.full.is_some(), sources.yee.is_some()) {
+        let mode = match (settings.compare, sources.full.is_some(), yee.is_some()) {
             (Compare::Split, true, _) => layout::VIEW_MODE_SPLIT,
             (Compare::Difference, true, _) => layout::VIEW_MODE_DIFFERENCE,
             (Compare::Yee, _, true) => layout::VIEW_MODE_YEE,
@@ -99,7 +108,7 @@ impl ComposePass {
             src_size: [variant.width as i32, variant.height as i32],
             mode,
             show_ao: (settings.picture == Picture::Ao) as i32,
-            linear_out: linear_out as i32,
+            pad: 0,
             split_x: settings.split * out.width as f32,
             gain: settings.gain,
             ao_power: settings.power,
@@ -117,7 +126,8 @@ impl ComposePass {
         let d = self.device.raw();
         // SAFETY: recording; the set's images are alive until the submission is waited for.
         unsafe {
-            d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
+            let pipeline = if linear { &self.linear_pipeline } else { &self.pipeline };
+            d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, pipeline.raw);
             d.cmd_bind_descriptor_sets(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.set.raw], &[]);
             d.cmd_push_constants(cmd.raw(), self.layout.raw, vk::ShaderStageFlags::COMPUTE, 0, bytemuck::bytes_of(&push));
             d.cmd_dispatch(cmd.raw(), out.width.div_ceil(WORKGROUP), out.height.div_ceil(WORKGROUP), 1);

@@ -72,7 +72,10 @@ pub struct ViewOutcome {
 }
 
 /// How long a script's `resize` waits for frames at the new size.
-const RESIZE_TIMEOUT: Duration = Duration::from_secs(10);
+const RESIZE_TIMEOUT: Duration = Duration::from_secs(30);
+/// The longest step a held key moves the camera by in one frame: after a stall (a rebuild, a
+/// Yee map) the camera does not jump.
+const MAX_STEP_SECONDS: f32 = 0.1;
 
 /// Opens the window and runs until it is closed or the script quits.
 pub fn run(options: &ViewOptions) -> Result<ViewOutcome> {
@@ -158,6 +161,14 @@ impl ApplicationHandler for App {
             viewer.window.request_redraw();
         }
     }
+
+    /// The frames, swapchain, surface and device go while the event loop (and its display
+    /// connection) still stands.
+    fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(viewer) = self.viewer.take() {
+            self.frames = viewer.frames_presented;
+        }
+    }
 }
 
 /// Where a script stands.
@@ -231,6 +242,8 @@ struct Viewer {
     drag: Option<Drag>,
     screenshot_to: Option<PathBuf>,
     yee_requested: bool,
+    /// The window is hidden (minimised, or covered on a compositor that says so).
+    occluded: bool,
     notes_said: Vec<String>,
 }
 
@@ -295,6 +308,7 @@ impl Viewer {
             drag: None,
             screenshot_to: None,
             yee_requested: false,
+            occluded: false,
             notes_said: Vec::new(),
         };
         viewer.sync_full_frame()?;
@@ -307,8 +321,10 @@ impl Viewer {
         match event {
             WindowEvent::CloseRequested | WindowEvent::Destroyed => return Ok(false),
             WindowEvent::Resized(size) => self.screen.resize(size.width, size.height),
+            WindowEvent::Occluded(hidden) => self.occluded = *hidden,
             WindowEvent::RedrawRequested => return self.redraw(script),
-            WindowEvent::KeyboardInput { event, .. } if !response.consumed => {
+            // A release always counts (a key held when the panel took the focus must not stick).
+            WindowEvent::KeyboardInput { event, .. } if !response.consumed || event.state == ElementState::Released => {
                 let pressed = event.state == ElementState::Pressed;
                 if let PhysicalKey::Code(code) = event.physical_key {
                     let held = &mut self.navigator.held;
@@ -366,9 +382,10 @@ impl Viewer {
     /// present. False when the script quits.
     fn redraw(&mut self, mut script: Option<&mut ScriptRunner>) -> Result<bool> {
         let size = self.window.inner_size();
-        if size.width == 0 || size.height == 0 {
-            // Minimised: nothing to present, so nothing is rendered until the window returns.
+        if size.width == 0 || size.height == 0 || self.occluded {
+            // Hidden: nothing to present, so nothing is rendered until the window returns.
             std::thread::sleep(Duration::from_millis(50));
+            self.last_update = Instant::now();
             return Ok(true);
         }
         if let Some(runner) = script.as_deref_mut() {
@@ -377,7 +394,7 @@ impl Viewer {
             }
         }
         let now = Instant::now();
-        let moved = self.navigator.update((now - self.last_update).as_secs_f32());
+        let moved = self.navigator.update((now - self.last_update).as_secs_f32().min(MAX_STEP_SECONDS));
         self.last_update = now;
         self.apply_settings()?;
         let camera = self.navigator.camera();
@@ -417,15 +434,17 @@ impl Viewer {
                 }
                 crate::output::write_rgba_png(&path, &pixels, width, height)?;
             }
-            if let Some(runner) = script {
+            if let Some(runner) = script.as_deref_mut() {
                 runner.frames_left = runner.frames_left.saturating_sub(1);
-                if let Some((size, deadline)) = runner.resize {
-                    if (width, height) == size {
-                        runner.resize = None;
-                    } else if Instant::now() > deadline {
-                        return Err(Error::Presentation(format!("resize to {}×{}: frames still come at {width}×{height}", size.0, size.1)));
-                    }
+                if runner.resize.is_some_and(|(size, _)| (width, height) == size) {
+                    runner.resize = None;
                 }
+            }
+        }
+        if let Some((size, deadline)) = script.and_then(|r| r.resize) {
+            if Instant::now() > deadline {
+                let now = self.screen.extent().map_or("no frames".into(), |(w, h)| format!("frames still come at {w}×{h}"));
+                return Err(Error::Presentation(format!("resize to {}×{}: {now}", size.0, size.1)));
             }
         }
         Ok(true)
@@ -500,23 +519,30 @@ impl Viewer {
             self.yee_requested = true;
         }
         let next = self.pending.clone();
-        if changes.rebuild || resized {
-            // The old frames' memory goes before the new frames take theirs.
+        let rebuild = changes.rebuild || resized;
+        if rebuild {
+            // The old frames' memory goes before the new frames take theirs; a Yee map of the
+            // old size describes nothing now.
             self.full = None;
+            self.yee = None;
             self.scene.camera = self.camera;
             self.variant = build_frame(&self.device, &self.scene, &next, window, false)?;
             self.frames_for = window;
         } else if changes.replan {
             self.variant.set_ao(&next.variant_params())?;
+            if let Some(full) = &mut self.full {
+                if self.settings.full_params() != next.full_params() {
+                    full.set_ao(&next.full_params())?;
+                }
+            }
         }
         if changes.power {
             self.variant.set_ao_power(next.power)?;
+            if let Some(full) = &mut self.full {
+                full.set_ao_power(next.power)?;
+            }
         }
-        let needs_new_full = changes.rebuild || resized || changes.replan || changes.power;
-        if needs_new_full {
-            self.full = None;
-        }
-        if changes.rebuild || resized || changes.replan {
+        if rebuild || changes.replan {
             self.variant_times.clear();
             self.full_times.clear();
             self.frame_times = Rolling::new(self.frame_times.capacity());
@@ -524,24 +550,27 @@ impl Viewer {
             self.refused = None;
         }
         if let Some(yee) = &mut self.yee {
-            yee.current &= !(changes.rebuild || resized || changes.replan || changes.power || self.settings.picture != next.picture);
+            yee.current &= !(changes.replan || changes.power || self.settings.picture != next.picture);
         }
         self.settings = next;
         self.sync_full_frame()
     }
 
-    /// The full form's frame exists exactly when the comparison needs it.
+    /// The full form's frame exists exactly when the comparison needs it. Adding or removing
+    /// it changes what a frame costs: the frame times start again.
     fn sync_full_frame(&mut self) -> Result<()> {
-        let wanted = self.settings.compare.needs_full() || self.yee_requested;
+        let wanted = self.settings.compare.needs_full();
         match (&self.full, wanted) {
             (None, true) => {
                 self.scene.camera = self.camera;
                 self.full = Some(build_frame(&self.device, &self.scene, &self.settings, self.frames_for, true)?);
-                self.full_times.clear();
             }
             (Some(_), false) => self.full = None,
-            _ => {}
+            _ => return Ok(()),
         }
+        self.full_times.clear();
+        self.frame_times = Rolling::new(self.frame_times.capacity());
+        self.last_present = None;
         Ok(())
     }
 
@@ -560,10 +589,17 @@ impl Viewer {
     /// The Yee map of the variant against the full form, on the CPU, from the pictures of the
     /// frames as they ran last: the raw AO (as the trade-off compares it), or the final shading.
     fn compute_yee(&mut self) -> Result<()> {
-        if self.full.is_none() {
-            self.sync_full_frame_for_yee()?;
-        }
-        let full = self.full.as_ref().ok_or_else(|| Error::Other("no full frame for the Yee map".into()))?;
+        // Outside a comparison, a full frame made, run and dropped for this one map.
+        let temporary = match &self.full {
+            Some(_) => None,
+            None => {
+                self.scene.camera = self.camera;
+                let mut full = build_frame(&self.device, &self.scene, &self.settings, self.frames_for, true)?;
+                run_frame(&mut full)?;
+                Some(full)
+            }
+        };
+        let full = temporary.as_ref().or(self.full.as_ref()).ok_or_else(|| Error::Other("no full frame for the Yee map".into()))?;
         let (w, h) = (self.variant.width, self.variant.height);
         let picture = |frame: &Frame| -> Result<RgbImage> {
             Ok(match self.settings.picture {
@@ -572,6 +608,7 @@ impl Viewer {
             })
         };
         let (variant, reference) = (picture(&self.variant)?, picture(full)?);
+        drop(temporary);
         let started = Instant::now();
         let result = yee(&reference, &variant, &YeeOptions::default());
         let cpu_ms = started.elapsed().as_secs_f64() * 1e3;
@@ -586,15 +623,6 @@ impl Viewer {
             result.total_pixels
         );
         self.yee = Some(YeeMap { image, failing_fraction: result.failing_fraction(), visible: result.visible, cpu_ms, current: true });
-        Ok(())
-    }
-
-    /// A full frame made and run for a Yee map asked for outside a comparison.
-    fn sync_full_frame_for_yee(&mut self) -> Result<()> {
-        self.scene.camera = self.camera;
-        let mut full = build_frame(&self.device, &self.scene, &self.settings, self.frames_for, true)?;
-        run_frame(&mut full)?;
-        self.full = Some(full);
         Ok(())
     }
 

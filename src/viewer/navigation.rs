@@ -169,14 +169,15 @@ impl Navigator {
 }
 
 /// The camera as a scene file's `[[camera]]` entry and as `sepao render` flags, so a view found
-/// by hand renders offline.
+/// by hand renders offline (the flags keep render's +y up; the entry gives the camera's own).
 pub fn describe(camera: &Camera) -> String {
     let v = |p: [f32; 3]| format!("[{}, {}, {}]", p[0], p[1], p[2]);
     let flag = |p: [f32; 3]| format!("{},{},{}", p[0], p[1], p[2]);
     format!(
-        "[[camera]]\neye = {}\ntarget = {}\nfov_y_deg = {}\n\n--eye {} --target {} --fov {}\n",
+        "[[camera]]\neye = {}\ntarget = {}\nup = {}\nfov_y_deg = {}\n\n--eye {} --target {} --fov {}\n",
         v(camera.eye),
         v(camera.target),
+        v(camera.up),
         camera.fov_y_deg,
         flag(camera.eye),
         flag(camera.target),
@@ -193,13 +194,19 @@ mod tests {
     }
 
     #[test]
-    fn a_navigator_gives_back_the_camera_it_started_from() {
+    fn a_navigator_gives_back_the_camera_it_started_from_exactly_and_from_its_angles_closely() {
         let camera = Camera::looking(Vec3::new(3.0, 2.0, 5.0), Vec3::new(0.0, 0.5, 0.0), 50.0, bounds());
-        let back = Navigator::new(&camera, bounds()).camera();
+        let mut n = Navigator::new(&camera, bounds());
+        let exact = n.camera();
+        assert_eq!((exact.eye, exact.target, exact.near, exact.far), (camera.eye, camera.target, camera.near, camera.far));
+        // No turn at all: the camera rebuilt from the yaw, pitch and distance of an off-axis view.
+        n.look(0.0, 0.0);
+        let back = n.camera();
         for (a, b) in camera.eye.iter().zip(back.eye).chain(camera.target.iter().zip(back.target)) {
             assert!((a - b).abs() < 1e-5, "{camera:?} vs {back:?}");
         }
-        assert_eq!((back.fov_y_deg, back.near, back.far), (camera.fov_y_deg, camera.near, camera.far));
+        assert_eq!(back.fov_y_deg, camera.fov_y_deg);
+        assert!((back.near - camera.near).abs() < 1e-5 && (back.far - camera.far).abs() < 1e-4, "{camera:?} vs {back:?}");
     }
 
     #[test]
@@ -223,7 +230,7 @@ mod tests {
     fn the_description_is_a_camera_entry_and_flags() {
         let camera = Camera::looking(Vec3::new(1.0, 2.0, 3.0), Vec3::new(0.0, 0.5, 0.0), 45.0, bounds());
         let text = describe(&camera);
-        assert!(text.contains("[[camera]]\neye = [1, 2, 3]\ntarget = [0, 0.5, 0]\nfov_y_deg = 45"), "{text}");
+        assert!(text.contains("[[camera]]\neye = [1, 2, 3]\ntarget = [0, 0.5, 0]\nup = [0, 1, 0]\nfov_y_deg = 45"), "{text}");
         assert!(text.contains("--eye 1,2,3 --target 0,0.5,0 --fov 45"), "{text}");
     }
 }

@@ -1,6 +1,8 @@
 //! The controls panel (egui): every setting of [`Settings`], the camera, the Yee map on demand,
 //! and the timings. It edits a copy of the settings; the viewer checks the copy and applies it
-//! to the frames, so the panel and a script change the frames the same way.
+//! to the frames, so the panel and a script change the frames the same way. Its sliders clamp
+//! only what is dragged or typed in them (`SliderClamping::Edits`): drawing the panel never
+//! changes a value given on the command line outside a slider's range.
 
 use super::navigation::Navigation;
 use super::settings::{Compare, Picture, RenderScale, Settings};
@@ -92,17 +94,17 @@ fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
             ui.label("k");
             let params = &mut settings.params;
             let mut size = settings.preset.map_or(params.size, |p| p.size_for(params.technique, params.variant));
-            let slider = ui.add_enabled(settings.preset.is_none(), egui::Slider::new(&mut size, 3..=MAX_KERNEL_SIZE).step_by(2.0));
+            let slider = ui.add_enabled(settings.preset.is_none(), egui::Slider::new(&mut size, 3..=MAX_KERNEL_SIZE).step_by(2.0).clamping(egui::SliderClamping::Edits));
             if slider.changed() {
                 params.size = size | 1;
             }
             ui.end_row();
             ui.label("R");
             let hint = info.radius_hint.max(1e-3);
-            ui.add(egui::Slider::new(&mut params.radius, hint * 0.05..=hint * 10.0).logarithmic(true));
+            ui.add(egui::Slider::new(&mut params.radius, hint * 0.05..=hint * 10.0).logarithmic(true).clamping(egui::SliderClamping::Edits));
             ui.end_row();
             ui.label("AO power");
-            ui.add(egui::Slider::new(&mut settings.power, 0.5..=4.0));
+            ui.add(egui::Slider::new(&mut settings.power, 0.5..=4.0).clamping(egui::SliderClamping::Edits));
             ui.end_row();
             let params = &mut settings.params;
             ui.label("layout");
@@ -155,7 +157,7 @@ fn picture_controls(ui: &mut egui::Ui, settings: &mut Settings) {
         }
     });
     ui.add_enabled(settings.compare == Compare::Split, egui::Slider::new(&mut settings.split, 0.0..=1.0).text("divider"));
-    ui.add_enabled(settings.compare == Compare::Difference, egui::Slider::new(&mut settings.gain, 1.0..=64.0).logarithmic(true).text("gain"));
+    ui.add_enabled(settings.compare == Compare::Difference, egui::Slider::new(&mut settings.gain, 1.0..=64.0).logarithmic(true).clamping(egui::SliderClamping::Edits).text("gain"));
     ui.horizontal(|ui| {
         ui.label("render scale");
         for s in RenderScale::ALL {

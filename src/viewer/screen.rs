@@ -2,7 +2,7 @@
 //! an out-of-date or suboptimal present), the composed picture blitted onto the acquired
 //! image, the panel drawn over it by egui, the present, and a screenshot of what was presented.
 
-use super::compose::{ComposePass, Sources, PICTURE_FORMAT};
+use super::compose::{picture_format, ComposePass, Sources};
 use super::settings::Settings;
 use crate::error::{Error, Result};
 use crate::vk::{Acquired, Buffer, CommandBuffer, Device, Image, ImageUse, Semaphore, Surface, Swapchain, SwapchainRequest};
@@ -125,15 +125,21 @@ impl Screen {
         }
         let extent = swapchain.extent;
         let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-        self.picture = Some(Image::new(&self.device, "view picture", extent.width, extent.height, PICTURE_FORMAT, usage)?);
+        self.picture = Some(Image::new(&self.device, "view picture", extent.width, extent.height, picture_format(swapchain.encodes_srgb), usage)?);
         self.readback = Some(Buffer::new(&self.device, "screenshot", extent.width as u64 * extent.height as u64 * 8, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?);
-        if self.panel.is_none() || old_format != Some(swapchain.format.format) {
-            self.panel = None;
-            let rendering = DynamicRendering { color_attachment_format: swapchain.format.format, depth_attachment_format: None, stencil_attachment_format: None };
-            let options = Options { in_flight_frames: 1, srgb_framebuffer: swapchain.encodes_srgb, ..Options::default() };
-            let panel = Renderer::with_default_allocator(&self.device.instance.raw, self.device.physical, self.device.raw().clone(), RenderMode::DynamicRendering(rendering), options)
-                .map_err(|e| Error::Presentation(format!("the panel's renderer: {e}")))?;
-            self.panel = Some(panel);
+        let rendering = DynamicRendering { color_attachment_format: swapchain.format.format, depth_attachment_format: None, stencil_attachment_format: None };
+        match &mut self.panel {
+            None => {
+                let options = Options { in_flight_frames: 1, srgb_framebuffer: swapchain.encodes_srgb, ..Options::default() };
+                let panel = Renderer::with_default_allocator(&self.device.instance.raw, self.device.physical, self.device.raw().clone(), RenderMode::DynamicRendering(rendering), options)
+                    .map_err(|e| Error::Presentation(format!("the panel's renderer: {e}")))?;
+                self.panel = Some(panel);
+            }
+            // Another format: the same renderer (and the textures egui sent it once) with a new pipeline.
+            Some(panel) if old_format != Some(swapchain.format.format) => {
+                panel.set_render_mode(RenderMode::DynamicRendering(rendering)).map_err(|e| Error::Presentation(format!("the panel's renderer: {e}")))?;
+            }
+            Some(_) => {}
         }
         self.swapchain = Some(swapchain);
         self.stale = false;
@@ -157,13 +163,16 @@ impl Screen {
                 self.stale = true;
                 return Ok(Presented::Skipped);
             }
+            Acquired::NotYet => return Ok(Presented::Skipped),
         };
         let picture = self.picture.as_ref().ok_or_else(|| Error::Other("no picture".into()))?;
         let panel = self.panel.as_mut().ok_or_else(|| Error::Other("no panel renderer".into()))?;
         if let Some(overlay) = &overlay {
             for (id, deltas) in &overlay.textures.set {
                 for delta in deltas {
-                    panel.set_texture(self.device.queue, self.upload_pool.raw, *id, delta).map_err(|e| Error::Presentation(format!("the panel's textures: {e}")))?;
+                    // The renderer submits its upload itself: under the queue's lock.
+                    let pool = self.upload_pool.raw;
+                    self.device.with_queue(|queue| panel.set_texture(queue, pool, *id, delta))?.map_err(|e| Error::Presentation(format!("the panel's textures: {e}")))?;
                 }
             }
         }
@@ -219,18 +228,20 @@ impl Screen {
             let mut texels: Vec<u8> = readback.read(width as usize * height as usize * 4)?;
             swapchain.to_rgba8(&mut texels);
             Some(texels)
-        } else {
+        } else if swapchain.encodes_srgb {
             let halves: Vec<u16> = readback.read(width as usize * height as usize * 4)?;
-            Some(halves.into_iter().map(|h| picture_byte(h, swapchain.encodes_srgb)).collect())
+            Some(halves.into_iter().map(linear_half_to_byte).collect())
+        } else {
+            Some(readback.read::<u8>(width as usize * height as usize * 4)?)
         };
         Ok(Presented::Shown { width, height, screenshot })
     }
 }
 
-/// A composed picture's channel (an f16) as the byte the swapchain would hold.
-fn picture_byte(half: u16, linear: bool) -> u8 {
+/// A linear picture's channel (an f16) as the byte an sRGB swapchain would hold.
+fn linear_half_to_byte(half: u16) -> u8 {
     let value = half_to_f32(half).clamp(0.0, 1.0);
-    let encoded = if linear { if value <= 0.0031308 { value * 12.92 } else { 1.055 * value.powf(1.0 / 2.4) - 0.055 } } else { value };
+    let encoded = if value <= 0.0031308 { value * 12.92 } else { 1.055 * value.powf(1.0 / 2.4) - 0.055 };
     (encoded * 255.0).round() as u8
 }
 

@@ -308,6 +308,7 @@ mod tests {
         let base = settings();
         let cases = [
             ("technique", "vo", Changes { replan: true, ..Changes::default() }),
+            ("variant", "separable-naive", Changes { replan: true, ..Changes::default() }),
             ("size", "7", Changes { replan: true, ..Changes::default() }),
             ("blur", "off", Changes { replan: true, ..Changes::default() }),
             ("effect.shading", "off", Changes { rebuild: true, ..Changes::default() }),
@@ -347,6 +348,16 @@ mod tests {
             assert!(error.contains(says), "{name} {value}: {error}");
             assert_eq!(s, before, "{name} {value} changed the settings");
         }
+    }
+
+    #[test]
+    fn a_variant_alone_leaves_the_full_forms_parameters_as_they_were() {
+        let base = settings();
+        let mut next = base.clone();
+        next.set("variant", "separable-naive").unwrap();
+        assert_eq!(base.full_params(), next.full_params());
+        next.set("radius", "2").unwrap();
+        assert_ne!(base.full_params(), next.full_params());
     }
 
     #[test]

@@ -86,7 +86,12 @@ pub enum Acquired {
     Image { index: u32, suboptimal: bool },
     /// The swapchain no longer fits the surface: make it again before drawing.
     OutOfDate,
+    /// No image within the timeout (the window is hidden): try again on the next frame.
+    NotYet,
 }
+
+/// The longest [`Swapchain::acquire`] waits.
+pub const ACQUIRE_TIMEOUT: std::time::Duration = std::time::Duration::from_millis(100);
 
 pub struct Swapchain {
     device: Arc<Device>,
@@ -143,8 +148,14 @@ impl Swapchain {
         let format = PREFERRED_FORMATS
             .iter()
             .find_map(|&f| formats.iter().find(|s| s.format == f && s.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR).copied())
+            .or_else(|| formats.iter().find(|s| s.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR).copied())
             .or_else(|| formats.first().copied())
             .ok_or_else(|| Error::Presentation("the surface offers no format".into()))?;
+        // SAFETY: a query of the device's physical device.
+        let features = unsafe { device.instance.raw.get_physical_device_format_properties(physical, format.format) }.optimal_tiling_features;
+        if !features.contains(vk::FormatFeatureFlags::BLIT_DST) {
+            return Err(Error::Presentation(format!("the surface's format {:?} cannot be blitted to", format.format)));
+        }
         if !PREFERRED_FORMATS[..3].contains(&format.format) {
             notes.push(format!("the surface offers no 8-bit UNORM format: presenting in {:?} ({:?})", format.format, format.color_space));
         }
@@ -173,9 +184,10 @@ impl Swapchain {
                 caps.supported_usage_flags
             )));
         }
-        let can_read_back = caps.supported_usage_flags.contains(vk::ImageUsageFlags::TRANSFER_SRC);
+        // A screenshot converts 4-byte RGBA or BGRA texels: other formats read the picture instead.
+        let can_read_back = caps.supported_usage_flags.contains(vk::ImageUsageFlags::TRANSFER_SRC) && PREFERRED_FORMATS.contains(&format.format);
         if !can_read_back {
-            notes.push("the surface's images cannot be copied from: a screenshot reads the composed picture before the panel is drawn".into());
+            notes.push("the surface's images cannot be copied from as 8-bit RGBA: a screenshot reads the composed picture, before the panel is drawn".into());
         }
         let usage = if can_read_back { needed | vk::ImageUsageFlags::TRANSFER_SRC } else { needed };
         let image_count = if caps.max_image_count > 0 { (caps.min_image_count + 1).min(caps.max_image_count) } else { caps.min_image_count + 1 };
@@ -243,13 +255,17 @@ impl Swapchain {
         &self.rendered[index as usize]
     }
 
-    /// Acquires the next image, `signal` signalled when it may be written.
+    /// Acquires the next image, `signal` signalled when it may be written; waits at most
+    /// [`ACQUIRE_TIMEOUT`] (a hidden window may give no image for a long while, and the event
+    /// loop must go on).
     pub fn acquire(&self, signal: &Semaphore) -> Result<Acquired> {
         // SAFETY: a live swapchain; `signal` is unsignalled (each acquire's is waited for by
-        // the frame's submission, which is waited for before the next acquire).
-        match unsafe { self.loader.acquire_next_image(self.raw, u64::MAX, signal.raw, vk::Fence::null()) } {
+        // the frame's submission, which is waited for before the next acquire, and a timed-out
+        // acquire signals nothing).
+        match unsafe { self.loader.acquire_next_image(self.raw, ACQUIRE_TIMEOUT.as_nanos() as u64, signal.raw, vk::Fence::null()) } {
             Ok((index, suboptimal)) => Ok(Acquired::Image { index, suboptimal }),
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(Acquired::OutOfDate),
+            Err(vk::Result::TIMEOUT | vk::Result::NOT_READY) => Ok(Acquired::NotYet),
             Err(result) => Err(Error::Vulkan { call: "vkAcquireNextImageKHR", result }),
         }
     }
@@ -330,9 +346,11 @@ fn colour_range() -> vk::ImageSubresourceRange {
 
 impl Drop for Swapchain {
     fn drop(&mut self) {
-        // SAFETY: waits until no submission or present uses the images or semaphores.
+        // SAFETY: waits until no submission or present uses the images or semaphores (under
+        // the queue's lock: vkDeviceWaitIdle needs every queue externally synchronised).
+        let _ = self.device.with_queue(|_| unsafe { self.device.raw.device_wait_idle() });
+        // SAFETY: the device is idle; the views and the swapchain are this value's own.
         unsafe {
-            let _ = self.device.raw.device_wait_idle();
             for &view in &self.views {
                 self.device.raw.destroy_image_view(view, None);
             }
