@@ -28,6 +28,11 @@ const AO_BINDINGS: &[(&str, u32)] = &[
     ("LINE_SUMS", 5),
     ("GBUFFER_MIP", 6),
     ("GBUFFER_LEVELS", 7),
+    ("AO_TEMPORAL", 8),
+    ("HISTORY", 9),
+    ("HISTORY_OUT", 10),
+    ("PREV_GBUFFER", 11),
+    ("REPROJECTION", 12),
 ];
 /// The shading's set (shading.comp), and the sizes of its arrays.
 const SHADING_BINDINGS: &[(&str, u32)] = &[("GBUFFER", 0), ("ALBEDO", 1), ("FINAL", 2), ("LIGHTS", 3), ("AO", 4), ("SHADOW_MAPS", 5)];
@@ -50,6 +55,8 @@ const MODES: &[(&str, i32, &str)] = &[
     ("TRANSPORT_NAIVE", 1, "ao_transport.comp mode: the mean of the pixel's own two lines"),
     ("TRANSPORT_POLAR", 2, "ao_transport.comp mode: the pixel's own two lines, polar-weighted, one ratio of sums"),
     ("TRANSPORT_WHOLE_LINES", 3, "ao_transport.comp mode: each neighbour's whole line stands for a row of the window"),
+    ("ACCUMULATE_READS_BLURRED", 1, "ao_accumulate.comp mode bit: accumulate the blurred AO (the blur runs before); without it the unblurred AO"),
+    ("ACCUMULATE_CLAMP", 2, "ao_accumulate.comp mode bit: clamp the reprojected history to the min-max of the input's 3 x 3 neighbourhood"),
 ];
 
 /// Techniques, each an `estimator_<name>.glsl` selected by `ESTIMATOR_<NAME>`.
@@ -59,6 +66,7 @@ const PER_TECHNIQUE: &[&str] = &["ao_full.comp", "ao_line.comp", "ao_transport.c
 /// Shaders compiled once, or once per set of defines: (file, constant suffix, defines).
 const SHARED: &[(&str, &str, &[&str])] = &[
     ("ao_blur.comp", "", &[]),
+    ("ao_accumulate.comp", "", &[]),
     ("depth_mip.comp", "", &[]),
     ("gbuffer.vert", "", &[]),
     ("gbuffer.vert", "ALBEDO", &["GBUFFER_ALBEDO"]),

@@ -25,6 +25,7 @@ pub fn kernel_file(kernel: Kernel) -> &'static str {
     match kernel {
         Kernel::Blur => "ao_blur.comp",
         Kernel::DepthMip => "depth_mip.comp",
+        Kernel::Accumulate => "ao_accumulate.comp",
         Kernel::Full => "ao_full.comp",
         Kernel::Line => "ao_line.comp",
         Kernel::Transport => "ao_transport.comp",
@@ -40,6 +41,7 @@ pub fn kernel(kernel: Kernel, technique: Technique, floor: bool) -> Result<(Stri
     let file = match kernel {
         Kernel::Blur => return Ok(("ao_blur".to_string(), AO_BLUR_COMP)),
         Kernel::DepthMip => return Ok(("depth_mip".to_string(), DEPTH_MIP_COMP)),
+        Kernel::Accumulate => return Ok(("ao_accumulate".to_string(), AO_ACCUMULATE_COMP)),
         Kernel::Full | Kernel::Line | Kernel::Transport => kernel_file(kernel),
     };
     let words = per_technique(file, technique.name(), floor)

@@ -6,6 +6,7 @@
 pub mod pattern;
 pub mod plan;
 pub mod technique;
+pub mod temporal;
 
 /// The AO set's bindings, the specialisation-constant ids, the depth MIP's constants and the
 /// kernels' modes, from build.rs's tables (`AO_BINDINGS`, `SPEC_IDS`, `DEPTH_MIP`, `MODES`),
@@ -59,6 +60,7 @@ pub enum PassId {
     AoPolarY,
     AoWholeLinesY,
     AoBlur,
+    AoAccumulate,
     ShadowMap,
     Shading,
 }
@@ -77,15 +79,16 @@ impl PassId {
             PassId::AoPolarY => "ao_polar_y",
             PassId::AoWholeLinesY => "ao_whole_lines_y",
             PassId::AoBlur => "ao_blur",
+            PassId::AoAccumulate => "ao_accumulate",
             PassId::ShadowMap => "shadow_map",
             PassId::Shading => "shading",
         }
     }
 
     /// The AO passes proper, what Table 1 times: the estimator's passes and the depth MIP's
-    /// prefilter; not the G-buffer, the blur, the shadow maps or the shading.
+    /// prefilter; not the G-buffer, the blur, the accumulation, the shadow maps or the shading.
     pub fn is_ao(self) -> bool {
-        !matches!(self, PassId::Gbuffer | PassId::AoBlur | PassId::ShadowMap | PassId::Shading)
+        !matches!(self, PassId::Gbuffer | PassId::AoBlur | PassId::AoAccumulate | PassId::ShadowMap | PassId::Shading)
     }
 }
 

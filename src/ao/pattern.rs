@@ -12,6 +12,7 @@
 //! a scene's AO differs from its mirror image's ([`FrameLayout`]).
 
 use super::technique::{AoParams, Variant};
+use super::temporal::frame_rotation;
 use std::f64::consts::PI;
 
 /// Directions are stored in units of 1/4096 (`DIR_ONE_SHIFT` in ao_common.glsl).
@@ -81,6 +82,18 @@ impl FrameLayout {
         }
     }
 
+    /// The smallest rotation that maps the layout's set of frames onto itself: what a frame of
+    /// a sequence rotates within ([`FrameTable::new`]). The cross with lines spreads its crosses
+    /// over a quarter turn and its x lines over a half turn, and a rotation of all of them by the
+    /// same angle keeps both; the global frame is a cross, its screen axes rotated together.
+    pub fn symmetry_period(self) -> f64 {
+        match self {
+            FrameLayout::QuarterTurn | FrameLayout::CrossWithLines | FrameLayout::Global => 0.5 * PI,
+            FrameLayout::HalfTurn => PI,
+            FrameLayout::Star { lines } => PI / lines as f64,
+        }
+    }
+
     /// The x axis of a cell of Bayer rank `rank` out of `cells`, in radians.
     pub fn cell_angle(self, rank: u32, cells: u32) -> f64 {
         let spread = (rank as f64 + 0.5) / cells as f64;
@@ -96,7 +109,11 @@ impl FrameLayout {
 
 /// The frame table for these parameters: `dir_count` directions per pattern cell, each a unit
 /// screen vector in 1/4096 units; index `cell * dir_count + j`. Direction j of a star is
-/// θ_c + jπ/k.
+/// θ_c + jπ/k. Frame n of a sequence (`frame_index`) rotates every direction by
+/// u_n · period, u_n the golden-ratio sequence of [`frame_rotation`] and period the layout's
+/// [`FrameLayout::symmetry_period`]: the table of each frame is the table of frame 0 turned
+/// rigidly, so every property of its spread holds at every index, and over frames each pixel's
+/// directions fill the period evenly.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameTable {
     pub pattern: u32,
@@ -111,9 +128,10 @@ impl FrameTable {
         let cells = m * m;
         let dir_count = layout.dir_count();
         let ranks = bayer_ranks(m);
+        let rotation = frame_rotation(params.frame_index) * layout.symmetry_period();
         let mut dirs = Vec::with_capacity((cells * dir_count) as usize);
         for cell in 0..cells as usize {
-            let base = layout.cell_angle(ranks[cell], cells);
+            let base = layout.cell_angle(ranks[cell], cells) + rotation;
             for j in 0..dir_count {
                 let theta = base + j as f64 * PI / dir_count as f64;
                 dirs.push([(theta.cos() * DIR_ONE).round() as i32, (theta.sin() * DIR_ONE).round() as i32]);
@@ -168,25 +186,73 @@ mod tests {
         (0..8).map(|s| angles.iter().filter(|&&a| ((a / sector).floor() as usize).min(7) == s).count()).collect()
     }
 
+    /// Frame indices the per-frame tests run at: the first frames, a few later ones, the last.
+    const INDICES: [u32; 9] = [0, 1, 2, 3, 5, 8, 13, 63, crate::ao::temporal::FRAME_SEQUENCE_PERIOD - 1];
+
+    /// The sectors are counted from the frame's rotation: a table turned rigidly covers the half
+    /// turn as evenly as it did, measured from where the turn put it.
     #[test]
-    fn every_variants_lines_cover_the_half_turn_evenly() {
+    fn every_variants_lines_cover_the_half_turn_evenly_at_every_frame_index() {
         for technique in crate::Technique::ALL {
             for variant in Variant::all_for(technique).filter(|v| !v.global_frame()) {
                 for size in [5, 11, 21] {
-                    let params = AoParams { technique, variant, size, pattern: 4, ..Default::default() };
-                    let table = FrameTable::new(&params);
-                    let own: Vec<f64> = (0..16).flat_map(|c| table.own_line_orientations(variant, c)).collect();
-                    let counts = sector_counts(&own);
-                    let (lo, hi) = (*counts.iter().min().unwrap(), *counts.iter().max().unwrap());
-                    assert!(lo > 0 && hi - lo <= 1, "{technique} {variant} k={size}: own lines per π/8 sector {counts:?}");
-                    // The transports also read their neighbours' x lines: those must cover the
-                    // half turn too, not only the crosses they belong to.
-                    if FrameLayout::of(&params) == FrameLayout::CrossWithLines {
-                        let x: Vec<f64> = (0..16).map(|c| table.own_line_orientations(variant, c)[0]).collect();
-                        assert_eq!(sector_counts(&x), vec![2; 8], "{technique} {variant}: x lines per π/8 sector");
+                    for frame_index in INDICES {
+                        let params = AoParams { technique, variant, size, pattern: 4, frame_index, ..Default::default() };
+                        let table = FrameTable::new(&params);
+                        let rotation = frame_rotation(frame_index) * FrameLayout::of(&params).symmetry_period();
+                        let unturned = |a: f64| (a - rotation).rem_euclid(PI);
+                        let own: Vec<f64> = (0..16).flat_map(|c| table.own_line_orientations(variant, c)).map(unturned).collect();
+                        let counts = sector_counts(&own);
+                        let (lo, hi) = (*counts.iter().min().unwrap(), *counts.iter().max().unwrap());
+                        assert!(lo > 0 && hi - lo <= 1, "{technique} {variant} k={size} frame {frame_index}: own lines per π/8 sector {counts:?}");
+                        // The transports also read their neighbours' x lines: those must cover the
+                        // half turn too, not only the crosses they belong to.
+                        if FrameLayout::of(&params) == FrameLayout::CrossWithLines {
+                            let x: Vec<f64> = (0..16).map(|c| unturned(table.own_line_orientations(variant, c)[0])).collect();
+                            assert_eq!(sector_counts(&x), vec![2; 8], "{technique} {variant} frame {frame_index}: x lines per π/8 sector");
+                        }
                     }
                 }
             }
+        }
+    }
+
+    /// Frame n's table is frame 0's turned by u_n times the layout's period, direction for
+    /// direction (within the 1/4096 quantisation), and frame 0 is not turned at all.
+    #[test]
+    fn a_frame_of_a_sequence_is_the_first_frame_turned() {
+        assert_eq!(frame_rotation(0), 0.0);
+        for (technique, variant) in [(crate::Technique::Crytek, Variant::SeparablePolar), (crate::Technique::Hbao, Variant::Full), (crate::Technique::Vo, Variant::Separable), (crate::Technique::Gtao, Variant::SingleAxis), (crate::Technique::Crytek, Variant::SeparableGlobal)] {
+            let first = FrameTable::new(&AoParams { technique, variant, ..Default::default() });
+            for frame_index in INDICES {
+                let params = AoParams { technique, variant, frame_index, ..Default::default() };
+                let table = FrameTable::new(&params);
+                let turn = frame_rotation(frame_index) * FrameLayout::of(&params).symmetry_period();
+                for (a, b) in first.dirs.iter().zip(&table.dirs) {
+                    let (x, y) = (a[0] as f64, a[1] as f64);
+                    let turned = [x * turn.cos() - y * turn.sin(), x * turn.sin() + y * turn.cos()];
+                    assert!((turned[0] - b[0] as f64).abs() <= 1.5 && (turned[1] - b[1] as f64).abs() <= 1.5, "{technique} {variant} frame {frame_index}: {a:?} turned is {turned:?}, the table has {b:?}");
+                }
+            }
+        }
+    }
+
+    /// The rotations are the golden-ratio sequence made periodic: all distinct over the period,
+    /// and the first N spread over [0, 1) with no gap wider than φ²/N (the three-gap theorem's
+    /// bound for the golden ratio; measured 2.37/N at most for N = 2 … 128).
+    #[test]
+    fn the_rotations_are_distinct_and_evenly_spread() {
+        use crate::ao::temporal::FRAME_SEQUENCE_PERIOD;
+        let mut all: Vec<u64> = (0..FRAME_SEQUENCE_PERIOD).map(|n| (frame_rotation(n) * FRAME_SEQUENCE_PERIOD as f64).round() as u64).collect();
+        all.sort();
+        all.dedup();
+        assert_eq!(all.len(), FRAME_SEQUENCE_PERIOD as usize);
+        let phi2 = (1.5 + 0.5 * 5f64.sqrt()) * 1.0;
+        for n in 2..=128u32 {
+            let mut u: Vec<f64> = (0..n).map(frame_rotation).collect();
+            u.sort_by(f64::total_cmp);
+            let widest = u.windows(2).map(|w| w[1] - w[0]).chain(std::iter::once(1.0 + u[0] - u[n as usize - 1])).fold(0.0, f64::max);
+            assert!(widest * n as f64 <= phi2, "N = {n}: widest gap {widest} = {:.2}/N", widest * n as f64);
         }
     }
 

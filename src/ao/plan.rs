@@ -28,7 +28,7 @@ pub struct AoPush {
 
 // The kernels' modes: build.rs's `MODES` table, shared with the GLSL through ao_layout.glsl.
 use super::layout::{
-    LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
+    ACCUMULATE_READS_BLURRED, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
     TRANSPORT_WHOLE_LINES,
 };
 
@@ -77,13 +77,15 @@ pub enum Kernel {
     /// depth_mip.comp: the depth MIP's prefilter, a dispatch for each of the `mip_levels`
     /// levels (each with its level as `mode`).
     DepthMip,
+    /// ao_accumulate.comp: this frame's AO into the reprojected history (src/ao/temporal.rs).
+    Accumulate,
 }
 
 impl Kernel {
     /// The blur and the depth MIP's prefilter serve every technique: one SPIR-V each, and no
     /// floor twin.
     pub fn is_shared(self) -> bool {
-        matches!(self, Kernel::Blur | Kernel::DepthMip)
+        matches!(self, Kernel::Blur | Kernel::DepthMip | Kernel::Accumulate)
     }
 
     /// The per-technique kernels, each built also as its floor twin (`FLOOR_KERNEL`).
@@ -98,7 +100,7 @@ impl Kernel {
     pub fn spec_constants(self, push: &AoPush) -> [i32; 5] {
         match self {
             Kernel::Blur => [0, 0, 0, push.pattern, 0],
-            Kernel::DepthMip => [push.mode, 0, 0, 0, 0],
+            Kernel::DepthMip | Kernel::Accumulate => [push.mode, 0, 0, 0, 0],
             Kernel::Full | Kernel::Line | Kernel::Transport => [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels],
         }
     }
@@ -126,6 +128,13 @@ pub enum PassImage {
     Ao,
     /// `GBUFFER_MIP` / `GBUFFER_LEVELS`: the depth MIP.
     DepthMip,
+    /// `AO_TEMPORAL`: the accumulated AO.
+    AoTemporal,
+    /// `HISTORY` / `HISTORY_OUT`: the accumulated AO and its frame count, (A, c) (rg32f); read
+    /// as the previous frame's, written as this frame's.
+    History,
+    /// `PREV_GBUFFER`: the previous frame's G-buffer, which the history is checked against.
+    PrevGbuffer,
 }
 
 impl PassImage {
@@ -139,6 +148,10 @@ impl PassImage {
             PassImage::Ao => "AO",
             PassImage::DepthMip if written => "GBUFFER_LEVELS",
             PassImage::DepthMip => "GBUFFER_MIP",
+            PassImage::AoTemporal => "AO_TEMPORAL",
+            PassImage::History if written => "HISTORY_OUT",
+            PassImage::History => "HISTORY",
+            PassImage::PrevGbuffer => "PREV_GBUFFER",
         }
     }
 }
@@ -163,6 +176,7 @@ impl Pass {
             }
             Kernel::Blur => vec![PassImage::Ao],
             Kernel::DepthMip => vec![PassImage::DepthMip],
+            Kernel::Accumulate => vec![PassImage::AoTemporal, PassImage::History],
         }
     }
 
@@ -180,9 +194,13 @@ impl Pass {
                 }
             }
             Kernel::Blur => vec![PassImage::AoRaw],
+            Kernel::Accumulate => {
+                let input = if self.push.mode & ACCUMULATE_READS_BLURRED != 0 { PassImage::Ao } else { PassImage::AoRaw };
+                vec![input, PassImage::History, PassImage::PrevGbuffer]
+            }
             Kernel::Full | Kernel::Line | Kernel::DepthMip => Vec::new(),
         };
-        if self.push.mip_levels > 0 && self.kernel != Kernel::DepthMip && self.kernel != Kernel::Blur {
+        if self.push.mip_levels > 0 && !matches!(self.kernel, Kernel::DepthMip | Kernel::Blur | Kernel::Accumulate) {
             images.push(PassImage::DepthMip);
         }
         images
@@ -200,6 +218,9 @@ pub struct PlanImages {
     pub ao_blurred: bool,
     /// The depth MIP (its levels, rgba32f).
     pub depth_mip: bool,
+    /// The accumulation's images: its output, the history (twice: read and written) and the
+    /// previous G-buffer.
+    pub temporal: bool,
 }
 
 /// A variant's passes, and its frame table.
@@ -260,8 +281,14 @@ impl Plan {
                 vec![Pass { id: PassId::AoLine2k, kernel: Kernel::Line, push: push_for(params.size, LINE_WRITES_AO) }]
             }
         });
-        if params.blur {
-            passes.push(Pass { id: PassId::AoBlur, kernel: Kernel::Blur, push: push_for(h, 0) });
+        let blur = Pass { id: PassId::AoBlur, kernel: Kernel::Blur, push: push_for(h, 0) };
+        let accumulate = |blurred: bool, t: &super::temporal::Temporal| Pass { id: PassId::AoAccumulate, kernel: Kernel::Accumulate, push: push_for(h, t.mode(blurred)) };
+        match (&params.temporal, params.blur) {
+            (None, true) => passes.push(blur),
+            (None, false) => {}
+            (Some(t), false) => passes.push(accumulate(false, t)),
+            (Some(t), true) if t.blur == super::temporal::BlurOrder::After => passes.extend([accumulate(false, t), blur]),
+            (Some(t), true) => passes.extend([blur, accumulate(true, t)]),
         }
         Plan { params: *params, passes, frames, floor: false }
     }
@@ -280,6 +307,18 @@ impl Plan {
             ao_raw: true,
             ao_blurred: written.contains(&PassImage::Ao),
             depth_mip: written.contains(&PassImage::DepthMip),
+            temporal: written.contains(&PassImage::AoTemporal),
+        }
+    }
+
+    /// The image that holds the plan's final AO: the image its last pass writes (the blur's, the
+    /// accumulation's, or the unblurred AO). The accumulation followed by the blur hands the
+    /// blur its output through the unblurred AO's image (`AoPasses`, `cpu::run_plan`).
+    pub fn output(&self) -> PassImage {
+        match self.passes.last().map(|p| p.kernel) {
+            Some(Kernel::Blur) => PassImage::Ao,
+            Some(Kernel::Accumulate) => PassImage::AoTemporal,
+            _ => PassImage::AoRaw,
         }
     }
 
@@ -309,8 +348,8 @@ impl Plan {
             Kernel::Full => (2 * h + 1) * (2 * h + 1),
             Kernel::Line if pass.push.mode & LINE_WRITES_NEAR != 0 => line + near,
             Kernel::Line | Kernel::Transport => line,
-            // a copy, not an estimator: no taps
-            Kernel::DepthMip => 0,
+            // a copy, or the history, not an estimator: no taps
+            Kernel::DepthMip | Kernel::Accumulate => 0,
             Kernel::Blur => {
                 let r = (pass.push.pattern / 2) as u64;
                 (2 * r + 1) * (2 * r + 1)
@@ -345,6 +384,6 @@ mod tests {
         assert_eq!((naive.passes[2].reads(Technique::Hbao), naive.passes[2].writes()), (vec![AoRaw], vec![Ao]));
         let line = plan(Technique::Gtao, Variant::SingleAxis);
         assert_eq!(line.passes[0].writes(), [AoRaw]);
-        assert_eq!(line.images(), PlanImages { occ_line: false, line_sums: false, ao_raw: true, ao_blurred: true, depth_mip: false });
+        assert_eq!(line.images(), PlanImages { occ_line: false, line_sums: false, ao_raw: true, ao_blurred: true, depth_mip: false, temporal: false });
     }
 }

@@ -252,6 +252,12 @@ pub struct AoParams {
     /// Whether taps 16 px or more from the centre read a depth MIP (SAO's, point-sampled;
     /// ao_common.glsl) instead of the full-resolution G-buffer.
     pub depth_mip: bool,
+    /// Which frame of a sequence: every frame direction of the table is rotated by the
+    /// low-discrepancy fraction [`frame_rotation`](super::temporal::frame_rotation) of its
+    /// layout's symmetry period (0: no rotation, the pattern of a single frame).
+    pub frame_index: u32,
+    /// Accumulate over frames: the plan ends in the accumulation pass (src/ao/temporal.rs).
+    pub temporal: Option<super::temporal::Temporal>,
 }
 
 impl Default for AoParams {
@@ -266,6 +272,8 @@ impl Default for AoParams {
             weight_sigma: 0.5,
             layout: TapLayout::World,
             depth_mip: false,
+            frame_index: 0,
+            temporal: None,
         }
     }
 }
@@ -302,6 +310,10 @@ impl AoParams {
                 "weight sigma {}: must be a positive, finite number",
                 self.weight_sigma
             )));
+        }
+        super::temporal::check_frame_index(self.frame_index)?;
+        if let Some(t) = &self.temporal {
+            t.validate()?;
         }
         Ok(())
     }

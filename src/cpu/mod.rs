@@ -8,6 +8,7 @@
 mod dense;
 mod estimators;
 pub mod reference_cache;
+pub mod temporal;
 pub mod truth;
 
 pub use dense::{dense_reference, dense_reference_at};
@@ -18,6 +19,7 @@ pub use crate::ao::GBuffer;
 use crate::ao::pattern::FrameTable;
 use crate::ao::layout::{LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES};
 use crate::ao::plan::{AoPush, Kernel, Plan};
+use crate::ao::temporal::ReprojectionBlock;
 use glam::{IVec2, Vec2, Vec3};
 use rayon::prelude::*;
 
@@ -332,12 +334,19 @@ pub struct ReferenceOutput {
     pub ao_raw: Vec<f32>,
     /// The blurred AO (empty when the plan has no blur).
     pub ao_blurred: Vec<f32>,
+    /// The accumulated AO and (A, c), when the plan accumulates.
+    pub ao_temporal: Vec<f32>,
+    pub history: Vec<[f32; 2]>,
+    /// The accumulation is the plan's last pass (its output is the plan's).
+    temporal_last: bool,
 }
 
 impl ReferenceOutput {
     /// The plan's final AO image (blurred where it blurs).
     pub fn ao(&self) -> &[f32] {
-        if self.ao_blurred.is_empty() {
+        if self.temporal_last {
+            &self.ao_temporal
+        } else if self.ao_blurred.is_empty() {
             &self.ao_raw
         } else {
             &self.ao_blurred
@@ -350,10 +359,11 @@ fn per_pixel<T: Send>(width: u32, height: u32, f: impl Fn(IVec2) -> T + Sync) ->
     (0..height as i32).into_par_iter().flat_map_iter(|y| (0..width as i32).map(move |x| f(IVec2::new(x, y)))).collect()
 }
 
-fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutput {
+fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan, temporal: (&ReprojectionBlock, Option<&temporal::History>)) -> ReferenceOutput {
     let (w, h) = (gbuffer.width, gbuffer.height);
     let mut out = ReferenceOutput::default();
     for pass in &plan.passes {
+        out.temporal_last = pass.kernel == Kernel::Accumulate;
         let ctx = KernelContext { gbuffer, frames: &plan.frames, push: pass.push, floor: plan.floor && pass.kernel.has_floor_twin() };
         match pass.kernel {
             Kernel::Full => out.ao_raw = per_pixel(w, h, |p| full_pixel::<E>(&ctx, p)),
@@ -376,6 +386,17 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutpu
             }
             // The levels are copies of G-buffer texels, which the CPU reads in place (mip_snap).
             Kernel::DepthMip => {}
+            Kernel::Accumulate => {
+                let input = if temporal::reads_blurred(pass.push.mode) { &out.ao_blurred } else { &out.ao_raw };
+                let (block, history) = temporal;
+                out.history = per_pixel(w, h, |p| temporal::accumulate_pixel(&ctx, input, block, history, p));
+                out.ao_temporal = out.history.iter().map(|v| v[0]).collect();
+                // A blur after the accumulation reads its output where it reads the unblurred
+                // AO, as the GPU copies it there.
+                if !temporal::reads_blurred(pass.push.mode) {
+                    out.ao_raw = out.ao_temporal.clone();
+                }
+            }
             Kernel::Blur => {
                 let raw = &out.ao_raw;
                 out.ao_blurred = per_pixel(w, h, |p| blur_pixel(&ctx, raw, p));
@@ -388,15 +409,23 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutpu
 
 /// Runs a plan on the CPU, with its technique's estimator, over a G-buffer the GPU produced (a
 /// floor plan with the technique's floor twin).
+/// A plan that accumulates starts its history here (the first frame of a sequence).
 pub fn run_plan(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutput {
+    let start = ReprojectionBlock::new(glam::Mat4::IDENTITY, None, &plan.params.temporal.unwrap_or_default(), plan.params.radius);
+    run_plan_accumulating(gbuffer, plan, &start, None)
+}
+
+/// [`run_plan`] with the accumulation's per-frame block and the previous frame's history
+/// ([`temporal::Sequence`] carries it from frame to frame).
+pub fn run_plan_accumulating(gbuffer: &GBuffer, plan: &Plan, block: &ReprojectionBlock, history: Option<&temporal::History>) -> ReferenceOutput {
     let technique = plan.params.technique;
     if plan.floor {
-        with_estimator!(technique, run_floor_plan(gbuffer, plan))
+        with_estimator!(technique, run_floor_plan(gbuffer, plan, (block, history)))
     } else {
-        with_estimator!(technique, run_plan_with(gbuffer, plan))
+        with_estimator!(technique, run_plan_with(gbuffer, plan, (block, history)))
     }
 }
 
-fn run_floor_plan<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutput {
-    run_plan_with::<Floor<E>>(gbuffer, plan)
+fn run_floor_plan<E: Estimator>(gbuffer: &GBuffer, plan: &Plan, temporal: (&ReprojectionBlock, Option<&temporal::History>)) -> ReferenceOutput {
+    run_plan_with::<Floor<E>>(gbuffer, plan, temporal)
 }

@@ -1,13 +1,14 @@
 //! The AO passes on the GPU: the compute pipelines of the machinery, the images between passes,
 //! the frame table, and the recording of a [`Plan`].
 
-use crate::ao::plan::{Kernel, Pass, Plan, DEPTH_MIP_LEVELS};
+use crate::ao::plan::{Kernel, Pass, PassImage, Plan, DEPTH_MIP_LEVELS};
+use crate::ao::temporal::{ReprojectionBlock, Temporal};
 use super::stamps::{PassTiming, StampWriter};
 use crate::ao::PassId;
 use crate::error::{Error, Result};
 use crate::shaders::{self, layout};
 use crate::ao::technique::Technique;
-use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, ImageUse, PipelineLayout, TexelBuffer, TimestampPool};
+use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, ImageUse, PipelineLayout, TexelBuffer, TimestampPool};
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -43,10 +44,19 @@ enum AoImage {
     Raw,
     /// The blurred AO (`BINDING_AO`).
     Blurred,
+    /// The accumulated AO (`BINDING_AO_TEMPORAL`).
+    Temporal,
+    /// The previous frame's (A, c) (`BINDING_HISTORY`): kept from frame to frame.
+    History,
+    /// This frame's (A, c) (`BINDING_HISTORY_OUT`), copied into `History` after the pass.
+    HistoryOut,
+    /// The previous frame's G-buffer (`BINDING_PREV_GBUFFER`): kept from frame to frame.
+    PrevGbuffer,
 }
 
 impl AoImage {
-    const ALL: [AoImage; 4] = [AoImage::OccLine, AoImage::LineSums, AoImage::Raw, AoImage::Blurred];
+    const ALL: [AoImage; 8] =
+        [AoImage::OccLine, AoImage::LineSums, AoImage::Raw, AoImage::Blurred, AoImage::Temporal, AoImage::History, AoImage::HistoryOut, AoImage::PrevGbuffer];
 
     fn binding(self) -> u32 {
         match self {
@@ -54,12 +64,17 @@ impl AoImage {
             AoImage::Raw => layout::BINDING_AO_RAW,
             AoImage::Blurred => layout::BINDING_AO,
             AoImage::LineSums => layout::BINDING_LINE_SUMS,
+            AoImage::Temporal => layout::BINDING_AO_TEMPORAL,
+            AoImage::History => layout::BINDING_HISTORY,
+            AoImage::HistoryOut => layout::BINDING_HISTORY_OUT,
+            AoImage::PrevGbuffer => layout::BINDING_PREV_GBUFFER,
         }
     }
 
     fn format(self) -> vk::Format {
         match self {
-            AoImage::LineSums => vk::Format::R32G32_SFLOAT,
+            AoImage::LineSums | AoImage::History | AoImage::HistoryOut => vk::Format::R32G32_SFLOAT,
+            AoImage::PrevGbuffer => super::gbuffer::GBUFFER_FORMAT,
             _ => AO_FORMAT,
         }
     }
@@ -70,7 +85,16 @@ impl AoImage {
             AoImage::LineSums => "ao line_sums (pass 1)",
             AoImage::Raw => "ao raw",
             AoImage::Blurred => "ao blurred",
+            AoImage::Temporal => "ao accumulated",
+            AoImage::History => "ao history (previous frame)",
+            AoImage::HistoryOut => "ao history (this frame)",
+            AoImage::PrevGbuffer => "gbuffer (previous frame)",
         }
+    }
+
+    /// Whether the image carries its contents from one frame to the next (the history).
+    fn kept(self) -> bool {
+        matches!(self, AoImage::History | AoImage::PrevGbuffer)
     }
 
     fn used_by(self, plan: &Plan) -> bool {
@@ -80,6 +104,7 @@ impl AoImage {
             AoImage::LineSums => used.line_sums,
             AoImage::Raw => used.ao_raw,
             AoImage::Blurred => used.ao_blurred,
+            AoImage::Temporal | AoImage::History | AoImage::HistoryOut | AoImage::PrevGbuffer => used.temporal,
         }
     }
 }
@@ -129,7 +154,12 @@ pub struct AoPasses {
     frame_table: TexelBuffer,
     /// The images between the passes, allocated the first time a plan uses them (indexed by
     /// `AoImage`).
-    images: [Option<Image>; 4],
+    images: [Option<Image>; 8],
+    /// The accumulation's per-frame block (`BINDING_REPROJECTION`), host-visible.
+    reprojection: std::cell::RefCell<Buffer>,
+    /// The G-buffer the set reads (owned by the frame, which outlives every recording), copied
+    /// into the previous G-buffer after the accumulation.
+    gbuffer: vk::Image,
     /// The depth MIP, allocated the first time a plan uses it.
     depth_mip: Option<Image>,
     /// 1×1 images of the three formats, bound where no plan recorded so far needed an image: a
@@ -152,6 +182,7 @@ impl AoPasses {
             (layout::BINDING_GBUFFER_LEVELS, vk::DescriptorType::STORAGE_IMAGE, DEPTH_MIP_LEVELS),
         ];
         bindings.extend(AoImage::ALL.map(|i| (i.binding(), vk::DescriptorType::STORAGE_IMAGE, 1)));
+        bindings.push((layout::BINDING_REPROJECTION, vk::DescriptorType::UNIFORM_BUFFER, 1));
         let set_layout = DescriptorSetLayout::with_counts(device, "ao set layout", &bindings, vk::ShaderStageFlags::COMPUTE)?;
         let push = vk::PushConstantRange {
             stage_flags: vk::ShaderStageFlags::COMPUTE,
@@ -160,7 +191,13 @@ impl AoPasses {
         };
         let layout = PipelineLayout::new(device, "ao layout", &[&set_layout], Some(push))?;
         let set = DescriptorSet::new(device, "ao set", &set_layout)?;
-        set.write(&[(layout::BINDING_GBUFFER, Binding::StorageImage(gbuffer)), (layout::BINDING_FRAMES, Binding::UniformTexelBuffer(&frame_table))]);
+        let no_history = ReprojectionBlock::new(glam::Mat4::IDENTITY, None, &Temporal::default(), 1.0);
+        let reprojection = Buffer::with_data(device, "reprojection", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&no_history))?;
+        set.write(&[
+            (layout::BINDING_GBUFFER, Binding::StorageImage(gbuffer)),
+            (layout::BINDING_FRAMES, Binding::UniformTexelBuffer(&frame_table)),
+            (layout::BINDING_REPROJECTION, Binding::UniformBuffer(&reprojection)),
+        ]);
         let placeholder = |format| {
             Image::new(device, "ao placeholder (never read)", 1, 1, format, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED)
         };
@@ -181,7 +218,9 @@ impl AoPasses {
             layout,
             _set_layout: set_layout,
             frame_table,
-            images: [None, None, None, None],
+            images: [None, None, None, None, None, None, None, None],
+            reprojection: std::cell::RefCell::new(reprojection),
+            gbuffer: gbuffer.raw,
             depth_mip: None,
             placeholders,
             size: (gbuffer.width, gbuffer.height),
@@ -192,13 +231,31 @@ impl AoPasses {
     /// Allocates and binds the images `plan` uses that are not there yet. Call only while no
     /// submission of an earlier recording is pending (it rewrites the set).
     fn ensure_images(&mut self, plan: &Plan) -> Result<()> {
-        let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+        // TRANSFER_DST: the accumulation copies into the history, the previous G-buffer and (the
+        // blur after it) the unblurred AO.
+        let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC | vk::ImageUsageFlags::TRANSFER_DST;
+        let mut new_kept = Vec::new();
         for which in AoImage::ALL {
             if which.used_by(plan) && self.images[which as usize].is_none() {
                 let image = Image::new(&self.device, which.name(), self.size.0, self.size.1, which.format(), storage)?;
                 self.set.write(&[(which.binding(), Binding::StorageImage(&image))]);
                 self.images[which as usize] = Some(image);
+                if which.kept() {
+                    new_kept.push(which);
+                }
             }
+        }
+        // The frame's recording never discards what carries over (the history), so its first
+        // layout is set here, once; nothing reads it before a frame writes it (the block says
+        // there is no history yet).
+        if !new_kept.is_empty() {
+            let cmd = self.device.command_buffer("history layout")?;
+            cmd.begin()?;
+            for which in new_kept {
+                self.image(which)?.discard(&cmd, ImageUse::ComputeAndTransferRead, ImageUse::ComputeStorage);
+            }
+            cmd.end()?;
+            self.device.submit_and_wait(&cmd)?;
         }
         if plan.images().depth_mip && self.depth_mip.is_none() {
             let (w, h) = (depth_mip_base(self.size.0), depth_mip_base(self.size.1));
@@ -289,7 +346,7 @@ impl AoPasses {
 
     /// The images a plan uses (and the placeholders), into GENERAL for the passes.
     fn record_layouts(&self, cmd: &CommandBuffer, plan: &Plan) -> Result<()> {
-        let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;
+        let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan) && !i.kept()).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip);
         for img in used.into_iter().chain(mip).chain(&self.placeholders) {
             // the previous frame's passes and readbacks may still read it
@@ -324,10 +381,56 @@ impl AoPasses {
             for dispatch in dispatches {
                 self.record_dispatch(cmd, dispatch, 0..dispatch.groups[1]);
             }
+            if pass == PassId::AoAccumulate {
+                self.record_history_copies(cmd, &prepared.plan)?;
+            }
             cmd.end_label();
             stamps.stamp(cmd, pass)?;
         }
         Ok(())
+    }
+
+    /// After the accumulation: this frame's (A, c) into the history and its G-buffer into the
+    /// previous G-buffer, for the next frame; and where the blur follows, the accumulated AO
+    /// into the unblurred AO's image, which the blur reads.
+    fn record_history_copies(&self, cmd: &CommandBuffer, plan: &Plan) -> Result<()> {
+        type S = vk::PipelineStageFlags;
+        type A = vk::AccessFlags;
+        // the accumulation's writes (and its reads of the history and the previous G-buffer,
+        // which the copies overwrite) → the copies
+        cmd.memory_barrier(S::COMPUTE_SHADER, A::SHADER_WRITE, S::TRANSFER, A::TRANSFER_READ | A::TRANSFER_WRITE);
+        self.image(AoImage::HistoryOut)?.copy_to_image(cmd, self.image(AoImage::History)?);
+        let previous = self.image(AoImage::PrevGbuffer)?;
+        let region = [vk::ImageCopy::default()
+            .src_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
+            .dst_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
+            .extent(vk::Extent3D { width: self.size.0, height: self.size.1, depth: 1 })];
+        // SAFETY: recording; the G-buffer (the frame's, of this size and format, TRANSFER_SRC,
+        // in GENERAL after its pass) outlives every submission of this command buffer, and the
+        // previous G-buffer is owned by self.
+        unsafe { self.device.raw().cmd_copy_image(cmd.raw(), self.gbuffer, vk::ImageLayout::GENERAL, previous.raw, vk::ImageLayout::GENERAL, &region) };
+        if plan.images().ao_blurred && plan.output() == PassImage::Ao {
+            self.image(AoImage::Temporal)?.copy_to_image(cmd, self.image(AoImage::Raw)?);
+        }
+        // the copies → the blur, the next frame's accumulation, and readbacks
+        cmd.memory_barrier(S::TRANSFER, A::TRANSFER_WRITE, S::COMPUTE_SHADER | S::TRANSFER, A::SHADER_READ | A::SHADER_WRITE | A::TRANSFER_READ);
+        Ok(())
+    }
+
+    /// Writes the accumulation's per-frame block. Call only while no submission is pending.
+    pub fn set_reprojection(&self, block: &ReprojectionBlock) -> Result<()> {
+        self.reprojection.borrow_mut().write(std::slice::from_ref(block))
+    }
+
+    /// Rewrites the frame table (another frame of the sequence) without touching the pipelines.
+    /// Call only while no submission is pending.
+    pub fn write_frame_table(&mut self, frames: &crate::ao::pattern::FrameTable) -> Result<()> {
+        self.frame_table.buffer.write(&frames.dirs)
+    }
+
+    /// The accumulated (A, c) of the last run frame.
+    pub fn history(&self) -> Result<&Image> {
+        self.image(AoImage::HistoryOut)
     }
 
     /// Runs the plan's passes (after a G-buffer pass that has run) as submissions of their own,
@@ -346,6 +449,9 @@ impl AoPasses {
         budget: Duration,
         progress: &mut dyn FnMut(PassId, u32, u32),
     ) -> Result<Vec<PassTiming>> {
+        if prepared.plan.images().temporal {
+            return Err(Error::InvalidParameter("an accumulating plan runs whole (Frame::run), not in bands".into()));
+        }
         let mut timings = Vec::new();
         let mut first_band = true;
         for &(pass, ref dispatches) in &prepared.passes {
@@ -391,7 +497,11 @@ impl AoPasses {
 
     /// The plan's final AO image: blurred where it blurs.
     pub fn output(&self, plan: &Plan) -> Result<&Image> {
-        self.image(if plan.images().ao_blurred { AoImage::Blurred } else { AoImage::Raw })
+        self.image(match plan.output() {
+            PassImage::Ao => AoImage::Blurred,
+            PassImage::AoTemporal => AoImage::Temporal,
+            _ => AoImage::Raw,
+        })
     }
 
     /// The unblurred AO of the last recorded plan.
@@ -405,6 +515,16 @@ impl AoPasses {
         let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip).map_or(0, |m| m.memory_bytes);
         table + images + mip
+    }
+
+    /// The part of [`AoPasses::plan_memory_bytes`] the accumulation adds: its output, the
+    /// history read and written, the previous G-buffer and the per-frame block.
+    pub fn temporal_memory_bytes(&self, plan: &Plan) -> u64 {
+        if !plan.images().temporal {
+            return 0;
+        }
+        let images: u64 = [AoImage::Temporal, AoImage::History, AoImage::HistoryOut, AoImage::PrevGbuffer].into_iter().filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
+        images + std::mem::size_of::<ReprojectionBlock>() as u64
     }
 }
 

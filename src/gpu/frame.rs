@@ -61,6 +61,9 @@ pub struct Frame {
     recorded: Vec<PassId>,
     /// A frame of the current plan has run: its images hold what the reads return.
     ran: Cell<bool>,
+    /// The camera (and intrinsics) the accumulated history was made through, once a frame of an
+    /// accumulating plan has run; `None`: the next frame starts the history.
+    history: Cell<Option<(Camera, Intrinsics)>>,
     effects: Vec<Effect>,
     device: Arc<Device>,
     pub width: u32,
@@ -145,6 +148,7 @@ impl Frame {
             shading: None,
             recorded: Vec::new(),
             ran: Cell::new(false),
+            history: Cell::new(None),
             effects: effects.to_vec(),
             device: device.clone(),
             width,
@@ -189,10 +193,63 @@ impl Frame {
         if intrinsics != self.intrinsics {
             self.intrinsics = intrinsics;
             if let Some(params) = self.ao_params() {
+                // the history stays: it is reprojected through the camera it was made with
+                let history = self.history.get();
                 self.set_ao(&params)?;
+                self.history.set(history);
             }
         }
         Ok(())
+    }
+
+    /// Selects frame `index` of the rotation sequence (`ao::temporal::frame_rotation`; 0 is
+    /// the pattern of a single frame, and the index must be below
+    /// [`FRAME_SEQUENCE_PERIOD`](crate::ao::temporal::FRAME_SEQUENCE_PERIOD)): rewrites the frame
+    /// table, nothing else, so the recording stands and the next [`Frame::run`] uses it. Call
+    /// only while no submission is pending.
+    pub fn set_frame_index(&mut self, index: u32) -> Result<()> {
+        crate::ao::temporal::check_frame_index(index)?;
+        let (Some(ao), Some(prepared)) = (self.ao.as_mut(), self.plan.as_mut()) else {
+            return Err(Error::InvalidParameter("a frame index for a frame with no AO plan".into()));
+        };
+        prepared.plan.params.frame_index = index;
+        prepared.plan.frames = crate::ao::pattern::FrameTable::new(&prepared.plan.params);
+        ao.write_frame_table(&prepared.plan.frames)
+    }
+
+    /// Turns accumulation over frames on (with these settings) or off: the AO is planned again
+    /// from the current parameters with `temporal`, and the history starts afresh. The next
+    /// [`Frame::record`] records it.
+    pub fn set_accumulation(&mut self, temporal: Option<crate::ao::temporal::Temporal>) -> Result<()> {
+        let params = self.ao_params().ok_or_else(|| Error::InvalidParameter("accumulation for a frame with no AO plan".into()))?;
+        self.set_ao(&AoParams { temporal, ..params })
+    }
+
+    /// Forgets the accumulated history: the next frame starts it again (after a cut, or when the
+    /// scene changed under the camera).
+    pub fn reset_history(&self) {
+        self.history.set(None);
+    }
+
+    /// The accumulated AO and the frames the history holds at each pixel, (A, c), of the last
+    /// run frame, row-major (c = 0 on background; below the frames run where a disocclusion
+    /// restarted the pixel).
+    pub fn read_history(&self) -> Result<Vec<[f32; 2]>> {
+        let (ao, plan) = self.ran_ao()?;
+        if !plan.images().temporal {
+            return Err(Error::Other("read_history: the plan does not accumulate".into()));
+        }
+        ao.history()?.read_back(&self.readback, self.pixels())
+    }
+
+    /// The accumulation's per-frame block for the next frame: from the history's camera to the
+    /// current one (no history yet: the frame starts one). `None` when the plan does not
+    /// accumulate.
+    pub fn reprojection(&self) -> Option<crate::ao::temporal::ReprojectionBlock> {
+        let plan = &self.plan.as_ref()?.plan;
+        let temporal = plan.params.temporal?;
+        let previous = self.history.get().map(|(camera, intrinsics)| (camera.view(), intrinsics));
+        Some(crate::ao::temporal::ReprojectionBlock::new(self.camera.view(), previous, &temporal, plan.params.radius))
     }
 
     /// Plans the AO from `params` (its `blur` as given: a frame built without the `blur`
@@ -215,6 +272,7 @@ impl Frame {
         self.plan = None;
         self.recorded.clear();
         self.ran.set(false);
+        self.history.set(None);
         let prepared = passes.prepare(plan)?;
         if let Some(shading) = &self.shading {
             shading.bind_ao(passes.output(&prepared.plan)?)?;
@@ -284,8 +342,15 @@ impl Frame {
         if self.recorded.is_empty() {
             return Err(Error::Other("Frame::run before Frame::record".into()));
         }
+        let block = self.reprojection();
+        if let (Some(ao), Some(block)) = (&self.ao, &block) {
+            ao.set_reprojection(block)?;
+        }
         let timings = FrameTimings::run(&self.device, &self.cmd, self.timestamps.as_ref(), &self.recorded)?;
         self.ran.set(true);
+        if block.is_some() {
+            self.history.set(Some((self.camera, self.intrinsics)));
+        }
         Ok(timings)
     }
 
@@ -373,6 +438,14 @@ impl Frame {
     /// The AO parameters of the current plan, when the frame runs AO.
     pub fn ao_params(&self) -> Option<AoParams> {
         self.plan.as_ref().map(|p| p.plan.params)
+    }
+
+    /// Device memory of the accumulation's images (its output, the history twice and the
+    /// previous G-buffer) and block, included in [`Frame::ao_memory_bytes`]; 0 for a plan that
+    /// does not accumulate.
+    pub fn temporal_memory_bytes(&self, plan: &Plan) -> Result<u64> {
+        let ao = self.ao.as_ref().ok_or_else(|| Error::Other("temporal_memory_bytes of a frame without the ao effect".into()))?;
+        Ok(ao.temporal_memory_bytes(plan))
     }
 
     /// Device memory the AO passes of `plan` use (their images and the frame table), once it

@@ -141,6 +141,19 @@ impl Image {
         unsafe { self.device.raw.cmd_copy_image_to_buffer(cmd.raw, self.raw, layout, buffer.raw, &region) };
     }
 
+    /// Records a copy of the whole of level 0 into `dst` (the same size and format), both in
+    /// GENERAL; the caller places the barriers around it.
+    pub fn copy_to_image(&self, cmd: &CommandBuffer, dst: &Image) {
+        let layers = |image: &Image| vk::ImageSubresourceLayers { aspect_mask: image.aspect(), mip_level: 0, base_array_layer: 0, layer_count: 1 };
+        let region = [vk::ImageCopy::default()
+            .src_subresource(layers(self))
+            .dst_subresource(layers(dst))
+            .extent(vk::Extent3D { width: self.width.min(dst.width), height: self.height.min(dst.height), depth: 1 })];
+        // SAFETY: recording; both images are alive while the command buffer is used, and were
+        // created with TRANSFER_SRC and TRANSFER_DST respectively.
+        unsafe { self.device.raw.cmd_copy_image(cmd.raw, self.raw, vk::ImageLayout::GENERAL, dst.raw, vk::ImageLayout::GENERAL, &region) };
+    }
+
     pub fn view(&self) -> vk::ImageView {
         self.view
     }
