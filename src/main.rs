@@ -247,6 +247,10 @@ enum Command {
         /// a couple of seconds). The image does not depend on it.
         #[arg(long, default_value_t = 500.0)]
         submit_ms: f64,
+        /// Frame N of the per-frame rotation of the interleaved frames (a golden-ratio sequence
+        /// within each layout's symmetry; 0, the default, is a single frame's pattern; 0 … 4180).
+        #[arg(long, default_value_t = 0)]
+        frame_index: u32,
         #[arg(long, default_value = "out")]
         out: PathBuf,
         #[command(flatten)]
@@ -376,6 +380,58 @@ enum Command {
         #[arg(long)]
         validation: bool,
     },
+    /// Accuracy across frames: every technique × variant × size accumulated over frames (the
+    /// interleaved frames turning each frame) along a camera path, against converged `full`.
+    /// Writes temporal.md, temporal.csv, temporal.json and the plots.
+    Temporal {
+        #[arg(long, default_value = "default")]
+        scene: String,
+        #[arg(long, value_delimiter = ',', default_value = "11")]
+        sizes: Vec<u32>,
+        /// Frame counts at which the error is measured (rising; the last is how many frames run).
+        #[arg(long, value_delimiter = ',', default_value = "1,2,4,8,16,32,64")]
+        frames: Vec<u32>,
+        /// static, orbit (0.5° a frame about the target) or dolly (towards the target).
+        #[arg(long, default_value = "static")]
+        path: sepao::experiments::temporal::CameraPath,
+        #[arg(long, value_delimiter = ',', default_value = "crytek,vo,hbao,gtao")]
+        techniques: Vec<Technique>,
+        /// Variants, each where it applies (default: all).
+        #[arg(long, value_delimiter = ',')]
+        variants: Option<Vec<Variant>>,
+        #[arg(long, default_value_t = 256)]
+        width: u32,
+        #[arg(long, default_value_t = 192)]
+        height: u32,
+        #[arg(long)]
+        radius: Option<f32>,
+        /// No blur at all.
+        #[arg(long)]
+        no_blur: bool,
+        /// Where the blur runs: before the accumulation (on each frame) or after it.
+        #[arg(long, default_value = "before")]
+        blur_order: sepao::ao::temporal::BlurOrder,
+        /// Clamp the reprojected history to this frame's 3 × 3 neighbourhood.
+        #[arg(long)]
+        clamp: bool,
+        /// N: a running mean for N frames, then an exponential history of weight 1/N.
+        #[arg(long, default_value_t = 64)]
+        history: u32,
+        /// Converged full: doubling its frames changes it by less than this RMSE.
+        #[arg(long, default_value_t = 2e-4)]
+        converge_tolerance: f64,
+        /// Converged full: at most this many frames.
+        #[arg(long, default_value_t = 256)]
+        converge_max: u32,
+        #[arg(long, default_value = "target/truth-cache")]
+        cache: PathBuf,
+        #[arg(long, default_value = "out/temporal")]
+        out: PathBuf,
+        #[arg(long)]
+        quiet: bool,
+        #[command(flatten)]
+        device: DeviceArgs,
+    },
     /// The paper's Table 1: full against separable, per technique and size, from GPU timestamps.
     Table1(Table1Args),
     /// Every variant of every technique against `full`: RMSE and axis-aligned error structure.
@@ -485,7 +541,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, submit_ms, out, device } => {
+        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, submit_ms, frame_index, out, device } => {
             let options = StillOptions {
                 scene,
                 width,
@@ -506,6 +562,7 @@ fn run(cli: Cli) -> Result<()> {
                 target,
                 fov,
                 submit_ms,
+                frame_index,
             };
             let still = Still::new(&options)?;
             let device = device.open()?;
@@ -528,6 +585,19 @@ fn run(cli: Cli) -> Result<()> {
                 report.write(dir)?;
             }
             print!("{}", report.markdown);
+            Ok(())
+        }
+        Command::Temporal { scene, sizes, frames, path, techniques, variants, width, height, radius, no_blur, blur_order, clamp, history, converge_tolerance, converge_max, cache, out, quiet, device } => {
+            use sepao::experiments::temporal::{self, TemporalOptions};
+            let temporal = sepao::ao::temporal::Temporal { history, blur: blur_order, clamp, ..Default::default() };
+            let variants = variants.unwrap_or_else(|| Variant::ALL.to_vec());
+            let options = TemporalOptions { sizes, frames, path, techniques, variants, width, height, radius, blur: !no_blur, temporal, converge_tolerance, converge_max, cache };
+            options.check()?;
+            let scene = Scene::load(&scene)?;
+            let device = device.open()?;
+            let report = temporal::run(&device, &scene, &options, &Bar::new(quiet))?;
+            report.write(&out)?;
+            print!("{}", report.markdown());
             Ok(())
         }
         Command::Table1(args) => {

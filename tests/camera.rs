@@ -48,6 +48,7 @@ fn options(scene: &Path) -> StillOptions {
         target: None,
         fov: None,
         submit_ms: 500.0,
+        frame_index: 0,
     }
 }
 

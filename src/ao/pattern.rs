@@ -239,7 +239,7 @@ mod tests {
 
     /// The rotations are the golden-ratio sequence made periodic: all distinct over the period,
     /// and the first N spread over [0, 1) with no gap wider than φ²/N (the three-gap theorem's
-    /// bound for the golden ratio; measured 2.37/N at most for N = 2 … 128).
+    /// bound for the golden ratio; measured 1.87/N at most for N = 2 … 128).
     #[test]
     fn the_rotations_are_distinct_and_evenly_spread() {
         use crate::ao::temporal::FRAME_SEQUENCE_PERIOD;
@@ -247,7 +247,7 @@ mod tests {
         all.sort();
         all.dedup();
         assert_eq!(all.len(), FRAME_SEQUENCE_PERIOD as usize);
-        let phi2 = (1.5 + 0.5 * 5f64.sqrt()) * 1.0;
+        let phi2 = 1.5 + 0.5 * 5f64.sqrt();
         for n in 2..=128u32 {
             let mut u: Vec<f64> = (0..n).map(frame_rotation).collect();
             u.sort_by(f64::total_cmp);

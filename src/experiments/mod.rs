@@ -12,4 +12,5 @@ pub mod report;
 pub mod shader_export;
 pub mod table1;
 pub mod timing;
+pub mod temporal;
 pub mod tradeoff;

@@ -51,6 +51,8 @@ pub struct StillOptions {
     /// The longest one submission should run, in ms (the AO passes run in bands of rows sized
     /// to it).
     pub submit_ms: f64,
+    /// Frame `n` of the per-frame rotation of the interleaved frames (0: a single frame's).
+    pub frame_index: u32,
 }
 
 /// A frame ready to render: the scene with its camera, and every setting resolved and checked.
@@ -120,8 +122,10 @@ impl Still {
             layout: options.layout.or(settings.layout).unwrap_or(defaults.layout),
             depth_mip: options.depth_mip || settings.depth_mip.unwrap_or(defaults.depth_mip),
             blur: effects.contains(&Effect::Blur),
+            frame_index: options.frame_index,
             ..defaults
         };
+        crate::ao::temporal::check_frame_index(options.frame_index)?;
         if effects.contains(&Effect::Ao) {
             params.validate()?;
         }

@@ -394,26 +394,31 @@ impl AoPasses {
     /// previous G-buffer, for the next frame; and where the blur follows, the accumulated AO
     /// into the unblurred AO's image, which the blur reads.
     fn record_history_copies(&self, cmd: &CommandBuffer, plan: &Plan) -> Result<()> {
-        type S = vk::PipelineStageFlags;
-        type A = vk::AccessFlags;
-        // the accumulation's writes (and its reads of the history and the previous G-buffer,
-        // which the copies overwrite) → the copies
-        cmd.memory_barrier(S::COMPUTE_SHADER, A::SHADER_WRITE, S::TRANSFER, A::TRANSFER_READ | A::TRANSFER_WRITE);
-        self.image(AoImage::HistoryOut)?.copy_to_image(cmd, self.image(AoImage::History)?);
-        let previous = self.image(AoImage::PrevGbuffer)?;
-        let region = [vk::ImageCopy::default()
-            .src_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
-            .dst_subresource(vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level: 0, base_array_layer: 0, layer_count: 1 })
-            .extent(vk::Extent3D { width: self.size.0, height: self.size.1, depth: 1 })];
-        // SAFETY: recording; the G-buffer (the frame's, of this size and format, TRANSFER_SRC,
-        // in GENERAL after its pass) outlives every submission of this command buffer, and the
-        // previous G-buffer is owned by self.
-        unsafe { self.device.raw().cmd_copy_image(cmd.raw(), self.gbuffer, vk::ImageLayout::GENERAL, previous.raw, vk::ImageLayout::GENERAL, &region) };
-        if plan.images().ao_blurred && plan.output() == PassImage::Ao {
-            self.image(AoImage::Temporal)?.copy_to_image(cmd, self.image(AoImage::Raw)?);
+        use crate::vk::{copy_image, transition_raw};
+        use ImageUse::{ComputeAndTransferRead, ComputeRead, ComputeStorage, TransferDst, TransferSrc, Written};
+        let (history_out, history, previous) = (self.image(AoImage::HistoryOut)?, self.image(AoImage::History)?, self.image(AoImage::PrevGbuffer)?);
+        let blur_follows = plan.output() == PassImage::Ao;
+        let (temporal, raw) = (self.image(AoImage::Temporal)?, self.image(AoImage::Raw)?);
+        // The accumulation wrote these and read the history and the previous G-buffer, which the
+        // copies overwrite whole.
+        history_out.transition(cmd, Written, TransferSrc);
+        history.discard(cmd, ComputeRead, TransferDst);
+        transition_raw(&self.device, cmd, self.gbuffer, ComputeAndTransferRead, TransferSrc, false);
+        previous.discard(cmd, ComputeRead, TransferDst);
+        history_out.copy_to_image(cmd, history);
+        copy_image(&self.device, cmd, (self.gbuffer, vk::ImageAspectFlags::COLOR), (previous.raw, vk::ImageAspectFlags::COLOR), self.size);
+        if blur_follows {
+            temporal.transition(cmd, Written, TransferSrc);
+            raw.discard(cmd, ComputeStorage, TransferDst);
+            temporal.copy_to_image(cmd, raw);
+            temporal.transition(cmd, TransferSrc, Written);
+            raw.transition(cmd, TransferDst, ComputeStorage);
         }
-        // the copies → the blur, the next frame's accumulation, and readbacks
-        cmd.memory_barrier(S::TRANSFER, A::TRANSFER_WRITE, S::COMPUTE_SHADER | S::TRANSFER, A::SHADER_READ | A::SHADER_WRITE | A::TRANSFER_READ);
+        // back to GENERAL, for the blur, the next frame and the readbacks
+        history_out.transition(cmd, TransferSrc, Written);
+        history.transition(cmd, TransferDst, ComputeRead);
+        transition_raw(&self.device, cmd, self.gbuffer, TransferSrc, ComputeAndTransferRead, false);
+        previous.transition(cmd, TransferDst, ComputeRead);
         Ok(())
     }
 

@@ -28,6 +28,8 @@ pub enum ImageUse {
     DepthTarget,
     /// Copied from (a readback).
     TransferSrc,
+    /// Copied into (the accumulation's history).
+    TransferDst,
 }
 
 impl ImageUse {
@@ -38,6 +40,7 @@ impl ImageUse {
             ImageUse::ColourTarget => vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             ImageUse::DepthTarget => vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
             ImageUse::TransferSrc => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            ImageUse::TransferDst => vk::ImageLayout::TRANSFER_DST_OPTIMAL,
         }
     }
 
@@ -49,7 +52,7 @@ impl ImageUse {
             ImageUse::Written => S::COMPUTE_SHADER | S::COLOR_ATTACHMENT_OUTPUT,
             ImageUse::ColourTarget => S::COLOR_ATTACHMENT_OUTPUT,
             ImageUse::DepthTarget => S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
-            ImageUse::TransferSrc => S::TRANSFER,
+            ImageUse::TransferSrc | ImageUse::TransferDst => S::TRANSFER,
         }
     }
 
@@ -63,6 +66,7 @@ impl ImageUse {
             ImageUse::ColourTarget => A::COLOR_ATTACHMENT_WRITE,
             ImageUse::DepthTarget => A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
             ImageUse::TransferSrc => A::TRANSFER_READ,
+            ImageUse::TransferDst => A::TRANSFER_WRITE,
         }
     }
 

@@ -141,17 +141,10 @@ impl Image {
         unsafe { self.device.raw.cmd_copy_image_to_buffer(cmd.raw, self.raw, layout, buffer.raw, &region) };
     }
 
-    /// Records a copy of the whole of level 0 into `dst` (the same size and format), both in
-    /// GENERAL; the caller places the barriers around it.
+    /// Records a copy of the whole of level 0 into `dst` (the same size and format), the image
+    /// in TRANSFER_SRC_OPTIMAL and `dst` in TRANSFER_DST_OPTIMAL; the caller places the barriers.
     pub fn copy_to_image(&self, cmd: &CommandBuffer, dst: &Image) {
-        let layers = |image: &Image| vk::ImageSubresourceLayers { aspect_mask: image.aspect(), mip_level: 0, base_array_layer: 0, layer_count: 1 };
-        let region = [vk::ImageCopy::default()
-            .src_subresource(layers(self))
-            .dst_subresource(layers(dst))
-            .extent(vk::Extent3D { width: self.width.min(dst.width), height: self.height.min(dst.height), depth: 1 })];
-        // SAFETY: recording; both images are alive while the command buffer is used, and were
-        // created with TRANSFER_SRC and TRANSFER_DST respectively.
-        unsafe { self.device.raw.cmd_copy_image(cmd.raw, self.raw, vk::ImageLayout::GENERAL, dst.raw, vk::ImageLayout::GENERAL, &region) };
+        copy_image(&self.device, cmd, (self.raw, self.aspect()), (dst.raw, dst.aspect()), (self.width.min(dst.width), self.height.min(dst.height)));
     }
 
     pub fn view(&self) -> vk::ImageView {
@@ -172,6 +165,24 @@ impl Image {
         self.device.submit_and_wait(&cmd)?;
         readback.read::<T>(count)
     }
+}
+
+/// A copy of level 0 of `src` into `dst`, (raw image, aspect) each, `extent` texels, the two in
+/// TRANSFER_SRC_OPTIMAL and TRANSFER_DST_OPTIMAL.
+pub(crate) fn copy_image(device: &Device, cmd: &CommandBuffer, src: (vk::Image, vk::ImageAspectFlags), dst: (vk::Image, vk::ImageAspectFlags), extent: (u32, u32)) {
+    let layers = |aspect| vk::ImageSubresourceLayers { aspect_mask: aspect, mip_level: 0, base_array_layer: 0, layer_count: 1 };
+    let region = [vk::ImageCopy::default().src_subresource(layers(src.1)).dst_subresource(layers(dst.1)).extent(vk::Extent3D { width: extent.0, height: extent.1, depth: 1 })];
+    // SAFETY: recording; the caller keeps both images alive while the command buffer is used,
+    // made them with TRANSFER_SRC and TRANSFER_DST, and placed them in those layouts.
+    unsafe { device.raw.cmd_copy_image(cmd.raw, src.0, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, dst.0, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &region) };
+}
+
+/// The barrier from one use of the raw image `image` (one level, colour) to the next, for an
+/// image its recorder holds only by handle; `discard` as [`Image::discard`].
+pub(crate) fn transition_raw(device: &Device, cmd: &CommandBuffer, image: vk::Image, before: ImageUse, after: ImageUse, discard: bool) {
+    let barrier = [image_barrier(image, subresource_levels(vk::ImageAspectFlags::COLOR, 0, 1), before, after, discard)];
+    // SAFETY: recording; the caller keeps the image alive while the command buffer is used.
+    unsafe { device.raw.cmd_pipeline_barrier(cmd.raw, before.stages(), after.stages(), vk::DependencyFlags::empty(), &[], &[], &barrier) };
 }
 
 fn subresource_levels(aspect: vk::ImageAspectFlags, base: u32, count: u32) -> vk::ImageSubresourceRange {

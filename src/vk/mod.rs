@@ -30,6 +30,7 @@ pub use buffer::{Buffer, TexelBuffer};
 pub use commands::CommandBuffer;
 pub use device::{Device, DeviceInfo};
 pub use image::Image;
+pub(crate) use image::{copy_image, transition_raw};
 pub use instance::{Instance, InstanceOptions, ValidationLog};
 pub use pipeline::{Binding, ComputePipeline, DescriptorSet, DescriptorSetLayout, GraphicsPipeline, PipelineLayout, Sampler, VERTEX_STRIDE};
 pub use device::list_devices;

@@ -1,0 +1,539 @@
+//! Accuracy across frames (`sepao temporal`): every technique × variant × size accumulated over
+//! frames whose interleaved frames turn from one to the next (`AoParams::frame_index`), along a
+//! camera path, through the accumulation pass (`ao::temporal`). At each number of frames
+//! accumulated asked for, the error:
+//!
+//! - against **converged `full`**: the technique's full form at the same size, accumulated at
+//!   the same camera until it stops changing ([`TemporalOptions::converge_tolerance`]) — the
+//!   form the cheaper ones are meant to approach;
+//! - against the technique's **own dense reference** (`cpu::dense_reference`; still camera
+//!   only: it is a CPU integration per image);
+//! - on a moving path, at the **disoccluded pixels** as well: those whose history was rejected
+//!   along the way (their frame count below the frames run), against a converged `full` of that
+//!   frame's own camera.
+//!
+//! Averaging N frames divides a form's variance by about N and leaves its bias, so the error's
+//! square is fitted as b² + v / N over the frame counts: b is the form's bias against converged
+//! `full`, v its single-frame variance. Each frame's GPU time (AO passes, blur, accumulation) is
+//! its timestamps; the total to reach an error is frames × the median frame.
+
+pub mod path;
+pub mod plots;
+
+pub use path::CameraPath;
+
+use crate::ao::temporal::{BlurOrder, Temporal, FRAME_SEQUENCE_PERIOD};
+use crate::ao::technique::{AoParams, Technique, Variant};
+use crate::ao::PassId;
+use crate::cpu::dense_reference;
+use crate::cpu::reference_cache::ReferenceCache;
+use crate::cpu::truth::TruthImage;
+use crate::error::{Error, Result};
+use crate::eval::metrics::{rmse, yee, RgbImage, YeeOptions};
+use crate::experiments::timing::Spread;
+use crate::gpu::Frame;
+use crate::progress::Progress;
+use crate::scene::{Camera, Scene};
+use crate::vk::Device;
+use serde::Serialize;
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+#[derive(Clone, Debug)]
+pub struct TemporalOptions {
+    pub sizes: Vec<u32>,
+    /// The numbers of frames accumulated at which the error is measured (ascending; the last is
+    /// how many frames each configuration runs).
+    pub frames: Vec<u32>,
+    pub path: CameraPath,
+    pub techniques: Vec<Technique>,
+    /// The variants (each where it applies to the technique).
+    pub variants: Vec<Variant>,
+    pub width: u32,
+    pub height: u32,
+    pub radius: Option<f32>,
+    /// Whether the plans blur (each frame, or the accumulated AO: `temporal.blur`).
+    pub blur: bool,
+    /// The accumulation's settings: its history N, where the blur runs, the clamp.
+    pub temporal: Temporal,
+    /// Converged `full`: accumulated until the RMSE between its image after n and after 2n
+    /// frames is below this, or until `converge_max` frames.
+    pub converge_tolerance: f64,
+    pub converge_max: u32,
+    /// Where the own references are cached.
+    pub cache: PathBuf,
+}
+
+impl TemporalOptions {
+    /// Checks the options before a device opens.
+    pub fn check(&self) -> Result<()> {
+        let invalid = |m: String| Err(Error::InvalidParameter(m));
+        if self.frames.is_empty() || self.frames.contains(&0) {
+            return invalid(format!("--frames {:?}: give one or more frame counts, each at least 1", self.frames));
+        }
+        if self.frames.windows(2).any(|w| w[0] >= w[1]) {
+            return invalid(format!("--frames {:?}: the frame counts must rise", self.frames));
+        }
+        let last = *self.frames.last().unwrap_or(&1);
+        if last > FRAME_SEQUENCE_PERIOD || self.converge_max > FRAME_SEQUENCE_PERIOD {
+            return invalid(format!("{last} frames (or a convergence of {}): the rotation sequence has {FRAME_SEQUENCE_PERIOD} frames", self.converge_max));
+        }
+        if self.sizes.is_empty() || self.techniques.is_empty() || self.variants.is_empty() {
+            return invalid("temporal needs at least one size, technique and variant".into());
+        }
+        if !(self.converge_tolerance.is_finite() && self.converge_tolerance > 0.0) || self.converge_max < 2 {
+            return invalid(format!("convergence tolerance {} and at most {} frames: a positive tolerance and at least 2 frames", self.converge_tolerance, self.converge_max));
+        }
+        self.temporal.validate()?;
+        for &size in &self.sizes {
+            AoParams { size, ..AoParams::default() }.validate()?;
+        }
+        Ok(())
+    }
+}
+
+/// The error after `frames` frames accumulated.
+#[derive(Clone, Debug, Serialize)]
+pub struct Sample {
+    pub frames: u32,
+    /// Frames × the median frame's GPU time.
+    pub total_ms: f64,
+    pub rmse_vs_full: f64,
+    pub yee_failing_pixels_vs_full: usize,
+    pub yee_visible_vs_full: bool,
+    /// Against the technique's own dense reference (a still camera only).
+    pub rmse_vs_own: Option<f64>,
+    /// Moving paths: the covered pixels whose history was rejected along the path, as a
+    /// fraction of the covered pixels, and the RMSE there against converged `full`.
+    pub disoccluded_fraction: Option<f64>,
+    pub rmse_disoccluded: Option<f64>,
+}
+
+/// One technique × variant × size, across frames.
+#[derive(Clone, Debug, Serialize)]
+pub struct TemporalRow {
+    pub technique: Technique,
+    pub variant: Variant,
+    pub size: u32,
+    /// GPU time of one frame: AO passes, blur and accumulation (median over every frame run).
+    pub frame_ms: Spread,
+    /// The accumulation pass alone.
+    pub accumulate_ms: Spread,
+    pub samples: Vec<Sample>,
+    /// RMSE² ≈ bias² + variance / N fitted over the samples (least squares in 1/N; bias² ≥ 0).
+    pub fitted_bias: f64,
+    pub fitted_single_frame_noise: f64,
+    /// d log RMSE / d log N between the first two samples and between the last two.
+    pub slope_first: f64,
+    pub slope_last: f64,
+    /// The fewest frames among the samples whose RMSE against converged `full` is at most
+    /// single-frame `full`'s at the same size, and their total GPU time.
+    pub frames_to_single_full: Option<u32>,
+    pub ms_to_single_full: Option<f64>,
+}
+
+/// Converged `full` of one technique and size (at the path's first camera).
+#[derive(Clone, Debug, Serialize)]
+pub struct Converged {
+    pub technique: Technique,
+    pub size: u32,
+    pub frames: u32,
+    /// RMSE between the image after `frames` and after `frames / 2`.
+    pub last_change: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct TemporalReport {
+    pub device: String,
+    pub scene: String,
+    pub width: u32,
+    pub height: u32,
+    pub radius: f32,
+    pub path: CameraPath,
+    pub blur: bool,
+    pub temporal: Temporal,
+    pub frames: Vec<u32>,
+    pub converge_tolerance: f64,
+    pub converged: Vec<Converged>,
+    /// Device memory of the accumulation (its output, the history twice, the previous
+    /// G-buffer), bytes, and the AO passes' memory with it, for the largest plan.
+    pub temporal_memory_bytes: u64,
+    pub ao_memory_bytes: u64,
+    pub rows: Vec<TemporalRow>,
+}
+
+/// RMSE² = b² + v/N fitted by least squares in x = 1/N; (b, √v), both ≥ 0.
+pub fn fit_bias_variance(samples: &[(f64, f64)]) -> (f64, f64) {
+    let n = samples.len() as f64;
+    if samples.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let pts: Vec<(f64, f64)> = samples.iter().map(|&(frames, e)| (1.0 / frames, e * e)).collect();
+    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let (mut v, mut b2) = if sxx > 0.0 { let v = sxy / sxx; (v, my - v * mx) } else { (0.0, my) };
+    if b2 < 0.0 {
+        // no bias: v / N alone, through the origin
+        b2 = 0.0;
+        v = pts.iter().map(|p| p.0 * p.1).sum::<f64>() / pts.iter().map(|p| p.0 * p.0).sum::<f64>();
+    }
+    if v < 0.0 {
+        v = 0.0;
+        b2 = my;
+    }
+    (b2.sqrt(), v.sqrt())
+}
+
+fn slope(a: &Sample, b: &Sample) -> f64 {
+    (b.rmse_vs_full.ln() - a.rmse_vs_full.ln()) / ((b.frames as f64).ln() - (a.frames as f64).ln())
+}
+
+/// What one accumulation run hands back at each sample.
+struct Accumulated {
+    /// (frames, AO, history) at each sample.
+    images: Vec<(u32, Vec<f32>, Vec<[f32; 2]>)>,
+    frame_ms: Vec<f64>,
+    accumulate_ms: Vec<f64>,
+}
+
+/// Runs `params` (which accumulate) for `frames` frames along `path` from `start`, the frame
+/// index counting up, reading the AO and the history after each frame in `samples`.
+fn accumulate(frame: &mut Frame, params: &AoParams, path: CameraPath, start: &Camera, bounds: (glam::Vec3, glam::Vec3), frames: u32, samples: &[u32], tick: &dyn Fn()) -> Result<Accumulated> {
+    frame.set_camera(path.camera(start, 0, bounds))?;
+    frame.set_ao(params)?;
+    let mut out = Accumulated { images: Vec::new(), frame_ms: Vec::new(), accumulate_ms: Vec::new() };
+    for n in 0..frames {
+        if n == 0 || path.moves() {
+            frame.set_camera(path.camera(start, n, bounds))?;
+            frame.record()?;
+        }
+        frame.set_frame_index(n % FRAME_SEQUENCE_PERIOD)?;
+        let timings = frame.run()?;
+        if let Some(ms) = timings.sum_ms(|p| p != PassId::Gbuffer) {
+            out.frame_ms.push(ms);
+        }
+        if let Some(ms) = timings.sum_ms(|p| p == PassId::AoAccumulate) {
+            out.accumulate_ms.push(ms);
+        }
+        if samples.contains(&(n + 1)) {
+            out.images.push((n + 1, frame.read_ao()?, frame.read_history()?));
+        }
+        tick();
+    }
+    Ok(out)
+}
+
+/// `full` at `camera`, accumulated over frames 0, 1, … until the image after n frames and after
+/// 2n (n ≥ 4) differ by less than `tolerance` RMSE over `mask`, or `max` frames.
+fn converge(frame: &mut Frame, params: &AoParams, camera: &Camera, tolerance: f64, max: u32, tick: &dyn Fn()) -> Result<(Vec<f32>, u32, f64)> {
+    frame.set_camera(*camera)?;
+    frame.set_ao(&AoParams { variant: Variant::Full, temporal: Some(Temporal { history: max, clamp: false, ..params.temporal.unwrap_or_default() }), ..*params })?;
+    frame.record()?;
+    let mut checkpoint: Option<Vec<f32>> = None;
+    let mut mask: Option<Vec<bool>> = None;
+    for n in 0..max {
+        frame.set_frame_index(n)?;
+        frame.run()?;
+        tick();
+        let done = n + 1;
+        if done >= 4 && done.is_power_of_two() || done == max {
+            let image = frame.read_ao()?;
+            let mask = mask.get_or_insert_with(|| frame.read_gbuffer().map(|g| g.coverage_mask()).unwrap_or_default());
+            let change = checkpoint.as_ref().map_or(f64::INFINITY, |previous| rmse(previous, &image, mask));
+            if change < tolerance || done == max {
+                return Ok((image, done, change));
+            }
+            checkpoint = Some(image);
+        }
+    }
+    Err(Error::Other("converge: no frames".into()))
+}
+
+pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progress: &dyn Progress) -> Result<TemporalReport> {
+    options.check()?;
+    let radius = options.radius.unwrap_or(scene.suggested_radius);
+    let bounds = scene.mesh.bounds();
+    let start = scene.camera;
+    let (w, h) = (options.width, options.height);
+    let mut frame = Frame::ao_only(device, scene, w, h)?;
+    let frames = *options.frames.last().unwrap_or(&1);
+    let base = AoParams { radius, blur: options.blur, temporal: Some(options.temporal), ..AoParams::default() };
+    let configs: Vec<AoParams> = options
+        .sizes
+        .iter()
+        .flat_map(|&size| {
+            options.techniques.iter().flat_map(move |&technique| {
+                options.variants.iter().filter(move |v| v.applies_to(technique)).map(move |&variant| AoParams { technique, variant, size, ..base })
+            })
+        })
+        .collect();
+    for c in &configs {
+        c.validate()?;
+    }
+    let rgb = |image: &[f32]| RgbImage::from_grey(w, h, image);
+
+    // The still camera's G-buffer, and the own references on it.
+    frame.set_camera(start)?;
+    frame.run_gbuffer()?;
+    let gbuffer = frame.read_gbuffer()?;
+    let own: HashMap<Technique, Vec<f32>> = if options.path.moves() {
+        HashMap::new()
+    } else {
+        progress.message("own references (cached)");
+        let cache = ReferenceCache::new(&options.cache, scene, &gbuffer);
+        options
+            .techniques
+            .iter()
+            .map(|&t| {
+                let image = cache.get_or_compute("own-reference", &format!("dense {t} {radius}"), || {
+                    let ao = dense_reference(&gbuffer, t, radius);
+                    TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
+                })?;
+                Ok((t, image.ao))
+            })
+            .collect::<Result<_>>()?
+    };
+
+    // Converged full: at the still camera, or at each sampled frame's camera of the path.
+    let cameras: Vec<u32> = if options.path.moves() { options.frames.iter().map(|f| f - 1).collect() } else { vec![0] };
+    let full_keys: Vec<(Technique, u32)> = options.sizes.iter().flat_map(|&k| options.techniques.iter().map(move |&t| (t, k))).collect();
+    progress.stage("converged full (frames, at most)", (full_keys.len() * cameras.len()) as u64 * options.converge_max as u64);
+    let mut converged_full: HashMap<(Technique, u32, u32), (Vec<f32>, Vec<bool>)> = HashMap::new();
+    let mut converged = Vec::new();
+    for &(technique, size) in &full_keys {
+        for &n in &cameras {
+            let camera = options.path.camera(&start, n, bounds);
+            let params = AoParams { technique, size, ..base };
+            let (image, took, change) = converge(&mut frame, &params, &camera, options.converge_tolerance, options.converge_max, &|| progress.advance(1))?;
+            let mask = frame.read_gbuffer()?.coverage_mask();
+            if n == 0 {
+                converged.push(Converged { technique, size, frames: took, last_change: change });
+            }
+            converged_full.insert((technique, size, n), (image, mask));
+        }
+    }
+    progress.finish();
+
+    progress.stage("accumulating (frames)", configs.len() as u64 * frames as u64);
+    let mut rows = Vec::new();
+    let (mut temporal_memory, mut ao_memory) = (0, 0);
+    for params in &configs {
+        progress.message(&format!("{} {} k={}", params.technique, params.variant, params.size));
+        let run = accumulate(&mut frame, params, options.path, &start, bounds, frames, &options.frames, &|| progress.advance(1))?;
+        if let Some(prepared) = frame.ao_params() {
+            let plan = crate::ao::plan::Plan::new(&prepared, frame.intrinsics, w, h);
+            temporal_memory = temporal_memory.max(frame.temporal_memory_bytes(&plan)?);
+            ao_memory = ao_memory.max(frame.ao_memory_bytes(&plan)?);
+        }
+        let frame_ms = Spread::of(&run.frame_ms);
+        let mut samples = Vec::new();
+        for (done, ao, history) in &run.images {
+            let camera_frame = if options.path.moves() { done - 1 } else { 0 };
+            let (full, mask) = converged_full.get(&(params.technique, params.size, camera_frame)).ok_or_else(|| Error::Other("temporal: converged full missing".into()))?;
+            let perceptual = yee(&rgb(full), &rgb(ao), &YeeOptions::default());
+            let (disoccluded_fraction, rmse_disoccluded) = if options.path.moves() {
+                let expected = (*done).min(options.temporal.history) as f32;
+                let rejected: Vec<bool> = history.iter().zip(mask).map(|(h, &m)| m && h[1] < expected - 0.5).collect();
+                let count = rejected.iter().filter(|&&r| r).count();
+                let covered = mask.iter().filter(|&&m| m).count().max(1);
+                (Some(count as f64 / covered as f64), (count > 0).then(|| rmse(ao, full, &rejected)))
+            } else {
+                (None, None)
+            };
+            samples.push(Sample {
+                frames: *done,
+                total_ms: *done as f64 * frame_ms.median,
+                rmse_vs_full: rmse(ao, full, mask),
+                yee_failing_pixels_vs_full: perceptual.failing_pixels,
+                yee_visible_vs_full: perceptual.visible,
+                rmse_vs_own: own.get(&params.technique).map(|r| rmse(ao, r, mask)),
+                disoccluded_fraction,
+                rmse_disoccluded,
+            });
+        }
+        let fit: Vec<(f64, f64)> = samples.iter().map(|s| (s.frames as f64, s.rmse_vs_full)).collect();
+        let (fitted_bias, fitted_single_frame_noise) = fit_bias_variance(&fit);
+        let (slope_first, slope_last) = match samples.len() {
+            0 | 1 => (f64::NAN, f64::NAN),
+            n => (slope(&samples[0], &samples[1]), slope(&samples[n - 2], &samples[n - 1])),
+        };
+        rows.push(TemporalRow {
+            technique: params.technique,
+            variant: params.variant,
+            size: params.size,
+            frame_ms,
+            accumulate_ms: Spread::of(&run.accumulate_ms),
+            samples,
+            fitted_bias,
+            fitted_single_frame_noise,
+            slope_first,
+            slope_last,
+            frames_to_single_full: None,
+            ms_to_single_full: None,
+        });
+    }
+    progress.finish();
+    mark_single_full(&mut rows);
+    Ok(TemporalReport {
+        device: device.info.name.clone(),
+        scene: scene.name.clone(),
+        width: w,
+        height: h,
+        radius,
+        path: options.path,
+        blur: options.blur,
+        temporal: options.temporal,
+        frames: options.frames.clone(),
+        converge_tolerance: options.converge_tolerance,
+        converged,
+        temporal_memory_bytes: temporal_memory,
+        ao_memory_bytes: ao_memory,
+        rows,
+    })
+}
+
+/// For every row, the fewest sampled frames that bring it within single-frame `full`'s error
+/// (its technique and size), and their total time.
+fn mark_single_full(rows: &mut [TemporalRow]) {
+    let single: HashMap<(Technique, u32), f64> = rows
+        .iter()
+        .filter(|r| r.variant == Variant::Full)
+        .filter_map(|r| r.samples.iter().find(|s| s.frames == 1).map(|s| ((r.technique, r.size), s.rmse_vs_full)))
+        .collect();
+    for r in rows {
+        if let Some(&target) = single.get(&(r.technique, r.size)) {
+            if let Some(s) = r.samples.iter().find(|s| s.rmse_vs_full <= target) {
+                r.frames_to_single_full = Some(s.frames);
+                r.ms_to_single_full = Some(s.total_ms);
+            }
+        }
+    }
+}
+
+impl TemporalReport {
+    fn full_frame_ms(&self, technique: Technique, size: u32) -> Option<f64> {
+        self.rows.iter().find(|r| r.technique == technique && r.size == size && r.variant == Variant::Full).map(|r| r.frame_ms.median)
+    }
+
+    pub fn csv(&self) -> String {
+        let mut s = String::from("technique,variant,size,frames,frame_ms,frame_ms_mad,accumulate_ms,total_ms,rmse_vs_full,yee_failing_pixels_vs_full,rmse_vs_own,disoccluded_fraction,rmse_disoccluded\n");
+        let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
+        for r in &self.rows {
+            for x in &r.samples {
+                let _ = writeln!(
+                    s,
+                    "{},{},{},{},{:.3},{:.3},{:.3},{:.2},{:.6},{},{},{},{}",
+                    r.technique, r.variant, r.size, x.frames, r.frame_ms.median, r.frame_ms.mad, r.accumulate_ms.median, x.total_ms, x.rmse_vs_full, x.yee_failing_pixels_vs_full, opt(x.rmse_vs_own), opt(x.disoccluded_fraction), opt(x.rmse_disoccluded)
+                );
+            }
+        }
+        s
+    }
+
+    pub fn markdown(&self) -> String {
+        let mut s = String::new();
+        let t = &self.temporal;
+        let _ = writeln!(
+            s,
+            "## Accuracy across frames — {}\n\nScene `{}`, {}×{}, R = {}, camera path `{}`; {} ; history N = {} (a running mean for N frames, then weight 1/N), \
+             clamp {}, rejection beyond {} R from the tangent plane or below a normal cosine of {}. Frame n runs with frame index n (the interleaved \
+             frames turned by the golden-ratio sequence). Errors over the covered pixels against converged `full` (the full form of the same technique and k, \
+             accumulated at the same camera until doubling its frames changes it by less than RMSE {:e}){}. Accumulation memory: {:.2} MiB \
+             (AO passes with it: {:.2} MiB).\n",
+            self.device,
+            self.scene,
+            self.width,
+            self.height,
+            self.radius,
+            self.path,
+            if self.blur { format!("blur {} the accumulation", if t.blur == BlurOrder::Before { "before" } else { "after" }) } else { "no blur".to_string() },
+            t.history,
+            if t.clamp { "on" } else { "off" },
+            t.depth_tolerance,
+            t.normal_cos,
+            self.converge_tolerance,
+            if self.path.moves() { "; disoccluded: the covered pixels whose frame count is below the frames run (their history was rejected on the way)" } else { "; own: the technique's own dense reference" },
+            self.temporal_memory_bytes as f64 / (1 << 20) as f64,
+            self.ao_memory_bytes as f64 / (1 << 20) as f64,
+        );
+        let _ = writeln!(s, "Converged `full`: {}.\n", self.converged.iter().map(|c| format!("{} k={} after {} frames (last change {:.2e})", c.technique, c.size, c.frames, c.last_change)).collect::<Vec<_>>().join("; "));
+        let _ = writeln!(s, "### Error against frames accumulated\n\nRMSE against converged `full` (Yee failing pixels){}.\n", if self.path.moves() { " · RMSE at the disoccluded pixels [their share]" } else { " · RMSE against the own reference" });
+        let _ = write!(s, "| technique | variant | k | ms / frame |");
+        for f in &self.frames {
+            let _ = write!(s, " {f} |");
+        }
+        let _ = writeln!(s, " fitted bias | 1-frame noise | slope first / last |");
+        let _ = writeln!(s, "|{}", "---|".repeat(4 + self.frames.len() + 3));
+        for r in &self.rows {
+            let _ = write!(s, "| {} | {} | {} | {:.2} ± {:.2} |", r.technique, r.variant, r.size, r.frame_ms.median, r.frame_ms.mad);
+            for x in &r.samples {
+                let extra = match (x.rmse_vs_own, x.rmse_disoccluded, x.disoccluded_fraction) {
+                    (Some(o), _, _) => format!(" · {o:.4}"),
+                    (_, Some(d), Some(f)) => format!(" · {d:.4} [{:.1} %]", 100.0 * f),
+                    (_, None, Some(_)) => " · – [0 %]".to_string(),
+                    _ => String::new(),
+                };
+                let _ = write!(s, " {:.4} ({}){extra} |", x.rmse_vs_full, x.yee_failing_pixels_vs_full);
+            }
+            let _ = writeln!(s, " {:.4} | {:.4} | {:.2} / {:.2} |", r.fitted_bias, r.fitted_single_frame_noise, r.slope_first, r.slope_last);
+        }
+        let _ = writeln!(s, "\n### Frames to single-frame `full`\n\nThe fewest sampled frames whose RMSE against converged `full` is at most single-frame `full`'s (same technique and k), and their GPU time against one frame of `full`.\n");
+        let _ = writeln!(s, "| technique | variant | k | single-frame RMSE | frames | total ms | one `full` frame, ms |");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+        for r in &self.rows {
+            let single = r.samples.first().map_or(f64::NAN, |x| x.rmse_vs_full);
+            let full = self.full_frame_ms(r.technique, r.size).unwrap_or(f64::NAN);
+            let (frames, ms) = match (r.frames_to_single_full, r.ms_to_single_full) {
+                (Some(f), Some(ms)) => (f.to_string(), format!("{ms:.1}")),
+                _ => (format!("> {}", self.frames.last().unwrap_or(&0)), "–".to_string()),
+            };
+            let _ = writeln!(s, "| {} | {} | {} | {:.4} | {frames} | {ms} | {full:.1} |", r.technique, r.variant, r.size, single);
+        }
+        s
+    }
+}
+
+impl crate::experiments::report::Report for TemporalReport {
+    /// temporal.md, temporal.csv, temporal.json, and for each size error_vs_frames_kK.png and
+    /// error_vs_time_kK.png.
+    fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        crate::output::create_dir(dir)?;
+        let mut files = vec![
+            crate::experiments::report::write_text(dir, "temporal.md", &self.markdown())?,
+            crate::experiments::report::write_text(dir, "temporal.csv", &self.csv())?,
+        ];
+        let json = dir.join("temporal.json");
+        crate::output::write_json(&json, self)?;
+        files.push(json);
+        let mut sizes: Vec<u32> = self.rows.iter().map(|r| r.size).collect();
+        sizes.dedup();
+        for k in sizes {
+            for (name, by_time) in [("error_vs_frames", false), ("error_vs_time", true)] {
+                let png = dir.join(format!("{name}_k{k}.png"));
+                plots::error_curves(self, k, by_time, &png)?;
+                files.push(png);
+            }
+        }
+        Ok(files)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fit_bias_variance;
+
+    #[test]
+    fn the_fit_separates_a_known_bias_from_a_known_variance() {
+        let (b, v) = (0.01f64, 0.04f64);
+        let samples: Vec<(f64, f64)> = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0].iter().map(|&n: &f64| (n, (b * b + v * v / n).sqrt())).collect();
+        let (fb, fv) = fit_bias_variance(&samples);
+        assert!((fb - b).abs() < 1e-9 && (fv - v).abs() < 1e-9, "{fb} {fv}");
+        // pure variance: no bias
+        let samples: Vec<(f64, f64)> = [1.0, 4.0, 16.0].iter().map(|&n: &f64| (n, v / n.sqrt())).collect();
+        let (fb, fv) = fit_bias_variance(&samples);
+        assert!(fb < 1e-9 && (fv - v).abs() < 1e-9, "{fb} {fv}");
+    }
+}
