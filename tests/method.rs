@@ -56,6 +56,9 @@ fn mean_occlusion(image: &[f32], mask: &[bool]) -> f64 {
 /// single-axis, whole-lines and separable variants of HBAO and GTAO (and whole-lines of Crytek
 /// and VO) came out 4.6–19 × naive's, and their means differed by up to 6.8 %. The bounds,
 /// 3 × naive's block RMSE and 1.5 %, sit between.
+/// The frames of the rotation sequence the mirror test runs: the first, and Fibonacci indices.
+const FRAMES: [u32; 6] = [0, 1, 2, 5, 13, 34];
+
 #[test]
 fn the_ao_of_a_mirrored_scene_is_the_mirrored_ao() {
     let device = Gpu::new();
@@ -63,31 +66,52 @@ fn the_ao_of_a_mirrored_scene_is_the_mirrored_ao() {
     let (w, h) = (256, 192);
     let mut original = Frame::ao_only(&device, &scene, w, h).unwrap();
     let mut mirrored = Frame::ao_only(&device, &scene.mirrored_x(), w, h).unwrap();
+    // Frame 0, and frames of the per-frame rotation (#21): frame n's table is frame 0's turned by
+    // δ_n, and its mirror image is frame 0's turned by −δ_n, frame P − n's (P the sequence's
+    // period), so the mirrored scene runs at that frame.
+    let period = sepao::ao::temporal::FRAME_SEQUENCE_PERIOD;
     for technique in Technique::ALL {
-        let mut residual = |variant| {
-            let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, ..AoParams::default() };
+        let mut residual = |variant, frame_index: u32| {
+            let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, frame_index, ..AoParams::default() };
             let (a, mask) = render(&mut original, &params);
-            let (b, mirrored_mask) = render(&mut mirrored, &params);
+            let (b, mirrored_mask) = render(&mut mirrored, &AoParams { frame_index: (period - frame_index) % period, ..params });
             let b = mirror(&b, w);
             assert_eq!(mask, mirror_mask(&mirrored_mask, w), "the mirrored scene covers the mirrored pixels");
             let block_rmse = rmse(&blocks(&a, &mask, w, h), &blocks(&b, &mask, w, h), &vec![true; ((w / 8) * (h / 8)) as usize]);
-            let (oa, ob) = (mean_occlusion(&a, &mask), mean_occlusion(&b, &mask));
-            (block_rmse, (ob - oa).abs() / oa, oa, ob)
+            (block_rmse, mean_occlusion(&a, &mask), mean_occlusion(&b, &mask))
         };
-        let (noise, _, _, _) = residual(Variant::SeparableNaive);
+        let noise: Vec<f64> = FRAMES.iter().map(|&n| residual(Variant::SeparableNaive, n).0).collect();
         for variant in Variant::all_for(technique) {
-            let (block_rmse, asymmetry, oa, ob) = residual(variant);
-            eprintln!(
-                "{technique} {variant}: block RMSE {block_rmse:.5} ({:.2} × naive's), mean occlusion {oa:.5} against {ob:.5} ({:.2} %)",
-                block_rmse / noise,
-                100.0 * asymmetry
-            );
-            // Naive is the yardstick, so its block RMSE has nothing to be held against; its
-            // mean occlusion is checked below like every variant's.
-            if variant != Variant::SeparableNaive {
-                assert!(block_rmse <= 3.0 * noise, "{technique} {variant}: the mirrored scene's AO differs from the mirrored AO: block RMSE {block_rmse}, naive's {noise}");
+            let (mut sum_a, mut sum_b) = (0.0, 0.0);
+            for (i, &frame_index) in FRAMES.iter().enumerate() {
+                let (block_rmse, oa, ob) = residual(variant, frame_index);
+                let asymmetry = (ob - oa).abs() / oa;
+                eprintln!(
+                    "{technique} {variant} frame {frame_index}: block RMSE {block_rmse:.5} ({:.2} × naive's), mean occlusion {oa:.5} against {ob:.5} ({:.2} %)",
+                    block_rmse / noise[i],
+                    100.0 * asymmetry
+                );
+                // Naive is the yardstick, so its block RMSE has nothing to be held against; its
+                // mean occlusion is checked below like every variant's.
+                if variant != Variant::SeparableNaive {
+                    assert!(block_rmse <= 3.0 * noise[i], "{technique} {variant} frame {frame_index}: the mirrored scene's AO differs from the mirrored AO: block RMSE {block_rmse}, naive's {}", noise[i]);
+                }
+                if frame_index == 0 {
+                    assert!(asymmetry <= 0.015, "{technique} {variant}: mean occlusion {oa} against {ob} mirrored");
+                }
+                sum_a += oa;
+                sum_b += ob;
             }
-            assert!(asymmetry <= 0.015, "{technique} {variant}: mean occlusion {oa} against {ob} mirrored");
+            let asymmetry = (sum_b - sum_a).abs() / sum_a;
+            eprintln!("{technique} {variant} over frames {FRAMES:?}: mean occlusion {:.5} against {:.5} ({:.2} %)", sum_a / FRAMES.len() as f64, sum_b / FRAMES.len() as f64, 100.0 * asymmetry);
+            // The transports (`separable`, `separable-whole-lines`) read their neighbours' x
+            // lines at the cells of the Bayer arrangement, which a mirror does not map onto
+            // themselves; with the table turned, their mean moves with the arrangement (measured
+            // up to 4.4 % at one frame, and over these frames up to 1.61 %, HBAO `separable`;
+            // 1.53 %, VO whole-lines): bound 2.5 %. Every other variant's: 1.5 %.
+            let reads_neighbours = matches!(variant, Variant::Separable | Variant::SeparableWholeLines);
+            let bound = if reads_neighbours { 0.025 } else { 0.015 };
+            assert!(asymmetry <= bound, "{technique} {variant}: over frames {FRAMES:?}, mean occlusion {sum_a} against {sum_b} mirrored");
         }
     }
 }

@@ -85,12 +85,14 @@ impl FrameLayout {
     /// The smallest rotation that maps the layout's set of frames onto itself: what a frame of
     /// a sequence rotates within ([`FrameTable::new`]). The cross with lines spreads its crosses
     /// over a quarter turn and its x lines over a half turn, and a rotation of all of them by the
-    /// same angle keeps both; the global frame is a cross, its screen axes rotated together.
+    /// same angle keeps both. The global frame is the screen's own axes by definition (what
+    /// Fig. 2 shows), so it does not turn: 0.
     pub fn symmetry_period(self) -> f64 {
         match self {
-            FrameLayout::QuarterTurn | FrameLayout::CrossWithLines | FrameLayout::Global => 0.5 * PI,
+            FrameLayout::QuarterTurn | FrameLayout::CrossWithLines => 0.5 * PI,
             FrameLayout::HalfTurn => PI,
             FrameLayout::Star { lines } => PI / lines as f64,
+            FrameLayout::Global => 0.0,
         }
     }
 
@@ -268,9 +270,11 @@ mod tests {
     }
 
     #[test]
-    fn global_frame_is_the_screen_axes() {
-        let params = AoParams { variant: Variant::SeparableGlobal, ..Default::default() };
-        let table = FrameTable::new(&params);
-        assert!(table.dirs.iter().all(|d| *d == [4096, 0]));
+    fn global_frame_is_the_screen_axes_at_every_frame_index() {
+        for frame_index in INDICES {
+            let params = AoParams { variant: Variant::SeparableGlobal, frame_index, ..Default::default() };
+            let table = FrameTable::new(&params);
+            assert!(table.dirs.iter().all(|d| *d == [4096, 0]), "frame {frame_index}");
+        }
     }
 }

@@ -519,7 +519,8 @@ impl AoPasses {
         let table = (plan.frames.dirs.len() * 8) as u64;
         let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip).map_or(0, |m| m.memory_bytes);
-        table + images + mip
+        let block = if plan.images().temporal { std::mem::size_of::<ReprojectionBlock>() as u64 } else { 0 };
+        table + images + mip + block
     }
 
     /// The part of [`AoPasses::plan_memory_bytes`] the accumulation adds: its output, the
