@@ -274,7 +274,7 @@ fn bad_temporal_input_is_a_clear_error() {
         (&["render", "--frame-index", "4181", "--out", "/nonexistent/never"], "frame index 4181"),
         (&["temporal", "--frames", "0,4"], "each at least 1"),
         (&["temporal", "--frames", "8,4"], "must rise"),
-        (&["temporal", "--frames", "1,5000"], "rotation sequence has 4181 frames"),
+        (&["temporal", "--frames", "1,3000"], "rotation sequence has 4181 frames"),
         (&["temporal", "--path", "sideways"], "unknown camera path \"sideways\""),
         (&["temporal", "--history", "0"], "history 0"),
     ];

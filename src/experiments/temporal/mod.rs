@@ -77,8 +77,11 @@ impl TemporalOptions {
             return invalid(format!("--frames {:?}: the frame counts must rise", self.frames));
         }
         let last = *self.frames.last().unwrap_or(&1);
-        if last > FRAME_SEQUENCE_PERIOD || self.converge_max > FRAME_SEQUENCE_PERIOD {
-            return invalid(format!("{last} frames (or a convergence of {}): the rotation sequence has {FRAME_SEQUENCE_PERIOD} frames", self.converge_max));
+        if last > CONVERGE_FIRST_INDEX || self.converge_max > FRAME_SEQUENCE_PERIOD - CONVERGE_FIRST_INDEX {
+            return invalid(format!(
+                "{last} frames (and a convergence of at most {}): the rotation sequence has {FRAME_SEQUENCE_PERIOD} frames, the first {CONVERGE_FIRST_INDEX} for the configurations and the rest for converged full",
+                self.converge_max
+            ));
         }
         if self.sizes.is_empty() || self.techniques.is_empty() || self.variants.is_empty() {
             return invalid("temporal needs at least one size, technique and variant".into());
@@ -187,7 +190,11 @@ pub fn fit_bias_variance(samples: &[(f64, f64)]) -> (f64, f64) {
     (b2.sqrt(), v.sqrt())
 }
 
+/// d log RMSE / d log N between two samples; NaN where an error is 0.
 fn slope(a: &Sample, b: &Sample) -> f64 {
+    if !(a.rmse_vs_full > 0.0 && b.rmse_vs_full > 0.0) {
+        return f64::NAN;
+    }
     (b.rmse_vs_full.ln() - a.rmse_vs_full.ln()) / ((b.frames as f64).ln() - (a.frames as f64).ln())
 }
 
@@ -226,8 +233,14 @@ fn accumulate(frame: &mut Frame, params: &AoParams, path: CameraPath, start: &Ca
     Ok(out)
 }
 
-/// `full` at `camera`, accumulated over frames 0, 1, … until the image after n frames and after
-/// 2n (n ≥ 4) differ by less than `tolerance` RMSE over `mask`, or `max` frames.
+/// The frame index converged `full` starts at: half the sequence away from the frames the
+/// configurations run (0, 1, …), so that the reference shares no frame with `full`'s own curve
+/// (which would otherwise reach it exactly).
+pub const CONVERGE_FIRST_INDEX: u32 = FRAME_SEQUENCE_PERIOD / 2;
+
+/// `full` at `camera`, accumulated over frames [`CONVERGE_FIRST_INDEX`], … until the image after
+/// n frames and after 2n (n ≥ 4) differ by less than `tolerance` RMSE over `mask`, or `max`
+/// frames.
 fn converge(frame: &mut Frame, params: &AoParams, camera: &Camera, tolerance: f64, max: u32, tick: &dyn Fn()) -> Result<(Vec<f32>, u32, f64)> {
     frame.set_camera(*camera)?;
     frame.set_ao(&AoParams { variant: Variant::Full, temporal: Some(Temporal { history: max, clamp: false, ..params.temporal.unwrap_or_default() }), ..*params })?;
@@ -235,7 +248,7 @@ fn converge(frame: &mut Frame, params: &AoParams, camera: &Camera, tolerance: f6
     let mut checkpoint: Option<Vec<f32>> = None;
     let mut mask: Option<Vec<bool>> = None;
     for n in 0..max {
-        frame.set_frame_index(n)?;
+        frame.set_frame_index(CONVERGE_FIRST_INDEX + n)?;
         frame.run()?;
         tick();
         let done = n + 1;
@@ -441,7 +454,7 @@ impl TemporalReport {
             "## Accuracy across frames — {}\n\nScene `{}`, {}×{}, R = {}, camera path `{}`; {} ; history N = {} (a running mean for N frames, then weight 1/N), \
              clamp {}, rejection beyond {} R from the tangent plane or below a normal cosine of {}. Frame n runs with frame index n (the interleaved \
              frames turned by the golden-ratio sequence). Errors over the covered pixels against converged `full` (the full form of the same technique and k, \
-             accumulated at the same camera until doubling its frames changes it by less than RMSE {:e}){}. Accumulation memory: {:.2} MiB \
+             accumulated at the same camera, over frames {}… of the sequence, until doubling its frames changes it by less than RMSE {:e}){}. Accumulation memory: {:.2} MiB \
              (AO passes with it: {:.2} MiB).\n",
             self.device,
             self.scene,
@@ -454,6 +467,7 @@ impl TemporalReport {
             if t.clamp { "on" } else { "off" },
             t.depth_tolerance,
             t.normal_cos,
+            CONVERGE_FIRST_INDEX,
             self.converge_tolerance,
             if self.path.moves() { "; disoccluded: the covered pixels whose frame count is below the frames run (their history was rejected on the way)" } else { "; own: the technique's own dense reference" },
             self.temporal_memory_bytes as f64 / (1 << 20) as f64,
@@ -461,14 +475,14 @@ impl TemporalReport {
         );
         let _ = writeln!(s, "Converged `full`: {}.\n", self.converged.iter().map(|c| format!("{} k={} after {} frames (last change {:.2e})", c.technique, c.size, c.frames, c.last_change)).collect::<Vec<_>>().join("; "));
         let _ = writeln!(s, "### Error against frames accumulated\n\nRMSE against converged `full` (Yee failing pixels){}.\n", if self.path.moves() { " · RMSE at the disoccluded pixels [their share]" } else { " · RMSE against the own reference" });
-        let _ = write!(s, "| technique | variant | k | ms / frame |");
+        let _ = write!(s, "| technique | variant | k | ms / frame (accumulation) |");
         for f in &self.frames {
             let _ = write!(s, " {f} |");
         }
         let _ = writeln!(s, " fitted bias | 1-frame noise | slope first / last |");
         let _ = writeln!(s, "|{}", "---|".repeat(4 + self.frames.len() + 3));
         for r in &self.rows {
-            let _ = write!(s, "| {} | {} | {} | {:.2} ± {:.2} |", r.technique, r.variant, r.size, r.frame_ms.median, r.frame_ms.mad);
+            let _ = write!(s, "| {} | {} | {} | {:.2} ± {:.2} ({:.2}) |", r.technique, r.variant, r.size, r.frame_ms.median, r.frame_ms.mad, r.accumulate_ms.median);
             for x in &r.samples {
                 let extra = match (x.rmse_vs_own, x.rmse_disoccluded, x.disoccluded_fraction) {
                     (Some(o), _, _) => format!(" · {o:.4}"),

@@ -1,0 +1,19 @@
+#!/bin/bash
+# The stored runs of docs/findings.md's "Accuracy across frames", from the repository's root:
+#   cargo build --release && /work/bin/quiet bash docs/results/lavapipe/temporal/run.sh
+# (any sepao binary: SEPAO=path/to/sepao). 256×192, default scene, R = 1; each run's
+# temporal.md states its settings.
+set -euo pipefail
+SEPAO=${SEPAO:-target/release/sepao}
+OUT=docs/results/lavapipe/temporal
+run() { local dir=$1; shift; echo "== $dir: sepao temporal $*"; /usr/bin/time -f "$dir: %e s" "$SEPAO" temporal --quiet "$@" --out "$OUT/$dir" > /dev/null; }
+run static --sizes 5,11,21
+run static_no_blur --sizes 11,21 --no-blur
+run orbit --path orbit --sizes 11
+run dolly --path dolly --sizes 11
+# the blur order and the clamp, on the orbit and the still camera
+subset=(--sizes 11 --techniques crytek,vo,hbao,gtao --variants full,separable-polar,separable-naive,single-axis)
+run orbit_blur_after --path orbit --blur-order after "${subset[@]}"
+run orbit_clamp --path orbit --clamp "${subset[@]}"
+run static_blur_after --blur-order after "${subset[@]}"
+run static_clamp --clamp "${subset[@]}"
