@@ -427,6 +427,9 @@ enum Command {
         cache: PathBuf,
         #[arg(long, default_value = "out/temporal")]
         out: PathBuf,
+        /// Measure nothing: read a stored temporal.json and write its tables and plots to --out.
+        #[arg(long, value_name = "TEMPORAL_JSON", conflicts_with_all = ["scene", "sizes", "frames", "path", "techniques", "variants", "width", "height", "radius", "no_blur", "blur_order", "clamp", "history", "converge_tolerance", "converge_max", "cache"])]
+        from: Option<PathBuf>,
         #[arg(long)]
         quiet: bool,
         #[command(flatten)]
@@ -587,7 +590,13 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", report.markdown);
             Ok(())
         }
-        Command::Temporal { scene, sizes, frames, path, techniques, variants, width, height, radius, no_blur, blur_order, clamp, history, converge_tolerance, converge_max, cache, out, quiet, device } => {
+        Command::Temporal { from: Some(stored), out, .. } => {
+            let report = sepao::experiments::temporal::TemporalReport::read(&stored)?;
+            report.write(&out)?;
+            print!("{}", report.markdown());
+            Ok(())
+        }
+        Command::Temporal { scene, sizes, frames, path, techniques, variants, width, height, radius, no_blur, blur_order, clamp, history, converge_tolerance, converge_max, cache, out, from: None, quiet, device } => {
             use sepao::experiments::temporal::{self, TemporalOptions};
             let temporal = sepao::ao::temporal::Temporal { history, blur: blur_order, clamp, ..Default::default() };
             let variants = variants.unwrap_or_else(|| Variant::ALL.to_vec());

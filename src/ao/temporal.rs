@@ -70,7 +70,7 @@ impl BlurOrder {
 super::technique::impl_name_traits!(BlurOrder, "blur order");
 
 /// The accumulation pass's settings.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Temporal {
     /// N: the history weight settles at 1/N after N frames (a running mean until then).
     pub history: u32,

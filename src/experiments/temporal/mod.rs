@@ -35,7 +35,7 @@ use crate::gpu::Frame;
 use crate::progress::Progress;
 use crate::scene::{Camera, Scene};
 use crate::vk::Device;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -98,7 +98,7 @@ impl TemporalOptions {
 }
 
 /// The error after `frames` frames accumulated.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Sample {
     pub frames: u32,
     /// Frames × the median frame's GPU time.
@@ -115,7 +115,7 @@ pub struct Sample {
 }
 
 /// One technique × variant × size, across frames.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TemporalRow {
     pub technique: Technique,
     pub variant: Variant,
@@ -126,10 +126,14 @@ pub struct TemporalRow {
     pub accumulate_ms: Spread,
     pub samples: Vec<Sample>,
     /// RMSE² ≈ bias² + variance / N fitted over the samples (least squares in 1/N; bias² ≥ 0).
+    #[serde(deserialize_with = "nan_from_null")]
     pub fitted_bias: f64,
+    #[serde(deserialize_with = "nan_from_null")]
     pub fitted_single_frame_noise: f64,
     /// d log RMSE / d log N between the first two samples and between the last two.
+    #[serde(deserialize_with = "nan_from_null")]
     pub slope_first: f64,
+    #[serde(deserialize_with = "nan_from_null")]
     pub slope_last: f64,
     /// The fewest frames among the samples whose RMSE against converged `full` is at most
     /// single-frame `full`'s at the same size, and their total GPU time.
@@ -137,8 +141,13 @@ pub struct TemporalRow {
     pub ms_to_single_full: Option<f64>,
 }
 
+/// A number as the JSON stores it: serde_json writes NaN (a slope through a zero error) as null.
+fn nan_from_null<'de, D: serde::Deserializer<'de>>(deserializer: D) -> std::result::Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
+}
+
 /// Converged `full` of one technique and size (at the path's first camera).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Converged {
     pub technique: Technique,
     pub size: u32,
@@ -147,7 +156,7 @@ pub struct Converged {
     pub last_change: f64,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TemporalReport {
     pub device: String,
     pub scene: String,
@@ -427,6 +436,12 @@ fn mark_single_full(rows: &mut [TemporalRow]) {
 }
 
 impl TemporalReport {
+    /// A stored `temporal.json`, to write its tables and plots again without measuring.
+    pub fn read(path: &Path) -> Result<TemporalReport> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        serde_json::from_str(&text).map_err(|e| Error::InvalidParameter(format!("{}: not a temporal.json this version can read: {e}", path.display())))
+    }
+
     fn full_frame_ms(&self, technique: Technique, size: u32) -> Option<f64> {
         self.rows.iter().find(|r| r.technique == technique && r.size == size && r.variant == Variant::Full).map(|r| r.frame_ms.median)
     }

@@ -32,6 +32,23 @@ fn log_range(values: impl Iterator<Item = f64>, pad: f64) -> std::ops::Range<f64
     lo / pad..hi.max(lo * 1.01) * pad
 }
 
+/// The 1, 2, 5 × 10^n values within `range`: a log axis's labels.
+fn decade_ticks(range: &std::ops::Range<f64>) -> Vec<f64> {
+    let mut ticks = Vec::new();
+    let mut decade = 10f64.powi(range.start.log10().floor() as i32);
+    while decade <= range.end {
+        for m in [1.0, 2.0, 5.0] {
+            // rounded to the decade's digits, so that 0.1 × 2 prints as 0.2
+            let v = format!("{:.12e}", m * decade).parse::<f64>().unwrap_or(m * decade);
+            if range.contains(&v) {
+                ticks.push(v);
+            }
+        }
+        decade *= 10.0;
+    }
+    ticks
+}
+
 /// `error_vs_frames_kK.png` (x: frames accumulated) or `error_vs_time_kK.png` (x: total GPU
 /// time) for size `k`: a 2 × 2 grid of techniques, each variant a line with its marker, and
 /// single-frame `full`'s RMSE dashed.
@@ -59,20 +76,24 @@ pub fn error_curves(report: &TemporalReport, k: u32, by_time: bool, path: &Path)
             let x_of = |s: &super::Sample| if by_time { s.total_ms } else { s.frames as f64 };
             let x_range = log_range(rows.iter().flat_map(|r| r.samples.iter().map(x_of)), 1.15);
             let y_range = log_range(rows.iter().flat_map(|r| r.samples.iter().map(|s| s.rmse_vs_full)), 1.3);
-            let y_range = y_range.start..y_range.end * 1.6;
+            // headroom above the curves for the legend
+            let y_range = y_range.start..y_range.end * 5.0;
+            let x_ticks: Vec<f64> = if by_time { decade_ticks(&x_range) } else { report.frames.iter().map(|&f| f as f64).collect() };
+            let y_ticks = decade_ticks(&y_range);
             let mut chart = ChartBuilder::on(panel)
                 .caption(technique.cited(), ("sans-serif", 18))
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(70)
-                .build_cartesian_2d(x_range.clone().log_scale(), y_range.log_scale())
+                .build_cartesian_2d(x_range.clone().log_scale().with_key_points(x_ticks), y_range.log_scale().with_key_points(y_ticks))
                 .map_err(plot_err)?;
             chart
                 .configure_mesh()
                 .x_desc(if by_time { "total GPU time of the frames accumulated, ms (log)" } else { "frames accumulated (log)" })
                 .y_desc("RMSE against converged full (log)")
-                .x_label_formatter(&|v| format!("{v:.0}"))
-                .y_label_formatter(&|v| format!("{v:.4}"))
+                .light_line_style(WHITE)
+                .x_label_formatter(&|v| format!("{v}"))
+                .y_label_formatter(&|v| format!("{v}"))
                 .draw()
                 .map_err(plot_err)?;
             if let Some(single) = rows.iter().find(|r| r.variant == Variant::Full).and_then(|r| r.samples.first()).map(|s| s.rmse_vs_full) {

@@ -17,3 +17,8 @@ run orbit_blur_after --path orbit --blur-order after "${subset[@]}"
 run orbit_clamp --path orbit --clamp "${subset[@]}"
 run static_blur_after --blur-order after "${subset[@]}"
 run static_clamp --clamp "${subset[@]}"
+# a moving camera with a short history: N = 8
+run orbit_history8 --path orbit --history 8 --sizes 11
+run dolly_history8 --path dolly --history 8 --sizes 11
+run orbit_history8_clamp --path orbit --history 8 --clamp "${subset[@]}"
+run orbit_history8_blur_after --path orbit --history 8 --blur-order after "${subset[@]}"
