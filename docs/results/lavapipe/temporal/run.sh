@@ -2,7 +2,10 @@
 # The stored runs of docs/findings.md's "Accuracy across frames", from the repository's root:
 #   cargo build --release && /work/bin/quiet bash docs/results/lavapipe/temporal/run.sh
 # (any sepao binary: SEPAO=path/to/sepao). 256×192, default scene, R = 1; each run's
-# temporal.md states its settings.
+# temporal.md states its settings. The four N = 8 runs at the end were made as a second
+# invocation after the others, with a build that differed only in the plots' ticks and in
+# `temporal --from`, with which the earlier runs' tables and plots were written again from their
+# temporal.json (the measurements unchanged).
 set -euo pipefail
 SEPAO=${SEPAO:-target/release/sepao}
 OUT=docs/results/lavapipe/temporal
