@@ -234,6 +234,29 @@ fn n_frames_of_a_still_camera_are_the_mean_of_the_n_single_frames() {
     }
 }
 
+/// The history's length is per-frame data: shortened between two runs it keeps the frames
+/// accumulated so far and caps them at the new N from the next frame on.
+#[test]
+fn the_history_length_changes_without_losing_the_history() {
+    let device = Gpu::new();
+    let scene = default_scene();
+    let mut frame = Frame::ao_only(&device, &scene, 48, 36).unwrap();
+    frame.set_ao(&AoParams { radius: scene.suggested_radius, temporal: Some(Temporal::default()), ..AoParams::default() }).unwrap();
+    frame.record().unwrap();
+    let frames_held = |frame: &Frame| frame.read_history().unwrap().iter().map(|v| v[1]).fold(0.0f32, f32::max);
+    for i in 0..5 {
+        frame.set_frame_index(i).unwrap();
+        frame.run().unwrap();
+    }
+    assert_eq!(frames_held(&frame), 5.0);
+    frame.set_history_length(3).unwrap();
+    frame.run().unwrap();
+    assert_eq!(frames_held(&frame), 3.0, "capped at the new N, the history kept (a reset would hold 1)");
+    assert!(frame.set_history_length(0).is_err());
+    frame.set_accumulation(None).unwrap();
+    assert!(frame.set_history_length(8).is_err(), "a frame that does not accumulate has no history length");
+}
+
 /// The accumulation's images (its output r32f, the history rg32f read and written, the previous
 /// G-buffer rgba32f: 36 bytes a pixel) and its block are counted in the plan's memory.
 #[test]

@@ -118,15 +118,15 @@ pub(super) fn reads_blurred(mode: i32) -> bool {
 }
 
 /// Frames of an accumulating plan run on the CPU one after another, the history carried from
-/// each to the next: the GPU frame's [`Frame::run`](crate::gpu::Frame::run) with its history.
+/// each to the next, as the GPU frame carries it from run to run.
 #[derive(Default)]
 pub struct Sequence {
     pub history: Option<History>,
 }
 
 impl Sequence {
-    /// Runs `plan` over `gbuffer` with the reprojection `block` (the one the GPU frame used:
-    /// `Frame::reprojection` before its run), and keeps its history for the next frame.
+    /// Runs `plan` over `gbuffer` with the reprojection `block` (the one the GPU frame used, which
+    /// its `reprojection()` gives before the run), and keeps its history for the next frame.
     pub fn step(&mut self, gbuffer: &GBuffer, plan: &Plan, block: &ReprojectionBlock) -> super::ReferenceOutput {
         let out = super::run_plan_accumulating(gbuffer, plan, block, self.history.as_ref());
         self.history = Some(History { values: out.history.clone(), gbuffer: gbuffer.clone() });

@@ -225,6 +225,19 @@ impl Frame {
         self.set_ao(&AoParams { temporal, ..params })
     }
 
+    /// Sets the accumulation's history N (a running mean for N frames, then weight 1/N) and
+    /// keeps the history: N is per-frame data (the reprojection block), so a live view can
+    /// shorten it while the camera moves and lengthen it when it stands still. (The clamp and the
+    /// blur order are in the recording: changing them is [`Frame::set_accumulation`], which
+    /// starts a new history.)
+    pub fn set_history_length(&mut self, frames: u32) -> Result<()> {
+        let temporal = self.plan.as_mut().and_then(|p| p.plan.params.temporal.as_mut()).ok_or_else(|| Error::InvalidParameter("a history length for a frame that does not accumulate".into()))?;
+        let changed = crate::ao::temporal::Temporal { history: frames, ..*temporal };
+        changed.validate()?;
+        *temporal = changed;
+        Ok(())
+    }
+
     /// Forgets the accumulated history: the next frame starts it again (after a cut, or when the
     /// scene changed under the camera).
     pub fn reset_history(&self) {
