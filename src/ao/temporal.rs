@@ -5,7 +5,9 @@
 //!
 //! The history is an exponential moving average whose weight starts as a running mean:
 //!
-//!     A_n(p) = (1 − w) H(p') + w a_n(p),   w = max(1 / (c + 1), 1 / N),   c' = min(c + 1, N)
+//! ```text
+//! A_n(p) = (1 − w) H(p') + w a_n(p),   w = max(1 / (c + 1), 1 / N),   c' = min(c + 1, N)
+//! ```
 //!
 //! with a_n this frame's AO, H and c the history and its frame count reprojected to p' (where p
 //! was in the previous frame), and N [`Temporal::history`]. For a still camera the first N frames
