@@ -168,6 +168,11 @@ fn render_final(scratch: &Scratch, name: &str, width: u32, height: u32, variant:
 /// both. The bound is that measurement, with no margin: a difference means a changed picture.
 const SCREENSHOT_TOLERANCE: u8 = 0;
 
+/// How much closer to the full form 24 accumulated frames of VO's polar cross must come than
+/// one (AO at the display power, 160×120, k = 7, no blur): measured 0.49 (RMSE 0.0183 against
+/// 0.0372 on lavapipe); the bound keeps half of that improvement.
+const ACCUMULATED_AGAINST_ONE: f64 = 0.75;
+
 #[test]
 fn the_scripted_sequence_shows_on_screen_what_render_writes_and_keeps_presenting_after_a_resize() {
     let scratch = Scratch::new("viewer-sequence");
@@ -282,6 +287,8 @@ fn each_control_changes_the_image_or_the_passes() {
         ("set effect.ao off", "image"),
         ("set effect.ao on", "image"),
         ("set picture ao", "image"),
+        ("set accumulate on", "passes"),
+        ("set accumulate off", "passes"),
         ("set effect.shading off", "passes"),
         ("walk 0.5 0 0", "image"),
         ("look 15 -5", "image"),
@@ -328,6 +335,42 @@ fn each_control_changes_the_image_or_the_passes() {
         }
         before = after;
     }
+}
+
+/// Accumulating live (the accumulation pass of #21, a frame table of the sequence each frame):
+/// with the camera still the AO comes closer to the full form's than one frame of it; with the
+/// camera moving it keeps running (the history reprojected, N shortened).
+#[test]
+fn the_viewer_accumulates_live_still_and_moving() {
+    let scratch = Scratch::new("viewer-accumulate");
+    let x = XServer::start();
+    let file = |name: &str| scratch.0.join(name).display().to_string();
+    let script = format!(
+        "set panel off\nset picture ao\nset blur off\nframes 2\nscreenshot {}\nset variant full\nframes 2\nscreenshot {}\nset variant separable-polar\n\
+         set accumulate on\nframes 24\nscreenshot {}\ntimings {}\nwalk 0.02 0 0\nframes 1\nwalk 0.02 0 0\nframes 1\nwalk 0.02 0 0\nframes 1\nscreenshot {}\nquit\n",
+        file("single.png"),
+        file("full.png"),
+        file("still.png"),
+        file("still.json"),
+        file("moving.png")
+    );
+    let path = scratch.0.join("accumulate.txt");
+    std::fs::write(&path, script).unwrap();
+    let mut command = viewer(&x, &["--width", "160", "--height", "120", "--script", path.to_str().unwrap()]);
+    command.args(SCENE_ARGS).args(VARIANT);
+    let output = run_viewer(command, 300);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success() && !stderr.contains("vulkan:"), "{stderr}");
+    let grey = |name: &str| read_png_rgb(&scratch.0.join(name)).2.iter().step_by(3).map(|&v| v as f64 / 255.0).collect::<Vec<f64>>();
+    let rmse = |a: &[f64], b: &[f64]| (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / a.len() as f64).sqrt();
+    let (single, full, still) = (grey("single.png"), grey("full.png"), grey("still.png"));
+    let (one, accumulated) = (rmse(&single, &full), rmse(&still, &full));
+    println!("AO^power against full's, one frame {one:.5}, 24 accumulated {accumulated:.5}");
+    assert!(accumulated < ACCUMULATED_AGAINST_ONE * one, "24 accumulated frames ({accumulated:.5}) against one ({one:.5})");
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(scratch.0.join("still.json")).unwrap()).unwrap();
+    let passes: Vec<&str> = report["variant_passes"].as_array().unwrap().iter().map(|p| p["pass"].as_str().unwrap()).collect();
+    assert!(passes.contains(&"ao_accumulate"), "{passes:?}");
+    assert_ne!(grey("moving.png"), still, "the moved camera's picture");
 }
 
 /// FIFO by default; `--no-vsync` takes MAILBOX or IMMEDIATE where the surface offers them

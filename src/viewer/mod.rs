@@ -73,6 +73,10 @@ pub struct ViewOutcome {
 
 /// How long a script's `resize` waits for frames at the new size.
 const RESIZE_TIMEOUT: Duration = Duration::from_secs(30);
+/// The history N while the camera moves (when the chosen N is longer): a short history follows
+/// a moving view, a long one converges while it stands still (docs/findings.md, "Accuracy
+/// across frames": N = 8 kept a moving camera near one frame's error, N = 64 did not).
+const MOVING_HISTORY: u32 = 8;
 /// The longest step a held key moves the camera by in one frame: after a stall (a rebuild, a
 /// Yee map) the camera does not jump.
 const MAX_STEP_SECONDS: f32 = 0.1;
@@ -244,6 +248,8 @@ struct Viewer {
     yee_requested: bool,
     /// The window is hidden (minimised, or covered on a compositor that says so).
     occluded: bool,
+    /// Frames accumulated so far: the next frame's index in the sequence of frame tables.
+    frame_count: u32,
     notes_said: Vec<String>,
 }
 
@@ -309,6 +315,7 @@ impl Viewer {
             screenshot_to: None,
             yee_requested: false,
             occluded: false,
+            frame_count: 0,
             notes_said: Vec::new(),
         };
         viewer.sync_full_frame()?;
@@ -398,9 +405,11 @@ impl Viewer {
         self.last_update = now;
         self.apply_settings()?;
         let camera = self.navigator.camera();
-        if moved || camera_differs(&camera, &self.camera) {
+        let moving = moved || camera_differs(&camera, &self.camera);
+        if moving {
             self.set_camera(camera)?;
         }
+        self.advance_accumulation(moving)?;
         let variant_timings = run_frame(&mut self.variant)?;
         self.variant_times.push(&variant_timings);
         if let Some(full) = &mut self.full {
@@ -571,6 +580,20 @@ impl Viewer {
         self.full_times.clear();
         self.frame_times = Rolling::new(self.frame_times.capacity());
         self.last_present = None;
+        Ok(())
+    }
+
+    /// With accumulation on: the next frame table of the sequence, and the history's N (short
+    /// while the camera moves). The history itself follows the camera by reprojection.
+    fn advance_accumulation(&mut self, moving: bool) -> Result<()> {
+        let Some(temporal) = self.settings.variant_params().temporal else { return Ok(()) };
+        let index = self.frame_count % crate::ao::temporal::FRAME_SEQUENCE_PERIOD;
+        self.frame_count = self.frame_count.wrapping_add(1);
+        let history = if moving { temporal.history.min(MOVING_HISTORY) } else { temporal.history };
+        for frame in std::iter::once(&mut self.variant).chain(self.full.as_mut()) {
+            frame.set_frame_index(index)?;
+            frame.set_history_length(history)?;
+        }
         Ok(())
     }
 

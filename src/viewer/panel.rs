@@ -127,6 +127,18 @@ fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
                 ui.checkbox(&mut params.blur, "blur");
             });
             ui.end_row();
+            ui.label("over frames");
+            ui.horizontal(|ui| {
+                let mut on = params.temporal.is_some();
+                if ui.checkbox(&mut on, "accumulate").changed() {
+                    params.temporal = on.then(|| params.temporal.unwrap_or_default());
+                }
+                if let Some(temporal) = &mut params.temporal {
+                    ui.add(egui::Slider::new(&mut temporal.history, 1..=256).logarithmic(true).clamping(egui::SliderClamping::Edits).text("N"));
+                    ui.checkbox(&mut temporal.clamp, "clamp");
+                }
+            });
+            ui.end_row();
         });
     });
     ui.horizontal(|ui| {

@@ -211,6 +211,17 @@ impl Settings {
             "layout" => next.params.layout = value.parse::<TapLayout>()?,
             "depth-mip" => next.params.depth_mip = on_off()?,
             "blur" => next.params.blur = on_off()?,
+            "accumulate" => next.params.temporal = if on_off()? { Some(next.params.temporal.unwrap_or_default()) } else { None },
+            "history" => {
+                let history: u32 = value.parse().map_err(|_| invalid("a whole number of frames"))?;
+                let temporal = next.params.temporal.as_mut().ok_or_else(|| invalid("needs `accumulate on` first"))?;
+                temporal.history = history;
+            }
+            "clamp" => {
+                let clamp = on_off()?;
+                let temporal = next.params.temporal.as_mut().ok_or_else(|| invalid("needs `accumulate on` first"))?;
+                temporal.clamp = clamp;
+            }
             "picture" => {
                 next.picture = match value {
                     "final" => Picture::Final,
@@ -226,7 +237,7 @@ impl Settings {
             _ => {
                 let Some(effect) = name.strip_prefix("effect.") else {
                     return Err(Error::InvalidParameter(format!(
-                        "no setting {name:?}: technique, variant, size, preset, radius, power, pattern, layout, depth-mip, blur, \
+                        "no setting {name:?}: technique, variant, size, preset, radius, power, pattern, layout, depth-mip, blur, accumulate, history, clamp, \
                          picture, compare, split, gain, scale, panel, or effect.<ao|shading|direct|shadows>"
                     )));
                 };
