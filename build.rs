@@ -28,11 +28,14 @@ const AO_BINDINGS: &[(&str, u32)] = &[
     ("LINE_SUMS", 5),
     ("GBUFFER_MIP", 6),
     ("GBUFFER_LEVELS", 7),
+    ("TAP_DEPTH", 8),
+    ("TAP_DEPTH_LEVELS", 9),
+    ("AO_BLUR_X", 10),
 ];
 /// The shading's set (shading.comp), and the sizes of its arrays.
 const SHADING_BINDINGS: &[(&str, u32)] = &[("GBUFFER", 0), ("ALBEDO", 1), ("FINAL", 2), ("LIGHTS", 3), ("AO", 4), ("SHADOW_MAPS", 5)];
 const SHADING_LIMITS: &[(&str, u32)] = &[("LIGHTS", 8), ("SHADOW_MAPS", 4)];
-const SPEC_IDS: &[(&str, u32)] = &[("MODE", 0), ("HALF_TAPS", 1), ("DIR_COUNT", 2), ("PATTERN", 3), ("WORKGROUP_X", 4), ("WORKGROUP_Y", 5), ("MIP_LEVELS", 6)];
+const SPEC_IDS: &[(&str, u32)] = &[("MODE", 0), ("HALF_TAPS", 1), ("DIR_COUNT", 2), ("PATTERN", 3), ("WORKGROUP_X", 4), ("WORKGROUP_Y", 5), ("MIP_LEVELS", 6), ("TAP_DEPTH", 7)];
 /// The depth MIP: its levels beyond the G-buffer, and the offset of the level rule — a tap d px
 /// out reads level ⌊log2 d⌋ − LOG_OFFSET, so taps within 2^(LOG_OFFSET + 1) px read the G-buffer.
 const DEPTH_MIP: &[(&str, u32)] = &[("LEVELS", 5), ("LOG_OFFSET", 3)];
@@ -50,16 +53,27 @@ const MODES: &[(&str, i32, &str)] = &[
     ("TRANSPORT_NAIVE", 1, "ao_transport.comp mode: the mean of the pixel's own two lines"),
     ("TRANSPORT_POLAR", 2, "ao_transport.comp mode: the pixel's own two lines, polar-weighted, one ratio of sums"),
     ("TRANSPORT_WHOLE_LINES", 3, "ao_transport.comp mode: each neighbour's whole line stands for a row of the window"),
+    ("CROSS_NAIVE", 1, "ao_cross.comp mode: the mean of the pixel's own two lines' OCC"),
+    ("CROSS_POLAR", 2, "ao_cross.comp mode: the pixel's own two lines, polar-weighted, one ratio of sums"),
+    ("TAP_DEPTH_GBUFFER", 0, "`AoPush::tap_depth`: the taps read the G-buffer"),
+    ("TAP_DEPTH_R32F", 1, "`AoPush::tap_depth`: the taps read the r32f depth image"),
+    ("TAP_DEPTH_R16F", 2, "`AoPush::tap_depth`: the taps read the r16f depth image"),
+    ("BLUR_BILATERAL", 0, "ao_blur.comp mode: the geometry-aware blur over the whole window"),
+    ("BLUR_X", 1, "ao_blur.comp mode: the geometry-aware blur along x, into AO_BLUR_X"),
+    ("BLUR_Y", 2, "ao_blur.comp mode: the geometry-aware blur along y, from AO_BLUR_X"),
+    ("BLUR_BOX", 3, "ao_blur.comp mode: the window's box weights alone, background excluded"),
 ];
 
 /// Techniques, each an `estimator_<name>.glsl` selected by `ESTIMATOR_<NAME>`.
 const TECHNIQUES: &[&str] = &["crytek", "vo", "hbao", "gtao"];
 /// Kernels compiled once per technique.
-const PER_TECHNIQUE: &[&str] = &["ao_full.comp", "ao_line.comp", "ao_transport.comp"];
+const PER_TECHNIQUE: &[&str] = &["ao_full.comp", "ao_line.comp", "ao_transport.comp", "ao_cross.comp"];
 /// Shaders compiled once, or once per set of defines: (file, constant suffix, defines).
 const SHARED: &[(&str, &str, &[&str])] = &[
     ("ao_blur.comp", "", &[]),
     ("depth_mip.comp", "", &[]),
+    ("tap_depth.comp", "", &[]),
+    ("tap_depth.comp", "R16F", &["TAP_CHAIN_R16F"]),
     ("gbuffer.vert", "", &[]),
     ("gbuffer.vert", "ALBEDO", &["GBUFFER_ALBEDO"]),
     ("gbuffer.frag", "", &[]),

@@ -45,7 +45,7 @@ void main() {
             [[unroll]] for (int a = -h; a <= h; ++a) {   // as the line walk (line_walk.glsl)
                 int level = mip_level(max(abs(a), abs(b)) * s4);
                 ivec2 q = mip_snap(tap_pixel(p, a * ex + b * ey), level);
-                est_tap(acc, c, q, fetch_level(q, level), 0);
+                est_tap(acc, c, q, fetch_tap(q, level), 0);
             }
         }
         occ = est_occlusion(acc);

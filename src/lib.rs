@@ -38,7 +38,7 @@ pub mod shaders;
 pub mod vk;
 
 pub use error::{Error, Result};
-pub use ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
+pub use ao::technique::{AoParams, BlurKind, Preset, TapDepth, TapLayout, Technique, Variant};
 
 use std::sync::Arc;
 

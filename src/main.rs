@@ -78,6 +78,18 @@ struct Table1Args {
     /// the estimator's maths) in the same rounds, and report each AO pass's time over its floor.
     #[arg(long)]
     floors: bool,
+    /// What the taps read, comma-separated: gbuffer, r32f, r16f; each configuration is timed
+    /// with each, in the same rounds.
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().tap_depths)]
+    tap_depths: Vec<sepao::TapDepth>,
+    /// The blurs, comma-separated: bilateral, separable, box; each configuration is timed with
+    /// each, in the same rounds ("AO + blur" figures use the first).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().blurs)]
+    blurs: Vec<sepao::BlurKind>,
+    /// Also time cross-polar and cross-naive as the two passes they ran as before (pass 1's
+    /// line through an image), in the same rounds.
+    #[arg(long)]
+    two_pass_cross: bool,
     /// Interleaved pattern side.
     #[arg(long, default_value_t = Table1Options::default().pattern)]
     pattern: u32,
@@ -110,6 +122,9 @@ impl From<&Table1Args> for Table1Options {
             radius_px: a.radius_px.clone(),
             depth_mip: a.depth_mip,
             floors: a.floors,
+            tap_depths: a.tap_depths.clone(),
+            blurs: a.blurs.clone(),
+            two_pass_cross: a.two_pass_cross,
             pattern: a.pattern,
             plot: a.plot,
         }
@@ -190,9 +205,10 @@ enum Command {
         /// crytek, vo, hbao or gtao (default: the scene file's, else crytek).
         #[arg(long)]
         technique: Option<Technique>,
-        /// full, separable, separable-global, separable-naive, separable-polar (Crytek and VO),
+        /// full, separable, separable-global, cross-naive, cross-polar (Crytek and VO),
         /// separable-whole-lines, single-axis or single-axis-2k (default: the scene file's, else
-        /// separable).
+        /// separable). separable-naive and separable-polar, the cross forms' names before #24,
+        /// are aliases of cross-naive and cross-polar.
         #[arg(long)]
         variant: Option<Variant>,
         /// Kernel size k: odd, 3 … 63 (default: the scene file's, else 11).
@@ -221,6 +237,14 @@ enum Command {
         /// by a prefilter pass) instead of the G-buffer (default: the scene file's, else off).
         #[arg(long)]
         depth_mip: bool,
+        /// What the AO taps read: gbuffer (16 bytes a tap), r32f (a 4-byte depth image, the same
+        /// AO) or r16f (2 bytes, half-float depths).
+        #[arg(long)]
+        tap_depth: Option<sepao::TapDepth>,
+        /// Which blur: bilateral (the geometry-aware window), separable (the same weight, x then
+        /// y) or box (no geometric weight).
+        #[arg(long)]
+        blur: Option<sepao::BlurKind>,
         /// The effects, comma-separated: ao, blur, shading, direct, shadows (default: the scene
         /// file's, else ao,blur).
         #[arg(long, value_delimiter = ',')]
@@ -485,7 +509,7 @@ fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, effects, no_blur, camera, eye, target, fov, submit_ms, out, device } => {
+        Command::Render { scene, width, height, technique, variant, size, preset, power, radius, pattern, layout, depth_mip, tap_depth, blur, effects, no_blur, camera, eye, target, fov, submit_ms, out, device } => {
             let options = StillOptions {
                 scene,
                 width,
@@ -499,6 +523,8 @@ fn run(cli: Cli) -> Result<()> {
                 pattern,
                 layout,
                 depth_mip,
+                tap_depth,
+                blur_kind: blur,
                 effects,
                 no_blur,
                 camera,

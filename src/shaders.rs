@@ -28,6 +28,17 @@ pub fn kernel_file(kernel: Kernel) -> &'static str {
         Kernel::Full => "ao_full.comp",
         Kernel::Line => "ao_line.comp",
         Kernel::Transport => "ao_transport.comp",
+        Kernel::Cross => "ao_cross.comp",
+        Kernel::TapDepth => "tap_depth.comp",
+    }
+}
+
+/// The defines a shared kernel is built with for a pass's `tap_depth` (the compact chain's
+/// prefilter, once per format); none for the others.
+pub fn shared_defines(kernel: Kernel, tap_depth: i32) -> &'static [&'static str] {
+    match kernel {
+        Kernel::TapDepth if tap_depth == layout::TAP_DEPTH_R16F => &["TAP_CHAIN_R16F"],
+        _ => &[],
     }
 }
 /// Also here, beside the SPIR-V that uses it.
@@ -35,12 +46,15 @@ pub use crate::ao::layout;
 
 /// The SPIR-V of one AO kernel for one technique (the blur and the depth MIP's prefilter are
 /// shared by all), or its floor twin (`floor`: the same taps without the estimator's maths,
-/// glsl/include/estimator_floor.glsl), with a name.
-pub fn kernel(kernel: Kernel, technique: Technique, floor: bool) -> Result<(String, &'static [u32])> {
+/// glsl/include/estimator_floor.glsl), with a name. `tap_depth` (the pass's `AoPush::tap_depth`)
+/// picks the compact prefilter's format.
+pub fn kernel(kernel: Kernel, technique: Technique, floor: bool, tap_depth: i32) -> Result<(String, &'static [u32])> {
     let file = match kernel {
         Kernel::Blur => return Ok(("ao_blur".to_string(), AO_BLUR_COMP)),
         Kernel::DepthMip => return Ok(("depth_mip".to_string(), DEPTH_MIP_COMP)),
-        Kernel::Full | Kernel::Line | Kernel::Transport => kernel_file(kernel),
+        Kernel::TapDepth if tap_depth == layout::TAP_DEPTH_R16F => return Ok(("tap_depth r16f".to_string(), TAP_DEPTH_COMP_R16F)),
+        Kernel::TapDepth => return Ok(("tap_depth r32f".to_string(), TAP_DEPTH_COMP)),
+        Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => kernel_file(kernel),
     };
     let words = per_technique(file, technique.name(), floor)
         .ok_or_else(|| Error::Other(format!("no SPIR-V for {file} with technique {} (build.rs's TECHNIQUES lists it?)", technique.name())))?;
@@ -72,14 +86,14 @@ mod tests {
     use crate::ao::plan::Kernel;
     use crate::ao::technique::Technique;
 
-    /// Every technique's name finds its three kernels and their floor twins in the table
+    /// Every technique's name finds its four kernels and their floor twins in the table
     /// build.rs generated (a technique missing from build.rs's TECHNIQUES fails here).
     #[test]
     fn every_technique_has_its_kernels_and_floor_twins() {
         for technique in Technique::ALL {
-            for k in [Kernel::Full, Kernel::Line, Kernel::Transport] {
+            for k in [Kernel::Full, Kernel::Line, Kernel::Transport, Kernel::Cross] {
                 for floor in [false, true] {
-                    let (name, words) = kernel(k, technique, floor).unwrap_or_else(|e| panic!("{technique} {k:?}: {e}"));
+                    let (name, words) = kernel(k, technique, floor, 0).unwrap_or_else(|e| panic!("{technique} {k:?}: {e}"));
                     assert_eq!(words[0], 0x0723_0203, "{name}: not SPIR-V");
                     assert_eq!(name.ends_with(" floor"), floor, "{name}");
                 }

@@ -41,6 +41,8 @@ fn options(scene: &Path) -> StillOptions {
         pattern: None,
         layout: None,
         depth_mip: false,
+        tap_depth: None,
+        blur_kind: None,
         effects: None,
         no_blur: false,
         camera: 1,

@@ -28,6 +28,13 @@
 // pixel src_l(q >> l), with that pixel's ray: the same surface as at full resolution, snapped
 // to the level's grid. What the chain buys is memory traffic: the far taps, spread over the
 // screen, read a small image.
+//
+// Compact taps, when KERNEL_TAP_DEPTH ≠ TAP_DEPTH_GBUFFER: every estimator reads only a tap's
+// depth (its position is depth × view ray), so the taps may read a depth image of 4 bytes
+// (r32f) or 2 (r16f) a texel instead of the G-buffer's 16 (tap_depth.comp writes it). The
+// image is a chain: level 0 the full-resolution depth, levels 1 … L the depth MIP's point
+// samples (the same texels as u_gbuffer_mip's, depth only). The centre pixel, and every pass
+// that reads a tap's normal (the transport's geometric weight, the blur), read the G-buffer.
 
 #ifndef AO_COMMON_GLSL
 #define AO_COMMON_GLSL
@@ -48,6 +55,9 @@ layout(set = 0, binding = BINDING_FRAMES) uniform itextureBuffer u_frames;
 // The depth MIP: G-buffer level l (1 … L) at mip level l - 1; level 0 is sized so that level
 // l has at least ⌈size / 2^l⌉ texels. Bound to a 1×1 placeholder when no plan has a MIP.
 layout(set = 0, binding = BINDING_GBUFFER_MIP) uniform texture2D u_gbuffer_mip;
+// The compact tap depths (see the header): level l of the chain at mip level l. Bound to a 1×1
+// placeholder when no plan has compact taps.
+layout(set = 0, binding = BINDING_TAP_DEPTH) uniform texture2D u_tap_depth;
 
 // The per-dispatch parameters (`AoPush` in src/ao/plan.rs, field for field). Kernels read
 // them through `pc`, a private copy that main() fills first (load_params): on lavapipe a
@@ -66,6 +76,7 @@ struct AoPush {
     float weight_sigma;  // geometric weight tolerance, as a fraction of R (transport and blur)
     int   tap_layout;    // TAP_LAYOUT_WORLD or TAP_LAYOUT_PIXEL (tap_step)
     int   mip_levels;    // L: depth MIP levels the taps may read, 0 = none (fetch_tap)
+    int   tap_depth;     // TAP_DEPTH_GBUFFER, TAP_DEPTH_R32F or TAP_DEPTH_R16F (fetch_tap)
 };
 layout(push_constant) uniform AoPushBlock { AoPush params; } u_push;
 AoPush pc;
@@ -79,6 +90,7 @@ layout(constant_id = SPEC_HALF_TAPS) const int KERNEL_HALF_TAPS = 1;   // = pc.h
 layout(constant_id = SPEC_DIR_COUNT) const int KERNEL_DIR_COUNT = 1;   // = pc.dir_count
 layout(constant_id = SPEC_PATTERN) const int KERNEL_PATTERN = 4;       // = pc.pattern
 layout(constant_id = SPEC_MIP_LEVELS) const int KERNEL_MIP_LEVELS = 0; // = pc.mip_levels
+layout(constant_id = SPEC_TAP_DEPTH) const int KERNEL_TAP_DEPTH = 0;   // = pc.tap_depth
 
 const float MAX_STEP_PX = 1024.0;
 const int   DIR_ONE_SHIFT = 12;   // frame directions are in units of 2^-12
@@ -155,6 +167,19 @@ Surface fetch_level(ivec2 q, int level) {
     s.depth = g.w;
     s.normal = g.xyz;
     s.pos = g.w * view_ray(q);
+    return s;
+}
+
+// A tap as the estimators read it, at q (a pixel mip_snap returned for `level`): from the
+// G-buffer, or from the compact depth chain with no normal (normal = 0; no estimator reads a
+// tap's normal, and the passes whose taps need one run with TAP_DEPTH_GBUFFER). The position
+// is the same product as fetch_surface's, so an r32f chain gives bit-identical AO.
+Surface fetch_tap(ivec2 q, int level) {
+    if (KERNEL_TAP_DEPTH == TAP_DEPTH_GBUFFER) return fetch_level(q, level);
+    Surface s;
+    s.depth = texelFetch(u_tap_depth, q >> level, level).x;
+    s.normal = vec3(0.0);
+    s.pos = s.depth * view_ray(q);
     return s;
 }
 

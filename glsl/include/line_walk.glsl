@@ -38,9 +38,9 @@ Acc walk_line(ivec2 p, Surface c, ivec2 e, int s4, int h, bool polar) {
     [[unroll]] for (int t = 1; t <= h; ++t) {
         int level = mip_level(t * s4);   // 0 without a depth MIP (ao_common.glsl)
         ivec2 q_pos = mip_snap(line_tap(p, s4, e, t), level);
-        walk_tap(acc, c, q_pos, fetch_level(q_pos, level), t, 0, polar);
+        walk_tap(acc, c, q_pos, fetch_tap(q_pos, level), t, 0, polar);
         ivec2 q_neg = mip_snap(line_tap(p, s4, e, -t), level);
-        walk_tap(acc, c, q_neg, fetch_level(q_neg, level), -t, 1, polar);
+        walk_tap(acc, c, q_neg, fetch_tap(q_neg, level), -t, 1, polar);
     }
     return acc;
 }

@@ -50,7 +50,9 @@ impl GBuffer {
 pub enum PassId {
     Gbuffer,
     DepthMip,
+    TapDepth,
     AoFull,
+    AoCross,
     AoLine,
     AoLine2k,
     AoLineX,
@@ -59,6 +61,8 @@ pub enum PassId {
     AoPolarY,
     AoWholeLinesY,
     AoBlur,
+    AoBlurX,
+    AoBlurY,
     ShadowMap,
     Shading,
 }
@@ -68,7 +72,9 @@ impl PassId {
         match self {
             PassId::Gbuffer => "gbuffer",
             PassId::DepthMip => "depth_mip",
+            PassId::TapDepth => "tap_depth",
             PassId::AoFull => "ao_full",
+            PassId::AoCross => "ao_cross",
             PassId::AoLine => "ao_line",
             PassId::AoLine2k => "ao_line_2k",
             PassId::AoLineX => "ao_line_x",
@@ -77,15 +83,23 @@ impl PassId {
             PassId::AoPolarY => "ao_polar_y",
             PassId::AoWholeLinesY => "ao_whole_lines_y",
             PassId::AoBlur => "ao_blur",
+            PassId::AoBlurX => "ao_blur_x",
+            PassId::AoBlurY => "ao_blur_y",
             PassId::ShadowMap => "shadow_map",
             PassId::Shading => "shading",
         }
     }
 
-    /// The AO passes proper, what Table 1 times: the estimator's passes and the depth MIP's
-    /// prefilter; not the G-buffer, the blur, the shadow maps or the shading.
+    /// The AO passes proper, what Table 1 times: the estimator's passes, the depth MIP's
+    /// prefilter and the compact taps' one; not the G-buffer, the blur, the shadow maps or the
+    /// shading.
     pub fn is_ao(self) -> bool {
-        !matches!(self, PassId::Gbuffer | PassId::AoBlur | PassId::ShadowMap | PassId::Shading)
+        !matches!(self, PassId::Gbuffer | PassId::ShadowMap | PassId::Shading) && !self.is_blur()
+    }
+
+    /// A pass of the blur (whole, or one of its two 1-D passes).
+    pub fn is_blur(self) -> bool {
+        matches!(self, PassId::AoBlur | PassId::AoBlurX | PassId::AoBlurY)
     }
 }
 

@@ -3,7 +3,7 @@
 //! cannot drift apart in anything but the kernels' arithmetic.
 
 use super::pattern::FrameTable;
-use super::technique::{AoParams, TapLayout, Technique, Variant};
+use super::technique::{AoParams, BlurKind, TapDepth, TapLayout, Technique, Variant};
 use super::{Intrinsics, PassId};
 
 /// The push constants of every AO kernel (`AoPush` in glsl/include/ao_common.glsl).
@@ -24,12 +24,15 @@ pub struct AoPush {
     pub tap_layout: i32,
     /// L: the depth MIP levels the taps may read ([`DEPTH_MIP_LEVELS`] with a MIP, else 0).
     pub mip_levels: i32,
+    /// What the taps read: [`TAP_DEPTH_GBUFFER`], [`TAP_DEPTH_R32F`] or [`TAP_DEPTH_R16F`]
+    /// (ao_common.glsl's `fetch_tap`; the `tap_depth` pass writes the chain in that format).
+    pub tap_depth: i32,
 }
 
 // The kernels' modes: build.rs's `MODES` table, shared with the GLSL through ao_layout.glsl.
 use super::layout::{
-    LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
-    TRANSPORT_WHOLE_LINES,
+    BLUR_BILATERAL, BLUR_BOX, BLUR_X, BLUR_Y, CROSS_NAIVE, CROSS_POLAR, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_DEPTH_GBUFFER,
+    TAP_DEPTH_R16F, TAP_DEPTH_R32F, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
 };
 
 /// Levels of the depth MIP beyond the G-buffer: a tap at d ≥ 16 px reads level ⌊log2 d⌋ - 3, so
@@ -59,6 +62,7 @@ impl AoPush {
             ("weight_sigma", offset_of!(AoPush, weight_sigma), "float", format!("{:?}", self.weight_sigma)),
             ("tap_layout", offset_of!(AoPush, tap_layout), "int", self.tap_layout.to_string()),
             ("mip_levels", offset_of!(AoPush, mip_levels), "int", self.mip_levels.to_string()),
+            ("tap_depth", offset_of!(AoPush, tap_depth), "int", self.tap_depth.to_string()),
         ]
     }
 }
@@ -72,18 +76,23 @@ pub enum Kernel {
     Line,
     /// ao_transport.comp: pass 2, own y line plus neighbours' pass-1 results.
     Transport,
-    /// ao_blur.comp: the geometry-aware blur.
+    /// ao_cross.comp: the pixel's own two lines in one pass (the cross forms).
+    Cross,
+    /// ao_blur.comp: the blurs (`mode`: whole window, x, y, or box).
     Blur,
     /// depth_mip.comp: the depth MIP's prefilter, a dispatch for each of the `mip_levels`
     /// levels (each with its level as `mode`).
     DepthMip,
+    /// tap_depth.comp: the compact taps' depth chain, a dispatch for level 0 and each of the
+    /// `mip_levels` levels (each with its level as `mode`), r32f or r16f by `tap_depth`.
+    TapDepth,
 }
 
 impl Kernel {
     /// The blur and the depth MIP's prefilter serve every technique: one SPIR-V each, and no
     /// floor twin.
     pub fn is_shared(self) -> bool {
-        matches!(self, Kernel::Blur | Kernel::DepthMip)
+        matches!(self, Kernel::Blur | Kernel::DepthMip | Kernel::TapDepth)
     }
 
     /// The per-technique kernels, each built also as its floor twin (`FLOOR_KERNEL`).
@@ -92,14 +101,18 @@ impl Kernel {
     }
 
     /// The specialisation constants the kernel reads, from a pass's push constants: (mode, half
-    /// taps, directions per cell, pattern side, MIP levels), as `SPEC_MODE` … `SPEC_MIP_LEVELS`.
-    /// The shared kernels keep only theirs (the blur its pattern, the prefilter its level in
-    /// `mode`) and zeros, so one pipeline of each serves every plan.
-    pub fn spec_constants(self, push: &AoPush) -> [i32; 5] {
+    /// taps, directions per cell, pattern side, MIP levels, tap depth), as `SPEC_MODE` …
+    /// `SPEC_TAP_DEPTH`. The shared kernels keep only theirs (the blur its mode and pattern, the
+    /// prefilters their level in `mode`, the compact one its format) and zeros, so one pipeline
+    /// of each serves every plan.
+    pub fn spec_constants(self, push: &AoPush) -> [i32; 6] {
         match self {
-            Kernel::Blur => [0, 0, 0, push.pattern, 0],
-            Kernel::DepthMip => [push.mode, 0, 0, 0, 0],
-            Kernel::Full | Kernel::Line | Kernel::Transport => [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels],
+            Kernel::Blur => [push.mode, 0, 0, push.pattern, 0, 0],
+            Kernel::DepthMip => [push.mode, 0, 0, 0, 0, 0],
+            Kernel::TapDepth => [push.mode, 0, 0, 0, 0, push.tap_depth],
+            Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => {
+                [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels, push.tap_depth]
+            }
         }
     }
 }
@@ -124,8 +137,12 @@ pub enum PassImage {
     AoRaw,
     /// `AO`: the blurred AO.
     Ao,
+    /// `AO_BLUR_X`: the separable blur's x pass.
+    AoBlurX,
     /// `GBUFFER_MIP` / `GBUFFER_LEVELS`: the depth MIP.
     DepthMip,
+    /// `TAP_DEPTH` / `TAP_DEPTH_LEVELS`: the compact taps' depth chain.
+    TapDepth,
 }
 
 impl PassImage {
@@ -137,8 +154,11 @@ impl PassImage {
             PassImage::LineSums => "LINE_SUMS",
             PassImage::AoRaw => "AO_RAW",
             PassImage::Ao => "AO",
+            PassImage::AoBlurX => "AO_BLUR_X",
             PassImage::DepthMip if written => "GBUFFER_LEVELS",
             PassImage::DepthMip => "GBUFFER_MIP",
+            PassImage::TapDepth if written => "TAP_DEPTH_LEVELS",
+            PassImage::TapDepth => "TAP_DEPTH",
         }
     }
 }
@@ -148,7 +168,7 @@ impl Pass {
     pub fn writes(&self) -> Vec<PassImage> {
         let mode = self.push.mode;
         match self.kernel {
-            Kernel::Full | Kernel::Transport => vec![PassImage::AoRaw],
+            Kernel::Full | Kernel::Transport | Kernel::Cross => vec![PassImage::AoRaw],
             Kernel::Line if mode & LINE_WRITES_AO != 0 => vec![PassImage::AoRaw],
             Kernel::Line => {
                 let mut images = Vec::new();
@@ -161,8 +181,10 @@ impl Pass {
                 }
                 images
             }
+            Kernel::Blur if mode == BLUR_X => vec![PassImage::AoBlurX],
             Kernel::Blur => vec![PassImage::Ao],
             Kernel::DepthMip => vec![PassImage::DepthMip],
+            Kernel::TapDepth => vec![PassImage::TapDepth],
         }
     }
 
@@ -179,10 +201,15 @@ impl Pass {
                     (false, _) => vec![PassImage::OccLine],
                 }
             }
+            Kernel::Blur if self.push.mode == BLUR_Y => vec![PassImage::AoBlurX],
             Kernel::Blur => vec![PassImage::AoRaw],
-            Kernel::Full | Kernel::Line | Kernel::DepthMip => Vec::new(),
+            Kernel::Full | Kernel::Line | Kernel::Cross | Kernel::DepthMip | Kernel::TapDepth => Vec::new(),
         };
-        if self.push.mip_levels > 0 && self.kernel != Kernel::DepthMip && self.kernel != Kernel::Blur {
+        let taps_pass = matches!(self.kernel, Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross);
+        // the compact chain holds the MIP's levels too
+        if taps_pass && self.push.tap_depth != TAP_DEPTH_GBUFFER {
+            images.push(PassImage::TapDepth);
+        } else if taps_pass && self.push.mip_levels > 0 {
             images.push(PassImage::DepthMip);
         }
         images
@@ -198,8 +225,13 @@ pub struct PlanImages {
     pub line_sums: bool,
     pub ao_raw: bool,
     pub ao_blurred: bool,
+    /// The separable blur's x pass (r32f).
+    pub ao_blur_x: bool,
     /// The depth MIP (its levels, rgba32f).
     pub depth_mip: bool,
+    /// The compact taps' depth chain: its format ([`TapDepth::R32f`] or [`TapDepth::R16f`])
+    /// and whether it holds the MIP's levels.
+    pub tap_depth: Option<(TapDepth, bool)>,
 }
 
 /// A variant's passes, and its frame table.
@@ -234,16 +266,25 @@ impl Plan {
                 TapLayout::Pixel => TAP_LAYOUT_PIXEL,
             },
             mip_levels: if params.depth_mip { DEPTH_MIP_LEVELS as i32 } else { 0 },
+            tap_depth: match params.tap_depth {
+                TapDepth::Gbuffer => TAP_DEPTH_GBUFFER,
+                TapDepth::R32f => TAP_DEPTH_R32F,
+                TapDepth::R16f => TAP_DEPTH_R16F,
+            },
         };
+        // Passes whose taps' normals are read (the transport's geometric weight) read the
+        // G-buffer at their taps whatever the parameters say.
+        let with_normals = |push: AoPush| AoPush { tap_depth: TAP_DEPTH_GBUFFER, ..push };
         let h = params.half_taps();
         let weighted = params.technique.weighted_sums();
         let line_x = |mode: i32| Pass { id: PassId::AoLineX, kernel: Kernel::Line, push: push_for(h, mode) };
-        let pass_y = |id: PassId, mode: i32| Pass { id, kernel: Kernel::Transport, push: push_for(h, mode) };
-        let mut passes = Vec::new();
-        if params.depth_mip {
-            passes.push(Pass { id: PassId::DepthMip, kernel: Kernel::DepthMip, push: push_for(h, 0) });
-        }
-        passes.extend(match params.variant {
+        let pass_y = |id: PassId, mode: i32| {
+            let push = push_for(h, mode);
+            let push = if mode == TRANSPORT_SEPARABLE || mode == TRANSPORT_WHOLE_LINES { with_normals(push) } else { push };
+            Pass { id, kernel: Kernel::Transport, push }
+        };
+        let cross = |mode: i32| Pass { id: PassId::AoCross, kernel: Kernel::Cross, push: push_for(h, mode) };
+        let mut passes = match params.variant {
             Variant::Full => vec![Pass { id: PassId::AoFull, kernel: Kernel::Full, push: push_for(h, 0) }],
             // Weighted-sum estimators: pass 1 writes its polar sums and its near occupancy (the
             // cell transport); HBAO: its OCC (the adjacent lines' transport).
@@ -251,17 +292,35 @@ impl Plan {
                 let pass1 = if weighted { LINE_WRITES_SUMS | LINE_WRITES_NEAR } else { 0 };
                 vec![line_x(pass1), pass_y(PassId::AoTransportY, TRANSPORT_SEPARABLE)]
             }
-            Variant::SeparableNaive => vec![line_x(0), pass_y(PassId::AoNaiveY, TRANSPORT_NAIVE)],
-            Variant::SeparablePolar => vec![line_x(LINE_WRITES_SUMS), pass_y(PassId::AoPolarY, TRANSPORT_POLAR)],
+            Variant::SeparableNaive if params.two_pass_cross => vec![line_x(0), pass_y(PassId::AoNaiveY, TRANSPORT_NAIVE)],
+            Variant::SeparablePolar if params.two_pass_cross => vec![line_x(LINE_WRITES_SUMS), pass_y(PassId::AoPolarY, TRANSPORT_POLAR)],
+            Variant::SeparableNaive => vec![cross(CROSS_NAIVE)],
+            Variant::SeparablePolar => vec![cross(CROSS_POLAR)],
             Variant::SeparableWholeLines => vec![line_x(0), pass_y(PassId::AoWholeLinesY, TRANSPORT_WHOLE_LINES)],
             Variant::SingleAxis => vec![Pass { id: PassId::AoLine, kernel: Kernel::Line, push: push_for(h, LINE_WRITES_AO) }],
             // Twice the taps over the same radius: h' = k steps per half-line.
             Variant::SingleAxis2k => {
                 vec![Pass { id: PassId::AoLine2k, kernel: Kernel::Line, push: push_for(params.size, LINE_WRITES_AO) }]
             }
-        });
+        };
+        // The prefilters first: the compact chain (which carries the MIP's levels as depths) for
+        // the passes whose taps read it, the depth MIP for those that read G-buffer taps through it.
+        let reads = |image: PassImage| passes.iter().any(|p| p.reads(params.technique).contains(&image));
+        let mut prefilters = Vec::new();
+        if reads(PassImage::TapDepth) {
+            prefilters.push(Pass { id: PassId::TapDepth, kernel: Kernel::TapDepth, push: push_for(h, 0) });
+        }
+        if reads(PassImage::DepthMip) {
+            prefilters.push(Pass { id: PassId::DepthMip, kernel: Kernel::DepthMip, push: with_normals(push_for(h, 0)) });
+        }
+        passes.splice(0..0, prefilters);
         if params.blur {
-            passes.push(Pass { id: PassId::AoBlur, kernel: Kernel::Blur, push: push_for(h, 0) });
+            let blur = |id: PassId, mode: i32| Pass { id, kernel: Kernel::Blur, push: with_normals(push_for(h, mode)) };
+            passes.extend(match params.blur_kind {
+                BlurKind::Bilateral => vec![blur(PassId::AoBlur, BLUR_BILATERAL)],
+                BlurKind::Separable => vec![blur(PassId::AoBlurX, BLUR_X), blur(PassId::AoBlurY, BLUR_Y)],
+                BlurKind::Box => vec![blur(PassId::AoBlur, BLUR_BOX)],
+            });
         }
         Plan { params: *params, passes, frames, floor: false }
     }
@@ -279,7 +338,9 @@ impl Plan {
             line_sums: written.contains(&PassImage::LineSums),
             ao_raw: true,
             ao_blurred: written.contains(&PassImage::Ao),
+            ao_blur_x: written.contains(&PassImage::AoBlurX),
             depth_mip: written.contains(&PassImage::DepthMip),
+            tap_depth: written.contains(&PassImage::TapDepth).then_some((self.params.tap_depth, self.params.depth_mip)),
         }
     }
 
@@ -299,6 +360,7 @@ impl Plan {
         let h = pass.push.half_taps as u64;
         let polar = match pass.kernel {
             Kernel::Line => pass.push.mode & LINE_WRITES_SUMS != 0,
+            Kernel::Cross => pass.push.mode == CROSS_POLAR && technique.weighted_sums(),
             Kernel::Transport => pass.push.mode == TRANSPORT_POLAR || (pass.push.mode == TRANSPORT_SEPARABLE && technique.weighted_sums()),
             _ => false,
         };
@@ -309,11 +371,16 @@ impl Plan {
             Kernel::Full => (2 * h + 1) * (2 * h + 1),
             Kernel::Line if pass.push.mode & LINE_WRITES_NEAR != 0 => line + near,
             Kernel::Line | Kernel::Transport => line,
+            Kernel::Cross => 2 * line,
             // a copy, not an estimator: no taps
-            Kernel::DepthMip => 0,
+            Kernel::DepthMip | Kernel::TapDepth => 0,
             Kernel::Blur => {
                 let r = (pass.push.pattern / 2) as u64;
-                (2 * r + 1) * (2 * r + 1)
+                if pass.push.mode == BLUR_X || pass.push.mode == BLUR_Y {
+                    2 * r + 1
+                } else {
+                    (2 * r + 1) * (2 * r + 1)
+                }
             }
         }
     }
@@ -323,28 +390,90 @@ impl Plan {
 mod tests {
     use super::*;
 
+    fn plan_of(params: AoParams) -> Plan {
+        Plan::new(&params, Intrinsics { focal: 100.0, principal: [8.0, 8.0] }, 16, 16)
+    }
+
     fn plan(technique: Technique, variant: Variant) -> Plan {
-        Plan::new(&AoParams { technique, variant, ..AoParams::default() }, Intrinsics { focal: 100.0, principal: [8.0, 8.0] }, 16, 16)
+        plan_of(AoParams { technique, variant, ..AoParams::default() })
     }
 
     /// What each pass reads and writes, against ao_line.comp's and ao_transport.comp's modes:
-    /// the polar cross hands pass 2 its sums alone, the cell transport its sums and near
-    /// occupancy, the naive cross its OCC; the blur reads the raw AO and writes the AO.
+    /// the two-pass polar cross hands pass 2 its sums alone, the cell transport its sums and near
+    /// occupancy, the two-pass naive cross its OCC; the blur reads the raw AO and writes the AO.
     #[test]
     fn passes_read_and_write_what_their_modes_touch() {
         use PassImage::*;
-        let polar = plan(Technique::Crytek, Variant::SeparablePolar);
+        let two_pass = |technique, variant| plan_of(AoParams { technique, variant, two_pass_cross: true, ..AoParams::default() });
+        let polar = two_pass(Technique::Crytek, Variant::SeparablePolar);
         assert_eq!(polar.passes[0].writes(), [LineSums]);
         assert_eq!(polar.passes[1].reads(Technique::Crytek), [LineSums]);
         let cell = plan(Technique::Vo, Variant::Separable);
         assert_eq!(cell.passes[0].writes(), [OccLine, LineSums]);
         assert_eq!(cell.passes[1].reads(Technique::Vo), [LineSums, OccLine]);
-        let naive = plan(Technique::Hbao, Variant::SeparableNaive);
+        let naive = two_pass(Technique::Hbao, Variant::SeparableNaive);
         assert_eq!(naive.passes[0].writes(), [OccLine]);
         assert_eq!(naive.passes[1].reads(Technique::Hbao), [OccLine]);
         assert_eq!((naive.passes[2].reads(Technique::Hbao), naive.passes[2].writes()), (vec![AoRaw], vec![Ao]));
         let line = plan(Technique::Gtao, Variant::SingleAxis);
         assert_eq!(line.passes[0].writes(), [AoRaw]);
-        assert_eq!(line.images(), PlanImages { occ_line: false, line_sums: false, ao_raw: true, ao_blurred: true, depth_mip: false });
+        assert_eq!(
+            line.images(),
+            PlanImages { occ_line: false, line_sums: false, ao_raw: true, ao_blurred: true, ao_blur_x: false, depth_mip: false, tap_depth: None }
+        );
+    }
+
+    /// The cross forms are one pass that writes the AO and needs no image between lines; the
+    /// same taps a pixel as the two-pass form.
+    #[test]
+    fn the_cross_is_one_pass_with_the_two_pass_taps() {
+        for (technique, variant) in [(Technique::Crytek, Variant::SeparablePolar), (Technique::Gtao, Variant::SeparableNaive)] {
+            let one = plan_of(AoParams { technique, variant, blur: false, ..AoParams::default() });
+            let two = plan_of(AoParams { technique, variant, blur: false, two_pass_cross: true, ..AoParams::default() });
+            assert_eq!(one.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::AoCross]);
+            assert_eq!(one.passes[0].writes(), [PassImage::AoRaw]);
+            let images = one.images();
+            assert!(!images.occ_line && !images.line_sums, "{images:?}");
+            let taps = |p: &Plan| p.passes.iter().map(|pass| Plan::taps_per_pixel(pass, technique)).sum::<u64>();
+            assert_eq!(taps(&one), taps(&two), "{technique} {variant}");
+        }
+    }
+
+    /// Compact taps: a `tap_depth` pass first, which every tap-reading pass reads, except the
+    /// transport's (its weight reads the taps' normals) and the blur's; with the MIP the chain
+    /// holds the levels and no depth MIP pass runs.
+    #[test]
+    fn compact_taps_add_their_pass_and_keep_normals_where_read() {
+        use PassImage::*;
+        let polar = plan_of(AoParams { variant: Variant::SeparablePolar, tap_depth: super::TapDepth::R32f, ..AoParams::default() });
+        assert_eq!(polar.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::TapDepth, PassId::AoCross, PassId::AoBlur]);
+        assert_eq!(polar.passes[0].writes(), [TapDepth]);
+        assert_eq!(polar.passes[1].reads(Technique::Crytek), [TapDepth]);
+        assert_eq!(polar.passes[2].reads(Technique::Crytek), [AoRaw]);
+        assert_eq!(polar.images().tap_depth, Some((super::TapDepth::R32f, false)));
+        let cell = plan_of(AoParams { technique: Technique::Vo, tap_depth: super::TapDepth::R16f, depth_mip: true, ..AoParams::default() });
+        // the transport reads its taps' normals through the rgba32f MIP, so both prefilters run
+        let ids = [PassId::TapDepth, PassId::DepthMip, PassId::AoLineX, PassId::AoTransportY, PassId::AoBlur];
+        assert_eq!(cell.passes.iter().map(|p| p.id).collect::<Vec<_>>(), ids);
+        assert_eq!(cell.passes[2].reads(Technique::Vo), [TapDepth]);
+        assert_eq!(cell.passes[3].reads(Technique::Vo), [LineSums, OccLine, DepthMip]);
+        assert_eq!(cell.images().tap_depth, Some((super::TapDepth::R16f, true)));
+        assert!(cell.images().depth_mip);
+        let naive = plan_of(AoParams { variant: Variant::SeparableNaive, tap_depth: super::TapDepth::R32f, depth_mip: true, ..AoParams::default() });
+        assert_eq!(naive.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::TapDepth, PassId::AoCross, PassId::AoBlur]);
+    }
+
+    /// The separable blur is two passes through its own image; the box one pass.
+    #[test]
+    fn blurs_run_their_passes() {
+        use PassImage::*;
+        let sep = plan_of(AoParams { blur_kind: BlurKind::Separable, ..AoParams::default() });
+        let n = sep.passes.len();
+        assert_eq!((sep.passes[n - 2].id, sep.passes[n - 1].id), (PassId::AoBlurX, PassId::AoBlurY));
+        assert_eq!((sep.passes[n - 2].reads(Technique::Crytek), sep.passes[n - 2].writes()), (vec![AoRaw], vec![AoBlurX]));
+        assert_eq!((sep.passes[n - 1].reads(Technique::Crytek), sep.passes[n - 1].writes()), (vec![AoBlurX], vec![Ao]));
+        assert_eq!(Plan::taps_per_pixel(&sep.passes[n - 1], Technique::Crytek), 5);
+        let boxed = plan_of(AoParams { blur_kind: BlurKind::Box, ..AoParams::default() });
+        assert_eq!(boxed.passes.last().map(|p| (p.id, p.push.mode)), Some((PassId::AoBlur, BLUR_BOX)));
     }
 }

@@ -71,11 +71,16 @@ pub enum Variant {
     Separable,
     /// As `Separable`, with one global x/y frame (Fig. 2).
     SeparableGlobal,
-    /// The average of the pixel's own x and y lines, no transport (§3's "basic form").
+    /// `cross-naive` (alias `separable-naive`): the average of the pixel's own x and y lines, no
+    /// transport (§3's "basic form"). A cross of 2k taps around P, not a separable computation:
+    /// one kernel walks both lines (ao_cross.comp), unless [`AoParams::two_pass_cross`].
+    #[serde(rename = "cross-naive", alias = "separable-naive")]
     SeparableNaive,
-    /// The pixel's own x and y lines with each tap weighted by its distance from P (the polar
-    /// area element), summed as one ratio: the cross as an unbiased sample of the window, no
-    /// transport. Weighted-sum estimators (Crytek, VO) only.
+    /// `cross-polar` (alias `separable-polar`): the pixel's own x and y lines with each tap
+    /// weighted by its distance from P (the polar area element), summed as one ratio: the cross
+    /// as an unbiased sample of the window, no transport. Weighted-sum estimators (Crytek, VO)
+    /// only. One kernel, as `cross-naive`.
+    #[serde(rename = "cross-polar", alias = "separable-polar")]
     SeparablePolar,
     /// The paper's transport read literally: each neighbour's whole pass-1 line stands for a row
     /// of the window, averaged with the pixel's two lines (an ablation).
@@ -104,12 +109,27 @@ impl Variant {
             Variant::Full => "full",
             Variant::Separable => "separable",
             Variant::SeparableGlobal => "separable-global",
-            Variant::SeparableNaive => "separable-naive",
-            Variant::SeparablePolar => "separable-polar",
+            Variant::SeparableNaive => "cross-naive",
+            Variant::SeparablePolar => "cross-polar",
             Variant::SeparableWholeLines => "separable-whole-lines",
             Variant::SingleAxis => "single-axis",
             Variant::SingleAxis2k => "single-axis-2k",
         }
+    }
+
+    /// The names the variant was known by before (#24), still accepted wherever a name is read.
+    pub fn alias(self) -> Option<&'static str> {
+        match self {
+            Variant::SeparableNaive => Some("separable-naive"),
+            Variant::SeparablePolar => Some("separable-polar"),
+            _ => None,
+        }
+    }
+
+    /// Whether the variant is a cross of the pixel's own two lines, which no neighbour's pass-1
+    /// output enters: one kernel can walk both lines.
+    pub fn is_cross(self) -> bool {
+        matches!(self, Variant::SeparableNaive | Variant::SeparablePolar)
     }
 
     /// Whether the variant uses one global frame instead of the per-pixel interleaved ones.
@@ -132,6 +152,9 @@ impl Variant {
 /// `Display` and `FromStr` through a type's `name()` and `ALL`, the error listing the names.
 macro_rules! impl_name_traits {
     ($ty:ty, $what:literal) => {
+        $crate::ao::technique::impl_name_traits!($ty, $what, |_v: &$ty| -> Option<&'static str> { None });
+    };
+    ($ty:ty, $what:literal, $alias:expr) => {
         impl ::std::fmt::Display for $ty {
             fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
                 f.write_str(self.name())
@@ -140,7 +163,7 @@ macro_rules! impl_name_traits {
         impl ::std::str::FromStr for $ty {
             type Err = $crate::error::Error;
             fn from_str(s: &str) -> $crate::error::Result<Self> {
-                <$ty>::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| {
+                <$ty>::ALL.into_iter().find(|v| v.name() == s || ($alias)(v) == Some(s)).ok_or_else(|| {
                     let names: Vec<_> = <$ty>::ALL.iter().map(|v| v.name()).collect();
                     $crate::error::Error::InvalidParameter(format!(
                         concat!("unknown ", $what, " {:?}; expected one of: {}"),
@@ -222,8 +245,65 @@ impl TapLayout {
     }
 }
 
+/// What the AO kernels' taps read (a tap's estimator reads only its depth; its position is
+/// depth × view ray). The centre, the transport's geometric weight, the blur and the floor twins'
+/// own fetches of a normal read the G-buffer whatever this says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TapDepth {
+    /// The 16-byte G-buffer texel (normal and depth).
+    Gbuffer,
+    /// A 4-byte depth image derived from the G-buffer by the `tap_depth` pass: the same floats,
+    /// so the AO is bit-identical to `gbuffer`'s.
+    R32f,
+    /// A 2-byte depth image (half float, rounded to nearest even; depths past 65504 scene units
+    /// clamp there), as XeGTAO's working depth.
+    R16f,
+}
+
+impl TapDepth {
+    pub const ALL: [TapDepth; 3] = [TapDepth::Gbuffer, TapDepth::R32f, TapDepth::R16f];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TapDepth::Gbuffer => "gbuffer",
+            TapDepth::R32f => "r32f",
+            TapDepth::R16f => "r16f",
+        }
+    }
+}
+
+/// Which blur follows the AO passes (all over the m × m pattern's support, so that every frame
+/// direction counts alike; ao_blur.comp).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BlurKind {
+    /// The geometry-aware blur over the (2⌊m/2⌋+1)² window: (2⌊m/2⌋+1)² taps a pixel.
+    Bilateral,
+    /// The same geometric weight as two 1-D passes, x then y (as HBAO+ runs it): 2(2⌊m/2⌋+1)
+    /// taps a pixel.
+    Separable,
+    /// A box over the same window with no geometric weight (Crytek's 4×4 blur matched to its 4×4
+    /// noise), background excluded.
+    Box,
+}
+
+impl BlurKind {
+    pub const ALL: [BlurKind; 3] = [BlurKind::Bilateral, BlurKind::Separable, BlurKind::Box];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            BlurKind::Bilateral => "bilateral",
+            BlurKind::Separable => "separable",
+            BlurKind::Box => "box",
+        }
+    }
+}
+
+impl_name_traits!(TapDepth, "tap depth");
+impl_name_traits!(BlurKind, "blur");
 impl_name_traits!(Technique, "technique");
-impl_name_traits!(Variant, "variant");
+impl_name_traits!(Variant, "variant", |v: &Variant| v.alias());
 impl_name_traits!(Preset, "preset");
 impl_name_traits!(TapLayout, "layout");
 
@@ -252,6 +332,13 @@ pub struct AoParams {
     /// Whether taps 16 px or more from the centre read a depth MIP (SAO's, point-sampled;
     /// ao_common.glsl) instead of the full-resolution G-buffer.
     pub depth_mip: bool,
+    /// What the taps read: the G-buffer, or a compact depth image.
+    pub tap_depth: TapDepth,
+    /// Which blur, when `blur` is set.
+    pub blur_kind: BlurKind,
+    /// Run the cross variants (`cross-naive`, `cross-polar`) as the two passes they were before
+    /// #24, pass 1's line through an image: kept to measure the one-pass kernel against.
+    pub two_pass_cross: bool,
 }
 
 impl Default for AoParams {
@@ -266,6 +353,9 @@ impl Default for AoParams {
             weight_sigma: 0.5,
             layout: TapLayout::World,
             depth_mip: false,
+            tap_depth: TapDepth::Gbuffer,
+            blur_kind: BlurKind::Bilateral,
+            two_pass_cross: false,
         }
     }
 }

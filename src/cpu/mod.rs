@@ -16,7 +16,10 @@ pub(crate) use estimators::with_estimator;
 
 pub use crate::ao::GBuffer;
 use crate::ao::pattern::FrameTable;
-use crate::ao::layout::{LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_LAYOUT_PIXEL, TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES};
+use crate::ao::layout::{
+    BLUR_BOX, BLUR_X, BLUR_Y, CROSS_POLAR, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_DEPTH_GBUFFER, TAP_DEPTH_R16F,
+    TAP_LAYOUT_PIXEL, TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
+};
 use crate::ao::plan::{AoPush, Kernel, Plan};
 use glam::{IVec2, Vec2, Vec3};
 use rayon::prelude::*;
@@ -73,6 +76,18 @@ impl KernelContext<'_> {
     pub fn fetch_surface(&self, q: IVec2) -> Surface {
         let g = self.gbuffer.texels[(q.y * self.push.size[0] + q.x) as usize];
         Surface { depth: g[3], normal: Vec3::new(g[0], g[1], g[2]), pos: g[3] * self.view_ray(q) }
+    }
+
+    /// `fetch_tap` of ao_common.glsl: a tap from the G-buffer, or from the compact chain — the
+    /// G-buffer's depth at the (snapped) pixel, as tap_depth.comp copied it (r16f: rounded by
+    /// [`half_round`]), and no normal.
+    pub fn fetch_tap(&self, q: IVec2) -> Surface {
+        if self.push.tap_depth == TAP_DEPTH_GBUFFER {
+            return self.fetch_surface(q);
+        }
+        let z = self.gbuffer.texels[(q.y * self.push.size[0] + q.x) as usize][3];
+        let depth = if self.push.tap_depth == TAP_DEPTH_R16F { half_round(z) } else { z };
+        Surface { depth, normal: Vec3::ZERO, pos: depth * self.view_ray(q) }
     }
 
     fn pattern_cell(&self, p: IVec2) -> usize {
@@ -160,9 +175,9 @@ impl KernelContext<'_> {
         for t in 1..=h {
             let level = self.mip_level(t * s4);
             let q_pos = self.mip_snap(self.line_tap(p, s4, e, t), level);
-            walk_tap(&mut acc, q_pos, &self.fetch_surface(q_pos), t, 0);
+            walk_tap(&mut acc, q_pos, &self.fetch_tap(q_pos), t, 0);
             let q_neg = self.mip_snap(self.line_tap(p, s4, e, -t), level);
-            walk_tap(&mut acc, q_neg, &self.fetch_surface(q_neg), -t, 1);
+            walk_tap(&mut acc, q_neg, &self.fetch_tap(q_neg), -t, 1);
         }
         acc
     }
@@ -170,6 +185,39 @@ impl KernelContext<'_> {
 
 fn perp(e: IVec2) -> IVec2 {
     IVec2::new(-e.y, e.x)
+}
+
+/// `half_round` of tap_depth.comp: z rounded to the nearest half float (ties to even), as a
+/// float; depths past 65504 clamp there.
+pub fn half_round(z: f32) -> f32 {
+    let b = z.min(65504.0).to_bits();
+    let b = b.wrapping_add(0xFFF + ((b >> 13) & 1));
+    f32::from_bits(b & !0x1FFF)
+}
+
+/// ao_cross.comp at pixel p.
+fn cross_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
+    let c = ctx.fetch_surface(p);
+    if c.is_background() {
+        return 1.0;
+    }
+    let polar = E::WEIGHTED_SUMS && ctx.push.mode == CROSS_POLAR;
+    let ex = ctx.frame_dir(p, 0);
+    let s4 = ctx.tap_step(c.depth);
+    let h = ctx.push.half_taps;
+    let x_line = ctx.walk_line::<E>(p, &c, ex, s4, h, polar, |_, _, _, _| {});
+    let y_line = ctx.walk_line::<E>(p, &c, perp(ex), s4, h, polar, |_, _, _, _| {});
+    let occ = if polar {
+        let sums = E::sums(&x_line) + E::sums(&y_line);
+        if sums.y > 0.0 {
+            sums.x / sums.y
+        } else {
+            0.0
+        }
+    } else {
+        (E::occlusion(&x_line) + E::occlusion(&y_line)) / 2.0
+    };
+    1.0 - occ
 }
 
 /// ao_full.comp at pixel p.
@@ -198,7 +246,7 @@ fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
             for a in -h..=h {
                 let level = ctx.mip_level(a.abs().max(b.abs()) * s4);
                 let q = ctx.mip_snap(ctx.tap_pixel(p, ex * a + ey * b), level);
-                E::tap(&mut acc, ctx, &c, q, &ctx.fetch_surface(q), 0);
+                E::tap(&mut acc, ctx, &c, q, &ctx.fetch_tap(q), 0);
             }
         }
         E::occlusion(&acc)
@@ -299,26 +347,47 @@ fn transport_pixel<E: Estimator>(ctx: &KernelContext, occ_line: &[f32], line_sum
 /// The cell transport's test |ey(p) · ex(q)| ≤ 1/2, in the frame table's integer units (2^-24).
 const CELL_COS_LIMIT: i32 = 1 << (2 * 12 - 1);
 
-/// ao_blur.comp at pixel p.
-fn blur_pixel(ctx: &KernelContext, ao_raw: &[f32], p: IVec2) -> f32 {
+/// ao_blur.comp at pixel p: `input` is the raw AO, or the x pass's output for `BLUR_Y`.
+fn blur_pixel(ctx: &KernelContext, input: &[f32], p: IVec2) -> f32 {
     let c = ctx.fetch_surface(p);
     if c.is_background() {
         return 1.0;
     }
+    let mode = ctx.push.mode;
     let r = ctx.push.pattern / 2;
     let even = ctx.push.pattern % 2 == 0;
     let box_weight = |o: i32| if even && o.abs() == r && r > 0 { 0.5 } else { 1.0 };
     let size = ctx.size();
+    let inside = |q: IVec2| q.x >= 0 && q.y >= 0 && q.x < size.x && q.y < size.y;
+    let at = |q: IVec2| input[(q.y * size.x + q.x) as usize];
     let (mut sum, mut weight) = (0.0f32, 0.0f32);
-    for dy in -r..=r {
-        for dx in -r..=r {
-            let q = p + IVec2::new(dx, dy);
-            if q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y {
+    if mode == BLUR_X || mode == BLUR_Y {
+        let axis = if mode == BLUR_X { IVec2::X } else { IVec2::Y };
+        for o in -r..=r {
+            let q = p + axis * o;
+            if !inside(q) {
                 continue;
             }
-            let w = box_weight(dx) * box_weight(dy) * ctx.geometric_weight(&c, &ctx.fetch_surface(q));
-            sum += w * ao_raw[(q.y * size.x + q.x) as usize];
+            let w = box_weight(o) * ctx.geometric_weight(&c, &ctx.fetch_surface(q));
+            sum += w * at(q);
             weight += w;
+        }
+    } else {
+        for dy in -r..=r {
+            for dx in -r..=r {
+                let q = p + IVec2::new(dx, dy);
+                if !inside(q) {
+                    continue;
+                }
+                let g = if mode == BLUR_BOX {
+                    if ctx.fetch_surface(q).depth > 0.0 { 1.0 } else { 0.0 }
+                } else {
+                    ctx.geometric_weight(&c, &ctx.fetch_surface(q))
+                };
+                let w = box_weight(dx) * box_weight(dy) * g;
+                sum += w * at(q);
+                weight += w;
+            }
         }
     }
     sum / weight
@@ -332,6 +401,8 @@ pub struct ReferenceOutput {
     pub ao_raw: Vec<f32>,
     /// The blurred AO (empty when the plan has no blur).
     pub ao_blurred: Vec<f32>,
+    /// The separable blur's x pass (empty unless the plan runs it).
+    pub ao_blur_x: Vec<f32>,
 }
 
 impl ReferenceOutput {
@@ -374,11 +445,17 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan) -> ReferenceOutpu
                 let (occ_line, line_sums) = (&out.occ_line, &out.line_sums);
                 out.ao_raw = per_pixel(w, h, |p| transport_pixel::<E>(&ctx, occ_line, line_sums, p));
             }
-            // The levels are copies of G-buffer texels, which the CPU reads in place (mip_snap).
-            Kernel::DepthMip => {}
-            Kernel::Blur => {
+            Kernel::Cross => out.ao_raw = per_pixel(w, h, |p| cross_pixel::<E>(&ctx, p)),
+            // The levels (and the compact chain) are copies of G-buffer texels (depths), which
+            // the CPU reads in place (mip_snap, fetch_tap).
+            Kernel::DepthMip | Kernel::TapDepth => {}
+            Kernel::Blur if pass.push.mode == BLUR_X => {
                 let raw = &out.ao_raw;
-                out.ao_blurred = per_pixel(w, h, |p| blur_pixel(&ctx, raw, p));
+                out.ao_blur_x = per_pixel(w, h, |p| blur_pixel(&ctx, raw, p));
+            }
+            Kernel::Blur => {
+                let input = if pass.push.mode == BLUR_Y { &out.ao_blur_x } else { &out.ao_raw };
+                out.ao_blurred = per_pixel(w, h, |p| blur_pixel(&ctx, input, p));
             }
         }
     }

@@ -5,7 +5,7 @@
 
 use crate::ao::is_covered;
 use crate::ao::plan::Plan;
-use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
+use crate::ao::technique::{AoParams, BlurKind, Preset, TapDepth, TapLayout, Technique, Variant};
 use crate::error::{Error, Result};
 use crate::output;
 use crate::progress::Progress;
@@ -40,6 +40,10 @@ pub struct StillOptions {
     pub layout: Option<TapLayout>,
     /// On, whatever the scene file says.
     pub depth_mip: bool,
+    /// What the taps read (default: the G-buffer).
+    pub tap_depth: Option<TapDepth>,
+    /// Which blur, when the effects blur (default: [`AoParams::default`]'s).
+    pub blur_kind: Option<BlurKind>,
     pub effects: Option<Vec<Effect>>,
     /// Leave the blur out of the default effects.
     pub no_blur: bool,
@@ -120,6 +124,8 @@ impl Still {
             layout: options.layout.or(settings.layout).unwrap_or(defaults.layout),
             depth_mip: options.depth_mip || settings.depth_mip.unwrap_or(defaults.depth_mip),
             blur: effects.contains(&Effect::Blur),
+            tap_depth: options.tap_depth.unwrap_or(defaults.tap_depth),
+            blur_kind: options.blur_kind.unwrap_or(defaults.blur_kind),
             ..defaults
         };
         if effects.contains(&Effect::Ao) {

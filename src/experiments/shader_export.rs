@@ -109,6 +109,7 @@ fn spec_constants(pass: &Pass, workgroup: [u32; 2]) -> Vec<(u32, &'static str, i
         (SPEC_WORKGROUP_X, "WORKGROUP_X", workgroup[0] as i32),
         (SPEC_WORKGROUP_Y, "WORKGROUP_Y", workgroup[1] as i32),
         (SPEC_MIP_LEVELS, "MIP_LEVELS", c[4]),
+        (SPEC_TAP_DEPTH, "TAP_DEPTH", c[5]),
     ]
 }
 
@@ -119,6 +120,7 @@ fn emit_pass(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pa
     if !pass.kernel.is_shared() {
         defines.push(format!("ESTIMATOR_{}", technique.name().to_uppercase()));
     }
+    defines.extend(crate::shaders::shared_defines(pass.kernel, pass.push.tap_depth).iter().map(|d| d.to_string()));
     let body = expand(file, &defines)?;
     let spec = spec_constants(pass, options.workgroup);
     let body = set_spec_defaults(&body, &spec, options.workgroup)?;
@@ -129,7 +131,7 @@ fn emit_pass(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pa
     let (version, rest) = body.split_once('\n').ok_or_else(|| Error::Other(format!("{file}: empty source")))?;
     let mut glsl = format!("{version}\n{header}");
     for d in &defines {
-        let _ = writeln!(glsl, "#define {d} 1   // the technique this kernel was emitted for");
+        let _ = writeln!(glsl, "#define {d} 1   // the build this kernel was emitted from (technique, format)");
     }
     glsl.push_str(rest);
     let spirv = compile_compute(&file_name, &glsl)?;
@@ -333,6 +335,14 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
             let g = dispatch_groups(Some(l), (w, h), wg);
             let _ = writeln!(s, "//   level {l}: {} × {} × 1 workgroups", g[0], g[1]);
         }
+    } else if pass.kernel == Kernel::TapDepth {
+        let levels = pass.push.mip_levels as u32;
+        let _ = writeln!(s, "// Dispatch: once a level l = 0 … {levels}, each a pipeline with MODE = l, over that level of side base >> l,");
+        let _ = writeln!(s, "//   base = n for an image side n without MIP levels, ⌈n / 32⌉ · 32 with them (tap_depth_base); for {w}×{h}:");
+        for l in 0..=levels {
+            let side = |n: u32| crate::gpu::tap_depth_base(n, levels > 0) >> l;
+            let _ = writeln!(s, "//   level {l}: {} × {} × 1 workgroups", side(w).div_ceil(wg[0]), side(h).div_ceil(wg[1]));
+        }
     } else {
         let g = dispatch_groups(None, (w, h), wg);
         let _ = writeln!(s, "// Dispatch: ⌈W / {}⌉ × ⌈H / {}⌉ × 1 workgroups; for {w}×{h}: {} × {} × 1.", wg[0], wg[1], g[0], g[1]);
@@ -356,7 +366,7 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
     for (name, offset, ty, value) in pass.push.fields() {
         let _ = writeln!(s, "//   offset {offset:>2}  {ty:<5} {name:<13} {value}");
     }
-    if pass.kernel == Kernel::DepthMip {
+    if matches!(pass.kernel, Kernel::DepthMip | Kernel::TapDepth) {
         let _ = writeln!(s, "//   (the prefilter's dispatch for level l pushes mode = l)");
     }
     let _ = writeln!(s, "//");
@@ -400,7 +410,7 @@ impl ShaderExport {
             let names = |images: Vec<crate::ao::plan::PassImage>| images.iter().map(|m| format!("`{}`", m.binding_name(true))).collect::<Vec<_>>().join(", ");
             // Every pass reads the G-buffer; the AO kernels also their frames.
             let mut reads = vec!["`GBUFFER`".to_string()];
-            if matches!(pass.kernel, Kernel::Full | Kernel::Line | Kernel::Transport) {
+            if matches!(pass.kernel, Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross) {
                 reads.push("`FRAMES`".to_string());
             }
             reads.extend(pass.reads(p.technique).iter().map(|m| format!("`{}`", m.binding_name(false))));

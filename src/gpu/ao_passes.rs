@@ -6,7 +6,7 @@ use super::stamps::{PassTiming, StampWriter};
 use crate::ao::PassId;
 use crate::error::{Error, Result};
 use crate::shaders::{self, layout};
-use crate::ao::technique::Technique;
+use crate::ao::technique::{TapDepth, Technique};
 use crate::vk::{Binding, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, ImageUse, PipelineLayout, TexelBuffer, TimestampPool};
 use ash::vk;
 use std::collections::HashMap;
@@ -43,10 +43,12 @@ enum AoImage {
     Raw,
     /// The blurred AO (`BINDING_AO`).
     Blurred,
+    /// The separable blur's x pass (`BINDING_AO_BLUR_X`).
+    BlurX,
 }
 
 impl AoImage {
-    const ALL: [AoImage; 4] = [AoImage::OccLine, AoImage::LineSums, AoImage::Raw, AoImage::Blurred];
+    const ALL: [AoImage; 5] = [AoImage::OccLine, AoImage::LineSums, AoImage::Raw, AoImage::Blurred, AoImage::BlurX];
 
     fn binding(self) -> u32 {
         match self {
@@ -54,6 +56,7 @@ impl AoImage {
             AoImage::Raw => layout::BINDING_AO_RAW,
             AoImage::Blurred => layout::BINDING_AO,
             AoImage::LineSums => layout::BINDING_LINE_SUMS,
+            AoImage::BlurX => layout::BINDING_AO_BLUR_X,
         }
     }
 
@@ -70,6 +73,7 @@ impl AoImage {
             AoImage::LineSums => "ao line_sums (pass 1)",
             AoImage::Raw => "ao raw",
             AoImage::Blurred => "ao blurred",
+            AoImage::BlurX => "ao blurred along x",
         }
     }
 
@@ -80,14 +84,37 @@ impl AoImage {
             AoImage::LineSums => used.line_sums,
             AoImage::Raw => used.ao_raw,
             AoImage::Blurred => used.ao_blurred,
+            AoImage::BlurX => used.ao_blur_x,
         }
     }
 }
 
 const DEPTH_MIP_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
-/// The formats of the AO set's images, one placeholder each.
+/// The formats of the AO set's images, one placeholder each (the compact chain's r32f is the AO's).
 const PLACEHOLDER_FORMATS: [vk::Format; 3] = [AO_FORMAT, vk::Format::R32G32_SFLOAT, DEPTH_MIP_FORMAT];
+
+/// The compact taps' chain: level 0 and the depth MIP's levels, as storage views one a level.
+const TAP_DEPTH_VIEWS: usize = DEPTH_MIP_LEVELS as usize + 1;
+
+/// The format of a compact tap chain.
+fn tap_depth_format(tap_depth: TapDepth) -> vk::Format {
+    match tap_depth {
+        TapDepth::R16f => vk::Format::R16_SFLOAT,
+        _ => vk::Format::R32_SFLOAT,
+    }
+}
+
+/// The side of the compact chain's level 0 for an image side `n`: ⌈n / 32⌉ · 32, so that each
+/// level l ≤ 5, of side base >> l, holds ⌈n / 2^l⌉ texels (a Vulkan mip chain rounds down).
+/// Without levels, n itself.
+pub fn tap_depth_base(n: u32, levels: bool) -> u32 {
+    if levels {
+        n.div_ceil(1 << DEPTH_MIP_LEVELS) << DEPTH_MIP_LEVELS
+    } else {
+        n
+    }
+}
 
 /// The placeholder of `format` (one of `PLACEHOLDER_FORMATS`, in that order).
 fn placeholder_of(placeholders: &[Image; 3], format: vk::Format) -> &Image {
@@ -117,7 +144,7 @@ struct Dispatch {
 pub struct AoPasses {
     /// Pipelines by kernel, technique (none for the shared kernels), floor twin or not, and
     /// specialisation constants (mode, half taps, directions, pattern, MIP levels).
-    kernels: HashMap<(Kernel, Option<Technique>, bool, [i32; 5]), ComputePipeline>,
+    kernels: HashMap<(Kernel, Option<Technique>, bool, [i32; 6]), ComputePipeline>,
     /// SPIR-V that replaces a kernel's built-in words (`sepao shaders`' emitted kernels, which a
     /// test runs in place of the built-in ones).
     spirv_overrides: HashMap<Kernel, Vec<u32>>,
@@ -129,9 +156,12 @@ pub struct AoPasses {
     frame_table: TexelBuffer,
     /// The images between the passes, allocated the first time a plan uses them (indexed by
     /// `AoImage`).
-    images: [Option<Image>; 4],
+    images: [Option<Image>; 5],
     /// The depth MIP, allocated the first time a plan uses it.
     depth_mip: Option<Image>,
+    /// The compact taps' chains by (format, with the MIP's levels), allocated the first time a
+    /// plan uses one; the plan being prepared binds its own.
+    tap_depth: HashMap<(TapDepth, bool), Image>,
     /// 1×1 images of the three formats, bound where no plan recorded so far needed an image: a
     /// kernel's SPIR-V names every binding whatever its mode, so each must hold a valid
     /// descriptor, but none of these is ever read or written.
@@ -151,6 +181,8 @@ impl AoPasses {
             (layout::BINDING_GBUFFER_MIP, vk::DescriptorType::SAMPLED_IMAGE, 1),
             (layout::BINDING_GBUFFER_LEVELS, vk::DescriptorType::STORAGE_IMAGE, DEPTH_MIP_LEVELS),
         ];
+        bindings.push((layout::BINDING_TAP_DEPTH, vk::DescriptorType::SAMPLED_IMAGE, 1));
+        bindings.push((layout::BINDING_TAP_DEPTH_LEVELS, vk::DescriptorType::STORAGE_IMAGE, TAP_DEPTH_VIEWS as u32));
         bindings.extend(AoImage::ALL.map(|i| (i.binding(), vk::DescriptorType::STORAGE_IMAGE, 1)));
         let set_layout = DescriptorSetLayout::with_counts(device, "ao set layout", &bindings, vk::ShaderStageFlags::COMPUTE)?;
         let push = vk::PushConstantRange {
@@ -173,6 +205,9 @@ impl AoPasses {
         let mip_placeholder = placeholder_of(&placeholders, DEPTH_MIP_FORMAT);
         let mip_views = [mip_placeholder.view(); DEPTH_MIP_LEVELS as usize];
         set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(mip_placeholder)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&mip_views))]);
+        let tap_placeholder = placeholder_of(&placeholders, AO_FORMAT);
+        let tap_views = [tap_placeholder.view(); TAP_DEPTH_VIEWS];
+        set.write(&[(layout::BINDING_TAP_DEPTH, Binding::SampledImage(tap_placeholder)), (layout::BINDING_TAP_DEPTH_LEVELS, Binding::StorageImageViews(&tap_views))]);
         Ok(AoPasses {
             kernels: HashMap::new(),
             spirv_overrides: HashMap::new(),
@@ -181,8 +216,9 @@ impl AoPasses {
             layout,
             _set_layout: set_layout,
             frame_table,
-            images: [None, None, None, None],
+            images: [None, None, None, None, None],
             depth_mip: None,
+            tap_depth: HashMap::new(),
             placeholders,
             size: (gbuffer.width, gbuffer.height),
             device: device.clone(),
@@ -208,6 +244,22 @@ impl AoPasses {
             self.set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(&mip)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&views))]);
             self.depth_mip = Some(mip);
         }
+        if let Some(key @ (format, levels)) = plan.images().tap_depth {
+            if !self.tap_depth.contains_key(&key) {
+                let (w, h) = (tap_depth_base(self.size.0, levels), tap_depth_base(self.size.1, levels));
+                let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+                let count = if levels { TAP_DEPTH_VIEWS as u32 } else { 1 };
+                let name = format!("tap depth {format}{}", if levels { " with MIP levels" } else { "" });
+                let chain = Image::with_mips(&self.device, &name, w, h, tap_depth_format(format), usage, count)?;
+                self.tap_depth.insert(key, chain);
+            }
+            // Rebound for every plan: several chains may exist, and the set holds one.
+            let chain = &self.tap_depth[&key];
+            let count = if levels { TAP_DEPTH_VIEWS as u32 } else { 1 };
+            // the views past the chain's levels are never written (no dispatch for them)
+            let views: Vec<vk::ImageView> = (0..TAP_DEPTH_VIEWS as u32).map(|l| chain.level_view(l.min(count - 1))).collect();
+            self.set.write(&[(layout::BINDING_TAP_DEPTH, Binding::SampledImage(chain)), (layout::BINDING_TAP_DEPTH_LEVELS, Binding::StorageImageViews(&views))]);
+        }
         Ok(())
     }
 
@@ -230,9 +282,10 @@ impl AoPasses {
         }
         let (name, words) = match self.spirv_overrides.get(&pass.kernel) {
             Some(words) => (format!("{:?} (replaced)", pass.kernel).to_lowercase(), words.as_slice()),
-            None => shaders::kernel(pass.kernel, technique, floor)?,
+            None => shaders::kernel(pass.kernel, technique, floor, pass.push.tap_depth)?,
         };
-        let label = format!("{name} mode {} h {} dirs {} m {} mip {}", constants[0], constants[1], constants[2], constants[3], constants[4]);
+        let label =
+            format!("{name} mode {} h {} dirs {} m {} mip {} taps {}", constants[0], constants[1], constants[2], constants[3], constants[4], constants[5]);
         let [wx, wy] = self.workgroup.map(|n| n as i32);
         let all = [
             (layout::SPEC_MODE, constants[0]),
@@ -242,6 +295,7 @@ impl AoPasses {
             (layout::SPEC_WORKGROUP_X, wx),
             (layout::SPEC_WORKGROUP_Y, wy),
             (layout::SPEC_MIP_LEVELS, constants[4]),
+            (layout::SPEC_TAP_DEPTH, constants[5]),
         ];
         let pipeline = ComputePipeline::specialised(&self.device, &label, &self.layout, words, &all)?;
         let raw = pipeline.raw;
@@ -258,18 +312,22 @@ impl AoPasses {
         self.spirv_overrides.insert(kernel, words);
     }
 
-    /// The dispatches of a pass: one over the image for an AO pass; one a level for the depth
-    /// MIP, over that level, its mode the level.
+    /// The dispatches of a pass: one over the image for an AO pass; one a level for the
+    /// prefilters (the depth MIP's levels 1 … L, the compact chain's 0 … L), over that level,
+    /// its mode the level.
     fn dispatches(&mut self, pass: &Pass, technique: Technique, floor: bool) -> Result<Vec<Dispatch>> {
         let (width, height) = self.size;
         let workgroup = self.workgroup;
         let groups = |w: u32, h: u32| [w.div_ceil(workgroup[0]), h.div_ceil(workgroup[1])];
-        if pass.kernel != Kernel::DepthMip {
-            return Ok(vec![Dispatch { pipeline: self.kernel(pass, technique, floor)?, push: pass.push, groups: groups(width, height) }]);
-        }
-        (1..=pass.push.mip_levels as u32)
+        let levels = pass.push.mip_levels as u32;
+        let (first, side): (u32, Box<dyn Fn(u32, u32) -> u32>) = match pass.kernel {
+            Kernel::DepthMip => (1, Box::new(|n, level| depth_mip_base(n) >> (level - 1))),
+            Kernel::TapDepth => (0, Box::new(move |n, level| tap_depth_base(n, levels > 0) >> level)),
+            _ => return Ok(vec![Dispatch { pipeline: self.kernel(pass, technique, floor)?, push: pass.push, groups: groups(width, height) }]),
+        };
+        (first..=levels)
             .map(|level| {
-                let side = |n: u32| depth_mip_base(n) >> (level - 1);
+                let side = |n: u32| side(n, level);
                 let level_pass = Pass { push: crate::ao::plan::AoPush { mode: level as i32, ..pass.push }, ..*pass };
                 Ok(Dispatch { pipeline: self.kernel(&level_pass, technique, false)?, push: level_pass.push, groups: groups(side(width), side(height)) })
             })
@@ -291,7 +349,8 @@ impl AoPasses {
     fn record_layouts(&self, cmd: &CommandBuffer, plan: &Plan) -> Result<()> {
         let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip);
-        for img in used.into_iter().chain(mip).chain(&self.placeholders) {
+        let taps = plan.images().tap_depth.and_then(|key| self.tap_depth.get(&key));
+        for img in used.into_iter().chain(mip).chain(taps).chain(&self.placeholders) {
             // the previous frame's passes and readbacks may still read it
             img.discard(cmd, ImageUse::ComputeAndTransferRead, ImageUse::ComputeStorage);
         }
@@ -404,7 +463,8 @@ impl AoPasses {
         let table = (plan.frames.dirs.len() * 8) as u64;
         let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip).map_or(0, |m| m.memory_bytes);
-        table + images + mip
+        let taps = plan.images().tap_depth.and_then(|key| self.tap_depth.get(&key)).map_or(0, |t| t.memory_bytes);
+        table + images + mip + taps
     }
 }
 

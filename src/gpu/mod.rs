@@ -11,6 +11,6 @@ mod shading;
 mod shadow_maps;
 mod stamps;
 
-pub use ao_passes::{depth_mip_base, workgroup_size};
+pub use ao_passes::{depth_mip_base, tap_depth_base, workgroup_size};
 pub use frame::{Frame, FrameOutputs};
 pub use stamps::{FrameTimings, PassTiming};

@@ -22,7 +22,7 @@ use crate::gpu::{Frame, FrameTimings};
 use crate::ao::PassId;
 use crate::ao::plan::Plan;
 use crate::scene::Scene;
-use crate::ao::technique::{AoParams, TapLayout, Technique, Variant};
+use crate::ao::technique::{AoParams, BlurKind, TapDepth, TapLayout, Technique, Variant};
 use crate::experiments::timing::Spread;
 use crate::experiments::timing::{measure_interleaved, Schedule};
 use crate::vk::{Device, DeviceInfo};
@@ -64,6 +64,14 @@ pub struct Table1Options {
     /// Also time every configuration's floor twin (the same taps at the same positions, without
     /// the estimator's maths) in the same rounds, and report each AO pass's time over its floor.
     pub floors: bool,
+    /// What the taps read: every configuration is timed with each, in the same rounds; the
+    /// first is Table 1 proper's.
+    pub tap_depths: Vec<TapDepth>,
+    /// The blurs: every configuration is timed with each, in the same rounds; the first is what
+    /// Table 1 proper's "AO + blur" uses.
+    pub blurs: Vec<BlurKind>,
+    /// Also time the cross forms as two passes (`AoParams::two_pass_cross`), in the same rounds.
+    pub two_pass_cross: bool,
     /// Interleaved pattern side.
     pub pattern: u32,
     /// [`Report::write`] draws the plot too: time_vs_size.png, or time_vs_radius.png.
@@ -86,6 +94,9 @@ impl Default for Table1Options {
             radius_px: Vec::new(),
             depth_mip: false,
             floors: false,
+            tap_depths: vec![AoParams::default().tap_depth],
+            blurs: vec![AoParams::default().blur_kind],
+            two_pass_cross: false,
             pattern: 4,
             plot: false,
         }
@@ -118,6 +129,12 @@ pub struct ConfigResult {
     pub radius_px: Option<f32>,
     /// Whether the far taps read the depth MIP (its prefilter is one of the AO passes).
     pub depth_mip: bool,
+    /// What the taps read (a compact chain's prefilter is one of the AO passes).
+    pub tap_depth: TapDepth,
+    /// The blur of "AO + blur".
+    pub blur: BlurKind,
+    /// A cross form run as two passes.
+    pub two_pass_cross: bool,
     /// With the MIP: the final AO against the same configuration's without it.
     pub mip_error: Option<MipError>,
     /// The AO passes alone (no G-buffer, no blur).
@@ -129,6 +146,8 @@ pub struct ConfigResult {
     pub passes: Vec<PassStats>,
     /// The AO passes' median in each round (the speed-up's spread is taken over these).
     pub ao_ms_per_round: Vec<f64>,
+    /// AO + blur's median in each round.
+    pub ao_blur_ms_per_round: Vec<f64>,
     /// Device memory the AO passes use (their images and the frame table).
     pub ao_memory_bytes: u64,
 }
@@ -151,9 +170,71 @@ pub struct MipError {
     pub yee_visible: bool,
 }
 
+/// One level of the host CPU's caches (Linux's /sys/devices/system/cpu/cpu0/cache): on a CPU
+/// device (lavapipe) they decide what a pass's footprint costs.
+#[derive(Clone, Debug, Serialize)]
+pub struct CpuCache {
+    pub level: u32,
+    /// Data, Instruction or Unified.
+    #[serde(rename = "type")]
+    pub kind: String,
+    pub size_kib: u64,
+    /// How many logical CPUs share it.
+    pub shared_by: usize,
+}
+
+/// The device, and the host CPU it runs on (or beside): its model and caches, where the OS says.
+#[derive(Clone, Debug, Serialize)]
+pub struct DeviceSection {
+    #[serde(flatten)]
+    pub info: DeviceInfo,
+    pub cpu_model: Option<String>,
+    pub cpu_caches: Vec<CpuCache>,
+}
+
+impl std::ops::Deref for DeviceSection {
+    type Target = DeviceInfo;
+    fn deref(&self) -> &DeviceInfo {
+        &self.info
+    }
+}
+
+impl DeviceSection {
+    /// `info` with the host's CPU model (/proc/cpuinfo) and caches (sysfs); empty where they
+    /// cannot be read (another OS).
+    pub fn of(info: &DeviceInfo) -> DeviceSection {
+        let cpu_model = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map(|(_, v)| v.trim().to_string()));
+        let mut cpu_caches = Vec::new();
+        for i in 0..16 {
+            let dir = format!("/sys/devices/system/cpu/cpu0/cache/index{i}");
+            let read = |f: &str| std::fs::read_to_string(format!("{dir}/{f}")).ok().map(|t| t.trim().to_string());
+            let (Some(level), Some(kind), Some(size)) = (read("level"), read("type"), read("size")) else { break };
+            let size_kib = match size.strip_suffix('K') {
+                Some(k) => k.parse().unwrap_or(0),
+                None => size.strip_suffix('M').and_then(|m| m.parse::<u64>().ok()).map_or(0, |m| m * 1024),
+            };
+            let shared_by = read("shared_cpu_list").map_or(1, |l| cpu_list_len(&l));
+            cpu_caches.push(CpuCache { level: level.parse().unwrap_or(0), kind, size_kib, shared_by });
+        }
+        DeviceSection { info: info.clone(), cpu_model, cpu_caches }
+    }
+}
+
+/// The number of CPUs in a sysfs list such as "0-3,8".
+fn cpu_list_len(list: &str) -> usize {
+    list.split(',')
+        .map(|part| match part.split_once('-') {
+            Some((a, b)) => b.trim().parse::<usize>().unwrap_or(0).saturating_sub(a.trim().parse().unwrap_or(0)) + 1,
+            None => 1,
+        })
+        .sum()
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct Table1Report {
-    pub device: DeviceInfo,
+    pub device: DeviceSection,
     pub scene: String,
     pub width: u32,
     pub height: u32,
@@ -215,6 +296,9 @@ impl Table1Options {
         if self.radius.is_some() && !self.radius_px.is_empty() {
             return Err(Error::InvalidParameter("--radius and --radius-px: give one (a radius sweep sets R itself)".into()));
         }
+        if self.tap_depths.is_empty() || self.blurs.is_empty() {
+            return Err(Error::InvalidParameter("--tap-depths and --blurs: give at least one of each".into()));
+        }
         if self.radius_px.iter().any(|&px| !(px.is_finite() && px > 0.0)) {
             return Err(Error::InvalidParameter(format!("--radius-px {:?}: every radius must be a positive number of pixels", self.radius_px)));
         }
@@ -237,10 +321,18 @@ impl Table1Options {
                 for &size in &self.sizes {
                     for &technique in &self.techniques {
                         for &variant in self.variants.iter().filter(|v| v.applies_to(technique)) {
-                            let params = AoParams { technique, variant, size, radius, pattern: self.pattern, blur: true, layout, ..AoParams::default() };
-                            configs.push((params, radius_px));
-                            if self.depth_mip {
-                                configs.push((AoParams { depth_mip: true, ..params }, radius_px));
+                                            let base = AoParams { technique, variant, size, radius, pattern: self.pattern, blur: true, layout, ..AoParams::default() };
+                            let two_pass: &[bool] = if self.two_pass_cross && variant.is_cross() { &[false, true] } else { &[false] };
+                            for &tap_depth in &self.tap_depths {
+                                for &blur_kind in &self.blurs {
+                                    for &two_pass_cross in two_pass {
+                                        let params = AoParams { tap_depth, blur_kind, two_pass_cross, ..base };
+                                        configs.push((params, radius_px));
+                                        if self.depth_mip {
+                                            configs.push((AoParams { depth_mip: true, ..params }, radius_px));
+                                        }
+                                    }
+                                }
                             }
                         }
                     }
@@ -304,7 +396,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
             passes.push(PassStats { pass: id, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f) });
         }
         let ao = series(&PassId::is_ao);
-        let per_round = ao.chunks(schedule.frames as usize).map(|round| Spread::of(round).median).collect();
+        let ao_blur = series(&|p| p != PassId::Gbuffer);
+        let per_round = |v: &[f64]| v.chunks(schedule.frames as usize).map(|round| Spread::of(round).median).collect();
         results.push(ConfigResult {
             technique: params.technique,
             variant: params.variant,
@@ -313,18 +406,22 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
             radius: params.radius,
             radius_px,
             depth_mip: params.depth_mip,
+            tap_depth: params.tap_depth,
+            blur: params.blur_kind,
+            two_pass_cross: params.two_pass_cross,
             mip_error: if params.depth_mip { Some(mip_error(&mut frame, params, &covered)?) } else { None },
             ao_ms: Spread::of(&ao),
-            ao_blur_ms: Spread::of(&series(&|p| p != PassId::Gbuffer)),
+            ao_blur_ms: Spread::of(&ao_blur),
             frame_ms: Spread::of(&series(&|_| true)),
             passes,
-            ao_ms_per_round: per_round,
+            ao_ms_per_round: per_round(&ao),
+            ao_blur_ms_per_round: per_round(&ao_blur),
             ao_memory_bytes: frame.ao_memory_bytes(plan)?,
         });
     }
 
     let mut report = Table1Report {
-        device: device.info.clone(),
+        device: DeviceSection::of(&device.info),
         scene: scene.name.clone(),
         width: options.width,
         height: options.height,
@@ -343,6 +440,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
     report.markdown = if options.radius_px.is_empty() { markdown(&report, options) } else { radius_markdown(&report, options) };
     if options.depth_mip {
         report.markdown.push_str(&mip_markdown(&report, options));
+    }
+    if options.radius_px.is_empty() {
+        report.markdown.push_str(&variants_markdown(&report, options));
     }
     report.csv = csv(&report);
     Ok(report)
@@ -425,9 +525,60 @@ fn find_config(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k:
     r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && c.radius_px == radius_px && c.depth_mip == depth_mip)
 }
 
-/// A configuration of Table 1 proper (without the depth MIP).
+/// A configuration of Table 1 proper (without the depth MIP; the first tap depth and blur, the
+/// cross in one pass: the configurations come in that order).
 fn find(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32) -> Option<&ConfigResult> {
     find_config(r, layout, t, v, k, None, false)
+}
+
+/// A configuration without the MIP, by its taps, blur and passes too.
+fn find_exact(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, tap: TapDepth, blur: BlurKind, two_pass: bool) -> Option<&ConfigResult> {
+    r.results.iter().find(|c| {
+        c.layout == layout
+            && c.technique == t
+            && c.variant == v
+            && c.size == k
+            && c.radius_px.is_none()
+            && !c.depth_mip
+            && c.tap_depth == tap
+            && c.blur == blur
+            && c.two_pass_cross == two_pass
+    })
+}
+
+/// A configuration's name in the per-pass table: the variant, and whatever sets it apart.
+fn config_label(c: &ConfigResult, options: &Table1Options) -> String {
+    let mut label = c.variant.to_string();
+    if c.depth_mip {
+        label.push_str(" + MIP");
+    }
+    if c.two_pass_cross {
+        label.push_str(", two passes");
+    }
+    if options.tap_depths.len() > 1 {
+        label.push_str(&format!(", taps {}", c.tap_depth));
+    }
+    if options.blurs.len() > 1 {
+        label.push_str(&format!(", blur {}", c.blur));
+    }
+    label
+}
+
+/// A speed-up both ways: the median of the per-round ratios (with their min–max), and the ratio
+/// of the two configurations' minimum times (noise only adds time, so each minimum is its
+/// configuration's least disturbed frame).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct SpeedUp {
+    pub per_round: Spread,
+    pub of_minima: f64,
+}
+
+/// full / cheap, of the AO passes (`blur` false) or of AO + blur.
+pub fn speed_up(full: &ConfigResult, cheap: &ConfigResult, blur: bool) -> SpeedUp {
+    let (f, c) = if blur { (&full.ao_blur_ms_per_round, &cheap.ao_blur_ms_per_round) } else { (&full.ao_ms_per_round, &cheap.ao_ms_per_round) };
+    let ratios: Vec<f64> = f.iter().zip(c).map(|(f, c)| f / c).collect();
+    let of_minima = if blur { full.ao_blur_ms.min / cheap.ao_blur_ms.min } else { full.ao_ms.min / cheap.ao_ms.min };
+    SpeedUp { per_round: Spread::of(&ratios), of_minima }
 }
 
 fn markdown(r: &Table1Report, options: &Table1Options) -> String {
@@ -497,9 +648,10 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         for &cheap in options.variants.iter().filter(|&&v| v != Variant::Full && options.variants.contains(&Variant::Full)) {
             let _ = writeln!(
                 s,
-                "\n**Speed-up full / {cheap}, {layout} layout** (AO passes: the median of the per-round ratios, with their min–max — each round times both \
-                 forms back to back, so a drift of the machine's speed between rounds cancels; AO + blur after the slash, the ratio of medians; \
-                 {}the sample-count bound is k²/2k = k/2)\n",
+                "\n**Speed-up full / {cheap}, {layout} layout** (AO passes, then AO + {} blur after the slash; each as **the ratio of the two \
+                 configurations' minimum times** — noise on a shared machine only adds time, so a minimum is the least disturbed frame — then \
+                 the median of the per-round ratios, the AO's with their min–max; {}the sample-count bound is k²/2k = k/2)\n",
+                options.blurs[0],
                 if layout == TapLayout::Pixel { "the paper's figures in parentheses; " } else { "" }
             );
             let _ = write!(s, "| Size |");
@@ -520,14 +672,16 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
                                 (Some(a), Some(b)) => format!(" ({:.1}×)", a / b),
                                 _ => String::new(),
                             };
-                            let rounds = speedup_per_round(f, sep);
+                            let (ao, blurred) = (speed_up(f, sep, false), speed_up(f, sep, true));
                             let _ = write!(
                                 s,
-                                " {:.2}× [{:.2}–{:.2}] / {:.2}×{paper} |",
-                                rounds.median,
-                                rounds.min,
-                                rounds.max,
-                                f.ao_blur_ms.median / sep.ao_blur_ms.median
+                                " **{:.2}×** · {:.2}× [{:.2}–{:.2}] / **{:.2}×** · {:.2}×{paper} |",
+                                ao.of_minima,
+                                ao.per_round.median,
+                                ao.per_round.min,
+                                ao.per_round.max,
+                                blurred.of_minima,
+                                blurred.per_round.median
                             );
                         }
                         _ => s.push_str(" – |"),
@@ -562,11 +716,10 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
             };
             let _ = writeln!(
                 s,
-                "| {} | {} | {}{} | {} | {} | {:.2} | {} | {:.3} |{floor} {:.1} MiB |",
+                "| {} | {} | {} | {} | {} | {:.2} | {} | {:.3} |{floor} {:.1} MiB |",
                 c.layout,
                 c.technique,
-                c.variant,
-                if c.depth_mip { " + MIP" } else { "" },
+                config_label(c, options),
                 c.size,
                 p.pass,
                 p.ms.median,
@@ -690,6 +843,113 @@ fn mip_markdown(r: &Table1Report, options: &Table1Options) -> String {
     s
 }
 
+/// The tables of what sets configurations apart besides the variant: the taps (G-buffer or a
+/// compact depth chain, with each AO pass's floor where timed), the blurs, and the cross in one
+/// pass against two — each against the first of its kind, measured in the same rounds.
+fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
+    let mut s = String::new();
+    let ms = |c: &ConfigResult| format!("{:.1} (min {:.1})", c.ao_ms.median, c.ao_ms.min);
+    let mib = |b: u64| b as f64 / (1 << 20) as f64;
+    let rows = || {
+        options.layouts.iter().flat_map(move |&layout| {
+            options.techniques.iter().flat_map(move |&t| {
+                options.variants.iter().filter(move |v| v.applies_to(t)).flat_map(move |&v| options.sizes.iter().map(move |&k| (layout, t, v, k)))
+            })
+        })
+    };
+    let (tap0, blur0) = (options.tap_depths[0], options.blurs[0]);
+    if options.tap_depths.len() > 1 {
+        let _ = writeln!(
+            s,
+            "\n### What the taps read\n\nEach configuration timed with its taps reading each source in the same rounds: `gbuffer` (16 bytes a tap), or a \
+             compact depth chain (`r32f` 4 bytes, `r16f` 2) that the `tap_depth` pass writes from the G-buffer first (its time is part of the AO \
+             time, and in parentheses). AO ms: median (minimum); against {tap0}: the ratio of the medians and of the minima. Per AO pass: its \
+             median ms, over its floor twin's where `--floors` timed them. Memory: the AO passes' images and frame table (the G-buffer, {:.1} MiB, \
+             not counted: every form reads its centres).\n",
+            mib(r.width as u64 * r.height as u64 * 16)
+        );
+        let _ = writeln!(s, "| layout | technique | variant | k | taps | AO ms | prefilter ms | vs {tap0} (median · min) | passes (ms ÷ floor) | AO memory |\n|---|---|---|---|---|---|---|---|---|---|");
+        for (layout, t, v, k) in rows() {
+            let Some(base) = find_exact(r, layout, t, v, k, tap0, blur0, false) else { continue };
+            for &tap in &options.tap_depths {
+                let Some(c) = find_exact(r, layout, t, v, k, tap, blur0, false) else { continue };
+                let prefilter = c.passes.iter().find(|p| p.pass == PassId::TapDepth).map_or("–".into(), |p| format!("{:.2}", p.ms.median));
+                let passes: Vec<String> = c
+                    .passes
+                    .iter()
+                    .filter(|p| p.pass.is_ao() && p.pass != PassId::TapDepth)
+                    .map(|p| match p.over_floor {
+                        Some(x) => format!("{} {:.1} ({x:.2}×)", p.pass, p.ms.median),
+                        None => format!("{} {:.1}", p.pass, p.ms.median),
+                    })
+                    .collect();
+                let _ = writeln!(
+                    s,
+                    "| {layout} | {t} | {v} | {k} | {tap} | {} | {prefilter} | {:.3} · {:.3} | {} | {:.1} MiB |",
+                    ms(c),
+                    c.ao_ms.median / base.ao_ms.median,
+                    c.ao_ms.min / base.ao_ms.min,
+                    passes.join(", "),
+                    mib(c.ao_memory_bytes)
+                );
+            }
+        }
+    }
+    if options.blurs.len() > 1 {
+        let _ = writeln!(
+            s,
+            "\n### The blurs\n\nEach configuration timed with each blur in the same rounds (taps: {tap0}): the blur's passes, median ms (minimum), and AO + \
+             blur's speed-up over `full` with the same blur (ratio of minima · median of per-round ratios).\n"
+        );
+        let _ = writeln!(s, "| layout | technique | variant | k | blur | blur ms | AO + blur ms | speed-up with this blur |\n|---|---|---|---|---|---|---|---|");
+        for (layout, t, v, k) in rows() {
+            for &blur in &options.blurs {
+                let Some(c) = find_exact(r, layout, t, v, k, tap0, blur, false) else { continue };
+                let blur_ms: Vec<f64> = c.passes.iter().filter(|p| p.pass.is_blur()).map(|p| p.ms.median).collect();
+                let blur_min: f64 = c.passes.iter().filter(|p| p.pass.is_blur()).map(|p| p.ms.min).sum();
+                let speedup = match find_exact(r, layout, t, Variant::Full, k, tap0, blur, false) {
+                    Some(f) if v != Variant::Full => {
+                        let x = speed_up(f, c, true);
+                        format!("{:.2}× · {:.2}×", x.of_minima, x.per_round.median)
+                    }
+                    _ => "–".into(),
+                };
+                let _ = writeln!(
+                    s,
+                    "| {layout} | {t} | {v} | {k} | {blur} | {:.2} (min {blur_min:.2}) | {:.1} (min {:.1}) | {speedup} |",
+                    blur_ms.iter().sum::<f64>(),
+                    c.ao_blur_ms.median,
+                    c.ao_blur_ms.min
+                );
+            }
+        }
+    }
+    if options.two_pass_cross {
+        let _ = writeln!(
+            s,
+            "\n### The cross in one pass against two\n\nThe cross forms as one kernel walking both lines (`ao_cross`) and as the two passes \
+             they ran as before (pass 1's line, or its polar sums, through an image), timed in the same rounds (taps: {tap0}). AO ms: median \
+             (minimum); one / two: the ratio of the medians and of the minima; memory: the AO passes' images and frame table, `full`'s beside.\n"
+        );
+        let _ = writeln!(s, "| layout | technique | variant | k | one pass, ms | two passes, ms | one / two (median · min) | memory one / two | full's memory |\n|---|---|---|---|---|---|---|---|---|");
+        for (layout, t, v, k) in rows().filter(|row| row.2.is_cross()) {
+            let (Some(one), Some(two)) = (find_exact(r, layout, t, v, k, tap0, blur0, false), find_exact(r, layout, t, v, k, tap0, blur0, true)) else { continue };
+            let full = find_exact(r, layout, t, Variant::Full, k, tap0, blur0, false).map_or("–".into(), |f| format!("{:.1} MiB", mib(f.ao_memory_bytes)));
+            let _ = writeln!(
+                s,
+                "| {layout} | {t} | {v} | {k} | {} | {} | {:.3} · {:.3} | {:.1} / {:.1} MiB | {full} |",
+                ms(one),
+                ms(two),
+                one.ao_ms.median / two.ao_ms.median,
+                one.ao_ms.min / two.ao_ms.min,
+                mib(one.ao_memory_bytes),
+                mib(two.ao_memory_bytes)
+            );
+        }
+    }
+    s
+}
+
 /// The speed-up full / separable in each round, from each configuration's median of that round.
 fn speedup_per_round(full: &ConfigResult, separable: &ConfigResult) -> Spread {
     let ratios: Vec<f64> = full.ao_ms_per_round.iter().zip(&separable.ao_ms_per_round).map(|(f, s)| f / s).collect();
@@ -698,11 +958,13 @@ fn speedup_per_round(full: &ConfigResult, separable: &ConfigResult) -> Spread {
 
 
 fn csv(r: &Table1Report) -> String {
-    let mut s = String::from("layout,technique,variant,size,radius,radius_px,depth_mip,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median\n");
+    let mut s = String::from(
+        "layout,technique,variant,size,radius,radius_px,depth_mip,tap_depth,blur,two_pass_cross,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median,ao_blur_ms_min,ao_memory_bytes\n",
+    );
     for c in &r.results {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4}",
+            "{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
             c.layout,
             c.technique,
             c.variant,
@@ -710,7 +972,15 @@ fn csv(r: &Table1Report) -> String {
             c.radius,
             c.radius_px.map(|p| p.to_string()).unwrap_or_default(),
             c.depth_mip,
-            c.ao_ms.median, c.ao_ms.min, c.ao_ms.max, c.ao_blur_ms.median
+            c.tap_depth,
+            c.blur,
+            c.two_pass_cross,
+            c.ao_ms.median,
+            c.ao_ms.min,
+            c.ao_ms.max,
+            c.ao_blur_ms.median,
+            c.ao_blur_ms.min,
+            c.ao_memory_bytes
         );
     }
     s
