@@ -40,7 +40,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
         let pass_ms = |pred: &dyn Fn(PassId) -> bool| r.passes.iter().filter(|p| pred(p.pass)).map(|p| p.ms.median).sum::<f64>();
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
         assert!(r.ao_ms.median > 0.0 && r.ao_ms.median.is_finite());
-        assert!(close(r.ao_ms.median, pass_ms(&|p| p != PassId::Gbuffer && p != PassId::AoBlur)), "{r:?}");
+        assert!(close(r.ao_ms.median, pass_ms(&|p| p != PassId::Gbuffer && !p.is_blur())), "{r:?}");
         assert!(close(r.ao_blur_ms.median, pass_ms(&|p| p != PassId::Gbuffer)), "{r:?}");
         assert!(close(r.frame_ms.median, pass_ms(&|_| true)), "{r:?}");
         assert!(r.ao_memory_bytes > 0);
@@ -53,7 +53,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
 
     let csv = std::fs::read_to_string(out.join("table1.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("layout,technique,variant,size,radius,radius_px,depth_mip,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median"));
+    assert_eq!(lines.next(), Some("layout,technique,variant,size,radius,radius_px,depth_mip,tap_depth,blur,two_pass_cross,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median,ao_blur_ms_min,ao_memory_bytes"));
     assert_eq!(lines.count(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
     let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
     assert!(md.contains("| 5 | 5×5 / no |") && md.contains("| 5 | 5×2 / yes |"), "{md}");
@@ -82,6 +82,8 @@ fn the_radius_sweep_with_the_depth_mip_runs_end_to_end() {
         variants: vec![Variant::Full, Variant::Separable],
         radius_px: vec![4.0, 32.0],
         depth_mip: true,
+        // the G-buffer taps, whose MIP is the depth_mip pass (a compact chain carries the levels itself)
+        tap_depths: vec![sepao::TapDepth::Gbuffer],
         rounds: 2,
         frames: 1,
         warmup: 0,
@@ -142,7 +144,7 @@ fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
     assert_eq!(report.results.len(), Technique::ALL.len() * 2, "the floor twins are not results of their own");
     for r in &report.results {
         for p in &r.passes {
-            let ao_pass = p.pass != PassId::Gbuffer && p.pass != PassId::AoBlur;
+            let ao_pass = p.pass != PassId::Gbuffer && !p.pass.is_blur();
             assert_eq!(p.floor_ms.is_some(), ao_pass, "{}: {p:?}", r.variant);
             assert_eq!(p.over_floor.is_some(), p.floor_ms.is_some(), "{}: {p:?}", r.variant);
             if let (Some(f), Some(x)) = (p.floor_ms, p.over_floor) {

@@ -70,7 +70,8 @@ fn only_plans_with_the_depth_mip_allocate_and_count_it() {
     let scene = default_scene();
     let (w, h) = (128, 96);
     let mut frame = Frame::ao_only(&device, &scene, w, h).unwrap();
-    let plain = AoParams { radius: scene.suggested_radius, ..AoParams::default() };
+    // the G-buffer taps: with compact ones the chain carries the MIP's levels (tests/perf_forms.rs)
+    let plain = AoParams { radius: scene.suggested_radius, tap_depth: sepao::TapDepth::Gbuffer, ..AoParams::default() };
     let mip = AoParams { depth_mip: true, ..plain };
     let plan_of = |params: &AoParams| Plan::new(params, frame.intrinsics, w, h);
     let (plain_plan, mip_plan) = (plan_of(&plain), plan_of(&mip));

@@ -165,7 +165,7 @@ intensity = 3
     assert_eq!(report["width"], 48);
     assert_eq!(report["technique"], "hbao");
     let passes: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
-    assert_eq!(passes, ["gbuffer", "ao_line_x", "ao_transport_y", "ao_blur", "shadow_map", "shading"]);
+    assert_eq!(passes, ["gbuffer", "tap_depth", "ao_line_x", "ao_transport_y", "ao_blur", "shadow_map", "shading"]);
     let final_png = image::open(out.join("final.png")).unwrap();
     assert_eq!((final_png.width(), final_png.height()), (48, 32));
     assert!(out.join("ao.png").is_file());
@@ -216,9 +216,9 @@ fn the_example_scene_files_render_as_they_say() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let out = Scratch::new("example-scenes");
     for (file, passes, darkest_below) in [
-        ("default-all-effects.toml", &["gbuffer", "ao_line_x", "ao_polar_y", "ao_blur", "shadow_map", "shading"][..], 0.9),
-        ("interior.toml", &["gbuffer", "ao_line_x", "ao_polar_y", "ao_blur", "shading"][..], 0.9),
-        ("thin-object.toml", &["gbuffer", "ao_line_x", "ao_naive_y", "ao_blur"][..], 0.95),
+        ("default-all-effects.toml", &["gbuffer", "tap_depth", "ao_cross", "ao_blur", "shadow_map", "shading"][..], 0.9),
+        ("interior.toml", &["gbuffer", "tap_depth", "ao_cross", "ao_blur", "shading"][..], 0.9),
+        ("thin-object.toml", &["gbuffer", "tap_depth", "ao_cross", "ao_blur"][..], 0.95),
     ] {
         let dir = out.join(file);
         let o = sepao(&["render", "--validation", "--scene", root.join(file).to_str().unwrap(), "--width", "96", "--height", "72", "--out", dir.to_str().unwrap()]);

@@ -12,7 +12,8 @@ use sepao::experiments::shader_export::{export, read_frames_bin, ShaderExportOpt
 use sepao::gpu::Frame;
 use sepao::{AoParams, TapLayout};
 
-/// Every technique × variant, and the depth MIP and the pixel layout for the paper's forms.
+/// Every technique × variant, the depth MIP and the pixel layout for the paper's forms, and the
+/// compact taps and the other blurs for the cross forms.
 fn plans() -> Vec<AoParams> {
     let mut all: Vec<AoParams> = configs().map(|(technique, variant)| AoParams { technique, variant, size: 7, ..AoParams::default() }).collect();
     for technique in sepao::Technique::ALL {
@@ -20,6 +21,11 @@ fn plans() -> Vec<AoParams> {
             all.push(AoParams { technique, variant, size: 7, radius: 2.0, depth_mip: true, ..AoParams::default() });
             all.push(AoParams { technique, variant, size: 7, layout: TapLayout::Pixel, ..AoParams::default() });
         }
+        // the compact taps' prefilter in both formats (with the MIP's levels), and the other blurs
+        let cross = if technique.weighted_sums() { sepao::Variant::SeparablePolar } else { sepao::Variant::SeparableNaive };
+        let compact = AoParams { technique, variant: cross, size: 7, radius: 2.0, depth_mip: true, ..AoParams::default() };
+        all.push(AoParams { tap_depth: sepao::TapDepth::R16f, blur_kind: sepao::BlurKind::Separable, ..compact });
+        all.push(AoParams { tap_depth: sepao::TapDepth::R32f, blur_kind: sepao::BlurKind::Box, depth_mip: false, ..compact });
     }
     all
 }

@@ -41,7 +41,7 @@ fn banded_frames_equal_one_submission_and_report_every_row() {
                 let rows = bands.last().unwrap_or_else(|| panic!("{label}: no progress for {pass}")).2;
                 assert_eq!(bands.last().unwrap().1, rows, "{label}: {pass} ended before its last row");
                 assert!(bands.windows(2).all(|w| w[0].1 < w[1].1), "{label}: {pass} went backwards");
-                if pass != PassId::DepthMip {
+                if pass != PassId::DepthMip && pass != PassId::TapDepth {
                     // 150 rows at the device's workgroup height
                     let expected = if budget < Duration::from_millis(1) { rows as usize } else { 2.min(rows as usize) };
                     assert_eq!(bands.len(), expected, "{label}: {pass} ran in {} bands of {rows} rows", bands.len());

@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Renders every scene the tests cover with every technique × variant, and the example scene
 # files with every effect, with two builds of `sepao`, and compares the images byte for byte.
-# Usage: tools/render-identity.sh BEFORE_BINARY AFTER_BINARY OUT_DIR
+# Usage: [BEFORE_ARGS="…"] [AFTER_ARGS="…"] tools/render-identity.sh BEFORE_BINARY AFTER_BINARY OUT_DIR
+# BEFORE_ARGS and AFTER_ARGS are added to every render of that binary (e.g. AFTER_ARGS="--tap-depth
+# r32f" compares the compact taps with the G-buffer's, one binary on both sides).
 # Prints one line per render (same / DIFFERS) and a summary; exits 1 when any image differs.
 set -u
 before=$1; after=$2; out=$3
+read -r -a before_args <<< "${BEFORE_ARGS:-}"
+read -r -a after_args <<< "${AFTER_ARGS:-}"
 mkdir -p "$out"
 scenes="default plane plane-60 box-corner sphere-on-plane thin-object floating-sphere closed-box interior"
 variants="full separable separable-global separable-naive separable-polar separable-whole-lines single-axis single-axis-2k"
@@ -13,13 +17,13 @@ compare() {  # name, args...
     local name=$1; shift
     local ok=1
     for bin in before after; do
-        local exe; [ $bin = before ] && exe=$before || exe=$after
+        local exe extra; if [ $bin = before ]; then exe=$before; extra=("${before_args[@]}"); else exe=$after; extra=("${after_args[@]}"); fi
         rm -rf "$out/$bin"
-        if ! "$exe" render "$@" --out "$out/$bin" > "$out/$bin.log" 2>&1; then ok=0; fi
+        if ! "$exe" render "$@" "${extra[@]}" --out "$out/$bin" > "$out/$bin.log" 2>&1; then ok=0; fi
     done
     if [ $ok = 0 ]; then
         # both failing the same way (an invalid combination) is agreement too
-        if ! "$before" render "$@" --out "$out/x" >/dev/null 2>&1 && ! "$after" render "$@" --out "$out/x" >/dev/null 2>&1; then
+        if ! "$before" render "$@" "${before_args[@]}" --out "$out/x" >/dev/null 2>&1 && ! "$after" render "$@" "${after_args[@]}" --out "$out/x" >/dev/null 2>&1; then
             echo "both refuse  $name"; same=$((same+1)); return
         fi
         echo "FAILED       $name"; failed=$((failed+1)); return

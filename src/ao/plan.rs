@@ -394,8 +394,9 @@ mod tests {
         Plan::new(&params, Intrinsics { focal: 100.0, principal: [8.0, 8.0] }, 16, 16)
     }
 
+    /// With the G-buffer taps: no prefilter before the estimator's passes.
     fn plan(technique: Technique, variant: Variant) -> Plan {
-        plan_of(AoParams { technique, variant, ..AoParams::default() })
+        plan_of(AoParams { technique, variant, tap_depth: super::TapDepth::Gbuffer, ..AoParams::default() })
     }
 
     /// What each pass reads and writes, against ao_line.comp's and ao_transport.comp's modes:
@@ -404,7 +405,7 @@ mod tests {
     #[test]
     fn passes_read_and_write_what_their_modes_touch() {
         use PassImage::*;
-        let two_pass = |technique, variant| plan_of(AoParams { technique, variant, two_pass_cross: true, ..AoParams::default() });
+        let two_pass = |technique, variant| plan_of(AoParams { technique, variant, two_pass_cross: true, tap_depth: super::TapDepth::Gbuffer, ..AoParams::default() });
         let polar = two_pass(Technique::Crytek, Variant::SeparablePolar);
         assert_eq!(polar.passes[0].writes(), [LineSums]);
         assert_eq!(polar.passes[1].reads(Technique::Crytek), [LineSums]);
@@ -428,8 +429,8 @@ mod tests {
     #[test]
     fn the_cross_is_one_pass_with_the_two_pass_taps() {
         for (technique, variant) in [(Technique::Crytek, Variant::SeparablePolar), (Technique::Gtao, Variant::SeparableNaive)] {
-            let one = plan_of(AoParams { technique, variant, blur: false, ..AoParams::default() });
-            let two = plan_of(AoParams { technique, variant, blur: false, two_pass_cross: true, ..AoParams::default() });
+            let one = plan_of(AoParams { technique, variant, blur: false, tap_depth: super::TapDepth::Gbuffer, ..AoParams::default() });
+            let two = plan_of(AoParams { two_pass_cross: true, ..one.params });
             assert_eq!(one.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::AoCross]);
             assert_eq!(one.passes[0].writes(), [PassImage::AoRaw]);
             let images = one.images();

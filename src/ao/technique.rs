@@ -353,7 +353,8 @@ impl Default for AoParams {
             weight_sigma: 0.5,
             layout: TapLayout::World,
             depth_mip: false,
-            tap_depth: TapDepth::Gbuffer,
+            // the same AO as the G-buffer taps', in 0.55–0.94 of the time at k = 21 (docs/findings.md)
+            tap_depth: TapDepth::R32f,
             blur_kind: BlurKind::Bilateral,
             two_pass_cross: false,
         }
@@ -405,6 +406,21 @@ impl AoParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The cross forms' names before #24 still name them, from the command line, scene files
+    /// and JSON alike; the error for a bad name lists each variant once, by its new name.
+    #[test]
+    fn the_cross_forms_answer_to_their_old_names() {
+        for (old, new, variant) in [("separable-naive", "cross-naive", Variant::SeparableNaive), ("separable-polar", "cross-polar", Variant::SeparablePolar)] {
+            assert_eq!(old.parse::<Variant>().ok(), Some(variant));
+            assert_eq!(new.parse::<Variant>().ok(), Some(variant));
+            assert_eq!(variant.to_string(), new);
+            assert_eq!(serde_json::from_str::<Variant>(&format!("{old:?}")).ok(), Some(variant));
+            assert_eq!(serde_json::to_string(&variant).ok(), Some(format!("{new:?}")));
+        }
+        let message = "separable-cross".parse::<Variant>().err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(message.contains("cross-polar") && !message.contains("separable-polar"), "{message}");
+    }
 
     #[test]
     fn presets_map_to_the_nearest_sample_count() {

@@ -115,6 +115,30 @@ pub struct PassStats {
     /// With `--floors`, an AO pass's floor twin: its median time, and the pass's time over it.
     pub floor_ms: Option<f64>,
     pub over_floor: Option<f64>,
+    /// The bytes of the image an AO pass's taps read: the G-buffer (16 a pixel, with the depth
+    /// MIP's levels where they read it) or the compact chain; 0 for the other passes.
+    pub tap_image_bytes: u64,
+}
+
+/// [`PassStats::tap_image_bytes`] of `pass` at `width` × `height`.
+fn tap_image_bytes(pass: &crate::ao::plan::Pass, width: u32, height: u32) -> u64 {
+    use crate::ao::plan::Kernel;
+    if !matches!(pass.kernel, Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross) {
+        return 0;
+    }
+    let levels = pass.push.mip_levels as u32;
+    let texels = |w: u32, h: u32, from: u32| (from..=levels).map(|l| u64::from(w >> l) * u64::from(h >> l)).sum::<u64>();
+    match pass.push.tap_depth {
+        crate::ao::layout::TAP_DEPTH_GBUFFER => {
+            let mip = if levels > 0 { texels(crate::gpu::depth_mip_base(width) * 2, crate::gpu::depth_mip_base(height) * 2, 1) } else { 0 };
+            16 * (u64::from(width) * u64::from(height) + mip)
+        }
+        format => {
+            let bytes = if format == crate::ao::layout::TAP_DEPTH_R16F { 2 } else { 4 };
+            let (w, h) = (crate::gpu::tap_depth_base(width, levels > 0), crate::gpu::tap_depth_base(height, levels > 0));
+            bytes * texels(w, h, 0)
+        }
+    }
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -393,7 +417,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
             let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
             let has_floor = pass.is_some_and(|p| p.kernel.has_floor_twin());
             let floor_ms = floor_frames.as_deref().filter(|_| has_floor).map(|f| pass_ms(f, id).median);
-            passes.push(PassStats { pass: id, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f) });
+            let tap_bytes = pass.map_or(0, |p| tap_image_bytes(p, options.width, options.height));
+            passes.push(PassStats { pass: id, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f), tap_image_bytes: tap_bytes });
         }
         let ao = series(&PassId::is_ao);
         let ao_blur = series(&|p| p != PassId::Gbuffer);
@@ -864,11 +889,11 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
             "\n### What the taps read\n\nEach configuration timed with its taps reading each source in the same rounds: `gbuffer` (16 bytes a tap), or a \
              compact depth chain (`r32f` 4 bytes, `r16f` 2) that the `tap_depth` pass writes from the G-buffer first (its time is part of the AO \
              time, and in parentheses). AO ms: median (minimum); against {tap0}: the ratio of the medians and of the minima. Per AO pass: its \
-             median ms, over its floor twin's where `--floors` timed them. Memory: the AO passes' images and frame table (the G-buffer, {:.1} MiB, \
+             median ms, over its floor twin's where `--floors` timed them, and the size of the image its taps read. Memory: the AO passes' images and frame table (the G-buffer, {:.1} MiB, \
              not counted: every form reads its centres).\n",
             mib(r.width as u64 * r.height as u64 * 16)
         );
-        let _ = writeln!(s, "| layout | technique | variant | k | taps | AO ms | prefilter ms | vs {tap0} (median · min) | passes (ms ÷ floor) | AO memory |\n|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "| layout | technique | variant | k | taps | AO ms | prefilter ms | vs {tap0} (median · min) | passes (ms, ÷ floor, tap image) | AO memory |\n|---|---|---|---|---|---|---|---|---|---|");
         for (layout, t, v, k) in rows() {
             let Some(base) = find_exact(r, layout, t, v, k, tap0, blur0, false) else { continue };
             for &tap in &options.tap_depths {
@@ -878,9 +903,9 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
                     .passes
                     .iter()
                     .filter(|p| p.pass.is_ao() && p.pass != PassId::TapDepth)
-                    .map(|p| match p.over_floor {
-                        Some(x) => format!("{} {:.1} ({x:.2}×)", p.pass, p.ms.median),
-                        None => format!("{} {:.1}", p.pass, p.ms.median),
+                    .map(|p| {
+                        let floor = p.over_floor.map(|x| format!(" ({x:.2}×)")).unwrap_or_default();
+                        format!("{} {:.1}{floor} on {:.1} MiB", p.pass, p.ms.median, mib(p.tap_image_bytes))
                     })
                     .collect();
                 let _ = writeln!(
