@@ -44,7 +44,8 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
         assert!(close(r.ao_blur_ms.median, pass_ms(&|p| p != PassId::Gbuffer)), "{r:?}");
         assert!(close(r.frame_ms.median, pass_ms(&|_| true)), "{r:?}");
         assert!(r.ao_memory_bytes > 0);
-        let expected_passes = if r.variant == Variant::Full { 3 } else { 4 }; // gbuffer, AO pass(es), blur
+        // gbuffer, the compact taps' prefilter, AO pass(es), blur
+        let expected_passes = if r.variant == Variant::Full { 4 } else { 5 };
         assert_eq!(r.passes.len(), expected_passes, "{:?}", r.passes);
     }
     // The separable form needs the pass-1 image the full form does not.
@@ -144,7 +145,8 @@ fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
     assert_eq!(report.results.len(), Technique::ALL.len() * 2, "the floor twins are not results of their own");
     for r in &report.results {
         for p in &r.passes {
-            let ao_pass = p.pass != PassId::Gbuffer && !p.pass.is_blur();
+            // the estimator's passes; the prefilters, like the blur, have no floor twin
+            let ao_pass = p.pass.is_ao() && p.pass != PassId::TapDepth && p.pass != PassId::DepthMip;
             assert_eq!(p.floor_ms.is_some(), ao_pass, "{}: {p:?}", r.variant);
             assert_eq!(p.over_floor.is_some(), p.floor_ms.is_some(), "{}: {p:?}", r.variant);
             if let (Some(f), Some(x)) = (p.floor_ms, p.over_floor) {

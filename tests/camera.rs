@@ -42,7 +42,8 @@ fn options(scene: &Path) -> StillOptions {
         layout: None,
         depth_mip: false,
         tap_depth: None,
-        blur_kind: None,
+        // the bilateral blur the bounds were measured with
+        blur_kind: Some(sepao::BlurKind::Bilateral),
         effects: None,
         no_blur: false,
         camera: 1,

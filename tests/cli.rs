@@ -109,7 +109,7 @@ fn render_writes_every_promised_file() {
     assert_eq!(report["technique"], "crytek");
     assert_eq!(report["variant"], "separable");
     let passes: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
-    assert_eq!(passes, ["gbuffer", "tap_depth", "ao_line_x", "ao_transport_y", "ao_blur"]);
+    assert_eq!(passes, ["gbuffer", "tap_depth", "ao_line_x", "ao_transport_y", "ao_blur_x", "ao_blur_y"]);
     assert!(report["passes"][1]["gpu_ms"].as_f64().unwrap() > 0.0);
     let png = image::open(dir.join("ao.png")).unwrap();
     assert_eq!(png.color(), image::ColorType::L16, "ao.png must be 16-bit grey");
@@ -130,7 +130,7 @@ fn render_with_the_depth_mip_runs_its_prefilter_first() {
     let passes: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
     // the compact chain (with the MIP's depths) for the taps, the rgba32f MIP for the
     // transport's taps, whose normals its weight reads
-    assert_eq!(passes, ["gbuffer", "tap_depth", "depth_mip", "ao_line_x", "ao_transport_y", "ao_blur"]);
+    assert_eq!(passes, ["gbuffer", "tap_depth", "depth_mip", "ao_line_x", "ao_transport_y", "ao_blur_x", "ao_blur_y"]);
 }
 
 #[test]

@@ -47,7 +47,7 @@ fn each_effect_runs_exactly_its_passes() {
         let has = |e| effects.contains(&e);
         assert_eq!(count("gbuffer"), 1, "{effects:?}: {names:?}");
         assert_eq!(count("ao_line_x") + count("ao_transport_y"), if has(Ao) { 2 } else { 0 }, "{effects:?}: {names:?}");
-        assert_eq!(count("ao_blur"), usize::from(has(Blur)), "{effects:?}: {names:?}");
+        assert_eq!(count("ao_blur_x") + count("ao_blur_y"), 2 * usize::from(has(Blur)), "{effects:?}: {names:?}");
         // Two lights, one with shadows: one shadow map, and only when shadows are asked for.
         assert_eq!(count("shadow_map"), usize::from(has(Shadows)), "{effects:?}: {names:?}");
         assert_eq!(count("shading"), usize::from(has(Shading)), "{effects:?}: {names:?}");
@@ -165,7 +165,7 @@ intensity = 3
     assert_eq!(report["width"], 48);
     assert_eq!(report["technique"], "hbao");
     let passes: Vec<&str> = report["passes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
-    assert_eq!(passes, ["gbuffer", "tap_depth", "ao_line_x", "ao_transport_y", "ao_blur", "shadow_map", "shading"]);
+    assert_eq!(passes, ["gbuffer", "tap_depth", "ao_line_x", "ao_transport_y", "ao_blur_x", "ao_blur_y", "shadow_map", "shading"]);
     let final_png = image::open(out.join("final.png")).unwrap();
     assert_eq!((final_png.width(), final_png.height()), (48, 32));
     assert!(out.join("ao.png").is_file());
@@ -216,9 +216,9 @@ fn the_example_scene_files_render_as_they_say() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let out = Scratch::new("example-scenes");
     for (file, passes, darkest_below) in [
-        ("default-all-effects.toml", &["gbuffer", "tap_depth", "ao_cross", "ao_blur", "shadow_map", "shading"][..], 0.9),
-        ("interior.toml", &["gbuffer", "tap_depth", "ao_cross", "ao_blur", "shading"][..], 0.9),
-        ("thin-object.toml", &["gbuffer", "tap_depth", "ao_cross", "ao_blur"][..], 0.95),
+        ("default-all-effects.toml", &["gbuffer", "tap_depth", "ao_cross", "ao_blur_x", "ao_blur_y", "shadow_map", "shading"][..], 0.9),
+        ("interior.toml", &["gbuffer", "tap_depth", "ao_cross", "ao_blur_x", "ao_blur_y", "shading"][..], 0.9),
+        ("thin-object.toml", &["gbuffer", "tap_depth", "ao_cross", "ao_blur_x", "ao_blur_y"][..], 0.95),
     ] {
         let dir = out.join(file);
         let o = sepao(&["render", "--validation", "--scene", root.join(file).to_str().unwrap(), "--width", "96", "--height", "72", "--out", dir.to_str().unwrap()]);

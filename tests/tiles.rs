@@ -23,7 +23,7 @@ fn banded_frames_equal_one_submission_and_report_every_row() {
         frame.record().unwrap();
         let whole = frame.run().unwrap();
         let one = frame.outputs().unwrap();
-        let ao_passes: Vec<PassId> = whole.passes.iter().map(|p| p.pass).filter(|&p| p.is_ao() || p == PassId::AoBlur).collect();
+        let ao_passes: Vec<PassId> = whole.passes.iter().map(|p| p.pass).filter(|&p| p.is_ao() || p.is_blur()).collect();
         // A budget no band can meet: one row of workgroups a band. A generous one: the first
         // band is one row, the rest of the pass one more (a whole pass at this size takes a few
         // ms on lavapipe, 4 ms for the longest here, so 30 s leaves a margin of thousands).

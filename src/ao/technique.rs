@@ -353,9 +353,10 @@ impl Default for AoParams {
             weight_sigma: 0.5,
             layout: TapLayout::World,
             depth_mip: false,
-            // the same AO as the G-buffer taps', in 0.55–0.94 of the time at k = 21 (docs/findings.md)
+            // the same AO as the G-buffer taps', in 0.59–0.94 of the time at k = 21 (docs/findings.md)
             tap_depth: TapDepth::R32f,
-            blur_kind: BlurKind::Bilateral,
+            // the bilateral blur's accuracy against `full` in 0.68 of its time (docs/findings.md)
+            blur_kind: BlurKind::Separable,
             two_pass_cross: false,
         }
     }

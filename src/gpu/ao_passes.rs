@@ -349,7 +349,8 @@ impl AoPasses {
     fn record_layouts(&self, cmd: &CommandBuffer, plan: &Plan) -> Result<()> {
         let used = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).map(|i| self.image(i)).collect::<Result<Vec<_>>>()?;
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip);
-        let taps = plan.images().tap_depth.and_then(|key| self.tap_depth.get(&key));
+        // every chain: the set binds the last one prepared, whether this plan reads it or not
+        let taps = self.tap_depth.values();
         for img in used.into_iter().chain(mip).chain(taps).chain(&self.placeholders) {
             // the previous frame's passes and readbacks may still read it
             img.discard(cmd, ImageUse::ComputeAndTransferRead, ImageUse::ComputeStorage);
