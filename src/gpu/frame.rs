@@ -29,7 +29,7 @@ use crate::ao::technique::AoParams;
 use crate::ao::{GBuffer, PassId};
 use crate::error::{Error, Result};
 use crate::scene::{Camera, Effect, Intrinsics, Light, Scene};
-use crate::vk::{Buffer, CommandBuffer, Device, TimestampPool};
+use crate::vk::{Buffer, CommandBuffer, Device, Image, TimestampPool};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::cell::Cell;
@@ -166,6 +166,32 @@ impl Frame {
         self.plan = None;
         self.recorded.clear();
         self.ran.set(false);
+        Ok(())
+    }
+
+    /// Moves the camera: the next [`Frame::record`] draws from `camera`. Nothing is rebuilt:
+    /// the G-buffer pass takes the camera as push constants at record time and the shading
+    /// rewrites its lights' uniform block. A camera with another field of view changes the
+    /// intrinsics the AO plan was made for, so the plan is made again from the same parameters
+    /// (which keeps every pipeline and image). Call only while no submission is pending.
+    pub fn set_camera(&mut self, camera: Camera) -> Result<()> {
+        let finite = camera.eye.iter().chain(&camera.target).chain(&camera.up).all(|v| v.is_finite());
+        if !finite || !(camera.fov_y_deg > 0.0 && camera.fov_y_deg < 180.0) || !(camera.near > 0.0 && camera.far > camera.near) {
+            return Err(Error::InvalidParameter(format!("camera {camera:?}: eye, target and up must be finite, fov in (0°, 180°), 0 < near < far")));
+        }
+        let intrinsics = camera.intrinsics(self.width, self.height);
+        self.recorded.clear();
+        self.ran.set(false);
+        self.camera = camera;
+        if let Some(shading) = &mut self.shading {
+            shading.set_view(camera.view(), intrinsics)?;
+        }
+        if intrinsics != self.intrinsics {
+            self.intrinsics = intrinsics;
+            if let Some(params) = self.ao_params() {
+                self.set_ao(&params)?;
+            }
+        }
         Ok(())
     }
 
@@ -342,6 +368,32 @@ impl Frame {
         let ao = if self.ao.is_some() { Some(self.read_ao()?) } else { None };
         let final_rgba = if self.shading.is_some() { Some(self.read_final()?) } else { None };
         Ok(FrameOutputs { gbuffer, ao, final_rgba })
+    }
+
+    /// The final shading's image (RGBA8, sRGB-encoded), when the frame shades: for a pass
+    /// that reads it after a run (the viewer's picture), in GENERAL.
+    pub fn final_image(&self) -> Option<&Image> {
+        self.shading.as_ref().map(|s| &s.output)
+    }
+
+    /// The current plan's AO image (blurred where the plan blurs), when the frame runs AO.
+    pub fn ao_image(&self) -> Option<&Image> {
+        match (&self.ao, &self.plan) {
+            (Some(ao), Some(prepared)) => ao.output(&prepared.plan).ok(),
+            _ => None,
+        }
+    }
+
+    /// The strength of the AO in the shading (ambient × AO^power), from the next recording on.
+    pub fn set_ao_power(&mut self, power: f32) -> Result<()> {
+        if !(power.is_finite() && power > 0.0) {
+            return Err(Error::InvalidParameter(format!("AO power {power}: must be a positive number")));
+        }
+        if let Some(shading) = &mut self.shading {
+            shading.set_ao_power(power);
+            self.recorded.clear();
+        }
+        Ok(())
     }
 
     /// The AO parameters of the current plan, when the frame runs AO.
