@@ -94,7 +94,10 @@ def three_runs():
                           f"{' / '.join(f'{x:.2f}×' for x in rounds)} | {sr:.3f} |")
     for name, key in (("ratio of minima", "min"), ("median of per-round ratios", "round")):
         s = spread[key]
-        print(f"\n{name}: max/min over the three runs: median {statistics.median(s):.3f}, largest {max(s):.3f}; {sum(x <= 1.10 for x in s)} of {len(s)} within 10 %")
+        print(f"\n{name}: max/min over the three runs: median {statistics.median(s):.3f}, mean {statistics.mean(s):.4f}, largest {max(s):.3f}; "
+              f"{sum(x <= 1.10 for x in s)} of {len(s)} within 10 %")
+    pairs = list(zip(spread["min"], spread["round"]))
+    print(f"\nthe minima's spread the smaller in {sum(a < b for a, b in pairs)} of {len(pairs)}, the per-round medians' in {sum(b < a for a, b in pairs)}")
     print()
     print("## One pass against two, in each of the three runs (AO ms median; one / two)\n")
     print("| layout | technique | form | run 1 | run 2 | run 3 |\n|---|---|---|---|---|---|")
