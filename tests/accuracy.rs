@@ -106,13 +106,13 @@ fn tradeoff_runs_at_presets() {
     // centre tap). Low asks for 4 samples, High for 18; the smaller k wins a tie.
     let expected = [
         ("crytek", "full", "low", 3, 9),
-        ("crytek", "separable-polar", "low", 3, 4),
+        ("crytek", "cross-polar", "low", 3, 4),
         ("crytek", "single-axis-2k", "low", 3, 7),
         ("crytek", "full", "high", 5, 25),
-        ("crytek", "separable-polar", "high", 9, 16),
+        ("crytek", "cross-polar", "high", 9, 16),
         ("crytek", "single-axis-2k", "high", 9, 19),
         ("hbao", "full", "high", 5, 20),
-        ("hbao", "separable-naive", "high", 9, 16),
+        ("hbao", "cross-naive", "high", 9, 16),
         ("hbao", "single-axis-2k", "high", 9, 18),
     ];
     for (technique, variant, preset, k, spp) in expected {

@@ -44,8 +44,8 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
         assert!(close(r.ao_blur_ms.median, pass_ms(&|p| p != PassId::Gbuffer)), "{r:?}");
         assert!(close(r.frame_ms.median, pass_ms(&|_| true)), "{r:?}");
         assert!(r.ao_memory_bytes > 0);
-        // gbuffer, the compact taps' prefilter, AO pass(es), blur
-        let expected_passes = if r.variant == Variant::Full { 4 } else { 5 };
+        // gbuffer, the compact taps' prefilter, AO pass(es), the separable blur's two
+        let expected_passes = if r.variant == Variant::Full { 5 } else { 6 };
         assert_eq!(r.passes.len(), expected_passes, "{:?}", r.passes);
     }
     // The separable form needs the pass-1 image the full form does not.

@@ -102,7 +102,7 @@ fn the_separable_and_box_blurs_match_their_cpu_twins() {
     let mut frame = Frame::ao_only(&device, &scene, 96, 72).unwrap();
     for (technique, variant) in [(Technique::Crytek, Variant::SeparablePolar), (Technique::Hbao, Variant::SeparableNaive), (Technique::Gtao, Variant::Full)] {
         for pattern in [4, 2, 1] {
-            let bilateral = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, pattern, ..AoParams::default() };
+            let bilateral = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, pattern, blur_kind: BlurKind::Bilateral, ..AoParams::default() };
             let (_, reference) = render(&mut frame, &bilateral);
             for blur_kind in [BlurKind::Separable, BlurKind::Box] {
                 let params = AoParams { blur_kind, ..bilateral };

@@ -241,7 +241,8 @@ fn each_control_changes_the_image_or_the_passes() {
         ("pattern", "2", "image"),
         ("layout", "pixel", "image"),
         ("layout", "world", "image"),
-        ("depth-mip", "on", "passes"),
+        // the compact taps' chain carries the MIP's levels: the passes stay, the far taps move
+        ("depth-mip", "on", "image"),
         ("blur", "off", "image"),
         ("effect.shadows", "off", "image"),
         ("effect.direct", "off", "image"),

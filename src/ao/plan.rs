@@ -394,9 +394,15 @@ mod tests {
         Plan::new(&params, Intrinsics { focal: 100.0, principal: [8.0, 8.0] }, 16, 16)
     }
 
+    /// The defaults but for the blur: the bilateral one, a single pass, so the passes' indices
+    /// below do not move with the default blur.
+    fn one_pass_blur() -> AoParams {
+        AoParams { blur_kind: BlurKind::Bilateral, ..AoParams::default() }
+    }
+
     /// With the G-buffer taps: no prefilter before the estimator's passes.
     fn plan(technique: Technique, variant: Variant) -> Plan {
-        plan_of(AoParams { technique, variant, tap_depth: super::TapDepth::Gbuffer, ..AoParams::default() })
+        plan_of(AoParams { technique, variant, tap_depth: super::TapDepth::Gbuffer, ..one_pass_blur() })
     }
 
     /// What each pass reads and writes, against ao_line.comp's and ao_transport.comp's modes:
@@ -405,7 +411,7 @@ mod tests {
     #[test]
     fn passes_read_and_write_what_their_modes_touch() {
         use PassImage::*;
-        let two_pass = |technique, variant| plan_of(AoParams { technique, variant, two_pass_cross: true, tap_depth: super::TapDepth::Gbuffer, ..AoParams::default() });
+        let two_pass = |technique, variant| plan_of(AoParams { technique, variant, two_pass_cross: true, tap_depth: super::TapDepth::Gbuffer, ..one_pass_blur() });
         let polar = two_pass(Technique::Crytek, Variant::SeparablePolar);
         assert_eq!(polar.passes[0].writes(), [LineSums]);
         assert_eq!(polar.passes[1].reads(Technique::Crytek), [LineSums]);
@@ -446,13 +452,13 @@ mod tests {
     #[test]
     fn compact_taps_add_their_pass_and_keep_normals_where_read() {
         use PassImage::*;
-        let polar = plan_of(AoParams { variant: Variant::SeparablePolar, tap_depth: super::TapDepth::R32f, ..AoParams::default() });
+        let polar = plan_of(AoParams { variant: Variant::SeparablePolar, tap_depth: super::TapDepth::R32f, ..one_pass_blur() });
         assert_eq!(polar.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::TapDepth, PassId::AoCross, PassId::AoBlur]);
         assert_eq!(polar.passes[0].writes(), [TapDepth]);
         assert_eq!(polar.passes[1].reads(Technique::Crytek), [TapDepth]);
         assert_eq!(polar.passes[2].reads(Technique::Crytek), [AoRaw]);
         assert_eq!(polar.images().tap_depth, Some((super::TapDepth::R32f, false)));
-        let cell = plan_of(AoParams { technique: Technique::Vo, tap_depth: super::TapDepth::R16f, depth_mip: true, ..AoParams::default() });
+        let cell = plan_of(AoParams { technique: Technique::Vo, tap_depth: super::TapDepth::R16f, depth_mip: true, ..one_pass_blur() });
         // the transport reads its taps' normals through the rgba32f MIP, so both prefilters run
         let ids = [PassId::TapDepth, PassId::DepthMip, PassId::AoLineX, PassId::AoTransportY, PassId::AoBlur];
         assert_eq!(cell.passes.iter().map(|p| p.id).collect::<Vec<_>>(), ids);
@@ -460,7 +466,7 @@ mod tests {
         assert_eq!(cell.passes[3].reads(Technique::Vo), [LineSums, OccLine, DepthMip]);
         assert_eq!(cell.images().tap_depth, Some((super::TapDepth::R16f, true)));
         assert!(cell.images().depth_mip);
-        let naive = plan_of(AoParams { variant: Variant::SeparableNaive, tap_depth: super::TapDepth::R32f, depth_mip: true, ..AoParams::default() });
+        let naive = plan_of(AoParams { variant: Variant::SeparableNaive, tap_depth: super::TapDepth::R32f, depth_mip: true, ..one_pass_blur() });
         assert_eq!(naive.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::TapDepth, PassId::AoCross, PassId::AoBlur]);
     }
 

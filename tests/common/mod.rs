@@ -5,7 +5,6 @@
 use sepao::cpu::{run_plan, tap_step, GBuffer};
 use sepao::gpu::Frame;
 use sepao::ao::plan::Plan;
-use sepao::ao::PassId;
 pub use sepao::ao::is_covered;
 use sepao::scene::Scene;
 use sepao::vk::{Device, InstanceOptions, ValidationLog};
@@ -199,7 +198,8 @@ pub fn sepao_command() -> std::process::Command {
 /// The covered pixels whose farthest tap reads level `level` or above: h·s ≥ 2^(level + 3) px.
 pub fn pixels_reaching_level(c: &Compared, params: &AoParams, frame: &Frame, level: u32) -> usize {
     let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
-    let push = plan.passes.iter().find(|p| p.id != PassId::DepthMip).expect("an AO pass").push;
+    // an estimator's pass, not a prefilter
+    let push = plan.passes.iter().find(|p| p.kernel.has_floor_twin()).expect("an AO pass").push;
     let quarter_px = 4i64 << (level + 3);
     c.gbuffer.texels.iter().filter(|t| is_covered(t) && push.half_taps as i64 * tap_step(&push, t[3]) as i64 >= quarter_px).count()
 }
