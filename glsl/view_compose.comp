@@ -5,16 +5,19 @@
 //
 // Inputs, each at the render resolution src_size: the variant's and the full form's final
 // shading (rgba8, sRGB-encoded, as final.png) and AO (r32f, 1 = open), and the Yee map (r32f,
-// 1 where the difference is visible). Output: u_out at the window's size, rgba16f, holding the
-// values to display — sRGB-encoded as final.png and ao.png store them, or linear when the
-// swapchain's format encodes (pc.linear_out), so the presented bytes are the files' bytes.
+// 1 where the difference is visible). Output: u_out at the window's size, holding the values to
+// display. Built twice (build.rs): for an 8-bit UNORM swapchain u_out is rgba8 and holds the
+// sRGB-encoded values final.png and ao.png store, so the blit onto the swapchain only swizzles
+// and the presented bytes are the files' bytes; with PICTURE_LINEAR (an _SRGB swapchain, which
+// encodes what is written to it) u_out is rgba16f and holds linear values, which the blit
+// encodes back (exact on lavapipe; a GPU's sRGB encoding may round an 8-bit value by one).
 //
 // Per window pixel q, the render pixel read is p = ⌊q · src_size / out_size⌋ (nearest: at a
 // render scale of 1 the window shows the render's pixels exactly). A pixel's value c(p) is its
 // final colour, or AO(p)^power as grey (what ao.png stores) when pc.show_ao is set. Then, by mode:
 //     VIEW_MODE_ONE:         c_variant(p)
 //     VIEW_MODE_SPLIT:       c_full(p) left of the divider x = pc.split_x, c_variant(p) right of it,
-//                            and a 2-pixel divider line
+//                            and a 2-pixel orange divider line (seen on white AO and on dark shading alike)
 //     VIEW_MODE_DIFFERENCE:  min(1, |c_variant(p) − c_full(p)| × pc.gain)
 //     VIEW_MODE_YEE:         red where the Yee map is 1, else c_variant(p) dimmed to half
 layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
@@ -25,14 +28,18 @@ layout(set = 0, binding = VIEW_BINDING_AO_VARIANT, r32f) uniform readonly image2
 layout(set = 0, binding = VIEW_BINDING_FINAL_FULL, rgba8) uniform readonly image2D u_final_full;
 layout(set = 0, binding = VIEW_BINDING_AO_FULL, r32f) uniform readonly image2D u_ao_full;
 layout(set = 0, binding = VIEW_BINDING_YEE, r32f) uniform readonly image2D u_yee;
+#ifdef PICTURE_LINEAR
 layout(set = 0, binding = VIEW_BINDING_OUT, rgba16f) uniform writeonly image2D u_out;
+#else
+layout(set = 0, binding = VIEW_BINDING_OUT, rgba8) uniform writeonly image2D u_out;
+#endif
 
 layout(push_constant) uniform ComposePush {
     ivec2 out_size;
     ivec2 src_size;
     int mode;        // VIEW_MODE_*
     int show_ao;     // 1: the AO as grey; 0: the final shading
-    int linear_out;  // 1: write linear values (the swapchain encodes sRGB itself)
+    int pad;
     float split_x;   // the divider, in window pixels
     float gain;      // the difference's gain
     float ao_power;  // grey = AO^power
@@ -59,7 +66,7 @@ void main() {
     vec3 c;
     if (pc.mode == VIEW_MODE_SPLIT) {
         float x = float(q.x) + 0.5;
-        c = abs(x - pc.split_x) < 1.0 ? vec3(1.0) : picture(x < pc.split_x, p);
+        c = abs(x - pc.split_x) < 1.0 ? vec3(1.0, 128.0 / 255.0, 0.0) : picture(x < pc.split_x, p);
     } else if (pc.mode == VIEW_MODE_DIFFERENCE) {
         c = min(abs(picture(false, p) - picture(true, p)) * pc.gain, vec3(1.0));
     } else if (pc.mode == VIEW_MODE_YEE) {
@@ -67,5 +74,9 @@ void main() {
     } else {
         c = picture(false, p);
     }
-    imageStore(u_out, q, vec4(pc.linear_out != 0 ? srgb_decode(c) : c, 1.0));
+#ifdef PICTURE_LINEAR
+    imageStore(u_out, q, vec4(srgb_decode(c), 1.0));
+#else
+    imageStore(u_out, q, vec4(c, 1.0));
+#endif
 }
