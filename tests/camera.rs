@@ -41,6 +41,9 @@ fn options(scene: &Path) -> StillOptions {
         pattern: None,
         layout: None,
         depth_mip: false,
+        tap_depth: None,
+        // the bilateral blur the bounds were measured with
+        blur_kind: Some(sepao::BlurKind::Bilateral),
         effects: None,
         no_blur: false,
         camera: 1,

@@ -23,7 +23,7 @@ fn banded_frames_equal_one_submission_and_report_every_row() {
         frame.record().unwrap();
         let whole = frame.run().unwrap();
         let one = frame.outputs().unwrap();
-        let ao_passes: Vec<PassId> = whole.passes.iter().map(|p| p.pass).filter(|&p| p.is_ao() || p == PassId::AoBlur).collect();
+        let ao_passes: Vec<PassId> = whole.passes.iter().map(|p| p.pass).filter(|&p| p.is_ao() || p.is_blur()).collect();
         // A budget no band can meet: one row of workgroups a band. A generous one: the first
         // band is one row, the rest of the pass one more (a whole pass at this size takes a few
         // ms on lavapipe, 4 ms for the longest here, so 30 s leaves a margin of thousands).
@@ -41,7 +41,7 @@ fn banded_frames_equal_one_submission_and_report_every_row() {
                 let rows = bands.last().unwrap_or_else(|| panic!("{label}: no progress for {pass}")).2;
                 assert_eq!(bands.last().unwrap().1, rows, "{label}: {pass} ended before its last row");
                 assert!(bands.windows(2).all(|w| w[0].1 < w[1].1), "{label}: {pass} went backwards");
-                if pass != PassId::DepthMip {
+                if pass != PassId::DepthMip && pass != PassId::TapDepth {
                     // 150 rows at the device's workgroup height
                     let expected = if budget < Duration::from_millis(1) { rows as usize } else { 2.min(rows as usize) };
                     assert_eq!(bands.len(), expected, "{label}: {pass} ran in {} bands of {rows} rows", bands.len());

@@ -280,7 +280,8 @@ fn each_control_changes_the_image_or_the_passes() {
         ("set pattern 2", "image"),
         ("set layout pixel", "image"),
         ("set layout world", "image"),
-        ("set depth-mip on", "passes"),
+        // the compact taps' chain carries the MIP's levels: the passes stay, the far taps move
+        ("set depth-mip on", "image"),
         ("set blur off", "image"),
         ("set effect.shadows off", "image"),
         ("set effect.direct off", "image"),
