@@ -46,8 +46,8 @@ struct SceneArgs {
     technique: Option<Technique>,
     /// full, separable, separable-global, cross-naive, cross-polar (Crytek and VO),
     /// separable-whole-lines, single-axis or single-axis-2k (default: the scene file's, else
-    /// separable). separable-naive and separable-polar, the cross forms' names before #24,
-    /// are aliases of cross-naive and cross-polar.
+    /// separable). separable-naive and separable-polar are aliases of cross-naive and
+    /// cross-polar.
     #[arg(long)]
     variant: Option<Variant>,
     /// Kernel size k: odd, 3 … 63 (default: the scene file's, else 11).

@@ -117,7 +117,7 @@ impl Variant {
         }
     }
 
-    /// The names the variant was known by before (#24), still accepted wherever a name is read.
+    /// The variant's other name (the cross forms' two-line names), accepted wherever a name is read.
     pub fn alias(self) -> Option<&'static str> {
         match self {
             Variant::SeparableNaive => Some("separable-naive"),
@@ -342,8 +342,8 @@ pub struct AoParams {
     pub tap_depth: TapDepth,
     /// Which blur, when `blur` is set.
     pub blur_kind: BlurKind,
-    /// Run the cross variants (`cross-naive`, `cross-polar`) as the two passes they were before
-    /// #24, pass 1's line through an image: kept to measure the one-pass kernel against.
+    /// Run the cross variants (`cross-naive`, `cross-polar`) as two passes, pass 1's line
+    /// through an image: kept to measure the one-pass kernel against.
     pub two_pass_cross: bool,
 }
 
@@ -420,7 +420,7 @@ impl AoParams {
 mod tests {
     use super::*;
 
-    /// The cross forms' names before #24 still name them, from the command line, scene files
+    /// The cross forms' other names name them too, from the command line, scene files
     /// and JSON alike; the error for a bad name lists each variant once, by its new name.
     #[test]
     fn the_cross_forms_answer_to_their_old_names() {

@@ -63,10 +63,11 @@ pub(crate) fn draw_line<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, data: &[(f64, f64
     Ok(())
 }
 
-pub(crate) fn draw_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>) -> Result<()> {
+/// The series' legend, boxed, at `position` of a chart of any coordinates.
+pub(crate) fn draw_legend<'a, 'b: 'a, CT: plotters::coord::CoordTranslate>(chart: &mut ChartContext<'a, BitMapBackend<'b>, CT>, position: SeriesLabelPosition) -> Result<()> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(position)
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()

@@ -48,7 +48,7 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
         for (data, colour, label, layout) in lines {
             draw_line(&mut chart, &data, colour.to_rgba(), label, layout == TapLayout::Pixel)?;
         }
-        draw_legend(&mut chart)
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
     })
 }
 
@@ -103,6 +103,6 @@ pub fn time_vs_radius(report: &Table1Report, path: &Path) -> Result<()> {
                 draw_line(&mut chart, &data, Palette99::pick(n).to_rgba(), label, mip)?;
             }
         }
-        draw_legend(&mut chart)
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
     })
 }

@@ -4,7 +4,7 @@
 use super::TemporalReport;
 use crate::ao::technique::{Technique, Variant};
 use crate::error::Result;
-use crate::experiments::plot::{ensure_font, pixel_marker, plot_err};
+use crate::experiments::plot::{draw_legend, ensure_font, pixel_marker, plot_err};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -76,8 +76,10 @@ pub fn error_curves(report: &TemporalReport, k: u32, by_time: bool, path: &Path)
             let x_of = |s: &super::Sample| if by_time { s.total_ms } else { s.frames as f64 };
             let x_range = log_range(rows.iter().flat_map(|r| r.samples.iter().map(x_of)), 1.15);
             let y_range = log_range(rows.iter().flat_map(|r| r.samples.iter().map(|s| s.rmse_vs_full)), 1.3);
-            // headroom above the curves for the legend
-            let y_range = y_range.start..y_range.end * 5.0;
+            // Headroom above the curves for the legend (nine rows, about a third of the panel's
+            // height): the top half-span of the log axis again above the data.
+            let span = y_range.end / y_range.start;
+            let y_range = y_range.start..y_range.end * span.powf(0.55);
             let x_ticks: Vec<f64> = if by_time { decade_ticks(&x_range) } else { report.frames.iter().map(|&f| f as f64).collect() };
             let y_ticks = decade_ticks(&y_range);
             let mut chart = ChartBuilder::on(panel)
@@ -116,13 +118,7 @@ pub fn error_curves(report: &TemporalReport, k: u32, by_time: bool, path: &Path)
                     chart.draw_series(std::iter::once(EmptyElement::at(p) + pixel_marker(variant, (0, 0), colour))).map_err(plot_err)?;
                 }
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(plot_err)?;
+            draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
         root.present().map_err(plot_err)?;
     }

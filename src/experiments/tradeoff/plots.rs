@@ -3,7 +3,7 @@
 use super::{TradeoffReport, TradeoffRow};
 use crate::ao::technique::{Technique, Variant};
 use crate::error::Result;
-use crate::experiments::plot::{panels_png, pixel_marker, plot_err, technique_colour, Panel};
+use crate::experiments::plot::{draw_legend, panels_png, pixel_marker, plot_err, technique_colour, Panel};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -165,14 +165,7 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
             .label(t.name())
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 20, y + 5)], c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(plot_err)?;
-    Ok(())
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
 
 #[cfg(test)]
