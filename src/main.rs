@@ -498,6 +498,12 @@ enum Command {
         /// No blur at all.
         #[arg(long)]
         no_blur: bool,
+        /// Which blur: separable (the default), bilateral or box (as render's --blur).
+        #[arg(long = "blur", default_value = "separable")]
+        blur_kind: sepao::BlurKind,
+        /// What the AO taps read: r32f (the default), gbuffer or r16f (as render's --tap-depth).
+        #[arg(long, default_value = "r32f")]
+        tap_depth: sepao::TapDepth,
         /// Where the blur runs: before the accumulation (on each frame) or after it.
         #[arg(long, default_value = "before")]
         blur_order: sepao::ao::temporal::BlurOrder,
@@ -518,7 +524,7 @@ enum Command {
         #[arg(long, default_value = "out/temporal")]
         out: PathBuf,
         /// Measure nothing: read a stored temporal.json and write its tables and plots to --out.
-        #[arg(long, value_name = "TEMPORAL_JSON", conflicts_with_all = ["scene", "sizes", "frames", "path", "techniques", "variants", "width", "height", "radius", "no_blur", "blur_order", "clamp", "history", "converge_tolerance", "converge_max", "cache"])]
+        #[arg(long, value_name = "TEMPORAL_JSON", conflicts_with_all = ["scene", "sizes", "frames", "path", "techniques", "variants", "width", "height", "radius", "no_blur", "blur_kind", "tap_depth", "blur_order", "clamp", "history", "converge_tolerance", "converge_max", "cache"])]
         from: Option<PathBuf>,
         #[arg(long)]
         quiet: bool,
@@ -681,11 +687,11 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", report.markdown());
             Ok(())
         }
-        Command::Temporal { scene, sizes, frames, path, techniques, variants, width, height, radius, no_blur, blur_order, clamp, history, converge_tolerance, converge_max, cache, out, from: None, quiet, device } => {
+        Command::Temporal { scene, sizes, frames, path, techniques, variants, width, height, radius, no_blur, blur_kind, tap_depth, blur_order, clamp, history, converge_tolerance, converge_max, cache, out, from: None, quiet, device } => {
             use sepao::experiments::temporal::{self, TemporalOptions};
             let temporal = sepao::ao::temporal::Temporal { history, blur: blur_order, clamp, ..Default::default() };
             let variants = variants.unwrap_or_else(|| Variant::ALL.to_vec());
-            let options = TemporalOptions { sizes, frames, path, techniques, variants, width, height, radius, blur: !no_blur, temporal, converge_tolerance, converge_max, cache };
+            let options = TemporalOptions { sizes, frames, path, techniques, variants, width, height, radius, blur: !no_blur, blur_kind, tap_depth, temporal, converge_tolerance, converge_max, cache };
             options.check()?;
             let scene = Scene::load(&scene)?;
             let device = device.open()?;

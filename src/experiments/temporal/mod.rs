@@ -23,7 +23,7 @@ pub mod plots;
 pub use path::CameraPath;
 
 use crate::ao::temporal::{BlurOrder, Temporal, FRAME_SEQUENCE_PERIOD};
-use crate::ao::technique::{AoParams, Technique, Variant};
+use crate::ao::technique::{AoParams, BlurKind, TapDepth, Technique, Variant};
 use crate::ao::PassId;
 use crate::cpu::dense_reference;
 use crate::cpu::reference_cache::ReferenceCache;
@@ -56,6 +56,10 @@ pub struct TemporalOptions {
     pub radius: Option<f32>,
     /// Whether the plans blur (each frame, or the accumulated AO: `temporal.blur`).
     pub blur: bool,
+    /// Which blur, when `blur` is set.
+    pub blur_kind: BlurKind,
+    /// What the AO taps read.
+    pub tap_depth: TapDepth,
     /// The accumulation's settings: its history N, where the blur runs, the clamp.
     pub temporal: Temporal,
     /// Converged `full`: accumulated until the RMSE between its image after n and after 2n
@@ -165,6 +169,12 @@ pub struct TemporalReport {
     pub radius: f32,
     pub path: CameraPath,
     pub blur: bool,
+    /// Which blur and what the taps read (absent from reports written before they were options:
+    /// those ran the bilateral blur on G-buffer taps).
+    #[serde(default)]
+    pub blur_kind: Option<BlurKind>,
+    #[serde(default)]
+    pub tap_depth: Option<TapDepth>,
     pub temporal: Temporal,
     pub frames: Vec<u32>,
     pub converge_tolerance: f64,
@@ -282,7 +292,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
     let (w, h) = (options.width, options.height);
     let mut frame = Frame::ao_only(device, scene, w, h)?;
     let frames = *options.frames.last().unwrap_or(&1);
-    let base = AoParams { radius, blur: options.blur, temporal: Some(options.temporal), ..AoParams::default() };
+    let base = AoParams { radius, blur: options.blur, blur_kind: options.blur_kind, tap_depth: options.tap_depth, temporal: Some(options.temporal), ..AoParams::default() };
     let configs: Vec<AoParams> = options
         .sizes
         .iter()
@@ -407,6 +417,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
         radius,
         path: options.path,
         blur: options.blur,
+        blur_kind: Some(options.blur_kind),
+        tap_depth: Some(options.tap_depth),
         temporal: options.temporal,
         frames: options.frames.clone(),
         converge_tolerance: options.converge_tolerance,
@@ -477,7 +489,17 @@ impl TemporalReport {
             self.height,
             self.radius,
             self.path,
-            if self.blur { format!("blur {} the accumulation", if t.blur == BlurOrder::Before { "before" } else { "after" }) } else { "no blur".to_string() },
+            {
+                let blur = match self.blur_kind {
+                    Some(kind) => format!("the {kind} blur"),
+                    None => "the bilateral blur".to_string(),
+                };
+                let taps = match self.tap_depth {
+                    Some(taps) => format!("taps read {taps}"),
+                    None => "taps read the G-buffer".to_string(),
+                };
+                if self.blur { format!("{blur} {} the accumulation, {taps}", if t.blur == BlurOrder::Before { "before" } else { "after" }) } else { format!("no blur, {taps}") }
+            },
             t.history,
             if t.clamp { "on" } else { "off" },
             t.depth_tolerance,

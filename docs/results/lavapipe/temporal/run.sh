@@ -2,14 +2,15 @@
 # The stored runs of docs/findings.md's "Accuracy across frames", from the repository's root:
 #   cargo build --release && /work/bin/quiet bash docs/results/lavapipe/temporal/run.sh
 # (any sepao binary: SEPAO=path/to/sepao). 256×192, default scene, R = 1; each run's
-# temporal.md states its settings. The four N = 8 runs at the end were made as a second
-# invocation after the others, with a build that differed only in the plots' ticks and in
-# `temporal --from`, with which the earlier runs' tables and plots were written again from their
-# temporal.json (the measurements unchanged).
+# temporal.md states its settings. Every run keeps the bilateral blur these runs were first made
+# with (before the separable blur became the default), so their errors are those of the first
+# runs; the taps read the r32f depth image (the default; the same AO as the G-buffer taps').
+# Run it with nothing else on the machine: the times are medians of each configuration's frames,
+# not interleaved with the others.
 set -euo pipefail
 SEPAO=${SEPAO:-target/release/sepao}
 OUT=docs/results/lavapipe/temporal
-run() { local dir=$1; shift; echo "== $dir: sepao temporal $*"; /usr/bin/time -f "$dir: %e s" "$SEPAO" temporal --quiet "$@" --out "$OUT/$dir" > /dev/null; }
+run() { local dir=$1; shift; echo "== $dir: sepao temporal $*"; /usr/bin/time -f "$dir: %e s" "$SEPAO" temporal --quiet --blur bilateral "$@" --out "$OUT/$dir" > /dev/null; }
 run static --sizes 5,11,21
 run static_no_blur --sizes 11,21 --no-blur
 run orbit --path orbit --sizes 11
