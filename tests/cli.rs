@@ -178,3 +178,41 @@ fn table1_checks_its_options_before_it_opens_a_device() {
     assert_fails_with(&out, &["size 4", "odd"]);
     assert!(!String::from_utf8_lossy(&out.stderr).contains("no such device"), "the device was opened first");
 }
+
+/// One resolve order for the AO parameters: the command line over the scene file's `[ao]`, over
+/// the defaults (`AoParams::default()`, the scene's radius), and a bad `[ao]` value is the
+/// command line's error with the file's line.
+#[test]
+fn render_takes_the_command_line_over_the_scene_file_over_the_defaults() {
+    let dir = scratch("resolve-order");
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, "resolution = [32, 24]\n\n[ao]\ntechnique = \"hbao\"\nsize = 7\nradius = 0.8\nblur = \"box\"\n\n[[mesh]]\nbuiltin = \"default-scene\"\n").unwrap();
+    let out = dir.join("out");
+    let o = sepao(&["render", "--validation", "--scene", scene.to_str().unwrap(), "--technique", "vo", "--radius", "1.5", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let params = &report["params"];
+    let defaults = serde_json::to_value(sepao::AoParams::default()).unwrap();
+    // the command line's
+    assert_eq!((params["technique"].as_str(), params["radius"].as_f64()), (Some("vo"), Some(1.5)));
+    // the scene file's
+    assert_eq!((params["size"].as_u64(), params["blur_kind"].as_str(), report["width"].as_u64()), (Some(7), Some("box"), Some(32)));
+    // the defaults
+    for key in ["variant", "pattern", "layout", "depth_mip", "tap_depth"] {
+        assert_eq!(params[key], defaults[key], "{key}");
+    }
+
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[[mesh]]\nbuiltin = \"sphere\"\n\n[ao]\nblur = \"gauss\"\n").unwrap();
+    assert_fails_with(&sepao(&["render", "--scene", bad.to_str().unwrap()]), &["bad.toml:5:", "unknown blur \"gauss\"", "bilateral, separable, box"]);
+    assert_fails_with(&sepao(&["render", "--blur", "gauss"]), &["unknown blur \"gauss\"", "bilateral, separable, box"]);
+}
+
+/// `sepao temporal` takes render's AO flags for what its configurations share, and refuses
+/// those its lists set, before it opens a device.
+#[test]
+fn temporal_refuses_the_ao_flags_its_lists_set() {
+    let out = sepao(&["temporal", "--technique", "vo", "--size", "5", "--device", "no such device", "--quiet"]);
+    assert_fails_with(&out, &["--technique, --size", "--techniques"]);
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("no such device"), "the device was opened first");
+}

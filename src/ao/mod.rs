@@ -3,6 +3,7 @@
 //! data. No GPU code: the GPU frame (`gpu/`) and the CPU twin (`cpu/`) both
 //! depend on this module, and it depends on neither.
 
+pub mod overrides;
 pub mod pattern;
 pub mod plan;
 pub mod technique;

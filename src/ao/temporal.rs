@@ -71,19 +71,24 @@ impl BlurOrder {
 
 super::technique::impl_name_traits!(BlurOrder, "blur order");
 
-/// The accumulation pass's settings.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
+/// The accumulation pass's settings; `sepao temporal` reads the first three as flags.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize, clap::Args)]
 pub struct Temporal {
-    /// N: the history weight settles at 1/N after N frames (a running mean until then).
+    /// N: a running mean for N frames, then an exponential history of weight 1/N.
+    #[arg(long, default_value_t = Temporal::default().history)]
     pub history: u32,
-    /// Where the blur runs, when the plan blurs.
+    /// Where the blur runs: before the accumulation (on each frame) or after it.
+    #[arg(long = "blur-order", id = "blur_order", default_value_t = Temporal::default().blur)]
     pub blur: BlurOrder,
     /// Clamp the reprojected history to the min–max of this frame's 3 × 3 neighbourhood.
+    #[arg(long)]
     pub clamp: bool,
     /// Reject a history tap whose surface lies farther than this from p's tangent plane, as a
     /// fraction of R.
+    #[arg(skip = Temporal::default().depth_tolerance)]
     pub depth_tolerance: f32,
     /// Reject a history tap whose normal makes a cosine below this with p's.
+    #[arg(skip = Temporal::default().normal_cos)]
     pub normal_cos: f32,
 }
 

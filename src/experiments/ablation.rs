@@ -2,10 +2,12 @@
 //! the full form on one scene, by RMSE and by the axis-aligned structure of its error.
 
 use crate::error::Result;
+use crate::experiments::report::MarkdownTable;
 use crate::eval::metrics::{axis_anisotropy, flip, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
 use crate::gpu::Frame;
 use crate::scene::Scene;
+use crate::ao::overrides::AoOverrides;
 use crate::ao::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
 use serde::Serialize;
@@ -59,18 +61,44 @@ impl crate::experiments::report::Report for AblationReport {
 }
 
 /// The ablation's frame: its resolution, and the parameters every variant shares (size, radius,
-/// pattern, blur).
-#[derive(Clone, Copy, Debug)]
+/// pattern, blur). Read by clap as `sepao ablation`'s flags, with these `Default`s.
+#[derive(Clone, Copy, Debug, clap::Args)]
 pub struct AblationOptions {
+    #[arg(long, default_value_t = AblationOptions::default().width)]
     pub width: u32,
+    #[arg(long, default_value_t = AblationOptions::default().height)]
     pub height: u32,
-    pub base: AoParams,
+    #[arg(long, default_value_t = AblationOptions::default().size)]
+    pub size: u32,
+    /// AO radius (default: the scene's suggestion).
+    #[arg(long)]
+    pub radius: Option<f32>,
+    #[arg(long, default_value_t = AblationOptions::default().pattern)]
+    pub pattern: u32,
+    #[arg(long)]
+    pub no_blur: bool,
+}
+
+impl Default for AblationOptions {
+    fn default() -> Self {
+        let defaults = AoParams::default();
+        AblationOptions { width: 1024, height: 768, size: defaults.size, radius: None, pattern: defaults.pattern, no_blur: false }
+    }
+}
+
+impl AblationOptions {
+    /// The parameters every variant shares, on `scene` (not validated).
+    pub fn params(&self, scene: &Scene) -> AoParams {
+        let ao = AoOverrides { size: Some(self.size), radius: self.radius, pattern: Some(self.pattern), ..AoOverrides::default() };
+        AoParams { blur: !self.no_blur, ..ao.resolve(scene.suggested_radius) }
+    }
 }
 
 /// Renders every variant of every technique and measures it against `full`.
 pub fn run(device: &Arc<Device>, scene: &Scene, options: &AblationOptions) -> Result<AblationReport> {
-    let AblationOptions { width, height, base } = options;
-    let (width, height) = (*width, *height);
+    let (width, height) = (options.width, options.height);
+    let base = &options.params(scene);
+    base.validate()?;
     let mut frame = Frame::ao_only(device, scene, width, height)?;
     let mut rows = Vec::new();
     let mut all_images = Vec::new();
@@ -111,20 +139,18 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &AblationOptions) -> Re
         "Variants against `full` — {}, scene `{}`, {}×{}, k = {}, radius {}, pattern {}×{}, blur {}\n",
         device.info.name, scene.name, width, height, base.size, base.radius, base.pattern, base.pattern, if base.blur { "on" } else { "off" }
     );
-    let _ = writeln!(md, "| technique | variant | RMSE vs full | Yee failing px (verdict) | FLIP vs full | error axis anisotropy | mean AO |\n|---|---|---|---|---|---|---|");
+    let mut table = MarkdownTable::new(["technique", "variant", "RMSE vs full", "Yee failing px (verdict)", "FLIP vs full", "error axis anisotropy", "mean AO"]);
     for r in &rows {
-        let _ = writeln!(
-            md,
-            "| {} | {} | {:.4} | {} ({}) | {:.4} | {} | {:.4} |",
-            r.technique,
-            r.variant,
-            r.rmse_vs_full,
-            r.yee_failing_pixels,
-            if r.yee_visible { "visible" } else { "invisible" },
-            r.flip_vs_full,
+        table.row([
+            r.technique.to_string(),
+            r.variant.to_string(),
+            format!("{:.4}", r.rmse_vs_full),
+            format!("{} ({})", r.yee_failing_pixels, if r.yee_visible { "visible" } else { "invisible" }),
+            format!("{:.4}", r.flip_vs_full),
             if r.error_axis_anisotropy.is_nan() { "–".into() } else { format!("{:.2}", r.error_axis_anisotropy) },
-            r.mean_ao
-        );
+            format!("{:.4}", r.mean_ao),
+        ]);
     }
+    md.push_str(&table.finish());
     Ok(AblationReport { rows, markdown: md, images: all_images, size: (width, height) })
 }

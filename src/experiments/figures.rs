@@ -14,6 +14,7 @@ use crate::experiments::report::Report;
 use crate::gpu::Frame;
 use crate::scene::Effect;
 use crate::scene::Scene;
+use crate::ao::overrides::AoOverrides;
 use crate::ao::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
 use plotters::prelude::*;
@@ -78,12 +79,22 @@ fn compose(path: &Path, title: &str, rows: &[Vec<Panel>], w: u32, h: u32) -> Res
 
 /// What `sepao figures` renders: every panel at `width × height`, with the variants at size k
 /// and radius R (the scene's suggestion where none is given).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, clap::Args)]
 pub struct FiguresOptions {
+    #[arg(long, default_value_t = FiguresOptions::default().width)]
     pub width: u32,
+    #[arg(long, default_value_t = FiguresOptions::default().height)]
     pub height: u32,
+    #[arg(long, default_value_t = FiguresOptions::default().size)]
     pub size: u32,
+    #[arg(long)]
     pub radius: Option<f32>,
+}
+
+impl Default for FiguresOptions {
+    fn default() -> Self {
+        FiguresOptions { width: 384, height: 288, size: AoParams::default().size, radius: None }
+    }
 }
 
 /// One figure: its file name, its title and its rows of panels.
@@ -118,9 +129,8 @@ impl Report for FiguresReport {
 /// Renders the three figures' panels.
 pub fn run(device: &Arc<Device>, scene: &Scene, options: &FiguresOptions) -> Result<FiguresReport> {
     let FiguresOptions { width, height, size, radius } = *options;
-    let radius = radius.unwrap_or(scene.suggested_radius);
     let power = scene.settings.ao_power();
-    let base = AoParams { size, radius, ..AoParams::default() };
+    let base = AoOverrides { size: Some(size), radius, ..AoOverrides::default() }.resolve(scene.suggested_radius);
     base.validate()?;
     // Two frames serve every panel: one for the AO, one for the final shading; each panel
     // re-records its frame with its own variant (`Frame::set_ao`).
@@ -170,7 +180,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &FiguresOptions) -> Res
             mask_panel(format!("difference: {} px visible", final_diff.failing_pixels), &final_diff.failed),
         ]);
     }
-    let scene_note = format!("scene {}, {}×{}, k = {}, R = {}", scene.name, width, height, size, radius);
+    let scene_note = format!("scene {}, {}×{}, k = {}, R = {}", scene.name, width, height, size, base.radius);
     let figures = vec![
         Figure { file: "fig2_frames.png", title: format!("Fig. 2 — per-pixel against global frames ({scene_note})"), rows: fig2 },
         Figure { file: "fig3_axes.png", title: format!("Fig. 3 — one axis against two ({scene_note})"), rows: fig3 },

@@ -14,3 +14,7 @@ pub mod table1;
 pub mod timing;
 pub mod temporal;
 pub mod tradeoff;
+
+/// Where the experiments that need the CPU references (`tradeoff`, `temporal`) cache them,
+/// unless `--cache` says otherwise.
+pub const DEFAULT_CACHE: &str = "target/truth-cache";

@@ -5,7 +5,8 @@
 
 use crate::ao::is_covered;
 use crate::ao::plan::Plan;
-use crate::ao::technique::{AoParams, BlurKind, Preset, TapDepth, TapLayout, Technique, Variant};
+use crate::ao::overrides::{check_power, AoOverrides};
+use crate::ao::technique::{AoParams, Preset, Technique, Variant};
 use crate::error::{Error, Result};
 use crate::output;
 use crate::progress::Progress;
@@ -20,44 +21,56 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
 
-/// What `sepao render` is asked for: every `None` falls back to the scene file's setting, then
-/// to the default.
-#[derive(Clone, Debug)]
+/// What `sepao render` and `sepao view` are asked for: every `None` falls back to the scene
+/// file's setting, then to the default. Its doc comments are the commands' `--help`.
+#[derive(Clone, Debug, clap::Args)]
 pub struct StillOptions {
-    /// A built-in scene, an OBJ file or a scene file (.toml).
+    /// A built-in scene (see `sepao scenes`), an OBJ file, a glTF 2.0 file (.gltf, .glb) or a scene file (.toml).
+    #[arg(long, default_value = "default")]
     pub scene: String,
+    /// Default: the scene file's resolution, else 1024.
+    #[arg(long)]
     pub width: Option<u32>,
+    /// Default: the scene file's resolution, else 768.
+    #[arg(long)]
     pub height: Option<u32>,
-    pub technique: Option<Technique>,
-    pub variant: Option<Variant>,
-    pub size: Option<u32>,
-    /// A quality preset instead of a size.
-    pub preset: Option<Preset>,
-    /// The AO's strength in the shading and in ao.png (AO^power).
-    pub power: Option<f32>,
-    pub radius: Option<f32>,
-    pub pattern: Option<u32>,
-    pub layout: Option<TapLayout>,
-    /// On, whatever the scene file says.
-    pub depth_mip: bool,
-    /// What the taps read (default: the G-buffer).
-    pub tap_depth: Option<TapDepth>,
-    /// Which blur, when the effects blur (default: [`AoParams::default`]'s).
-    pub blur_kind: Option<BlurKind>,
+    /// The AO parameters, over the scene file's `[ao]`.
+    #[command(flatten)]
+    pub ao: AoOverrides,
+    /// The effects, comma-separated: ao, blur, shading, direct, shadows (default: the scene
+    /// file's, else ao,blur).
+    #[arg(long, value_delimiter = ',')]
     pub effects: Option<Vec<Effect>>,
     /// Leave the blur out of the default effects.
+    #[arg(long)]
     pub no_blur: bool,
-    /// Which of a scene file's cameras (1 = the first).
+    /// Which of a scene file's or glTF file's cameras to render from (1 = the first).
+    #[arg(long, default_value_t = 1)]
     pub camera: usize,
+    /// Put the camera here instead (x,y,z in scene units). An OBJ given to --scene is
+    /// framed from outside its bounding box; to look at a closed interior (a room, an
+    /// atrium) from within, give --eye and --target.
+    #[arg(long, value_delimiter = ',', num_args = 1)]
     pub eye: Option<Vec<f32>>,
+    /// Look at this point (x,y,z).
+    #[arg(long, value_delimiter = ',', num_args = 1)]
     pub target: Option<Vec<f32>>,
+    /// Vertical field of view, degrees.
+    #[arg(long)]
     pub fov: Option<f32>,
     /// The longest one submission should run, in ms (the AO passes run in bands of rows sized
-    /// to it).
+    /// to it): `render`'s `--submit-ms`.
+    #[arg(skip = DEFAULT_SUBMIT_MS)]
     pub submit_ms: f64,
-    /// Frame `n` of the per-frame rotation of the interleaved frames (0: a single frame's).
+    /// Frame `n` of the per-frame rotation of the interleaved frames (0: a single frame's):
+    /// `render`'s `--frame-index`.
+    #[arg(skip)]
     pub frame_index: u32,
 }
+
+/// The longest a submission should run, in ms, unless `render --submit-ms` says otherwise: well
+/// under the couple of seconds after which a desktop GPU's watchdog resets the device.
+pub const DEFAULT_SUBMIT_MS: f64 = 500.0;
 
 /// A frame ready to render: the scene with its camera, and every setting resolved and checked.
 pub struct Still {
@@ -114,35 +127,22 @@ impl Still {
         let effects = options.effects.clone().or_else(|| settings.effects.clone()).unwrap_or_else(|| {
             if options.no_blur { vec![Effect::Ao] } else { vec![Effect::Ao, Effect::Blur] }
         });
-        let defaults = AoParams::default();
-        let technique = options.technique.or(settings.technique).unwrap_or(defaults.technique);
-        let variant = options.variant.or(settings.variant).unwrap_or(defaults.variant);
-        let params = AoParams {
-            technique,
-            variant,
-            size: options.preset.map(|p| p.size_for(technique, variant)).or(options.size).or(settings.size).unwrap_or(defaults.size),
-            radius: options.radius.or(settings.radius).unwrap_or(scene.suggested_radius),
-            pattern: options.pattern.or(settings.pattern).unwrap_or(defaults.pattern),
-            layout: options.layout.or(settings.layout).unwrap_or(defaults.layout),
-            depth_mip: options.depth_mip || settings.depth_mip.unwrap_or(defaults.depth_mip),
-            blur: effects.contains(&Effect::Blur),
-            frame_index: options.frame_index,
-            tap_depth: options.tap_depth.unwrap_or(defaults.tap_depth),
-            blur_kind: options.blur_kind.unwrap_or(defaults.blur_kind),
-            ..defaults
-        };
+        // The command line's parameters over the scene file's, over the defaults.
+        let ao = options.ao.over(&settings.ao);
+        let params = AoParams { blur: effects.contains(&Effect::Blur), frame_index: options.frame_index, ..ao.resolve(scene.suggested_radius) };
         crate::ao::temporal::check_frame_index(options.frame_index)?;
         if effects.contains(&Effect::Ao) {
             params.validate()?;
         }
-        if let Some(p) = options.power {
-            scene.settings.set_ao_power(p).map_err(|e| invalid(format!("--power {e}")))?;
+        if let Some(p) = options.ao.power {
+            check_power(p).map_err(|e| invalid(format!("--power {e}")))?;
         }
+        scene.settings.ao = ao;
         let ms = options.submit_ms;
         if !(ms.is_finite() && ms > 0.0) {
             return Err(invalid(format!("--submit-ms {ms}: must be a positive number of milliseconds")));
         }
-        Ok(Still { scene, width, height, effects, params, preset: options.preset, submit: Duration::from_secs_f64(ms / 1e3) })
+        Ok(Still { scene, width, height, effects, params, preset: ao.preset, submit: Duration::from_secs_f64(ms / 1e3) })
     }
 
     /// The scene, with the camera the options chose.

@@ -45,11 +45,23 @@ impl Spread {
 
 /// How a set of configurations is timed: `rounds` rounds, in each of which every configuration
 /// is recorded, runs `warmup` untimed frames and then `frames` timed ones.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, clap::Args)]
 pub struct Schedule {
+    /// Interleaved timing rounds: every configuration runs once a round.
+    #[arg(long, default_value_t = Schedule::default().rounds)]
     pub rounds: u32,
+    /// Untimed frames per configuration and round, before its timed ones.
+    #[arg(long, default_value_t = Schedule::default().warmup)]
     pub warmup: u32,
+    /// Timed frames per configuration and round.
+    #[arg(long, default_value_t = Schedule::default().frames)]
     pub frames: u32,
+}
+
+impl Default for Schedule {
+    fn default() -> Self {
+        Schedule { rounds: 5, warmup: 1, frames: 2 }
+    }
 }
 
 impl Schedule {

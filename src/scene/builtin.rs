@@ -163,7 +163,7 @@ pub fn default_scene() -> Scene {
         far: 60.0,
     };
     let mut scene = Scene::new("default", m, camera, 1.0);
-    scene.settings.power = Some(DISPLAY_POWER);
+    scene.settings.ao.power = Some(DISPLAY_POWER);
     scene
 }
 
@@ -244,7 +244,7 @@ pub fn interior_scene() -> Scene {
     m.append(&cuboid(Vec3::new(-5.6, 0.25, -5.0), Vec3::new(0.35, 0.25, 3.0), 6).paint(wood));
     let camera = Camera { eye: [1.2, 1.7, 3.4], target: [-0.6, 1.4, -8.0], up: [0.0, 1.0, 0.0], fov_y_deg: 60.0, near: 0.05, far: 60.0 };
     let mut scene = Scene::new("interior", m, camera, 1.0);
-    scene.settings.power = Some(DISPLAY_POWER);
+    scene.settings.ao.power = Some(DISPLAY_POWER);
     // The hall is closed: lamps under the vault, not the sun.
     scene.lights = [(-2.0, 0.0), (2.0, -6.0), (-1.0, -11.0)]
         .map(|(x, z)| Light { kind: LightKind::Point { position: [x, 5.2, z] }, color: [1.0, 0.92, 0.8], intensity: 9.0, shadows: false })

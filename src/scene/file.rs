@@ -8,14 +8,16 @@
 //! ambient = [0.55, 0.6, 0.7]        # optional
 //! sky = [0.62, 0.66, 0.72]          # optional
 //!
-//! [ao]                              # every key optional
+//! [ao]                              # every key optional, as render's flags (ao::overrides)
 //! technique = "hbao"
 //! variant = "separable"
-//! size = 11
+//! size = 11                         # or preset = "low", "medium", "high", "ultra"
 //! radius = 0.5
 //! pattern = 4
 //! layout = "world"                  # or "pixel": one tap a pixel, the paper's Eq. (1)
 //! depth_mip = false                 # true: taps 16 px or more out read a depth MIP
+//! tap_depth = "r32f"                # or "gbuffer", "r16f": what the taps read
+//! blur = "separable"                # or "bilateral", "box"
 //! power = 2.2                       # the AO's strength in the shading and ao.png: AO^power
 //!
 //! [[mesh]]
@@ -57,7 +59,7 @@ use super::builtin::{cuboid, cylinder, grid, sphere, torus};
 use super::{Camera, Light, LightKind, Mesh, Scene, SceneSettings};
 use crate::error::{Error, Result};
 use super::Effect;
-use crate::ao::technique::{TapLayout, Technique, Variant};
+use crate::ao::overrides::AoOverrides;
 use glam::{EulerRot, Mat3, Quat, Vec3};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -71,26 +73,15 @@ struct SceneFile {
     resolution: Option<[u32; 2]>,
     ambient: Option<[f32; 3]>,
     sky: Option<[f32; 3]>,
-    ao: Option<AoEntry>,
+    /// The AO parameters, read as the command line reads them (`ao::overrides`).
+    #[serde(default)]
+    ao: AoOverrides,
     #[serde(default)]
     mesh: Vec<Spanned<MeshEntry>>,
     #[serde(default)]
     camera: Vec<CameraEntry>,
     #[serde(default)]
     light: Vec<LightEntry>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct AoEntry {
-    technique: Option<Spanned<String>>,
-    variant: Option<Spanned<String>>,
-    size: Option<u32>,
-    radius: Option<f32>,
-    pattern: Option<u32>,
-    layout: Option<Spanned<String>>,
-    depth_mip: Option<bool>,
-    power: Option<Spanned<f32>>,
 }
 
 #[derive(Deserialize)]
@@ -239,26 +230,7 @@ pub fn load_scene_file(path: &Path) -> Result<Scene> {
         None => cameras.remove(0),
     };
 
-    // AO settings.
-    let mut settings = SceneSettings { effects, resolution: file.resolution.map(|r| (r[0], r[1])), ..SceneSettings::default() };
-    if let Some(ao) = &file.ao {
-        if let Some(t) = &ao.technique {
-            settings.technique = Some(t.get_ref().parse::<Technique>().map_err(|e| ctx.error_at(t.span().start, e))?);
-        }
-        if let Some(v) = &ao.variant {
-            settings.variant = Some(v.get_ref().parse::<Variant>().map_err(|e| ctx.error_at(v.span().start, e))?);
-        }
-        settings.size = ao.size;
-        settings.radius = ao.radius;
-        settings.pattern = ao.pattern;
-        settings.depth_mip = ao.depth_mip;
-        if let Some(l) = &ao.layout {
-            settings.layout = Some(l.get_ref().parse::<TapLayout>().map_err(|e| ctx.error_at(l.span().start, e))?);
-        }
-        if let Some(power) = &ao.power {
-            settings.set_ao_power(*power.get_ref()).map_err(|e| ctx.error_at(power.span().start, format!("[ao] power {e}")))?;
-        }
-    }
+    let settings = SceneSettings { effects, resolution: file.resolution.map(|r| (r[0], r[1])), ao: file.ao };
 
     let (lo, hi) = mesh.bounds();
     let mut scene = Scene::new(file.name.clone().unwrap_or_else(|| path.display().to_string()), mesh, camera, (hi - lo).length() * 0.04);

@@ -17,6 +17,7 @@ pub use file::load_scene_file;
 pub use self::gltf::{glb_container, load_gltf, write_glb, GltfScene};
 pub use obj::load_obj;
 
+use crate::ao::overrides::AoOverrides;
 use crate::error::{Error, Result};
 use glam::{Mat4, Vec3, Vec4};
 use serde::Serialize;
@@ -236,34 +237,16 @@ pub struct SceneSettings {
     /// The effects the scene calls for (`None`: the command's default, AO and blur).
     pub effects: Option<Vec<Effect>>,
     pub resolution: Option<(u32, u32)>,
-    /// The AO settings; fields left out keep the command's defaults.
-    pub technique: Option<crate::Technique>,
-    pub variant: Option<crate::Variant>,
-    pub size: Option<u32>,
-    pub radius: Option<f32>,
-    pub pattern: Option<u32>,
-    pub layout: Option<crate::TapLayout>,
-    /// Whether the far taps read the depth MIP (`AoParams::depth_mip`).
-    pub depth_mip: Option<bool>,
-    /// The AO's strength in the final shading and the displayed AO: AO^power (HBAO+'s power
-    /// exponent, XeGTAO's FinalValuePower). The raw AO every metric reads is left as it is.
-    pub power: Option<f32>,
+    /// The `[ao]` table: parameters left out keep the command line's or the defaults. Its
+    /// `power` is the AO's strength in the final shading and the displayed AO, AO^power (HBAO+'s
+    /// power exponent, XeGTAO's FinalValuePower); the raw AO every metric reads is left as it is.
+    pub ao: AoOverrides,
 }
 
 impl SceneSettings {
     /// The power, 1 where the scene names none.
     pub fn ao_power(&self) -> f32 {
-        self.power.unwrap_or(1.0)
-    }
-
-    /// Sets the power, which must be positive and finite; the error says what is wrong with
-    /// it, for the caller to say where it came from (a scene file's line, `--power`).
-    pub fn set_ao_power(&mut self, power: f32) -> std::result::Result<(), String> {
-        if !(power.is_finite() && power > 0.0) {
-            return Err(format!("{power}: must be a positive, finite number"));
-        }
-        self.power = Some(power);
-        Ok(())
+        self.ao.power()
     }
 }
 

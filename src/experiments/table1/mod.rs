@@ -16,7 +16,7 @@ use crate::ao::is_covered;
 use crate::error::{Error, Result};
 use crate::eval::metrics::{rmse, yee, RgbImage, YeeOptions};
 use crate::output;
-use crate::experiments::report::{write_text, Report};
+use crate::experiments::report::{csv_text, write_text, Fixed, MarkdownTable, Report, Shown};
 use crate::progress::Progress;
 use crate::gpu::{Frame, FrameTimings};
 use crate::ao::PassId;
@@ -31,50 +31,69 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Options of `sepao table1` (and `cargo bench`); the command line's defaults are these
-/// `Default`s (`Table1Args` in src/main.rs).
-#[derive(Clone, Debug)]
+/// Options of `sepao table1` (and `cargo bench`), read by clap as its flags: their doc comments
+/// are its `--help`, their defaults these `Default`s.
+#[derive(Clone, Debug, clap::Args)]
 pub struct Table1Options {
+    #[arg(long, default_value_t = Table1Options::default().width)]
     pub width: u32,
+    #[arg(long, default_value_t = Table1Options::default().height)]
     pub height: u32,
     /// Kernel sizes, comma-separated (odd, 3 … 63).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().sizes)]
     pub sizes: Vec<u32>,
     /// Techniques, comma-separated (the paper's three and GTAO).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().techniques)]
     pub techniques: Vec<Technique>,
     /// Variants, comma-separated (Table 1 compares full and separable).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().variants)]
     pub variants: Vec<Variant>,
     /// Tap layouts, comma-separated: world (the window scaled to R's projection) and pixel
     /// (one tap a pixel, as the paper's Eq. (1) and its Table 1).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().layouts)]
     pub layouts: Vec<TapLayout>,
     /// Interleaved rounds: every configuration runs once a round.
+    #[arg(long, default_value_t = Table1Options::default().rounds)]
     pub rounds: u32,
     /// Timed frames per configuration and round.
+    #[arg(long, default_value_t = Table1Options::default().frames)]
     pub frames: u32,
     /// Untimed warm-up frames per configuration and round, before its timed ones.
+    #[arg(long, default_value_t = Table1Options::default().warmup)]
     pub warmup: u32,
     /// AO radius (default: the scene's suggestion).
+    #[arg(long, conflicts_with = "radius_px")]
     pub radius: Option<f32>,
     /// Cost against radius instead: at each size, R set so that its projection at the scene's
     /// median depth is each of these many pixels (world layout; comma-separated).
+    #[arg(long, value_delimiter = ',')]
     pub radius_px: Vec<f32>,
     /// Also time every configuration with the depth MIP (its prefilter counted as an AO pass),
     /// side by side with the same configuration without it, and measure what the MIP changes in
     /// the image (RMSE and Yee against the same variant without it).
+    #[arg(long)]
     pub depth_mip: bool,
     /// Also time every configuration's floor twin (the same taps at the same positions, without
     /// the estimator's maths) in the same rounds, and report each AO pass's time over its floor.
+    #[arg(long)]
     pub floors: bool,
-    /// What the taps read: every configuration is timed with each, in the same rounds; the
-    /// first is Table 1 proper's.
+    /// What the taps read, comma-separated: gbuffer, r32f, r16f; each configuration is timed
+    /// with each, in the same rounds (the first is Table 1 proper's).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().tap_depths)]
     pub tap_depths: Vec<TapDepth>,
-    /// The blurs: every configuration is timed with each, in the same rounds; the first is what
-    /// Table 1 proper's "AO + blur" uses.
+    /// The blurs, comma-separated: bilateral, separable, box; each configuration is timed with
+    /// each, in the same rounds ("AO + blur" figures use the first).
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().blurs)]
     pub blurs: Vec<BlurKind>,
-    /// Also time the cross forms as two passes (`AoParams::two_pass_cross`), in the same rounds.
+    /// Also time cross-polar and cross-naive as the two passes they ran as before (pass 1's
+    /// line through an image), in the same rounds.
+    #[arg(long)]
     pub two_pass_cross: bool,
     /// Interleaved pattern side.
+    #[arg(long, default_value_t = Table1Options::default().pattern)]
     pub pattern: u32,
-    /// [`Report::write`] draws the plot too: time_vs_size.png, or time_vs_radius.png.
+    /// Also write time_vs_size.png, or time_vs_radius.png (into --out, or the current folder).
+    #[arg(long)]
     pub plot: bool,
 }
 
@@ -469,7 +488,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
     if options.radius_px.is_empty() {
         report.markdown.push_str(&variants_markdown(&report, options));
     }
-    report.csv = csv(&report);
+    report.csv = csv(&report)?;
     Ok(report)
 }
 
@@ -641,15 +660,7 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
         let _ = writeln!(s, "\n### {title}\n\n{what}.{}\n", if layout == TapLayout::Pixel { " The paper's GTX 480 figures in parentheses." } else { "" });
         // The paper's figures stand beside the layout it measured.
         let paper_figures = |t: Technique, v: Variant, k: u32| if layout == TapLayout::Pixel { paper_ms(t, v, k) } else { None };
-        let _ = write!(s, "| Size | Samples / Separable |");
-        for t in techniques {
-            let _ = write!(s, " {} |", t.cited());
-        }
-        let _ = write!(s, "\n|---|---|");
-        for _ in techniques {
-            let _ = write!(s, "---|");
-        }
-        s.push('\n');
+        let mut table = MarkdownTable::new(["Size", "Samples / Separable"].into_iter().chain(techniques.iter().map(|t| t.cited())));
         for &k in &options.sizes {
             for &v in &options.variants {
                 let samples = match v {
@@ -657,19 +668,17 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
                     Variant::Separable => format!("{k}×2 / yes"),
                     other => format!("{other}"),
                 };
-                let _ = write!(s, "| {k} | {samples} |");
-                for &t in techniques {
-                    match find(r, layout, t, v, k) {
-                        Some(c) => {
-                            let paper = paper_figures(t, v, k).map(|p| format!(" ({p} ms)")).unwrap_or_default();
-                            let _ = write!(s, " {:.1} ms [{:.1}–{:.1}]{paper} |", c.ao_ms.median, c.ao_ms.min, c.ao_ms.max);
-                        }
-                        None => s.push_str(" – |"),
+                let times = techniques.iter().map(|&t| match find(r, layout, t, v, k) {
+                    Some(c) => {
+                        let paper = paper_figures(t, v, k).map(|p| format!(" ({p} ms)")).unwrap_or_default();
+                        format!("{:.1} ms [{:.1}–{:.1}]{paper}", c.ao_ms.median, c.ao_ms.min, c.ao_ms.max)
                     }
-                }
-                s.push('\n');
+                    None => "–".into(),
+                });
+                table.row([k.to_string(), samples].into_iter().chain(times));
             }
         }
+        s.push_str(&table.finish());
         for &cheap in options.variants.iter().filter(|&&v| v != Variant::Full && options.variants.contains(&Variant::Full)) {
             let _ = writeln!(
                 s,
@@ -679,41 +688,25 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
                 options.blurs[0],
                 if layout == TapLayout::Pixel { "the paper's figures in parentheses; " } else { "" }
             );
-            let _ = write!(s, "| Size |");
-            for t in techniques {
-                let _ = write!(s, " {} |", t.cited());
-            }
-            let _ = write!(s, " bound |\n|---|");
-            for _ in techniques {
-                let _ = write!(s, "---|");
-            }
-            s.push_str("---|\n");
+            let mut table = MarkdownTable::new(std::iter::once("Size").chain(techniques.iter().map(|t| t.cited())).chain(["bound"]));
             for &k in &options.sizes {
-                let _ = write!(s, "| {k} |");
-                for &t in techniques {
-                    match (find(r, layout, t, Variant::Full, k), find(r, layout, t, cheap, k)) {
-                        (Some(f), Some(sep)) => {
-                            let paper = match (paper_figures(t, Variant::Full, k), paper_figures(t, cheap, k)) {
-                                (Some(a), Some(b)) => format!(" ({:.1}×)", a / b),
-                                _ => String::new(),
-                            };
-                            let (ao, blurred) = (speed_up(f, sep, false), speed_up(f, sep, true));
-                            let _ = write!(
-                                s,
-                                " **{:.2}×** · {:.2}× [{:.2}–{:.2}] / **{:.2}×** · {:.2}×{paper} |",
-                                ao.of_minima,
-                                ao.per_round.median,
-                                ao.per_round.min,
-                                ao.per_round.max,
-                                blurred.of_minima,
-                                blurred.per_round.median
-                            );
-                        }
-                        _ => s.push_str(" – |"),
+                let speedups = techniques.iter().map(|&t| match (find(r, layout, t, Variant::Full, k), find(r, layout, t, cheap, k)) {
+                    (Some(f), Some(sep)) => {
+                        let paper = match (paper_figures(t, Variant::Full, k), paper_figures(t, cheap, k)) {
+                            (Some(a), Some(b)) => format!(" ({:.1}×)", a / b),
+                            _ => String::new(),
+                        };
+                        let (ao, blurred) = (speed_up(f, sep, false), speed_up(f, sep, true));
+                        format!(
+                            "**{:.2}×** · {:.2}× [{:.2}–{:.2}] / **{:.2}×** · {:.2}×{paper}",
+                            ao.of_minima, ao.per_round.median, ao.per_round.min, ao.per_round.max, blurred.of_minima, blurred.per_round.median
+                        )
                     }
-                }
-                let _ = writeln!(s, " {:.1}× |", k as f64 / 2.0);
+                    _ => "–".into(),
+                });
+                table.row(std::iter::once(k.to_string()).chain(speedups).chain([format!("{:.1}×", k as f64 / 2.0)]));
             }
+            s.push_str(&table.finish());
         }
     }
     let _ = writeln!(s, "\n**Per pass**: median ms, and ns per tap per pixel (the full form's taps should cost no more than the separable passes')\n");
@@ -726,34 +719,20 @@ fn markdown(r: &Table1Report, options: &Table1Options) -> String {
              device, and time / floor what its arithmetic adds.\n"
         );
     }
-    let _ = writeln!(
-        s,
-        "| layout | technique | variant | k | pass | ms | taps/px | ns/tap |{} AO memory |\n|---|---|---|---|---|---|---|---|{}---|",
-        if floors { " floor ms | ÷ floor |" } else { "" },
-        if floors { "---|---|" } else { "" }
-    );
+    let floor_columns: &[&str] = if floors { &["floor ms", "÷ floor"] } else { &[] };
+    let mut table = MarkdownTable::new(["layout", "technique", "variant", "k", "pass", "ms", "taps/px", "ns/tap"].iter().chain(floor_columns).chain(&["AO memory"]));
     for c in &r.results {
         for p in c.passes.iter().filter(|p| p.pass != PassId::Gbuffer) {
             let floor = match (floors, p.floor_ms, p.over_floor) {
-                (false, ..) => String::new(),
-                (true, Some(f), Some(x)) => format!(" {f:.2} | {x:.2}× |"),
-                (true, ..) => " – | – |".into(),
+                (false, ..) => vec![],
+                (true, Some(f), Some(x)) => vec![format!("{f:.2}"), format!("{x:.2}×")],
+                (true, ..) => vec!["–".into(), "–".into()],
             };
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {} | {} | {:.2} | {} | {:.3} |{floor} {:.1} MiB |",
-                c.layout,
-                c.technique,
-                config_label(c, options),
-                c.size,
-                p.pass,
-                p.ms.median,
-                p.taps_per_pixel,
-                p.ns_per_tap,
-                c.ao_memory_bytes as f64 / (1 << 20) as f64
-            );
+            let cells = [c.layout.to_string(), c.technique.to_string(), config_label(c, options), c.size.to_string(), p.pass.to_string(), format!("{:.2}", p.ms.median), p.taps_per_pixel.to_string(), format!("{:.3}", p.ns_per_tap)];
+            table.row(cells.into_iter().chain(floor).chain([format!("{:.1} MiB", c.ao_memory_bytes as f64 / (1 << 20) as f64)]));
         }
     }
+    s.push_str(&table.finish());
     s
 }
 
@@ -780,36 +759,24 @@ fn radius_markdown(r: &Table1Report, options: &Table1Options) -> String {
         r.schedule.frames,
         r.schedule.timed_frames()
     );
-    let _ = write!(s, "| technique | variant | k |");
-    for px in &options.radius_px {
-        let _ = write!(s, " {px} px |");
-    }
-    let _ = write!(s, "\n|---|---|---|");
-    for _ in &options.radius_px {
-        let _ = write!(s, "---|");
-    }
-    s.push('\n');
+    let mut table = MarkdownTable::new(["technique".to_string(), "variant".into(), "k".into()].into_iter().chain(options.radius_px.iter().map(|px| format!("{px} px"))));
     let mip_states: &[bool] = if options.depth_mip { &[false, true] } else { &[false] };
     for &t in &options.techniques {
         for &v in options.variants.iter().filter(|v| v.applies_to(t)) {
             for (&k, &mip) in options.sizes.iter().flat_map(|k| mip_states.iter().map(move |m| (k, m))) {
-                let _ = write!(s, "| {t} | {v}{} | {k} |", if mip { " + MIP" } else { "" });
-                for &px in &options.radius_px {
+                let times = options.radius_px.iter().map(|&px| {
                     let at = |variant: Variant| find_config(r, TapLayout::World, t, variant, k, Some(px), mip);
                     match (at(v), at(Variant::Full)) {
-                        (Some(c), Some(f)) if v != Variant::Full => {
-                            let _ = write!(s, " {:.1} ({:.2}×) |", c.ao_ms.median, speedup_per_round(f, c).median);
-                        }
-                        (Some(c), _) => {
-                            let _ = write!(s, " {:.1} |", c.ao_ms.median);
-                        }
-                        _ => s.push_str(" – |"),
+                        (Some(c), Some(f)) if v != Variant::Full => format!("{:.1} ({:.2}×)", c.ao_ms.median, speedup_per_round(f, c).median),
+                        (Some(c), _) => format!("{:.1}", c.ao_ms.median),
+                        _ => "–".into(),
                     }
-                }
-                s.push('\n');
+                });
+                table.row([t.to_string(), format!("{v}{}", if mip { " + MIP" } else { "" }), k.to_string()].into_iter().chain(times));
             }
         }
     }
+    s.push_str(&table.finish());
     s
 }
 
@@ -829,11 +796,9 @@ fn mip_markdown(r: &Table1Report, options: &Table1Options) -> String {
     );
     let sweep = !options.radius_px.is_empty();
     let radii: Vec<Option<f32>> = if sweep { options.radius_px.iter().map(|&p| Some(p)).collect() } else { vec![None] };
-    let _ = writeln!(
-        s,
-        "| layout | technique | variant | k |{} without, ms | with, ms (prefilter) | with / without | speed-up with MIP | RMSE | Yee px |\n|---|---|---|---|{}---|---|---|---|---|---|",
-        if sweep { " R f/z, px |" } else { "" },
-        if sweep { "---|" } else { "" }
+    let sweep_column: &[&str] = if sweep { &["R f/z, px"] } else { &[] };
+    let mut table = MarkdownTable::new(
+        ["layout", "technique", "variant", "k"].iter().chain(sweep_column).chain(&["without, ms", "with, ms (prefilter)", "with / without", "speed-up with MIP", "RMSE", "Yee px"]),
     );
     let layouts: &[TapLayout] = if sweep { &[TapLayout::World] } else { &options.layouts };
     for &layout in layouts {
@@ -850,21 +815,17 @@ fn mip_markdown(r: &Table1Report, options: &Table1Options) -> String {
                             }
                             _ => "–".into(),
                         };
-                        let err = on.mip_error.map_or("–".into(), |e| format!("{:.4} | {}{}", e.rmse, e.yee_failing_pixels, if e.yee_visible { " (visible)" } else { "" }));
-                        let _ = writeln!(
-                            s,
-                            "| {layout} | {t} | {v} | {k} |{} {:.1} | {:.1} ({:.2}) | {:.2} | {speedup} | {err} |",
-                            px.map(|p| format!(" {p} |")).unwrap_or_default(),
-                            off.ao_ms.median,
-                            on.ao_ms.median,
-                            prefilter,
-                            on.ao_ms.median / off.ao_ms.median
-                        );
+                        // Without a measured error its two columns are one dash.
+                        let err = on.mip_error.map_or(vec!["–".to_string()], |e| vec![format!("{:.4}", e.rmse), format!("{}{}", e.yee_failing_pixels, if e.yee_visible { " (visible)" } else { "" })]);
+                        let cells = [layout.to_string(), t.to_string(), v.to_string(), k.to_string()].into_iter().chain(px.map(|p| p.to_string()));
+                        let times = [format!("{:.1}", off.ao_ms.median), format!("{:.1} ({:.2})", on.ao_ms.median, prefilter), format!("{:.2}", on.ao_ms.median / off.ao_ms.median), speedup];
+                        table.row(cells.chain(times).chain(err));
                     }
                 }
             }
         }
     }
+    s.push_str(&table.finish());
     s
 }
 
@@ -893,7 +854,9 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
              not counted: every form reads its centres).\n",
             mib(r.width as u64 * r.height as u64 * 16)
         );
-        let _ = writeln!(s, "| layout | technique | variant | k | taps | AO ms | prefilter ms | vs {tap0} (median · min) | passes (ms, ÷ floor, tap image) | AO memory |\n|---|---|---|---|---|---|---|---|---|---|");
+        let mut table = MarkdownTable::new([
+            "layout".to_string(), "technique".into(), "variant".into(), "k".into(), "taps".into(), "AO ms".into(), "prefilter ms".into(), format!("vs {tap0} (median · min)"), "passes (ms, ÷ floor, tap image)".into(), "AO memory".into(),
+        ]);
         for (layout, t, v, k) in rows() {
             let Some(base) = find_exact(r, layout, t, v, k, tap0, blur0, false) else { continue };
             for &tap in &options.tap_depths {
@@ -908,17 +871,21 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
                         format!("{} {:.1}{floor} on {:.1} MiB", p.pass, p.ms.median, mib(p.tap_image_bytes))
                     })
                     .collect();
-                let _ = writeln!(
-                    s,
-                    "| {layout} | {t} | {v} | {k} | {tap} | {} | {prefilter} | {:.3} · {:.3} | {} | {:.1} MiB |",
+                table.row([
+                    layout.to_string(),
+                    t.to_string(),
+                    v.to_string(),
+                    k.to_string(),
+                    tap.to_string(),
                     ms(c),
-                    c.ao_ms.median / base.ao_ms.median,
-                    c.ao_ms.min / base.ao_ms.min,
+                    prefilter,
+                    format!("{:.3} · {:.3}", c.ao_ms.median / base.ao_ms.median, c.ao_ms.min / base.ao_ms.min),
                     passes.join(", "),
-                    mib(c.ao_memory_bytes)
-                );
+                    format!("{:.1} MiB", mib(c.ao_memory_bytes)),
+                ]);
             }
         }
+        s.push_str(&table.finish());
     }
     if options.blurs.len() > 1 {
         let _ = writeln!(
@@ -926,7 +893,7 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
             "\n### The blurs\n\nEach configuration timed with each blur in the same rounds (taps: {tap0}): the blur's passes, median ms (minimum), and AO + \
              blur's speed-up over `full` with the same blur (ratio of minima · median of per-round ratios).\n"
         );
-        let _ = writeln!(s, "| layout | technique | variant | k | blur | blur ms | AO + blur ms | speed-up with this blur |\n|---|---|---|---|---|---|---|---|");
+        let mut table = MarkdownTable::new(["layout", "technique", "variant", "k", "blur", "blur ms", "AO + blur ms", "speed-up with this blur"]);
         for (layout, t, v, k) in rows() {
             for &blur in &options.blurs {
                 let Some(c) = find_exact(r, layout, t, v, k, tap0, blur, false) else { continue };
@@ -939,15 +906,19 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
                     }
                     _ => "–".into(),
                 };
-                let _ = writeln!(
-                    s,
-                    "| {layout} | {t} | {v} | {k} | {blur} | {:.2} (min {blur_min:.2}) | {:.1} (min {:.1}) | {speedup} |",
-                    blur_ms.iter().sum::<f64>(),
-                    c.ao_blur_ms.median,
-                    c.ao_blur_ms.min
-                );
+                table.row([
+                    layout.to_string(),
+                    t.to_string(),
+                    v.to_string(),
+                    k.to_string(),
+                    blur.to_string(),
+                    format!("{:.2} (min {blur_min:.2})", blur_ms.iter().sum::<f64>()),
+                    format!("{:.1} (min {:.1})", c.ao_blur_ms.median, c.ao_blur_ms.min),
+                    speedup,
+                ]);
             }
         }
+        s.push_str(&table.finish());
     }
     if options.two_pass_cross {
         let _ = writeln!(
@@ -956,21 +927,23 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
              they ran as before (pass 1's line, or its polar sums, through an image), timed in the same rounds (taps: {tap0}). AO ms: median \
              (minimum); one / two: the ratio of the medians and of the minima; memory: the AO passes' images and frame table, `full`'s beside.\n"
         );
-        let _ = writeln!(s, "| layout | technique | variant | k | one pass, ms | two passes, ms | one / two (median · min) | memory one / two | full's memory |\n|---|---|---|---|---|---|---|---|---|");
+        let mut table = MarkdownTable::new(["layout", "technique", "variant", "k", "one pass, ms", "two passes, ms", "one / two (median · min)", "memory one / two", "full's memory"]);
         for (layout, t, v, k) in rows().filter(|row| row.2.is_cross()) {
             let (Some(one), Some(two)) = (find_exact(r, layout, t, v, k, tap0, blur0, false), find_exact(r, layout, t, v, k, tap0, blur0, true)) else { continue };
             let full = find_exact(r, layout, t, Variant::Full, k, tap0, blur0, false).map_or("–".into(), |f| format!("{:.1} MiB", mib(f.ao_memory_bytes)));
-            let _ = writeln!(
-                s,
-                "| {layout} | {t} | {v} | {k} | {} | {} | {:.3} · {:.3} | {:.1} / {:.1} MiB | {full} |",
+            table.row([
+                layout.to_string(),
+                t.to_string(),
+                v.to_string(),
+                k.to_string(),
                 ms(one),
                 ms(two),
-                one.ao_ms.median / two.ao_ms.median,
-                one.ao_ms.min / two.ao_ms.min,
-                mib(one.ao_memory_bytes),
-                mib(two.ao_memory_bytes)
-            );
+                format!("{:.3} · {:.3}", one.ao_ms.median / two.ao_ms.median, one.ao_ms.min / two.ao_ms.min),
+                format!("{:.1} / {:.1} MiB", mib(one.ao_memory_bytes), mib(two.ao_memory_bytes)),
+                full,
+            ]);
         }
+        s.push_str(&table.finish());
     }
     s
 }
@@ -982,33 +955,53 @@ fn speedup_per_round(full: &ConfigResult, separable: &ConfigResult) -> Spread {
 }
 
 
-fn csv(r: &Table1Report) -> String {
-    let mut s = String::from(
-        "layout,technique,variant,size,radius,radius_px,depth_mip,tap_depth,blur,two_pass_cross,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median,ao_blur_ms_min,ao_memory_bytes\n",
-    );
-    for c in &r.results {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
-            c.layout,
-            c.technique,
-            c.variant,
-            c.size,
-            c.radius,
-            c.radius_px.map(|p| p.to_string()).unwrap_or_default(),
-            c.depth_mip,
-            c.tap_depth,
-            c.blur,
-            c.two_pass_cross,
-            c.ao_ms.median,
-            c.ao_ms.min,
-            c.ao_ms.max,
-            c.ao_blur_ms.median,
-            c.ao_blur_ms.min,
-            c.ao_memory_bytes
-        );
+/// table1.csv: a [`CsvRow`] per configuration.
+fn csv(r: &Table1Report) -> Result<String> {
+    csv_text(r.results.iter().map(CsvRow::of))
+}
+
+/// A row of table1.csv: a configuration and its times, rounded as the columns have them.
+#[derive(Serialize)]
+pub struct CsvRow {
+    pub layout: TapLayout,
+    pub technique: Technique,
+    pub variant: Variant,
+    pub size: u32,
+    pub radius: Shown<f32>,
+    pub radius_px: Option<Shown<f32>>,
+    pub depth_mip: bool,
+    pub tap_depth: TapDepth,
+    pub blur: BlurKind,
+    pub two_pass_cross: bool,
+    pub ao_ms_median: Fixed<4>,
+    pub ao_ms_min: Fixed<4>,
+    pub ao_ms_max: Fixed<4>,
+    pub ao_blur_ms_median: Fixed<4>,
+    pub ao_blur_ms_min: Fixed<4>,
+    pub ao_memory_bytes: u64,
+}
+
+impl CsvRow {
+    fn of(c: &ConfigResult) -> CsvRow {
+        CsvRow {
+            layout: c.layout,
+            technique: c.technique,
+            variant: c.variant,
+            size: c.size,
+            radius: Shown(c.radius),
+            radius_px: c.radius_px.map(Shown),
+            depth_mip: c.depth_mip,
+            tap_depth: c.tap_depth,
+            blur: c.blur,
+            two_pass_cross: c.two_pass_cross,
+            ao_ms_median: Fixed(c.ao_ms.median),
+            ao_ms_min: Fixed(c.ao_ms.min),
+            ao_ms_max: Fixed(c.ao_ms.max),
+            ao_blur_ms_median: Fixed(c.ao_blur_ms.median),
+            ao_blur_ms_min: Fixed(c.ao_blur_ms.min),
+            ao_memory_bytes: c.ao_memory_bytes,
+        }
     }
-    s
 }
 
 #[cfg(test)]

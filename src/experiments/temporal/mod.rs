@@ -23,13 +23,15 @@ pub mod plots;
 pub use path::CameraPath;
 
 use crate::ao::temporal::{BlurOrder, Temporal, FRAME_SEQUENCE_PERIOD};
-use crate::ao::technique::{AoParams, BlurKind, TapDepth, Technique, Variant};
+use crate::ao::overrides::AoOverrides;
+use crate::ao::technique::{AoParams, BlurKind, TapDepth, TapLayout, Technique, Variant};
 use crate::ao::PassId;
 use crate::cpu::dense_reference;
 use crate::cpu::reference_cache::ReferenceCache;
 use crate::cpu::truth::TruthImage;
 use crate::error::{Error, Result};
 use crate::eval::metrics::{rmse, yee, RgbImage, YeeOptions};
+use crate::experiments::report::{csv_text, Fixed, MarkdownTable};
 use crate::experiments::timing::Spread;
 use crate::gpu::Frame;
 use crate::progress::Progress;
@@ -41,33 +43,68 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-#[derive(Clone, Debug)]
+/// Options of `sepao temporal`, read by clap as its flags: their doc comments are its `--help`,
+/// their defaults these `Default`s.
+#[derive(Clone, Debug, clap::Args)]
 pub struct TemporalOptions {
+    #[arg(long, value_delimiter = ',', default_values_t = TemporalOptions::default().sizes)]
     pub sizes: Vec<u32>,
-    /// The numbers of frames accumulated at which the error is measured (ascending; the last is
-    /// how many frames each configuration runs).
+    /// Frame counts at which the error is measured (rising; the last is how many frames run).
+    #[arg(long, value_delimiter = ',', default_values_t = TemporalOptions::default().frames)]
     pub frames: Vec<u32>,
+    /// static, orbit (0.5° a frame about the target) or dolly (towards the target).
+    #[arg(long, default_value_t = TemporalOptions::default().path)]
     pub path: CameraPath,
+    #[arg(long, value_delimiter = ',', default_values_t = TemporalOptions::default().techniques)]
     pub techniques: Vec<Technique>,
-    /// The variants (each where it applies to the technique).
+    /// Variants, each where it applies.
+    #[arg(long, value_delimiter = ',', default_values_t = TemporalOptions::default().variants)]
     pub variants: Vec<Variant>,
+    #[arg(long, default_value_t = TemporalOptions::default().width)]
     pub width: u32,
+    #[arg(long, default_value_t = TemporalOptions::default().height)]
     pub height: u32,
-    pub radius: Option<f32>,
-    /// Whether the plans blur (each frame, or the accumulated AO: `temporal.blur`).
+    /// The AO parameters every configuration shares (radius, pattern, layout, depth MIP, taps,
+    /// blur), over the library's defaults; the technique, variant and size are the lists', and
+    /// the power is not the raw AO's, so those are refused.
+    #[command(flatten)]
+    pub ao: AoOverrides,
+    /// Whether the plans blur (each frame, or the accumulated AO: `temporal.blur`); `--no-blur`:
+    /// no blur at all.
+    #[arg(long = "no-blur", id = "no_blur", action = clap::ArgAction::SetFalse)]
     pub blur: bool,
-    /// Which blur, when `blur` is set.
-    pub blur_kind: BlurKind,
-    /// What the AO taps read.
-    pub tap_depth: TapDepth,
     /// The accumulation's settings: its history N, where the blur runs, the clamp.
+    #[command(flatten)]
     pub temporal: Temporal,
-    /// Converged `full`: accumulated until the RMSE between its image after n and after 2n
-    /// frames is below this, or until `converge_max` frames.
+    /// Converged full: doubling its frames changes it by less than this RMSE.
+    #[arg(long, default_value_t = TemporalOptions::default().converge_tolerance)]
     pub converge_tolerance: f64,
+    /// Converged full: at most this many frames.
+    #[arg(long, default_value_t = TemporalOptions::default().converge_max)]
     pub converge_max: u32,
     /// Where the own references are cached.
+    #[arg(long, default_value_os_t = TemporalOptions::default().cache)]
     pub cache: PathBuf,
+}
+
+impl Default for TemporalOptions {
+    fn default() -> Self {
+        TemporalOptions {
+            sizes: vec![AoParams::default().size],
+            frames: vec![1, 2, 4, 8, 16, 32, 64],
+            path: CameraPath::Static,
+            techniques: Technique::ALL.to_vec(),
+            variants: Variant::ALL.to_vec(),
+            width: 256,
+            height: 192,
+            ao: AoOverrides::default(),
+            blur: true,
+            temporal: Temporal::default(),
+            converge_tolerance: 2e-4,
+            converge_max: 256,
+            cache: PathBuf::from(super::DEFAULT_CACHE),
+        }
+    }
 }
 
 impl TemporalOptions {
@@ -92,6 +129,14 @@ impl TemporalOptions {
         }
         if !(self.converge_tolerance.is_finite() && self.converge_tolerance > 0.0) || self.converge_max < 2 {
             return invalid(format!("convergence tolerance {} and at most {} frames: a positive tolerance and at least 2 frames", self.converge_tolerance, self.converge_max));
+        }
+        let ao = &self.ao;
+        let refused: Vec<&str> = [("--technique", ao.technique.is_some()), ("--variant", ao.variant.is_some()), ("--size", ao.size.is_some()), ("--preset", ao.preset.is_some()), ("--power", ao.power.is_some())]
+            .into_iter()
+            .filter_map(|(flag, given)| given.then_some(flag))
+            .collect();
+        if !refused.is_empty() {
+            return invalid(format!("{}: temporal runs each of its --techniques, --variants and --sizes, and measures the raw AO", refused.join(", ")));
         }
         self.temporal.validate()?;
         for &size in &self.sizes {
@@ -175,6 +220,14 @@ pub struct TemporalReport {
     pub blur_kind: Option<BlurKind>,
     #[serde(default)]
     pub tap_depth: Option<TapDepth>,
+    /// The pattern side, the tap layout and the depth MIP (absent from reports written before
+    /// they were options: those ran the defaults).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pattern: Option<u32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layout: Option<TapLayout>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_mip: Option<bool>,
     pub temporal: Temporal,
     pub frames: Vec<u32>,
     pub converge_tolerance: f64,
@@ -286,13 +339,13 @@ fn converge(frame: &mut Frame, params: &AoParams, camera: &Camera, tolerance: f6
 
 pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progress: &dyn Progress) -> Result<TemporalReport> {
     options.check()?;
-    let radius = options.radius.unwrap_or(scene.suggested_radius);
+    let base = AoParams { blur: options.blur, temporal: Some(options.temporal), ..options.ao.resolve(scene.suggested_radius) };
+    let radius = base.radius;
     let bounds = scene.mesh.bounds();
     let start = scene.camera;
     let (w, h) = (options.width, options.height);
     let mut frame = Frame::ao_only(device, scene, w, h)?;
     let frames = *options.frames.last().unwrap_or(&1);
-    let base = AoParams { radius, blur: options.blur, blur_kind: options.blur_kind, tap_depth: options.tap_depth, temporal: Some(options.temporal), ..AoParams::default() };
     let configs: Vec<AoParams> = options
         .sizes
         .iter()
@@ -417,8 +470,11 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
         radius,
         path: options.path,
         blur: options.blur,
-        blur_kind: Some(options.blur_kind),
-        tap_depth: Some(options.tap_depth),
+        blur_kind: Some(base.blur_kind),
+        tap_depth: Some(base.tap_depth),
+        pattern: Some(base.pattern),
+        layout: Some(base.layout),
+        depth_mip: Some(base.depth_mip),
         temporal: options.temporal,
         frames: options.frames.clone(),
         converge_tolerance: options.converge_tolerance,
@@ -458,19 +514,9 @@ impl TemporalReport {
         self.rows.iter().find(|r| r.technique == technique && r.size == size && r.variant == Variant::Full).map(|r| r.frame_ms.median)
     }
 
-    pub fn csv(&self) -> String {
-        let mut s = String::from("technique,variant,size,frames,frame_ms,frame_ms_mad,accumulate_ms,total_ms,rmse_vs_full,yee_failing_pixels_vs_full,rmse_vs_own,disoccluded_fraction,rmse_disoccluded\n");
-        let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
-        for r in &self.rows {
-            for x in &r.samples {
-                let _ = writeln!(
-                    s,
-                    "{},{},{},{},{:.3},{:.3},{:.3},{:.2},{:.6},{},{},{},{}",
-                    r.technique, r.variant, r.size, x.frames, r.frame_ms.median, r.frame_ms.mad, r.accumulate_ms.median, x.total_ms, x.rmse_vs_full, x.yee_failing_pixels_vs_full, opt(x.rmse_vs_own), opt(x.disoccluded_fraction), opt(x.rmse_disoccluded)
-                );
-            }
-        }
-        s
+    /// temporal.csv: a [`CsvRow`] per configuration and frame count.
+    pub fn csv(&self) -> Result<String> {
+        csv_text(self.rows.iter().flat_map(|r| r.samples.iter().map(move |x| CsvRow::of(r, x))))
     }
 
     pub fn markdown(&self) -> String {
@@ -498,7 +544,18 @@ impl TemporalReport {
                     Some(taps) => format!("taps read {taps}"),
                     None => "taps read the G-buffer".to_string(),
                 };
-                if self.blur { format!("{blur} {} the accumulation, {taps}", if t.blur == BlurOrder::Before { "before" } else { "after" }) } else { format!("no blur, {taps}") }
+                let defaults = AoParams::default();
+                let mut rest = String::new();
+                if let Some(m) = self.pattern.filter(|&m| m != defaults.pattern) {
+                    rest.push_str(&format!(", pattern {m}×{m}"));
+                }
+                if let Some(layout) = self.layout.filter(|&l| l != defaults.layout) {
+                    rest.push_str(&format!(", {layout} layout"));
+                }
+                if self.depth_mip == Some(true) {
+                    rest.push_str(", far taps on the depth MIP");
+                }
+                if self.blur { format!("{blur} {} the accumulation, {taps}{rest}", if t.blur == BlurOrder::Before { "before" } else { "after" }) } else { format!("no blur, {taps}{rest}") }
             },
             t.history,
             if t.clamp { "on" } else { "off" },
@@ -512,14 +569,10 @@ impl TemporalReport {
         );
         let _ = writeln!(s, "Converged `full`: {}.\n", self.converged.iter().map(|c| format!("{} k={} after {} frames (last change {:.2e})", c.technique, c.size, c.frames, c.last_change)).collect::<Vec<_>>().join("; "));
         let _ = writeln!(s, "### Error against frames accumulated\n\nRMSE against converged `full` (Yee failing pixels){}.\n", if self.path.moves() { " · RMSE at the disoccluded pixels [their share]" } else { " · RMSE against the own reference" });
-        let _ = write!(s, "| technique | variant | k | ms / frame (accumulation) |");
-        for f in &self.frames {
-            let _ = write!(s, " {f} |");
-        }
-        let _ = writeln!(s, " fitted bias | 1-frame noise | slope first / last |");
-        let _ = writeln!(s, "|{}", "---|".repeat(4 + self.frames.len() + 3));
+        let frames = self.frames.iter().map(|f| f.to_string());
+        let mut table = MarkdownTable::new(["technique", "variant", "k", "ms / frame (accumulation)"].into_iter().map(String::from).chain(frames).chain(["fitted bias", "1-frame noise", "slope first / last"].map(String::from)));
         for r in &self.rows {
-            let _ = write!(s, "| {} | {} | {} | {:.2} ± {:.2} ({:.2}) |", r.technique, r.variant, r.size, r.frame_ms.median, r.frame_ms.mad, r.accumulate_ms.median);
+            let mut cells = vec![r.technique.to_string(), r.variant.to_string(), r.size.to_string(), format!("{:.2} ± {:.2} ({:.2})", r.frame_ms.median, r.frame_ms.mad, r.accumulate_ms.median)];
             for x in &r.samples {
                 let extra = match (x.rmse_vs_own, x.rmse_disoccluded, x.disoccluded_fraction) {
                     (Some(o), _, _) => format!(" · {o:.4}"),
@@ -527,13 +580,14 @@ impl TemporalReport {
                     (_, None, Some(_)) => " · – [0 %]".to_string(),
                     _ => String::new(),
                 };
-                let _ = write!(s, " {:.4} ({}){extra} |", x.rmse_vs_full, x.yee_failing_pixels_vs_full);
+                cells.push(format!("{:.4} ({}){extra}", x.rmse_vs_full, x.yee_failing_pixels_vs_full));
             }
-            let _ = writeln!(s, " {:.4} | {:.4} | {:.2} / {:.2} |", r.fitted_bias, r.fitted_single_frame_noise, r.slope_first, r.slope_last);
+            cells.extend([format!("{:.4}", r.fitted_bias), format!("{:.4}", r.fitted_single_frame_noise), format!("{:.2} / {:.2}", r.slope_first, r.slope_last)]);
+            table.row(cells);
         }
+        s.push_str(&table.finish());
         let _ = writeln!(s, "\n### Frames to single-frame `full`\n\nThe fewest sampled frames whose RMSE against converged `full` is at most single-frame `full`'s (same technique and k), and their GPU time against one frame of `full`.\n");
-        let _ = writeln!(s, "| technique | variant | k | single-frame RMSE | frames | total ms | one `full` frame, ms |");
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+        let mut table = MarkdownTable::new(["technique", "variant", "k", "single-frame RMSE", "frames", "total ms", "one `full` frame, ms"]);
         for r in &self.rows {
             let single = r.samples.first().map_or(f64::NAN, |x| x.rmse_vs_full);
             let full = self.full_frame_ms(r.technique, r.size).unwrap_or(f64::NAN);
@@ -541,9 +595,49 @@ impl TemporalReport {
                 (Some(f), Some(ms)) => (f.to_string(), format!("{ms:.1}")),
                 _ => (format!("> {}", self.frames.last().unwrap_or(&0)), "–".to_string()),
             };
-            let _ = writeln!(s, "| {} | {} | {} | {:.4} | {frames} | {ms} | {full:.1} |", r.technique, r.variant, r.size, single);
+            table.row([r.technique.to_string(), r.variant.to_string(), r.size.to_string(), format!("{single:.4}"), frames, ms, format!("{full:.1}")]);
         }
+        s.push_str(&table.finish());
         s
+    }
+}
+
+/// A row of temporal.csv: one configuration after one number of frames, rounded as the columns
+/// have it.
+#[derive(Serialize)]
+pub struct CsvRow {
+    pub technique: Technique,
+    pub variant: Variant,
+    pub size: u32,
+    pub frames: u32,
+    pub frame_ms: Fixed<3>,
+    pub frame_ms_mad: Fixed<3>,
+    pub accumulate_ms: Fixed<3>,
+    pub total_ms: Fixed<2>,
+    pub rmse_vs_full: Fixed<6>,
+    pub yee_failing_pixels_vs_full: usize,
+    pub rmse_vs_own: Option<Fixed<6>>,
+    pub disoccluded_fraction: Option<Fixed<6>>,
+    pub rmse_disoccluded: Option<Fixed<6>>,
+}
+
+impl CsvRow {
+    fn of(r: &TemporalRow, x: &Sample) -> CsvRow {
+        CsvRow {
+            technique: r.technique,
+            variant: r.variant,
+            size: r.size,
+            frames: x.frames,
+            frame_ms: Fixed(r.frame_ms.median),
+            frame_ms_mad: Fixed(r.frame_ms.mad),
+            accumulate_ms: Fixed(r.accumulate_ms.median),
+            total_ms: Fixed(x.total_ms),
+            rmse_vs_full: Fixed(x.rmse_vs_full),
+            yee_failing_pixels_vs_full: x.yee_failing_pixels_vs_full,
+            rmse_vs_own: x.rmse_vs_own.map(Fixed),
+            disoccluded_fraction: x.disoccluded_fraction.map(Fixed),
+            rmse_disoccluded: x.rmse_disoccluded.map(Fixed),
+        }
     }
 }
 
@@ -554,7 +648,7 @@ impl crate::experiments::report::Report for TemporalReport {
         crate::output::create_dir(dir)?;
         let mut files = vec![
             crate::experiments::report::write_text(dir, "temporal.md", &self.markdown())?,
-            crate::experiments::report::write_text(dir, "temporal.csv", &self.csv())?,
+            crate::experiments::report::write_text(dir, "temporal.csv", &self.csv()?)?,
         ];
         let json = dir.join("temporal.json");
         crate::output::write_json(&json, self)?;

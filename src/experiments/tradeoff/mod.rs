@@ -33,6 +33,7 @@ use crate::scene::Scene;
 use crate::ao::plan::Plan;
 use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
 use crate::progress::Progress;
+use crate::experiments::report::{csv_text, Fixed, MarkdownTable};
 use crate::experiments::timing::{measure_interleaved, Schedule, Spread};
 use crate::cpu::truth::{depth_traced_ao, ray_traced_ao_with_progress, Thickness, TruthImage, TruthParams};
 use crate::vk::Device;
@@ -42,26 +43,60 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-#[derive(Clone, Debug)]
+/// Options of `sepao tradeoff`, read by clap as its flags: their doc comments are its `--help`,
+/// their defaults these `Default`s.
+#[derive(Clone, Debug, clap::Args)]
 pub struct TradeoffOptions {
-    /// Kernel sizes; ignored when `presets` is not empty.
+    /// Kernel sizes, comma-separated (not read with --presets).
+    #[arg(long, value_delimiter = ',', default_values_t = TradeoffOptions::default().sizes)]
     pub sizes: Vec<u32>,
-    /// Quality presets: each configuration then runs at the size its preset maps it to, so that
-    /// techniques and variants compare at equal samples per pixel.
+    /// Run at quality presets instead of sizes (`--presets` alone: all four; or a list): every
+    /// technique and variant at the size its preset maps it to, so that techniques and variants
+    /// compare at equal samples per pixel.
+    #[arg(long, value_delimiter = ',', num_args = 0.., default_missing_value = "low,medium,high,ultra")]
     pub presets: Vec<Preset>,
+    #[arg(long, default_value_t = TradeoffOptions::default().width)]
     pub width: u32,
+    #[arg(long, default_value_t = TradeoffOptions::default().height)]
     pub height: u32,
+    /// AO radius (default: the scene's suggestion).
+    #[arg(long)]
     pub radius: Option<f32>,
-    /// Where every configuration's taps lie.
+    /// Where the taps lie, for every configuration: world or pixel (see `render --help`).
+    #[arg(long, default_value_t = TradeoffOptions::default().layout)]
     pub layout: TapLayout,
+    #[command(flatten)]
     pub schedule: Schedule,
     /// Rays per pixel of the ray-traced truths.
+    #[arg(long, default_value_t = TradeoffOptions::default().rays)]
     pub rays: u32,
+    /// The seed of the truths' rays.
+    #[arg(skip = TradeoffOptions::default().seed)]
     pub seed: u64,
-    /// The thickness of the depth truth's shell behind every visible surface, as a fraction of R.
+    /// The depth truth's shell behind every visible surface, as a fraction of R.
+    #[arg(long, default_value_t = TradeoffOptions::default().depth_thickness)]
     pub depth_thickness: f32,
     /// Where the references are cached (keyed by everything they depend on).
+    #[arg(long, default_value_os_t = TradeoffOptions::default().cache)]
     pub cache: PathBuf,
+}
+
+impl Default for TradeoffOptions {
+    fn default() -> Self {
+        TradeoffOptions {
+            sizes: vec![5, 11, 21],
+            presets: Vec::new(),
+            width: 512,
+            height: 384,
+            radius: None,
+            layout: TapLayout::World,
+            schedule: Schedule::default(),
+            rays: 1024,
+            seed: 1,
+            depth_thickness: 0.5,
+            cache: PathBuf::from(super::DEFAULT_CACHE),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -95,6 +130,63 @@ pub struct TradeoffRow {
     pub pareto_own_in_technique: bool,
     /// Not dominated by time and RMSE against the mesh truth, over all configurations.
     pub pareto_mesh: bool,
+}
+
+/// A row of tradeoff.csv: a configuration's measurements, rounded as the columns have them.
+#[derive(Serialize)]
+pub struct CsvRow {
+    pub technique: Technique,
+    pub variant: Variant,
+    pub size: u32,
+    pub preset: Option<Preset>,
+    pub samples_per_pixel: u64,
+    pub ao_blur_ms: Fixed<3>,
+    pub ao_blur_ms_mad: Fixed<3>,
+    pub rmse_vs_full: Fixed<5>,
+    pub psnr_vs_full: Fixed<2>,
+    pub yee_failing_pixels_vs_full: usize,
+    pub yee_visible_vs_full: bool,
+    pub rmse_vs_own_reference: Fixed<5>,
+    pub rmse_vs_depth_truth: Fixed<5>,
+    pub rmse_vs_depth_truth_solid: Fixed<5>,
+    pub rmse_vs_mesh_truth: Fixed<5>,
+    pub psnr_vs_mesh_truth: Fixed<2>,
+    pub flip_vs_mesh_truth: Fixed<5>,
+    pub pareto_own: bool,
+    pub pareto_own_in_technique: bool,
+    pub pareto_mesh: bool,
+}
+
+impl CsvRow {
+    fn of(r: &TradeoffRow) -> CsvRow {
+        CsvRow {
+            technique: r.technique,
+            variant: r.variant,
+            size: r.size,
+            preset: r.preset,
+            samples_per_pixel: r.samples_per_pixel,
+            ao_blur_ms: Fixed(r.ao_blur_ms.median),
+            ao_blur_ms_mad: Fixed(r.ao_blur_ms.mad),
+            rmse_vs_full: Fixed(r.rmse_vs_full),
+            psnr_vs_full: Fixed(r.psnr_vs_full),
+            yee_failing_pixels_vs_full: r.yee_failing_pixels_vs_full,
+            yee_visible_vs_full: r.yee_visible_vs_full,
+            rmse_vs_own_reference: Fixed(r.rmse_vs_own_reference),
+            rmse_vs_depth_truth: Fixed(r.rmse_vs_depth_truth),
+            rmse_vs_depth_truth_solid: Fixed(r.rmse_vs_depth_truth_solid),
+            rmse_vs_mesh_truth: Fixed(r.rmse_vs_mesh_truth),
+            psnr_vs_mesh_truth: Fixed(r.psnr_vs_mesh_truth),
+            flip_vs_mesh_truth: Fixed(r.flip_vs_mesh_truth),
+            pareto_own: r.pareto_own,
+            pareto_own_in_technique: r.pareto_own_in_technique,
+            pareto_mesh: r.pareto_mesh,
+        }
+    }
+}
+
+/// A row's preset in the tables: its name, or a dash for a run by sizes.
+fn preset_name(preset: Option<Preset>) -> &'static str {
+    preset.map_or("–", |p| p.name())
 }
 
 fn world_layout() -> TapLayout {
@@ -287,38 +379,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
 }
 
 impl TradeoffReport {
-    pub fn csv(&self) -> String {
-        let mut s = String::from(
-            "technique,variant,size,preset,samples_per_pixel,ao_blur_ms,ao_blur_ms_mad,rmse_vs_full,psnr_vs_full,yee_failing_pixels_vs_full,yee_visible_vs_full,\
-             rmse_vs_own_reference,rmse_vs_depth_truth,rmse_vs_depth_truth_solid,rmse_vs_mesh_truth,psnr_vs_mesh_truth,flip_vs_mesh_truth,pareto_own,pareto_own_in_technique,pareto_mesh\n",
-        );
-        for r in &self.rows {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{:.3},{:.3},{:.5},{:.2},{},{},{:.5},{:.5},{:.5},{:.5},{:.2},{:.5},{},{},{}",
-                r.technique,
-                r.variant,
-                r.size,
-                r.preset.map_or("", |p| p.name()),
-                r.samples_per_pixel,
-                r.ao_blur_ms.median,
-                r.ao_blur_ms.mad,
-                r.rmse_vs_full,
-                r.psnr_vs_full,
-                r.yee_failing_pixels_vs_full,
-                r.yee_visible_vs_full,
-                r.rmse_vs_own_reference,
-                r.rmse_vs_depth_truth,
-                r.rmse_vs_depth_truth_solid,
-                r.rmse_vs_mesh_truth,
-                r.psnr_vs_mesh_truth,
-                r.flip_vs_mesh_truth,
-                r.pareto_own,
-                r.pareto_own_in_technique,
-                r.pareto_mesh
-            );
-        }
-        s
+    /// tradeoff.csv: a [`CsvRow`] per configuration.
+    pub fn csv(&self) -> Result<String> {
+        csv_text(self.rows.iter().map(CsvRow::of))
     }
 
     pub fn markdown(&self) -> String {
@@ -352,45 +415,51 @@ impl TradeoffReport {
             limit.rmse_shell,
             limit.rmse_solid
         );
-        let _ = writeln!(s, "| technique | variant | preset | k | samples/px | ms | RMSE vs full | Yee px vs full | RMSE vs own | RMSE vs depth truth (solid) | RMSE vs mesh truth | PSNR vs mesh | FLIP vs mesh | |");
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+        let mut table = MarkdownTable::new([
+            "technique", "variant", "preset", "k", "samples/px", "ms", "RMSE vs full", "Yee px vs full", "RMSE vs own", "RMSE vs depth truth (solid)", "RMSE vs mesh truth", "PSNR vs mesh",
+            "FLIP vs mesh", "",
+        ]);
         for r in &self.rows {
             let marks = format!(
                 "{}{}",
                 if r.pareto_own { "★" } else if r.pareto_own_in_technique { "☆" } else { "" },
                 if r.pareto_mesh { "◆" } else { "" }
             );
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {} | {} | {:.1} ± {:.1} | {:.4} | {}{} | {:.4} | {:.4} ({:.4}) | {:.4} | {:.1} | {:.4} | {marks} |",
-                r.technique,
-                r.variant,
-                r.preset.map_or("–", |p| p.name()),
-                r.size,
-                r.samples_per_pixel,
-                r.ao_blur_ms.median,
-                r.ao_blur_ms.mad,
-                r.rmse_vs_full,
-                r.yee_failing_pixels_vs_full,
-                if r.yee_visible_vs_full { " (visible)" } else { "" },
-                r.rmse_vs_own_reference,
-                r.rmse_vs_depth_truth,
-                r.rmse_vs_depth_truth_solid,
-                r.rmse_vs_mesh_truth,
-                r.psnr_vs_mesh_truth,
-                r.flip_vs_mesh_truth,
-            );
+            table.row([
+                r.technique.to_string(),
+                r.variant.to_string(),
+                preset_name(r.preset).to_string(),
+                r.size.to_string(),
+                r.samples_per_pixel.to_string(),
+                format!("{:.1} ± {:.1}", r.ao_blur_ms.median, r.ao_blur_ms.mad),
+                format!("{:.4}", r.rmse_vs_full),
+                format!("{}{}", r.yee_failing_pixels_vs_full, if r.yee_visible_vs_full { " (visible)" } else { "" }),
+                format!("{:.4}", r.rmse_vs_own_reference),
+                format!("{:.4} ({:.4})", r.rmse_vs_depth_truth, r.rmse_vs_depth_truth_solid),
+                format!("{:.4}", r.rmse_vs_mesh_truth),
+                format!("{:.1}", r.psnr_vs_mesh_truth),
+                format!("{:.4}", r.flip_vs_mesh_truth),
+                marks,
+            ]);
         }
+        s.push_str(&table.finish());
         for (title, error, on) in [
             ("own reference, over all configurations", (|r| r.rmse_vs_own_reference) as fn(&TradeoffRow) -> f64, (|r| r.pareto_own) as fn(&TradeoffRow) -> bool),
             ("mesh truth, over all configurations", |r| r.rmse_vs_mesh_truth, |r| r.pareto_mesh),
         ] {
             let _ = writeln!(s, "\n### The frontier against the {title}\n\nFrom the fastest to the most accurate: at a time budget, the last row within it is the most accurate choice.\n");
-            let _ = writeln!(s, "| technique | variant | preset | k | ms | RMSE |");
-            let _ = writeln!(s, "|---|---|---|---|---|---|");
+            let mut table = MarkdownTable::new(["technique", "variant", "preset", "k", "ms", "RMSE"]);
             for r in self.frontier(on) {
-                let _ = writeln!(s, "| {} | {} | {} | {} | {:.1} ± {:.1} | {:.4} |", r.technique, r.variant, r.preset.map_or("–", |p| p.name()), r.size, r.ao_blur_ms.median, r.ao_blur_ms.mad, error(r));
+                table.row([
+                    r.technique.to_string(),
+                    r.variant.to_string(),
+                    preset_name(r.preset).to_string(),
+                    r.size.to_string(),
+                    format!("{:.1} ± {:.1}", r.ao_blur_ms.median, r.ao_blur_ms.mad),
+                    format!("{:.4}", error(r)),
+                ]);
             }
+            s.push_str(&table.finish());
         }
         s
     }
@@ -419,7 +488,7 @@ impl crate::experiments::report::Report for TradeoffReport {
         crate::output::create_dir(dir)?;
         let mut files = vec![
             crate::experiments::report::write_text(dir, "tradeoff.md", &self.markdown())?,
-            crate::experiments::report::write_text(dir, "tradeoff.csv", &self.csv())?,
+            crate::experiments::report::write_text(dir, "tradeoff.csv", &self.csv()?)?,
         ];
         let json = dir.join("tradeoff.json");
         crate::output::write_json(&json, self)?;
