@@ -114,7 +114,36 @@ def three_runs():
                     print(f"| {layout} | {t} | {v} | " + " | ".join(cells) + " |")
     print()
 
+def targets():
+    """What the cross's AO pass would have to cost for #24's AO + blur targets (10x polar, 9x naive),
+    given each run's own full + blur, blur and tap-depth pass (minima), against what it costs."""
+    runs = [load(f"three_runs/run{n}/table1.json") for n in (1, 2, 3) if os.path.exists(f"three_runs/run{n}/table1.json")]
+    if not runs:
+        return
+    pixels = runs[0]["width"] * runs[0]["height"]
+    target = {"cross-polar": 10.0, "cross-naive": 9.0}
+    print("## What the targets need (three_runs/, minima): the cross's AO pass at most, against what it took\n")
+    print("| layout | technique | form | target | ao_cross needed, ms (runs 1, 2, 3) | ns a tap needed | ns a tap measured | full's ns a tap | AO alone, full / cross |\n|---|---|---|---|---|---|---|---|---|")
+    for layout in ("world", "pixel"):
+        for t, v in RECOMMENDED.items():
+            need, need_ns, got_ns, full_ns, ratio = [], [], [], [], []
+            for d in runs:
+                full, cross = pick(d, layout, t, "full"), pick(d, layout, t, v)
+                blur = cross["ao_blur_ms"]["min"] - cross["ao_ms"]["min"]
+                passes = {p["name"]: p for p in cross["passes"]}
+                rest = cross["ao_ms"]["min"] - passes["ao_cross"]["ms"]["min"]
+                ms = full["ao_blur_ms"]["min"] / target[v] - blur - rest
+                need.append(ms)
+                need_ns.append(ms * 1e6 / (passes["ao_cross"]["taps_per_pixel"] * pixels))
+                got_ns.append(passes["ao_cross"]["ns_per_tap"])
+                full_ns.append({p["name"]: p for p in full["passes"]}["ao_full"]["ns_per_tap"])
+                ratio.append(full["ao_ms"]["min"] / cross["ao_ms"]["min"])
+            print(f"| {layout} | {t} | {v} | {target[v]:.0f}x | " + ", ".join(f"{m:.1f}" for m in need)
+                  + f" | {min(need_ns):.2f}–{max(need_ns):.2f} | {min(got_ns):.2f}–{max(got_ns):.2f} | {min(full_ns):.2f}–{max(full_ns):.2f} | {min(ratio):.2f}–{max(ratio):.2f}x |")
+    print()
+
 compact_taps()
 blur_accuracy()
 r16f()
 three_runs()
+targets()
