@@ -478,7 +478,7 @@ impl TemporalReport {
         let t = &self.temporal;
         let _ = writeln!(
             s,
-            "## Accuracy across frames — {}\n\nScene `{}`, {}×{}, R = {}, camera path `{}`; {} ; history N = {} (a running mean for N frames, then weight 1/N), \
+            "## Accuracy across frames — {}\n\nScene `{}`, {}×{}, R = {}, camera path `{}`; {}; history N = {} (a running mean for N frames, then weight 1/N), \
              clamp {}, rejection beyond {} R from the tangent plane or below a normal cosine of {}. Frame n runs with frame index n (the interleaved \
              frames turned by the golden-ratio sequence). Errors over the covered pixels against converged `full` (the full form of the same technique and k, \
              accumulated at the same camera, over frames {}… of the sequence, until doubling its frames changes it by less than RMSE {:e}){}. Accumulation memory: {:.2} MiB \
