@@ -240,18 +240,24 @@ impl Screen {
 
 /// A linear picture's channel (an f16) as the byte an sRGB swapchain would hold.
 fn linear_half_to_byte(half: u16) -> u8 {
-    let value = half_to_f32(half).clamp(0.0, 1.0);
+    let value = half::f16::from_bits(half).to_f32().clamp(0.0, 1.0);
     let encoded = if value <= 0.0031308 { value * 12.92 } else { 1.055 * value.powf(1.0 / 2.4) - 0.055 };
     (encoded * 255.0).round() as u8
 }
 
-fn half_to_f32(h: u16) -> f32 {
-    let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
-    let exponent = ((h >> 10) & 0x1f) as i32;
-    let mantissa = (h & 0x3ff) as f32;
-    sign * match exponent {
-        0 => mantissa * 2f32.powi(-24),
-        31 => f32::INFINITY,
-        e => (1.0 + mantissa / 1024.0) * 2f32.powi(e - 15),
+#[cfg(test)]
+mod tests {
+    use super::linear_half_to_byte;
+
+    #[test]
+    fn a_linear_half_becomes_its_srgb_byte() {
+        assert_eq!(linear_half_to_byte(0x0000), 0); // 0
+        assert_eq!(linear_half_to_byte(0x3C00), 255); // 1
+        // 0.5 encodes as 1.055 · 0.5^(1/2.4) − 0.055 = 0.73536, × 255 = 187.5: 188
+        assert_eq!(linear_half_to_byte(0x3800), 188);
+        // the linear segment: 2^-10 × 12.92 × 255 = 3.2: 3
+        assert_eq!(linear_half_to_byte(0x1400), 3);
+        assert_eq!(linear_half_to_byte(0xBC00), 0); // −1 clamps to 0
+        assert_eq!(linear_half_to_byte(0x7C00), 255); // +∞ clamps to 1
     }
 }
