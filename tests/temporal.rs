@@ -309,3 +309,49 @@ fn bad_temporal_input_is_a_clear_error() {
         assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
     }
 }
+
+/// `sepao temporal` end to end, on a still camera and on the orbit: it writes its table, CSV,
+/// JSON and both plots; every sample has an error against converged `full` and against the
+/// technique's own reference (on the orbit, at that frame's camera: one reference per sampled
+/// camera, cached), the orbit's samples their disoccluded share; and `--from` writes the same
+/// table again from the JSON.
+#[test]
+fn the_temporal_command_reports_still_and_moving_cameras() {
+    for path in ["static", "orbit"] {
+        let dir = Scratch::new(&format!("temporal-{path}"));
+        let cache = dir.join("cache");
+        let out = dir.join("out");
+        let o = sepao(&[
+            "temporal", "--path", path, "--width", "40", "--height", "30", "--sizes", "5", "--techniques", "crytek,hbao", "--variants", "full,cross-naive",
+            "--frames", "1,2,4", "--converge-max", "4", "--validation", "--quiet", "--cache", cache.to_str().unwrap(), "--out", out.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{path}: {stderr}");
+        assert!(!stderr.contains("vulkan:"), "{path}: validation messages:\n{stderr}");
+        for file in ["temporal.md", "temporal.csv", "error_vs_frames_k5.png", "error_vs_time_k5.png"] {
+            assert!(out.join(file).exists(), "{path}: {file} missing");
+        }
+        let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("temporal.json")).unwrap()).unwrap();
+        let rows = json["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), 4, "{path}: two techniques × two variants");
+        for row in rows {
+            let samples = row["samples"].as_array().unwrap();
+            assert_eq!(samples.iter().map(|s| s["frames"].as_u64().unwrap()).collect::<Vec<_>>(), [1, 2, 4], "{path}");
+            for s in samples {
+                for key in ["rmse_vs_full", "rmse_vs_own"] {
+                    let e = s[key].as_f64().unwrap_or_else(|| panic!("{path}: {key} missing in {s}"));
+                    assert!(e.is_finite() && (0.0..1.0).contains(&e), "{path}: {key} = {e}");
+                }
+                assert_eq!(s["disoccluded_fraction"].is_null(), path == "static", "{path}: {s}");
+            }
+        }
+        // The own references: one per technique on the still camera, one per technique and
+        // sampled camera (frames 1, 2, 4) on the orbit.
+        let cached = std::fs::read_dir(&cache).unwrap().count();
+        assert_eq!(cached, if path == "static" { 2 } else { 2 * 3 }, "{path}: cached references");
+        let again = dir.join("again");
+        let o = sepao(&["temporal", "--from", out.join("temporal.json").to_str().unwrap(), "--quiet", "--out", again.to_str().unwrap()]);
+        assert!(o.status.success(), "{path}: {}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(std::fs::read_to_string(again.join("temporal.md")).unwrap(), std::fs::read_to_string(out.join("temporal.md")).unwrap(), "{path}: --from");
+    }
+}

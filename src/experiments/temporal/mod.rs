@@ -6,8 +6,9 @@
 //! - against **converged `full`**: the technique's full form at the same size, accumulated at
 //!   the same camera until it stops changing ([`TemporalOptions::converge_tolerance`]) — the
 //!   form the cheaper ones are meant to approach;
-//! - against the technique's **own dense reference** (`cpu::dense_reference`; still camera
-//!   only: it is a CPU integration per image);
+//! - against the technique's **own dense reference** (`cpu::dense_reference`, a CPU
+//!   integration per image, cached): at the still camera, or on a moving path at each sampled
+//!   frame's camera;
 //! - on a moving path, at the **disoccluded pixels** as well: those whose history was rejected
 //!   along the way (their frame count below the frames run), against a converged `full` of that
 //!   frame's own camera.
@@ -24,7 +25,7 @@ pub use path::CameraPath;
 
 use crate::ao::temporal::{BlurOrder, Temporal, FRAME_SEQUENCE_PERIOD};
 use crate::ao::technique::{AoParams, BlurKind, TapDepth, Technique, Variant};
-use crate::ao::PassId;
+use crate::ao::{GBuffer, PassId};
 use crate::cpu::dense_reference;
 use crate::cpu::reference_cache::ReferenceCache;
 use crate::cpu::truth::TruthImage;
@@ -110,7 +111,8 @@ pub struct Sample {
     pub rmse_vs_full: f64,
     pub yee_failing_pixels_vs_full: usize,
     pub yee_visible_vs_full: bool,
-    /// Against the technique's own dense reference (a still camera only).
+    /// Against the technique's own dense reference at the sample's camera (absent from reports
+    /// of moving paths written before it was measured there).
     pub rmse_vs_own: Option<f64>,
     /// Moving paths: the covered pixels whose history was rejected along the path, as a
     /// fraction of the covered pixels, and the RMSE there against converged `full`.
@@ -156,8 +158,9 @@ pub struct Converged {
     pub technique: Technique,
     pub size: u32,
     pub frames: u32,
-    /// RMSE between the image after `frames` and after `frames / 2`.
-    pub last_change: f64,
+    /// RMSE between the image after `frames` and after `frames / 2`; none where `frames` was the
+    /// first image compared (a `converge_max` of 4 or less).
+    pub last_change: Option<f64>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -260,7 +263,7 @@ pub const CONVERGE_FIRST_INDEX: u32 = FRAME_SEQUENCE_PERIOD / 2;
 /// `full` at `camera`, accumulated over frames [`CONVERGE_FIRST_INDEX`], … until the image after
 /// n frames and after 2n (n ≥ 4) differ by less than `tolerance` RMSE over `mask`, or `max`
 /// frames.
-fn converge(frame: &mut Frame, params: &AoParams, camera: &Camera, tolerance: f64, max: u32, tick: &dyn Fn()) -> Result<(Vec<f32>, u32, f64)> {
+fn converge(frame: &mut Frame, params: &AoParams, camera: &Camera, tolerance: f64, max: u32, tick: &dyn Fn()) -> Result<(Vec<f32>, u32, Option<f64>)> {
     frame.set_camera(*camera)?;
     frame.set_ao(&AoParams { variant: Variant::Full, temporal: Some(Temporal { history: max, clamp: false, ..params.temporal.unwrap_or_default() }), ..*params })?;
     frame.record()?;
@@ -274,8 +277,8 @@ fn converge(frame: &mut Frame, params: &AoParams, camera: &Camera, tolerance: f6
         if done >= 4 && done.is_power_of_two() || done == max {
             let image = frame.read_ao()?;
             let mask = mask.get_or_insert_with(|| frame.read_gbuffer().map(|g| g.coverage_mask()).unwrap_or_default());
-            let change = checkpoint.as_ref().map_or(f64::INFINITY, |previous| rmse(previous, &image, mask));
-            if change < tolerance || done == max {
+            let change = checkpoint.as_ref().map(|previous| rmse(previous, &image, mask));
+            if change.is_some_and(|c| c < tolerance) || done == max {
                 return Ok((image, done, change));
             }
             checkpoint = Some(image);
@@ -307,27 +310,25 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
     }
     let rgb = |image: &[f32]| RgbImage::from_grey(w, h, image);
 
-    // The still camera's G-buffer, and the own references on it.
-    frame.set_camera(start)?;
-    frame.run_gbuffer()?;
-    let gbuffer = frame.read_gbuffer()?;
-    let own: HashMap<Technique, Vec<f32>> = if options.path.moves() {
-        HashMap::new()
-    } else {
-        progress.message("own references (cached)");
-        let cache = ReferenceCache::new(&options.cache, scene, &gbuffer);
-        options
-            .techniques
-            .iter()
-            .map(|&t| {
-                let image = cache.get_or_compute("own-reference", &format!("dense {t} {radius}"), || {
-                    let ao = dense_reference(&gbuffer, t, radius);
-                    TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
-                })?;
-                Ok((t, image.ao))
-            })
-            .collect::<Result<_>>()?
+    // The own references: on the still camera's G-buffer, or on each sampled frame's (below).
+    let own_reference = |gbuffer: &GBuffer, technique: Technique| -> Result<Vec<f32>> {
+        let cache = ReferenceCache::new(&options.cache, scene, gbuffer);
+        let image = cache.get_or_compute("own-reference", &format!("dense {technique} {radius}"), || {
+            let ao = dense_reference(gbuffer, technique, radius);
+            TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
+        })?;
+        Ok(image.ao)
     };
+    let mut own: HashMap<(Technique, u32), Vec<f32>> = HashMap::new();
+    if !options.path.moves() {
+        progress.message("own references (cached)");
+        frame.set_camera(start)?;
+        frame.run_gbuffer()?;
+        let gbuffer = frame.read_gbuffer()?;
+        for &t in &options.techniques {
+            own.insert((t, 0), own_reference(&gbuffer, t)?);
+        }
+    }
 
     // Converged full: at the still camera, or at each sampled frame's camera of the path.
     let cameras: Vec<u32> = if options.path.moves() { options.frames.iter().map(|f| f - 1).collect() } else { vec![0] };
@@ -340,7 +341,11 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
             let camera = options.path.camera(&start, n, bounds);
             let params = AoParams { technique, size, ..base };
             let (image, took, change) = converge(&mut frame, &params, &camera, options.converge_tolerance, options.converge_max, &|| progress.advance(1))?;
-            let mask = frame.read_gbuffer()?.coverage_mask();
+            let gbuffer = frame.read_gbuffer()?;
+            let mask = gbuffer.coverage_mask();
+            if !own.contains_key(&(technique, n)) {
+                own.insert((technique, n), own_reference(&gbuffer, technique)?);
+            }
             if n == 0 {
                 converged.push(Converged { technique, size, frames: took, last_change: change });
             }
@@ -381,7 +386,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
                 rmse_vs_full: rmse(ao, full, mask),
                 yee_failing_pixels_vs_full: perceptual.failing_pixels,
                 yee_visible_vs_full: perceptual.visible,
-                rmse_vs_own: own.get(&params.technique).map(|r| rmse(ao, r, mask)),
+                rmse_vs_own: own.get(&(params.technique, camera_frame)).map(|r| rmse(ao, r, mask)),
                 disoccluded_fraction,
                 rmse_disoccluded,
             });
@@ -510,8 +515,11 @@ impl TemporalReport {
             self.temporal_memory_bytes as f64 / (1 << 20) as f64,
             self.ao_memory_bytes as f64 / (1 << 20) as f64,
         );
-        let _ = writeln!(s, "Converged `full`: {}.\n", self.converged.iter().map(|c| format!("{} k={} after {} frames (last change {:.2e})", c.technique, c.size, c.frames, c.last_change)).collect::<Vec<_>>().join("; "));
-        let _ = writeln!(s, "### Error against frames accumulated\n\nRMSE against converged `full` (Yee failing pixels){}.\n", if self.path.moves() { " · RMSE at the disoccluded pixels [their share]" } else { " · RMSE against the own reference" });
+        let _ = writeln!(s, "Converged `full`: {}.\n", self.converged.iter().map(|c| match c.last_change {
+                Some(change) => format!("{} k={} after {} frames (last change {change:.2e})", c.technique, c.size, c.frames),
+                None => format!("{} k={} after {} frames (no earlier image to compare)", c.technique, c.size, c.frames),
+            }).collect::<Vec<_>>().join("; "));
+        let _ = writeln!(s, "### Error against frames accumulated\n\nRMSE against converged `full` (Yee failing pixels){}.\n", if self.path.moves() { " · RMSE against the own reference at that frame's camera (where measured) · RMSE at the disoccluded pixels [their share]" } else { " · RMSE against the own reference" });
         let _ = write!(s, "| technique | variant | k | ms / frame (accumulation) |");
         for f in &self.frames {
             let _ = write!(s, " {f} |");
@@ -521,12 +529,13 @@ impl TemporalReport {
         for r in &self.rows {
             let _ = write!(s, "| {} | {} | {} | {:.2} ± {:.2} ({:.2}) |", r.technique, r.variant, r.size, r.frame_ms.median, r.frame_ms.mad, r.accumulate_ms.median);
             for x in &r.samples {
-                let extra = match (x.rmse_vs_own, x.rmse_disoccluded, x.disoccluded_fraction) {
-                    (Some(o), _, _) => format!(" · {o:.4}"),
-                    (_, Some(d), Some(f)) => format!(" · {d:.4} [{:.1} %]", 100.0 * f),
-                    (_, None, Some(_)) => " · – [0 %]".to_string(),
+                let own = x.rmse_vs_own.map_or(String::new(), |o| format!(" · {o:.4}"));
+                let disoccluded = match (x.rmse_disoccluded, x.disoccluded_fraction) {
+                    (Some(d), Some(f)) => format!(" · {d:.4} [{:.1} %]", 100.0 * f),
+                    (None, Some(_)) => " · – [0 %]".to_string(),
                     _ => String::new(),
                 };
+                let extra = own + &disoccluded;
                 let _ = write!(s, " {:.4} ({}){extra} |", x.rmse_vs_full, x.yee_failing_pixels_vs_full);
             }
             let _ = writeln!(s, " {:.4} | {:.4} | {:.2} / {:.2} |", r.fitted_bias, r.fitted_single_frame_noise, r.slope_first, r.slope_last);

@@ -6,11 +6,11 @@
 # with (before the separable blur became the default), so their errors are those of the first
 # runs; the taps read the r32f depth image (the default; the same AO as the G-buffer taps').
 # Run it with nothing else on the machine: the times are medians of each configuration's frames,
-# not interleaved with the others.
+# not interleaved with the others. ONLY="orbit dolly" runs only the runs named.
 set -euo pipefail
 SEPAO=${SEPAO:-target/release/sepao}
 OUT=docs/results/lavapipe/temporal
-run() { local dir=$1; shift; echo "== $dir: sepao temporal $*"; /usr/bin/time -f "$dir: %e s" "$SEPAO" temporal --quiet --blur bilateral "$@" --out "$OUT/$dir" > /dev/null; }
+run() { local dir=$1; shift; if [ -n "${ONLY:-}" ] && [[ " $ONLY " != *" $dir "* ]]; then return; fi; echo "== $dir: sepao temporal $*"; /usr/bin/time -f "$dir: %e s" "$SEPAO" temporal --quiet --blur bilateral "$@" --out "$OUT/$dir" > /dev/null; }
 run static --sizes 5,11,21
 run static_no_blur --sizes 11,21 --no-blur
 run orbit --path orbit --sizes 11
