@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""The time figures of docs/findings.md's "Accuracy across frames", from the stored runs in this folder.
-Run from this folder: python3 times.py"""
+"""The figures docs/findings.md's "Accuracy across frames" derives from the stored runs in this folder
+(times, and the own-reference errors of the moving paths).
+Run from this folder: python3 tables.py"""
 import json, math, os
 
 RUNS = ["static", "static_no_blur", "orbit", "dolly", "orbit_blur_after", "orbit_clamp", "static_blur_after",
@@ -59,7 +60,27 @@ def at_equal_time(run, lo=4, hi=32):
         print(f"| {t} | {v} | {k} | {text} | {rng} |")
     print()
 
-accumulation_cost()
-for run in ("static", "static_no_blur"):
-    to_single_full(run)
-    at_equal_time(run)
+
+def own_on_moving_paths():
+    """RMSE against the technique's own dense reference at each sample's camera, moving paths,
+    beside the still camera's (`static`, the same blur and k = 11)."""
+    still = rows(load("static"))
+    print("## RMSE against the own reference: still camera, then each moving run (frames 1 → 8 → 64)\n")
+    runs = [r for r in RUNS if r not in ("static", "static_no_blur", "static_blur_after", "static_clamp") and os.path.exists(r)]
+    print("| technique | variant | static | " + " | ".join(runs) + " |\n|---|---|---|" + "---|" * len(runs))
+    for t, v in [("crytek", "full"), ("crytek", "cross-polar"), ("vo", "full"), ("vo", "cross-polar"), ("hbao", "full"), ("hbao", "cross-naive"), ("gtao", "full"), ("gtao", "cross-naive")]:
+        def cell(d):
+            r = d.get((t, v, 11))
+            if r is None or r["samples"][0].get("rmse_vs_own") is None:
+                return "–"
+            by = {s["frames"]: s["rmse_vs_own"] for s in r["samples"]}
+            return " → ".join(f"{by[n]:.4f}" for n in (1, 8, 64) if n in by)
+        print(f"| {t} | {v} | {cell(still)} | " + " | ".join(cell(rows(load(run))) for run in runs) + " |")
+    print()
+
+if __name__ == "__main__":
+    accumulation_cost()
+    for run in ("static", "static_no_blur"):
+        to_single_full(run)
+        at_equal_time(run)
+    own_on_moving_paths()
