@@ -78,7 +78,7 @@ pub struct Temporal {
     #[arg(long, default_value_t = Temporal::default().history)]
     pub history: u32,
     /// Where the blur runs: before the accumulation (on each frame) or after it.
-    #[arg(long = "blur-order", id = "blur_order", default_value_t = Temporal::default().blur)]
+    #[arg(long = "blur-order", id = "blur_order", value_name = "BLUR_ORDER", default_value_t = Temporal::default().blur)]
     pub blur: BlurOrder,
     /// Clamp the reprojected history to the min–max of this frame's 3 × 3 neighbourhood.
     #[arg(long)]

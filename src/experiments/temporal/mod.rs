@@ -58,8 +58,8 @@ pub struct TemporalOptions {
     pub path: CameraPath,
     #[arg(long, value_delimiter = ',', default_values_t = TemporalOptions::default().techniques)]
     pub techniques: Vec<Technique>,
-    /// Variants, each where it applies.
-    #[arg(long, value_delimiter = ',', default_values_t = TemporalOptions::default().variants)]
+    /// Variants, each where it applies (default: all).
+    #[arg(long, value_delimiter = ',', default_values_t = TemporalOptions::default().variants, hide_default_value = true)]
     pub variants: Vec<Variant>,
     #[arg(long, default_value_t = TemporalOptions::default().width)]
     pub width: u32,
@@ -70,8 +70,8 @@ pub struct TemporalOptions {
     /// the power is not the raw AO's, so those are refused.
     #[command(flatten)]
     pub ao: AoOverrides,
-    /// Whether the plans blur (each frame, or the accumulated AO: `temporal.blur`); `--no-blur`:
-    /// no blur at all.
+    // Whether the plans blur (each frame, or the accumulated AO: `temporal.blur`).
+    /// No blur at all.
     #[arg(long = "no-blur", id = "no_blur", action = clap::ArgAction::SetFalse)]
     pub blur: bool,
     /// The accumulation's settings: its history N, where the blur runs, the clamp.
