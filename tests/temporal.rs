@@ -290,16 +290,22 @@ fn a_frame_index_past_the_sequence_is_an_error() {
 }
 
 /// Each bad command line ends in a message that names the mistake and a non-zero exit, never a
-/// panic (and before any frame is measured).
+/// panic, before any configuration is accumulated (a camera that sees nothing, once its converged
+/// `full` shows it).
 #[test]
 fn bad_temporal_input_is_a_clear_error() {
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 7] = [
         (&["render", "--frame-index", "4181", "--out", "/nonexistent/never"], "frame index 4181"),
         (&["temporal", "--frames", "0,4"], "each at least 1"),
         (&["temporal", "--frames", "8,4"], "must rise"),
         (&["temporal", "--frames", "1,3000"], "rotation sequence has 4181 frames"),
         (&["temporal", "--path", "sideways"], "unknown camera path \"sideways\""),
         (&["temporal", "--history", "0"], "history 0"),
+        // 32° about a target 11 units ahead takes the interior's camera into its wall
+        (
+            &["temporal", "--scene", "interior", "--path", "orbit", "--frames", "1,64", "--width", "32", "--height", "24", "--sizes", "5", "--techniques", "crytek", "--variants", "full", "--quiet", "--out", "/nonexistent/never"],
+            "sees only unoccluded surface (converged `full` has no covered pixel below 0.9961) after frame(s) 64",
+        ),
     ];
     for (args, expected) in cases {
         let out = sepao(args);

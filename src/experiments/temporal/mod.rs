@@ -31,6 +31,7 @@ use crate::cpu::reference_cache::ReferenceCache;
 use crate::cpu::truth::TruthImage;
 use crate::error::{Error, Result};
 use crate::eval::metrics::{rmse, yee, RgbImage, YeeOptions};
+use crate::experiments::render::{BLANK_AO, BLANK_COVERAGE};
 use crate::experiments::timing::Spread;
 use crate::gpu::Frame;
 use crate::progress::Progress;
@@ -330,8 +331,30 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
         }
     }
 
-    // Converged full: at the still camera, or at each sampled frame's camera of the path.
+    // Converged full: at the still camera, or at each sampled frame's camera of the path. A
+    // camera that sees (almost) nothing, or only unoccluded surface, would give errors that
+    // measure nothing: refuse it before the long part of the run, as `render` warns of it.
     let cameras: Vec<u32> = if options.path.moves() { options.frames.iter().map(|f| f - 1).collect() } else { vec![0] };
+    let blind = |frames: &[u32], what: &str| {
+        Error::InvalidParameter(format!(
+            "temporal: the {} camera of scene {:?} {what} after frame(s) {} (it has moved into or past the scene's surfaces); measure fewer frames (--frames) or take another --path",
+            options.path,
+            scene.name,
+            frames.iter().map(|n| (n + 1).to_string()).collect::<Vec<_>>().join(", ")
+        ))
+    };
+    let mut uncovered = Vec::new();
+    for &n in &cameras {
+        frame.set_camera(options.path.camera(&start, n, bounds))?;
+        frame.run_gbuffer()?;
+        let mask = frame.read_gbuffer()?.coverage_mask();
+        if (mask.iter().filter(|&&m| m).count() as f64) < BLANK_COVERAGE * mask.len() as f64 {
+            uncovered.push(n);
+        }
+    }
+    if !uncovered.is_empty() {
+        return Err(blind(&uncovered, &format!("covers under {:.0} % of the pixels", 100.0 * BLANK_COVERAGE)));
+    }
     let full_keys: Vec<(Technique, u32)> = options.sizes.iter().flat_map(|&k| options.techniques.iter().map(move |&t| (t, k))).collect();
     progress.stage("converged full (frames, at most)", (full_keys.len() * cameras.len()) as u64 * options.converge_max as u64);
     let mut converged_full: HashMap<(Technique, u32, u32), (Vec<f32>, Vec<bool>)> = HashMap::new();
@@ -343,6 +366,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
             let (image, took, change) = converge(&mut frame, &params, &camera, options.converge_tolerance, options.converge_max, &|| progress.advance(1))?;
             let gbuffer = frame.read_gbuffer()?;
             let mask = gbuffer.coverage_mask();
+            if !image.iter().zip(&mask).any(|(&ao, &m)| m && ao <= BLANK_AO) {
+                return Err(blind(&[n], &format!("sees only unoccluded surface (converged `full` has no covered pixel below {BLANK_AO:.4})")));
+            }
             if !own.contains_key(&(technique, n)) {
                 own.insert((technique, n), own_reference(&gbuffer, technique)?);
             }

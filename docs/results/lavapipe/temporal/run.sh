@@ -26,3 +26,7 @@ run orbit_history8 --path orbit --history 8 --sizes 11
 run dolly_history8 --path dolly --history 8 --sizes 11
 run orbit_history8_clamp --path orbit --history 8 --clamp "${subset[@]}"
 run orbit_history8_blur_after --path orbit --history 8 --blur-order after "${subset[@]}"
+# the built-in interior (a closed room seen from inside), still and orbiting with the short clamped history
+run interior_static --scene interior --sizes 11
+# (past 32 frames the orbit about a target 11 units ahead takes the camera into the hall's wall)
+run interior_orbit_history8_clamp --scene interior --path orbit --history 8 --clamp --sizes 11 --frames 1,2,4,8,16,32
