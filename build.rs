@@ -53,7 +53,6 @@ const DEPTH_MIP: &[(&str, u32)] = &[("LEVELS", 5), ("LOG_OFFSET", 3)];
 const MODES: &[(&str, i32, &str)] = &[
     ("TAP_LAYOUT_WORLD", 0, "`AoPush::tap_layout`: the tap step is `step_scale / z` pixels, the window scaled to R's projection"),
     ("TAP_LAYOUT_PIXEL", 1, "`AoPush::tap_layout`: one tap a pixel (the paper's Eq. (1))"),
-    ("LINE_AXIS_Y", 1, "ao_line.comp mode bit: the line runs along the frame's ey instead of ex"),
     ("LINE_WRITES_AO", 2, "ao_line.comp mode bit: the line writes AO (single axis); with none of the three WRITES bits it writes its OCC"),
     ("LINE_WRITES_SUMS", 4, "ao_line.comp mode bit: the line writes its polar-weighted sums"),
     ("LINE_WRITES_NEAR", 8, "ao_line.comp mode bit: the line writes the occupancy of its three middle taps"),
@@ -78,8 +77,41 @@ const MODES: &[(&str, i32, &str)] = &[
     ("VIEW_MODE_YEE", 3, "view_compose.comp mode: the Yee map (visible differences red) over the variant's picture"),
 ];
 
-/// Techniques, each an `estimator_<name>.glsl` selected by `ESTIMATOR_<NAME>`.
-const TECHNIQUES: &[&str] = &["crytek", "vo", "hbao", "gtao"];
+/// The shape of a technique's estimator (`EstimatorKind` in src/ao/technique.rs): written here
+/// only, handed to its GLSL as the `EST_CENTER_TAP`, `EST_STAR_LAYOUT` and `EST_WEIGHTED_SUMS`
+/// defines (0 or 1) and to Rust as `Technique::kind()`, which the CPU twin reads.
+struct EstimatorKind {
+    /// The centre pixel is a tap of a line (a k-tap line); otherwise P is the line's origin.
+    center_tap: bool,
+    /// The full form is a star of k lines through P (horizons need rays from P), else the k×k
+    /// grid of Eq. (1).
+    star_layout: bool,
+    /// OCC is a ratio of sums over the taps, Σ w num / Σ w den, so taps can carry weights and
+    /// lines' sums can be added; otherwise (a horizon's running maximum) each line has its OCC.
+    weighted_sums: bool,
+}
+
+/// Techniques, each an `estimator_<name>.glsl` selected by `ESTIMATOR_<NAME>`, and its shape.
+/// A star is summed as lines (`est_line_sums`, ao_full.comp), which only the estimators without
+/// weighted sums define: `main` refuses a weighted star.
+const TECHNIQUES: &[(&str, EstimatorKind)] = &[
+    ("crytek", EstimatorKind { center_tap: true, star_layout: false, weighted_sums: true }),
+    ("vo", EstimatorKind { center_tap: true, star_layout: false, weighted_sums: true }),
+    ("hbao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false }),
+    ("gtao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false }),
+];
+
+/// The tap layout's fixed-point constants (ao_common.glsl's header), as (name, GLSL type, value):
+/// written to GLSL as `const` and to Rust as `pub const` of the same names. TAP_SHIFT and the
+/// cell limit are derived from the first three in `main`.
+const TAPS: &[(&str, &str, &str)] = &[
+    // the tap step's cap, in pixels
+    ("MAX_STEP_PX", "float", "1024.0"),
+    // tap steps are in units of 1/STEP_SUBPIXEL px (a power of two)
+    ("STEP_SUBPIXEL", "int", "4"),
+    // frame directions are in units of 2^-DIR_ONE_SHIFT
+    ("DIR_ONE_SHIFT", "int", "12"),
+];
 /// Kernels compiled once per technique.
 const PER_TECHNIQUE: &[&str] = &["ao_full.comp", "ao_line.comp", "ao_transport.comp", "ao_cross.comp"];
 /// Shaders compiled once, or once per set of defines: (file, constant suffix, defines).
@@ -123,6 +155,56 @@ fn main() -> Result<()> {
         writeln!(layout_glsl, "const int {name} = {value};  // {meaning}")?;
         writeln!(layout_rs, "/// {meaning}\npub const {name}: i32 = {value};")?;
     }
+    // The depth MIP's level rule: a tap d px out reads level ⌊log2 d⌋ − LOG_OFFSET, so taps
+    // nearer than 2^(LOG_OFFSET + 1) px read the G-buffer itself.
+    let near_px = 1u32 << (table_value(DEPTH_MIP, "LOG_OFFSET")? + 1);
+    writeln!(layout_glsl, "#define DEPTH_MIP_NEAR_PX {near_px}")?;
+    writeln!(layout_rs, "/// Taps nearer than this (2^(LOG_OFFSET + 1) px) read the G-buffer, not a MIP level.\npub const DEPTH_MIP_NEAR_PX: u32 = {near_px};")?;
+    // The tap constants, and those derived from them: the fixed-point shift of a tap's offset
+    // (the direction's and the step's fractional bits) and the cell transport's limit
+    // |ey(p) · ex(q)| ≤ 1/2 in the product's units of 2^(-2 · DIR_ONE_SHIFT).
+    for (name, ty, value) in TAPS {
+        let rust_ty = match *ty {
+            "float" => "f32",
+            "int" => "i32",
+            other => bail!("build.rs TAPS: {name}: type {other} is neither float nor int"),
+        };
+        writeln!(layout_glsl, "const {ty} {name} = {value};")?;
+        writeln!(layout_rs, "pub const {name}: {rust_ty} = {value};")?;
+    }
+    let int_of = |name: &str| -> Result<u32> {
+        let (_, _, value) = TAPS.iter().find(|(n, _, _)| *n == name).ok_or_else(|| anyhow!("build.rs TAPS: no {name}"))?;
+        value.parse().with_context(|| format!("build.rs TAPS: {name}"))
+    };
+    let (subpixel, dir_shift) = (int_of("STEP_SUBPIXEL")?, int_of("DIR_ONE_SHIFT")?);
+    if !subpixel.is_power_of_two() {
+        bail!("build.rs TAPS: STEP_SUBPIXEL {subpixel} must be a power of two (the taps' offsets are shifted, not divided)");
+    }
+    let tap_shift = dir_shift + subpixel.trailing_zeros();
+    writeln!(layout_glsl, "const int TAP_SHIFT = {tap_shift};  // DIR_ONE_SHIFT + log2(STEP_SUBPIXEL)")?;
+    writeln!(layout_rs, "/// DIR_ONE_SHIFT + log2(STEP_SUBPIXEL): a tap's offset t · s4 · e has this many fractional bits.\npub const TAP_SHIFT: i32 = {tap_shift};")?;
+    let cell_limit = 1u64 << (2 * dir_shift - 1);
+    writeln!(layout_glsl, "const int CELL_COS_LIMIT = {cell_limit};  // 1/2 in units of 2^-(2 DIR_ONE_SHIFT)")?;
+    writeln!(layout_rs, "/// The cell transport's |ey(p) · ex(q)| ≤ 1/2, in the frame directions' product's units, 2^-(2 DIR_ONE_SHIFT).\npub const CELL_COS_LIMIT: i32 = {cell_limit};")?;
+    // The estimators' shapes, as Technique::kind().
+    writeln!(layout_rs, "/// Each technique's estimator shape (build.rs's `TECHNIQUES`): what `Technique::kind` returns.")?;
+    writeln!(layout_rs, "pub const fn estimator_kind(technique: crate::ao::technique::Technique) -> crate::ao::technique::EstimatorKind {{\n    use crate::ao::technique::{{EstimatorKind, Technique}};\n    match technique {{")?;
+    for (name, kind) in TECHNIQUES {
+        if kind.star_layout && kind.weighted_sums {
+            bail!("build.rs TECHNIQUES: {name}: a star layout sums its lines with est_line_sums, which a weighted-sum estimator does not define (ao_full.comp)");
+        }
+        let EstimatorKind { center_tap, star_layout, weighted_sums } = kind;
+        writeln!(layout_rs, "        Technique::{} => EstimatorKind {{ center_tap: {center_tap}, star_layout: {star_layout}, weighted_sums: {weighted_sums} }},", capitalised(name))?;
+    }
+    writeln!(layout_rs, "    }}\n}}")?;
+    // and as the defines each technique's kernels are compiled with
+    writeln!(layout_rs, "/// The defines each technique's kernels are compiled with (build.rs's `TECHNIQUES`), as (name, value).")?;
+    writeln!(layout_rs, "pub fn estimator_defines(technique: &str) -> Option<&'static [(&'static str, &'static str)]> {{\n    match technique {{")?;
+    for (name, kind) in TECHNIQUES {
+        let defines = estimator_defines(name, kind);
+        writeln!(layout_rs, "        {name:?} => Some(&{defines:?}),")?;
+    }
+    writeln!(layout_rs, "        _ => None,\n    }}\n}}")?;
     std::fs::write(out.join("ao_layout.glsl"), &layout_glsl)?;
     std::fs::write(out.join("ao_layout.rs"), &layout_rs)?;
 
@@ -138,10 +220,11 @@ fn main() -> Result<()> {
         .collect();
     // Each also as its floor twin (estimator_floor.glsl): the same taps, no estimator maths.
     for kernel in PER_TECHNIQUE {
-        for technique in TECHNIQUES {
+        for (technique, kind) in TECHNIQUES {
             let t = technique.to_uppercase();
-            jobs.push((kernel, const_name(kernel, &t), vec![format!("ESTIMATOR_{t}")]));
-            jobs.push((kernel, const_name(kernel, &format!("{t}_FLOOR")), vec![format!("ESTIMATOR_{t}"), "FLOOR_KERNEL".into()]));
+            let defines: Vec<String> = estimator_defines(technique, kind).iter().map(|(name, value)| format!("{name}={value}")).collect();
+            jobs.push((kernel, const_name(kernel, &t), defines.clone()));
+            jobs.push((kernel, const_name(kernel, &format!("{t}_FLOOR")), defines.into_iter().chain(["FLOOR_KERNEL".to_string()]).collect()));
         }
     }
     for (file, name, defines) in jobs {
@@ -156,7 +239,7 @@ fn main() -> Result<()> {
     // technique once (src/ao/technique.rs) and finds its SPIR-V here.
     generated.push_str("pub fn per_technique(file: &str, technique: &str, floor: bool) -> Option<&'static [u32]> {\n    match (file, technique, floor) {\n");
     for kernel in PER_TECHNIQUE {
-        for technique in TECHNIQUES {
+        for (technique, _) in TECHNIQUES {
             let t = technique.to_uppercase();
             writeln!(generated, "        ({kernel:?}, {technique:?}, false) => Some({}),", const_name(kernel, &t))?;
             writeln!(generated, "        ({kernel:?}, {technique:?}, true) => Some({}),", const_name(kernel, &format!("{t}_FLOOR")))?;
@@ -202,6 +285,28 @@ fn glsl_sources(glsl: &Path, out: &Path) -> Result<String> {
     Ok(text)
 }
 
+/// The defines that select a technique's estimator and state its shape, as (name, value).
+fn estimator_defines(technique: &str, kind: &EstimatorKind) -> Vec<(String, &'static str)> {
+    let flag = |on: bool| if on { "1" } else { "0" };
+    vec![
+        (format!("ESTIMATOR_{}", technique.to_uppercase()), "1"),
+        ("EST_CENTER_TAP".to_string(), flag(kind.center_tap)),
+        ("EST_STAR_LAYOUT".to_string(), flag(kind.star_layout)),
+        ("EST_WEIGHTED_SUMS".to_string(), flag(kind.weighted_sums)),
+    ]
+}
+
+/// A value of one of the (name, u32) tables.
+fn table_value(table: &[(&str, u32)], name: &str) -> Result<u32> {
+    table.iter().find(|(n, _)| *n == name).map(|(_, v)| *v).ok_or_else(|| anyhow!("build.rs: no {name} in its table"))
+}
+
+/// `crytek` → `Crytek`: a technique's name as its `Technique` variant.
+fn capitalised(name: &str) -> String {
+    let mut chars = name.chars();
+    chars.next().map(|c| c.to_uppercase().chain(chars).collect()).unwrap_or_default()
+}
+
 fn const_name(file: &str, suffix: &str) -> String {
     let stem = file.replace('.', "_").to_uppercase();
     if suffix.is_empty() { stem } else { format!("{stem}_{suffix}") }
@@ -230,8 +335,10 @@ fn compile(
     options.set_optimization_level(shaderc::OptimizationLevel::Performance);
     options.set_warnings_as_errors();
     options.set_generate_debug_info();
+    // NAME or NAME=VALUE (VALUE 1 when not given)
     for define in defines {
-        options.add_macro_definition(define, Some("1"));
+        let (name, value) = define.split_once('=').unwrap_or((define, "1"));
+        options.add_macro_definition(name, Some(value));
     }
     let include_dir = glsl.join("include");
     let generated_dir = generated_dir.to_path_buf();

@@ -13,6 +13,11 @@
 // Background pixels read AO = 1.
 #include "ao_common.glsl"
 #include "estimator.glsl"
+// The star sums its lines with est_line_sums, which only the estimators without weighted sums
+// define; build.rs's TECHNIQUES refuses a weighted star, and so does this.
+#if EST_STAR_LAYOUT && EST_WEIGHTED_SUMS
+#error "ao_full.comp: a star layout needs an estimator without weighted sums (est_line_sums)"
+#endif
 
 layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 
@@ -29,26 +34,24 @@ void main() {
     int s4 = tap_step(c.depth);
     const int h = KERNEL_HALF_TAPS;
     float occ;
-    if (EST_STAR_LAYOUT) {
-#if !EST_WEIGHTED_SUMS
-        vec2 sums = vec2(0.0);   // the lines' (numerator, weight): est_line_sums
-        for (int j = 0; j < KERNEL_DIR_COUNT; ++j) {
-            sums += est_line_sums(walk_line(p, c, frame_dir(p, j), s4, h, false));
-        }
-        occ = sums.y > 0.0 ? sums.x / sums.y : 0.0;
-#endif
-    } else {
-        ivec2 ex = s4 * frame_dir(p, 0);
-        ivec2 ey = perp(ex);
-        Acc acc = est_begin(c, ex);
-        for (int b = -h; b <= h; ++b) {
-            [[unroll]] for (int a = -h; a <= h; ++a) {   // as the line walk (line_walk.glsl)
-                int level = mip_level(max(abs(a), abs(b)) * s4);
-                ivec2 q = mip_snap(tap_pixel(p, a * ex + b * ey), level);
-                est_tap(acc, c, q, fetch_tap(q, level), 0);
-            }
-        }
-        occ = est_occlusion(acc);
+#if EST_STAR_LAYOUT
+    vec2 sums = vec2(0.0);   // the lines' (numerator, weight): est_line_sums
+    for (int j = 0; j < KERNEL_DIR_COUNT; ++j) {
+        sums += est_line_sums(walk_line(p, c, frame_dir(p, j), s4, h, false));
     }
+    occ = sums.y > 0.0 ? sums.x / sums.y : 0.0;
+#else
+    ivec2 ex = s4 * frame_dir(p, 0);
+    ivec2 ey = perp(ex);
+    Acc acc = est_begin(c, ex);
+    for (int b = -h; b <= h; ++b) {
+        [[unroll]] for (int a = -h; a <= h; ++a) {   // as the line walk (line_walk.glsl)
+            int level = mip_level(max(abs(a), abs(b)) * s4);
+            ivec2 q = mip_snap(tap_pixel(p, a * ex + b * ey), level);
+            est_tap(acc, c, q, fetch_tap(q, level), 0);
+        }
+    }
+    occ = est_occlusion(acc);
+#endif
     imageStore(u_ao_raw, p, vec4(1.0 - occ));
 }

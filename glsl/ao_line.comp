@@ -3,8 +3,8 @@
 //
 // Input:  u_gbuffer, u_frames.
 // With half_taps = h the line has k = 2h + 1 taps (HBAO: 2h); single-axis-2k runs it with
-// h = k, i.e. twice the taps over the same radius. What it writes is set by the mode bits:
-//   bit 0 (LINE_AXIS_Y): the line's axis, 0 = the pixel's local ex, 1 = its local ey = perp(ex)
+// h = k, i.e. twice the taps over the same radius, along the pixel's local ex. What it writes
+// is set by the mode bits:
 //   bit 1 (LINE_WRITES_AO): u_ao_raw = 1 - OCC_line (single-axis: the line is the result)
 //   bit 2 (LINE_WRITES_SUMS): u_line_sums = the line's polar-weighted sums (weighted-sum
 //         estimators): (Σ |t| num_t, Σ |t| den_t), t ≠ 0            (separable-polar, separable)
@@ -19,7 +19,7 @@ layout(set = 0, binding = BINDING_OCC_LINE, r32f) uniform writeonly image2D u_oc
 layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 layout(set = 0, binding = BINDING_LINE_SUMS, rg32f) uniform writeonly image2D u_line_sums;
 
-// LINE_AXIS_Y and LINE_WRITES_*: the mode bits, from build.rs's MODES table (ao_layout.glsl).
+// LINE_WRITES_*: the mode bits, from build.rs's MODES table (ao_layout.glsl).
 
 void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {}
 #include "line_walk.glsl"
@@ -34,7 +34,6 @@ void main() {
     Acc near = est_begin(c, ivec2(0));
     if (!is_background(c)) {
         ivec2 e = frame_dir(p, 0);
-        if ((KERNEL_MODE & LINE_AXIS_Y) != 0) e = perp(e);
         int s4 = tap_step(c.depth);
         acc = walk_line(p, c, e, s4, KERNEL_HALF_TAPS, polar);
         if ((KERNEL_MODE & LINE_WRITES_NEAR) != 0) near = walk_line(p, c, e, s4, 1, false);

@@ -60,9 +60,9 @@ void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {
     if (KERNEL_MODE == TRANSPORT_SEPARABLE && EST_WEIGHTED_SUMS != 0) {
         // cell transport (the loop is unrolled, so abs(t) >= 2 is decided at compile time)
         if (abs(t) >= 2) {
-            // |ey(p) · ex(q)| ≤ 1/2, exactly, in integer units of 2^-24
+            // |ey(p) · ex(q)| ≤ 1/2, exactly, in integer units of 2^-24 (CELL_COS_LIMIT: build.rs)
             ivec2 ex_q = frame_dir(q, 0);
-            bool in_cell = abs(g_ey.x * ex_q.x + g_ey.y * ex_q.y) <= (1 << (2 * DIR_ONE_SHIFT - 1));
+            bool in_cell = abs(g_ey.x * ex_q.x + g_ey.y * ex_q.y) <= CELL_COS_LIMIT;
             float w = in_cell ? geometric_weight(g_centre, tap) : 0.0;
             float near = imageLoad(u_occ_line, q).x;
             g_moved += float(abs(t)) * w * (tap_sums.y * near - tap_sums.x);

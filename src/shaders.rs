@@ -1,8 +1,8 @@
 //! The SPIR-V that build.rs compiled from `glsl/`, as aligned `u32` words.
 
 use crate::error::{Error, Result};
-use crate::ao::plan::Kernel;
-use crate::ao::technique::Technique;
+use crate::ao::plan::{Kernel, KernelSpec};
+use crate::ao::technique::TapDepth;
 
 #[allow(dead_code)]
 mod generated {
@@ -34,30 +34,34 @@ pub fn kernel_file(kernel: Kernel) -> &'static str {
     }
 }
 
-/// The defines a shared kernel is built with for a pass's `tap_depth` (the compact chain's
-/// prefilter, once per format); none for the others.
-pub fn shared_defines(kernel: Kernel, tap_depth: i32) -> &'static [&'static str] {
-    match kernel {
-        Kernel::TapDepth if tap_depth == layout::TAP_DEPTH_R16F => &["TAP_CHAIN_R16F"],
-        _ => &[],
+/// The defines a kernel is built with, as (name, value): a per-technique kernel its
+/// technique's (build.rs's `TECHNIQUES`: `ESTIMATOR_<NAME>` and the estimator's shape), the
+/// compact chain's prefilter its format's; none for the others.
+pub fn defines(spec: &KernelSpec) -> Vec<(&'static str, &'static str)> {
+    match (spec.kernel(), spec.technique) {
+        (Kernel::TapDepth, _) if spec.tap_depth == TapDepth::R16f => vec![("TAP_CHAIN_R16F", "1")],
+        (k, Some(technique)) if !k.is_shared() => layout::estimator_defines(technique.name()).unwrap_or_default().to_vec(),
+        _ => Vec::new(),
     }
 }
 /// Also here, beside the SPIR-V that uses it.
 pub use crate::ao::layout;
 
-/// The SPIR-V of one AO kernel for one technique (the blur and the depth MIP's prefilter are
-/// shared by all), or its floor twin (`floor`: the same taps without the estimator's maths,
-/// glsl/include/estimator_floor.glsl), with a name. `tap_depth` (the pass's `AoPush::tap_depth`)
-/// picks the compact prefilter's format.
-pub fn kernel(kernel: Kernel, technique: Technique, floor: bool, tap_depth: i32) -> Result<(String, &'static [u32])> {
+/// The SPIR-V of a spec's kernel, with a name: a per-technique kernel for its technique, or its
+/// floor twin (the same taps without the estimator's maths, glsl/include/estimator_floor.glsl);
+/// the blur, the prefilters and the accumulation, shared by all (the compact prefilter in the
+/// spec's format).
+pub fn kernel(spec: &KernelSpec) -> Result<(String, &'static [u32])> {
+    let kernel = spec.kernel();
     let file = match kernel {
         Kernel::Blur => return Ok(("ao_blur".to_string(), AO_BLUR_COMP)),
         Kernel::DepthMip => return Ok(("depth_mip".to_string(), DEPTH_MIP_COMP)),
         Kernel::Accumulate => return Ok(("ao_accumulate".to_string(), AO_ACCUMULATE_COMP)),
-        Kernel::TapDepth if tap_depth == layout::TAP_DEPTH_R16F => return Ok(("tap_depth r16f".to_string(), TAP_DEPTH_COMP_R16F)),
+        Kernel::TapDepth if spec.tap_depth == TapDepth::R16f => return Ok(("tap_depth r16f".to_string(), TAP_DEPTH_COMP_R16F)),
         Kernel::TapDepth => return Ok(("tap_depth r32f".to_string(), TAP_DEPTH_COMP)),
         Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => kernel_file(kernel),
     };
+    let (technique, floor) = (spec.technique.ok_or_else(|| Error::Other(format!("{file}: a per-technique kernel with no technique")))?, spec.floor);
     let words = per_technique(file, technique.name(), floor)
         .ok_or_else(|| Error::Other(format!("no SPIR-V for {file} with technique {} (build.rs's TECHNIQUES lists it?)", technique.name())))?;
     let name = format!("{kernel:?} {}{}", technique.name(), if floor { " floor" } else { "" }).to_lowercase();
@@ -85,17 +89,19 @@ pub fn compile_compute(name: &str, source: &str) -> Result<Vec<u32>> {
 #[cfg(test)]
 mod tests {
     use super::kernel;
-    use crate::ao::plan::Kernel;
-    use crate::ao::technique::Technique;
+    use crate::ao::plan::{CrossMode, KernelSpec, LineOutput, Mode, TransportMode};
+    use crate::ao::technique::{TapDepth, Technique};
 
     /// Every technique's name finds its four kernels and their floor twins in the table
     /// build.rs generated (a technique missing from build.rs's TECHNIQUES fails here).
     #[test]
     fn every_technique_has_its_kernels_and_floor_twins() {
         for technique in Technique::ALL {
-            for k in [Kernel::Full, Kernel::Line, Kernel::Transport, Kernel::Cross] {
+            for mode in [Mode::Full, Mode::Line(LineOutput::Occ), Mode::Transport(TransportMode::Naive), Mode::Cross(CrossMode::Naive)] {
                 for floor in [false, true] {
-                    let (name, words) = kernel(k, technique, floor, 0).unwrap_or_else(|e| panic!("{technique} {k:?}: {e}"));
+                    let spec = KernelSpec { floor, ..KernelSpec::new(mode, technique, 1, 1, 4, 0, TapDepth::Gbuffer) };
+                    let k = spec.kernel();
+                    let (name, words) = kernel(&spec).unwrap_or_else(|e| panic!("{technique} {k:?}: {e}"));
                     assert_eq!(words[0], 0x0723_0203, "{name}: not SPIR-V");
                     assert_eq!(name.ends_with(" floor"), floor, "{name}");
                 }

@@ -52,7 +52,7 @@ fn the_layouts_agree_where_the_world_step_is_one_pixel() {
             let b = compare(&mut frame, &pixel);
             let plan = Plan::new(&world, frame.intrinsics, w, h);
             // the estimator's pass (not the compact taps' prefilter, whose steps mean nothing)
-            let push = &plan.passes.iter().find(|p| p.kernel.has_floor_twin()).expect("an estimator pass").push;
+            let push = &plan.passes.iter().find(|p| p.kernel().has_floor_twin()).expect("an estimator pass").push;
             let covered = a.gbuffer.texels.iter().filter(|t| is_covered(t)).count();
             let one_pixel: Vec<usize> = (0..a.gbuffer.texels.len())
                 .filter(|&i| {

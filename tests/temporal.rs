@@ -26,7 +26,8 @@ fn surface(gbuffer: &GBuffer, p: IVec2) -> sepao::cpu::Surface {
         inv_focal: 1.0 / gbuffer.intrinsics.focal,
         ..Default::default()
     };
-    KernelContext { gbuffer, frames: &frames, push, floor: false }.fetch_surface(p)
+    let spec = sepao::ao::plan::KernelSpec::new(sepao::ao::plan::Mode::Full, Technique::Crytek, 0, 1, 1, 0, sepao::TapDepth::Gbuffer);
+    KernelContext { gbuffer, frames: &frames, spec, push, floor: false }.fetch_surface(p)
 }
 
 fn gbuffer_of(frame: &mut Frame) -> GBuffer {

@@ -15,14 +15,17 @@
 //     s = r_px / h = (R · f / z_p) / h  pixels        (push constant step_scale = R · f / h),
 // so the window always spans the sphere of radius R around P, whatever its distance. To make
 // the GPU and the CPU reference land on exactly the same pixels, tap positions are integer
-// arithmetic: s is quantised to 1/4 px and capped at MAX_STEP_PX, frame directions are
-// quantised to 1/4096 (the frame table), and the tap at t steps along e is
-//     q = p + floor(t · s4 · e4096 / 2^14 + 1/2),      clamped to the image.
+// arithmetic: s is quantised to 1/STEP_SUBPIXEL px (1/4) and capped at MAX_STEP_PX, frame
+// directions are quantised to 2^-DIR_ONE_SHIFT (1/4096, the frame table), and the tap at t steps
+// along e is
+//     q = p + floor(t · s4 · e4096 / 2^TAP_SHIFT + 1/2),      clamped to the image,
+// TAP_SHIFT = 14 being both fractions' bits. These constants are build.rs's TAPS table
+// (ao_layout.glsl), which the CPU twin reads too.
 //
 // Depth MIP (SAO [MHB12], XeGTAO), when KERNEL_MIP_LEVELS = L > 0: a far tap reads a coarser
 // copy of the G-buffer. A tap whose offset from p is d pixels (|t|·s on a line, max(|a|, |b|)·s
-// on the grid) reads level l = clamp(⌊log2 d⌋ - 3, 0, L), so taps within 16 px read the
-// G-buffer itself. Level l is a point sample of the G-buffer, not an average (an averaged depth
+// on the grid) reads level l = clamp(⌊log2 d⌋ - DEPTH_MIP_LOG_OFFSET, 0, L) (offset 3), so taps
+// within DEPTH_MIP_NEAR_PX (16) px read the G-buffer itself (build.rs's DEPTH_MIP table). Level l is a point sample of the G-buffer, not an average (an averaged depth
 // lies on no surface): its texel c holds the pixel src_l(c) = min(c·2^l + 2^(l-1), size - 1),
 // the middle of the block it stands for (depth_mip.comp). So a tap at q becomes the tap at the
 // pixel src_l(q >> l), with that pixel's ray: the same surface as at full resolution, snapped
@@ -59,7 +62,9 @@ layout(set = 0, binding = BINDING_GBUFFER_MIP) uniform texture2D u_gbuffer_mip;
 // placeholder when no plan has compact taps.
 layout(set = 0, binding = BINDING_TAP_DEPTH) uniform texture2D u_tap_depth;
 
-// The per-dispatch parameters (`AoPush` in src/ao/plan.rs, field for field). Kernels read
+// The per-dispatch parameters (`AoPush` in src/ao/plan.rs, field for field): what varies between
+// dispatches of one pipeline; what selects code paths or loop counts is a specialisation
+// constant below. Kernels read
 // them through `pc`, a private copy that main() fills first (load_params): on lavapipe a
 // push-constant read is a bounds-checked per-lane load that the JIT does not hoist out of
 // loops, so reading the block inside the tap loops cost a gather and a division per tap.
@@ -69,33 +74,22 @@ struct AoPush {
     float inv_focal;     // 1 / f
     float radius;        // R, AO radius in view-space units
     float step_scale;    // R · f / h: tap step in pixels is step_scale / z_p
-    int   half_taps;     // h: steps per half-line
-    int   pattern;       // m: the interleaved pattern is m × m pixels
-    int   dir_count;     // directions per pattern cell in the frame table
-    int   mode;          // kernel-specific, see each kernel's header (kernels read KERNEL_MODE)
     float weight_sigma;  // geometric weight tolerance, as a fraction of R (transport and blur)
     int   tap_layout;    // TAP_LAYOUT_WORLD or TAP_LAYOUT_PIXEL (tap_step)
-    int   mip_levels;    // L: depth MIP levels the taps may read, 0 = none (fetch_tap)
-    int   tap_depth;     // TAP_DEPTH_GBUFFER, TAP_DEPTH_R32F or TAP_DEPTH_R16F (fetch_tap)
 };
 layout(push_constant) uniform AoPushBlock { AoPush params; } u_push;
 AoPush pc;
 void load_params() { pc = u_push.params; }
 
-// Specialisation constants: the host sets them to the same values as the push constants of
-// the same name, so the compiler drops the code paths of other modes and knows every loop's
-// trip count (one pipeline per configuration, built before anything is timed).
-layout(constant_id = SPEC_MODE) const int KERNEL_MODE = 0;             // = pc.mode
-layout(constant_id = SPEC_HALF_TAPS) const int KERNEL_HALF_TAPS = 1;   // = pc.half_taps
-layout(constant_id = SPEC_DIR_COUNT) const int KERNEL_DIR_COUNT = 1;   // = pc.dir_count
-layout(constant_id = SPEC_PATTERN) const int KERNEL_PATTERN = 4;       // = pc.pattern
-layout(constant_id = SPEC_MIP_LEVELS) const int KERNEL_MIP_LEVELS = 0; // = pc.mip_levels
-layout(constant_id = SPEC_TAP_DEPTH) const int KERNEL_TAP_DEPTH = 0;   // = pc.tap_depth
-
-const float MAX_STEP_PX = 1024.0;
-const int   DIR_ONE_SHIFT = 12;   // frame directions are in units of 2^-12
-const int   STEP_SUBPIXEL = 4;    // tap steps are in units of 1/4 px
-const int   TAP_SHIFT = DIR_ONE_SHIFT + 2;   // 14: the direction's 12 and the step's 2 fractional bits
+// Specialisation constants (`KernelSpec` in src/ao/plan.rs, which names each by its SPEC_* id),
+// so the compiler drops the code paths of other modes and knows every loop's trip count (one
+// pipeline per configuration, built before anything is timed).
+layout(constant_id = SPEC_MODE) const int KERNEL_MODE = 0;             // kernel-specific, see each kernel's header
+layout(constant_id = SPEC_HALF_TAPS) const int KERNEL_HALF_TAPS = 1;   // h: steps per half-line
+layout(constant_id = SPEC_DIR_COUNT) const int KERNEL_DIR_COUNT = 1;   // directions per pattern cell in the frame table
+layout(constant_id = SPEC_PATTERN) const int KERNEL_PATTERN = 4;       // m: the interleaved pattern is m × m pixels
+layout(constant_id = SPEC_MIP_LEVELS) const int KERNEL_MIP_LEVELS = 0; // L: depth MIP levels the taps may read, 0 = none
+layout(constant_id = SPEC_TAP_DEPTH) const int KERNEL_TAP_DEPTH = 0;   // TAP_DEPTH_GBUFFER, _R32F or _R16F (fetch_tap)
 
 // One G-buffer sample: the surface point and its normal.
 struct Surface {

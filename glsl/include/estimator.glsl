@@ -1,10 +1,12 @@
 // estimator.glsl — picks the technique's estimator at build time (build.rs defines one of
 // ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO per compiled kernel).
 //
-// An estimator is the only thing a technique provides. Its interface:
-//     const bool EST_CENTER_TAP;   is the centre pixel a tap of a line (Crytek, VO) or not (HBAO)
-//     const bool EST_STAR_LAYOUT;  full form: a star of k lines through P (HBAO) or a k×k grid
-//     #define EST_WEIGHTED_SUMS    1: a weighted-sum estimator (Crytek, VO), 0: a horizon one (HBAO)
+// The estimator's shape comes with it, as defines of 0 or 1 that build.rs writes from its
+// TECHNIQUES table (the same table gives Rust's `Technique::kind()`, which the CPU twin reads):
+//     EST_CENTER_TAP     is the centre pixel a tap of a line (Crytek, VO) or not (HBAO, GTAO)
+//     EST_STAR_LAYOUT    full form: a star of k lines through P (HBAO, GTAO) or a k×k grid
+//     EST_WEIGHTED_SUMS  1: a weighted-sum estimator (Crytek, VO), 0: a horizon one (HBAO, GTAO)
+// An estimator is otherwise the only thing a technique provides. Its interface:
 //     struct Acc;                  what one line (or the whole grid) accumulates
 //     Acc   est_begin(Surface centre, ivec2 e);   e: the line's screen direction (1/4096 units;
 //              the grid passes its ex); an estimator that needs the line's plane (GTAO's slice)
@@ -22,11 +24,11 @@
 // A horizon estimator's line is not a sum over its taps (the horizon is a running maximum), so
 // neither applies to it. It says instead how its lines combine (the full form's star):
 //     vec2  est_line_sums(Acc);    (numerator, weight): lines combine as Σ num / Σ weight
-// Adding a technique: write estimator_<name>.glsl with this interface, add a branch here, and
-// register it in src/ao/technique.rs (docs/shaders.md lists every place).
+// Adding a technique: write estimator_<name>.glsl with this interface, add a branch here, give
+// its shape in build.rs's TECHNIQUES, and register it in src/ao/technique.rs (docs/shaders.md lists every place).
 #if defined(FLOOR_KERNEL)
 // The benchmark's floor twin (estimator_floor.glsl): the technique's estimator comes in under
-// other names, for its layout flags (EST_CENTER_TAP, EST_STAR_LAYOUT, EST_WEIGHTED_SUMS) only.
+// other names; its shape (EST_CENTER_TAP, EST_STAR_LAYOUT, EST_WEIGHTED_SUMS) is the technique's.
 #define Acc technique_Acc
 #define est_begin technique_est_begin
 #define est_tap technique_est_tap

@@ -10,9 +10,8 @@
 // (paper Eq. (1) over the k×k taps with w_t = 1; the polar cross weighs its taps by |t|).
 #include "hemisphere_chord.glsl"
 
-const bool EST_CENTER_TAP = true;     // the centre pixel is a tap (a k-tap line)
-const bool EST_STAR_LAYOUT = false;   // the full form is a k×k grid
-#define EST_WEIGHTED_SUMS 1
+// Shape (build.rs's TECHNIQUES): the centre pixel is a tap (a k-tap line), the full form a
+// k×k grid, OCC a ratio of weighted sums.
 const float CRYTEK_EPSILON = 0.1;     // width of the linear comparison, as a fraction of R
 
 struct Acc { vec2 sums; };            // (Σ w num, Σ w den)

@@ -31,9 +31,8 @@
 // neighbours' lines, one step away, as two more slices of p's star, each carrying its own
 // occluded share (OCC), weighted by similarity. Nothing else of a neighbour's slice is p's.
 
-const bool EST_CENTER_TAP = false;    // P is the slice's apex, not a tap
-const bool EST_STAR_LAYOUT = true;    // the full form is a star of k slices
-#define EST_WEIGHTED_SUMS 0
+// Shape (build.rs's TECHNIQUES): P is the slice's apex, not a tap; the full form is a star of
+// k slices; no weighted sums.
 const float GTAO_HALF_PI = 1.57079632679;
 
 struct Acc {

@@ -11,9 +11,8 @@
 // sum over its taps (the horizon is a running maximum), so HBAO is not a weighted-sum
 // estimator: no polar weights, and lines combine as a mean of their OCC.
 
-const bool EST_CENTER_TAP = false;    // P itself is the horizon's origin, not a tap
-const bool EST_STAR_LAYOUT = true;
-#define EST_WEIGHTED_SUMS 0
+// Shape (build.rs's TECHNIQUES): P itself is the horizon's origin, not a tap; the full form is
+// a star; no weighted sums.
 const float HBAO_SIN_BIAS = 0.1;      // ignore horizons lower than ~5.7° (tessellation noise)
 
 struct Acc { vec2 sin_horizon; vec2 ao; };

@@ -9,9 +9,7 @@
 // normalisation: an open plane occupies exactly none of it, at every view angle.
 #include "hemisphere_chord.glsl"
 
-const bool EST_CENTER_TAP = true;
-const bool EST_STAR_LAYOUT = false;
-#define EST_WEIGHTED_SUMS 1
+// Shape (build.rs's TECHNIQUES): a centre tap, a k×k grid, weighted sums.
 
 struct Acc { vec2 sums; };            // (Σ w num, Σ w den)
 

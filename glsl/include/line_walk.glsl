@@ -32,7 +32,7 @@ void walk_tap(inout Acc acc, Surface c, ivec2 q, Surface s, int t, int side, boo
 
 Acc walk_line(ivec2 p, Surface c, ivec2 e, int s4, int h, bool polar) {
     Acc acc = est_begin(c, e);
-    if (EST_CENTER_TAP && !polar) walk_tap(acc, c, p, c, 0, 0, polar);
+    if (EST_CENTER_TAP != 0 && !polar) walk_tap(acc, c, p, c, 0, 0, polar);
     // h is a specialisation constant, so the walk unrolls into straight-line code: the tap
     // offsets and weights become constants (docs/shaders.md)
     [[unroll]] for (int t = 1; t <= h; ++t) {

@@ -1,12 +1,18 @@
-//! The passes of each variant, as data: which kernel runs with which push constants. The GPU
-//! frame records this plan and the CPU reference executes the very same plan, so the two
-//! cannot drift apart in anything but the kernels' arithmetic.
+//! The passes of each variant, as data. A pass is one value: its kernel in a typed mode with the
+//! specialisation constants it is built with ([`KernelSpec`], also the pipeline's key), its
+//! per-dispatch push block ([`AoPush`]) and the images it reads and writes ([`Pass::reads`],
+//! [`Pass::writes`]). The GPU frame records this plan and the CPU twin executes the very same
+//! plan; image allocation, barriers, the twin's output routing and the taps per pixel all follow
+//! from the passes' declarations, so the two cannot drift apart in anything but the kernels'
+//! arithmetic.
 
 use super::pattern::FrameTable;
 use super::technique::{AoParams, BlurKind, TapDepth, TapLayout, Technique, Variant};
 use super::{Intrinsics, PassId};
 
-/// The push constants of every AO kernel (`AoPush` in glsl/include/ao_common.glsl).
+/// The push constants of every AO kernel (`AoPush` in glsl/include/ao_common.glsl): what varies
+/// from dispatch to dispatch of one pipeline. Everything a kernel's code paths or loop counts
+/// depend on is a specialisation constant instead ([`KernelSpec`]).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct AoPush {
@@ -15,29 +21,21 @@ pub struct AoPush {
     pub inv_focal: f32,
     pub radius: f32,
     pub step_scale: f32,
-    pub half_taps: i32,
-    pub pattern: i32,
-    pub dir_count: i32,
-    pub mode: i32,
     pub weight_sigma: f32,
     /// [`TAP_LAYOUT_WORLD`] or [`TAP_LAYOUT_PIXEL`].
     pub tap_layout: i32,
-    /// L: the depth MIP levels the taps may read ([`DEPTH_MIP_LEVELS`] with a MIP, else 0).
-    pub mip_levels: i32,
-    /// What the taps read: [`TAP_DEPTH_GBUFFER`], [`TAP_DEPTH_R32F`] or [`TAP_DEPTH_R16F`]
-    /// (ao_common.glsl's `fetch_tap`; the `tap_depth` pass writes the chain in that format).
-    pub tap_depth: i32,
 }
 
-// The kernels' modes: build.rs's `MODES` table, shared with the GLSL through ao_layout.glsl.
+// The kernels' mode values: build.rs's `MODES` table, shared with the GLSL through
+// ao_layout.glsl. Only `Mode::value` and `TapDepth`'s value below read them.
 use super::layout::{
-    ACCUMULATE_READS_BLURRED, BLUR_BILATERAL, BLUR_BOX, BLUR_X, BLUR_Y, CROSS_NAIVE, CROSS_POLAR, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS,
-    TAP_DEPTH_GBUFFER, TAP_DEPTH_R16F, TAP_DEPTH_R32F, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR, TRANSPORT_SEPARABLE,
-    TRANSPORT_WHOLE_LINES,
+    ACCUMULATE_CLAMP, ACCUMULATE_READS_BLURRED, BLUR_BILATERAL, BLUR_BOX, BLUR_X, BLUR_Y, CROSS_NAIVE, CROSS_POLAR, LINE_WRITES_AO, LINE_WRITES_NEAR,
+    LINE_WRITES_SUMS, TAP_DEPTH_GBUFFER, TAP_DEPTH_R16F, TAP_DEPTH_R32F, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR,
+    TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
 };
 
-/// Levels of the depth MIP beyond the G-buffer: a tap at d ≥ 16 px reads level ⌊log2 d⌋ - 3, so
-/// level 5 serves offsets from 256 px (build.rs's table).
+/// Levels of the depth MIP beyond the G-buffer: a tap at d ≥ 2^(LOG_OFFSET + 1) px reads level
+/// ⌊log2 d⌋ − LOG_OFFSET (build.rs's `DEPTH_MIP` table).
 pub const DEPTH_MIP_LEVELS: u32 = super::layout::DEPTH_MIP_LEVELS;
 
 impl AoPush {
@@ -56,19 +54,13 @@ impl AoPush {
             ("inv_focal", offset_of!(AoPush, inv_focal), "float", format!("{:?}", self.inv_focal)),
             ("radius", offset_of!(AoPush, radius), "float", format!("{:?}", self.radius)),
             ("step_scale", offset_of!(AoPush, step_scale), "float", format!("{:?}", self.step_scale)),
-            ("half_taps", offset_of!(AoPush, half_taps), "int", self.half_taps.to_string()),
-            ("pattern", offset_of!(AoPush, pattern), "int", self.pattern.to_string()),
-            ("dir_count", offset_of!(AoPush, dir_count), "int", self.dir_count.to_string()),
-            ("mode", offset_of!(AoPush, mode), "int", self.mode.to_string()),
             ("weight_sigma", offset_of!(AoPush, weight_sigma), "float", format!("{:?}", self.weight_sigma)),
             ("tap_layout", offset_of!(AoPush, tap_layout), "int", self.tap_layout.to_string()),
-            ("mip_levels", offset_of!(AoPush, mip_levels), "int", self.mip_levels.to_string()),
-            ("tap_depth", offset_of!(AoPush, tap_depth), "int", self.tap_depth.to_string()),
         ]
     }
 }
 
-/// A compute kernel of the AO machinery.
+/// A compute kernel of the AO machinery: which SPIR-V a pass runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Kernel {
     /// ao_full.comp: the k² reference.
@@ -79,21 +71,20 @@ pub enum Kernel {
     Transport,
     /// ao_cross.comp: the pixel's own two lines in one pass (the cross forms).
     Cross,
-    /// ao_blur.comp: the blurs (`mode`: whole window, x, y, or box).
+    /// ao_blur.comp: the blurs (whole window, x, y, or box).
     Blur,
-    /// depth_mip.comp: the depth MIP's prefilter, a dispatch for each of the `mip_levels`
-    /// levels (each with its level as `mode`).
+    /// depth_mip.comp: the depth MIP's prefilter, a dispatch for each level.
     DepthMip,
     /// ao_accumulate.comp: this frame's AO into the reprojected history (src/ao/temporal.rs).
     Accumulate,
-    /// tap_depth.comp: the compact taps' depth chain, a dispatch for level 0 and each of the
-    /// `mip_levels` levels (each with its level as `mode`), r32f or r16f by `tap_depth`.
+    /// tap_depth.comp: the compact taps' depth chain, a dispatch for level 0 and each MIP level,
+    /// r32f or r16f.
     TapDepth,
 }
 
 impl Kernel {
-    /// The blur and the depth MIP's prefilter serve every technique: one SPIR-V each, and no
-    /// floor twin.
+    /// The blur, the prefilters and the accumulation serve every technique: one SPIR-V each,
+    /// and no floor twin.
     pub fn is_shared(self) -> bool {
         matches!(self, Kernel::Blur | Kernel::DepthMip | Kernel::Accumulate | Kernel::TapDepth)
     }
@@ -103,40 +94,255 @@ impl Kernel {
         !self.is_shared()
     }
 
-    /// The specialisation constants the kernel reads, from a pass's push constants: (mode, half
-    /// taps, directions per cell, pattern side, MIP levels, tap depth), as `SPEC_MODE` …
-    /// `SPEC_TAP_DEPTH`. The shared kernels keep only theirs (the blur its mode and pattern, the
-    /// prefilters their level in `mode`, the compact one its format) and zeros, so one pipeline
-    /// of each serves every plan.
-    pub fn spec_constants(self, push: &AoPush) -> [i32; 6] {
+    /// Whether the kernel walks the estimator's taps (and so reads the frame table and the tap
+    /// depths).
+    pub fn walks_taps(self) -> bool {
+        matches!(self, Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross)
+    }
+}
+
+/// What a pass-1 line writes (ao_line.comp).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LineOutput {
+    /// The line's AO (the single-axis forms), into `AO_RAW`.
+    Ao,
+    /// The line's OCC, which pass 2 reads at its neighbours, into `OCC_LINE`.
+    Occ,
+    /// The line's polar-weighted sums, into `LINE_SUMS`.
+    Sums,
+    /// The sums, and the occupancy of the line's three middle taps into `OCC_LINE` (the cell
+    /// transport).
+    SumsAndNear,
+}
+
+/// How pass 2 (ao_transport.comp) combines its own y line with pass 1's results.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TransportMode {
+    /// The paper's method as rebuilt: the cell transport (weighted sums), or two adjacent lines.
+    Separable,
+    /// The mean of the pixel's own two lines.
+    Naive,
+    /// The pixel's own two lines, polar-weighted, one ratio of sums.
+    Polar,
+    /// Each neighbour's whole line stands for a row of the window.
+    WholeLines,
+}
+
+/// How ao_cross.comp combines the pixel's own two lines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum CrossMode {
+    /// The mean of the two lines' OCC.
+    Naive,
+    /// Polar-weighted, one ratio of sums (weighted-sum estimators).
+    Polar,
+}
+
+/// One pass of a blur (ao_blur.comp).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BlurStep {
+    /// The geometry-aware blur over the whole window.
+    Bilateral,
+    /// The geometry-aware blur along x, into `AO_BLUR_X`.
+    X,
+    /// Along y, from `AO_BLUR_X`.
+    Y,
+    /// The window's box weights alone, background excluded.
+    Box,
+}
+
+/// A kernel and its mode: which code path of which kernel a pass runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Mode {
+    Full,
+    Line(LineOutput),
+    Transport(TransportMode),
+    Cross(CrossMode),
+    Blur(BlurStep),
+    /// The depth MIP's level `level` (1 … L).
+    DepthMip { level: u32 },
+    /// The compact chain's level `level` (0 … L).
+    TapDepth { level: u32 },
+    /// The accumulation; it reads the blurred AO (the blur runs before it) or the unblurred, and
+    /// clamps the history or not.
+    Accumulate { blurred_input: bool, clamp: bool },
+}
+
+impl Mode {
+    pub fn kernel(self) -> Kernel {
         match self {
-            Kernel::Blur => [push.mode, 0, 0, push.pattern, 0, 0],
-            Kernel::DepthMip | Kernel::Accumulate => [push.mode, 0, 0, 0, 0, 0],
-            Kernel::TapDepth => [push.mode, 0, 0, 0, 0, push.tap_depth],
-            Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => {
-                [push.mode, push.half_taps, push.dir_count, push.pattern, push.mip_levels, push.tap_depth]
-            }
+            Mode::Full => Kernel::Full,
+            Mode::Line(_) => Kernel::Line,
+            Mode::Transport(_) => Kernel::Transport,
+            Mode::Cross(_) => Kernel::Cross,
+            Mode::Blur(_) => Kernel::Blur,
+            Mode::DepthMip { .. } => Kernel::DepthMip,
+            Mode::TapDepth { .. } => Kernel::TapDepth,
+            Mode::Accumulate { .. } => Kernel::Accumulate,
+        }
+    }
+
+    /// `SPEC_MODE`'s value, in the terms of build.rs's `MODES` table that each kernel's GLSL
+    /// reads (`KERNEL_MODE`): the one place the typed modes become the kernels' integers.
+    pub fn value(self) -> i32 {
+        let bit = |on: bool, bit: i32| if on { bit } else { 0 };
+        match self {
+            Mode::Full => 0,
+            Mode::Line(LineOutput::Ao) => LINE_WRITES_AO,
+            Mode::Line(LineOutput::Occ) => 0,
+            Mode::Line(LineOutput::Sums) => LINE_WRITES_SUMS,
+            Mode::Line(LineOutput::SumsAndNear) => LINE_WRITES_SUMS | LINE_WRITES_NEAR,
+            Mode::Transport(TransportMode::Separable) => TRANSPORT_SEPARABLE,
+            Mode::Transport(TransportMode::Naive) => TRANSPORT_NAIVE,
+            Mode::Transport(TransportMode::Polar) => TRANSPORT_POLAR,
+            Mode::Transport(TransportMode::WholeLines) => TRANSPORT_WHOLE_LINES,
+            Mode::Cross(CrossMode::Naive) => CROSS_NAIVE,
+            Mode::Cross(CrossMode::Polar) => CROSS_POLAR,
+            Mode::Blur(BlurStep::Bilateral) => BLUR_BILATERAL,
+            Mode::Blur(BlurStep::X) => BLUR_X,
+            Mode::Blur(BlurStep::Y) => BLUR_Y,
+            Mode::Blur(BlurStep::Box) => BLUR_BOX,
+            Mode::DepthMip { level } | Mode::TapDepth { level } => level as i32,
+            Mode::Accumulate { blurred_input, clamp } => bit(blurred_input, ACCUMULATE_READS_BLURRED) | bit(clamp, ACCUMULATE_CLAMP),
         }
     }
 }
 
-/// One pass of a plan.
-#[derive(Clone, Copy, Debug)]
-pub struct Pass {
-    pub id: PassId,
-    pub kernel: Kernel,
-    pub push: AoPush,
+impl TapDepth {
+    /// `SPEC_TAP_DEPTH`'s value: `TAP_DEPTH_*` of build.rs's `MODES` table.
+    pub fn value(self) -> i32 {
+        match self {
+            TapDepth::Gbuffer => TAP_DEPTH_GBUFFER,
+            TapDepth::R32f => TAP_DEPTH_R32F,
+            TapDepth::R16f => TAP_DEPTH_R16F,
+        }
+    }
+}
+
+/// One specialisation constant: its id (build.rs's `SPEC_IDS`), its name there, its value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SpecConstant {
+    pub id: u32,
+    pub name: &'static str,
+    pub value: i32,
+}
+
+/// What a pipeline is built from: the kernel in its mode, the estimator it is compiled with,
+/// and the specialisation constants (ao_common.glsl's `KERNEL_*`), so that each configuration
+/// compiles only its own code path, with known loop trip counts. The pipelines are keyed on it;
+/// [`KernelSpec::new`] keeps only what the kernel reads, so one pipeline of each shared kernel
+/// serves every plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct KernelSpec {
+    pub mode: Mode,
+    /// The estimator the kernel is compiled with (`ESTIMATOR_*`); `None` for a shared kernel.
+    pub technique: Option<Technique>,
+    /// The floor twin (`FLOOR_KERNEL`); never for a shared kernel.
+    pub floor: bool,
+    /// h: steps per half-line.
+    pub half_taps: u32,
+    /// Directions per pattern cell in the frame table.
+    pub dir_count: u32,
+    /// m: the interleaved pattern is m × m pixels (the blur's window too).
+    pub pattern: u32,
+    /// L: the depth MIP levels the taps may read, 0 = none.
+    pub mip_levels: u32,
+    /// What the taps read (an AO kernel), or which chain the compact prefilter writes.
+    pub tap_depth: TapDepth,
+}
+
+impl KernelSpec {
+    /// The spec of `mode`'s kernel, with what that kernel does not read set to its default: the
+    /// blur keeps its mode and pattern, the depth MIP and the accumulation their mode, the
+    /// compact prefilter its mode and format; the AO kernels everything.
+    pub fn new(mode: Mode, technique: Technique, half_taps: u32, dir_count: u32, pattern: u32, mip_levels: u32, tap_depth: TapDepth) -> KernelSpec {
+        let all = KernelSpec { mode, technique: Some(technique), floor: false, half_taps, dir_count, pattern, mip_levels, tap_depth };
+        let shared = KernelSpec { mode, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer };
+        match mode.kernel() {
+            Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => all,
+            Kernel::Blur => KernelSpec { pattern, ..shared },
+            Kernel::TapDepth => KernelSpec { tap_depth, ..shared },
+            Kernel::DepthMip | Kernel::Accumulate => shared,
+        }
+    }
+
+    pub fn kernel(&self) -> Kernel {
+        self.mode.kernel()
+    }
+
+    /// The same kernel at another level (a prefilter's dispatches).
+    pub fn at_level(self, level: u32) -> KernelSpec {
+        let mode = match self.mode {
+            Mode::DepthMip { .. } => Mode::DepthMip { level },
+            Mode::TapDepth { .. } => Mode::TapDepth { level },
+            other => other,
+        };
+        KernelSpec { mode, ..self }
+    }
+
+    /// The specialisation constants, by name, with the device's workgroup: every `SPEC_*` id of
+    /// build.rs's table, in id order.
+    pub fn constants(&self, workgroup: [u32; 2]) -> Vec<SpecConstant> {
+        use super::layout::*;
+        let c = |id, name, value: u32| SpecConstant { id, name, value: value as i32 };
+        let mut all = vec![
+            SpecConstant { id: SPEC_MODE, name: "MODE", value: self.mode.value() },
+            c(SPEC_HALF_TAPS, "HALF_TAPS", self.half_taps),
+            c(SPEC_DIR_COUNT, "DIR_COUNT", self.dir_count),
+            c(SPEC_PATTERN, "PATTERN", self.pattern),
+            c(SPEC_WORKGROUP_X, "WORKGROUP_X", workgroup[0]),
+            c(SPEC_WORKGROUP_Y, "WORKGROUP_Y", workgroup[1]),
+            c(SPEC_MIP_LEVELS, "MIP_LEVELS", self.mip_levels),
+            SpecConstant { id: SPEC_TAP_DEPTH, name: "TAP_DEPTH", value: self.tap_depth.value() },
+        ];
+        all.sort_by_key(|s| s.id);
+        all
+    }
+
+    /// The images a pass of this spec reads besides the G-buffer and the frame table, and those
+    /// it writes: what the kernel's GLSL touches in this mode (ao_transport.comp: the polar forms
+    /// read pass 1's sums, the cell transport its near occupancy too, every other form pass 1's
+    /// OCC; a tap-walking kernel reads its taps from the compact chain, which holds the MIP's
+    /// levels too, or through the depth MIP).
+    fn images(&self) -> (Images, Images) {
+        use PassImage::*;
+        let weighted = self.technique.is_some_and(|t| t.weighted_sums());
+        let (mut reads, writes) = match self.mode {
+            Mode::Full | Mode::Cross(_) => (Images::of(&[]), Images::of(&[AoRaw])),
+            Mode::Line(LineOutput::Ao) => (Images::of(&[]), Images::of(&[AoRaw])),
+            Mode::Line(LineOutput::Occ) => (Images::of(&[]), Images::of(&[OccLine])),
+            Mode::Line(LineOutput::Sums) => (Images::of(&[]), Images::of(&[LineSums])),
+            Mode::Line(LineOutput::SumsAndNear) => (Images::of(&[]), Images::of(&[OccLine, LineSums])),
+            Mode::Transport(TransportMode::Separable) if weighted => (Images::of(&[LineSums, OccLine]), Images::of(&[AoRaw])),
+            Mode::Transport(TransportMode::Polar) if weighted => (Images::of(&[LineSums]), Images::of(&[AoRaw])),
+            Mode::Transport(_) => (Images::of(&[OccLine]), Images::of(&[AoRaw])),
+            Mode::Blur(BlurStep::X) => (Images::of(&[AoRaw]), Images::of(&[AoBlurX])),
+            Mode::Blur(BlurStep::Y) => (Images::of(&[AoBlurX]), Images::of(&[Ao])),
+            Mode::Blur(_) => (Images::of(&[AoRaw]), Images::of(&[Ao])),
+            Mode::DepthMip { .. } => (Images::of(&[]), Images::of(&[DepthMip])),
+            Mode::TapDepth { .. } => (Images::of(&[]), Images::of(&[TapDepth])),
+            Mode::Accumulate { blurred_input, .. } => {
+                (Images::of(&[if blurred_input { Ao } else { AoRaw }, History, PrevGbuffer]), Images::of(&[AoTemporal, History]))
+            }
+        };
+        if self.kernel().walks_taps() && self.tap_depth != super::technique::TapDepth::Gbuffer {
+            reads.push(TapDepth);
+        } else if self.kernel().walks_taps() && self.mip_levels > 0 {
+            reads.push(DepthMip);
+        }
+        (reads, writes)
+    }
 }
 
 /// An image a pass reads or writes, besides the G-buffer and the frame table that every AO pass
 /// reads; named as its binding in build.rs's table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum PassImage {
     /// `OCC_LINE`: pass 1's OCC, or its near occupancy (r32f).
     OccLine,
     /// `LINE_SUMS`: pass 1's polar-weighted sums (rg32f).
     LineSums,
     /// `AO_RAW`: the unblurred AO.
+    #[default]
     AoRaw,
     /// `AO`: the blurred AO.
     Ao,
@@ -177,61 +383,99 @@ impl PassImage {
     }
 }
 
+/// A short list of images, in the order declared (a pass touches at most four).
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct Images {
+    list: [PassImage; 4],
+    len: usize,
+}
+
+impl Images {
+    fn of(images: &[PassImage]) -> Images {
+        let mut list = Images { list: [PassImage::AoRaw; 4], len: 0 };
+        for &image in images {
+            list.push(image);
+        }
+        list
+    }
+
+    fn push(&mut self, image: PassImage) {
+        self.list[self.len] = image;
+        self.len += 1;
+    }
+
+    pub fn as_slice(&self) -> &[PassImage] {
+        &self.list[..self.len]
+    }
+
+    pub fn contains(&self, image: PassImage) -> bool {
+        self.as_slice().contains(&image)
+    }
+}
+
+impl std::fmt::Debug for Images {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.as_slice()).finish()
+    }
+}
+
+/// One pass of a plan: what it runs, what it pushes, what it reads and writes.
+#[derive(Clone, Copy, Debug)]
+pub struct Pass {
+    pub id: PassId,
+    /// The kernel, its mode and its specialisation constants: the pipeline (for a prefilter, its
+    /// first level's).
+    pub spec: KernelSpec,
+    pub push: AoPush,
+    reads: Images,
+    writes: Images,
+    /// The prefilters' last level: one dispatch a level from the spec's level to it.
+    last_level: u32,
+}
+
 impl Pass {
-    /// The images this pass writes, from its kernel and mode.
-    pub fn writes(&self) -> Vec<PassImage> {
-        let mode = self.push.mode;
-        match self.kernel {
-            Kernel::Full | Kernel::Transport | Kernel::Cross => vec![PassImage::AoRaw],
-            Kernel::Line if mode & LINE_WRITES_AO != 0 => vec![PassImage::AoRaw],
-            Kernel::Line => {
-                let mut images = Vec::new();
-                // the near occupancy, or (with neither sums nor near) the line's OCC
-                if mode & LINE_WRITES_NEAR != 0 || mode & LINE_WRITES_SUMS == 0 {
-                    images.push(PassImage::OccLine);
-                }
-                if mode & LINE_WRITES_SUMS != 0 {
-                    images.push(PassImage::LineSums);
-                }
-                images
-            }
-            Kernel::Blur if mode == BLUR_X => vec![PassImage::AoBlurX],
-            Kernel::Blur => vec![PassImage::Ao],
-            Kernel::DepthMip => vec![PassImage::DepthMip],
-            Kernel::Accumulate => vec![PassImage::AoTemporal, PassImage::History],
-            Kernel::TapDepth => vec![PassImage::TapDepth],
+    /// A pass of `spec`, whose reads and writes are its kernel's in that mode.
+    pub fn new(id: PassId, spec: KernelSpec, push: AoPush) -> Pass {
+        let (reads, writes) = spec.images();
+        let last_level = match spec.mode {
+            Mode::DepthMip { level } | Mode::TapDepth { level } => level,
+            _ => 0,
+        };
+        Pass { id, spec, push, reads, writes, last_level }
+    }
+
+    /// A prefilter pass over the levels `first..=last` (the spec keeps only what the kernel reads,
+    /// so the levels are the pass's).
+    fn prefilter(id: PassId, spec: KernelSpec, push: AoPush, last: u32) -> Pass {
+        Pass { last_level: last, ..Pass::new(id, spec, push) }
+    }
+
+    pub fn kernel(&self) -> Kernel {
+        self.spec.kernel()
+    }
+
+    /// The images this pass writes.
+    pub fn writes(&self) -> &[PassImage] {
+        self.writes.as_slice()
+    }
+
+    /// The images this pass reads besides the G-buffer and the frame table.
+    pub fn reads(&self) -> &[PassImage] {
+        self.reads.as_slice()
+    }
+
+    /// The pipelines of the pass's dispatches: one for an AO pass, one a level for a prefilter
+    /// (the depth MIP's levels 1 … L, the compact chain's 0 … L), each its level as its mode.
+    pub fn dispatch_specs(&self) -> Vec<KernelSpec> {
+        match self.spec.mode {
+            Mode::DepthMip { level } | Mode::TapDepth { level } => (level..=self.last_level).map(|l| self.spec.at_level(l)).collect(),
+            _ => vec![self.spec],
         }
     }
 
-    /// The images this pass reads besides the G-buffer and the frame table, from its kernel,
-    /// mode and `technique` (ao_transport.comp: the polar forms read pass 1's sums, the cell
-    /// transport its near occupancy too, every other form pass 1's OCC).
-    pub fn reads(&self, technique: Technique) -> Vec<PassImage> {
-        let mut images = match self.kernel {
-            Kernel::Transport => {
-                let polar = technique.weighted_sums() && (self.push.mode == TRANSPORT_SEPARABLE || self.push.mode == TRANSPORT_POLAR);
-                match (polar, self.push.mode == TRANSPORT_SEPARABLE) {
-                    (true, true) => vec![PassImage::LineSums, PassImage::OccLine],
-                    (true, false) => vec![PassImage::LineSums],
-                    (false, _) => vec![PassImage::OccLine],
-                }
-            }
-            Kernel::Blur if self.push.mode == BLUR_Y => vec![PassImage::AoBlurX],
-            Kernel::Blur => vec![PassImage::AoRaw],
-            Kernel::Accumulate => {
-                let input = if self.push.mode & ACCUMULATE_READS_BLURRED != 0 { PassImage::Ao } else { PassImage::AoRaw };
-                vec![input, PassImage::History, PassImage::PrevGbuffer]
-            }
-            Kernel::Full | Kernel::Line | Kernel::Cross | Kernel::DepthMip | Kernel::TapDepth => Vec::new(),
-        };
-        let taps_pass = matches!(self.kernel, Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross);
-        // the compact chain holds the MIP's levels too
-        if taps_pass && self.push.tap_depth != TAP_DEPTH_GBUFFER {
-            images.push(PassImage::TapDepth);
-        } else if taps_pass && self.push.mip_levels > 0 {
-            images.push(PassImage::DepthMip);
-        }
-        images
+    /// The MIP levels a prefilter writes beyond level 0 (L), 0 for the others.
+    pub fn mip_levels(&self) -> u32 {
+        self.last_level
     }
 }
 
@@ -272,79 +516,73 @@ pub struct Plan {
 impl Plan {
     pub fn new(params: &AoParams, intrinsics: Intrinsics, width: u32, height: u32) -> Plan {
         let frames = FrameTable::new(params);
-        let push_for = |half_taps: u32, mode: i32| AoPush {
+        let push_for = |half_taps: u32| AoPush {
             size: [width as i32, height as i32],
             principal: intrinsics.principal,
             inv_focal: 1.0 / intrinsics.focal,
             radius: params.radius,
             step_scale: params.radius * intrinsics.focal / half_taps as f32,
-            half_taps: half_taps as i32,
-            pattern: params.pattern as i32,
-            dir_count: frames.dir_count as i32,
-            mode,
             weight_sigma: params.weight_sigma,
             tap_layout: match params.layout {
                 TapLayout::World => TAP_LAYOUT_WORLD,
                 TapLayout::Pixel => TAP_LAYOUT_PIXEL,
             },
-            mip_levels: if params.depth_mip { DEPTH_MIP_LEVELS as i32 } else { 0 },
-            tap_depth: match params.tap_depth {
-                TapDepth::Gbuffer => TAP_DEPTH_GBUFFER,
-                TapDepth::R32f => TAP_DEPTH_R32F,
-                TapDepth::R16f => TAP_DEPTH_R16F,
-            },
         };
+        let mip_levels = if params.depth_mip { DEPTH_MIP_LEVELS } else { 0 };
+        let spec_for = |mode: Mode, half_taps: u32, tap_depth: TapDepth| {
+            KernelSpec::new(mode, params.technique, half_taps, frames.dir_count, params.pattern, mip_levels, tap_depth)
+        };
+        let h = params.half_taps();
+        let pass = |id: PassId, mode: Mode| Pass::new(id, spec_for(mode, h, params.tap_depth), push_for(h));
         // Passes whose taps' normals are read (the transport's geometric weight) read the
         // G-buffer at their taps whatever the parameters say.
-        let with_normals = |push: AoPush| AoPush { tap_depth: TAP_DEPTH_GBUFFER, ..push };
-        let h = params.half_taps();
+        let with_normals = |id: PassId, mode: Mode| Pass::new(id, spec_for(mode, h, TapDepth::Gbuffer), push_for(h));
         let weighted = params.technique.weighted_sums();
-        let line_x = |mode: i32| Pass { id: PassId::AoLineX, kernel: Kernel::Line, push: push_for(h, mode) };
-        let pass_y = |id: PassId, mode: i32| {
-            let push = push_for(h, mode);
-            let push = if mode == TRANSPORT_SEPARABLE || mode == TRANSPORT_WHOLE_LINES { with_normals(push) } else { push };
-            Pass { id, kernel: Kernel::Transport, push }
+        let line_x = |output: LineOutput| pass(PassId::AoLineX, Mode::Line(output));
+        let pass_y = |id: PassId, mode: TransportMode| match mode {
+            TransportMode::Separable | TransportMode::WholeLines => with_normals(id, Mode::Transport(mode)),
+            TransportMode::Naive | TransportMode::Polar => pass(id, Mode::Transport(mode)),
         };
-        let cross = |mode: i32| Pass { id: PassId::AoCross, kernel: Kernel::Cross, push: push_for(h, mode) };
+        let cross = |mode: CrossMode| pass(PassId::AoCross, Mode::Cross(mode));
         let mut passes = match params.variant {
-            Variant::Full => vec![Pass { id: PassId::AoFull, kernel: Kernel::Full, push: push_for(h, 0) }],
+            Variant::Full => vec![pass(PassId::AoFull, Mode::Full)],
             // Weighted-sum estimators: pass 1 writes its polar sums and its near occupancy (the
             // cell transport); HBAO: its OCC (the adjacent lines' transport).
             Variant::Separable | Variant::SeparableGlobal => {
-                let pass1 = if weighted { LINE_WRITES_SUMS | LINE_WRITES_NEAR } else { 0 };
-                vec![line_x(pass1), pass_y(PassId::AoTransportY, TRANSPORT_SEPARABLE)]
+                let pass1 = if weighted { LineOutput::SumsAndNear } else { LineOutput::Occ };
+                vec![line_x(pass1), pass_y(PassId::AoTransportY, TransportMode::Separable)]
             }
-            Variant::SeparableNaive if params.two_pass_cross => vec![line_x(0), pass_y(PassId::AoNaiveY, TRANSPORT_NAIVE)],
-            Variant::SeparablePolar if params.two_pass_cross => vec![line_x(LINE_WRITES_SUMS), pass_y(PassId::AoPolarY, TRANSPORT_POLAR)],
-            Variant::SeparableNaive => vec![cross(CROSS_NAIVE)],
-            Variant::SeparablePolar => vec![cross(CROSS_POLAR)],
-            Variant::SeparableWholeLines => vec![line_x(0), pass_y(PassId::AoWholeLinesY, TRANSPORT_WHOLE_LINES)],
-            Variant::SingleAxis => vec![Pass { id: PassId::AoLine, kernel: Kernel::Line, push: push_for(h, LINE_WRITES_AO) }],
+            Variant::SeparableNaive if params.two_pass_cross => vec![line_x(LineOutput::Occ), pass_y(PassId::AoNaiveY, TransportMode::Naive)],
+            Variant::SeparablePolar if params.two_pass_cross => vec![line_x(LineOutput::Sums), pass_y(PassId::AoPolarY, TransportMode::Polar)],
+            Variant::SeparableNaive => vec![cross(CrossMode::Naive)],
+            Variant::SeparablePolar => vec![cross(CrossMode::Polar)],
+            Variant::SeparableWholeLines => vec![line_x(LineOutput::Occ), pass_y(PassId::AoWholeLinesY, TransportMode::WholeLines)],
+            Variant::SingleAxis => vec![pass(PassId::AoLine, Mode::Line(LineOutput::Ao))],
             // Twice the taps over the same radius: h' = k steps per half-line.
             Variant::SingleAxis2k => {
-                vec![Pass { id: PassId::AoLine2k, kernel: Kernel::Line, push: push_for(params.size, LINE_WRITES_AO) }]
+                vec![Pass::new(PassId::AoLine2k, spec_for(Mode::Line(LineOutput::Ao), params.size, params.tap_depth), push_for(params.size))]
             }
         };
         // The prefilters first: the compact chain (which carries the MIP's levels as depths) for
         // the passes whose taps read it, the depth MIP for those that read G-buffer taps through it.
-        let reads = |image: PassImage| passes.iter().any(|p| p.reads(params.technique).contains(&image));
+        let reads = |image: PassImage| passes.iter().any(|p| p.reads().contains(&image));
         let mut prefilters = Vec::new();
         if reads(PassImage::TapDepth) {
-            prefilters.push(Pass { id: PassId::TapDepth, kernel: Kernel::TapDepth, push: push_for(h, 0) });
+            prefilters.push(Pass::prefilter(PassId::TapDepth, spec_for(Mode::TapDepth { level: 0 }, h, params.tap_depth), push_for(h), mip_levels));
         }
         if reads(PassImage::DepthMip) {
-            prefilters.push(Pass { id: PassId::DepthMip, kernel: Kernel::DepthMip, push: with_normals(push_for(h, 0)) });
+            prefilters.push(Pass::prefilter(PassId::DepthMip, spec_for(Mode::DepthMip { level: 1 }, h, TapDepth::Gbuffer), push_for(h), mip_levels));
         }
         passes.splice(0..0, prefilters);
         let blur = || {
-            let blur = |id: PassId, mode: i32| Pass { id, kernel: Kernel::Blur, push: with_normals(push_for(h, mode)) };
+            let blur = |id: PassId, step: BlurStep| with_normals(id, Mode::Blur(step));
             match params.blur_kind {
-                BlurKind::Bilateral => vec![blur(PassId::AoBlur, BLUR_BILATERAL)],
-                BlurKind::Separable => vec![blur(PassId::AoBlurX, BLUR_X), blur(PassId::AoBlurY, BLUR_Y)],
-                BlurKind::Box => vec![blur(PassId::AoBlur, BLUR_BOX)],
+                BlurKind::Bilateral => vec![blur(PassId::AoBlur, BlurStep::Bilateral)],
+                BlurKind::Separable => vec![blur(PassId::AoBlurX, BlurStep::X), blur(PassId::AoBlurY, BlurStep::Y)],
+                BlurKind::Box => vec![blur(PassId::AoBlur, BlurStep::Box)],
             }
         };
-        let accumulate = |blurred: bool, t: &super::temporal::Temporal| Pass { id: PassId::AoAccumulate, kernel: Kernel::Accumulate, push: push_for(h, t.mode(blurred)) };
+        let accumulate = |blurred: bool, t: &super::temporal::Temporal| pass(PassId::AoAccumulate, t.mode(blurred));
         match (&params.temporal, params.blur) {
             (None, true) => passes.extend(blur()),
             (None, false) => {}
@@ -362,34 +600,56 @@ impl Plan {
     }
 
     /// The same passes with the AO kernels' floor twins.
-    pub fn floor_twin(self) -> Plan {
+    pub fn floor_twin(mut self) -> Plan {
+        for pass in &mut self.passes {
+            pass.spec.floor = pass.kernel().has_floor_twin();
+        }
         Plan { floor: true, ..self }
     }
 
-    /// The images the plan's passes write ([`Pass::writes`]).
+    /// The images the plan's passes read or write ([`Pass::reads`], [`Pass::writes`]): what
+    /// must be allocated.
     pub fn images(&self) -> PlanImages {
-        let written: Vec<PassImage> = self.passes.iter().flat_map(Pass::writes).collect();
+        let used = |image: PassImage| self.passes.iter().any(|p| p.writes().contains(&image) || p.reads().contains(&image));
         PlanImages {
-            occ_line: written.contains(&PassImage::OccLine),
-            line_sums: written.contains(&PassImage::LineSums),
+            occ_line: used(PassImage::OccLine),
+            line_sums: used(PassImage::LineSums),
             ao_raw: true,
-            ao_blurred: written.contains(&PassImage::Ao),
-            ao_blur_x: written.contains(&PassImage::AoBlurX),
-            depth_mip: written.contains(&PassImage::DepthMip),
-            temporal: written.contains(&PassImage::AoTemporal),
-            tap_depth: written.contains(&PassImage::TapDepth).then_some((self.params.tap_depth, self.params.depth_mip)),
+            ao_blurred: used(PassImage::Ao),
+            ao_blur_x: used(PassImage::AoBlurX),
+            depth_mip: used(PassImage::DepthMip),
+            temporal: used(PassImage::AoTemporal),
+            tap_depth: used(PassImage::TapDepth).then_some((self.params.tap_depth, self.params.depth_mip)),
         }
+    }
+
+    /// For each pass, whether it must wait for the passes before it (one compute → compute
+    /// barrier): it reads or writes an image that a pass since the last barrier wrote, or writes
+    /// one that such a pass read. The first pass follows the G-buffer's own barrier.
+    pub fn barriers(&self) -> Vec<bool> {
+        let (mut written, mut read): (Vec<PassImage>, Vec<PassImage>) = (Vec::new(), Vec::new());
+        self.passes
+            .iter()
+            .enumerate()
+            .map(|(i, pass)| {
+                let hazard = pass.reads().iter().chain(pass.writes()).any(|m| written.contains(m)) || pass.writes().iter().any(|m| read.contains(m));
+                let barrier = i > 0 && hazard;
+                if barrier {
+                    written.clear();
+                    read.clear();
+                }
+                written.extend_from_slice(pass.writes());
+                read.extend_from_slice(pass.reads());
+                barrier
+            })
+            .collect()
     }
 
     /// The image that holds the plan's final AO: the image its last pass writes (the blur's, the
     /// accumulation's, or the unblurred AO). The accumulation followed by the blur hands the
     /// blur its output through the unblurred AO's image (`AoPasses`, `cpu::run_plan`).
     pub fn output(&self) -> PassImage {
-        match self.passes.last().map(|p| p.kernel) {
-            Some(Kernel::Blur) => PassImage::Ao,
-            Some(Kernel::Accumulate) => PassImage::AoTemporal,
-            _ => PassImage::AoRaw,
-        }
+        self.passes.last().and_then(|p| p.writes().first().copied()).unwrap_or(PassImage::AoRaw)
     }
 
     /// Taps per pixel of the AO passes of `technique`'s `variant` at size k (the blur excluded):
@@ -397,34 +657,35 @@ impl Plan {
     pub fn ao_taps_per_pixel(technique: Technique, variant: Variant, size: u32) -> u64 {
         let params = AoParams { technique, variant, size, blur: false, ..AoParams::default() };
         let plan = Plan::new(&params, Intrinsics { focal: 1.0, principal: [0.5, 0.5] }, 1, 1);
-        plan.passes.iter().map(|p| Plan::taps_per_pixel(p, technique)).sum()
+        plan.passes.iter().map(Plan::taps_per_pixel).sum()
     }
 
-    /// Estimator taps per pixel of each pass (the blur's taps are its window). A pass-1 line
-    /// that also writes its near occupancy walks three more taps (two without a centre tap);
-    /// a polar line skips its centre (it weighs nothing).
-    pub fn taps_per_pixel(pass: &Pass, technique: Technique) -> u64 {
-        let (center_tap, star) = (technique.center_tap(), technique.full_is_star());
-        let h = pass.push.half_taps as u64;
-        let polar = match pass.kernel {
-            Kernel::Line => pass.push.mode & LINE_WRITES_SUMS != 0,
-            Kernel::Cross => pass.push.mode == CROSS_POLAR && technique.weighted_sums(),
-            Kernel::Transport => pass.push.mode == TRANSPORT_POLAR || (pass.push.mode == TRANSPORT_SEPARABLE && technique.weighted_sums()),
+    /// Estimator taps per pixel of a pass, from its spec (the blur's taps are its window). A
+    /// pass-1 line that also writes its near occupancy walks three more taps (two without a
+    /// centre tap); a polar line skips its centre (it weighs nothing).
+    pub fn taps_per_pixel(pass: &Pass) -> u64 {
+        let spec = &pass.spec;
+        let kind = spec.technique.map(Technique::kind).unwrap_or_default();
+        let h = u64::from(spec.half_taps);
+        let polar = match spec.mode {
+            Mode::Line(output) => matches!(output, LineOutput::Sums | LineOutput::SumsAndNear),
+            Mode::Cross(CrossMode::Polar) | Mode::Transport(TransportMode::Separable) => kind.weighted_sums,
+            Mode::Transport(TransportMode::Polar) => true,
             _ => false,
         };
-        let line = 2 * h + u64::from(center_tap && !polar);
-        let near = 2 + u64::from(center_tap);
-        match pass.kernel {
-            Kernel::Full if star => pass.push.dir_count as u64 * line,
-            Kernel::Full => (2 * h + 1) * (2 * h + 1),
-            Kernel::Line if pass.push.mode & LINE_WRITES_NEAR != 0 => line + near,
-            Kernel::Line | Kernel::Transport => line,
-            Kernel::Cross => 2 * line,
+        let line = 2 * h + u64::from(kind.center_tap && !polar);
+        let near = 2 + u64::from(kind.center_tap);
+        match spec.mode {
+            Mode::Full if kind.star_layout => u64::from(spec.dir_count) * line,
+            Mode::Full => (2 * h + 1) * (2 * h + 1),
+            Mode::Line(LineOutput::SumsAndNear) => line + near,
+            Mode::Line(_) | Mode::Transport(_) => line,
+            Mode::Cross(_) => 2 * line,
             // a copy, or the history, not an estimator: no taps
-            Kernel::DepthMip | Kernel::TapDepth | Kernel::Accumulate => 0,
-            Kernel::Blur => {
-                let r = (pass.push.pattern / 2) as u64;
-                if pass.push.mode == BLUR_X || pass.push.mode == BLUR_Y {
+            Mode::DepthMip { .. } | Mode::TapDepth { .. } | Mode::Accumulate { .. } => 0,
+            Mode::Blur(step) => {
+                let r = u64::from(spec.pattern / 2);
+                if matches!(step, BlurStep::X | BlurStep::Y) {
                     2 * r + 1
                 } else {
                     (2 * r + 1) * (2 * r + 1)
@@ -462,14 +723,14 @@ mod tests {
         let two_pass = |technique, variant| plan_of(AoParams { technique, variant, two_pass_cross: true, tap_depth: super::TapDepth::Gbuffer, ..one_pass_blur() });
         let polar = two_pass(Technique::Crytek, Variant::SeparablePolar);
         assert_eq!(polar.passes[0].writes(), [LineSums]);
-        assert_eq!(polar.passes[1].reads(Technique::Crytek), [LineSums]);
+        assert_eq!(polar.passes[1].reads(), [LineSums]);
         let cell = plan(Technique::Vo, Variant::Separable);
         assert_eq!(cell.passes[0].writes(), [OccLine, LineSums]);
-        assert_eq!(cell.passes[1].reads(Technique::Vo), [LineSums, OccLine]);
+        assert_eq!(cell.passes[1].reads(), [LineSums, OccLine]);
         let naive = two_pass(Technique::Hbao, Variant::SeparableNaive);
         assert_eq!(naive.passes[0].writes(), [OccLine]);
-        assert_eq!(naive.passes[1].reads(Technique::Hbao), [OccLine]);
-        assert_eq!((naive.passes[2].reads(Technique::Hbao), naive.passes[2].writes()), (vec![AoRaw], vec![Ao]));
+        assert_eq!(naive.passes[1].reads(), [OccLine]);
+        assert_eq!((naive.passes[2].reads().to_vec(), naive.passes[2].writes().to_vec()), (vec![AoRaw], vec![Ao]));
         let line = plan(Technique::Gtao, Variant::SingleAxis);
         assert_eq!(line.passes[0].writes(), [AoRaw]);
         assert_eq!(
@@ -489,7 +750,7 @@ mod tests {
             assert_eq!(one.passes[0].writes(), [PassImage::AoRaw]);
             let images = one.images();
             assert!(!images.occ_line && !images.line_sums, "{images:?}");
-            let taps = |p: &Plan| p.passes.iter().map(|pass| Plan::taps_per_pixel(pass, technique)).sum::<u64>();
+            let taps = |p: &Plan| p.passes.iter().map(|pass| Plan::taps_per_pixel(pass)).sum::<u64>();
             assert_eq!(taps(&one), taps(&two), "{technique} {variant}");
         }
     }
@@ -503,15 +764,15 @@ mod tests {
         let polar = plan_of(AoParams { variant: Variant::SeparablePolar, tap_depth: super::TapDepth::R32f, ..one_pass_blur() });
         assert_eq!(polar.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::TapDepth, PassId::AoCross, PassId::AoBlur]);
         assert_eq!(polar.passes[0].writes(), [TapDepth]);
-        assert_eq!(polar.passes[1].reads(Technique::Crytek), [TapDepth]);
-        assert_eq!(polar.passes[2].reads(Technique::Crytek), [AoRaw]);
+        assert_eq!(polar.passes[1].reads(), [TapDepth]);
+        assert_eq!(polar.passes[2].reads(), [AoRaw]);
         assert_eq!(polar.images().tap_depth, Some((super::TapDepth::R32f, false)));
         let cell = plan_of(AoParams { technique: Technique::Vo, tap_depth: super::TapDepth::R16f, depth_mip: true, ..one_pass_blur() });
         // the transport reads its taps' normals through the rgba32f MIP, so both prefilters run
         let ids = [PassId::TapDepth, PassId::DepthMip, PassId::AoLineX, PassId::AoTransportY, PassId::AoBlur];
         assert_eq!(cell.passes.iter().map(|p| p.id).collect::<Vec<_>>(), ids);
-        assert_eq!(cell.passes[2].reads(Technique::Vo), [TapDepth]);
-        assert_eq!(cell.passes[3].reads(Technique::Vo), [LineSums, OccLine, DepthMip]);
+        assert_eq!(cell.passes[2].reads(), [TapDepth]);
+        assert_eq!(cell.passes[3].reads(), [LineSums, OccLine, DepthMip]);
         assert_eq!(cell.images().tap_depth, Some((super::TapDepth::R16f, true)));
         assert!(cell.images().depth_mip);
         let naive = plan_of(AoParams { variant: Variant::SeparableNaive, tap_depth: super::TapDepth::R32f, depth_mip: true, ..one_pass_blur() });
@@ -525,10 +786,10 @@ mod tests {
         let sep = plan_of(AoParams { blur_kind: BlurKind::Separable, ..AoParams::default() });
         let n = sep.passes.len();
         assert_eq!((sep.passes[n - 2].id, sep.passes[n - 1].id), (PassId::AoBlurX, PassId::AoBlurY));
-        assert_eq!((sep.passes[n - 2].reads(Technique::Crytek), sep.passes[n - 2].writes()), (vec![AoRaw], vec![AoBlurX]));
-        assert_eq!((sep.passes[n - 1].reads(Technique::Crytek), sep.passes[n - 1].writes()), (vec![AoBlurX], vec![Ao]));
-        assert_eq!(Plan::taps_per_pixel(&sep.passes[n - 1], Technique::Crytek), 5);
+        assert_eq!((sep.passes[n - 2].reads().to_vec(), sep.passes[n - 2].writes().to_vec()), (vec![AoRaw], vec![AoBlurX]));
+        assert_eq!((sep.passes[n - 1].reads().to_vec(), sep.passes[n - 1].writes().to_vec()), (vec![AoBlurX], vec![Ao]));
+        assert_eq!(Plan::taps_per_pixel(&sep.passes[n - 1]), 5);
         let boxed = plan_of(AoParams { blur_kind: BlurKind::Box, ..AoParams::default() });
-        assert_eq!(boxed.passes.last().map(|p| (p.id, p.push.mode)), Some((PassId::AoBlur, BLUR_BOX)));
+        assert_eq!(boxed.passes.last().map(|p| (p.id, p.spec.mode)), Some((PassId::AoBlur, Mode::Blur(BlurStep::Box))));
     }
 }

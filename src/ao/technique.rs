@@ -41,24 +41,43 @@ impl Technique {
         }
     }
 
+    /// The estimator's shape, from build.rs's `TECHNIQUES` table, which also gives the GLSL its
+    /// `EST_*` defines.
+    pub const fn kind(self) -> EstimatorKind {
+        super::layout::estimator_kind(self)
+    }
+
     /// The full form's layout: a star of k lines through P (horizon-based estimators need rays
     /// from P) or the k×k grid of Eq. (1).
     pub fn full_is_star(self) -> bool {
-        matches!(self, Technique::Hbao | Technique::Gtao)
+        self.kind().star_layout
     }
 
     /// Whether the centre pixel is a tap of a line (`EST_CENTER_TAP`): for the column
     /// estimators it is; a horizon starts at P.
     pub fn center_tap(self) -> bool {
-        !matches!(self, Technique::Hbao | Technique::Gtao)
+        self.kind().center_tap
     }
 
-    /// Whether the estimator's OCC is a ratio of sums over its taps (`EST_WEIGHTED_SUMS` in
-    /// glsl/include/estimator.glsl): its taps can carry weights and its lines' sums can be
-    /// added. Crytek and VO are; HBAO's horizon is a running maximum, not a sum.
+    /// Whether the estimator's OCC is a ratio of sums over its taps (`EST_WEIGHTED_SUMS`): its
+    /// taps can carry weights and its lines' sums can be added. Crytek and VO are; HBAO's
+    /// horizon is a running maximum, not a sum.
     pub fn weighted_sums(self) -> bool {
-        matches!(self, Technique::Crytek | Technique::Vo)
+        self.kind().weighted_sums
     }
+}
+
+/// The shape of a technique's estimator, which the machinery around it follows (build.rs's
+/// `TECHNIQUES`; glsl/include/estimator.glsl).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct EstimatorKind {
+    /// The centre pixel is a tap of a line (`EST_CENTER_TAP`), else P is the lines' origin.
+    pub center_tap: bool,
+    /// The full form is a star of k lines through P (`EST_STAR_LAYOUT`), else the k×k grid.
+    pub star_layout: bool,
+    /// OCC is Σ w num / Σ w den over the taps (`EST_WEIGHTED_SUMS`). Never with a star: the star
+    /// combines its lines with `est_line_sums`, the unweighted estimators' (build.rs checks).
+    pub weighted_sums: bool,
 }
 
 /// Which evaluation of the AO integral: the reference, the paper's method, or an ablation.

@@ -110,10 +110,9 @@ impl Temporal {
         Ok(())
     }
 
-    /// The mode the accumulation kernel runs in (`ACCUMULATE_*` bits of build.rs's `MODES`).
-    pub fn mode(&self, blurred_input: bool) -> i32 {
-        use super::layout::{ACCUMULATE_CLAMP, ACCUMULATE_READS_BLURRED};
-        (if self.clamp { ACCUMULATE_CLAMP } else { 0 }) | (if blurred_input { ACCUMULATE_READS_BLURRED } else { 0 })
+    /// The mode the accumulation kernel runs in, reading the blurred AO or the unblurred.
+    pub fn mode(&self, blurred_input: bool) -> super::plan::Mode {
+        super::plan::Mode::Accumulate { blurred_input, clamp: self.clamp }
     }
 }
 

@@ -19,7 +19,8 @@
 use super::estimators::Estimator;
 use super::{per_pixel, with_estimator, GBuffer, KernelContext};
 use crate::ao::pattern::{FrameTable, DIR_ONE};
-use crate::ao::plan::AoPush;
+use crate::ao::plan::{AoPush, KernelSpec, Mode};
+use crate::ao::technique::TapDepth;
 use crate::ao::technique::Technique;
 use glam::IVec2;
 
@@ -54,7 +55,9 @@ fn context<'a>(gbuffer: &'a GBuffer, frames: &'a FrameTable, radius: f32) -> Ker
         radius,
         ..AoPush::default()
     };
-    KernelContext { gbuffer, frames, push, floor: false }
+    // the G-buffer's own taps, the one-cell table above; the estimators read only R from these
+    let spec = KernelSpec::new(Mode::Full, Technique::Crytek, 0, 1, 1, 0, TapDepth::Gbuffer);
+    KernelContext { gbuffer, frames, spec, push, floor: false }
 }
 
 fn at_pixel(ctx: &KernelContext, technique: Technique, p: IVec2) -> f32 {
@@ -63,7 +66,7 @@ fn at_pixel(ctx: &KernelContext, technique: Technique, p: IVec2) -> f32 {
 
 /// The dense integral of an estimator: its window (grid estimators) or its star.
 fn dense_at<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
-    if E::STAR_LAYOUT {
+    if E::KIND.star_layout {
         star::<E>(ctx, p)
     } else {
         window::<E>(ctx, p)

@@ -1,15 +1,15 @@
 //! The CPU twins of `glsl/include/estimator_*.glsl`; see those files for the math.
 
 use super::{KernelContext, Surface};
+use crate::ao::technique::{EstimatorKind, Technique};
 use glam::{IVec2, Vec2, Vec3};
 
 /// A technique's per-tap estimator (the interface of glsl/include/estimator.glsl).
 pub trait Estimator {
     type Acc: Copy;
-    const CENTER_TAP: bool;
-    const STAR_LAYOUT: bool;
-    /// `EST_WEIGHTED_SUMS`: OCC is Σ w num / Σ w den over the taps (Crytek, VO).
-    const WEIGHTED_SUMS: bool;
+    /// The estimator's shape: its technique's [`Technique::kind`], as the GLSL gets it
+    /// (`EST_CENTER_TAP`, `EST_STAR_LAYOUT`, `EST_WEIGHTED_SUMS`).
+    const KIND: EstimatorKind;
     /// `est_begin(centre, e)`: a line in screen direction `e` (1/4096 units) starts.
     fn begin(c: &Surface, e: IVec2) -> Self::Acc;
     fn tap(acc: &mut Self::Acc, ctx: &KernelContext, c: &Surface, q: IVec2, tap: &Surface, side: usize);
@@ -71,12 +71,10 @@ pub struct RatioAcc {
 
 /// What Crytek and VO share: the interface around their per-tap (num, den).
 macro_rules! weighted_sum_estimator {
-    ($ty:ty) => {
+    ($ty:ty, $technique:expr) => {
         impl Estimator for $ty {
             type Acc = RatioAcc;
-            const CENTER_TAP: bool = true;
-            const STAR_LAYOUT: bool = false;
-            const WEIGHTED_SUMS: bool = true;
+            const KIND: EstimatorKind = $technique.kind();
             fn begin(_c: &Surface, _e: IVec2) -> RatioAcc {
                 RatioAcc::default()
             }
@@ -122,7 +120,7 @@ impl Crytek {
         Vec2::new(len * in_front * range_weight(ctx, tap.pos.distance(c.pos)), len)
     }
 }
-weighted_sum_estimator!(Crytek);
+weighted_sum_estimator!(Crytek, Technique::Crytek);
 
 pub struct Vo;
 
@@ -141,7 +139,7 @@ impl Vo {
         Vec2::new(occupied * range_weight(ctx, tap.pos.distance(c.pos)), len)
     }
 }
-weighted_sum_estimator!(Vo);
+weighted_sum_estimator!(Vo, Technique::Vo);
 
 pub struct Hbao;
 const HBAO_SIN_BIAS: f32 = 0.1;
@@ -154,9 +152,7 @@ pub struct HorizonAcc {
 
 impl Estimator for Hbao {
     type Acc = HorizonAcc;
-    const CENTER_TAP: bool = false;
-    const STAR_LAYOUT: bool = true;
-    const WEIGHTED_SUMS: bool = false;
+    const KIND: EstimatorKind = Technique::Hbao.kind();
     fn begin(_c: &Surface, _e: IVec2) -> HorizonAcc {
         HorizonAcc { sin_horizon: [HBAO_SIN_BIAS; 2], ao: [0.0; 2] }
     }
@@ -214,9 +210,7 @@ pub fn gtao_asin(x: f32) -> f32 {
 
 impl Estimator for Gtao {
     type Acc = SliceAcc;
-    const CENTER_TAP: bool = false;
-    const STAR_LAYOUT: bool = true;
-    const WEIGHTED_SUMS: bool = false;
+    const KIND: EstimatorKind = Technique::Gtao.kind();
     fn begin(c: &Surface, e: IVec2) -> SliceAcc {
         let view = (-c.pos).normalize();
         let d = Vec3::new(e.x as f32, -(e.y as f32), 0.0);
@@ -267,9 +261,7 @@ pub struct Floor<E>(std::marker::PhantomData<E>);
 
 impl<E: Estimator> Estimator for Floor<E> {
     type Acc = RatioAcc;
-    const CENTER_TAP: bool = E::CENTER_TAP;
-    const STAR_LAYOUT: bool = E::STAR_LAYOUT;
-    const WEIGHTED_SUMS: bool = E::WEIGHTED_SUMS;
+    const KIND: EstimatorKind = E::KIND;
     fn begin(_c: &Surface, _e: IVec2) -> RatioAcc {
         RatioAcc::default()
     }
@@ -281,7 +273,7 @@ impl<E: Estimator> Estimator for Floor<E> {
         s / (1.0 + s)
     }
     fn tap_sums(_ctx: &KernelContext, _c: &Surface, _q: IVec2, tap: &Surface) -> Option<Vec2> {
-        E::WEIGHTED_SUMS.then(|| floor_tap_sums(tap))
+        E::KIND.weighted_sums.then(|| floor_tap_sums(tap))
     }
     fn sums(acc: &RatioAcc) -> Vec2 {
         acc.sums

@@ -17,11 +17,9 @@ pub(crate) use estimators::with_estimator;
 
 pub use crate::ao::GBuffer;
 use crate::ao::pattern::FrameTable;
-use crate::ao::layout::{
-    BLUR_BOX, BLUR_X, BLUR_Y, CROSS_POLAR, LINE_AXIS_Y, LINE_WRITES_AO, LINE_WRITES_NEAR, LINE_WRITES_SUMS, TAP_DEPTH_GBUFFER, TAP_DEPTH_R16F,
-    TAP_LAYOUT_PIXEL, TRANSPORT_POLAR, TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
-};
-use crate::ao::plan::{AoPush, Kernel, Plan};
+use crate::ao::layout::{CELL_COS_LIMIT, DEPTH_MIP_LOG_OFFSET, MAX_STEP_PX, STEP_SUBPIXEL, TAP_LAYOUT_PIXEL, TAP_SHIFT};
+use crate::ao::plan::{AoPush, BlurStep, CrossMode, KernelSpec, LineOutput, Mode, PassImage, Plan, TransportMode};
+use crate::ao::technique::TapDepth;
 use crate::ao::temporal::ReprojectionBlock;
 use glam::{IVec2, Vec2, Vec3};
 use rayon::prelude::*;
@@ -41,24 +39,24 @@ impl Surface {
     }
 }
 
-const MAX_STEP_PX: f32 = 1024.0;
-const STEP_SUBPIXEL: f32 = 4.0;
-const TAP_SHIFT: i32 = 14;
-const MIP_LOG_OFFSET: i32 = crate::ao::layout::DEPTH_MIP_LOG_OFFSET as i32;
+// MAX_STEP_PX, STEP_SUBPIXEL, TAP_SHIFT, CELL_COS_LIMIT: build.rs's TAPS table, as the GLSL's.
+const MIP_LOG_OFFSET: i32 = DEPTH_MIP_LOG_OFFSET as i32;
 
 /// `tap_step` of ao_common.glsl: a pass's tap step, in quarter pixels, for a centre at linear
 /// depth `depth` (world layout: (R f / h) / z, capped; pixel layout: one pixel).
 pub fn tap_step(push: &AoPush, depth: f32) -> i32 {
     if push.tap_layout == TAP_LAYOUT_PIXEL {
-        return STEP_SUBPIXEL as i32;
+        return STEP_SUBPIXEL;
     }
-    ((push.step_scale / depth).min(MAX_STEP_PX) * STEP_SUBPIXEL) as i32
+    ((push.step_scale / depth).min(MAX_STEP_PX) * STEP_SUBPIXEL as f32) as i32
 }
 
-/// What every kernel reads: the G-buffer, the frame table and the pass's push constants.
+/// What every kernel reads: the G-buffer, the frame table, the pass's specialisation constants
+/// and its push constants.
 pub struct KernelContext<'a> {
     pub gbuffer: &'a GBuffer,
     pub frames: &'a FrameTable,
+    pub spec: KernelSpec,
     pub push: AoPush,
     /// The floor twin's kernels (`FLOOR_KERNEL`): the geometric weight is the tap's depth.
     pub floor: bool,
@@ -84,21 +82,21 @@ impl KernelContext<'_> {
     /// G-buffer's depth at the (snapped) pixel, as tap_depth.comp copied it (r16f: rounded by
     /// [`half_round`]), and no normal.
     pub fn fetch_tap(&self, q: IVec2) -> Surface {
-        if self.push.tap_depth == TAP_DEPTH_GBUFFER {
+        if self.spec.tap_depth == TapDepth::Gbuffer {
             return self.fetch_surface(q);
         }
         let z = self.gbuffer.texels[(q.y * self.push.size[0] + q.x) as usize][3];
-        let depth = if self.push.tap_depth == TAP_DEPTH_R16F { half_round(z) } else { z };
+        let depth = if self.spec.tap_depth == TapDepth::R16f { half_round(z) } else { z };
         Surface { depth, normal: Vec3::ZERO, pos: depth * self.view_ray(q) }
     }
 
     fn pattern_cell(&self, p: IVec2) -> usize {
-        let m = self.push.pattern;
+        let m = self.spec.pattern as i32;
         ((p.x & (m - 1)) + m * (p.y & (m - 1))) as usize
     }
 
     fn frame_dir(&self, p: IVec2, j: i32) -> IVec2 {
-        let d = self.frames.dirs[self.pattern_cell(p) * self.push.dir_count as usize + j as usize];
+        let d = self.frames.dirs[self.pattern_cell(p) * self.spec.dir_count as usize + j as usize];
         IVec2::new(d[0], d[1])
     }
 
@@ -119,7 +117,7 @@ impl KernelContext<'_> {
     /// `mip_level` of ao_common.glsl: the depth MIP level of a tap `reach4` quarter pixels out.
     fn mip_level(&self, reach4: i32) -> i32 {
         let msb = if reach4 >> 2 == 0 { -1 } else { 31 - (reach4 >> 2).leading_zeros() as i32 };
-        (msb - MIP_LOG_OFFSET).clamp(0, self.push.mip_levels)
+        (msb - MIP_LOG_OFFSET).clamp(0, self.spec.mip_levels as i32)
     }
 
     /// `mip_snap` of ao_common.glsl: the pixel whose texel the level holds for q's block. The
@@ -171,7 +169,7 @@ impl KernelContext<'_> {
                 on_tap(q, s, t, Vec2::ZERO);
             }
         };
-        if E::CENTER_TAP && !polar {
+        if E::KIND.center_tap && !polar {
             walk_tap(&mut acc, p, c, 0, 0);
         }
         for t in 1..=h {
@@ -203,10 +201,10 @@ fn cross_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     if c.is_background() {
         return 1.0;
     }
-    let polar = E::WEIGHTED_SUMS && ctx.push.mode == CROSS_POLAR;
+    let polar = E::KIND.weighted_sums && ctx.spec.mode == Mode::Cross(CrossMode::Polar);
     let ex = ctx.frame_dir(p, 0);
     let s4 = ctx.tap_step(c.depth);
-    let h = ctx.push.half_taps;
+    let h = ctx.spec.half_taps as i32;
     let x_line = ctx.walk_line::<E>(p, &c, ex, s4, h, polar, |_, _, _, _| {});
     let y_line = ctx.walk_line::<E>(p, &c, perp(ex), s4, h, polar, |_, _, _, _| {});
     let occ = if polar {
@@ -229,10 +227,10 @@ fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
         return 1.0;
     }
     let s4 = ctx.tap_step(c.depth);
-    let h = ctx.push.half_taps;
-    let occ = if E::STAR_LAYOUT {
+    let h = ctx.spec.half_taps as i32;
+    let occ = if E::KIND.star_layout {
         let mut sums = Vec2::ZERO;
-        for j in 0..ctx.push.dir_count {
+        for j in 0..ctx.spec.dir_count as i32 {
             sums += E::line_sums(&ctx.walk_line::<E>(p, &c, ctx.frame_dir(p, j), s4, h, false, |_, _, _, _| {}));
         }
         if sums.y > 0.0 {
@@ -265,72 +263,66 @@ struct LineOut {
 }
 
 /// ao_line.comp at pixel p.
-fn line_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> LineOut {
-    let mode = ctx.push.mode;
-    let polar = mode & LINE_WRITES_SUMS != 0;
+fn line_pixel<E: Estimator>(ctx: &KernelContext, output: LineOutput, p: IVec2) -> LineOut {
+    let polar = matches!(output, LineOutput::Sums | LineOutput::SumsAndNear);
     let c = ctx.fetch_surface(p);
     let (mut acc, mut near) = (E::begin(&c, IVec2::ZERO), E::begin(&c, IVec2::ZERO));
     if !c.is_background() {
-        let mut e = ctx.frame_dir(p, 0);
-        if mode & LINE_AXIS_Y != 0 {
-            e = perp(e);
-        }
+        let e = ctx.frame_dir(p, 0);
         let s4 = ctx.tap_step(c.depth);
-        acc = ctx.walk_line::<E>(p, &c, e, s4, ctx.push.half_taps, polar, |_, _, _, _| {});
-        if mode & LINE_WRITES_NEAR != 0 {
+        acc = ctx.walk_line::<E>(p, &c, e, s4, ctx.spec.half_taps as i32, polar, |_, _, _, _| {});
+        if output == LineOutput::SumsAndNear {
             near = ctx.walk_line::<E>(p, &c, e, s4, 1, false, |_, _, _, _| {});
         }
     }
     let occ = if c.is_background() { 0.0 } else { E::occlusion(&acc) };
-    let value = if mode & LINE_WRITES_AO != 0 {
-        1.0 - occ
-    } else if mode & LINE_WRITES_NEAR != 0 {
-        E::occlusion(&near)
-    } else {
-        occ
+    let value = match output {
+        LineOutput::Ao => 1.0 - occ,
+        LineOutput::SumsAndNear => E::occlusion(&near),
+        LineOutput::Occ | LineOutput::Sums => occ,
     };
     LineOut { value, sums: E::sums(&acc) }
 }
 
 /// ao_transport.comp at pixel p, given pass 1's images.
-fn transport_pixel<E: Estimator>(ctx: &KernelContext, occ_line: &[f32], line_sums: &[Vec2], p: IVec2) -> f32 {
+fn transport_pixel<E: Estimator>(ctx: &KernelContext, mode: TransportMode, occ_line: &[f32], line_sums: &[Vec2], p: IVec2) -> f32 {
     let c = ctx.fetch_surface(p);
     if c.is_background() {
         return 1.0;
     }
-    let mode = ctx.push.mode;
-    let polar = E::WEIGHTED_SUMS && (mode == TRANSPORT_SEPARABLE || mode == TRANSPORT_POLAR);
+    let polar = E::KIND.weighted_sums && matches!(mode, TransportMode::Separable | TransportMode::Polar);
     let width = ctx.push.size[0];
     let at = |q: IVec2| (q.y * width + q.x) as usize;
     let (mut moved, mut moved_weight) = (0.0f32, 0.0f32);
     let ey = perp(ctx.frame_dir(p, 0));
-    let inv_rows = 1.0 / (ctx.push.half_taps + 1) as f32;
-    let acc = ctx.walk_line::<E>(p, &c, ey, ctx.tap_step(c.depth), ctx.push.half_taps, polar, |q, tap, t, tap_sums| {
+    let h = ctx.spec.half_taps as i32;
+    let inv_rows = 1.0 / (h + 1) as f32;
+    let acc = ctx.walk_line::<E>(p, &c, ey, ctx.tap_step(c.depth), h, polar, |q, tap, t, tap_sums| {
         if t == 0 {
             return;
         }
         match mode {
-            TRANSPORT_SEPARABLE if E::WEIGHTED_SUMS => {
+            TransportMode::Separable if E::KIND.weighted_sums => {
                 if t.abs() >= 2 {
                     let in_cell = ey.dot(ctx.frame_dir(q, 0)).abs() <= CELL_COS_LIMIT;
                     let w = if in_cell { ctx.geometric_weight(&c, tap) } else { 0.0 };
                     moved += t.abs() as f32 * w * (tap_sums.y * occ_line[at(q)] - tap_sums.x);
                 }
             }
-            TRANSPORT_SEPARABLE => {
+            TransportMode::Separable => {
                 if t.abs() == 1 {
                     let w = ctx.geometric_weight(&c, tap);
                     moved += w * occ_line[at(q)];
                     moved_weight += w;
                 }
             }
-            TRANSPORT_WHOLE_LINES => {
+            TransportMode::WholeLines => {
                 let beta = t as f32 * inv_rows;
                 let w = ctx.geometric_weight(&c, tap) * (1.0 - beta * beta);
                 moved += w * occ_line[at(q)];
                 moved_weight += w;
             }
-            _ => {}
+            TransportMode::Naive | TransportMode::Polar => {}
         }
     });
     let occ = if polar {
@@ -346,25 +338,22 @@ fn transport_pixel<E: Estimator>(ctx: &KernelContext, occ_line: &[f32], line_sum
     1.0 - occ
 }
 
-/// The cell transport's test |ey(p) · ex(q)| ≤ 1/2, in the frame table's integer units (2^-24).
-const CELL_COS_LIMIT: i32 = 1 << (2 * 12 - 1);
-
-/// ao_blur.comp at pixel p: `input` is the raw AO, or the x pass's output for `BLUR_Y`.
-fn blur_pixel(ctx: &KernelContext, input: &[f32], p: IVec2) -> f32 {
+/// ao_blur.comp at pixel p: `input` is the image the pass reads (the raw AO, or the x pass's
+/// output for [`BlurStep::Y`]).
+fn blur_pixel(ctx: &KernelContext, step: BlurStep, input: &[f32], p: IVec2) -> f32 {
     let c = ctx.fetch_surface(p);
     if c.is_background() {
         return 1.0;
     }
-    let mode = ctx.push.mode;
-    let r = ctx.push.pattern / 2;
-    let even = ctx.push.pattern % 2 == 0;
+    let r = ctx.spec.pattern as i32 / 2;
+    let even = ctx.spec.pattern % 2 == 0;
     let box_weight = |o: i32| if even && o.abs() == r && r > 0 { 0.5 } else { 1.0 };
     let size = ctx.size();
     let inside = |q: IVec2| q.x >= 0 && q.y >= 0 && q.x < size.x && q.y < size.y;
     let at = |q: IVec2| input[(q.y * size.x + q.x) as usize];
     let (mut sum, mut weight) = (0.0f32, 0.0f32);
-    if mode == BLUR_X || mode == BLUR_Y {
-        let axis = if mode == BLUR_X { IVec2::X } else { IVec2::Y };
+    if let BlurStep::X | BlurStep::Y = step {
+        let axis = if step == BlurStep::X { IVec2::X } else { IVec2::Y };
         for o in -r..=r {
             let q = p + axis * o;
             if !inside(q) {
@@ -381,7 +370,7 @@ fn blur_pixel(ctx: &KernelContext, input: &[f32], p: IVec2) -> f32 {
                 if !inside(q) {
                     continue;
                 }
-                let g = if mode == BLUR_BOX {
+                let g = if step == BlurStep::Box {
                     if ctx.fetch_surface(q).depth > 0.0 { 1.0 } else { 0.0 }
                 } else {
                     ctx.geometric_weight(&c, &ctx.fetch_surface(q))
@@ -406,21 +395,39 @@ pub struct ReferenceOutput {
     /// The accumulated AO and (A, c), when the plan accumulates.
     pub ao_temporal: Vec<f32>,
     pub history: Vec<[f32; 2]>,
-    /// The accumulation is the plan's last pass (its output is the plan's).
-    temporal_last: bool,
     /// The separable blur's x pass (empty unless the plan runs it).
     pub ao_blur_x: Vec<f32>,
+    /// The image that holds the plan's final AO ([`Plan::output`]).
+    output: PassImage,
 }
 
 impl ReferenceOutput {
     /// The plan's final AO image (blurred where it blurs).
     pub fn ao(&self) -> &[f32] {
-        if self.temporal_last {
-            &self.ao_temporal
-        } else if self.ao_blurred.is_empty() {
-            &self.ao_raw
-        } else {
-            &self.ao_blurred
+        self.image(self.output)
+    }
+
+    /// One of the AO images (one value a pixel) by the name the passes declare it with; the
+    /// others (the sums, the history, the prefilters' copies) have no such image and give none.
+    pub fn image(&self, image: PassImage) -> &[f32] {
+        match image {
+            PassImage::OccLine => &self.occ_line,
+            PassImage::AoRaw => &self.ao_raw,
+            PassImage::Ao => &self.ao_blurred,
+            PassImage::AoBlurX => &self.ao_blur_x,
+            PassImage::AoTemporal => &self.ao_temporal,
+            PassImage::LineSums | PassImage::DepthMip | PassImage::History | PassImage::PrevGbuffer | PassImage::TapDepth => &[],
+        }
+    }
+
+    fn image_mut(&mut self, image: PassImage) -> &mut Vec<f32> {
+        match image {
+            PassImage::OccLine => &mut self.occ_line,
+            PassImage::Ao => &mut self.ao_blurred,
+            PassImage::AoBlurX => &mut self.ao_blur_x,
+            PassImage::AoTemporal => &mut self.ao_temporal,
+            // (only the one-value images are routed here)
+            _ => &mut self.ao_raw,
         }
     }
 }
@@ -430,59 +437,56 @@ fn per_pixel<T: Send>(width: u32, height: u32, f: impl Fn(IVec2) -> T + Sync) ->
     (0..height as i32).into_par_iter().flat_map_iter(|y| (0..width as i32).map(move |x| f(IVec2::new(x, y)))).collect()
 }
 
+/// Runs each pass's twin, reading the images the pass declares it reads and storing into those
+/// it declares it writes ([`crate::ao::plan::Pass::reads`], [`crate::ao::plan::Pass::writes`]).
 fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan, temporal: (&ReprojectionBlock, Option<&temporal::History>)) -> ReferenceOutput {
     let (w, h) = (gbuffer.width, gbuffer.height);
-    let mut out = ReferenceOutput::default();
+    let mut out = ReferenceOutput { output: plan.output(), ..ReferenceOutput::default() };
     for pass in &plan.passes {
-        out.temporal_last = pass.kernel == Kernel::Accumulate;
-        let ctx = KernelContext { gbuffer, frames: &plan.frames, push: pass.push, floor: plan.floor && pass.kernel.has_floor_twin() };
-        match pass.kernel {
-            Kernel::Full => out.ao_raw = per_pixel(w, h, |p| full_pixel::<E>(&ctx, p)),
-            Kernel::Line => {
-                let line = per_pixel(w, h, |p| line_pixel::<E>(&ctx, p));
-                let mode = pass.push.mode;
-                let values = line.iter().map(|l| l.value).collect();
-                if mode & LINE_WRITES_AO != 0 {
-                    out.ao_raw = values;
-                } else {
-                    out.occ_line = values;
-                }
-                if mode & LINE_WRITES_SUMS != 0 {
+        let ctx = KernelContext { gbuffer, frames: &plan.frames, spec: pass.spec, push: pass.push, floor: pass.spec.floor };
+        // the one-value image the pass reads first, if any
+        let input = pass.reads().first().copied();
+        let values: Vec<f32> = match pass.spec.mode {
+            Mode::Full => per_pixel(w, h, |p| full_pixel::<E>(&ctx, p)),
+            Mode::Line(output) => {
+                let line = per_pixel(w, h, |p| line_pixel::<E>(&ctx, output, p));
+                if pass.writes().contains(&PassImage::LineSums) {
                     out.line_sums = line.iter().map(|l| l.sums).collect();
                 }
+                line.iter().map(|l| l.value).collect()
             }
-            Kernel::Transport => {
+            Mode::Transport(mode) => {
                 let (occ_line, line_sums) = (&out.occ_line, &out.line_sums);
-                out.ao_raw = per_pixel(w, h, |p| transport_pixel::<E>(&ctx, occ_line, line_sums, p));
+                per_pixel(w, h, |p| transport_pixel::<E>(&ctx, mode, occ_line, line_sums, p))
             }
-            Kernel::Cross => out.ao_raw = per_pixel(w, h, |p| cross_pixel::<E>(&ctx, p)),
+            Mode::Cross(_) => per_pixel(w, h, |p| cross_pixel::<E>(&ctx, p)),
             // The levels (and the compact chain) are copies of G-buffer texels (depths), which
             // the CPU reads in place (mip_snap, fetch_tap).
-            Kernel::DepthMip | Kernel::TapDepth => {}
-            Kernel::Accumulate => {
-                let input = if temporal::reads_blurred(pass.push.mode) { &out.ao_blurred } else { &out.ao_raw };
+            Mode::DepthMip { .. } | Mode::TapDepth { .. } => continue,
+            Mode::Accumulate { .. } => {
+                let from = input.unwrap_or(PassImage::AoRaw);
                 let (block, history) = temporal;
-                out.history = per_pixel(w, h, |p| temporal::accumulate_pixel(&ctx, input, block, history, p));
+                out.history = per_pixel(w, h, |p| temporal::accumulate_pixel(&ctx, out.image(from), block, history, p));
                 out.ao_temporal = out.history.iter().map(|v| v[0]).collect();
                 // A blur after the accumulation reads its output where it reads the unblurred
                 // AO, as the GPU copies it there.
-                if !temporal::reads_blurred(pass.push.mode) {
+                if from == PassImage::AoRaw {
                     out.ao_raw = out.ao_temporal.clone();
                 }
+                continue;
             }
-            Kernel::Blur if pass.push.mode == BLUR_X => {
-                let raw = &out.ao_raw;
-                out.ao_blur_x = per_pixel(w, h, |p| blur_pixel(&ctx, raw, p));
+            Mode::Blur(step) => {
+                let from = out.image(input.unwrap_or(PassImage::AoRaw));
+                per_pixel(w, h, |p| blur_pixel(&ctx, step, from, p))
             }
-            Kernel::Blur => {
-                let input = if pass.push.mode == BLUR_Y { &out.ao_blur_x } else { &out.ao_raw };
-                out.ao_blurred = per_pixel(w, h, |p| blur_pixel(&ctx, input, p));
-            }
+        };
+        // the pass's one-value image: the first it writes that is not its sums
+        if let Some(&target) = pass.writes().iter().find(|&&m| m != PassImage::LineSums) {
+            *out.image_mut(target) = values;
         }
     }
     out
 }
-
 
 /// Runs a plan on the CPU, with its technique's estimator, over a G-buffer the GPU produced (a
 /// floor plan with the technique's floor twin).

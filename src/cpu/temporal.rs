@@ -3,8 +3,7 @@
 //! frame does.
 
 use super::{GBuffer, KernelContext, Surface};
-use crate::ao::layout::{ACCUMULATE_CLAMP, ACCUMULATE_READS_BLURRED};
-use crate::ao::plan::Plan;
+use crate::ao::plan::{Mode, Plan};
 use crate::ao::temporal::ReprojectionBlock;
 use glam::{IVec2, Vec2, Vec3};
 
@@ -92,7 +91,7 @@ pub(super) fn accumulate_pixel(ctx: &KernelContext, input: &[f32], block: &Repro
     let at = |q: IVec2| (q.y * width + q.x) as usize;
     let a = input[at(p)];
     let mut h = reprojected_history(block, history, &c);
-    if ctx.push.mode & ACCUMULATE_CLAMP != 0 && h.y > 0.0 {
+    if matches!(ctx.spec.mode, Mode::Accumulate { clamp: true, .. }) && h.y > 0.0 {
         let (mut lo, mut hi) = (a, a);
         for dy in -1..=1 {
             for dx in -1..=1 {
@@ -110,11 +109,6 @@ pub(super) fn accumulate_pixel(ctx: &KernelContext, input: &[f32], block: &Repro
     let w = (1.0 / (h.y + 1.0)).max(1.0 / n);
     let accumulated = h.x * (1.0 - w) + a * w;
     [accumulated, (h.y + 1.0).min(n)]
-}
-
-/// Whether an accumulation pass of mode `mode` reads the blurred AO.
-pub(super) fn reads_blurred(mode: i32) -> bool {
-    mode & ACCUMULATE_READS_BLURRED != 0
 }
 
 /// Frames of an accumulating plan run on the CPU one after another, the history carried from

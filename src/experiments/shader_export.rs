@@ -91,37 +91,17 @@ pub fn export(options: &ShaderExportOptions) -> Result<ShaderExport> {
     Ok(ShaderExport { options: options.clone(), plan, kernels })
 }
 
-/// The specialisation constants a pass's pipeline gets: (id, name, value), workgroup included.
-/// The depth MIP's prefilter runs once a level with its level as MODE; the emitted default is
-/// level 1.
+/// The specialisation constants a pass's pipeline gets: (id, name, value), workgroup included
+/// ([`KernelSpec::constants`]). A prefilter's are its first level's.
 fn spec_constants(pass: &Pass, workgroup: [u32; 2]) -> Vec<(u32, &'static str, i32)> {
-    use crate::ao::layout::*;
-    let mut push = pass.push;
-    if pass.kernel == Kernel::DepthMip {
-        push.mode = 1;
-    }
-    let c = pass.kernel.spec_constants(&push);
-    vec![
-        (SPEC_MODE, "MODE", c[0]),
-        (SPEC_HALF_TAPS, "HALF_TAPS", c[1]),
-        (SPEC_DIR_COUNT, "DIR_COUNT", c[2]),
-        (SPEC_PATTERN, "PATTERN", c[3]),
-        (SPEC_WORKGROUP_X, "WORKGROUP_X", workgroup[0] as i32),
-        (SPEC_WORKGROUP_Y, "WORKGROUP_Y", workgroup[1] as i32),
-        (SPEC_MIP_LEVELS, "MIP_LEVELS", c[4]),
-        (SPEC_TAP_DEPTH, "TAP_DEPTH", c[5]),
-    ]
+    pass.spec.constants(workgroup).into_iter().map(|c| (c.id, c.name, c.value)).collect()
 }
 
 fn emit_pass(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass) -> Result<EmittedKernel> {
-    let file = kernel_file(pass.kernel);
-    let technique = plan.params.technique;
-    let mut defines: Vec<String> = Vec::new();
-    if !pass.kernel.is_shared() {
-        defines.push(format!("ESTIMATOR_{}", technique.name().to_uppercase()));
-    }
-    defines.extend(crate::shaders::shared_defines(pass.kernel, pass.push.tap_depth).iter().map(|d| d.to_string()));
-    let body = expand(file, &defines)?;
+    let file = kernel_file(pass.kernel());
+    let defines = crate::shaders::defines(&pass.spec);
+    let names: Vec<String> = defines.iter().map(|(name, _)| name.to_string()).collect();
+    let body = expand(file, &names)?;
     let spec = spec_constants(pass, options.workgroup);
     let body = set_spec_defaults(&body, &spec, options.workgroup)?;
     let bindings = read_bindings(&body);
@@ -130,12 +110,12 @@ fn emit_pass(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pa
     // `#version` stays the first line; the header and the technique's define follow it.
     let (version, rest) = body.split_once('\n').ok_or_else(|| Error::Other(format!("{file}: empty source")))?;
     let mut glsl = format!("{version}\n{header}");
-    for d in &defines {
-        let _ = writeln!(glsl, "#define {d} 1   // the build this kernel was emitted from (technique, format)");
+    for (name, value) in &defines {
+        let _ = writeln!(glsl, "#define {name} {value}   // the build this kernel was emitted from (technique and its estimator's shape, format)");
     }
     glsl.push_str(rest);
     let spirv = compile_compute(&file_name, &glsl)?;
-    Ok(EmittedKernel { pass: pass.id, kernel: pass.kernel, file_name, glsl, spirv, spec_constants: spec, bindings })
+    Ok(EmittedKernel { pass: pass.id, kernel: pass.kernel(), file_name, glsl, spirv, spec_constants: spec, bindings })
 }
 
 /// `file` with every `#include` expanded, and the `#if defined(…)`/`#ifdef`/`#ifndef` branches
@@ -328,15 +308,15 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
         let _ = writeln!(s, "//   {id}  {name:<12} {value}");
     }
     let _ = writeln!(s, "// Workgroup {}×{}×1.", wg[0], wg[1]);
-    if pass.kernel == Kernel::DepthMip {
-        let _ = writeln!(s, "// Dispatch: once a level l = 1 … {}, each a pipeline with MODE = l, over that level of side base >> (l - 1),", pass.push.mip_levels);
+    if pass.kernel() == Kernel::DepthMip {
+        let _ = writeln!(s, "// Dispatch: once a level l = 1 … {}, each a pipeline with MODE = l, over that level of side base >> (l - 1),", pass.mip_levels());
         let _ = writeln!(s, "//   base = ⌈n / 32⌉ · 16 for an image side n (depth_mip_base); for {w}×{h}:");
-        for l in 1..=pass.push.mip_levels as u32 {
+        for l in 1..=pass.mip_levels() {
             let g = dispatch_groups(Some(l), (w, h), wg);
             let _ = writeln!(s, "//   level {l}: {} × {} × 1 workgroups", g[0], g[1]);
         }
-    } else if pass.kernel == Kernel::TapDepth {
-        let levels = pass.push.mip_levels as u32;
+    } else if pass.kernel() == Kernel::TapDepth {
+        let levels = pass.mip_levels();
         let _ = writeln!(s, "// Dispatch: once a level l = 0 … {levels}, each a pipeline with MODE = l, over that level of side base >> l,");
         let _ = writeln!(s, "//   base = n for an image side n without MIP levels, ⌈n / 32⌉ · 32 with them (tap_depth_base); for {w}×{h}:");
         for l in 0..=levels {
@@ -366,8 +346,8 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
     for (name, offset, ty, value) in pass.push.fields() {
         let _ = writeln!(s, "//   offset {offset:>2}  {ty:<5} {name:<13} {value}");
     }
-    if matches!(pass.kernel, Kernel::DepthMip | Kernel::TapDepth) {
-        let _ = writeln!(s, "//   (the prefilter's dispatch for level l pushes mode = l)");
+    if matches!(pass.kernel(), Kernel::DepthMip | Kernel::TapDepth) {
+        let _ = writeln!(s, "//   (the prefilter's dispatch for level l is the pipeline with MODE = l; the push constants are the same)");
     }
     let _ = writeln!(s, "//");
     s
@@ -407,13 +387,13 @@ impl ShaderExport {
         let _ = writeln!(s, "Before the first: the G-buffer (below), written and made visible to compute reads. Every image is in GENERAL layout.\n");
         let _ = writeln!(s, "| # | file | pass | reads | writes | declares |\n|---|---|---|---|---|---|");
         for (i, (k, pass)) in self.kernels.iter().zip(&self.plan.passes).enumerate() {
-            let names = |images: Vec<crate::ao::plan::PassImage>| images.iter().map(|m| format!("`{}`", m.binding_name(true))).collect::<Vec<_>>().join(", ");
+            let names = |images: &[crate::ao::plan::PassImage]| images.iter().map(|m| format!("`{}`", m.binding_name(true))).collect::<Vec<_>>().join(", ");
             // Every pass reads the G-buffer; the AO kernels also their frames.
             let mut reads = vec!["`GBUFFER`".to_string()];
-            if matches!(pass.kernel, Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross) {
+            if pass.kernel().walks_taps() {
                 reads.push("`FRAMES`".to_string());
             }
-            reads.extend(pass.reads(p.technique).iter().map(|m| format!("`{}`", m.binding_name(false))));
+            reads.extend(pass.reads().iter().map(|m| format!("`{}`", m.binding_name(false))));
             let declared = k.bindings.iter().map(|b| format!("{} {}", b.binding, b.name)).collect::<Vec<_>>().join(", ");
             let _ = writeln!(s, "| {} | `{}` | {} | {} | {} | {declared} |", i + 1, k.file_name, k.pass.name(), reads.join(", "), names(pass.writes()));
         }

@@ -1,13 +1,13 @@
 //! The AO passes on the GPU: the compute pipelines of the machinery, the images between passes,
 //! the frame table, and the recording of a [`Plan`].
 
-use crate::ao::plan::{Kernel, Pass, PassImage, Plan, DEPTH_MIP_LEVELS};
+use crate::ao::plan::{Kernel, KernelSpec, Mode, Pass, PassImage, Plan, DEPTH_MIP_LEVELS};
 use crate::ao::temporal::{ReprojectionBlock, Temporal};
-use super::stamps::{PassTiming, StampWriter};
+use super::stamps::{FrameTimings, PassTiming, StampWriter};
 use crate::ao::PassId;
 use crate::error::{Error, Result};
 use crate::shaders::{self, layout};
-use crate::ao::technique::{TapDepth, Technique};
+use crate::ao::technique::TapDepth;
 use crate::vk::{Binding, Buffer, CommandBuffer, ComputePipeline, DescriptorSet, DescriptorSetLayout, Device, DeviceInfo, Image, ImageUse, PipelineLayout, TexelBuffer, TimestampPool};
 use ash::vk;
 use std::collections::HashMap;
@@ -165,7 +165,15 @@ pub fn depth_mip_base(n: u32) -> u32 {
 /// A plan made ready by [`AoPasses::prepare`]: the plan, and each pass's dispatches.
 pub struct PreparedPlan {
     pub plan: Plan,
-    passes: Vec<(PassId, Vec<Dispatch>)>,
+    passes: Vec<PreparedPass>,
+}
+
+/// A pass ready to record: whether it waits for the passes before it ([`Plan::barriers`]) and
+/// its dispatches.
+struct PreparedPass {
+    id: PassId,
+    barrier: bool,
+    dispatches: Vec<Dispatch>,
 }
 
 /// One compute dispatch of a pass: its pipeline, push constants and grid of workgroups.
@@ -176,9 +184,8 @@ struct Dispatch {
 }
 
 pub struct AoPasses {
-    /// Pipelines by kernel, technique (none for the shared kernels), floor twin or not, and
-    /// specialisation constants (mode, half taps, directions, pattern, MIP levels).
-    kernels: HashMap<(Kernel, Option<Technique>, bool, [i32; 6]), ComputePipeline>,
+    /// Pipelines by their [`KernelSpec`].
+    kernels: HashMap<KernelSpec, ComputePipeline>,
     /// SPIR-V that replaces a kernel's built-in words (`sepao shaders`' emitted kernels, which a
     /// test runs in place of the built-in ones).
     spirv_overrides: HashMap<Kernel, Vec<u32>>,
@@ -333,39 +340,24 @@ impl AoPasses {
         self.images[which as usize].as_ref().ok_or_else(|| Error::Other(format!("{}: no plan that uses it was recorded", which.name())))
     }
 
-    /// The pipeline of a pass: its mode, half taps, directions per cell, pattern side and MIP
-    /// levels are specialisation constants (`SPEC_MODE` … `SPEC_MIP_LEVELS`, read as `KERNEL_*`
-    /// in ao_common.glsl), so each configuration compiles only its own code path, with known
-    /// loop trip counts; `SPEC_WORKGROUP_X/Y` are the workgroup. Pipelines are keyed on the
-    /// constants the kernel reads ([`Kernel::spec_constants`]).
-    fn kernel(&mut self, pass: &Pass, technique: Technique, floor: bool) -> Result<vk::Pipeline> {
-        let constants = pass.kernel.spec_constants(&pass.push);
-        let shared = pass.kernel.is_shared();
-        let floor = floor && pass.kernel.has_floor_twin();
-        let key = (pass.kernel, (!shared).then_some(technique), floor, constants);
-        if let Some(p) = self.kernels.get(&key) {
+    /// The pipeline of `spec`: its kernel's SPIR-V with the spec's constants (read as `KERNEL_*`
+    /// in ao_common.glsl) and the workgroup (`SPEC_WORKGROUP_X/Y`).
+    fn pipeline(&mut self, spec: KernelSpec) -> Result<vk::Pipeline> {
+        if let Some(p) = self.kernels.get(&spec) {
             return Ok(p.raw);
         }
-        let (name, words) = match self.spirv_overrides.get(&pass.kernel) {
-            Some(words) => (format!("{:?} (replaced)", pass.kernel).to_lowercase(), words.as_slice()),
-            None => shaders::kernel(pass.kernel, technique, floor, pass.push.tap_depth)?,
+        let kernel = spec.kernel();
+        let (name, words) = match self.spirv_overrides.get(&kernel) {
+            Some(words) => (format!("{kernel:?} (replaced)").to_lowercase(), words.as_slice()),
+            None => shaders::kernel(&spec)?,
         };
-        let label =
-            format!("{name} mode {} h {} dirs {} m {} mip {} taps {}", constants[0], constants[1], constants[2], constants[3], constants[4], constants[5]);
-        let [wx, wy] = self.workgroup.map(|n| n as i32);
-        let all = [
-            (layout::SPEC_MODE, constants[0]),
-            (layout::SPEC_HALF_TAPS, constants[1]),
-            (layout::SPEC_DIR_COUNT, constants[2]),
-            (layout::SPEC_PATTERN, constants[3]),
-            (layout::SPEC_WORKGROUP_X, wx),
-            (layout::SPEC_WORKGROUP_Y, wy),
-            (layout::SPEC_MIP_LEVELS, constants[4]),
-            (layout::SPEC_TAP_DEPTH, constants[5]),
-        ];
-        let pipeline = ComputePipeline::specialised(&self.device, &label, &self.layout, words, &all)?;
+        let constants = spec.constants(self.workgroup);
+        let named: Vec<String> = constants.iter().filter(|c| !c.name.starts_with("WORKGROUP")).map(|c| format!("{} {}", c.name.to_lowercase(), c.value)).collect();
+        let label = format!("{name} {}", named.join(" "));
+        let pairs: Vec<(u32, i32)> = constants.iter().map(|c| (c.id, c.value)).collect();
+        let pipeline = ComputePipeline::specialised(&self.device, &label, &self.layout, words, &pairs)?;
         let raw = pipeline.raw;
-        self.kernels.insert(key, pipeline);
+        self.kernels.insert(spec, pipeline);
         Ok(raw)
     }
 
@@ -374,28 +366,26 @@ impl AoPasses {
     /// the pipelines of that kernel built so far: a plan prepared before must be prepared again
     /// before it is recorded (`Frame::replace_kernel_spirv` drops its plan for that reason).
     pub fn replace_spirv(&mut self, kernel: Kernel, words: Vec<u32>) {
-        self.kernels.retain(|key, _| key.0 != kernel);
+        self.kernels.retain(|spec, _| spec.kernel() != kernel);
         self.spirv_overrides.insert(kernel, words);
     }
 
-    /// The dispatches of a pass: one over the image for an AO pass; one a level for the
-    /// prefilters (the depth MIP's levels 1 … L, the compact chain's 0 … L), over that level,
-    /// its mode the level.
-    fn dispatches(&mut self, pass: &Pass, technique: Technique, floor: bool) -> Result<Vec<Dispatch>> {
+    /// The dispatches of a pass ([`Pass::dispatch_specs`]): one over the image for an AO pass;
+    /// one a level for the prefilters, over that level.
+    fn dispatches(&mut self, pass: &Pass) -> Result<Vec<Dispatch>> {
         let (width, height) = self.size;
         let workgroup = self.workgroup;
-        let groups = |w: u32, h: u32| [w.div_ceil(workgroup[0]), h.div_ceil(workgroup[1])];
-        let levels = pass.push.mip_levels as u32;
-        let (first, side): (u32, Box<dyn Fn(u32, u32) -> u32>) = match pass.kernel {
-            Kernel::DepthMip => (1, Box::new(|n, level| depth_mip_base(n) >> (level - 1))),
-            Kernel::TapDepth => (0, Box::new(move |n, level| tap_depth_base(n, levels > 0) >> level)),
-            _ => return Ok(vec![Dispatch { pipeline: self.kernel(pass, technique, floor)?, push: pass.push, groups: groups(width, height) }]),
-        };
-        (first..=levels)
-            .map(|level| {
-                let side = |n: u32| side(n, level);
-                let level_pass = Pass { push: crate::ao::plan::AoPush { mode: level as i32, ..pass.push }, ..*pass };
-                Ok(Dispatch { pipeline: self.kernel(&level_pass, technique, false)?, push: level_pass.push, groups: groups(side(width), side(height)) })
+        let levels = pass.mip_levels() > 0;
+        pass.dispatch_specs()
+            .into_iter()
+            .map(|spec| {
+                let side = |n: u32| match spec.mode {
+                    Mode::DepthMip { level } => depth_mip_base(n) >> (level - 1),
+                    Mode::TapDepth { level } => tap_depth_base(n, levels) >> level,
+                    _ => n,
+                };
+                let groups = [side(width).div_ceil(workgroup[0]), side(height).div_ceil(workgroup[1])];
+                Ok(Dispatch { pipeline: self.pipeline(spec)?, push: pass.push, groups })
             })
             .collect()
     }
@@ -406,7 +396,13 @@ impl AoPasses {
     /// [`AoPasses::run_tiled`].
     pub fn prepare(&mut self, plan: Plan) -> Result<PreparedPlan> {
         self.ensure_images(&plan)?;
-        let passes = plan.passes.iter().map(|p| Ok((p.id, self.dispatches(p, plan.params.technique, plan.floor)?))).collect::<Result<Vec<_>>>()?;
+        let barriers = plan.barriers();
+        let passes = plan
+            .passes
+            .iter()
+            .zip(barriers)
+            .map(|(p, barrier)| Ok(PreparedPass { id: p.id, barrier, dispatches: self.dispatches(p)? }))
+            .collect::<Result<Vec<_>>>()?;
         self.frame_table.buffer.write(&plan.frames.dirs)?;
         Ok(PreparedPlan { plan, passes })
     }
@@ -430,37 +426,32 @@ impl AoPasses {
         Ok(())
     }
 
-    /// Records the workgroup rows `rows` of one dispatch.
-    fn record_dispatch(&self, cmd: &CommandBuffer, dispatch: &Dispatch, rows: std::ops::Range<u32>) {
-        let d = self.device.raw();
-        // SAFETY: recording; the pipeline, layout and set are owned by self and outlive every
-        // submission of this command buffer (submissions are waited for); the pipeline was
-        // created with DISPATCH_BASE.
-        unsafe {
-            d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, dispatch.pipeline);
-            d.cmd_bind_descriptor_sets(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.set.raw], &[]);
-            d.cmd_push_constants(cmd.raw(), self.layout.raw, vk::ShaderStageFlags::COMPUTE, 0, dispatch.push.as_bytes());
-            d.cmd_dispatch_base(cmd.raw(), 0, rows.start, 0, dispatch.groups[0], rows.len() as u32, 1);
+    /// Records one pass, within a label named after it: its dispatches (of an AO pass, only the
+    /// workgroup rows `band`, where given), and after the accumulation its copies.
+    fn record_pass(&self, cmd: &CommandBuffer, plan: &Plan, pass: &PreparedPass, band: Option<std::ops::Range<u32>>) -> Result<()> {
+        cmd.begin_label(pass.id.name());
+        for dispatch in &pass.dispatches {
+            let rows = band.clone().filter(|_| pass.dispatches.len() == 1).unwrap_or(0..dispatch.groups[1]);
+            cmd.dispatch_compute(dispatch.pipeline, &self.layout, &self.set, dispatch.push.as_bytes(), dispatch.groups[0], rows);
         }
+        if pass.id == PassId::AoAccumulate {
+            self.record_history_copies(cmd, plan)?;
+        }
+        cmd.end_label();
+        Ok(())
     }
 
-    /// Records the plan's passes after the G-buffer pass, a timestamp after each. The plan must
-    /// be the last one prepared (its frame table is the one in place).
+    /// Records the plan's passes after the G-buffer pass, a timestamp after each, a barrier
+    /// before each that needs one. The plan must be the last one prepared (its frame table is the
+    /// one in place).
     pub fn record(&self, cmd: &CommandBuffer, prepared: &PreparedPlan, stamps: &mut StampWriter) -> Result<()> {
         self.record_layouts(cmd, &prepared.plan)?;
-        for (i, &(pass, ref dispatches)) in prepared.passes.iter().enumerate() {
-            if i > 0 {
+        for pass in &prepared.passes {
+            if pass.barrier {
                 cmd.compute_to_compute();
             }
-            cmd.begin_label(pass.name());
-            for dispatch in dispatches {
-                self.record_dispatch(cmd, dispatch, 0..dispatch.groups[1]);
-            }
-            if pass == PassId::AoAccumulate {
-                self.record_history_copies(cmd, &prepared.plan)?;
-            }
-            cmd.end_label();
-            stamps.stamp(cmd, pass)?;
+            self.record_pass(cmd, &prepared.plan, pass, None)?;
+            stamps.stamp(cmd, pass.id)?;
         }
         Ok(())
     }
@@ -534,9 +525,9 @@ impl AoPasses {
         }
         let mut timings = Vec::new();
         let mut first_band = true;
-        for &(pass, ref dispatches) in &prepared.passes {
-            let banded = dispatches.len() == 1;
-            let rows = if banded { dispatches[0].groups[1] } else { 1 };
+        for pass in &prepared.passes {
+            let banded = pass.dispatches.len() == 1;
+            let rows = if banded { pass.dispatches[0].groups[1] } else { 1 };
             let (mut done, mut band_rows, mut gpu_ms) = (0, 1, stamps.map(|_| 0.0));
             while done < rows {
                 let band = done..(done + band_rows).min(rows);
@@ -545,32 +536,23 @@ impl AoPasses {
                     self.record_layouts(cmd, &prepared.plan)?;
                     first_band = false;
                 }
-                if let Some(t) = stamps {
-                    t.reset(cmd, 2);
-                    t.write(cmd, 0);
-                }
+                let mut stamp = StampWriter::begin(stamps, cmd);
                 // the previous submissions' writes (the G-buffer, earlier passes and bands) → this band
                 cmd.compute_to_compute();
-                cmd.begin_label(pass.name());
-                for dispatch in dispatches {
-                    self.record_dispatch(cmd, dispatch, if banded { band.clone() } else { 0..dispatch.groups[1] });
-                }
-                cmd.end_label();
-                if let Some(t) = stamps {
-                    t.write(cmd, 1);
-                }
+                self.record_pass(cmd, &prepared.plan, pass, Some(band.clone()))?;
+                stamp.stamp(cmd, pass.id)?;
                 cmd.end()?;
                 let start = Instant::now();
-                self.device.submit_and_wait(cmd)?;
+                let band_timing = FrameTimings::run(&self.device, cmd, stamps, &stamp.passes)?;
                 let per_row = start.elapsed().as_secs_f64() / band.len() as f64;
-                if let (Some(t), Some(ms)) = (stamps, gpu_ms.as_mut()) {
-                    *ms += t.intervals_ms(&t.read_ns(2)?)[0];
+                if let (Some(ms), Some(band_ms)) = (gpu_ms.as_mut(), band_timing.sum_ms(|_| true)) {
+                    *ms += band_ms;
                 }
                 done = band.end;
-                progress(pass, done, rows);
+                progress(pass.id, done, rows);
                 band_rows = ((budget.as_secs_f64() / per_row.max(1e-9)) as u32).clamp(1, (rows - done).max(1));
             }
-            timings.push(PassTiming { pass, gpu_ms });
+            timings.push(PassTiming { pass: pass.id, gpu_ms });
         }
         Ok(timings)
     }

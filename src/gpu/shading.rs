@@ -104,7 +104,6 @@ pub struct ShadingPass {
     workgroup: [u32; 2],
     /// Built to scale the ambient light by an AO image (`SHADING_BINDING_AO`).
     reads_ao: bool,
-    device: Arc<Device>,
 }
 
 impl ShadingPass {
@@ -198,7 +197,6 @@ impl ShadingPass {
             push,
             workgroup,
             reads_ao: ao.is_some(),
-            device: device.clone(),
         })
     }
 
@@ -229,18 +227,11 @@ impl ShadingPass {
     }
 
     pub fn record(&self, cmd: &CommandBuffer, stamps: &mut StampWriter) -> Result<()> {
-        let d = self.device.raw();
         // the previous frame's shading may still write it, or its readback still copy it
         self.output.discard(cmd, ImageUse::ComputeAndTransferRead, ImageUse::ComputeStorage);
         cmd.begin_label("shading");
-        let push = bytemuck::bytes_of(&self.push);
-        // SAFETY: recording; everything bound is owned by self or by the frame that owns self.
-        unsafe {
-            d.cmd_bind_pipeline(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
-            d.cmd_bind_descriptor_sets(cmd.raw(), vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.set.raw], &[]);
-            d.cmd_push_constants(cmd.raw(), self.layout.raw, vk::ShaderStageFlags::COMPUTE, 0, push);
-            d.cmd_dispatch(cmd.raw(), self.output.width.div_ceil(self.workgroup[0]), self.output.height.div_ceil(self.workgroup[1]), 1);
-        }
+        let groups = [self.output.width.div_ceil(self.workgroup[0]), self.output.height.div_ceil(self.workgroup[1])];
+        cmd.dispatch_compute(self.pipeline.raw, &self.layout, &self.set, bytemuck::bytes_of(&self.push), groups[0], 0..groups[1]);
         cmd.end_label();
         stamps.stamp(cmd, PassId::Shading)
     }

@@ -1,6 +1,6 @@
 //! Command buffers, and the barriers the passes need between them.
 
-use super::Device;
+use super::{DescriptorSet, Device, PipelineLayout};
 use crate::error::{Result, VkResultExt};
 use ash::vk;
 use std::sync::Arc;
@@ -61,6 +61,21 @@ impl CommandBuffer {
             vk::PipelineStageFlags::COMPUTE_SHADER,
             vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
         );
+    }
+
+    /// One compute dispatch: binds `pipeline` and `set` (set 0 of `layout`), pushes `push`, and
+    /// dispatches `groups_x` × `rows.len()` workgroups from row `rows.start` (a band of a long
+    /// pass; the compute pipelines are built with DISPATCH_BASE).
+    pub fn dispatch_compute(&self, pipeline: vk::Pipeline, layout: &PipelineLayout, set: &DescriptorSet, push: &[u8], groups_x: u32, rows: std::ops::Range<u32>) {
+        let d = &self.device.raw;
+        // SAFETY: recording; the caller's pipeline, layout and set outlive every submission of
+        // this buffer (submissions are waited for), and `push` fits the layout's range.
+        unsafe {
+            d.cmd_bind_pipeline(self.raw, vk::PipelineBindPoint::COMPUTE, pipeline);
+            d.cmd_bind_descriptor_sets(self.raw, vk::PipelineBindPoint::COMPUTE, layout.raw, 0, &[set.raw], &[]);
+            d.cmd_push_constants(self.raw, layout.raw, vk::ShaderStageFlags::COMPUTE, 0, push);
+            d.cmd_dispatch_base(self.raw, 0, rows.start, 0, groups_x, rows.len() as u32, 1);
+        }
     }
 
     /// A label around a pass, visible in debuggers.

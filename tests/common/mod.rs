@@ -199,9 +199,10 @@ pub fn sepao_command() -> std::process::Command {
 pub fn pixels_reaching_level(c: &Compared, params: &AoParams, frame: &Frame, level: u32) -> usize {
     let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
     // an estimator's pass, not a prefilter
-    let push = plan.passes.iter().find(|p| p.kernel.has_floor_twin()).expect("an AO pass").push;
+    let pass = plan.passes.iter().find(|p| p.kernel().has_floor_twin()).expect("an AO pass");
+    let (push, h) = (pass.push, pass.spec.half_taps as i64);
     let quarter_px = 4i64 << (level + 3);
-    c.gbuffer.texels.iter().filter(|t| is_covered(t) && push.half_taps as i64 * tap_step(&push, t[3]) as i64 >= quarter_px).count()
+    c.gbuffer.texels.iter().filter(|t| is_covered(t) && h * tap_step(&push, t[3]) as i64 >= quarter_px).count()
 }
 
 /// Writes `mesh` as an OBJ as a user's export might come: positions and faces only (no

@@ -122,19 +122,19 @@ pub struct PassStats {
 
 /// [`PassStats::tap_image_bytes`] of `pass` at `width` × `height`.
 fn tap_image_bytes(pass: &crate::ao::plan::Pass, width: u32, height: u32) -> u64 {
-    use crate::ao::plan::Kernel;
-    if !matches!(pass.kernel, Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross) {
+    use crate::ao::technique::TapDepth;
+    if !pass.kernel().walks_taps() {
         return 0;
     }
-    let levels = pass.push.mip_levels as u32;
+    let levels = pass.spec.mip_levels;
     let texels = |w: u32, h: u32, from: u32| (from..=levels).map(|l| u64::from(w >> l) * u64::from(h >> l)).sum::<u64>();
-    match pass.push.tap_depth {
-        crate::ao::layout::TAP_DEPTH_GBUFFER => {
+    match pass.spec.tap_depth {
+        TapDepth::Gbuffer => {
             let mip = if levels > 0 { texels(crate::gpu::depth_mip_base(width) * 2, crate::gpu::depth_mip_base(height) * 2, 1) } else { 0 };
             16 * (u64::from(width) * u64::from(height) + mip)
         }
         format => {
-            let bytes = if format == crate::ao::layout::TAP_DEPTH_R16F { 2 } else { 4 };
+            let bytes = if format == TapDepth::R16f { 2 } else { 4 };
             let (w, h) = (crate::gpu::tap_depth_base(width, levels > 0), crate::gpu::tap_depth_base(height, levels > 0));
             bytes * texels(w, h, 0)
         }
@@ -413,9 +413,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
         for id in frames[0].passes.iter().map(|p| p.pass) {
             let ms = pass_ms(frames, id);
             let pass = plan.passes.iter().find(|p| p.id == id);
-            let taps = pass.map_or(0, |p| Plan::taps_per_pixel(p, params.technique));
+            let taps = pass.map_or(0, |p| Plan::taps_per_pixel(p));
             let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
-            let has_floor = pass.is_some_and(|p| p.kernel.has_floor_twin());
+            let has_floor = pass.is_some_and(|p| p.kernel().has_floor_twin());
             let floor_ms = floor_frames.as_deref().filter(|_| has_floor).map(|f| pass_ms(f, id).median);
             let tap_bytes = pass.map_or(0, |p| tap_image_bytes(p, options.width, options.height));
             passes.push(PassStats { pass: id, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f), tap_image_bytes: tap_bytes });
