@@ -15,8 +15,9 @@ use super::technique::{AoParams, Variant};
 use super::temporal::frame_rotation;
 use std::f64::consts::PI;
 
-/// Directions are stored in units of 1/4096 (`DIR_ONE_SHIFT` in ao_common.glsl).
-pub const DIR_ONE: f64 = 4096.0;
+/// Directions are stored in units of 2^-DIR_ONE_SHIFT = 1/4096 (build.rs's `TAPS` table, which
+/// the GLSL's tap arithmetic reads too).
+pub const DIR_ONE: f64 = (1u32 << super::layout::DIR_ONE_SHIFT) as f64;
 
 /// The rank of each cell of an m × m Bayer matrix (m a power of two), row-major.
 pub fn bayer_ranks(m: u32) -> Vec<u32> {

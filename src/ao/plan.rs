@@ -792,4 +792,74 @@ mod tests {
         let boxed = plan_of(AoParams { blur_kind: BlurKind::Box, ..AoParams::default() });
         assert_eq!(boxed.passes.last().map(|p| (p.id, p.spec.mode)), Some((PassId::AoBlur, Mode::Blur(BlurStep::Box))));
     }
+
+    /// A spec yields every `SPEC_*` id of build.rs's table once, each under its own name with the
+    /// field of that name; the shared kernels keep only what they read, so one blur pipeline
+    /// serves every technique and every k.
+    #[test]
+    fn a_kernel_spec_names_its_constants_and_keeps_only_what_its_kernel_reads() {
+        use crate::ao::layout::*;
+        let spec = KernelSpec::new(Mode::Line(LineOutput::SumsAndNear), Technique::Vo, 5, 3, 4, 2, TapDepth::R16f);
+        let constants = spec.constants([32, 8]);
+        let ids: Vec<u32> = constants.iter().map(|c| c.id).collect();
+        let mut unique = ids.clone();
+        unique.dedup();
+        assert_eq!(ids, unique, "each id once, in id order");
+        assert_eq!(ids.len(), 8);
+        let by_name = |name: &str| constants.iter().find(|c| c.name == name).map(|c| (c.id, c.value));
+        assert_eq!(by_name("MODE"), Some((SPEC_MODE, LINE_WRITES_SUMS | LINE_WRITES_NEAR)));
+        assert_eq!(by_name("HALF_TAPS"), Some((SPEC_HALF_TAPS, 5)));
+        assert_eq!(by_name("DIR_COUNT"), Some((SPEC_DIR_COUNT, 3)));
+        assert_eq!(by_name("PATTERN"), Some((SPEC_PATTERN, 4)));
+        assert_eq!(by_name("MIP_LEVELS"), Some((SPEC_MIP_LEVELS, 2)));
+        assert_eq!(by_name("TAP_DEPTH"), Some((SPEC_TAP_DEPTH, TAP_DEPTH_R16F)));
+        assert_eq!(by_name("WORKGROUP_X"), Some((SPEC_WORKGROUP_X, 32)));
+        assert_eq!(by_name("WORKGROUP_Y"), Some((SPEC_WORKGROUP_Y, 8)));
+        let blur = |technique, h| KernelSpec::new(Mode::Blur(BlurStep::X), technique, h, 3, 4, 2, TapDepth::R16f);
+        assert_eq!(blur(Technique::Crytek, 3), blur(Technique::Gtao, 7), "one blur pipeline for every technique and k");
+        let b = blur(Technique::Crytek, 3);
+        assert_eq!((b.technique, b.half_taps, b.pattern, b.tap_depth), (None, 0, 4, TapDepth::Gbuffer));
+        let accumulate = KernelSpec::new(Mode::Accumulate { blurred_input: true, clamp: true }, Technique::Hbao, 3, 3, 4, 5, TapDepth::R32f);
+        assert_eq!(accumulate.constants([1, 1])[0].value, ACCUMULATE_READS_BLURRED | ACCUMULATE_CLAMP);
+        assert_eq!((accumulate.pattern, accumulate.mip_levels), (0, 0));
+    }
+
+    /// A plan's images, the CPU's routing and the barriers all read the passes' declarations: a
+    /// plan allocates exactly what its passes read or write, and a pass waits only where it
+    /// reads (or overwrites) what a pass since the last barrier touched: the two prefilters,
+    /// which read only the G-buffer, run side by side.
+    #[test]
+    fn images_and_barriers_follow_the_declared_reads_and_writes() {
+        let cell = plan_of(AoParams { technique: Technique::Vo, tap_depth: TapDepth::R16f, depth_mip: true, ..one_pass_blur() });
+        // tap depth, depth MIP, line x, transport y, blur
+        assert_eq!(cell.barriers(), [false, false, true, true, true]);
+        for plan in [cell, plan(Technique::Hbao, Variant::SeparableNaive), plan(Technique::Crytek, Variant::Full)] {
+            let touched = |image: PassImage| plan.passes.iter().any(|p| p.reads().contains(&image) || p.writes().contains(&image));
+            let images = plan.images();
+            assert_eq!(images.occ_line, touched(PassImage::OccLine), "{:?}", plan.params.variant);
+            assert_eq!(images.line_sums, touched(PassImage::LineSums));
+            assert_eq!(images.depth_mip, touched(PassImage::DepthMip));
+            assert_eq!(images.tap_depth.is_some(), touched(PassImage::TapDepth));
+            assert_eq!(plan.output(), *plan.passes.last().map(|p| p.writes()).unwrap_or_default().first().unwrap());
+        }
+        // a prefilter's dispatches: the chain's levels 0 … L, the MIP's 1 … L, each its level as its mode
+        let mip = plan_of(AoParams { tap_depth: TapDepth::R32f, depth_mip: true, variant: Variant::Separable, technique: Technique::Crytek, ..one_pass_blur() });
+        let levels = |i: usize| mip.passes[i].dispatch_specs().iter().map(|s| s.mode).collect::<Vec<_>>();
+        assert_eq!(levels(0), (0..=DEPTH_MIP_LEVELS).map(|level| Mode::TapDepth { level }).collect::<Vec<_>>());
+        assert_eq!(levels(1), (1..=DEPTH_MIP_LEVELS).map(|level| Mode::DepthMip { level }).collect::<Vec<_>>());
+    }
+
+    /// The taps per pixel come from the pass's spec and its technique's shape: the k × k grid,
+    /// the star of k lines, a line with and without its centre tap.
+    #[test]
+    fn taps_per_pixel_follow_the_spec_and_the_estimators_shape() {
+        let k = 7u64;
+        assert_eq!(Plan::ao_taps_per_pixel(Technique::Crytek, Variant::Full, 7), k * k);
+        // HBAO's star: dir_count = k lines of 2h taps, no centre
+        assert_eq!(Plan::ao_taps_per_pixel(Technique::Hbao, Variant::Full, 7), k * (k - 1));
+        assert_eq!(Plan::ao_taps_per_pixel(Technique::Vo, Variant::SingleAxis, 7), k);
+        assert_eq!(Plan::ao_taps_per_pixel(Technique::Gtao, Variant::SingleAxis, 7), k - 1);
+        // the cell transport: pass 1 a polar line (2h) and its three middle taps, pass 2 a polar line
+        assert_eq!(Plan::ao_taps_per_pixel(Technique::Crytek, Variant::Separable, 7), (k - 1) + 3 + (k - 1));
+    }
 }

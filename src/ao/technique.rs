@@ -348,8 +348,9 @@ pub struct AoParams {
     pub weight_sigma: f32,
     /// Where the taps lie: scaled to R's projection, or one a pixel.
     pub layout: TapLayout,
-    /// Whether taps 16 px or more from the centre read a depth MIP (SAO's, point-sampled;
-    /// ao_common.glsl) instead of the full-resolution G-buffer.
+    /// Whether taps [`DEPTH_MIP_NEAR_PX`](super::layout::DEPTH_MIP_NEAR_PX) (16) px or more from
+    /// the centre read a depth MIP (SAO's, point-sampled; ao_common.glsl) instead of the
+    /// full-resolution G-buffer.
     pub depth_mip: bool,
     /// Which frame of a sequence: every frame direction of the table is rotated by the
     /// low-discrepancy fraction [`frame_rotation`](super::temporal::frame_rotation) of its

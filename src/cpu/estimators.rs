@@ -300,3 +300,38 @@ macro_rules! with_estimator {
     };
 }
 pub(crate) use with_estimator;
+
+#[cfg(test)]
+mod tests {
+    use super::{Estimator, Floor};
+    use crate::ao::technique::{EstimatorKind, Technique};
+
+    fn kind_of<E: Estimator>() -> EstimatorKind {
+        assert_eq!(Floor::<E>::KIND, E::KIND, "a floor twin keeps its technique's shape");
+        E::KIND
+    }
+
+    /// The estimator's shape is one fact, build.rs's `TECHNIQUES`: the defines each technique's
+    /// kernels are compiled with, `Technique::kind()` and the CPU twin's estimator agree, no
+    /// estimator's GLSL states a shape of its own, and no star has weighted sums (ao_full.comp
+    /// sums a star's lines with `est_line_sums`).
+    #[test]
+    fn the_glsl_defines_the_technique_and_the_cpu_twin_share_one_estimator_shape() {
+        for technique in Technique::ALL {
+            let kind = technique.kind();
+            assert_eq!(with_estimator!(technique, kind_of()), kind, "{technique}");
+            let defines = crate::shaders::layout::estimator_defines(technique.name()).expect("build.rs's TECHNIQUES names it");
+            let flag = |name: &str| defines.iter().find(|(n, _)| *n == name).map(|(_, v)| *v == "1");
+            assert_eq!(flag("EST_CENTER_TAP"), Some(kind.center_tap), "{technique}");
+            assert_eq!(flag("EST_STAR_LAYOUT"), Some(kind.star_layout), "{technique}");
+            assert_eq!(flag("EST_WEIGHTED_SUMS"), Some(kind.weighted_sums), "{technique}");
+            assert!(!(kind.star_layout && kind.weighted_sums), "{technique}: a weighted star");
+            let file = format!("estimator_{}.glsl", technique.name());
+            let source = crate::shaders::glsl_source(&file).expect("the estimator's GLSL");
+            for name in ["EST_CENTER_TAP", "EST_STAR_LAYOUT", "EST_WEIGHTED_SUMS"] {
+                let states = source.lines().any(|l| !l.trim_start().starts_with("//") && (l.contains(&format!("#define {name}")) || l.contains(&format!("bool {name}"))));
+                assert!(!states, "{file} states {name} itself");
+            }
+        }
+    }
+}

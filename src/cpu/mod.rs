@@ -510,3 +510,52 @@ pub fn run_plan_accumulating(gbuffer: &GBuffer, plan: &Plan, block: &Reprojectio
 fn run_floor_plan<E: Estimator>(gbuffer: &GBuffer, plan: &Plan, temporal: (&ReprojectionBlock, Option<&temporal::History>)) -> ReferenceOutput {
     run_plan_with::<Floor<E>>(gbuffer, plan, temporal)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{run_plan, GBuffer};
+    use crate::ao::plan::{PassImage, Plan};
+    use crate::ao::technique::{AoParams, BlurKind, Technique, Variant};
+    use crate::ao::temporal::{BlurOrder, Temporal};
+    use crate::ao::Intrinsics;
+
+    /// A plane facing the camera at z = 4, its left columns background.
+    fn plane(width: u32, height: u32) -> GBuffer {
+        let texels = (0..width * height).map(|i| if i % width < 3 { [0.0; 4] } else { [0.0, 0.0, 1.0, 4.0] }).collect();
+        GBuffer { width, height, intrinsics: Intrinsics { focal: 20.0, principal: [width as f32 / 2.0, height as f32 / 2.0] }, texels }
+    }
+
+    /// The twin stores each pass's values into the images the pass declares it writes, and
+    /// nowhere else: an image is filled exactly when a pass of the plan writes it, and the plan's
+    /// output is the image its last pass declares.
+    #[test]
+    fn the_twin_routes_each_pass_to_the_images_it_declares() {
+        let (w, h) = (16, 12);
+        let gbuffer = plane(w, h);
+        let temporal = |blur| Temporal { blur, ..Temporal::default() };
+        let mut cases = Vec::new();
+        for technique in [Technique::Crytek, Technique::Hbao] {
+            for variant in Variant::all_for(technique) {
+                for two_pass_cross in [false, true] {
+                    cases.push(AoParams { technique, variant, two_pass_cross, blur_kind: BlurKind::Separable, ..AoParams::default() });
+                }
+            }
+        }
+        cases.push(AoParams { temporal: Some(temporal(BlurOrder::After)), ..AoParams::default() });
+        cases.push(AoParams { temporal: Some(temporal(BlurOrder::Before)), ..AoParams::default() });
+        cases.push(AoParams { temporal: Some(temporal(BlurOrder::After)), blur: false, ..AoParams::default() });
+        for params in cases {
+            let plan = Plan::new(&params, gbuffer.intrinsics, w, h);
+            let out = run_plan(&gbuffer, &plan);
+            let written = |image: PassImage| plan.passes.iter().any(|p| p.writes().contains(&image));
+            let what = format!("{} {} two-pass {} temporal {:?}", params.technique, params.variant, params.two_pass_cross, params.temporal.map(|t| t.blur));
+            for image in [PassImage::OccLine, PassImage::Ao, PassImage::AoBlurX, PassImage::AoTemporal] {
+                assert_eq!(!out.image(image).is_empty(), written(image), "{what}: {image:?}");
+            }
+            assert_eq!(!out.line_sums.is_empty(), written(PassImage::LineSums), "{what}: sums");
+            assert_eq!(!out.history.is_empty(), written(PassImage::History), "{what}: history");
+            assert_eq!(out.ao().len(), (w * h) as usize, "{what}");
+            assert_eq!(out.ao(), out.image(plan.output()), "{what}");
+        }
+    }
+}
