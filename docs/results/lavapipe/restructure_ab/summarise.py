@@ -23,7 +23,8 @@ out=[]
 out.append("| technique | variant | k | pass | before, ms (each run) | after, ms (each run) | after / before (means) | ns per tap before → after (means) |")
 out.append("|---|---|---|---|---|---|---|---|")
 for (k,b,a,ratio,lo,hi) in rows:
-    nb=st.mean([x[k][1] for x in B]); na=st.mean([x[k][1] for x in A])
+    # a pass with no taps (tap_depth) has no ns per tap: shown as –
+    nb=st.mean([x[k][1] if x[k][1] is not None else float("nan") for x in B]); na=st.mean([x[k][1] if x[k][1] is not None else float("nan") for x in A])
     nt = f"{nb:.2f} → {na:.2f}" if nb==nb else "–"
     out.append(f"| {k[0]} | {k[1]} | {k[2]} | `{k[3]}` | {', '.join(f'{v:.1f}' for v in b)} | {', '.join(f'{v:.1f}' for v in a)} | {ratio:.2f} | {nt} |")
 rs=sorted(r for r,_ in ratios)
