@@ -381,9 +381,9 @@ impl Default for AoParams {
             depth_mip: false,
             frame_index: 0,
             temporal: None,
-            // the same AO as the G-buffer taps', in 0.59–0.94 of the time at k = 21 (docs/findings.md)
+            // the same AO as the G-buffer taps', in less time (docs/findings.md, "Taps that read 4 bytes")
             tap_depth: TapDepth::R32f,
-            // the bilateral blur's accuracy against `full` in 0.68 of its time (docs/findings.md)
+            // the bilateral blur's accuracy against `full` in less time (docs/findings.md, "The blurs")
             blur_kind: BlurKind::Separable,
             two_pass_cross: false,
         }

@@ -157,8 +157,7 @@ pub struct Sample {
     pub rmse_vs_full: f64,
     pub yee_failing_pixels_vs_full: usize,
     pub yee_visible_vs_full: bool,
-    /// Against the technique's own dense reference at the sample's camera (absent from reports
-    /// of moving paths written before it was measured there).
+    /// Against the technique's own dense reference at the sample's camera.
     pub rmse_vs_own: Option<f64>,
     /// Moving paths: the covered pixels whose history was rejected along the path, as a
     /// fraction of the covered pixels, and the RMSE there against converged `full`.
@@ -218,12 +217,9 @@ pub struct TemporalReport {
     pub radius: f32,
     pub path: CameraPath,
     pub blur: bool,
-    /// Which blur and what the taps read (absent from reports written before they were options:
-    /// those ran the bilateral blur on G-buffer taps).
-    #[serde(default)]
-    pub blur_kind: Option<BlurKind>,
-    #[serde(default)]
-    pub tap_depth: Option<TapDepth>,
+    /// Which blur, and what the taps read.
+    pub blur_kind: BlurKind,
+    pub tap_depth: TapDepth,
     /// The pattern side, the tap layout and the depth MIP (absent from reports written before
     /// they were options: those ran the defaults).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -501,8 +497,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
         radius,
         path: options.path,
         blur: options.blur,
-        blur_kind: Some(base.blur_kind),
-        tap_depth: Some(base.tap_depth),
+        blur_kind: base.blur_kind,
+        tap_depth: base.tap_depth,
         pattern: Some(base.pattern),
         layout: Some(base.layout),
         depth_mip: Some(base.depth_mip),
@@ -567,14 +563,8 @@ impl TemporalReport {
             self.radius,
             self.path,
             {
-                let blur = match self.blur_kind {
-                    Some(kind) => format!("the {kind} blur"),
-                    None => "the bilateral blur".to_string(),
-                };
-                let taps = match self.tap_depth {
-                    Some(taps) => format!("taps read {taps}"),
-                    None => "taps read the G-buffer".to_string(),
-                };
+                let blur = format!("the {} blur", self.blur_kind);
+                let taps = format!("taps read {}", self.tap_depth);
                 let defaults = AoParams::default();
                 let mut rest = String::new();
                 if let Some(m) = self.pattern.filter(|&m| m != defaults.pattern) {
