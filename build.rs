@@ -55,9 +55,10 @@ const DEPTH_MIP: &[(&str, u32)] = &[("LEVELS", 5), ("LOG_OFFSET", 3)];
 const MODES: &[(&str, i32, &str)] = &[
     ("TAP_LAYOUT_WORLD", 0, "`AoPush::tap_layout`: the tap step is `step_scale / z` pixels, the window scaled to R's projection"),
     ("TAP_LAYOUT_PIXEL", 1, "`AoPush::tap_layout`: one tap a pixel (the paper's Eq. (1))"),
-    ("LINE_WRITES_AO", 2, "ao_line.comp mode bit: the line writes AO (single axis); with none of the three WRITES bits it writes its OCC"),
-    ("LINE_WRITES_SUMS", 4, "ao_line.comp mode bit: the line writes its polar-weighted sums"),
-    ("LINE_WRITES_NEAR", 8, "ao_line.comp mode bit: the line writes the occupancy of its three middle taps"),
+    ("LINE_OCC", 0, "ao_line.comp mode: the line writes its OCC (pass 1 of the transports and of the two-pass naive cross)"),
+    ("LINE_AO", 1, "ao_line.comp mode: the line writes AO (the single-axis variants: the line is the result)"),
+    ("LINE_SUMS", 2, "ao_line.comp mode: the line writes its polar-weighted sums (pass 1 of the two-pass polar cross)"),
+    ("LINE_SUMS_AND_NEAR", 3, "ao_line.comp mode: the line writes its polar-weighted sums and the occupancy of its three middle taps (pass 1 of the cell transport)"),
     ("TRANSPORT_SEPARABLE", 0, "ao_transport.comp mode: the paper's method as rebuilt (the cell transport, or two adjacent lines)"),
     ("TRANSPORT_NAIVE", 1, "ao_transport.comp mode: the mean of the pixel's own two lines"),
     ("TRANSPORT_POLAR", 2, "ao_transport.comp mode: the pixel's own two lines, polar-weighted, one ratio of sums"),
@@ -220,13 +221,16 @@ fn main() -> Result<()> {
         .iter()
         .map(|(file, suffix, defines)| (*file, const_name(file, suffix), defines.iter().map(|d| d.to_string()).collect()))
         .collect();
-    // Each also as its floor twin (estimator_floor.glsl): the same taps, no estimator maths.
+    // Each also as its floor twin (estimator_floor.glsl, with the technique's shape defines): the
+    // same taps, no estimator maths.
     for kernel in PER_TECHNIQUE {
         for (technique, kind) in TECHNIQUES {
             let t = technique.to_uppercase();
             let defines: Vec<String> = estimator_defines(technique, kind).iter().map(|(name, value)| format!("{name}={value}")).collect();
             jobs.push((kernel, const_name(kernel, &t), defines.clone()));
-            jobs.push((kernel, const_name(kernel, &format!("{t}_FLOOR")), defines.into_iter().chain(["FLOOR_KERNEL".to_string()]).collect()));
+            // the floor estimator in place of the technique's, with the technique's shape
+            let floor = std::iter::once("ESTIMATOR_FLOOR=1".to_string()).chain(defines.into_iter().filter(|d| !d.starts_with("ESTIMATOR_"))).collect();
+            jobs.push((kernel, const_name(kernel, &format!("{t}_FLOOR")), floor));
         }
     }
     for (file, name, defines) in jobs {

@@ -27,9 +27,9 @@
 //     and a neighbour's line is a line of that star only where it passes next to P. So the two
 //     adjacent neighbours' lines (t = ±1, one step away) count as two more lines of p's star:
 //         OCC(p) = (OCC_x(p) + OCC_y(p) + Σ_{t=±1} w_t OCC_x(q_t)) / (2 + Σ_{t=±1} w_t)
-// mode 1 (separable-naive, the paper's "basic form"):
+// mode 1 (cross-naive in two passes, the paper's "basic form"; ao_cross.comp is its one pass):
 //     OCC(p) = (OCC_x(p) + OCC_y(p)) / 2
-// mode 2 (separable-polar), weighted-sum estimators: the polar cross, no transport:
+// mode 2 (cross-polar in two passes), weighted-sum estimators: the polar cross, no transport:
 //     OCC(p) = (N_x + N_y) / (D_x + D_y)
 // mode 3 (separable-whole-lines, the paper's transport read literally): each neighbour's whole line stands
 //     for row t of p's window, weighted by similarity and by the row's share of the ball:

@@ -7,7 +7,6 @@ use sepao::experiments::report::Report;
 use sepao::experiments::table1::{self, Table1Options};
 use sepao::scene::Scene;
 use sepao::vk::{self, InstanceOptions};
-use sepao::{Technique, Variant};
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
@@ -29,9 +28,14 @@ struct DeviceArgs {
     validation: bool,
 }
 
-/// An argument a command accepts only to refuse it, left out of its help.
-fn hide(arg: clap::Arg) -> clap::Arg {
-    arg.hide(true)
+/// A command that can also `--from` a stored report: every option that measures conflicts with
+/// `--from`, which is every argument but `--from` itself, where the report goes, how quiet, and
+/// the device (which `--from` does not open). Computed from the command, so a new option
+/// conflicts without a list to keep.
+fn from_conflicts_with_measuring(command: clap::Command) -> clap::Command {
+    const KEEP: [&str; 6] = ["from", "out", "quiet", "device", "validation", "help"];
+    let measuring: Vec<clap::Id> = command.get_arguments().map(|a| a.get_id().clone()).filter(|id| !KEEP.contains(&id.as_str())).collect();
+    command.mut_arg("from", |from| from.conflicts_with_all(measuring))
 }
 
 /// An AO flag's help for a command that reads no scene file's `[ao]`: its default is the next one.
@@ -40,6 +44,12 @@ fn no_scene_file(arg: clap::Arg) -> clap::Arg {
         Some(help) => arg.help(help),
         None => arg,
     }
+}
+
+/// `--radius`'s help where no scene suggests one: `sepao shaders` writes it into the push constants.
+fn shader_radius(arg: clap::Arg) -> clap::Arg {
+    let default = sepao::AoParams::default().radius;
+    arg.help(format!("AO radius R in scene units, which enters the push constants (default: {default})"))
 }
 
 fn parse_scale(text: &str) -> Result<sepao::viewer::settings::RenderScale, String> {
@@ -182,7 +192,8 @@ enum Command {
         out: PathBuf,
         /// Measure nothing: read a stored tradeoff.json, mark its frontiers by the current rule
         /// and write the report (tables, CSV, JSON, plot) to --out.
-        #[arg(long, value_name = "TRADEOFF_JSON", conflicts_with_all = ["scene", "sizes", "presets", "width", "height", "radius", "layout", "rounds", "frames", "warmup", "rays", "depth_thickness", "cache"])]
+        // conflicts with every option that measures (`from_conflicts_with_measuring`)
+        #[arg(long, value_name = "TRADEOFF_JSON")]
         from: Option<PathBuf>,
         #[arg(long)]
         quiet: bool,
@@ -192,28 +203,15 @@ enum Command {
     /// The kernels of one plan as self-contained GLSL compute shaders (includes expanded,
     /// constants inlined, its specialisation constants' defaults set), each with its SPIR-V,
     /// the frame table as data, and a README of the passes, their bindings and barriers.
+    // The AO flags are render's, read by the same types; their defaults are the library's (the
+    // radius, which enters the push constants, `AoParams::default`'s, as no scene suggests one).
+    #[command(mut_arg("technique", no_scene_file), mut_arg("variant", no_scene_file), mut_arg("size", no_scene_file))]
+    #[command(mut_arg("radius", shader_radius), mut_arg("layout", no_scene_file), mut_arg("depth_mip", no_scene_file))]
     Shaders {
-        /// crytek, vo, hbao or gtao.
-        #[arg(long, default_value = "crytek")]
-        technique: Technique,
-        #[arg(long, default_value = "separable-polar")]
-        variant: Variant,
-        /// Kernel size k: odd, 3 … 63.
-        #[arg(long, default_value_t = 11, conflicts_with = "preset")]
-        size: u32,
-        /// A quality preset instead of --size (low, medium, high, ultra).
-        #[arg(long)]
-        preset: Option<sepao::Preset>,
-        /// AO radius R in scene units (it enters the push constants).
-        #[arg(long, default_value_t = sepao::AoParams::default().radius)]
-        radius: f32,
-        /// Interleaved pattern side m (1, 2, 4 or 8).
-        #[arg(long, default_value_t = sepao::AoParams::default().pattern)]
-        pattern: u32,
-        #[arg(long, default_value = "world")]
-        layout: sepao::TapLayout,
-        #[arg(long)]
-        depth_mip: bool,
+        #[command(flatten)]
+        choice: sepao::ao::overrides::AoChoice,
+        #[command(flatten)]
+        run: sepao::ao::overrides::AoRun,
         /// Leave the blur pass out of the plan.
         #[arg(long)]
         no_blur: bool,
@@ -258,8 +256,6 @@ enum Command {
     /// Accuracy across frames: every technique × variant × size accumulated over frames (the
     /// interleaved frames turning each frame) along a camera path, against converged `full`.
     /// Writes temporal.md, temporal.csv, temporal.json and the plots.
-    // What temporal refuses of render's AO flags is left out of its help.
-    #[command(mut_arg("technique", hide), mut_arg("variant", hide), mut_arg("size", hide), mut_arg("preset", hide), mut_arg("power", hide))]
     #[command(mut_arg("radius", no_scene_file), mut_arg("layout", no_scene_file), mut_arg("depth_mip", no_scene_file))]
     Temporal {
         #[arg(long, default_value = "default")]
@@ -269,7 +265,8 @@ enum Command {
         #[arg(long, default_value = "out/temporal")]
         out: PathBuf,
         /// Measure nothing: read a stored temporal.json and write its tables and plots to --out.
-        #[arg(long, value_name = "TEMPORAL_JSON", conflicts_with_all = ["scene", "sizes", "frames", "path", "techniques", "variants", "width", "height", "technique", "variant", "size", "preset", "power", "radius", "pattern", "layout", "depth_mip", "tap_depth", "blur", "no_blur", "blur_order", "clamp", "history", "converge_tolerance", "converge_max", "cache"])]
+        // conflicts with every option that measures (`from_conflicts_with_measuring`)
+        #[arg(long, value_name = "TEMPORAL_JSON")]
         from: Option<PathBuf>,
         #[arg(long)]
         quiet: bool,
@@ -294,7 +291,9 @@ enum Command {
 
 
 fn main() {
-    let cli = Cli::parse();
+    use clap::{CommandFactory, FromArgMatches};
+    let command = Cli::command().mut_subcommand("tradeoff", from_conflicts_with_measuring).mut_subcommand("temporal", from_conflicts_with_measuring);
+    let cli = Cli::from_arg_matches(&command.get_matches()).unwrap_or_else(|e| e.exit());
     if let Err(e) = run(cli) {
         eprintln!("error: {e:#}");
         std::process::exit(1);
@@ -339,9 +338,9 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", report.markdown());
             Ok(())
         }
-        Command::Shaders { technique, variant, size, preset, radius, pattern, layout, depth_mip, no_blur, width, height, fov, out } => {
-            let size = preset.map_or(size, |p| p.size_for(technique, variant));
-            let params = sepao::AoParams { technique, variant, size, radius, pattern, layout, depth_mip, blur: !no_blur, ..sepao::AoParams::default() };
+        Command::Shaders { choice, run, no_blur, width, height, fov, out } => {
+            let ao = sepao::ao::overrides::AoOverrides { choice, run, power: None };
+            let params = sepao::AoParams { blur: !no_blur, ..ao.resolve(sepao::AoParams::default().radius) };
             let options = sepao::experiments::shader_export::ShaderExportOptions { params, width, height, fov_y_deg: fov, ..Default::default() };
             for path in sepao::experiments::shader_export::export(&options)?.write(&out)? {
                 println!("wrote {}", path.display());

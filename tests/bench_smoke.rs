@@ -37,12 +37,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
     assert_eq!(report.results.len(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
     for r in &report.results {
         assert_eq!(r.ao_ms_per_round.len(), 2, "one median per round");
-        let pass_ms = |pred: &dyn Fn(PassId) -> bool| r.passes.iter().filter(|p| pred(p.pass)).map(|p| p.ms.median).sum::<f64>();
-        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
         assert!(r.ao_ms.median > 0.0 && r.ao_ms.median.is_finite());
-        assert!(close(r.ao_ms.median, pass_ms(&|p| p != PassId::Gbuffer && !p.is_blur())), "{r:?}");
-        assert!(close(r.ao_blur_ms.median, pass_ms(&|p| p != PassId::Gbuffer)), "{r:?}");
-        assert!(close(r.frame_ms.median, pass_ms(&|_| true)), "{r:?}");
         assert!(r.ao_memory_bytes > 0);
         // gbuffer, the compact taps' prefilter, AO pass(es), the separable blur's two
         let expected_passes = if r.variant == Variant::Full { 5 } else { 6 };
@@ -67,6 +62,46 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
     assert!(json["device"]["name"].is_string());
     let plot = image::open(out.join("time_vs_size.png")).expect("time_vs_size.png");
     assert!(plot.width() > 100 && plot.height() > 100);
+}
+
+/// What Table 1 calls a configuration's AO time is the sum of the passes it names: the compact
+/// taps' prefilter and the estimator's passes (not the G-buffer, not the blur); with the blur,
+/// those and the blur's two passes; the frame, every pass. With one round of one timed frame
+/// each figure is that frame's, so the sums are exact, and the passes are named here by hand,
+/// per variant (Crytek: the full grid, the cell transport's two lines).
+#[test]
+fn the_ao_time_is_the_sum_of_the_passes_it_names() {
+    let out = Scratch::new("bench-sums");
+    let options = Table1Options {
+        width: 40,
+        height: 30,
+        sizes: vec![5],
+        techniques: vec![Technique::Crytek],
+        layouts: vec![TapLayout::World],
+        rounds: 1,
+        frames: 1,
+        warmup: 0,
+        ..Table1Options::default()
+    };
+    let report = table1(&options, &out);
+    assert_eq!(report.results.len(), 2);
+    for r in &report.results {
+        let estimator: &[PassId] = match r.variant {
+            Variant::Full => &[PassId::AoFull],
+            Variant::Separable => &[PassId::AoLineX, PassId::AoTransportY],
+            other => panic!("an unexpected variant {other}"),
+        };
+        let ms = |id: PassId| r.passes.iter().find(|p| p.pass == id).unwrap_or_else(|| panic!("{}: no {id} pass in {:?}", r.variant, r.passes)).ms.median;
+        let sum = |ids: &[PassId]| ids.iter().map(|&id| ms(id)).sum::<f64>();
+        let ao = ms(PassId::TapDepth) + sum(estimator);
+        let blur = sum(&[PassId::AoBlurX, PassId::AoBlurY]);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+        assert!(ao > 0.0 && blur > 0.0, "{r:?}");
+        assert!(close(r.ao_ms.median, ao), "{}: AO {} ms, its passes {ao} ms", r.variant, r.ao_ms.median);
+        assert!(close(r.ao_blur_ms.median, ao + blur), "{}: AO + blur {} ms, its passes {} ms", r.variant, r.ao_blur_ms.median, ao + blur);
+        assert!(close(r.frame_ms.median, ms(PassId::Gbuffer) + ao + blur), "{}: frame {} ms", r.variant, r.frame_ms.median);
+        assert_eq!(r.ao_ms_per_round, [r.ao_ms.median], "one round, its one frame");
+    }
 }
 
 /// `--radius-px` with `--depth-mip`: every configuration at each radius, without and with the

@@ -33,7 +33,7 @@ fn options(scene: &Path) -> StillOptions {
         width: Some(128),
         height: Some(96),
         // the bilateral blur the bounds were measured with
-        ao: sepao::ao::overrides::AoOverrides { blur: Some(sepao::BlurKind::Bilateral), ..Default::default() },
+        ao: sepao::ao::overrides::AoOverrides { run: sepao::ao::overrides::AoRun { blur: Some(sepao::BlurKind::Bilateral), ..Default::default() }, ..Default::default() },
         effects: None,
         no_blur: false,
         camera: 1,

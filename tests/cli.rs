@@ -162,7 +162,7 @@ fn render_takes_a_preset_and_a_power() {
         img.pixels().map(|v| v.0[0] as f64).sum::<f64>() / img.pixels().len() as f64
     };
     assert!(mean(&strong) < mean(&plain), "a power of 3 darkens ao.png");
-    assert_fails_with(&sepao(&["render", "--power", "0", "--out", dir.join("bad").to_str().unwrap()]), &["--power 0", "positive"]);
+    assert_fails_with(&sepao(&["render", "--power", "0", "--out", dir.join("bad").to_str().unwrap()]), &["invalid value '0' for '--power", "must be a positive, finite number"]);
     assert_fails_with(&sepao(&["render", "--preset", "extreme"]), &["extreme"]);
     assert_fails_with(&sepao(&["render", "--submit-ms", "0", "--out", dir.join("bad").to_str().unwrap()]), &["--submit-ms 0", "positive"]);
 }
@@ -208,11 +208,11 @@ fn render_takes_the_command_line_over_the_scene_file_over_the_defaults() {
     assert_fails_with(&sepao(&["render", "--blur", "gauss"]), &["unknown blur \"gauss\"", "bilateral, separable, box"]);
 }
 
-/// `sepao temporal` takes render's AO flags for what its configurations share, and refuses
-/// those its lists set, before it opens a device.
+/// `sepao temporal` takes render's flags for how the AO runs, but not those that choose it,
+/// which its lists set: clap refuses them, pointing at the list, before a device opens.
 #[test]
 fn temporal_refuses_the_ao_flags_its_lists_set() {
-    let out = sepao(&["temporal", "--technique", "vo", "--size", "5", "--device", "no such device", "--quiet"]);
-    assert_fails_with(&out, &["--technique, --size", "--techniques"]);
+    let out = sepao(&["temporal", "--technique", "vo", "--device", "no such device", "--quiet"]);
+    assert_fails_with(&out, &["unexpected argument '--technique'", "--techniques"]);
     assert!(!String::from_utf8_lossy(&out.stderr).contains("no such device"), "the device was opened first");
 }

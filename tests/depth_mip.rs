@@ -1,6 +1,8 @@
 //! The depth MIP (#15 §2): taps 16 px or more from the centre read a point-sampled copy of the
 //! G-buffer, level ⌊log2 d⌋ − 3 (ao_common.glsl). The GPU equals its CPU twin with it, for every
-//! technique and variant, in both layouts; it changes nothing where no tap reaches 16 px; and
+//! technique and variant, in both layouts and from both tap sources (the G-buffer taps read the
+//! levels through the rgba32f MIP, the compact taps through their depth chain); it changes
+//! nothing where no tap reaches 16 px; and
 //! only the plans that use it allocate it. (An open plane through it: tests/open_plane.rs.)
 
 mod common;
@@ -23,17 +25,18 @@ fn the_depth_mip_matches_the_cpu_reference() {
     let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 128, 96).unwrap();
-    for (technique, variant) in configs() {
+    for ((technique, variant), tap_depth) in configs().flat_map(|c| TAP_SOURCES.map(|t| (c, t))) {
         let main_forms = matches!(variant, Variant::Full | Variant::Separable);
         for (layout, size, scale, deepest) in [(TapLayout::World, 11, 4.0, 3), (TapLayout::World, 11, 16.0, 5), (TapLayout::Pixel, 41, 1.0, 1)] {
             if scale != 4.0 && !main_forms {
                 continue;
             }
-            let params = AoParams { technique, variant, size, radius: scale * scene.suggested_radius, layout, depth_mip: true, ..AoParams::default() };
+            // the G-buffer taps read the levels through the depth MIP, the r32f taps through the chain
+            let params = AoParams { technique, variant, size, radius: scale * scene.suggested_radius, layout, depth_mip: true, tap_depth, ..AoParams::default() };
             let with = assert_matches_reference(&mut frame, &params);
             let covered = with.gbuffer.texels.iter().filter(|t| is_covered(t)).count();
             let reaching: Vec<usize> = (1..=5).map(|l| pixels_reaching_level(&with, &params, &frame, l)).collect();
-            eprintln!("{technique} {variant} {layout} R ×{scale}: of {covered} covered pixels, {reaching:?} reach levels 1–5");
+            eprintln!("{technique} {variant} {layout} {tap_depth} taps R ×{scale}: of {covered} covered pixels, {reaching:?} reach levels 1–5");
             let deep = reaching[deepest as usize - 1];
             assert!(deep * 20 >= covered, "{technique} {variant} {layout}: only {deep} of {covered} pixels reach level {deepest}");
             let without = compare(&mut frame, &AoParams { depth_mip: false, ..params });
@@ -50,8 +53,8 @@ fn without_far_taps_the_depth_mip_changes_nothing() {
     let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 128, 96).unwrap();
-    for (technique, variant) in configs() {
-        let params = AoParams { technique, variant, size: 5, radius: 0.5 * scene.suggested_radius, depth_mip: true, ..AoParams::default() };
+    for ((technique, variant), tap_depth) in configs().flat_map(|c| TAP_SOURCES.map(|t| (c, t))) {
+        let params = AoParams { technique, variant, size: 5, radius: 0.5 * scene.suggested_radius, depth_mip: true, tap_depth, ..AoParams::default() };
         let with = compare(&mut frame, &params);
         assert_eq!(pixels_reaching_level(&with, &params, &frame, 1), 0, "{technique} {variant}: a tap reaches 16 px");
         let without = compare(&mut frame, &AoParams { depth_mip: false, ..params });

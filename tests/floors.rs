@@ -1,4 +1,4 @@
-//! The floor twins (#15 §3): each AO kernel built with `FLOOR_KERNEL` keeps its technique's
+//! The floor twins (#15 §3): each AO kernel built with `ESTIMATOR_FLOOR` keeps its technique's
 //! layout and fetches the same taps at the same positions, with only a sum per tap
 //! (glsl/include/estimator_floor.glsl). Its GPU output equals the CPU twin's, whose floor
 //! estimator walks the taps through the very code the real estimators use, so a floor that

@@ -53,8 +53,7 @@ fn the_box_corner_matches_the_ray_traced_truth() {
     let mut first = true;
     for technique in Technique::ALL {
         for variant in [Variant::Full, Variant::Separable] {
-            // the bilateral blur the bounds were measured with
-            let params = AoParams { technique, variant, size: 15, radius: scene.suggested_radius, blur_kind: sepao::BlurKind::Bilateral, ..AoParams::default() };
+            let params = AoParams { technique, variant, size: 15, radius: scene.suggested_radius, ..AoParams::default() };
             let c = compare(&mut frame, &params);
             assert_all_finite("ao", &c.gpu);
             let truth = ray_traced_ao(&scene.mesh, &scene.camera, &c.gbuffer, &TruthParams { radius: params.radius, rays: 512, seed: 1 });

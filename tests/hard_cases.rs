@@ -1,4 +1,5 @@
-//! Hard cases stay numerically stable: each case runs every technique and variant, on the GPU
+//! Hard cases stay numerically stable: each case runs every technique and variant from both tap
+//! sources, on the GPU
 //! and in the CPU reference (which must agree as `common::assert_matches_reference` says), with validation on, and checks
 //! every output image for NaN and infinity.
 
@@ -10,13 +11,14 @@ use sepao::gpu::Frame;
 use sepao::scene::{self, Scene};
 use sepao::AoParams;
 
-/// Every technique × variant of `scene` at `w × h`: GPU = CPU, all finite, AO within [0, 1].
-/// Returns the CPU's final images, in `Technique::ALL × Variant::all_for` order.
+/// Every technique × variant of `scene` at `w × h`, from both tap sources: GPU = CPU, all
+/// finite, AO within [0, 1]. Returns the comparisons, in `Technique::ALL × Variant::all_for ×
+/// TAP_SOURCES` order.
 fn run_all(device: &std::sync::Arc<sepao::vk::Device>, scene: &Scene, w: u32, h: u32, base: AoParams) -> Vec<(AoParams, Compared)> {
     let mut frame = Frame::ao_only(device, scene, w, h).unwrap();
     let mut out = Vec::new();
-    for (technique, variant) in configs() {
-        let params = AoParams { technique, variant, ..base };
+    for ((technique, variant), tap_depth) in configs().flat_map(|c| TAP_SOURCES.map(|t| (c, t))) {
+        let params = AoParams { technique, variant, tap_depth, ..base };
         let c = assert_matches_reference(&mut frame, &params);
         for image in [&c.gpu, &c.gpu_raw, &c.cpu, &c.cpu_raw] {
             assert_all_finite(&format!("{} {technique} {variant}", scene.name), image);

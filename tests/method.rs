@@ -10,10 +10,6 @@ use sepao::gpu::Frame;
 use sepao::scene;
 use sepao::{AoParams, Technique, Variant};
 
-/// The blur the bounds below were measured with (the bilateral blur, before #24 made the
-/// separable one the default).
-const MEASURED_BLUR: sepao::BlurKind = sepao::BlurKind::Bilateral;
-
 /// The final (blurred) AO of `params`, and the mask of the pixels with geometry.
 fn render(frame: &mut Frame, params: &AoParams) -> (Vec<f32>, Vec<bool>) {
     frame.record_ao(params).unwrap();
@@ -76,7 +72,7 @@ fn the_ao_of_a_mirrored_scene_is_the_mirrored_ao() {
     let period = sepao::ao::temporal::FRAME_SEQUENCE_PERIOD;
     for technique in Technique::ALL {
         let mut residual = |variant, frame_index: u32| {
-            let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, frame_index, blur_kind: MEASURED_BLUR, ..AoParams::default() };
+            let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, frame_index, ..AoParams::default() };
             let (a, mask) = render(&mut original, &params);
             let (b, mirrored_mask) = render(&mut mirrored, &AoParams { frame_index: (period - frame_index) % period, ..params });
             let b = mirror(&b, w);
@@ -140,7 +136,7 @@ fn the_transport_changes_the_image_at_creases() {
     for technique in Technique::ALL {
         let without = if technique.weighted_sums() { Variant::SeparablePolar } else { Variant::SeparableNaive };
         for blur in [false, true] {
-            let base = AoParams { technique, size: 9, radius: corner.suggested_radius, blur, blur_kind: MEASURED_BLUR, ..AoParams::default() };
+            let base = AoParams { technique, size: 9, radius: corner.suggested_radius, blur, ..AoParams::default() };
             let (a, mask) = render(&mut r, &AoParams { variant: Variant::Separable, ..base });
             let (b, _) = render(&mut r, &AoParams { variant: without, ..base });
             let (n, _) = render(&mut r, &AoParams { variant: Variant::SeparableNaive, ..base });
@@ -171,7 +167,7 @@ fn separable_stays_as_close_to_full_as_measured() {
     let mut r = Frame::ao_only(&device, &scene, 256, 192).unwrap();
     for technique in Technique::ALL {
         for blur in [false, true] {
-            let base = AoParams { technique, size: 9, radius: scene.suggested_radius, blur, blur_kind: MEASURED_BLUR, ..AoParams::default() };
+            let base = AoParams { technique, size: 9, radius: scene.suggested_radius, blur, ..AoParams::default() };
             let (full, mask) = render(&mut r, &AoParams { variant: Variant::Full, ..base });
             let mut error = |variant| rmse(&render(&mut r, &AoParams { variant, ..base }).0, &full, &mask);
             let separable = error(Variant::Separable);

@@ -31,10 +31,15 @@ fn r32f_taps_give_the_g_buffer_taps_ao_bit_for_bit() {
     let mut frame = Frame::ao_only(&device, &scene, 96, 72).unwrap();
     for (technique, variant) in configs() {
         for (layout, depth_mip, radius) in settings(scene.suggested_radius) {
-            let base = AoParams { technique, variant, size: 9, radius, layout, depth_mip, ..AoParams::default() };
+            // the G-buffer taps, named: the default is r32f, which this test compares them with
+            let base = AoParams { technique, variant, size: 9, radius, layout, depth_mip, tap_depth: TapDepth::Gbuffer, ..AoParams::default() };
             let label = format!("{technique} {variant} {layout}{}", if depth_mip { " + MIP" } else { "" });
             let (raw, ao) = render(&mut frame, &base);
-            let (compact_raw, compact_ao) = render(&mut frame, &AoParams { tap_depth: TapDepth::R32f, ..base });
+            let compact = AoParams { tap_depth: TapDepth::R32f, ..base };
+            // not vacuous: the r32f plan reads its taps from the chain its own pass writes
+            let plan = Plan::new(&compact, frame.intrinsics, frame.width, frame.height);
+            assert_eq!(plan.passes.first().map(|p| p.id), Some(sepao::ao::PassId::TapDepth), "{label}: no tap depth pass");
+            let (compact_raw, compact_ao) = render(&mut frame, &compact);
             let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             let differ = raw.iter().zip(&compact_raw).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
             assert_eq!(differ, 0, "{label}: {differ} raw AO pixels differ with r32f taps");

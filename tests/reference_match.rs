@@ -1,5 +1,6 @@
 //! The GPU kernels equal their CPU reference (same G-buffer, same plan): every pixel within
-//! `common::pixel_tolerance` (1e-6; 3e-5 for GTAO), but for a budget of quarter-pixel step flips.
+//! `common::pixel_tolerance` (1e-6; 3e-5 for GTAO), but for a budget of quarter-pixel step flips,
+//! with the taps read from either source (`common::TAP_SOURCES`).
 
 mod common;
 
@@ -13,8 +14,8 @@ fn every_technique_and_variant_matches_the_cpu_reference_on_the_default_scene() 
     let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 96, 72).unwrap();
-    for (technique, variant) in configs() {
-        let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, ..AoParams::default() };
+    for ((technique, variant), tap_depth) in configs().flat_map(|c| TAP_SOURCES.map(|t| (c, t))) {
+        let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, tap_depth, ..AoParams::default() };
         let c = assert_matches_reference(&mut frame, &params);
         // The comparison means something only if there is occlusion to get right.
         let darkest = c.cpu.iter().copied().fold(1.0f32, f32::min);
@@ -46,8 +47,8 @@ fn an_obj_written_by_the_test_matches_the_cpu_reference() {
 
     let device = Gpu::new();
     let mut frame = Frame::ao_only(&device, &scene, 80, 60).unwrap();
-    for variant in [Variant::Full, Variant::Separable] {
-        let params = AoParams { technique: Technique::Crytek, variant, size: 9, radius: 0.8, ..AoParams::default() };
+    for (variant, tap_depth) in [Variant::Full, Variant::Separable].into_iter().flat_map(|v| TAP_SOURCES.map(|t| (v, t))) {
+        let params = AoParams { technique: Technique::Crytek, variant, size: 9, radius: 0.8, tap_depth, ..AoParams::default() };
         let c = assert_matches_reference(&mut frame, &params);
         assert!(c.cpu.iter().any(|&a| a < 0.9), "{variant}: the box casts no contact occlusion");
     }
@@ -61,15 +62,17 @@ fn odd_resolutions_and_extreme_sizes_match_the_cpu_reference() {
     let mut frame = Frame::ao_only(&device, &scene, 257, 131).unwrap();
     for technique in Technique::ALL {
         for (variant, size) in [(Variant::Full, 3), (Variant::Separable, 3), (Variant::Separable, 63), (Variant::SingleAxis2k, 63)] {
-            let params = AoParams { technique, variant, size, radius: scene.suggested_radius, ..AoParams::default() };
-            assert_matches_reference(&mut frame, &params);
+            for tap_depth in TAP_SOURCES {
+                let params = AoParams { technique, variant, size, radius: scene.suggested_radius, tap_depth, ..AoParams::default() };
+                assert_matches_reference(&mut frame, &params);
+            }
         }
     }
     drop(frame);
     // The full form at k = 63 (3969 taps a pixel) on a smaller image, to keep the suite short.
     let mut frame = Frame::ao_only(&device, &scene, 67, 37).unwrap();
-    for technique in Technique::ALL {
-        let params = AoParams { technique, variant: Variant::Full, size: 63, radius: scene.suggested_radius, ..AoParams::default() };
+    for (technique, tap_depth) in Technique::ALL.into_iter().flat_map(|t| TAP_SOURCES.map(|s| (t, s))) {
+        let params = AoParams { technique, variant: Variant::Full, size: 63, radius: scene.suggested_radius, tap_depth, ..AoParams::default() };
         assert_matches_reference(&mut frame, &params);
     }
 }

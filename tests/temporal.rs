@@ -26,7 +26,8 @@ fn surface(gbuffer: &GBuffer, p: IVec2) -> sepao::cpu::Surface {
         inv_focal: 1.0 / gbuffer.intrinsics.focal,
         ..Default::default()
     };
-    let spec = sepao::ao::plan::KernelSpec::new(sepao::ao::plan::Mode::Full, Technique::Crytek, 0, 1, 1, 0, sepao::TapDepth::Gbuffer);
+    use sepao::ao::plan::{KernelSpec, Mode};
+    let spec = KernelSpec { mode: Mode::Full, technique: Some(Technique::Crytek), floor: false, half_taps: 0, dir_count: 1, pattern: 1, mip_levels: 0, tap_depth: sepao::TapDepth::Gbuffer };
     KernelContext { gbuffer, frames: &frames, spec, push, floor: false }.fetch_surface(p)
 }
 

@@ -282,7 +282,9 @@ fn each_control_changes_the_image_or_the_passes() {
         ("set layout world", "image"),
         // the compact taps' chain carries the MIP's levels: the passes stay, the far taps move
         ("set depth-mip on", "image"),
-        ("set blur off", "image"),
+        ("set tap-depth r16f", "image"),
+        ("set blur box", "image"),
+        ("set effect.blur off", "image"),
         ("set effect.shadows off", "image"),
         ("set effect.direct off", "image"),
         ("set effect.ao off", "image"),
@@ -347,7 +349,7 @@ fn the_viewer_accumulates_live_still_and_moving() {
     let x = XServer::start();
     let file = |name: &str| scratch.0.join(name).display().to_string();
     let script = format!(
-        "set panel off\nset picture ao\nset blur off\nframes 2\nscreenshot {}\nset variant full\nframes 2\nscreenshot {}\nset variant separable-polar\n\
+        "set panel off\nset picture ao\nset effect.blur off\nframes 2\nscreenshot {}\nset variant full\nframes 2\nscreenshot {}\nset variant separable-polar\n\
          set accumulate on\nframes 24\nscreenshot {}\ntimings {}\nwalk 0.02 0 0\nframes 1\nwalk 0.02 0 0\nframes 1\nwalk 0.02 0 0\nframes 1\nscreenshot {}\nquit\n",
         file("single.png"),
         file("full.png"),

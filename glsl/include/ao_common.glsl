@@ -181,9 +181,6 @@ Surface fetch_tap(ivec2 q, int level) {
 // and by the blur: a plane-distance weight and a normal weight, both continuous.
 //     w = max(0, 1 - (|(Q - P)·n_p| / (σ R))²) · max(0, n_p·n_q)^8
 float geometric_weight(Surface c, Surface q) {
-#if defined(FLOOR_KERNEL)
-    return q.depth;   // the floor twin (estimator_floor.glsl): keeps the fetch, drops the maths
-#endif
     if (is_background(q)) return 0.0;
     float plane_dist = abs(dot(q.pos - c.pos, c.normal)) * (1.0 / (pc.weight_sigma * pc.radius));
     float w_plane = max(0.0, 1.0 - plane_dist * plane_dist);

@@ -26,16 +26,6 @@
 //     vec2  est_line_sums(Acc);    (numerator, weight): lines combine as Σ num / Σ weight
 // Adding a technique: write estimator_<name>.glsl with this interface, add a branch here, give
 // its shape in build.rs's TECHNIQUES, and register it in src/ao/technique.rs (docs/shaders.md lists every place).
-#if defined(FLOOR_KERNEL)
-// The benchmark's floor twin (estimator_floor.glsl): the technique's estimator comes in under
-// other names; its shape (EST_CENTER_TAP, EST_STAR_LAYOUT, EST_WEIGHTED_SUMS) is the technique's.
-#define Acc technique_Acc
-#define est_begin technique_est_begin
-#define est_tap technique_est_tap
-#define est_tap_sums technique_est_tap_sums
-#define est_occlusion technique_est_occlusion
-#define est_line_sums technique_est_line_sums
-#endif
 #if defined(ESTIMATOR_CRYTEK)
 #include "estimator_crytek.glsl"
 #elif defined(ESTIMATOR_VO)
@@ -44,15 +34,10 @@
 #include "estimator_hbao.glsl"
 #elif defined(ESTIMATOR_GTAO)
 #include "estimator_gtao.glsl"
-#else
-#error "define one of ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO"
-#endif
-#if defined(FLOOR_KERNEL)
-#undef Acc
-#undef est_begin
-#undef est_tap
-#undef est_tap_sums
-#undef est_occlusion
-#undef est_line_sums
+#elif defined(ESTIMATOR_FLOOR)
+// The benchmark's floor twin of a technique (build.rs builds each kernel with it too, with the
+// technique's shape defines): the same taps, none of the estimator's maths.
 #include "estimator_floor.glsl"
+#else
+#error "define one of ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO (or ESTIMATOR_FLOOR)"
 #endif

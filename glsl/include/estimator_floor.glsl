@@ -1,7 +1,7 @@
 // estimator_floor.glsl — the floor twin of a technique's estimator (benchmark only: `table1
-// --floors`, docs/shaders.md). Compiled with FLOOR_KERNEL and the technique's ESTIMATOR_<NAME>
-// (estimator.glsl includes that estimator first, under other names), it keeps the technique's
-// layout flags — a centre tap or not, a grid or a star, weighted sums or a horizon — so the
+// --floors`, docs/shaders.md). Compiled with ESTIMATOR_FLOOR and the technique's shape defines
+// (EST_CENTER_TAP, EST_STAR_LAYOUT, EST_WEIGHTED_SUMS), it keeps the technique's layout — a
+// centre tap or not, a grid or a star, weighted sums or a horizon — so the
 // kernel fetches the same taps at the same positions, and replaces the
 // estimator's arithmetic by the least that keeps every fetch alive: each tap adds its depth and
 // its normal's x to two sums,
@@ -24,3 +24,9 @@ float est_occlusion(Acc acc) {
 }
 
 vec2 est_line_sums(Acc acc) { return vec2(est_occlusion(acc), 1.0); }
+
+// The transport's geometric weight, as the floor computes it: the neighbour's fetch kept, its
+// maths dropped. The kernels call it after including this file, so the name is redirected here
+// and ao_common.glsl's reference weight stays as a reader copies it.
+float floor_geometric_weight(Surface c, Surface q) { return q.depth; }
+#define geometric_weight floor_geometric_weight

@@ -7,7 +7,7 @@
 //! arithmetic.
 
 use super::pattern::FrameTable;
-use super::technique::{AoParams, BlurKind, TapDepth, TapLayout, Technique, Variant};
+use super::technique::{AoParams, BlurKind, EstimatorKind, TapDepth, TapLayout, Technique, Variant};
 use super::{Intrinsics, PassId};
 
 /// The push constants of every AO kernel (`AoPush` in glsl/include/ao_common.glsl): what varies
@@ -29,8 +29,8 @@ pub struct AoPush {
 // The kernels' mode values: build.rs's `MODES` table, shared with the GLSL through
 // ao_layout.glsl. Only `Mode::value` and `TapDepth`'s value below read them.
 use super::layout::{
-    ACCUMULATE_CLAMP, ACCUMULATE_READS_BLURRED, BLUR_BILATERAL, BLUR_BOX, BLUR_X, BLUR_Y, CROSS_NAIVE, CROSS_POLAR, LINE_WRITES_AO, LINE_WRITES_NEAR,
-    LINE_WRITES_SUMS, TAP_DEPTH_GBUFFER, TAP_DEPTH_R16F, TAP_DEPTH_R32F, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR,
+    ACCUMULATE_CLAMP, ACCUMULATE_READS_BLURRED, BLUR_BILATERAL, BLUR_BOX, BLUR_X, BLUR_Y, CROSS_NAIVE, CROSS_POLAR, LINE_AO, LINE_OCC, LINE_SUMS,
+    LINE_SUMS_AND_NEAR, TAP_DEPTH_GBUFFER, TAP_DEPTH_R16F, TAP_DEPTH_R32F, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR,
     TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
 };
 
@@ -89,7 +89,7 @@ impl Kernel {
         matches!(self, Kernel::Blur | Kernel::DepthMip | Kernel::Accumulate | Kernel::TapDepth)
     }
 
-    /// The per-technique kernels, each built also as its floor twin (`FLOOR_KERNEL`).
+    /// The per-technique kernels, each built also as its floor twin (`ESTIMATOR_FLOOR`).
     pub fn has_floor_twin(self) -> bool {
         !self.is_shared()
     }
@@ -187,10 +187,10 @@ impl Mode {
         let bit = |on: bool, bit: i32| if on { bit } else { 0 };
         match self {
             Mode::Full => 0,
-            Mode::Line(LineOutput::Ao) => LINE_WRITES_AO,
-            Mode::Line(LineOutput::Occ) => 0,
-            Mode::Line(LineOutput::Sums) => LINE_WRITES_SUMS,
-            Mode::Line(LineOutput::SumsAndNear) => LINE_WRITES_SUMS | LINE_WRITES_NEAR,
+            Mode::Line(LineOutput::Ao) => LINE_AO,
+            Mode::Line(LineOutput::Occ) => LINE_OCC,
+            Mode::Line(LineOutput::Sums) => LINE_SUMS,
+            Mode::Line(LineOutput::SumsAndNear) => LINE_SUMS_AND_NEAR,
             Mode::Transport(TransportMode::Separable) => TRANSPORT_SEPARABLE,
             Mode::Transport(TransportMode::Naive) => TRANSPORT_NAIVE,
             Mode::Transport(TransportMode::Polar) => TRANSPORT_POLAR,
@@ -204,6 +204,21 @@ impl Mode {
             Mode::DepthMip { level } | Mode::TapDepth { level } => level as i32,
             Mode::Accumulate { blurred_input, clamp } => bit(blurred_input, ACCUMULATE_READS_BLURRED) | bit(clamp, ACCUMULATE_CLAMP),
         }
+    }
+}
+
+impl Mode {
+    /// Whether the kernel's lines in this mode are polar: each tap weighted by its distance
+    /// |t| from P (the polar area element), the centre tap left out (it weighs nothing), the
+    /// lines summed as one ratio. The polar forms' passes of a weighted-sum estimator (Crytek,
+    /// VO): pass 1 writing its sums, the polar cross, the cell transport and the two-pass polar
+    /// cross's pass 2. The GLSL kernels decide the same from their `KERNEL_MODE`.
+    pub fn walks_polar(self, kind: EstimatorKind) -> bool {
+        kind.weighted_sums
+            && matches!(
+                self,
+                Mode::Line(LineOutput::Sums | LineOutput::SumsAndNear) | Mode::Cross(CrossMode::Polar) | Mode::Transport(TransportMode::Separable | TransportMode::Polar)
+            )
     }
 }
 
@@ -229,14 +244,14 @@ pub struct SpecConstant {
 /// What a pipeline is built from: the kernel in its mode, the estimator it is compiled with,
 /// and the specialisation constants (ao_common.glsl's `KERNEL_*`), so that each configuration
 /// compiles only its own code path, with known loop trip counts. The pipelines are keyed on it;
-/// [`KernelSpec::new`] keeps only what the kernel reads, so one pipeline of each shared kernel
-/// serves every plan.
+/// [`KernelSpec::keeping_what_its_kernel_reads`] sets the rest to its default, so one pipeline of
+/// each shared kernel serves every plan.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct KernelSpec {
     pub mode: Mode,
     /// The estimator the kernel is compiled with (`ESTIMATOR_*`); `None` for a shared kernel.
     pub technique: Option<Technique>,
-    /// The floor twin (`FLOOR_KERNEL`); never for a shared kernel.
+    /// The floor twin (`ESTIMATOR_FLOOR`); never for a shared kernel.
     pub floor: bool,
     /// h: steps per half-line.
     pub half_taps: u32,
@@ -251,16 +266,16 @@ pub struct KernelSpec {
 }
 
 impl KernelSpec {
-    /// The spec of `mode`'s kernel, with what that kernel does not read set to its default: the
-    /// blur keeps its mode and pattern, the depth MIP and the accumulation their mode, the
-    /// compact prefilter its mode and format; the AO kernels everything.
-    pub fn new(mode: Mode, technique: Technique, half_taps: u32, dir_count: u32, pattern: u32, mip_levels: u32, tap_depth: TapDepth) -> KernelSpec {
-        let all = KernelSpec { mode, technique: Some(technique), floor: false, half_taps, dir_count, pattern, mip_levels, tap_depth };
-        let shared = KernelSpec { mode, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer };
-        match mode.kernel() {
-            Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => all,
-            Kernel::Blur => KernelSpec { pattern, ..shared },
-            Kernel::TapDepth => KernelSpec { tap_depth, ..shared },
+    /// The spec with what its mode's kernel does not read set to its default: the blur keeps
+    /// its mode and pattern, the depth MIP and the accumulation their mode, the compact
+    /// prefilter its mode and format; the AO kernels everything (a spec is written with every
+    /// field named, then trimmed by this).
+    pub fn keeping_what_its_kernel_reads(self) -> KernelSpec {
+        let shared = KernelSpec { mode: self.mode, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer };
+        match self.kernel() {
+            Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => self,
+            Kernel::Blur => KernelSpec { pattern: self.pattern, ..shared },
+            Kernel::TapDepth => KernelSpec { tap_depth: self.tap_depth, ..shared },
             Kernel::DepthMip | Kernel::Accumulate => shared,
         }
     }
@@ -362,6 +377,19 @@ pub enum PassImage {
 }
 
 impl PassImage {
+    pub const ALL: [PassImage; 10] = [
+        PassImage::OccLine,
+        PassImage::LineSums,
+        PassImage::AoRaw,
+        PassImage::Ao,
+        PassImage::AoBlurX,
+        PassImage::DepthMip,
+        PassImage::AoTemporal,
+        PassImage::History,
+        PassImage::PrevGbuffer,
+        PassImage::TapDepth,
+    ];
+
     /// The binding's name in build.rs's table, where the image is written or read (the depth
     /// MIP is written through its levels' storage views and read as one sampled image).
     pub fn binding_name(self, written: bool) -> &'static str {
@@ -479,25 +507,28 @@ impl Pass {
     }
 }
 
-/// The images a plan reads and writes besides the G-buffer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct PlanImages {
-    /// Pass 1's OCC, or its near occupancy (r32f).
-    pub occ_line: bool,
-    /// Pass 1's polar-weighted sums (rg32f).
-    pub line_sums: bool,
-    pub ao_raw: bool,
-    pub ao_blurred: bool,
-    /// The separable blur's x pass (r32f).
-    pub ao_blur_x: bool,
-    /// The depth MIP (its levels, rgba32f).
-    pub depth_mip: bool,
-    /// The accumulation's images: its output, the history (twice: read and written) and the
-    /// previous G-buffer.
-    pub temporal: bool,
-    /// The compact taps' depth chain: its format ([`TapDepth::R32f`] or [`TapDepth::R16f`])
-    /// and whether it holds the MIP's levels.
-    pub tap_depth: Option<(TapDepth, bool)>,
+/// A set of [`PassImage`]s: what [`Plan::images`] says a plan allocates.
+#[derive(Clone, Copy, Default, PartialEq, Eq)]
+pub struct ImageSet(u16);
+
+impl ImageSet {
+    pub fn of(images: &[PassImage]) -> ImageSet {
+        ImageSet(images.iter().fold(0, |bits, &image| bits | ImageSet::bit(image)))
+    }
+
+    fn bit(image: PassImage) -> u16 {
+        1 << image as u16
+    }
+
+    pub fn contains(self, image: PassImage) -> bool {
+        self.0 & ImageSet::bit(image) != 0
+    }
+}
+
+impl std::fmt::Debug for ImageSet {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_set().entries(PassImage::ALL.into_iter().filter(|&i| self.contains(i))).finish()
+    }
 }
 
 /// A variant's passes, and its frame table.
@@ -530,7 +561,8 @@ impl Plan {
         };
         let mip_levels = if params.depth_mip { DEPTH_MIP_LEVELS } else { 0 };
         let spec_for = |mode: Mode, half_taps: u32, tap_depth: TapDepth| {
-            KernelSpec::new(mode, params.technique, half_taps, frames.dir_count, params.pattern, mip_levels, tap_depth)
+            let spec = KernelSpec { mode, technique: Some(params.technique), floor: false, half_taps, dir_count: frames.dir_count, pattern: params.pattern, mip_levels, tap_depth };
+            spec.keeping_what_its_kernel_reads()
         };
         let h = params.half_taps();
         let pass = |id: PassId, mode: Mode| Pass::new(id, spec_for(mode, h, params.tap_depth), push_for(h));
@@ -608,19 +640,22 @@ impl Plan {
     }
 
     /// The images the plan's passes read or write ([`Pass::reads`], [`Pass::writes`]): what
-    /// must be allocated.
-    pub fn images(&self) -> PlanImages {
-        let used = |image: PassImage| self.passes.iter().any(|p| p.writes().contains(&image) || p.reads().contains(&image));
-        PlanImages {
-            occ_line: used(PassImage::OccLine),
-            line_sums: used(PassImage::LineSums),
-            ao_raw: true,
-            ao_blurred: used(PassImage::Ao),
-            ao_blur_x: used(PassImage::AoBlurX),
-            depth_mip: used(PassImage::DepthMip),
-            temporal: used(PassImage::AoTemporal),
-            tap_depth: used(PassImage::TapDepth).then_some((self.params.tap_depth, self.params.depth_mip)),
-        }
+    /// must be allocated. The unblurred AO always (what `read_ao_raw` reads back).
+    pub fn images(&self) -> ImageSet {
+        let mut all: Vec<PassImage> = self.passes.iter().flat_map(|p| p.reads().iter().chain(p.writes())).copied().collect();
+        all.push(PassImage::AoRaw);
+        ImageSet::of(&all)
+    }
+
+    /// The compact taps' depth chain the plan reads, if any: its format ([`TapDepth::R32f`] or
+    /// [`TapDepth::R16f`]) and whether it holds the depth MIP's levels.
+    pub fn tap_chain(&self) -> Option<(TapDepth, bool)> {
+        self.images().contains(PassImage::TapDepth).then_some((self.params.tap_depth, self.params.depth_mip))
+    }
+
+    /// Whether the plan accumulates over frames (its images carry a history).
+    pub fn accumulates(&self) -> bool {
+        self.images().contains(PassImage::AoTemporal)
     }
 
     /// For each pass, whether it must wait for the passes before it (one compute → compute
@@ -667,12 +702,7 @@ impl Plan {
         let spec = &pass.spec;
         let kind = spec.technique.map(Technique::kind).unwrap_or_default();
         let h = u64::from(spec.half_taps);
-        let polar = match spec.mode {
-            Mode::Line(output) => matches!(output, LineOutput::Sums | LineOutput::SumsAndNear),
-            Mode::Cross(CrossMode::Polar) | Mode::Transport(TransportMode::Separable) => kind.weighted_sums,
-            Mode::Transport(TransportMode::Polar) => true,
-            _ => false,
-        };
+        let polar = spec.mode.walks_polar(kind);
         let line = 2 * h + u64::from(kind.center_tap && !polar);
         let near = 2 + u64::from(kind.center_tap);
         match spec.mode {
@@ -733,10 +763,7 @@ mod tests {
         assert_eq!((naive.passes[2].reads().to_vec(), naive.passes[2].writes().to_vec()), (vec![AoRaw], vec![Ao]));
         let line = plan(Technique::Gtao, Variant::SingleAxis);
         assert_eq!(line.passes[0].writes(), [AoRaw]);
-        assert_eq!(
-            line.images(),
-            PlanImages { occ_line: false, line_sums: false, ao_raw: true, ao_blurred: true, ao_blur_x: false, depth_mip: false, temporal: false, tap_depth: None }
-        );
+        assert_eq!(line.images(), ImageSet::of(&[AoRaw, Ao]));
     }
 
     /// The cross forms are one pass that writes the AO and needs no image between lines; the
@@ -748,8 +775,7 @@ mod tests {
             let two = plan_of(AoParams { two_pass_cross: true, ..one.params });
             assert_eq!(one.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::AoCross]);
             assert_eq!(one.passes[0].writes(), [PassImage::AoRaw]);
-            let images = one.images();
-            assert!(!images.occ_line && !images.line_sums, "{images:?}");
+            assert_eq!(one.images(), ImageSet::of(&[PassImage::AoRaw]));
             let taps = |p: &Plan| p.passes.iter().map(|pass| Plan::taps_per_pixel(pass)).sum::<u64>();
             assert_eq!(taps(&one), taps(&two), "{technique} {variant}");
         }
@@ -766,15 +792,15 @@ mod tests {
         assert_eq!(polar.passes[0].writes(), [TapDepth]);
         assert_eq!(polar.passes[1].reads(), [TapDepth]);
         assert_eq!(polar.passes[2].reads(), [AoRaw]);
-        assert_eq!(polar.images().tap_depth, Some((super::TapDepth::R32f, false)));
+        assert_eq!(polar.tap_chain(), Some((super::TapDepth::R32f, false)));
         let cell = plan_of(AoParams { technique: Technique::Vo, tap_depth: super::TapDepth::R16f, depth_mip: true, ..one_pass_blur() });
         // the transport reads its taps' normals through the rgba32f MIP, so both prefilters run
         let ids = [PassId::TapDepth, PassId::DepthMip, PassId::AoLineX, PassId::AoTransportY, PassId::AoBlur];
         assert_eq!(cell.passes.iter().map(|p| p.id).collect::<Vec<_>>(), ids);
         assert_eq!(cell.passes[2].reads(), [TapDepth]);
         assert_eq!(cell.passes[3].reads(), [LineSums, OccLine, DepthMip]);
-        assert_eq!(cell.images().tap_depth, Some((super::TapDepth::R16f, true)));
-        assert!(cell.images().depth_mip);
+        assert_eq!(cell.tap_chain(), Some((super::TapDepth::R16f, true)));
+        assert!(cell.images().contains(DepthMip));
         let naive = plan_of(AoParams { variant: Variant::SeparableNaive, tap_depth: super::TapDepth::R32f, depth_mip: true, ..one_pass_blur() });
         assert_eq!(naive.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::TapDepth, PassId::AoCross, PassId::AoBlur]);
     }
@@ -799,7 +825,10 @@ mod tests {
     #[test]
     fn a_kernel_spec_names_its_constants_and_keeps_only_what_its_kernel_reads() {
         use crate::ao::layout::*;
-        let spec = KernelSpec::new(Mode::Line(LineOutput::SumsAndNear), Technique::Vo, 5, 3, 4, 2, TapDepth::R16f);
+        let every = |mode, technique| {
+            KernelSpec { mode, technique: Some(technique), floor: false, half_taps: 5, dir_count: 3, pattern: 4, mip_levels: 2, tap_depth: TapDepth::R16f }.keeping_what_its_kernel_reads()
+        };
+        let spec = every(Mode::Line(LineOutput::SumsAndNear), Technique::Vo);
         let constants = spec.constants([32, 8]);
         let ids: Vec<u32> = constants.iter().map(|c| c.id).collect();
         let mut unique = ids.clone();
@@ -807,7 +836,7 @@ mod tests {
         assert_eq!(ids, unique, "each id once, in id order");
         assert_eq!(ids.len(), 8);
         let by_name = |name: &str| constants.iter().find(|c| c.name == name).map(|c| (c.id, c.value));
-        assert_eq!(by_name("MODE"), Some((SPEC_MODE, LINE_WRITES_SUMS | LINE_WRITES_NEAR)));
+        assert_eq!(by_name("MODE"), Some((SPEC_MODE, LINE_SUMS_AND_NEAR)));
         assert_eq!(by_name("HALF_TAPS"), Some((SPEC_HALF_TAPS, 5)));
         assert_eq!(by_name("DIR_COUNT"), Some((SPEC_DIR_COUNT, 3)));
         assert_eq!(by_name("PATTERN"), Some((SPEC_PATTERN, 4)));
@@ -815,35 +844,50 @@ mod tests {
         assert_eq!(by_name("TAP_DEPTH"), Some((SPEC_TAP_DEPTH, TAP_DEPTH_R16F)));
         assert_eq!(by_name("WORKGROUP_X"), Some((SPEC_WORKGROUP_X, 32)));
         assert_eq!(by_name("WORKGROUP_Y"), Some((SPEC_WORKGROUP_Y, 8)));
-        let blur = |technique, h| KernelSpec::new(Mode::Blur(BlurStep::X), technique, h, 3, 4, 2, TapDepth::R16f);
+        let blur = |technique, half_taps| KernelSpec { half_taps, ..every(Mode::Blur(BlurStep::X), technique) }.keeping_what_its_kernel_reads();
         assert_eq!(blur(Technique::Crytek, 3), blur(Technique::Gtao, 7), "one blur pipeline for every technique and k");
         let b = blur(Technique::Crytek, 3);
         assert_eq!((b.technique, b.half_taps, b.pattern, b.tap_depth), (None, 0, 4, TapDepth::Gbuffer));
-        let accumulate = KernelSpec::new(Mode::Accumulate { blurred_input: true, clamp: true }, Technique::Hbao, 3, 3, 4, 5, TapDepth::R32f);
+        let accumulate = every(Mode::Accumulate { blurred_input: true, clamp: true }, Technique::Hbao);
         assert_eq!(accumulate.constants([1, 1])[0].value, ACCUMULATE_READS_BLURRED | ACCUMULATE_CLAMP);
         assert_eq!((accumulate.pattern, accumulate.mip_levels), (0, 0));
     }
 
     /// A plan's images, the CPU's routing and the barriers all read the passes' declarations: a
-    /// plan allocates exactly what its passes read or write, and a pass waits only where it
-    /// reads (or overwrites) what a pass since the last barrier touched: the two prefilters,
-    /// which read only the G-buffer, run side by side.
+    /// plan allocates what its passes read or write, and a pass waits only where it reads (or
+    /// overwrites) what a pass since the last barrier touched: the two prefilters, which read
+    /// only the G-buffer, run side by side. The answers below are worked out by hand from the
+    /// kernels' GLSL (which images each mode binds), one named plan at a time.
     #[test]
     fn images_and_barriers_follow_the_declared_reads_and_writes() {
-        let cell = plan_of(AoParams { technique: Technique::Vo, tap_depth: TapDepth::R16f, depth_mip: true, ..one_pass_blur() });
+        use PassImage::*;
+        // VO's cell transport from r16f taps with the MIP: the chain for pass 1's taps, the
+        // rgba32f MIP for the transport's (it reads their normals), pass 1's OCC and sums, the
+        // bilateral blur's output
+        let cell = plan_of(AoParams { technique: Technique::Vo, tap_depth: super::TapDepth::R16f, depth_mip: true, ..one_pass_blur() });
         // tap depth, depth MIP, line x, transport y, blur
         assert_eq!(cell.barriers(), [false, false, true, true, true]);
-        for plan in [cell, plan(Technique::Hbao, Variant::SeparableNaive), plan(Technique::Crytek, Variant::Full)] {
-            let touched = |image: PassImage| plan.passes.iter().any(|p| p.reads().contains(&image) || p.writes().contains(&image));
-            let images = plan.images();
-            assert_eq!(images.occ_line, touched(PassImage::OccLine), "{:?}", plan.params.variant);
-            assert_eq!(images.line_sums, touched(PassImage::LineSums));
-            assert_eq!(images.depth_mip, touched(PassImage::DepthMip));
-            assert_eq!(images.tap_depth.is_some(), touched(PassImage::TapDepth));
-            assert_eq!(plan.output(), *plan.passes.last().map(|p| p.writes()).unwrap_or_default().first().unwrap());
-        }
+        assert_eq!(cell.images(), ImageSet::of(&[TapDepth, DepthMip, OccLine, LineSums, AoRaw, Ao]));
+        assert_eq!((cell.tap_chain(), cell.output()), (Some((super::TapDepth::R16f, true)), Ao));
+        // HBAO's naive cross from G-buffer taps: one pass into the raw AO, then the blur
+        let naive = plan(Technique::Hbao, Variant::SeparableNaive);
+        assert_eq!((naive.images(), naive.tap_chain()), (ImageSet::of(&[AoRaw, Ao]), None));
+        assert_eq!((naive.barriers(), naive.output()), (vec![false, true], Ao));
+        // Crytek's full form, r32f taps, no blur: the chain and the raw AO, which is the output
+        let bare = plan_of(AoParams { technique: Technique::Crytek, variant: Variant::Full, blur: false, tap_depth: super::TapDepth::R32f, ..AoParams::default() });
+        assert_eq!((bare.images(), bare.tap_chain()), (ImageSet::of(&[TapDepth, AoRaw]), Some((super::TapDepth::R32f, false))));
+        assert_eq!((bare.barriers(), bare.output()), (vec![false, true], AoRaw));
+        // the separable blur: its x pass's own image between its two passes
+        let sep = plan_of(AoParams { technique: Technique::Gtao, variant: Variant::SingleAxis, tap_depth: super::TapDepth::Gbuffer, blur_kind: BlurKind::Separable, ..AoParams::default() });
+        assert_eq!(sep.images(), ImageSet::of(&[AoRaw, AoBlurX, Ao]));
+        assert_eq!((sep.barriers(), sep.output()), (vec![false, true, true], Ao));
+        // accumulation after the blur: the temporal images, and the accumulated AO is the output
+        let temporal = super::super::temporal::Temporal { blur: super::super::temporal::BlurOrder::Before, ..Default::default() };
+        let acc = plan_of(AoParams { variant: Variant::SeparablePolar, tap_depth: super::TapDepth::Gbuffer, temporal: Some(temporal), ..one_pass_blur() });
+        assert_eq!(acc.images(), ImageSet::of(&[AoRaw, Ao, AoTemporal, History, PrevGbuffer]));
+        assert_eq!((acc.output(), acc.accumulates()), (AoTemporal, true));
         // a prefilter's dispatches: the chain's levels 0 … L, the MIP's 1 … L, each its level as its mode
-        let mip = plan_of(AoParams { tap_depth: TapDepth::R32f, depth_mip: true, variant: Variant::Separable, technique: Technique::Crytek, ..one_pass_blur() });
+        let mip = plan_of(AoParams { tap_depth: super::TapDepth::R32f, depth_mip: true, variant: Variant::Separable, technique: Technique::Crytek, ..one_pass_blur() });
         let levels = |i: usize| mip.passes[i].dispatch_specs().iter().map(|s| s.mode).collect::<Vec<_>>();
         assert_eq!(levels(0), (0..=DEPTH_MIP_LEVELS).map(|level| Mode::TapDepth { level }).collect::<Vec<_>>());
         assert_eq!(levels(1), (1..=DEPTH_MIP_LEVELS).map(|level| Mode::DepthMip { level }).collect::<Vec<_>>());

@@ -1,12 +1,12 @@
 //! The AO techniques and the variants of the paper's experiments, and their parameters.
 
 use crate::error::{Error, Result};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 /// A screen-space AO technique: the per-tap estimator the machinery is parameterised by
 /// (`glsl/include/estimator_*.glsl`, and its CPU twin in `cpu::estimators`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Technique {
     /// Crytek SSAO \[Mit07\]: point samples, a depth comparison.
     Crytek,
@@ -22,14 +22,6 @@ pub enum Technique {
 impl Technique {
     pub const ALL: [Technique; 4] = [Technique::Crytek, Technique::Vo, Technique::Hbao, Technique::Gtao];
 
-    pub fn name(self) -> &'static str {
-        match self {
-            Technique::Crytek => "crytek",
-            Technique::Vo => "vo",
-            Technique::Hbao => "hbao",
-            Technique::Gtao => "gtao",
-        }
-    }
 
     /// The name with its reference, for tables.
     pub fn cited(self) -> &'static str {
@@ -81,8 +73,8 @@ pub struct EstimatorKind {
 }
 
 /// Which evaluation of the AO integral: the reference, the paper's method, or an ablation.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "kebab-case")]
 pub enum Variant {
     /// About k² taps in one pass: the reference.
     Full,
@@ -93,13 +85,13 @@ pub enum Variant {
     /// `cross-naive` (alias `separable-naive`): the average of the pixel's own x and y lines, no
     /// transport (§3's "basic form"). A cross of 2k taps around P, not a separable computation:
     /// one kernel walks both lines (ao_cross.comp), unless [`AoParams::two_pass_cross`].
-    #[serde(rename = "cross-naive", alias = "separable-naive")]
+    #[strum(to_string = "cross-naive", serialize = "separable-naive")]
     SeparableNaive,
     /// `cross-polar` (alias `separable-polar`): the pixel's own x and y lines with each tap
     /// weighted by its distance from P (the polar area element), summed as one ratio: the cross
     /// as an unbiased sample of the window, no transport. Weighted-sum estimators (Crytek, VO)
     /// only. One kernel, as `cross-naive`.
-    #[serde(rename = "cross-polar", alias = "separable-polar")]
+    #[strum(to_string = "cross-polar", serialize = "separable-polar")]
     SeparablePolar,
     /// The paper's transport read literally: each neighbour's whole pass-1 line stands for a row
     /// of the window, averaged with the pixel's two lines (an ablation).
@@ -107,7 +99,7 @@ pub enum Variant {
     /// One line of k taps (Fig. 3, left).
     SingleAxis,
     /// One line of 2k taps, the separable form's cost (Fig. 3, middle).
-    #[serde(rename = "single-axis-2k")]
+    #[strum(to_string = "single-axis-2k")]
     SingleAxis2k,
 }
 
@@ -122,28 +114,6 @@ impl Variant {
         Variant::SingleAxis,
         Variant::SingleAxis2k,
     ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Variant::Full => "full",
-            Variant::Separable => "separable",
-            Variant::SeparableGlobal => "separable-global",
-            Variant::SeparableNaive => "cross-naive",
-            Variant::SeparablePolar => "cross-polar",
-            Variant::SeparableWholeLines => "separable-whole-lines",
-            Variant::SingleAxis => "single-axis",
-            Variant::SingleAxis2k => "single-axis-2k",
-        }
-    }
-
-    /// The variant's other name (the cross forms' two-line names), accepted wherever a name is read.
-    pub fn alias(self) -> Option<&'static str> {
-        match self {
-            Variant::SeparableNaive => Some("separable-naive"),
-            Variant::SeparablePolar => Some("separable-polar"),
-            _ => None,
-        }
-    }
 
     /// Whether the variant is a cross of the pixel's own two lines, which no neighbour's pass-1
     /// output enters: one kernel can walk both lines.
@@ -168,12 +138,18 @@ impl Variant {
     }
 }
 
-/// `Display` and `FromStr` through a type's `name()` and `ALL`, the error listing the names.
+/// A named enum's names, said once by its strum attributes (`serialize_all`, `to_string` for the
+/// name and `serialize` for another name it answers to): `name()`, `Display`, `FromStr` (any of
+/// its names; the error lists each variant once, by its name) and serde as the same strings, so
+/// the command line, scene files and JSON read and write one spelling.
 macro_rules! impl_name_traits {
     ($ty:ty, $what:literal) => {
-        $crate::ao::technique::impl_name_traits!($ty, $what, |_v: &$ty| -> Option<&'static str> { None });
-    };
-    ($ty:ty, $what:literal, $alias:expr) => {
+        impl $ty {
+            /// The name commands, files and reports use.
+            pub fn name(self) -> &'static str {
+                self.into()
+            }
+        }
         impl ::std::fmt::Display for $ty {
             fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
                 f.write_str(self.name())
@@ -182,14 +158,26 @@ macro_rules! impl_name_traits {
         impl ::std::str::FromStr for $ty {
             type Err = $crate::error::Error;
             fn from_str(s: &str) -> $crate::error::Result<Self> {
-                <$ty>::ALL.into_iter().find(|v| v.name() == s || ($alias)(v) == Some(s)).ok_or_else(|| {
-                    let names: Vec<_> = <$ty>::ALL.iter().map(|v| v.name()).collect();
+                use ::strum::{EnumMessage, VariantArray};
+                <$ty as VariantArray>::VARIANTS.iter().copied().find(|v| v.name() == s || v.get_serializations().contains(&s)).ok_or_else(|| {
+                    let names: Vec<_> = <$ty as VariantArray>::VARIANTS.iter().map(|v| v.name()).collect();
                     $crate::error::Error::InvalidParameter(format!(
                         concat!("unknown ", $what, " {:?}; expected one of: {}"),
                         s,
                         names.join(", ")
                     ))
                 })
+            }
+        }
+        impl ::serde::Serialize for $ty {
+            fn serialize<S: ::serde::Serializer>(&self, serializer: S) -> ::std::result::Result<S::Ok, S::Error> {
+                serializer.serialize_str(self.name())
+            }
+        }
+        impl<'de> ::serde::Deserialize<'de> for $ty {
+            fn deserialize<D: ::serde::Deserializer<'de>>(deserializer: D) -> ::std::result::Result<Self, D::Error> {
+                let name = <::std::borrow::Cow<'de, str> as ::serde::Deserialize>::deserialize(deserializer)?;
+                name.parse().map_err(::serde::de::Error::custom)
             }
         }
     };
@@ -199,8 +187,8 @@ pub(crate) use impl_name_traits;
 /// counts slices × steps × 2 sides (Low 1 × 2 × 2, Medium 2 × 2 × 2, High 3 × 3 × 2, Ultra
 /// 9 × 3 × 2). A preset maps, per technique and variant, to the kernel size whose AO passes take
 /// the nearest number of taps per pixel ([`Preset::size_for`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Preset {
     Low,
     Medium,
@@ -211,14 +199,6 @@ pub enum Preset {
 impl Preset {
     pub const ALL: [Preset; 4] = [Preset::Low, Preset::Medium, Preset::High, Preset::Ultra];
 
-    pub fn name(self) -> &'static str {
-        match self {
-            Preset::Low => "low",
-            Preset::Medium => "medium",
-            Preset::High => "high",
-            Preset::Ultra => "ultra",
-        }
-    }
 
     /// Depth samples per pixel.
     pub fn samples(self) -> u64 {
@@ -242,8 +222,8 @@ impl Preset {
 }
 
 /// Where the taps of a window lie.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum TapLayout {
     /// The k×k window scaled to the sphere of radius R around P: the tap step is (R f / z) / h
     /// pixels, so k is the sampling density of a fixed world-space support.
@@ -256,19 +236,13 @@ pub enum TapLayout {
 impl TapLayout {
     pub const ALL: [TapLayout; 2] = [TapLayout::World, TapLayout::Pixel];
 
-    pub fn name(self) -> &'static str {
-        match self {
-            TapLayout::World => "world",
-            TapLayout::Pixel => "pixel",
-        }
-    }
 }
 
 /// What the AO kernels' taps read (a tap's estimator reads only its depth; its position is
 /// depth × view ray). The centre, the transport's geometric weight, the blur and the floor twins'
 /// own fetches of a normal read the G-buffer whatever this says.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum TapDepth {
     /// The 16-byte G-buffer texel (normal and depth).
     Gbuffer,
@@ -283,19 +257,12 @@ pub enum TapDepth {
 impl TapDepth {
     pub const ALL: [TapDepth; 3] = [TapDepth::Gbuffer, TapDepth::R32f, TapDepth::R16f];
 
-    pub fn name(self) -> &'static str {
-        match self {
-            TapDepth::Gbuffer => "gbuffer",
-            TapDepth::R32f => "r32f",
-            TapDepth::R16f => "r16f",
-        }
-    }
 }
 
 /// Which blur follows the AO passes (all over the m × m pattern's support, so that every frame
 /// direction counts alike; ao_blur.comp).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum BlurKind {
     /// The geometry-aware blur over the (2⌊m/2⌋+1)² window: (2⌊m/2⌋+1)² taps a pixel.
     Bilateral,
@@ -310,19 +277,12 @@ pub enum BlurKind {
 impl BlurKind {
     pub const ALL: [BlurKind; 3] = [BlurKind::Bilateral, BlurKind::Separable, BlurKind::Box];
 
-    pub fn name(self) -> &'static str {
-        match self {
-            BlurKind::Bilateral => "bilateral",
-            BlurKind::Separable => "separable",
-            BlurKind::Box => "box",
-        }
-    }
 }
 
 impl_name_traits!(TapDepth, "tap depth");
 impl_name_traits!(BlurKind, "blur");
 impl_name_traits!(Technique, "technique");
-impl_name_traits!(Variant, "variant", |v: &Variant| v.alias());
+impl_name_traits!(Variant, "variant");
 impl_name_traits!(Preset, "preset");
 impl_name_traits!(TapLayout, "layout");
 
@@ -453,6 +413,26 @@ mod tests {
         }
         let message = "separable-cross".parse::<Variant>().err().map(|e| e.to_string()).unwrap_or_default();
         assert!(message.contains("cross-polar") && !message.contains("separable-polar"), "{message}");
+    }
+
+    /// Each hand-ordered `ALL` holds every variant once, in the declaration's order (what
+    /// strum's `VARIANTS` lists), so a variant added to an enum is not left out of the loops.
+    #[test]
+    fn every_all_lists_every_variant() {
+        use strum::VariantArray;
+        assert_eq!(Technique::ALL, Technique::VARIANTS);
+        assert_eq!(Variant::ALL, Variant::VARIANTS);
+        assert_eq!(Preset::ALL, Preset::VARIANTS);
+        assert_eq!(TapLayout::ALL, TapLayout::VARIANTS);
+        assert_eq!(TapDepth::ALL, TapDepth::VARIANTS);
+        assert_eq!(BlurKind::ALL, BlurKind::VARIANTS);
+        assert_eq!(crate::ao::temporal::BlurOrder::ALL, crate::ao::temporal::BlurOrder::VARIANTS);
+        assert_eq!(crate::scene::Effect::ALL, crate::scene::Effect::VARIANTS);
+        // the names, as the command line, scene files and reports spell them
+        let names = |all: &[Variant]| all.iter().map(|v| v.name()).collect::<Vec<_>>().join(" ");
+        assert_eq!(names(&Variant::ALL), "full separable separable-global cross-naive cross-polar separable-whole-lines single-axis single-axis-2k");
+        assert_eq!(TapDepth::ALL.map(TapDepth::name), ["gbuffer", "r32f", "r16f"]);
+        assert_eq!(Technique::ALL.map(Technique::name), ["crytek", "vo", "hbao", "gtao"]);
     }
 
     #[test]

@@ -49,8 +49,8 @@ pub fn check_frame_index(index: u32) -> Result<()> {
 
 /// Where the geometry-aware blur runs, when the plan blurs: on each frame before it is
 /// accumulated, or on the accumulated AO.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum BlurOrder {
     /// blur → accumulate: the history holds blurred AO (the default; docs/findings.md).
     Before,
@@ -61,12 +61,6 @@ pub enum BlurOrder {
 impl BlurOrder {
     pub const ALL: [BlurOrder; 2] = [BlurOrder::Before, BlurOrder::After];
 
-    pub fn name(self) -> &'static str {
-        match self {
-            BlurOrder::Before => "before",
-            BlurOrder::After => "after",
-        }
-    }
 }
 
 super::technique::impl_name_traits!(BlurOrder, "blur order");

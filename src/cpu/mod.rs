@@ -18,7 +18,7 @@ pub(crate) use estimators::with_estimator;
 pub use crate::ao::GBuffer;
 use crate::ao::pattern::FrameTable;
 use crate::ao::layout::{CELL_COS_LIMIT, DEPTH_MIP_LOG_OFFSET, MAX_STEP_PX, STEP_SUBPIXEL, TAP_LAYOUT_PIXEL, TAP_SHIFT};
-use crate::ao::plan::{AoPush, BlurStep, CrossMode, KernelSpec, LineOutput, Mode, PassImage, Plan, TransportMode};
+use crate::ao::plan::{AoPush, BlurStep, KernelSpec, LineOutput, Mode, PassImage, Plan, TransportMode};
 use crate::ao::technique::TapDepth;
 use crate::ao::temporal::ReprojectionBlock;
 use glam::{IVec2, Vec2, Vec3};
@@ -58,7 +58,7 @@ pub struct KernelContext<'a> {
     pub frames: &'a FrameTable,
     pub spec: KernelSpec,
     pub push: AoPush,
-    /// The floor twin's kernels (`FLOOR_KERNEL`): the geometric weight is the tap's depth.
+    /// The floor twin's kernels (`ESTIMATOR_FLOOR`): the geometric weight is the tap's depth.
     pub floor: bool,
 }
 
@@ -201,7 +201,7 @@ fn cross_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     if c.is_background() {
         return 1.0;
     }
-    let polar = E::KIND.weighted_sums && ctx.spec.mode == Mode::Cross(CrossMode::Polar);
+    let polar = ctx.spec.mode.walks_polar(E::KIND);
     let ex = ctx.frame_dir(p, 0);
     let s4 = ctx.tap_step(c.depth);
     let h = ctx.spec.half_taps as i32;
@@ -264,7 +264,7 @@ struct LineOut {
 
 /// ao_line.comp at pixel p.
 fn line_pixel<E: Estimator>(ctx: &KernelContext, output: LineOutput, p: IVec2) -> LineOut {
-    let polar = matches!(output, LineOutput::Sums | LineOutput::SumsAndNear);
+    let polar = Mode::Line(output).walks_polar(E::KIND);
     let c = ctx.fetch_surface(p);
     let (mut acc, mut near) = (E::begin(&c, IVec2::ZERO), E::begin(&c, IVec2::ZERO));
     if !c.is_background() {
@@ -290,7 +290,7 @@ fn transport_pixel<E: Estimator>(ctx: &KernelContext, mode: TransportMode, occ_l
     if c.is_background() {
         return 1.0;
     }
-    let polar = E::KIND.weighted_sums && matches!(mode, TransportMode::Separable | TransportMode::Polar);
+    let polar = Mode::Transport(mode).walks_polar(E::KIND);
     let width = ctx.push.size[0];
     let at = |q: IVec2| (q.y * width + q.x) as usize;
     let (mut moved, mut moved_weight) = (0.0f32, 0.0f32);

@@ -7,7 +7,6 @@ use crate::eval::metrics::{axis_anisotropy, flip, rmse, yee, RgbImage, YeeOption
 use crate::output;
 use crate::gpu::Frame;
 use crate::scene::Scene;
-use crate::ao::overrides::AoOverrides;
 use crate::ao::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
 use serde::Serialize;
@@ -89,8 +88,7 @@ impl Default for AblationOptions {
 impl AblationOptions {
     /// The parameters every variant shares, on `scene` (not validated).
     pub fn params(&self, scene: &Scene) -> AoParams {
-        let ao = AoOverrides { size: Some(self.size), radius: self.radius, pattern: Some(self.pattern), ..AoOverrides::default() };
-        AoParams { blur: !self.no_blur, ..ao.resolve(scene.suggested_radius) }
+        AoParams { size: self.size, radius: self.radius.unwrap_or(scene.suggested_radius), pattern: self.pattern, blur: !self.no_blur, ..AoParams::default() }
     }
 }
 

@@ -14,7 +14,6 @@ use crate::experiments::report::Report;
 use crate::gpu::Frame;
 use crate::scene::Effect;
 use crate::scene::Scene;
-use crate::ao::overrides::AoOverrides;
 use crate::ao::technique::{AoParams, Technique, Variant};
 use crate::vk::Device;
 use plotters::prelude::*;
@@ -130,7 +129,7 @@ impl Report for FiguresReport {
 pub fn run(device: &Arc<Device>, scene: &Scene, options: &FiguresOptions) -> Result<FiguresReport> {
     let FiguresOptions { width, height, size, radius } = *options;
     let power = scene.settings.ao_power();
-    let base = AoOverrides { size: Some(size), radius, ..AoOverrides::default() }.resolve(scene.suggested_radius);
+    let base = AoParams { size, radius: radius.unwrap_or(scene.suggested_radius), ..AoParams::default() };
     base.validate()?;
     // Two frames serve every panel: one for the AO, one for the final shading; each panel
     // re-records its frame with its own variant (`Frame::set_ao`).

@@ -142,7 +142,7 @@ impl Still {
         if !(ms.is_finite() && ms > 0.0) {
             return Err(invalid(format!("--submit-ms {ms}: must be a positive number of milliseconds")));
         }
-        Ok(Still { scene, width, height, effects, params, preset: ao.preset, submit: Duration::from_secs_f64(ms / 1e3) })
+        Ok(Still { scene, width, height, effects, params, preset: ao.choice.preset, submit: Duration::from_secs_f64(ms / 1e3) })
     }
 
     /// The scene, with the camera the options chose.

@@ -110,16 +110,23 @@ impl AoImage {
         matches!(self, AoImage::History | AoImage::PrevGbuffer)
     }
 
-    fn used_by(self, plan: &Plan) -> bool {
-        let used = plan.images();
+    /// The plan's image this one holds: each is one, but the history, which the plan reads
+    /// as the previous frame's and writes as this frame's, is two.
+    fn holds(self) -> PassImage {
         match self {
-            AoImage::OccLine => used.occ_line,
-            AoImage::LineSums => used.line_sums,
-            AoImage::Raw => used.ao_raw,
-            AoImage::Blurred => used.ao_blurred,
-            AoImage::Temporal | AoImage::History | AoImage::HistoryOut | AoImage::PrevGbuffer => used.temporal,
-            AoImage::BlurX => used.ao_blur_x,
+            AoImage::OccLine => PassImage::OccLine,
+            AoImage::LineSums => PassImage::LineSums,
+            AoImage::Raw => PassImage::AoRaw,
+            AoImage::Blurred => PassImage::Ao,
+            AoImage::Temporal => PassImage::AoTemporal,
+            AoImage::History | AoImage::HistoryOut => PassImage::History,
+            AoImage::PrevGbuffer => PassImage::PrevGbuffer,
+            AoImage::BlurX => PassImage::AoBlurX,
         }
+    }
+
+    fn used_by(self, plan: &Plan) -> bool {
+        plan.images().contains(self.holds())
     }
 }
 
@@ -309,7 +316,7 @@ impl AoPasses {
             cmd.end()?;
             self.device.submit_and_wait(&cmd)?;
         }
-        if plan.images().depth_mip && self.depth_mip.is_none() {
+        if plan.images().contains(PassImage::DepthMip) && self.depth_mip.is_none() {
             let (w, h) = (depth_mip_base(self.size.0), depth_mip_base(self.size.1));
             let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
             let mip = Image::with_mips(&self.device, "depth mip", w, h, DEPTH_MIP_FORMAT, usage, DEPTH_MIP_LEVELS)?;
@@ -317,7 +324,7 @@ impl AoPasses {
             self.set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(&mip)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&views))]);
             self.depth_mip = Some(mip);
         }
-        if let Some(key @ (format, levels)) = plan.images().tap_depth {
+        if let Some(key @ (format, levels)) = plan.tap_chain() {
             if !self.tap_depth.contains_key(&key) {
                 let (w, h) = (tap_depth_base(self.size.0, levels), tap_depth_base(self.size.1, levels));
                 let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
@@ -416,7 +423,7 @@ impl AoPasses {
         }
         // every bound image but the history, which carries over from frame to frame
         let used: Vec<&Image> = AoImage::ALL.into_iter().filter(|i| !i.kept()).filter_map(|i| self.images[i as usize].as_ref()).collect();
-        let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip);
+        let mip = self.depth_mip.as_ref().filter(|_| plan.images().contains(PassImage::DepthMip));
         // every chain: the set binds the last one prepared, whether this plan reads it or not
         let taps = self.tap_depth.values();
         for img in used.into_iter().chain(mip).chain(taps).chain(&self.placeholders) {
@@ -520,7 +527,7 @@ impl AoPasses {
         budget: Duration,
         progress: &mut dyn FnMut(PassId, u32, u32),
     ) -> Result<Vec<PassTiming>> {
-        if prepared.plan.images().temporal {
+        if prepared.plan.accumulates() {
             return Err(Error::InvalidParameter("an accumulating plan runs whole (Frame::run), not in bands".into()));
         }
         let mut timings = Vec::new();
@@ -575,16 +582,16 @@ impl AoPasses {
     pub fn plan_memory_bytes(&self, plan: &Plan) -> u64 {
         let table = (plan.frames.dirs.len() * 8) as u64;
         let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
-        let mip = self.depth_mip.as_ref().filter(|_| plan.images().depth_mip).map_or(0, |m| m.memory_bytes);
-        let block = if plan.images().temporal { std::mem::size_of::<ReprojectionBlock>() as u64 } else { 0 };
-        let taps = plan.images().tap_depth.and_then(|key| self.tap_depth.get(&key)).map_or(0, |t| t.memory_bytes);
+        let mip = self.depth_mip.as_ref().filter(|_| plan.images().contains(PassImage::DepthMip)).map_or(0, |m| m.memory_bytes);
+        let block = if plan.accumulates() { std::mem::size_of::<ReprojectionBlock>() as u64 } else { 0 };
+        let taps = plan.tap_chain().and_then(|key| self.tap_depth.get(&key)).map_or(0, |t| t.memory_bytes);
         table + images + mip + block + taps
     }
 
     /// The part of [`AoPasses::plan_memory_bytes`] the accumulation adds: its output, the
     /// history read and written, the previous G-buffer and the per-frame block.
     pub fn temporal_memory_bytes(&self, plan: &Plan) -> u64 {
-        if !plan.images().temporal {
+        if !plan.accumulates() {
             return 0;
         }
         let images: u64 = [AoImage::Temporal, AoImage::History, AoImage::HistoryOut, AoImage::PrevGbuffer].into_iter().filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();

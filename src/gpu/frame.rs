@@ -24,7 +24,7 @@ use super::mesh::MeshBuffers;
 use super::shading::ShadingPass;
 use super::shadow_maps::ShadowMaps;
 use super::stamps::{FrameTimings, StampWriter, MAX_PASSES};
-use crate::ao::plan::Plan;
+use crate::ao::plan::{PassImage, Plan};
 use crate::ao::technique::AoParams;
 use crate::ao::{GBuffer, PassId};
 use crate::error::{Error, Result};
@@ -249,7 +249,7 @@ impl Frame {
     /// restarted the pixel).
     pub fn read_history(&self) -> Result<Vec<[f32; 2]>> {
         let (ao, plan) = self.ran_ao()?;
-        if !plan.images().temporal {
+        if !plan.accumulates() {
             return Err(Error::Other("read_history: the plan does not accumulate".into()));
         }
         ao.history()?.read_back(&self.readback, self.pixels())
@@ -277,7 +277,7 @@ impl Frame {
     /// only while no submission of an earlier recording is pending.
     pub fn set_plan(&mut self, plan: Plan) -> Result<()> {
         let passes = self.ao.as_mut().ok_or_else(|| Error::InvalidParameter("an AO plan for a frame built without the ao effect".into()))?;
-        if plan.images().ao_blurred && !self.effects.contains(&Effect::Blur) {
+        if plan.images().contains(PassImage::Ao) && !self.effects.contains(&Effect::Blur) {
             return Err(Error::InvalidParameter("a plan that blurs, for a frame built without the blur effect".into()));
         }
         // Until the new plan is in place the frame has none: preparing overwrites the frame

@@ -1,10 +1,8 @@
 //! The effects a scene can call for (the frame that renders them is `gpu::Frame`).
 
-use serde::{Deserialize, Serialize};
-
 /// What a scene can call for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Effect {
     /// Ambient occlusion, with the scene's technique and variant.
     Ao,
@@ -21,15 +19,6 @@ pub enum Effect {
 impl Effect {
     pub const ALL: [Effect; 5] = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
 
-    pub fn name(self) -> &'static str {
-        match self {
-            Effect::Ao => "ao",
-            Effect::Blur => "blur",
-            Effect::Shading => "shading",
-            Effect::Direct => "direct",
-            Effect::Shadows => "shadows",
-        }
-    }
 
     /// The effect this one needs, if any.
     pub fn needs(self) -> Option<Effect> {

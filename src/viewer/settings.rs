@@ -2,7 +2,8 @@
 //! that both reach the frames the same way ([`Settings::changes`] says what a change asks of
 //! them).
 
-use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
+use crate::ao::overrides::{check_power, AoOverrides};
+use crate::ao::technique::{AoParams, Preset, Variant};
 use crate::error::{Error, Result};
 use crate::scene::Effect;
 
@@ -186,8 +187,10 @@ impl Settings {
     }
 
     /// Sets one control by name to a value written as text: the script's `set NAME VALUE` and
-    /// the names the panel shows. Checks the result ([`Settings::check`]) and leaves `self`
-    /// unchanged on an error.
+    /// the names the panel shows. An AO parameter is its command-line flag, read by the same
+    /// type ([`AoOverrides::parse_one`]: `set tap-depth r16f` is `--tap-depth r16f`, with its
+    /// checks); the rest are the viewer's own. Checks the result ([`Settings::check`]) and leaves
+    /// `self` unchanged on an error.
     pub fn set(&mut self, name: &str, value: &str) -> Result<()> {
         let mut next = self.clone();
         let invalid = |what: &str| Error::InvalidParameter(format!("{name} {value:?}: {what}"));
@@ -197,20 +200,23 @@ impl Settings {
             _ => Err(invalid("on or off")),
         };
         let number = || value.parse::<f32>().ok().filter(|v| v.is_finite()).ok_or_else(|| invalid("a number"));
-        match name {
-            "technique" => next.params.technique = value.parse::<Technique>()?,
-            "variant" => next.params.variant = value.parse::<Variant>()?,
-            "size" => {
-                next.params.size = value.parse().map_err(|_| invalid("an odd kernel size"))?;
+        if name == "preset" && value == "none" {
+            next.preset = None;
+        } else if let Some(ao) = AoOverrides::parse_one(name, value)? {
+            ao.choice.apply(&mut next.params);
+            ao.run.apply(&mut next.params);
+            // the size follows the preset while one is set; a size replaces it
+            if ao.choice.size.is_some() {
                 next.preset = None;
             }
-            "preset" => next.preset = if value == "none" { None } else { Some(value.parse::<Preset>()?) },
-            "radius" => next.params.radius = number()?,
-            "power" => next.power = number()?,
-            "pattern" => next.params.pattern = value.parse().map_err(|_| invalid("1, 2, 4 or 8"))?,
-            "layout" => next.params.layout = value.parse::<TapLayout>()?,
-            "depth-mip" => next.params.depth_mip = on_off()?,
-            "blur" => next.params.blur = on_off()?,
+            next.preset = ao.choice.preset.or(next.preset);
+            next.power = ao.power.unwrap_or(next.power);
+            next.check()?;
+            *self = next;
+            return Ok(());
+        }
+        match name {
+            "preset" => {}
             "accumulate" => next.params.temporal = if on_off()? { Some(next.params.temporal.unwrap_or_default()) } else { None },
             "history" => {
                 let history: u32 = value.parse().map_err(|_| invalid("a whole number of frames"))?;
@@ -234,17 +240,17 @@ impl Settings {
             "gain" => next.gain = number()?,
             "scale" => next.scale = RenderScale::parse(value)?,
             "panel" => next.panel = on_off()?,
+            // the blur pass is an effect, as in render's --effects (which blur: the `blur` setting)
+            "effect.blur" => next.params.blur = on_off()?,
             _ => {
                 let Some(effect) = name.strip_prefix("effect.") else {
                     return Err(Error::InvalidParameter(format!(
-                        "no setting {name:?}: technique, variant, size, preset, radius, power, pattern, layout, depth-mip, blur, accumulate, history, clamp, \
-                         picture, compare, split, gain, scale, panel, or effect.<ao|shading|direct|shadows>"
+                        "no setting {name:?}: {} (as their flags), accumulate, history, clamp, picture, compare, split, gain, scale, panel, \
+                         or effect.<ao|blur|shading|direct|shadows>",
+                        AoOverrides::keys().iter().map(|k| k.replace('_', "-")).collect::<Vec<_>>().join(", ")
                     )));
                 };
                 let effect: Effect = effect.parse()?;
-                if effect == Effect::Blur {
-                    return Err(invalid("the blur is the `blur` setting"));
-                }
                 next.effects.retain(|&e| e != effect);
                 if on_off()? {
                     next.effects.push(effect);
@@ -279,9 +285,7 @@ impl Settings {
         if self.compare.needs_full() && !self.has(Effect::Ao) {
             return Err(Error::InvalidParameter(format!("comparing ({}) against the full form needs the ao effect", self.compare.name())));
         }
-        if !(self.power > 0.0) {
-            return Err(Error::InvalidParameter(format!("power {}: must be positive", self.power)));
-        }
+        check_power(self.power).map_err(|e| Error::InvalidParameter(format!("power {e}")))?;
         if !(0.0..=1.0).contains(&self.split) {
             return Err(Error::InvalidParameter(format!("split {}: a fraction of the width, 0 … 1", self.split)));
         }
@@ -309,6 +313,7 @@ impl Settings {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ao::technique::Technique;
 
     fn settings() -> Settings {
         Settings::new(&[Effect::Ao, Effect::Blur, Effect::Shading], AoParams::default(), None, 2.2)
@@ -321,7 +326,9 @@ mod tests {
             ("technique", "vo", Changes { replan: true, ..Changes::default() }),
             ("variant", "separable-naive", Changes { replan: true, ..Changes::default() }),
             ("size", "7", Changes { replan: true, ..Changes::default() }),
-            ("blur", "off", Changes { replan: true, ..Changes::default() }),
+            ("effect.blur", "off", Changes { replan: true, ..Changes::default() }),
+            ("blur", "box", Changes { replan: true, ..Changes::default() }),
+            ("tap-depth", "gbuffer", Changes { replan: true, ..Changes::default() }),
             ("effect.shading", "off", Changes { rebuild: true, ..Changes::default() }),
             ("scale", "1/2", Changes { rebuild: true, ..Changes::default() }),
             ("power", "1", Changes { power: true, ..Changes::default() }),
@@ -352,7 +359,10 @@ mod tests {
             ("effect.shading", "off", "final"),
             ("picture", "normals", "final or ao"),
             ("wobble", "1", "no setting"),
-            ("effect.blur", "on", "blur"),
+            ("power", "inf", "positive, finite"),
+            ("power", "0", "positive, finite"),
+            ("blur", "off", "unknown blur"),
+            ("tap-depth", "r8", "unknown tap depth"),
         ] {
             let before = s.clone();
             let error = s.set(name, value).unwrap_err().to_string();

@@ -8,7 +8,7 @@ use sepao::ao::plan::Plan;
 pub use sepao::ao::is_covered;
 use sepao::scene::Scene;
 use sepao::vk::{Device, InstanceOptions, ValidationLog};
-use sepao::{AoParams, Technique};
+use sepao::{AoParams, TapDepth, Technique};
 use std::sync::Arc;
 
 /// The test's GPU: a device with the Khronos validation layer and synchronisation validation
@@ -96,6 +96,12 @@ pub fn configs() -> impl Iterator<Item = (Technique, sepao::Variant)> {
     Technique::ALL.into_iter().flat_map(|t| sepao::Variant::all_for(t).map(move |v| (t, v)))
 }
 
+/// The two tap sources every GPU = CPU suite runs over: the G-buffer's texels (16 bytes a
+/// tap, `fetch_level`'s path) and the compact r32f depth chain, the default (`fetch_tap`'s
+/// other path and the `tap_depth` pass). r16f, whose AO differs by design, has its own test
+/// (tests/perf_forms.rs).
+pub const TAP_SOURCES: [TapDepth; 2] = [TapDepth::Gbuffer, TapDepth::R32f];
+
 /// Maximum absolute per-pixel difference, and where.
 pub fn max_abs_diff(a: &[f32], b: &[f32], width: u32) -> (f32, (u32, u32)) {
     assert_eq!(a.len(), b.len());
@@ -162,7 +168,17 @@ pub fn assert_matches_reference(frame: &mut Frame, params: &AoParams) -> Compare
     assert_all_finite("gpu ao", &c.gpu);
     assert_all_finite("cpu ao", &c.cpu);
     let w = frame.width;
-    let label = format!("{} {} k={} {} layout at {}×{}", params.technique, params.variant, params.size, params.layout, frame.width, frame.height);
+    let label = format!(
+        "{} {} k={} {} layout, {} taps{} at {}×{}",
+        params.technique,
+        params.variant,
+        params.size,
+        params.layout,
+        params.tap_depth,
+        if params.depth_mip { " + MIP" } else { "" },
+        frame.width,
+        frame.height
+    );
     let tolerance = pixel_tolerance(params.technique);
     for (what, gpu, cpu) in [("unblurred", &c.gpu_raw, &c.cpu_raw), ("final", &c.gpu, &c.cpu)] {
         let (worst, at) = max_abs_diff(gpu, cpu, w);

@@ -24,7 +24,7 @@ pub mod plots;
 pub use path::CameraPath;
 
 use crate::ao::temporal::{BlurOrder, Temporal, FRAME_SEQUENCE_PERIOD};
-use crate::ao::overrides::AoOverrides;
+use crate::ao::overrides::AoRun;
 use crate::ao::technique::{AoParams, BlurKind, TapDepth, TapLayout, Technique, Variant};
 use crate::ao::{GBuffer, PassId};
 use crate::cpu::dense_reference;
@@ -66,11 +66,10 @@ pub struct TemporalOptions {
     pub width: u32,
     #[arg(long, default_value_t = TemporalOptions::default().height)]
     pub height: u32,
-    /// The AO parameters every configuration shares (radius, pattern, layout, depth MIP, taps,
-    /// blur), over the library's defaults; the technique, variant and size are the lists', and
-    /// the power is not the raw AO's, so those are refused.
+    /// How every configuration's AO runs (radius, pattern, layout, depth MIP, taps, blur), over
+    /// the library's defaults; what chooses it (technique, variant, size) is the lists'.
     #[command(flatten)]
-    pub ao: AoOverrides,
+    pub ao: AoRun,
     // Whether the plans blur (each frame, or the accumulated AO: `temporal.blur`).
     /// No blur at all.
     #[arg(long = "no-blur", id = "no_blur", action = clap::ArgAction::SetFalse)]
@@ -99,7 +98,7 @@ impl Default for TemporalOptions {
             variants: Variant::ALL.to_vec(),
             width: 256,
             height: 192,
-            ao: AoOverrides::default(),
+            ao: AoRun::default(),
             blur: true,
             temporal: Temporal::default(),
             converge_tolerance: 2e-4,
@@ -131,14 +130,6 @@ impl TemporalOptions {
         }
         if !(self.converge_tolerance.is_finite() && self.converge_tolerance > 0.0) || self.converge_max < 2 {
             return invalid(format!("convergence tolerance {} and at most {} frames: a positive tolerance and at least 2 frames", self.converge_tolerance, self.converge_max));
-        }
-        let ao = &self.ao;
-        let refused: Vec<&str> = [("--technique", ao.technique.is_some()), ("--variant", ao.variant.is_some()), ("--size", ao.size.is_some()), ("--preset", ao.preset.is_some()), ("--power", ao.power.is_some())]
-            .into_iter()
-            .filter_map(|(flag, given)| given.then_some(flag))
-            .collect();
-        if !refused.is_empty() {
-            return invalid(format!("{}: temporal runs each of its --techniques, --variants and --sizes, and measures the raw AO", refused.join(", ")));
         }
         self.temporal.validate()?;
         for &size in &self.sizes {

@@ -1,6 +1,6 @@
 #!/bin/bash
 # The passes of run.sh's first set that came out slower in every after-run, timed again on their
-# own: four alternations of five rounds (BEFORE=… AFTER=… /work/bin/quiet bash …/focused.sh), then
+# own: four alternations of five rounds (BEFORE=… AFTER=… tools/quiet.sh bash …/focused.sh), then
 # `python3 ../restructure_ab/summarise.py focused 4` in this folder.
 set -euo pipefail
 OUT=docs/results/lavapipe/declared_passes_ab/focused

@@ -1,6 +1,6 @@
 #!/bin/bash
 # Table 1 before and after #23's declared passes, overrides and reports, alternating on one machine:
-#   BEFORE=path/to/old/sepao AFTER=path/to/new/sepao /work/bin/quiet bash docs/results/lavapipe/declared_passes_ab/run.sh
+#   BEFORE=path/to/old/sepao AFTER=path/to/new/sepao tools/quiet.sh bash docs/results/lavapipe/declared_passes_ab/run.sh
 # then `python3 ../restructure_ab/summarise.py .` in this folder writes the comparison.
 set -euo pipefail
 OUT=docs/results/lavapipe/declared_passes_ab

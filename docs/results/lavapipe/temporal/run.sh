@@ -1,6 +1,6 @@
 #!/bin/bash
 # The stored runs of docs/findings.md's "Accuracy across frames", from the repository's root:
-#   cargo build --release && /work/bin/quiet bash docs/results/lavapipe/temporal/run.sh
+#   cargo build --release && tools/quiet.sh bash docs/results/lavapipe/temporal/run.sh
 # (any sepao binary: SEPAO=path/to/sepao). 256×192, default scene, R = 1; each run's
 # temporal.md states its settings. Every run keeps the bilateral blur these runs were first made
 # with (before the separable blur became the default), so their errors are those of the first
