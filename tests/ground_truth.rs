@@ -34,15 +34,17 @@ fn the_truth_matches_a_sphere_over_a_plane_within_one_percent() {
 /// Screen-space AO is not the ray-traced integral: it sees only the depth buffer, its
 /// estimators measure the occupied volume of the hemisphere (Crytek, VO) or horizon angles
 /// (HBAO) with a falloff towards R rather than cosine-weighted rays cut hard at R, and it is
-/// blind past the screen's edge. So "matches" means, and the tolerances are:
-/// - the occlusion is in the same places: Pearson correlation with the truth ≥ 0.8 over the
-///   pixels with geometry (measured: 0.86–0.98);
-/// - the level is close: mean |SSAO - truth| ≤ 0.06 (measured: 0.029–0.046);
+/// blind past the screen's edge. So "matches" means, and the tolerances are (measured with the
+/// default blur, the separable one, on lavapipe; docs/results/lavapipe/test_log/ has the run):
+/// - the occlusion is in the same places: Pearson correlation with the truth ≥ 0.9 over the
+///   pixels with geometry (measured: 0.959–0.981; the bound 0.06 below the least);
+/// - the level is close: mean |SSAO - truth| ≤ 0.045 (measured: 0.0148–0.0378; 20 % over the
+///   worst);
 /// - the crease is darker than the rest in SSAO too: its mean where the truth is below 0.85 is
 ///   below its mean elsewhere (measured: 0.75–0.90 in the crease; a direction, no margin);
 /// - no pixel is off by more than 0.6 (measured max 0.30–0.51, at the crease's pixels where
 ///   the depth buffer hides the occluder; the margin ≈ 20 % over the worst);
-/// - the truth's own noise is well below that: its rms standard error ≤ 0.02 (measured 0.017
+/// - the truth's own noise is well below that: its rms standard error ≤ 0.02 (measured 0.0168
 ///   with 512 rays), so what is measured is SSAO's error, not the truth's.
 #[test]
 fn the_box_corner_matches_the_ray_traced_truth() {
@@ -79,13 +81,13 @@ fn the_box_corner_matches_the_ray_traced_truth() {
             let dark_ssao = dark.iter().map(|p| p.0).sum::<f64>() / dark.len() as f64;
             let dark_truth = dark.iter().map(|p| p.1).sum::<f64>() / dark.len() as f64;
             eprintln!("{technique} {variant}: mean |SSAO - truth| {mean:.4}, max {worst:.4}, correlation {corr:.3}, where truth < 0.85 ({} px): SSAO {dark_ssao:.3} truth {dark_truth:.3}", dark.len());
-            assert!(corr >= 0.8, "{technique} {variant}: correlation with the truth {corr}");
+            assert!(corr >= 0.9, "{technique} {variant}: correlation with the truth {corr}");
             // Where the truth is dark (the crease), SSAO is darker than where it is not.
             let lit: Vec<&(f64, f64)> = pairs.iter().filter(|p| p.1 >= 0.85).collect();
             let lit_ssao = lit.iter().map(|p| p.0).sum::<f64>() / lit.len() as f64;
             assert!(!dark.is_empty() && dark_ssao < lit_ssao, "{technique} {variant}: SSAO {dark_ssao} where the truth is dark, {lit_ssao} elsewhere");
             assert!(worst <= 0.6, "{technique} {variant}: max |SSAO - truth| {worst}");
-            assert!(mean <= 0.06, "{technique} {variant}: mean |SSAO - truth| {mean}");
+            assert!(mean <= 0.045, "{technique} {variant}: mean |SSAO - truth| {mean}");
         }
     }
 }

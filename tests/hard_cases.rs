@@ -87,8 +87,8 @@ fn agreement(a: &[f32], b: &[f32]) -> (f32, f64) {
 #[test]
 fn scaling_the_scene_with_the_radius_keeps_the_image() {
     // Justification of the tolerance: the kernels' math is scale-invariant, so scaled images
-    // differ by float rounding (measured here: at most 1.4e-6 over all 18 configurations, at
-    // both scales) except where the quantised tap step s4 = int(4 · R f / (h z)) lands within an
+    // differ by float rounding (measured here: at most 1.73e-6 over all 18 configurations from
+    // both tap sources, at both scales) except where the quantised tap step s4 = int(4 · R f / (h z)) lands within an
     // ulp of a quarter-pixel boundary and rounds the other way: the taps of that pixel then move
     // by one pixel, which changes its AO by a few hundredths at most. So: every pixel within
     // 1e-4, except at most 0.1 % of pixels, and none off by 0.05 or more.
@@ -155,8 +155,8 @@ fn inside_a_closed_box_ao_is_finite_and_in_range() {
     for (params, c) in run_all(&device, &scene, 64, 48, base(&scene)) {
         assert!(c.gbuffer.texels.iter().all(|t| is_covered(t)), "inside the box every pixel sees a wall");
         // Not vacuous: the box's edges are occluded, clearly below the open plane's 0.99 (measured
-        // when this bound was set: 0.66–0.915 over every technique and variant; single-axis lines
-        // that run along an edge read least).
+        // with the default separable blur: 0.435–0.905 over every technique and variant and both
+        // tap sources; single-axis lines that run along an edge read least).
         let min = c.gpu.iter().copied().fold(1.0f32, f32::min);
         eprintln!("closed box {} {}: min AO {min}", params.technique, params.variant);
         assert!(min < 0.95, "{} {}: the box's edges show no occlusion ({min})", params.technique, params.variant);

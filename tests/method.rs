@@ -49,9 +49,10 @@ fn mean_occlusion(image: &[f32], mask: &[bool]) -> f64 {
 /// the technique's `separable-naive`, whose cross a quarter turn maps onto itself, so that its
 /// residual is pattern noise alone.
 ///
-/// Bounds, from the measurement when they were set (default scene, 256 × 192, k = 9, blur on):
-/// the block RMSE was at most 1.97 × naive's for every technique and variant (GTAO
-/// single-axis-2k the most), and the mean occlusions of the two differed by at most 0.8 %. With
+/// Bounds, from the measurement (default scene, 256 × 192, k = 9, the default blur, the
+/// separable one; with the bilateral blur, when the bounds were first set, 1.97 × and 0.8 %):
+/// the block RMSE was at most 2.67 × naive's for every technique and variant (HBAO
+/// single-axis-2k the most), and the mean occlusions of the two differed by at most 0.78 %. With
 /// the frames of every line-based variant spread over [0, π/2) only, as before #11, the
 /// single-axis, whole-lines and separable variants of HBAO and GTAO (and whole-lines of Crytek
 /// and VO) came out 4.6–19 × naive's, and their means differed by up to 6.8 %. The bounds,
@@ -107,8 +108,8 @@ fn the_ao_of_a_mirrored_scene_is_the_mirrored_ao() {
             // The transports (`separable`, `separable-whole-lines`) read their neighbours' x
             // lines at the cells of the Bayer arrangement, which a mirror does not map onto
             // themselves; with the table turned, their mean moves with the arrangement (measured
-            // up to 4.4 % at one frame, and over these frames up to 1.61 %, HBAO `separable`;
-            // 1.53 %, VO whole-lines): bound 2.5 %. Every other variant's: 1.5 %.
+            // over these frames up to 1.62 %, HBAO `separable`; 1.59 %, HBAO whole-lines): bound
+            // 2.5 %. Every other variant's (measured up to 0.58 %, HBAO `separable-global`): 1.5 %.
             let reads_neighbours = matches!(variant, Variant::Separable | Variant::SeparableWholeLines);
             let bound = if reads_neighbours { 0.025 } else { 0.015 };
             assert!(asymmetry <= bound, "{technique} {variant}: over frames {FRAMES:?}, mean occlusion {sum_a} against {sum_b} mirrored");
@@ -123,8 +124,9 @@ fn mirror_mask(mask: &[bool], w: u32) -> Vec<bool> {
 /// Where a neighbour's pass-1 line carries what p's own taps miss (the box corner's creases run
 /// diagonally across the screen), the transport changes the image: `separable` differs from the
 /// same form without transport (the polar cross for VO, the naive cross for HBAO and GTAO).
-/// Bounds: half the RMSE measured when they were set (128 × 96, k = 9): VO 0.0026 unblurred and
-/// 0.0011 blurred, HBAO 0.021 and 0.0089, GTAO 0.033 and 0.013. For Crytek the transport is all but inert, and this is
+/// Bounds: half the RMSE measured (128 × 96, k = 9, the default separable blur): VO 0.0026
+/// unblurred and 0.0011 blurred, HBAO 0.021 and 0.0090, GTAO 0.033 and 0.013 (the bilateral
+/// blur, when they were set, gave the same to two digits). For Crytek the transport is all but inert, and this is
 /// asserted too: its neighbours' middle taps are point samples that a crease almost never
 /// occludes (1 pixel in 12k on this scene), so its `separable` equals `separable-polar` within
 /// 1e-4 RMSE (measured 0).
@@ -155,9 +157,11 @@ fn the_transport_changes_the_image_at_creases() {
     }
 }
 
-/// On the default scene (256 × 192, k = 9), against `full`, blur off and on: `separable` stays
-/// within its measured RMSE plus 25 % (measured: Crytek 0.0255 and 0.0047, VO 0.0202 and
-/// 0.0036, HBAO 0.0201 and 0.0077, GTAO 0.0432 and 0.0192), and the orderings docs/findings.md reports hold: `separable` is
+/// On the default scene (256 × 192, k = 9), against `full`, blur off and on (the default
+/// separable blur): `separable` stays within its measured RMSE plus 25 % (measured: Crytek
+/// 0.0255 and 0.0051, VO 0.0202 and 0.0038, HBAO 0.0201 and 0.0078, GTAO 0.0432 and 0.0193;
+/// with the bilateral blur the blurred ones were 0.0047, 0.0036, 0.0077 and 0.0192), and the
+/// orderings docs/findings.md reports hold: `separable` is
 /// closer than `single-axis-2k` for every technique, and with the blur `separable-polar` is
 /// closer than `separable-naive` for Crytek and VO.
 #[test]
@@ -174,13 +178,13 @@ fn separable_stays_as_close_to_full_as_measured() {
             let two_k = error(Variant::SingleAxis2k);
             let measured = match (technique, blur) {
                 (Technique::Crytek, false) => 0.0255,
-                (Technique::Crytek, true) => 0.0047,
+                (Technique::Crytek, true) => 0.0051,
                 (Technique::Vo, false) => 0.0202,
-                (Technique::Vo, true) => 0.0036,
+                (Technique::Vo, true) => 0.0038,
                 (Technique::Hbao, false) => 0.0201,
-                (Technique::Hbao, true) => 0.0077,
+                (Technique::Hbao, true) => 0.0078,
                 (Technique::Gtao, false) => 0.0432,
-                (Technique::Gtao, true) => 0.0192,
+                (Technique::Gtao, true) => 0.0193,
             };
             eprintln!("{technique}, blur {blur}: RMSE against full: separable {separable:.5} (measured {measured}), single-axis-2k {two_k:.5}");
             assert!(separable <= 1.25 * measured, "{technique}, blur {blur}: separable RMSE {separable} against the measured {measured}");
