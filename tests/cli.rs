@@ -167,6 +167,34 @@ fn render_takes_a_preset_and_a_power() {
     assert_fails_with(&sepao(&["render", "--submit-ms", "0", "--out", dir.join("bad").to_str().unwrap()]), &["--submit-ms 0", "positive"]);
 }
 
+/// With no power given, every scene shows AO^2.2 in ao.png: a built-in showcase, a hard case,
+/// an OBJ and a glTF file alike (the last two were shown raw, AO^1, before #32), and ao.exr
+/// holds the raw AO, so ao.png is ao.exr raised to 2.2 pixel for pixel (to its 16-bit rounding).
+#[test]
+fn every_scene_renders_at_the_one_default_power() {
+    let dir = scratch("default-power");
+    let obj = dir.join("corner.obj");
+    // A floor and two walls meeting in a corner: occlusion to raise.
+    std::fs::write(&obj, "v 0 0 0\nv 2 0 0\nv 2 0 2\nv 0 0 2\nv 0 2 0\nv 2 2 0\nv 0 2 2\nf 1 4 3 2\nf 1 2 6 5\nf 1 5 7 4\n").unwrap();
+    let glb = dir.join("default.glb");
+    let scene = sepao::scene::default_scene();
+    sepao::scene::write_glb(&glb, &scene.mesh, &[scene.camera]).unwrap();
+    for (n, spec) in ["default", "box-corner", obj.to_str().unwrap(), glb.to_str().unwrap()].into_iter().enumerate() {
+        let out = dir.join(format!("out-{n}"));
+        let o = sepao(&["render", "--validation", "--width", "48", "--height", "36", "--size", "5", "--scene", spec, "--out", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{spec}: {}", String::from_utf8_lossy(&o.stderr));
+        let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+        assert_eq!(report["ao_power"].as_f64().map(|p| p as f32), Some(2.2), "{spec}");
+        let (raw, _, _) = sepao::output::read_ao_exr(&out.join("ao.exr")).unwrap();
+        let shown = image::open(out.join("ao.png")).unwrap().to_luma16().into_raw();
+        assert!(raw.iter().any(|&a| a < 0.95), "{spec}: no occlusion to raise");
+        for (i, (&a, &p)) in raw.iter().zip(&shown).enumerate() {
+            let expected = (a.clamp(0.0, 1.0).powf(2.2) * 65535.0).round() as u16;
+            assert_eq!(p, expected, "{spec}: pixel {i}, raw AO {a}");
+        }
+    }
+}
+
 /// `sepao table1` checks its options before it opens a device: a bad radius with a device that
 /// does not exist names the radius, not the device.
 #[test]

@@ -276,6 +276,31 @@ fn a_mesh_without_normals_gets_them_generated_in_world_space() {
     assert_close("mirrored +x normal", mirrored.normals[0], Vec3::NEG_X);
 }
 
+/// glTF 2.0 §3.7.2.1: a primitive without NORMAL is shaded flat. Two triangles on four
+/// indexed vertices, folded 20° about the edge they share: smoothing over the shared vertices
+/// would give that edge's corners the bisector; flat, every corner has its own triangle's
+/// normal, +y and +y turned 20° about z, and the two shared vertices are split.
+#[test]
+fn a_primitive_without_normals_is_shaded_flat() {
+    let dir = scratch("flat");
+    let (s, c) = 20f32.to_radians().sin_cos();
+    let mut doc = Doc::default();
+    let positions = doc.vec3(&[[-1.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [c, s, 0.0]]);
+    let indices = doc.indices_u16(&[0, 1, 2, 1, 3, 2]);
+    let mesh = doc.mesh(vec![json!({ "attributes": { "POSITION": positions }, "indices": indices })]);
+    let node = doc.node(json!({ "mesh": mesh }));
+    doc.roots.push(node);
+    let mesh = load_gltf(&doc.write_glb(&dir, "folded.glb")).unwrap().mesh;
+    assert_eq!(mesh.triangle_count(), 2);
+    assert_eq!(mesh.positions.len(), 6, "the two shared vertices split");
+    for (t, face) in [Vec3::Y, Vec3::new(-s, c, 0.0)].into_iter().enumerate() {
+        for k in 0..3 {
+            let vertex = mesh.indices[3 * t + k] as usize;
+            assert_close(&format!("triangle {t} corner {k}"), mesh.normals[vertex], face);
+        }
+    }
+}
+
 #[test]
 fn the_file_s_perspective_cameras_become_the_scene_s_cameras() {
     let dir = scratch("cameras");

@@ -35,8 +35,8 @@ pub struct AoOverrides {
     #[arg(long)]
     #[serde(default, deserialize_with = "by_name")]
     pub preset: Option<Preset>,
-    /// The AO's strength in the shading and in ao.png: AO^power (default: the scene's; 2.2
-    /// for the default and interior scenes, else 1). ao.exr and report.json keep the raw AO.
+    /// The AO's strength in the shading and in ao.png: AO^power (default: the scene file's,
+    /// else 2.2, for every scene and model). ao.exr and report.json keep the raw AO.
     #[arg(long)]
     #[serde(default, deserialize_with = "positive_power")]
     pub power: Option<f32>,
@@ -69,8 +69,14 @@ pub struct AoOverrides {
     pub blur: Option<BlurKind>,
 }
 
-/// The power a scene or command names none: the raw AO.
-pub const DEFAULT_POWER: f32 = 1.0;
+/// The display power where neither the command line nor a scene file names one, the same for
+/// the built-in scenes, OBJ and glTF models: XeGTAO's default `FinalValuePower` (HBAO+'s
+/// default power exponent is 2). The raw AO at a scene's suggested radius is faint (the
+/// README's "AO strength" has the measurements), so at 1 a model's first image reads almost
+/// white; one default for every scene means the same AO reads the same everywhere.
+/// Only the picture and the shading are raised: ao.exr, report.json and every metric read the
+/// raw AO.
+pub const DEFAULT_POWER: f32 = 2.2;
 
 impl AoOverrides {
     /// `self` over `base`: each parameter `self`'s where it sets one, else `base`'s. The size and

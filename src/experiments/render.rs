@@ -47,9 +47,10 @@ pub struct StillOptions {
     /// Which of a scene file's or glTF file's cameras to render from (1 = the first).
     #[arg(long, default_value_t = 1)]
     pub camera: usize,
-    /// Put the camera here instead (x,y,z in scene units). An OBJ given to --scene is
-    /// framed from outside its bounding box; to look at a closed interior (a room, an
-    /// atrium) from within, give --eye and --target.
+    /// Put the camera here instead (x,y,z in scene units). A model that names no camera (an
+    /// OBJ, a glTF file without one) is first seen from inside when its geometry closes around
+    /// its middle (a room, an atrium) and from outside when it is an object (report.json's
+    /// `framing` says which); --eye and --target choose another view.
     #[arg(long, value_delimiter = ',', num_args = 1)]
     pub eye: Option<Vec<f32>>,
     /// Look at this point (x,y,z).

@@ -115,11 +115,6 @@ pub fn cylinder(base: Vec3, radius: f32, height: f32, segments: u32, stacks: u32
     mesh
 }
 
-/// The AO power the two showcase scenes are displayed and shaded with: XeGTAO's default
-/// FinalValuePower (2.2; HBAO+'s default power exponent is 2). The raw AO that every metric reads
-/// is not raised. The hard-case scenes keep 1.
-pub const DISPLAY_POWER: f32 = 2.2;
-
 /// The default scene (about 50k triangles): a floor in a room corner, spheres and a torus
 /// resting on it (contact areas), a staircase and the corner itself (concavities), a table
 /// (an overhang), a row of thin pillars (thin features), and a far wall behind everything, so
@@ -162,9 +157,7 @@ pub fn default_scene() -> Scene {
         near: 0.1,
         far: 60.0,
     };
-    let mut scene = Scene::new("default", m, camera, 1.0);
-    scene.settings.ao.power = Some(DISPLAY_POWER);
-    scene
+    Scene::new("default", m, camera, 1.0)
 }
 
 /// A semicircular arch in the plane z = `centre.z`, springing from `centre ± (radius, 0, 0)`:
@@ -244,7 +237,6 @@ pub fn interior_scene() -> Scene {
     m.append(&cuboid(Vec3::new(-5.6, 0.25, -5.0), Vec3::new(0.35, 0.25, 3.0), 6).paint(wood));
     let camera = Camera { eye: [1.2, 1.7, 3.4], target: [-0.6, 1.4, -8.0], up: [0.0, 1.0, 0.0], fov_y_deg: 60.0, near: 0.05, far: 60.0 };
     let mut scene = Scene::new("interior", m, camera, 1.0);
-    scene.settings.ao.power = Some(DISPLAY_POWER);
     // The hall is closed: lamps under the vault, not the sun.
     scene.lights = [(-2.0, 0.0), (2.0, -6.0), (-1.0, -11.0)]
         .map(|(x, z)| Light { kind: LightKind::Point { position: [x, 5.2, z] }, color: [1.0, 0.92, 0.8], intensity: 9.0, shadows: false })

@@ -10,7 +10,7 @@
 //! accessor is bounds-checked against its buffer view and buffer before a byte is read, so a bad
 //! file is an error that names the file and the accessor, primitive or node, never a panic.
 
-use super::{Camera, Mesh, DEFAULT_ALBEDO};
+use super::{Camera, Mesh, Smoothing, DEFAULT_ALBEDO};
 use crate::error::{Error, Result};
 use glam::{Mat3, Mat4, Quat, Vec3};
 use ::gltf::json::accessor::{ComponentType, Type};
@@ -101,10 +101,10 @@ fn load_buffers<'a>(path: &Path, root: &Root, blob: Option<&'a [u8]>) -> Result<
                 (0, None) => return Err(gltf_error(path, format!("{what} has no uri and the file has no GLB BIN chunk"))),
                 _ => return Err(gltf_error(path, format!("{what} has no uri; only buffer 0 may be the GLB's BIN chunk"))),
             },
-            Some(uri) if uri.starts_with("data:") => Cow::Owned(decode_data_uri(uri).ok_or_else(|| gltf_error(path, format!("{what}: its data URI is not base64 data")))?),
+            Some(uri) if uri.starts_with("data:") => Cow::Owned(decode_data_uri(uri).map_err(|e| gltf_error(path, format!("{what}: its data URI is not read: {e}")))?),
             Some(uri) if uri.contains("://") => return Err(gltf_error(path, format!("{what}: cannot read {uri:?} (only files beside the glTF and data URIs are read)"))),
             Some(uri) => {
-                let name = percent_decode(uri).ok_or_else(|| gltf_error(path, format!("{what}: URI {uri:?} is not valid percent-encoded UTF-8")))?;
+                let name = percent_decode(uri).map_err(|e| gltf_error(path, format!("{what}: URI {uri:?} is not a valid percent-encoded path: {e}")))?;
                 let file = dir.join(&name);
                 Cow::Owned(std::fs::read(&file).map_err(|e| gltf_error(path, format!("{what}: cannot read {} ({e})", file.display())))?)
             }
@@ -118,50 +118,31 @@ fn load_buffers<'a>(path: &Path, root: &Root, blob: Option<&'a [u8]>) -> Result<
     Ok(buffers)
 }
 
-/// The bytes of a `data:[<type>];base64,<data>` URI.
-fn decode_data_uri(uri: &str) -> Option<Vec<u8>> {
-    let (header, data) = uri.strip_prefix("data:")?.split_once(',')?;
+/// The bytes of a `data:[<type>];base64,<data>` URI (RFC 2397), or what is wrong with it. The
+/// standard alphabet (RFC 4648 §4) is what glTF writers use; the URL-safe one is read too, and
+/// padding may be left out.
+fn decode_data_uri(uri: &str) -> std::result::Result<Vec<u8>, String> {
+    use base64::engine::general_purpose::{STANDARD_PAD_INDIFFERENT, URL_SAFE_PAD_INDIFFERENT};
+    use base64::Engine;
+    let (header, data) = uri.strip_prefix("data:").and_then(|rest| rest.split_once(',')).ok_or("not a data: URI with a comma before its data")?;
     if !header.ends_with(";base64") {
-        return None;
+        return Err(format!("its header {header:?} does not end in \";base64\""));
     }
-    let data = data.trim_end_matches('=');
-    let mut out = Vec::with_capacity(data.len() / 4 * 3 + 3);
-    let (mut acc, mut bits) = (0u32, 0u32);
-    for c in data.bytes() {
-        let value = match c {
-            b'A'..=b'Z' => c - b'A',
-            b'a'..=b'z' => c - b'a' + 26,
-            b'0'..=b'9' => c - b'0' + 52,
-            b'+' | b'-' => 62,
-            b'/' | b'_' => 63,
-            _ => return None,
-        };
-        acc = (acc << 6 | u32::from(value)) & 0xFFFF;
-        bits += 6;
-        if bits >= 8 {
-            bits -= 8;
-            out.push((acc >> bits) as u8);
-        }
-    }
-    Some(out)
+    STANDARD_PAD_INDIFFERENT
+        .decode(data)
+        .or_else(|standard| URL_SAFE_PAD_INDIFFERENT.decode(data).map_err(|_| standard))
+        .map_err(|e| format!("not base64 data: {e}"))
 }
 
-/// A relative URI's path: `%XX` escapes decoded.
-fn percent_decode(uri: &str) -> Option<String> {
+/// A relative URI's path, `%XX` escapes decoded (RFC 3986 §2.1), or what is wrong with it. A
+/// `%` that does not start an escape is an error rather than part of the name: the URI is
+/// malformed, and the file it would name is not the one the writer meant.
+fn percent_decode(uri: &str) -> std::result::Result<String, String> {
     let bytes = uri.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' {
-            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
-            out.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
-        } else {
-            out.push(bytes[i]);
-            i += 1;
-        }
+    if let Some(at) = (0..bytes.len()).find(|&i| bytes[i] == b'%' && !bytes.get(i + 1..i + 3).is_some_and(|h| h.iter().all(u8::is_ascii_hexdigit))) {
+        return Err(format!("the % at byte {at} is not followed by two hex digits"));
     }
-    String::from_utf8(out).ok()
+    percent_encoding::percent_decode_str(uri).decode_utf8().map(|name| name.into_owned()).map_err(|e| format!("its escapes decode to bytes that are not UTF-8 ({e})"))
 }
 
 /// The element layout an accessor is read as.
@@ -496,10 +477,11 @@ impl File<'_> {
                     *n = if m.is_finite() { m } else { Vec3::ZERO };
                 }
             } else if !has_normals {
-                // In world space, after the transform, so a non-uniform scale needs no care.
-                part.compute_normals();
+                // Flat, as glTF 2.0 §3.7.2.1 requires of a primitive without NORMAL; in world
+                // space, after the transform, so a non-uniform scale needs no care.
+                part.generate_normals(Smoothing::Flat);
             }
-            if out.mesh.positions.len() + vertices > u32::MAX as usize {
+            if out.mesh.positions.len() + part.positions.len() > u32::MAX as usize {
                 return Err(self.error(format!("{}: the scene has more than {} vertices", at.0, u32::MAX)));
             }
             out.mesh.append(&part);
@@ -678,15 +660,18 @@ mod tests {
     fn base64_data_uris_decode() {
         assert_eq!(decode_data_uri("data:application/octet-stream;base64,AAECAw==").unwrap(), vec![0, 1, 2, 3]);
         assert_eq!(decode_data_uri("data:application/gltf-buffer;base64,/w").unwrap(), vec![255]);
-        assert!(decode_data_uri("data:text/plain,hello").is_none());
-        assert!(decode_data_uri("data:;base64,@@").is_none());
+        assert_eq!(decode_data_uri("data:application/gltf-buffer;base64,_w").unwrap(), vec![255], "the URL-safe alphabet");
+        assert!(decode_data_uri("data:text/plain,hello").unwrap_err().contains(";base64"));
+        assert!(decode_data_uri("data:;base64,@@").unwrap_err().contains("not base64"));
     }
 
     #[test]
     fn percent_escapes_decode() {
         assert_eq!(percent_decode("my%20mesh.bin").unwrap(), "my mesh.bin");
-        assert!(percent_decode("bad%2").is_none());
-        assert!(percent_decode("bad%zz").is_none());
+        assert_eq!(percent_decode("caf%C3%A9.bin").unwrap(), "café.bin");
+        assert!(percent_decode("bad%2").unwrap_err().contains("byte 3"));
+        assert!(percent_decode("bad%zz").unwrap_err().contains("byte 3"));
+        assert!(percent_decode("bad%FF.bin").unwrap_err().contains("UTF-8"));
     }
 
     #[test]

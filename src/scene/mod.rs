@@ -5,6 +5,7 @@ mod effect;
 mod file;
 pub mod framing;
 mod gltf;
+mod normals;
 mod obj;
 
 pub use builtin::{
@@ -15,6 +16,7 @@ pub use crate::ao::Intrinsics;
 pub use effect::Effect;
 pub use file::load_scene_file;
 pub use self::gltf::{glb_container, load_gltf, write_glb, GltfScene};
+pub use normals::{Smoothing, SMOOTHING_ANGLE_DEG};
 pub use obj::load_obj;
 
 use crate::ao::overrides::AoOverrides;
@@ -79,7 +81,9 @@ impl Mesh {
             .collect()
     }
 
-    /// Area-weighted vertex normals, for meshes that have none. Degenerate triangles add
+    /// Area-weighted vertex normals over shared vertices, smooth across every edge: for a
+    /// generated mesh that is smooth everywhere. A model's loader uses
+    /// [`Mesh::generate_normals`] instead, which keeps its creases. Degenerate triangles add
     /// nothing; a vertex with no area around it keeps a zero normal, which the G-buffer pass
     /// replaces by the face normal.
     pub fn compute_normals(&mut self) {
@@ -244,7 +248,8 @@ pub struct SceneSettings {
 }
 
 impl SceneSettings {
-    /// The power, 1 where the scene names none.
+    /// The power, [`DEFAULT_POWER`](crate::ao::overrides::DEFAULT_POWER) where the scene
+    /// names none.
     pub fn ao_power(&self) -> f32 {
         self.ao.power()
     }

@@ -41,22 +41,31 @@ pub enum Action {
     Navigation(Navigation),
 }
 
+/// The panel window's egui id, by which its place and size are kept.
+fn window_id() -> egui::Id {
+    egui::Id::new("sepao view panel")
+}
+
 /// Draws the panel into `ui`'s context; edits `settings` and returns the actions asked for.
+/// All open, the panel is taller than a small window (800 × 600): it stays within the window
+/// and scrolls, and each section folds, so the timings at the bottom are always in reach.
 pub fn draw(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) -> Vec<Action> {
     let mut actions = Vec::new();
-    egui::Window::new("sepao view").default_pos([8.0, 8.0]).resizable(false).show(ui.ctx(), |ui| {
-        ao_controls(ui, settings, info);
-        ui.separator();
-        picture_controls(ui, settings);
-        ui.separator();
-        camera_controls(ui, info, &mut actions);
+    egui::Window::new("sepao view").id(window_id()).default_pos([8.0, 8.0]).resizable(false).vscroll(true).show(ui.ctx(), |ui| {
+        section(ui, "AO", |ui| ao_controls(ui, settings, info));
+        section(ui, "picture", |ui| picture_controls(ui, settings));
+        section(ui, "camera", |ui| camera_controls(ui, info, &mut actions));
         if let Some(refused) = &info.refused {
             ui.colored_label(egui::Color32::from_rgb(255, 120, 100), refused);
         }
-        ui.separator();
-        timings(ui, settings, info, &mut actions);
+        section(ui, "timings", |ui| timings(ui, settings, info, &mut actions));
     });
     actions
+}
+
+/// A section that folds under its heading, open at first.
+fn section(ui: &mut egui::Ui, heading: &str, contents: impl FnOnce(&mut egui::Ui)) {
+    egui::CollapsingHeader::new(heading).default_open(true).show(ui, contents);
 }
 
 fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
@@ -247,4 +256,90 @@ fn timings(ui: &mut egui::Ui, settings: &Settings, info: &PanelInfo, actions: &m
             ));
         }
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ao::technique::AoParams;
+    use egui::epaint::{ClippedShape, Shape};
+
+    /// The panel as the viewer fills it for the default effects with every pass timed.
+    fn info() -> PanelInfo {
+        let passes = ["gbuffer", "shadow_map", "depth_copy", "ao_x", "ao_y", "blur_x", "blur_y", "shading", "compose"];
+        PanelInfo {
+            device: "llvmpipe (LLVM 19.1.7, 256 bits)".into(),
+            present_mode: "FIFO".into(),
+            window: (800, 600),
+            render: (800, 600),
+            passes: passes.iter().map(|p| (p.to_string(), Some(1.0), Some(2.0))).collect(),
+            ao_totals: (Some(2.0), Some(4.0)),
+            frame_ms: Some(16.0),
+            median_frames: 60,
+            yee: None,
+            cameras: 2,
+            navigation: Some(Navigation::Fly),
+            refused: None,
+            radius_hint: 1.0,
+        }
+    }
+
+    /// Where the first text that `wanted` picks is drawn, and the rectangle it is clipped to.
+    /// egui does not paint a label outside its clip rectangle at all: `None`.
+    fn text_at(shapes: &[ClippedShape], wanted: impl Fn(&str) -> bool + Copy) -> Option<(egui::Rect, egui::Rect)> {
+        fn find(shape: &Shape, wanted: impl Fn(&str) -> bool + Copy) -> Option<egui::Rect> {
+            match shape {
+                Shape::Text(text) if wanted(text.galley.text()) => Some(text.visual_bounding_rect()),
+                Shape::Vec(shapes) => shapes.iter().find_map(|s| find(s, wanted)),
+                _ => None,
+            }
+        }
+        shapes.iter().find_map(|c| find(&c.shape, wanted).map(|rect| (rect, c.clip_rect)))
+    }
+
+    /// An 800 × 600 window, as a person opens the viewer on a small screen: the panel, every
+    /// section open, stays inside it, its timings (the last section) hidden below the fold until
+    /// the wheel scrolls the panel, or a section above them is folded.
+    #[test]
+    fn in_an_800_by_600_window_the_panel_fits_and_scrolls_or_folds_to_the_timings() {
+        let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0));
+        let mut settings = Settings::new(&[Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows], AoParams::default(), None, 2.2);
+        let info = info();
+        let ctx = egui::Context::default();
+        let mut frame = |events: Vec<egui::Event>| ctx.run_ui(egui::RawInput { screen_rect: Some(screen), events, ..Default::default() }, |ui| {
+            draw(ui, &mut settings, &info);
+        });
+        // A window sizes itself over its first frames.
+        for _ in 0..3 {
+            frame(Vec::new());
+        }
+        // The timings' table heading drawn whole, inside the window and its clip rectangle.
+        let shown = |shapes: &[ClippedShape]| text_at(shapes, |t| t.starts_with("GPU ms")).is_some_and(|(text, clip)| clip.intersect(screen).contains_rect(text));
+        let output = frame(Vec::new());
+        let panel = ctx.memory(|m| m.area_rect(window_id())).expect("the panel is drawn");
+        assert!(screen.contains_rect(panel), "the panel {panel:?} runs past the 800 × 600 window");
+        assert!(!shown(&output.shapes), "all open, the timings are below the fold (else this test shows nothing)");
+
+        // The wheel over the panel scrolls it (egui animates a scroll over a few frames).
+        let over_panel = panel.center();
+        frame(vec![egui::Event::PointerMoved(over_panel)]);
+        frame(vec![egui::Event::MouseWheel { unit: egui::MouseWheelUnit::Point, delta: egui::vec2(0.0, -5000.0), modifiers: egui::Modifiers::NONE, phase: egui::TouchPhase::Move }]);
+        let scrolled = (0..30).map(|_| frame(Vec::new())).last().unwrap();
+        assert!(shown(&scrolled.shapes), "scrolled to the bottom, the timings show");
+
+        // Folding the AO section instead, from the top: a click on its heading.
+        let ctx_top = egui::Context::default();
+        let mut settings = Settings::new(&[Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows], AoParams::default(), None, 2.2);
+        let mut frame = |events: Vec<egui::Event>| ctx_top.run_ui(egui::RawInput { screen_rect: Some(screen), events, ..Default::default() }, |ui| {
+            draw(ui, &mut settings, &info);
+        });
+        let output = (0..3).map(|_| frame(Vec::new())).last().unwrap();
+        let (heading, _) = text_at(&output.shapes, |t| t == "AO").expect("the AO section's heading");
+        let click = |pressed| egui::Event::PointerButton { pos: heading.center(), button: egui::PointerButton::Primary, pressed, modifiers: egui::Modifiers::NONE };
+        frame(vec![egui::Event::PointerMoved(heading.center())]);
+        frame(vec![click(true)]);
+        frame(vec![click(false)]);
+        let folded = (0..30).map(|_| frame(Vec::new())).last().unwrap();
+        assert!(shown(&folded.shapes), "with the AO section folded, the timings show");
+    }
 }
