@@ -6,7 +6,7 @@
 
 use super::navigation::Navigation;
 use super::settings::{Compare, Picture, RenderScale, Settings};
-use crate::ao::technique::{Preset, TapLayout, Technique, Variant, MAX_KERNEL_SIZE, PATTERN_SIZES};
+use crate::ao::technique::{BlurKind, Preset, TapDepth, TapLayout, Technique, Variant, MAX_KERNEL_SIZE, PATTERN_SIZES};
 use crate::scene::Effect;
 
 /// What the panel shows besides the settings.
@@ -130,10 +130,20 @@ fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
                 }
             });
             ui.end_row();
-            ui.label("");
+            ui.label("taps read");
             ui.horizontal(|ui| {
+                for t in TapDepth::ALL {
+                    ui.radio_value(&mut params.tap_depth, t, t.name());
+                }
                 ui.checkbox(&mut params.depth_mip, "depth MIP");
-                ui.checkbox(&mut params.blur, "blur");
+            });
+            ui.end_row();
+            ui.label("blur");
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut params.blur, "");
+                for b in BlurKind::ALL {
+                    ui.add_enabled_ui(params.blur, |ui| ui.radio_value(&mut params.blur_kind, b, b.name()));
+                }
             });
             ui.end_row();
             ui.label("over frames");
