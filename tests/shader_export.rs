@@ -1,7 +1,8 @@
-//! `sepao shaders` (#25): the emitted kernels are the kernels. Each compiles on its own with no
-//! include path; pipelines built from the emitted SPIR-V give AO bit-identical to the built-in
-//! pipelines for every technique × variant; the frame table written reads back as the plan
-//! uploads it; bad input is a clear error.
+//! `sepao shaders` (#25): the emitted kernels are the kernels. Each `.comp` compiles on its own
+//! with no include path into its `.spv`; each header states what its SPIR-V declares (checked
+//! against a scan of the words and values written by hand); pipelines built from the emitted
+//! `.spv` files give AO bit-identical to the built-in pipelines for every technique × variant;
+//! the frame table written reads back as the plan uploads it; bad input is a clear error.
 
 mod common;
 
@@ -30,33 +31,290 @@ fn plans() -> Vec<AoParams> {
     all
 }
 
+/// The export written to `dir`, and each kernel's `.comp` text and `.spv` words read back from
+/// the files (the bytes as little-endian words), as an engine would take them.
+fn written(params: AoParams, dir: &std::path::Path) -> Vec<(Kernel, String, String, Vec<u32>)> {
+    let exported = export(&ShaderExportOptions { params, ..Default::default() }).unwrap_or_else(|e| panic!("{params:?}: {e}"));
+    exported.write(dir).unwrap_or_else(|e| panic!("{params:?}: {e}"));
+    exported.kernels.iter().map(|k| (k.kernel, k.file_name.clone(), std::fs::read_to_string(dir.join(&k.file_name)).unwrap(), spv_words(&dir.join(&k.file_name).with_extension("spv")))).collect()
+}
+
+fn spv_words(path: &std::path::Path) -> Vec<u32> {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(bytes.len() % 4, 0, "{}: not whole words", path.display());
+    bytes.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect()
+}
+
+/// The `.comp` on disk is self-contained and is the source of the `.spv` beside it: compiled with
+/// no include path it gives exactly the `.spv`'s words. (The exporter compiles each kernel twice,
+/// without its header to reflect it and with it; a `.spv` from any other text than the file
+/// written fails here.)
 #[test]
-fn each_emitted_kernel_compiles_on_its_own() {
-    for params in plans() {
-        let exported = export(&ShaderExportOptions { params, ..Default::default() }).unwrap_or_else(|e| panic!("{params:?}: {e}"));
-        assert_eq!(exported.kernels.len(), exported.plan.passes.len());
-        for k in &exported.kernels {
-            let what = format!("{} {} {}", params.technique, params.variant, k.file_name);
-            assert!(!k.glsl.contains("#include"), "{what}: an #include is left");
-            assert!(k.glsl.starts_with("#version 450\n"), "{what}: #version must stay first");
+fn each_emitted_kernel_compiles_on_its_own_into_its_spv() {
+    let scratch = Scratch::new("shaders-compile");
+    for (i, params) in plans().into_iter().enumerate() {
+        let dir = scratch.join(format!("plan{i}"));
+        for (_, file_name, glsl, spv) in written(params, &dir) {
+            let what = format!("{} {} {file_name}", params.technique, params.variant);
+            assert!(!glsl.contains("#include"), "{what}: an #include is left");
+            assert!(glsl.starts_with("#version 450\n"), "{what}: #version must stay first");
             // shaderc, with no include callback: anything not in the file fails here.
-            let words = sepao::shaders::compile_compute(&k.file_name, &k.glsl).unwrap_or_else(|e| panic!("{what}: {e}"));
-            assert_eq!(words, k.spirv, "{what}: the .spv is not this source compiled");
-            // The header lists every binding the source declares, and the constants' values.
-            for b in &k.bindings {
-                assert!(k.glsl.contains(&format!("//   binding {}  {}", b.binding, b.name)), "{what}: binding {} missing from the header", b.name);
-            }
-            for (id, name, value) in &k.spec_constants {
-                assert!(k.glsl.contains(&format!("//   {id}  {name:<12} {value}")), "{what}: constant {name} missing from the header");
-            }
+            let words = sepao::shaders::compile_compute(&file_name, &glsl).unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert!(words == spv, "{what}: the .spv is not the .comp beside it compiled");
         }
     }
 }
 
-/// The emitted shaders, built into the pipelines instead of the built-in SPIR-V (with the same
-/// specialisation constants, which a pipeline sets whatever the defaults), render the same AO
-/// bit for bit, raw and blurred: the emitted files are the kernels. At 96 × 72 on the default
-/// scene.
+/// What a header says, read back from its comment lines.
+#[derive(Debug, Default)]
+struct Header {
+    /// (constant_id, name, value)
+    spec: Vec<(u32, String, i32)>,
+    /// (binding, name, descriptor, format, access, GLSL name)
+    bindings: Vec<(u32, String, String, String, String, String)>,
+    push_size: usize,
+    /// (offset, type, name, value)
+    push: Vec<(usize, String, String, String)>,
+    /// The dispatches' workgroups, in order.
+    dispatch: Vec<[u32; 2]>,
+}
+
+fn read_header(glsl: &str) -> Header {
+    let mut h = Header::default();
+    let groups = |text: &str| -> [u32; 2] {
+        let n: Vec<u32> = text.split('×').map(|t| t.trim().parse().unwrap()).collect();
+        [n[0], n[1]]
+    };
+    // the header: the comment lines after `#version`
+    for line in glsl.lines().skip(1).take_while(|l| l.starts_with("//")) {
+        let words: Vec<&str> = line.trim_start_matches('/').split_whitespace().collect();
+        match words.as_slice() {
+            ["binding", n, name, rest @ ..] if rest.len() >= 4 => {
+                let k = rest.len();
+                h.bindings.push((n.parse().unwrap(), name.to_string(), rest[..k - 3].join(" "), rest[k - 3].into(), rest[k - 2].into(), rest[k - 1].into()));
+            }
+            ["offset", o, ty, name, value @ ..] => h.push.push((o.parse().unwrap(), ty.to_string(), name.to_string(), value.join(" "))),
+            [id, name, value] if id.parse::<u32>().is_ok() => h.spec.push((id.parse().unwrap(), name.to_string(), value.parse().unwrap())),
+            ["level", _, ..] => h.dispatch.push(groups(line.split_once(": ").unwrap().1.trim_end_matches(" × 1 workgroups"))),
+            ["Dispatch:", ..] if line.contains(": ⌈W") => {
+                let tail = line.rsplit_once(": ").unwrap().1.trim_end_matches(" × 1.");
+                h.dispatch.push(groups(tail));
+            }
+            ["Push", "constants", ..] => h.push_size = words[3].parse().unwrap(),
+            _ => {}
+        }
+    }
+    h
+}
+
+/// The SPIR-V's own declarations, by a scan of its words (no reflection library): the
+/// (DescriptorSet, Binding) pairs, the SpecIds, and the member offsets of the struct inside the
+/// push-constant block.
+#[derive(Debug, Default)]
+struct Declared {
+    bindings: Vec<(u32, u32)>,
+    spec_ids: Vec<u32>,
+    push_offsets: Vec<u32>,
+}
+
+fn scan_spirv(words: &[u32]) -> Declared {
+    const OP_TYPE_STRUCT: u32 = 30;
+    const OP_TYPE_POINTER: u32 = 32;
+    const OP_VARIABLE: u32 = 59;
+    const OP_DECORATE: u32 = 71;
+    const OP_MEMBER_DECORATE: u32 = 72;
+    const SPEC_ID: u32 = 1;
+    const BINDING: u32 = 33;
+    const DESCRIPTOR_SET: u32 = 34;
+    const OFFSET: u32 = 35;
+    const PUSH_CONSTANT: u32 = 9;
+    assert_eq!(words[0], 0x0723_0203, "not SPIR-V: the magic number");
+    let (mut binding, mut set) = (std::collections::BTreeMap::new(), std::collections::BTreeMap::new());
+    let (mut spec_ids, mut offsets, mut structs, mut pointers, mut push_pointer) = (Vec::new(), Vec::new(), std::collections::HashMap::new(), std::collections::HashMap::new(), None);
+    let mut at = 5;
+    while at < words.len() {
+        let (count, opcode) = ((words[at] >> 16) as usize, words[at] & 0xffff);
+        let op = &words[at + 1..at + count];
+        match opcode {
+            OP_DECORATE if op[1] == BINDING => {
+                binding.insert(op[0], op[2]);
+            }
+            OP_DECORATE if op[1] == DESCRIPTOR_SET => {
+                set.insert(op[0], op[2]);
+            }
+            OP_DECORATE if op[1] == SPEC_ID => spec_ids.push(op[2]),
+            OP_MEMBER_DECORATE if op[2] == OFFSET => offsets.push((op[0], op[1], op[3])),
+            OP_TYPE_STRUCT => {
+                structs.insert(op[0], op[1..].to_vec());
+            }
+            OP_TYPE_POINTER => {
+                pointers.insert(op[0], op[2]);
+            }
+            OP_VARIABLE if op[2] == PUSH_CONSTANT => push_pointer = Some(op[0]),
+            _ => {}
+        }
+        at += count.max(1);
+    }
+    let mut bindings: Vec<(u32, u32)> = binding.iter().map(|(id, b)| (set[id], *b)).collect();
+    bindings.sort_unstable();
+    spec_ids.sort_unstable();
+    // the block `AoPushBlock { AoPush params; }`: the offsets of its one member's struct
+    let block = pointers[&push_pointer.expect("a push-constant block")];
+    let inner = structs[&block][0];
+    let mut push_offsets: Vec<u32> = offsets.iter().filter(|(s, _, _)| *s == inner).map(|&(_, _, o)| o).collect();
+    push_offsets.sort_unstable();
+    Declared { bindings, spec_ids, push_offsets }
+}
+
+/// The bindings each kernel's SPIR-V declares, written by hand from glsl/ with build.rs's
+/// `AO_BINDINGS` numbers: what the kernel's code reads or writes in any of its modes (the
+/// optimiser drops a declaration no code uses, e.g. ao_common.glsl's frame table in the blur, or
+/// pass 1's sums, used only under `#if EST_WEIGHTED_SUMS`, for HBAO and GTAO):
+/// (binding, name, descriptor, format, access, GLSL name), by binding.
+fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, tap_format: &str) -> Vec<(u32, &'static str, &'static str, String, &'static str, String)> {
+    let storage = |n, name, format: &str, access, glsl: &str| (n, name, "storage image", format.to_string(), access, glsl.to_string());
+    let gbuffer = storage(0, "GBUFFER", "rgba32f", "readonly", "u_gbuffer");
+    // what every tap-walking kernel reads: the G-buffer, the frame table, and the taps' depth
+    // through the depth MIP or the compact chain (a specialisation constant picks which)
+    let taps = || {
+        vec![
+            gbuffer.clone(),
+            (1, "FRAMES", "uniform texel buffer", "-".to_string(), "read", "u_frames".to_string()),
+            (6, "GBUFFER_MIP", "sampled image", "-".to_string(), "read", "u_gbuffer_mip".to_string()),
+            (13, "TAP_DEPTH", "sampled image", "-".to_string(), "read", "u_tap_depth".to_string()),
+        ]
+    };
+    let sums = |binding| if weighted_sums { vec![binding] } else { Vec::new() };
+    let mut all = match kernel {
+        Kernel::Full | Kernel::Cross => [taps(), vec![storage(3, "AO_RAW", "r32f", "writeonly", "u_ao_raw")]].concat(),
+        Kernel::Line => [
+            taps(),
+            vec![
+                storage(2, "OCC_LINE", "r32f", "writeonly", "u_occ_line"),
+                storage(3, "AO_RAW", "r32f", "writeonly", "u_ao_raw"),
+            ],
+            sums(storage(5, "LINE_SUMS", "rg32f", "writeonly", "u_line_sums")),
+        ]
+        .concat(),
+        Kernel::Transport => [
+            taps(),
+            vec![
+                storage(2, "OCC_LINE", "r32f", "readonly", "u_occ_line"),
+                storage(3, "AO_RAW", "r32f", "writeonly", "u_ao_raw"),
+            ],
+            sums(storage(5, "LINE_SUMS", "rg32f", "readonly", "u_line_sums")),
+        ]
+        .concat(),
+        // the normals and depths of the window; the x pass's image is written by one mode and read by another
+        Kernel::Blur => vec![
+            gbuffer,
+            storage(3, "AO_RAW", "r32f", "readonly", "u_ao_raw"),
+            storage(4, "AO", "r32f", "writeonly", "u_ao"),
+            storage(15, "AO_BLUR_X", "r32f", "read-write", "u_ao_blur_x"),
+        ],
+        // DEPTH_MIP_LEVELS = 5 storage views; the chain has its level 0 besides
+        Kernel::DepthMip => vec![gbuffer, storage(7, "GBUFFER_LEVELS", "rgba32f", "writeonly", "u_gbuffer_levels[5]")],
+        Kernel::TapDepth => vec![gbuffer, storage(14, "TAP_DEPTH_LEVELS", tap_format, "writeonly", "u_tap_levels[6]")],
+        Kernel::Accumulate => unreachable!("no plan here accumulates"),
+    };
+    all.sort_by_key(|b| b.0);
+    all
+}
+
+/// The specialisation constants each kernel's SPIR-V declares, by hand from glsl/: the
+/// tap-walking kernels read all of ao_common.glsl's but their mode where it selects nothing —
+/// ao_full.comp has one mode, and ao_cross.comp's one switch (`POLAR`) is false without weighted
+/// sums; the blur its mode and window (PATTERN); the prefilters their level (MODE); every kernel
+/// its workgroup (`local_size_x_id`).
+fn spec_ids_by_hand(kernel: Kernel, weighted_sums: bool) -> Vec<u32> {
+    match kernel {
+        Kernel::Full => vec![1, 2, 3, 4, 5, 6, 7],
+        Kernel::Cross if !weighted_sums => vec![1, 2, 3, 4, 5, 6, 7],
+        Kernel::Line | Kernel::Transport | Kernel::Cross => (0..8).collect(),
+        Kernel::Blur => vec![0, 3, 4, 5],
+        Kernel::DepthMip | Kernel::TapDepth => vec![0, 4, 5],
+        Kernel::Accumulate => unreachable!("no plan here accumulates"),
+    }
+}
+
+/// Each header states what its SPIR-V declares, checked against the `.spv`'s own words and
+/// against values written by hand: the bindings (number, build.rs name, descriptor type, format,
+/// access, array size), the constants' ids under build.rs's `SPEC_IDS` names, the push block's 36
+/// bytes at AoPush's offsets, and the dispatch for 1024 × 768 in 16 × 16 workgroups.
+#[test]
+fn each_header_states_what_its_spirv_declares() {
+    let spec_names = ["MODE", "HALF_TAPS", "DIR_COUNT", "PATTERN", "WORKGROUP_X", "WORKGROUP_Y", "MIP_LEVELS", "TAP_DEPTH"];
+    let push_fields = [(0, "ivec2", "size"), (8, "vec2", "principal"), (16, "float", "inv_focal"), (20, "float", "radius"), (24, "float", "step_scale"), (28, "float", "weight_sigma"), (32, "int", "tap_layout")];
+    // 1024 × 768 over 16 × 16: ⌈1024/16⌉ × ⌈768/16⌉; the depth MIP's level 1 is 512 × 384 (⌈1024/32⌉ · 16),
+    // each level half the one before, rounded up in workgroups; the chain's level 0 is 1024 × 768.
+    let image = [64, 48];
+    let mip = [[32, 24], [16, 12], [8, 6], [4, 3], [2, 2]];
+    let chain = [[64, 48], [32, 24], [16, 12], [8, 6], [4, 3], [2, 2]];
+    let scratch = Scratch::new("shaders-header");
+    for (i, params) in plans().into_iter().enumerate() {
+        let dir = scratch.join(format!("plan{i}"));
+        for (kernel, file_name, glsl, spv) in written(params, &dir) {
+            let what = format!("{} {} {file_name}", params.technique, params.variant);
+            let header = read_header(&glsl);
+            let declared = scan_spirv(&spv);
+            // the bindings: the SPIR-V's numbers, all in set 0, and what each is by hand
+            let numbers: Vec<(u32, u32)> = header.bindings.iter().map(|b| (0, b.0)).collect();
+            assert_eq!(numbers, declared.bindings, "{what}: the header's bindings are not the SPIR-V's");
+            let tap_format = if params.tap_depth == sepao::TapDepth::R16f { "r16f" } else { "r32f" };
+            // Crytek's and VO's estimators sum weights (build.rs's TECHNIQUES)
+            let weighted_sums = matches!(params.technique, sepao::Technique::Crytek | sepao::Technique::Vo);
+            let by_hand: Vec<_> = bindings_by_hand(kernel, weighted_sums, tap_format).into_iter().map(|(n, name, d, f, a, g)| (n, name.to_string(), d.to_string(), f, a.to_string(), g)).collect();
+            assert_eq!(header.bindings, by_hand, "{what}: the bindings");
+            // the specialisation constants: the SPIR-V's ids, each under build.rs's name
+            let ids: Vec<u32> = header.spec.iter().map(|c| c.0).collect();
+            assert_eq!(ids, declared.spec_ids, "{what}: the header's constants are not the SPIR-V's");
+            assert_eq!(ids, spec_ids_by_hand(kernel, weighted_sums), "{what}: the constants");
+            for (id, name, _) in &header.spec {
+                assert_eq!(name, spec_names[*id as usize], "{what}: constant {id}");
+            }
+            let workgroup: Vec<i32> = header.spec.iter().filter(|c| c.1.starts_with("WORKGROUP")).map(|c| c.2).collect();
+            assert_eq!(workgroup, [16, 16], "{what}: the workgroup constants");
+            // the push block
+            assert_eq!(header.push_size, 36, "{what}: AoPush is 9 four-byte fields");
+            let fields: Vec<(usize, &str, &str)> = header.push.iter().map(|(o, t, n, _)| (*o, t.as_str(), n.as_str())).collect();
+            assert_eq!(fields, push_fields, "{what}: the push fields");
+            assert_eq!(declared.push_offsets, push_fields.map(|f| f.0 as u32), "{what}: the SPIR-V's push offsets");
+            assert_eq!(header.push[0].3, "(1024, 768)", "{what}: the pushed size");
+            // the dispatch
+            let expected: Vec<[u32; 2]> = match kernel {
+                Kernel::DepthMip => mip.to_vec(),
+                Kernel::TapDepth if params.depth_mip => chain.to_vec(),
+                _ => vec![image],
+            };
+            assert_eq!(header.dispatch, expected, "{what}: the dispatch");
+        }
+    }
+}
+
+/// One plan's values by hand: Crytek's cross-polar at k = 11 (h = 5) with the compact r32f taps
+/// at 1024 × 768 and a 45° field of view (f = 384 / tan 22.5° = 927.06 px).
+#[test]
+fn a_header_pushes_and_specialises_this_plans_values() {
+    let params = AoParams { technique: sepao::Technique::Crytek, variant: sepao::Variant::SeparablePolar, size: 11, tap_depth: sepao::TapDepth::R32f, ..AoParams::default() };
+    let scratch = Scratch::new("shaders-values");
+    let kernels = written(params, &scratch);
+    let (_, name, glsl, _) = kernels.iter().find(|k| k.0 == Kernel::Cross).expect("the cross");
+    let header = read_header(glsl);
+    let value = |constant: &str| header.spec.iter().find(|c| c.1 == constant).map(|c| c.2);
+    // CROSS_POLAR = 2 and TAP_DEPTH_R32F = 1 in build.rs's MODES; the pattern is the default 4 × 4
+    assert_eq!((value("MODE"), value("HALF_TAPS"), value("PATTERN"), value("MIP_LEVELS"), value("TAP_DEPTH")), (Some(2), Some(5), Some(4), Some(0), Some(1)), "{name}");
+    let pushed = |field: &str| header.push.iter().find(|p| p.2 == field).map(|p| p.3.clone()).unwrap();
+    assert_eq!((pushed("size"), pushed("principal"), pushed("tap_layout")), ("(1024, 768)".into(), "(512.0, 384.0)".into(), "0".into()), "{name}");
+    let inv_focal: f64 = pushed("inv_focal").parse().unwrap();
+    assert!((inv_focal * 927.0618 - 1.0).abs() < 1e-5, "{name}: inv_focal {inv_focal}");
+    // the default in the source is the plan's value, so the file runs as the plan without specialisation
+    assert!(glsl.lines().any(|l| l.starts_with("layout(constant_id = SPEC_HALF_TAPS) const int KERNEL_HALF_TAPS = 5;")), "{name}: HALF_TAPS' default");
+}
+
+/// The emitted `.spv` files, read back from disk and built into the pipelines instead of the
+/// built-in SPIR-V (with the same specialisation constants, which a pipeline sets whatever the
+/// defaults), render the same AO bit for bit, raw and blurred: the emitted files are the
+/// kernels. At 96 × 72 on the default scene.
 #[test]
 fn pipelines_from_the_emitted_spirv_give_bit_identical_ao() {
     let device = Gpu::new();
@@ -64,13 +322,16 @@ fn pipelines_from_the_emitted_spirv_give_bit_identical_ao() {
     let (w, h) = (96, 72);
     let mut built_in = Frame::ao_only(&device, &scene, w, h).unwrap();
     let mut emitted = Frame::ao_only(&device, &scene, w, h).unwrap();
-    for params in plans() {
+    let scratch = Scratch::new("shaders-pipelines");
+    for (i, params) in plans().into_iter().enumerate() {
         let params = AoParams { radius: if params.depth_mip { 4.0 * scene.suggested_radius } else { scene.suggested_radius }, ..params };
         built_in.record_ao(&params).unwrap();
         built_in.run().unwrap();
         let exported = export(&ShaderExportOptions { params, width: w, height: h, ..Default::default() }).unwrap();
+        let dir = scratch.join(format!("plan{i}"));
+        exported.write(&dir).unwrap();
         for k in &exported.kernels {
-            emitted.replace_kernel_spirv(k.kernel, k.spirv.clone()).unwrap();
+            emitted.replace_kernel_spirv(k.kernel, spv_words(&dir.join(&k.file_name).with_extension("spv"))).unwrap();
         }
         emitted.record_ao(&params).unwrap();
         emitted.run().unwrap();
@@ -141,7 +402,8 @@ fn bad_input_is_a_clear_error() {
     let o = sepao(&["shaders", "--technique", "gtao", "--variant", "separable-naive", "--depth-mip", "--out", good.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let written: Vec<String> = String::from_utf8_lossy(&o.stdout).lines().filter_map(|l| l.strip_prefix("wrote ").map(str::to_string)).collect();
-    // depth MIP, line x, naive y, blur: four kernels and their SPIR-V, the table twice, the README
+    // the compact taps' chain (holding the MIP's levels), the cross, the blur's x and y passes:
+    // four kernels and their SPIR-V, the table twice, the README
     assert_eq!(written.len(), 4 * 2 + 3, "{written:?}");
     assert!(written.iter().all(|f| std::path::Path::new(f).exists()));
 }

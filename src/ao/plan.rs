@@ -477,6 +477,42 @@ impl Pass {
     pub fn mip_levels(&self) -> u32 {
         self.last_level
     }
+
+    /// Each dispatch of the pass over a `width × height` image ([`Pass::dispatch_specs`]), with
+    /// its grid of `workgroup`-sized workgroups: an AO pass covers the image; a prefilter's
+    /// level l covers that level (the depth MIP's [`depth_mip_base`] >> (l − 1), the compact
+    /// chain's [`tap_depth_base`] >> l). What the GPU records and `sepao shaders` writes.
+    pub fn dispatch_grid(&self, (width, height): (u32, u32), workgroup: [u32; 2]) -> Vec<(KernelSpec, [u32; 2])> {
+        let levels = self.mip_levels() > 0;
+        self.dispatch_specs()
+            .into_iter()
+            .map(|spec| {
+                let side = |n: u32| match spec.mode {
+                    Mode::DepthMip { level } => depth_mip_base(n) >> (level - 1),
+                    Mode::TapDepth { level } => tap_depth_base(n, levels) >> level,
+                    _ => n,
+                };
+                (spec, [side(width).div_ceil(workgroup[0]), side(height).div_ceil(workgroup[1])])
+            })
+            .collect()
+    }
+}
+
+/// The side of the depth MIP image's level 0 (G-buffer level 1) for an image side `n`: large
+/// enough that each level l, of side base >> (l - 1), holds ⌈n / 2^l⌉ texels (ao_common.glsl).
+pub fn depth_mip_base(n: u32) -> u32 {
+    n.div_ceil(1 << DEPTH_MIP_LEVELS) << (DEPTH_MIP_LEVELS - 1)
+}
+
+/// The side of the compact chain's level 0 for an image side `n`: ⌈n / 32⌉ · 32, so that each
+/// level l ≤ 5, of side base >> l, holds ⌈n / 2^l⌉ texels (a Vulkan mip chain rounds down).
+/// Without levels, n itself.
+pub fn tap_depth_base(n: u32, levels: bool) -> u32 {
+    if levels {
+        n.div_ceil(1 << DEPTH_MIP_LEVELS) << DEPTH_MIP_LEVELS
+    } else {
+        n
+    }
 }
 
 /// The images a plan reads and writes besides the G-buffer.
@@ -847,6 +883,26 @@ mod tests {
         let levels = |i: usize| mip.passes[i].dispatch_specs().iter().map(|s| s.mode).collect::<Vec<_>>();
         assert_eq!(levels(0), (0..=DEPTH_MIP_LEVELS).map(|level| Mode::TapDepth { level }).collect::<Vec<_>>());
         assert_eq!(levels(1), (1..=DEPTH_MIP_LEVELS).map(|level| Mode::DepthMip { level }).collect::<Vec<_>>());
+    }
+
+    /// The dispatch grid, worked out by hand for a 100 × 75 image in 8 × 8 workgroups: an AO
+    /// pass ⌈100/8⌉ × ⌈75/8⌉; the depth MIP's level l over (64 × 48) >> (l − 1), 64 = ⌈100/32⌉ · 16;
+    /// the compact chain's level l over (128 × 96) >> l with the MIP's levels, 100 × 75 without.
+    #[test]
+    fn the_dispatch_grid_covers_each_level_of_each_pass() {
+        let mip = plan_of(AoParams { tap_depth: TapDepth::R32f, depth_mip: true, variant: Variant::Separable, technique: Technique::Crytek, ..one_pass_blur() });
+        let grid = |plan: &Plan, id: PassId| {
+            let pass = plan.passes.iter().find(|p| p.id == id).unwrap();
+            pass.dispatch_grid((100, 75), [8, 8]).into_iter().map(|(spec, groups)| (spec.mode, groups)).collect::<Vec<_>>()
+        };
+        let tap_levels = [[16, 12], [8, 6], [4, 3], [2, 2], [1, 1], [1, 1]];
+        assert_eq!(grid(&mip, PassId::TapDepth), tap_levels.iter().enumerate().map(|(l, &g)| (Mode::TapDepth { level: l as u32 }, g)).collect::<Vec<_>>());
+        let mip_levels = [[8, 6], [4, 3], [2, 2], [1, 1], [1, 1]];
+        assert_eq!(grid(&mip, PassId::DepthMip), mip_levels.iter().enumerate().map(|(l, &g)| (Mode::DepthMip { level: l as u32 + 1 }, g)).collect::<Vec<_>>());
+        assert_eq!(grid(&mip, PassId::AoBlur), [(Mode::Blur(BlurStep::Bilateral), [13, 10])]);
+        let flat = plan_of(AoParams { tap_depth: TapDepth::R16f, variant: Variant::SeparablePolar, ..one_pass_blur() });
+        assert_eq!(grid(&flat, PassId::TapDepth), [(Mode::TapDepth { level: 0 }, [13, 10])]);
+        assert_eq!(grid(&flat, PassId::AoCross), [(Mode::Cross(CrossMode::Polar), [13, 10])]);
     }
 
     /// The taps per pixel come from the pass's spec and its technique's shape: the k × k grid,

@@ -4,10 +4,11 @@
 //! values, a header that lists the bindings, the push constants with their offsets and values,
 //! the workgroup and the dispatch), each beside its SPIR-V; the frame table as data; and a
 //! README with the passes in order, what each reads and writes, the barriers between them and
-//! the G-buffer contract.
+//! the G-buffer contract. The header's bindings, push block and specialisation constants are
+//! reflected from the kernel's SPIR-V (rspirv-reflect), not read from its source.
 
 use crate::ao::pattern::{FrameTable, DIR_ONE};
-use crate::ao::plan::{Kernel, Pass, Plan};
+use crate::ao::plan::{Kernel, Mode, Pass, Plan};
 use crate::ao::technique::AoParams;
 use crate::ao::{Intrinsics, PassId};
 use crate::error::{Error, Result};
@@ -45,23 +46,43 @@ pub struct EmittedKernel {
     pub file_name: String,
     pub glsl: String,
     pub spirv: Vec<u32>,
-    /// The specialisation constants as (constant_id, name, value) this plan sets.
+    /// The specialisation constants as (constant_id, name, value) this plan's pipeline sets.
     pub spec_constants: Vec<(u32, &'static str, i32)>,
-    /// The images the kernel declares: (binding, name, access).
-    pub bindings: Vec<Binding>,
+    /// What the SPIR-V declares: its bindings, push block and specialisation constants.
+    pub interface: Interface,
 }
 
-/// A resource a kernel declares, read from its source.
+/// What a kernel's SPIR-V declares, reflected from its words: what an engine must bind, push
+/// and may specialise to run it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Interface {
+    /// Every descriptor binding the module declares, in (set, binding) order.
+    pub bindings: Vec<Binding>,
+    /// The push-constant block's size in bytes.
+    pub push_size: usize,
+    /// The push block's fields as (name, byte offset), nested structs flattened, in offset order.
+    pub push_fields: Vec<(String, usize)>,
+    /// The specialisation constants' ids, in id order (the workgroup's included).
+    pub spec_ids: Vec<u32>,
+}
+
+/// A resource a kernel's SPIR-V declares.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Binding {
+    pub set: u32,
     pub binding: u32,
     /// The binding's name in build.rs's table (`GBUFFER`, `AO_RAW`, …).
     pub name: String,
+    /// The Vulkan descriptor type, in words: `storage image`, `sampled image`, `uniform texel
+    /// buffer`, `uniform buffer`.
     pub descriptor: &'static str,
-    /// The image format qualifier, where the declaration has one.
+    /// Descriptors at the binding: an array of images has one an element.
+    pub count: u32,
+    /// A storage image's format (the GLSL qualifier's spelling), where it has one.
     pub format: Option<String>,
-    /// readonly, writeonly, or read (sampled and texel buffers are read).
+    /// A storage image's readonly, writeonly or read-write; read for every other descriptor.
     pub access: &'static str,
+    /// The variable's name in the source (the SPIR-V's debug name).
     pub glsl_name: String,
 }
 
@@ -104,18 +125,144 @@ fn emit_pass(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pa
     let body = expand(file, &names)?;
     let spec = spec_constants(pass, options.workgroup);
     let body = set_spec_defaults(&body, &spec, options.workgroup)?;
-    let bindings = read_bindings(&body);
     let file_name = format!("{:02}_{}.comp", index + 1, pass.id.name());
-    let header = header(options, plan, index, pass, file, &spec, &bindings);
     // `#version` stays the first line; the header and the technique's define follow it.
     let (version, rest) = body.split_once('\n').ok_or_else(|| Error::Other(format!("{file}: empty source")))?;
-    let mut glsl = format!("{version}\n{header}");
+    let mut code = String::new();
     for (name, value) in &defines {
-        let _ = writeln!(glsl, "#define {name} {value}   // the build this kernel was emitted from (technique and its estimator's shape, format)");
+        let _ = writeln!(code, "#define {name} {value}   // the build this kernel was emitted from (technique and its estimator's shape, format)");
     }
-    glsl.push_str(rest);
+    code.push_str(rest);
+    // The header describes the SPIR-V, and is part of the source compiled: the source without it
+    // compiles to the same interface (the header is comments), so it is reflected from that.
+    let interface = reflect(&file_name, &compile_compute(&file_name, &format!("{version}\n{code}"))?)?;
+    check_push_block(&file_name, &interface, &pass.push)?;
+    let header = header(options, plan, index, pass, file, &spec, &interface)?;
+    let glsl = format!("{version}\n{header}{code}");
     let spirv = compile_compute(&file_name, &glsl)?;
-    Ok(EmittedKernel { pass: pass.id, kernel: pass.kernel(), file_name, glsl, spirv, spec_constants: spec, bindings })
+    Ok(EmittedKernel { pass: pass.id, kernel: pass.kernel(), file_name, glsl, spirv, spec_constants: spec, interface })
+}
+
+/// The interface of a compute kernel's SPIR-V: every resource the module declares (rspirv-reflect
+/// lists the descriptors, their types, counts and names, and the push block's size; the image
+/// formats, access decorations, push fields and constants' ids are read from the module it
+/// parsed); each binding named by build.rs's table.
+pub fn reflect(file: &str, words: &[u32]) -> Result<Interface> {
+    use rspirv_reflect::rspirv::dr::{Instruction, Operand};
+    use rspirv_reflect::spirv::{Decoration, Op, StorageClass};
+    use rspirv_reflect::{BindingCount, DescriptorType, Reflection};
+    let fail = |what: String| Error::Other(format!("{file}: its SPIR-V: {what}"));
+    let module = rspirv_reflect::rspirv::dr::load_words(words).map_err(|e| fail(format!("cannot be parsed: {e}")))?;
+    let reflection = Reflection::new(module);
+    let module = &reflection.0;
+    let defining = |id: u32| module.types_global_values.iter().find(|i| i.result_id == Some(id));
+    // the decorations of an id (OpDecorate), or of a struct's members (OpMemberDecorate)
+    let decorated = |id: u32, decoration: Decoration| {
+        module.annotations.iter().any(|a| a.class.opcode == Op::Decorate && a.operands[..2] == [Operand::IdRef(id), Operand::Decoration(decoration)])
+    };
+    let literal = |i: &Instruction, at: usize| match i.operands.get(at) {
+        Some(Operand::LiteralBit32(n)) => Some(*n),
+        _ => None,
+    };
+    let decoration_value = |id: u32, decoration: Decoration| {
+        module.annotations.iter().find(|a| a.class.opcode == Op::Decorate && a.operands[..2] == [Operand::IdRef(id), Operand::Decoration(decoration)]).and_then(|a| literal(a, 2))
+    };
+
+    let sets = reflection.get_descriptor_sets().map_err(|e| fail(format!("its descriptors cannot be reflected: {e}")))?;
+    let variables: Vec<&Instruction> = module.types_global_values.iter().filter(|i| i.class.opcode == Op::Variable).collect();
+    let mut bindings = Vec::new();
+    for (&set, descriptors) in &sets {
+        for (&binding, info) in descriptors {
+            let name = crate::ao::layout::AO_BINDINGS
+                .iter()
+                .find(|(_, number)| *number == binding)
+                .map(|(n, _)| n.to_string())
+                .ok_or_else(|| fail(format!("binding {binding} is not in build.rs's AO_BINDINGS")))?;
+            let count = match info.binding_count {
+                BindingCount::One => 1,
+                BindingCount::StaticSized(n) => n as u32,
+                BindingCount::Unbounded => return Err(fail(format!("binding {binding} ({name}) is an unbounded array, which no AO kernel declares"))),
+            };
+            // the variable at (set, binding), and the image type behind its pointer (and array)
+            let variable = variables
+                .iter()
+                .filter_map(|v| v.result_id)
+                .find(|&id| decoration_value(id, Decoration::DescriptorSet) == Some(set) && decoration_value(id, Decoration::Binding) == Some(binding))
+                .ok_or_else(|| fail(format!("no variable at set {set}, binding {binding}")))?;
+            let mut ty = variables.iter().find(|v| v.result_id == Some(variable)).and_then(|v| v.result_type).and_then(defining);
+            while let Some(t) = ty.filter(|t| matches!(t.class.opcode, Op::TypePointer | Op::TypeArray)) {
+                let element = t.operands.iter().find_map(|o| if let Operand::IdRef(id) = o { Some(*id) } else { None });
+                ty = element.and_then(defining);
+            }
+            let format = ty.filter(|t| t.class.opcode == Op::TypeImage).and_then(|t| t.operands.iter().find_map(|o| if let Operand::ImageFormat(f) = o { Some(*f) } else { None }));
+            let (descriptor, access) = match info.ty {
+                DescriptorType::STORAGE_IMAGE => (
+                    "storage image",
+                    match (decorated(variable, Decoration::NonWritable), decorated(variable, Decoration::NonReadable)) {
+                        (true, _) => "readonly",
+                        (false, true) => "writeonly",
+                        (false, false) => "read-write",
+                    },
+                ),
+                DescriptorType::SAMPLED_IMAGE => ("sampled image", "read"),
+                DescriptorType::UNIFORM_TEXEL_BUFFER => ("uniform texel buffer", "read"),
+                DescriptorType::UNIFORM_BUFFER => ("uniform buffer", "read"),
+                other => return Err(fail(format!("binding {binding} ({name}) is a {other:?} descriptor, which no AO kernel declares"))),
+            };
+            let format = format.filter(|_| descriptor == "storage image").map(|f| format!("{f:?}").to_lowercase());
+            bindings.push(Binding { set, binding, name, descriptor, count, format, access, glsl_name: info.name.clone() });
+        }
+    }
+
+    let push = reflection.get_push_constant_range().map_err(|e| fail(format!("its push block cannot be reflected: {e}")))?;
+    let push_size = push.ok_or_else(|| fail("no push-constant block".to_string()))?.size as usize;
+    // the block's fields: the push variable's pointer, its struct, nested structs flattened
+    let push_variable = variables.iter().find(|v| v.operands.first() == Some(&Operand::StorageClass(StorageClass::PushConstant)));
+    let block = push_variable.and_then(|v| v.result_type).and_then(defining).and_then(|p| match p.operands.get(1) {
+        Some(Operand::IdRef(id)) => Some(*id),
+        _ => None,
+    });
+    let mut push_fields = Vec::new();
+    let mut stack: Vec<(u32, usize)> = block.into_iter().map(|id| (id, 0)).collect();
+    while let Some((id, base)) = stack.pop() {
+        let Some(members) = defining(id).filter(|t| t.class.opcode == Op::TypeStruct) else { continue };
+        for (index, member) in members.operands.iter().enumerate() {
+            let Operand::IdRef(member_ty) = member else { continue };
+            let member_decoration = |i: &&Instruction| i.operands.first() == Some(&Operand::IdRef(id)) && literal(i, 1) == Some(index as u32);
+            let offset = module.annotations.iter().filter(member_decoration).find(|a| a.operands.get(2) == Some(&Operand::Decoration(Decoration::Offset))).and_then(|a| literal(a, 3));
+            let offset = base + offset.ok_or_else(|| fail(format!("push block member {index} of %{id} has no offset")))? as usize;
+            if defining(*member_ty).is_some_and(|t| t.class.opcode == Op::TypeStruct) {
+                stack.push((*member_ty, offset));
+            } else {
+                let name = module.debug_names.iter().filter(|n| n.class.opcode == Op::MemberName).find(member_decoration).and_then(|n| match n.operands.get(2) {
+                    Some(Operand::LiteralString(s)) => Some(s.clone()),
+                    _ => None,
+                });
+                push_fields.push((name.unwrap_or_default(), offset));
+            }
+        }
+    }
+    push_fields.sort_by_key(|(_, offset)| *offset);
+
+    let mut spec_ids: Vec<u32> = module.annotations.iter().filter(|a| a.operands.get(1) == Some(&Operand::Decoration(Decoration::SpecId))).filter_map(|a| literal(a, 2)).collect();
+    spec_ids.sort_unstable();
+    spec_ids.dedup();
+    bindings.sort_by_key(|b| (b.set, b.binding));
+    Ok(Interface { bindings, push_size, push_fields, spec_ids })
+}
+
+/// The SPIR-V's push block must be `AoPush` field for field: the pipeline pushes `AoPush`'s
+/// bytes, and the header writes its values at the SPIR-V's offsets.
+fn check_push_block(file: &str, interface: &Interface, push: &crate::ao::plan::AoPush) -> Result<()> {
+    let ours: Vec<(String, usize)> = push.fields().into_iter().map(|(name, offset, _, _)| (name.to_string(), offset)).collect();
+    let size = std::mem::size_of::<crate::ao::plan::AoPush>();
+    if interface.push_fields != ours || interface.push_size != size {
+        return Err(Error::Other(format!(
+            "{file}: the SPIR-V's push block ({} bytes: {:?}) is not AoPush ({size} bytes: {ours:?}): ao_common.glsl and src/ao/plan.rs disagree",
+            interface.push_size, interface.push_fields
+        )));
+    }
+    Ok(())
 }
 
 /// `file` with every `#include` expanded, and the `#if defined(…)`/`#ifdef`/`#ifndef` branches
@@ -254,48 +401,7 @@ fn set_spec_defaults(source: &str, spec: &[(u32, &'static str, i32)], workgroup:
     Ok(out)
 }
 
-/// The `layout(set = 0, binding = BINDING_X, …) uniform …` declarations of a source.
-fn read_bindings(source: &str) -> Vec<Binding> {
-    let mut bindings = Vec::new();
-    for line in source.lines() {
-        let t = line.trim();
-        let Some(inner) = t.strip_prefix("layout(").and_then(|r| r.split_once(')')) else { continue };
-        let (qualifiers, rest) = inner;
-        let Some(binding_name) = qualifiers.split(',').map(str::trim).find_map(|q| q.strip_prefix("binding = BINDING_")) else { continue };
-        let Some(&(_, number)) = crate::ao::layout::AO_BINDINGS.iter().find(|(n, _)| *n == binding_name) else { continue };
-        let format = qualifiers.split(',').map(str::trim).find(|q| !q.starts_with("set") && !q.starts_with("binding")).map(str::to_string);
-        let words: Vec<&str> = rest.trim().trim_end_matches(';').split_whitespace().collect();
-        let access = if words.contains(&"readonly") {
-            "readonly"
-        } else if words.contains(&"writeonly") {
-            "writeonly"
-        } else {
-            "read"
-        };
-        let ty = words.iter().find(|w| w.contains("image") || w.contains("texture") || w.contains("Buffer")).copied().unwrap_or("");
-        let descriptor = if ty.starts_with("image") {
-            "storage image"
-        } else if ty.contains("textureBuffer") {
-            "uniform texel buffer"
-        } else {
-            "sampled image"
-        };
-        let glsl_name = words.last().map(|w| w.split('[').next().unwrap_or(w).to_string()).unwrap_or_default();
-        bindings.push(Binding { binding: number, name: binding_name.to_string(), descriptor, format, access, glsl_name });
-    }
-    bindings
-}
-
-/// Workgroups of a dispatch over the image, or over depth MIP level `level`.
-fn dispatch_groups(level: Option<u32>, (w, h): (u32, u32), workgroup: [u32; 2]) -> [u32; 2] {
-    let side = |n: u32| match level {
-        Some(l) => crate::gpu::depth_mip_base(n) >> (l - 1),
-        None => n,
-    };
-    [side(w).div_ceil(workgroup[0]), side(h).div_ceil(workgroup[1])]
-}
-
-fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass, file: &str, spec: &[(u32, &str, i32)], bindings: &[Binding]) -> String {
+fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass, file: &str, spec: &[(u32, &str, i32)], interface: &Interface) -> Result<String> {
     let p = &plan.params;
     let (w, h) = (options.width, options.height);
     let wg = options.workgroup;
@@ -303,36 +409,45 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
     let _ = writeln!(s, "// Emitted by `sepao shaders` from glsl/{file}: pass {} of {} ({}) of {} {} at k = {}, R = {}, {} layout{}.", index + 1, plan.passes.len(), pass.id.name(), p.technique, p.variant, p.size, p.radius, p.layout, if p.depth_mip { ", depth MIP" } else { "" });
     let _ = writeln!(s, "// Self-contained: no include path; compile with glslc or shaderc for Vulkan 1.1, compute stage.");
     let _ = writeln!(s, "//");
-    let _ = writeln!(s, "// Specialisation constants (constant_id, name: this plan's value; the defaults below are these):");
-    for (id, name, value) in spec {
+    let _ = writeln!(s, "// Specialisation constants the SPIR-V declares (constant_id, name: this plan's value; the defaults below are these):");
+    for &id in &interface.spec_ids {
+        let (_, name, value) = spec.iter().find(|(i, _, _)| *i == id).ok_or_else(|| Error::Other(format!("{file}: its SPIR-V declares specialisation constant {id}, which build.rs's SPEC_IDS lacks")))?;
         let _ = writeln!(s, "//   {id}  {name:<12} {value}");
     }
     let _ = writeln!(s, "// Workgroup {}×{}×1.", wg[0], wg[1]);
+    let grid = pass.dispatch_grid((w, h), wg);
+    let level = |spec: &crate::ao::plan::KernelSpec| match spec.mode {
+        Mode::DepthMip { level } | Mode::TapDepth { level } => level,
+        _ => 0,
+    };
     if pass.kernel() == Kernel::DepthMip {
         let _ = writeln!(s, "// Dispatch: once a level l = 1 … {}, each a pipeline with MODE = l, over that level of side base >> (l - 1),", pass.mip_levels());
         let _ = writeln!(s, "//   base = ⌈n / 32⌉ · 16 for an image side n (depth_mip_base); for {w}×{h}:");
-        for l in 1..=pass.mip_levels() {
-            let g = dispatch_groups(Some(l), (w, h), wg);
-            let _ = writeln!(s, "//   level {l}: {} × {} × 1 workgroups", g[0], g[1]);
+        for (spec, g) in &grid {
+            let _ = writeln!(s, "//   level {}: {} × {} × 1 workgroups", level(spec), g[0], g[1]);
         }
     } else if pass.kernel() == Kernel::TapDepth {
-        let levels = pass.mip_levels();
-        let _ = writeln!(s, "// Dispatch: once a level l = 0 … {levels}, each a pipeline with MODE = l, over that level of side base >> l,");
+        let _ = writeln!(s, "// Dispatch: once a level l = 0 … {}, each a pipeline with MODE = l, over that level of side base >> l,", pass.mip_levels());
         let _ = writeln!(s, "//   base = n for an image side n without MIP levels, ⌈n / 32⌉ · 32 with them (tap_depth_base); for {w}×{h}:");
-        for l in 0..=levels {
-            let side = |n: u32| crate::gpu::tap_depth_base(n, levels > 0) >> l;
-            let _ = writeln!(s, "//   level {l}: {} × {} × 1 workgroups", side(w).div_ceil(wg[0]), side(h).div_ceil(wg[1]));
+        for (spec, g) in &grid {
+            let _ = writeln!(s, "//   level {}: {} × {} × 1 workgroups", level(spec), g[0], g[1]);
         }
     } else {
-        let g = dispatch_groups(None, (w, h), wg);
+        let [(_, g)] = grid.as_slice() else {
+            return Err(Error::Other(format!("{file}: {} dispatches, where a pass over the image has one", grid.len())));
+        };
         let _ = writeln!(s, "// Dispatch: ⌈W / {}⌉ × ⌈H / {}⌉ × 1 workgroups; for {w}×{h}: {} × {} × 1.", wg[0], wg[1], g[0], g[1]);
     }
     let _ = writeln!(s, "//");
-    let _ = writeln!(s, "// Bindings (descriptor set 0; every kernel of the plan shares one layout, so the set holds them all):");
-    for b in bindings {
+    if let Some(b) = interface.bindings.iter().find(|b| b.set != 0) {
+        return Err(Error::Other(format!("{file}: binding {} ({}) is in descriptor set {}, where every AO kernel's are in set 0", b.binding, b.name, b.set)));
+    }
+    let _ = writeln!(s, "// Bindings the SPIR-V declares (descriptor set 0; every kernel of the plan shares one layout, so the set holds them all):");
+    for b in &interface.bindings {
+        let array = if b.count > 1 { format!("[{}]", b.count) } else { String::new() };
         let _ = writeln!(
             s,
-            "//   binding {}  {:<15} {:<21} {:<8} {:<9} {}",
+            "//   binding {}  {:<15} {:<21} {:<8} {:<9} {}{array}",
             b.binding,
             b.name,
             b.descriptor,
@@ -342,15 +457,16 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
         );
     }
     let _ = writeln!(s, "//");
-    let _ = writeln!(s, "// Push constants (AoPush, {} bytes, the compute stage), with this plan's values:", std::mem::size_of::<crate::ao::plan::AoPush>());
-    for (name, offset, ty, value) in pass.push.fields() {
+    let _ = writeln!(s, "// Push constants (AoPush, {} bytes, the compute stage), with this plan's values:", interface.push_size);
+    // `check_push_block` made the SPIR-V's fields AoPush's, in order.
+    for ((name, offset), (_, _, ty, value)) in interface.push_fields.iter().zip(pass.push.fields()) {
         let _ = writeln!(s, "//   offset {offset:>2}  {ty:<5} {name:<13} {value}");
     }
     if matches!(pass.kernel(), Kernel::DepthMip | Kernel::TapDepth) {
         let _ = writeln!(s, "//   (the prefilter's dispatch for level l is the pipeline with MODE = l; the push constants are the same)");
     }
     let _ = writeln!(s, "//");
-    s
+    Ok(s)
 }
 
 impl ShaderExport {
@@ -394,13 +510,14 @@ impl ShaderExport {
                 reads.push("`FRAMES`".to_string());
             }
             reads.extend(pass.reads().iter().map(|m| format!("`{}`", m.binding_name(false))));
-            let declared = k.bindings.iter().map(|b| format!("{} {}", b.binding, b.name)).collect::<Vec<_>>().join(", ");
+            let declared = k.interface.bindings.iter().map(|b| format!("{} {}", b.binding, b.name)).collect::<Vec<_>>().join(", ");
             let _ = writeln!(s, "| {} | `{}` | {} | {} | {} | {declared} |", i + 1, k.file_name, k.pass.name(), reads.join(", "), names(pass.writes()));
         }
         let _ = writeln!(
             s,
-            "\n\"reads\" and \"writes\" are what this plan's mode of the kernel touches. A kernel's source declares more (\"declares\"): every \
-             binding its SPIR-V names, also those its mode leaves untouched (the compiler removes the code, not the declaration), so each must \
+            "\n\"reads\" and \"writes\" are what this plan's mode of the kernel touches. A kernel's SPIR-V declares more (\"declares\", reflected \
+             from the `.spv`): the bindings of every mode, also those this plan's mode leaves untouched (the mode is a specialisation constant, \
+             fixed only when the pipeline is built; what no mode reads the compiler has removed), so each must \
              hold a valid descriptor — a 1×1 placeholder image of the format will do. Between two passes, one \
              execution and memory barrier: compute shader stage to compute shader stage, shader writes made available to shader reads \
              (`vkCmdPipelineBarrier` with a `VkMemoryBarrier` of `SHADER_WRITE` → `SHADER_READ | SHADER_WRITE`). The depth MIP's prefilter is one \

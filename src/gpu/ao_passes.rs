@@ -1,7 +1,9 @@
 //! The AO passes on the GPU: the compute pipelines of the machinery, the images between passes,
 //! the frame table, and the recording of a [`Plan`].
 
-use crate::ao::plan::{Kernel, KernelSpec, Mode, Pass, PassImage, Plan, DEPTH_MIP_LEVELS};
+use crate::ao::plan::{Kernel, KernelSpec, Pass, PassImage, Plan, DEPTH_MIP_LEVELS};
+/// The prefilters' level sizes, beside the dispatch grid that reads them (`Pass::dispatch_grid`).
+pub use crate::ao::plan::{depth_mip_base, tap_depth_base};
 use crate::ao::temporal::{ReprojectionBlock, Temporal};
 use super::stamps::{FrameTimings, PassTiming, StampWriter};
 use crate::ao::PassId;
@@ -139,27 +141,10 @@ fn tap_depth_format(tap_depth: TapDepth) -> vk::Format {
     }
 }
 
-/// The side of the compact chain's level 0 for an image side `n`: ⌈n / 32⌉ · 32, so that each
-/// level l ≤ 5, of side base >> l, holds ⌈n / 2^l⌉ texels (a Vulkan mip chain rounds down).
-/// Without levels, n itself.
-pub fn tap_depth_base(n: u32, levels: bool) -> u32 {
-    if levels {
-        n.div_ceil(1 << DEPTH_MIP_LEVELS) << DEPTH_MIP_LEVELS
-    } else {
-        n
-    }
-}
-
 /// The placeholder of `format` (one of `PLACEHOLDER_FORMATS`, in that order).
 fn placeholder_of(placeholders: &[Image; 3], format: vk::Format) -> &Image {
     let i = PLACEHOLDER_FORMATS.iter().position(|&f| f == format).expect("every AO image's format has a placeholder");
     &placeholders[i]
-}
-
-/// The side of the depth MIP image's level 0 (G-buffer level 1) for an image side `n`: large
-/// enough that each level l, of side base >> (l - 1), holds ⌈n / 2^l⌉ texels (ao_common.glsl).
-pub fn depth_mip_base(n: u32) -> u32 {
-    n.div_ceil(1 << DEPTH_MIP_LEVELS) << (DEPTH_MIP_LEVELS - 1)
 }
 
 /// A plan made ready by [`AoPasses::prepare`]: the plan, and each pass's dispatches.
@@ -370,23 +355,12 @@ impl AoPasses {
         self.spirv_overrides.insert(kernel, words);
     }
 
-    /// The dispatches of a pass ([`Pass::dispatch_specs`]): one over the image for an AO pass;
+    /// The dispatches of a pass ([`Pass::dispatch_grid`]): one over the image for an AO pass;
     /// one a level for the prefilters, over that level.
     fn dispatches(&mut self, pass: &Pass) -> Result<Vec<Dispatch>> {
-        let (width, height) = self.size;
-        let workgroup = self.workgroup;
-        let levels = pass.mip_levels() > 0;
-        pass.dispatch_specs()
+        pass.dispatch_grid(self.size, self.workgroup)
             .into_iter()
-            .map(|spec| {
-                let side = |n: u32| match spec.mode {
-                    Mode::DepthMip { level } => depth_mip_base(n) >> (level - 1),
-                    Mode::TapDepth { level } => tap_depth_base(n, levels) >> level,
-                    _ => n,
-                };
-                let groups = [side(width).div_ceil(workgroup[0]), side(height).div_ceil(workgroup[1])];
-                Ok(Dispatch { pipeline: self.pipeline(spec)?, push: pass.push, groups })
-            })
+            .map(|(spec, groups)| Ok(Dispatch { pipeline: self.pipeline(spec)?, push: pass.push, groups }))
             .collect()
     }
 
