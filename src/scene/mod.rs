@@ -100,7 +100,7 @@ impl Mesh {
 }
 
 /// A pinhole camera.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Camera {
     pub eye: [f32; 3],
     pub target: [f32; 3],

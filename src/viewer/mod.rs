@@ -405,7 +405,7 @@ impl Viewer {
         self.last_update = now;
         self.apply_settings()?;
         let camera = self.navigator.camera();
-        let moving = moved || camera_differs(&camera, &self.camera);
+        let moving = moved || camera != self.camera;
         if moving {
             self.set_camera(camera)?;
         }
@@ -752,8 +752,4 @@ fn build_frame(device: &Arc<Device>, scene: &Scene, settings: &Settings, window:
 fn run_frame(frame: &mut Frame) -> Result<crate::gpu::FrameTimings> {
     frame.record()?;
     frame.run()
-}
-
-fn camera_differs(a: &Camera, b: &Camera) -> bool {
-    a.eye != b.eye || a.target != b.target || a.up != b.up || a.fov_y_deg != b.fov_y_deg
 }
