@@ -23,8 +23,8 @@ fn tradeoff_writes_table_csv_and_plot() {
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
     for column in [
-        "technique", "variant", "size", "ao_blur_ms", "ao_blur_ms_mad", "rmse_vs_full", "yee_failing_pixels_vs_full", "rmse_vs_own_reference", "rmse_vs_depth_truth",
-        "rmse_vs_mesh_truth", "flip_vs_mesh_truth", "pareto_own", "pareto_mesh",
+        "technique", "variant", "size", "ao_blur_ms", "ao_blur_ms_mad", "rmse_vs_full", "yee_failing_pixels_vs_full", "rmse_vs_own_reference", "rmse_vs_own_reference_mad",
+        "rmse_vs_depth_truth", "rmse_vs_mesh_truth", "rmse_vs_mesh_truth_mad", "flip_vs_mesh_truth", "pareto_own", "pareto_mesh",
     ] {
         assert!(header.split(',').any(|c| c == column), "missing column {column}: {header}");
     }
@@ -32,15 +32,19 @@ fn tradeoff_writes_table_csv_and_plot() {
     let configs: usize = Technique::ALL.iter().map(|&t| Variant::all_for(t).count()).sum();
     assert_eq!(rows.len(), configs);
     // Each frontier is a staircase (the rule itself is tested on known cases beside it, in
-    // tradeoff::frontier): sorted by time its errors fall and neighbours are apart by more than
-    // their spreads, and the most accurate row is on it. Checked on the JSON's full precision.
+    // tradeoff::frontier): sorted by time neighbours are apart by more than their spreads, in
+    // time and in error, and the most accurate row is on it or within both errors' spreads of a
+    // faster row on it. Checked on the JSON's full precision.
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("tradeoff.json")).unwrap()).unwrap();
     let report_rows = json["rows"].as_array().unwrap();
     assert_eq!(report_rows.len(), configs);
     assert_eq!(json["schedule"]["rounds"], 2);
     let time = |r: &serde_json::Value| r["ao_blur_ms"]["median"].as_f64().unwrap();
     let spread = |r: &serde_json::Value| r["ao_blur_ms"]["mad"].as_f64().unwrap();
+    assert_eq!(json["error_frames"], 8);
     for (error, mark) in [("rmse_vs_own_reference", "pareto_own"), ("rmse_vs_mesh_truth", "pareto_mesh")] {
+        let error_mad = format!("{error}_mad");
+        let (e, d) = (|r: &serde_json::Value| r[error].as_f64().unwrap(), |r: &serde_json::Value| r[error_mad.as_str()].as_f64().unwrap());
         let mut on: Vec<&serde_json::Value> = report_rows.iter().filter(|r| r[mark] == true).collect();
         on.sort_by(|a, b| time(a).total_cmp(&time(b)));
         assert!(!on.is_empty(), "{mark}: empty frontier");
@@ -50,11 +54,12 @@ fn tradeoff_writes_table_csv_and_plot() {
             if time(a) == time(b) && a[error] == b[error] {
                 continue;
             }
-            assert!(b[error].as_f64() < a[error].as_f64(), "{mark}: errors must fall along the frontier: {a} then {b}");
+            assert!(e(b) < e(a) - d(a) - d(b), "{mark}: errors must fall by more than their spreads along the frontier: {a} then {b}");
             assert!(time(b) > time(a) + spread(a) + spread(b), "{mark}: frontier neighbours within noise: {a} then {b}");
         }
-        let best = report_rows.iter().min_by(|a, b| a[error].as_f64().unwrap().total_cmp(&b[error].as_f64().unwrap()).then(time(a).total_cmp(&time(b)))).unwrap();
-        assert_eq!(best[mark], true, "{mark}: the most accurate row must be on the frontier");
+        let best = report_rows.iter().min_by(|a, b| e(a).total_cmp(&e(b)).then(time(a).total_cmp(&time(b)))).unwrap();
+        let as_good_and_faster = on.iter().any(|f| time(f) < time(best) && e(best) >= e(f) - d(f) - d(best));
+        assert!(best[mark] == true || as_good_and_faster, "{mark}: the most accurate row must be on the frontier or as good within noise as a faster one on it");
     }
     // `--from` measures nothing and derives the frontiers again: a stored report with every mark
     // cleared gets the same marks back.

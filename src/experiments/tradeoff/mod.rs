@@ -16,8 +16,9 @@
 //! definition, whatever its accuracy; the own-reference error separates that out, and the
 //! Pareto frontier is computed on it (and shown on the mesh truth as well).
 //!
-//! Times are measured in interleaved rounds (`timing`); the frontier treats two times within
-//! their spreads as equal (`frontier`).
+//! Times are measured in interleaved rounds (`timing`), errors on one frame and again with the
+//! pattern turned to other frames (`error_frames`); the frontier treats two times, and two
+//! errors, within their spreads as equal (`frontier`).
 
 pub mod frontier;
 pub mod plots;
@@ -73,6 +74,11 @@ pub struct TradeoffOptions {
     /// The seed of the truths' rays.
     #[arg(skip = TradeoffOptions::default().seed)]
     pub seed: u64,
+    /// Frames of the pattern each configuration's error is measured at: frame 0 gives the error,
+    /// the frames 0 … n−1 (each turning the pattern as a sequence of frames does) its spread, the
+    /// median absolute deviation the frontier allows for.
+    #[arg(long, default_value_t = TradeoffOptions::default().error_frames)]
+    pub error_frames: u32,
     /// The depth truth's shell behind every visible surface, as a fraction of R.
     #[arg(long, default_value_t = TradeoffOptions::default().depth_thickness)]
     pub depth_thickness: f32,
@@ -93,6 +99,7 @@ impl Default for TradeoffOptions {
             schedule: Schedule::default(),
             rays: 1024,
             seed: 1,
+            error_frames: 8,
             depth_thickness: 0.5,
             cache: PathBuf::from(super::DEFAULT_CACHE),
         }
@@ -117,14 +124,21 @@ pub struct TradeoffRow {
     pub yee_failing_pixels_vs_full: usize,
     pub yee_visible_vs_full: bool,
     pub rmse_vs_own_reference: f64,
+    /// The median absolute deviation of `rmse_vs_own_reference` over the pattern turned to the
+    /// report's `error_frames` frames; none in the reports written before it was measured.
+    #[serde(default)]
+    pub rmse_vs_own_reference_mad: Option<f64>,
     /// Against the depth truth with a shell of `depth_thickness` R, and with solid behind.
     pub rmse_vs_depth_truth: f64,
     pub rmse_vs_depth_truth_solid: f64,
     pub rmse_vs_mesh_truth: f64,
+    /// The same spread of `rmse_vs_mesh_truth`.
+    #[serde(default)]
+    pub rmse_vs_mesh_truth_mad: Option<f64>,
     #[serde(deserialize_with = "psnr_from_json")]
     pub psnr_vs_mesh_truth: f64,
     pub flip_vs_mesh_truth: f64,
-    /// Not dominated (by time and RMSE against the own reference), over all configurations.
+    /// On the frontier (by time and RMSE against the own reference), over all configurations.
     pub pareto_own: bool,
     /// The same, among the configurations of this row's technique.
     pub pareto_own_in_technique: bool,
@@ -147,9 +161,11 @@ pub struct CsvRow {
     pub yee_failing_pixels_vs_full: usize,
     pub yee_visible_vs_full: bool,
     pub rmse_vs_own_reference: Fixed<5>,
+    pub rmse_vs_own_reference_mad: Option<Fixed<6>>,
     pub rmse_vs_depth_truth: Fixed<5>,
     pub rmse_vs_depth_truth_solid: Fixed<5>,
     pub rmse_vs_mesh_truth: Fixed<5>,
+    pub rmse_vs_mesh_truth_mad: Option<Fixed<6>>,
     pub psnr_vs_mesh_truth: Fixed<2>,
     pub flip_vs_mesh_truth: Fixed<5>,
     pub pareto_own: bool,
@@ -172,15 +188,25 @@ impl CsvRow {
             yee_failing_pixels_vs_full: r.yee_failing_pixels_vs_full,
             yee_visible_vs_full: r.yee_visible_vs_full,
             rmse_vs_own_reference: Fixed(r.rmse_vs_own_reference),
+            rmse_vs_own_reference_mad: r.rmse_vs_own_reference_mad.map(Fixed),
             rmse_vs_depth_truth: Fixed(r.rmse_vs_depth_truth),
             rmse_vs_depth_truth_solid: Fixed(r.rmse_vs_depth_truth_solid),
             rmse_vs_mesh_truth: Fixed(r.rmse_vs_mesh_truth),
+            rmse_vs_mesh_truth_mad: r.rmse_vs_mesh_truth_mad.map(Fixed),
             psnr_vs_mesh_truth: Fixed(r.psnr_vs_mesh_truth),
             flip_vs_mesh_truth: Fixed(r.flip_vs_mesh_truth),
             pareto_own: r.pareto_own,
             pareto_own_in_technique: r.pareto_own_in_technique,
             pareto_mesh: r.pareto_mesh,
         }
+    }
+}
+
+/// An error in the tables, ± its spread where the run measured one.
+fn error_cell(error: f64, mad: Option<f64>) -> String {
+    match mad {
+        Some(mad) => format!("{error:.4} ± {mad:.5}"),
+        None => format!("{error:.4}"),
     }
 }
 
@@ -220,6 +246,10 @@ pub struct TradeoffReport {
     pub layout: TapLayout,
     pub truth_rays: u32,
     pub schedule: Schedule,
+    /// The frames of the pattern each error's spread was measured over; none in the reports
+    /// written before it was measured, whose errors the frontier compares exactly.
+    #[serde(default)]
+    pub error_frames: Option<u32>,
     /// RMS standard error of the truths over the pixels with geometry: their noise floor.
     pub mesh_truth_rms_std_error: f64,
     pub depth_truth_rms_std_error: f64,
@@ -228,13 +258,19 @@ pub struct TradeoffReport {
 }
 
 /// Marks the frontiers (`frontier`): on the own-reference error over all rows and within each
-/// technique, and on the mesh-truth error over all rows.
+/// technique, and on the mesh-truth error over all rows. An error without a measured spread (a
+/// report from before it was measured) is compared exactly.
 pub fn mark_pareto(rows: &mut [TradeoffRow]) {
-    let points = |error: fn(&TradeoffRow) -> f64| -> Vec<Point> {
-        rows.iter().map(|r| Point { time: r.ao_blur_ms.median, spread: r.ao_blur_ms.mad, error: error(r) }).collect()
+    let points = |error: fn(&TradeoffRow) -> (f64, Option<f64>)| -> Vec<Point> {
+        rows.iter()
+            .map(|r| {
+                let (error, error_spread) = error(r);
+                Point { time: r.ao_blur_ms.median, spread: r.ao_blur_ms.mad, error, error_spread: error_spread.unwrap_or(0.0) }
+            })
+            .collect()
     };
-    let own = points(|r| r.rmse_vs_own_reference);
-    let mesh = points(|r| r.rmse_vs_mesh_truth);
+    let own = points(|r| (r.rmse_vs_own_reference, r.rmse_vs_own_reference_mad));
+    let mesh = points(|r| (r.rmse_vs_mesh_truth, r.rmse_vs_mesh_truth_mad));
     let techniques: Vec<Technique> = rows.iter().map(|r| r.technique).collect();
     let (own_all, own_within, mesh_all) = (frontier(&own), frontier_within(&own, &techniques), frontier(&mesh));
     for (i, r) in rows.iter_mut().enumerate() {
@@ -248,6 +284,13 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     let schedule = options.schedule;
     if (options.sizes.is_empty() && options.presets.is_empty()) || schedule.rounds == 0 || schedule.frames == 0 || options.rays == 0 {
         return Err(Error::InvalidParameter("tradeoff needs at least one size, one round, one frame and one truth ray".into()));
+    }
+    if options.error_frames == 0 || options.error_frames > crate::ao::temporal::FRAME_SEQUENCE_PERIOD {
+        return Err(Error::InvalidParameter(format!(
+            "--error-frames {}: the error is measured on frame 0 at least, and the pattern turns through {} frames",
+            options.error_frames,
+            crate::ao::temporal::FRAME_SEQUENCE_PERIOD
+        )));
     }
     if !(options.depth_thickness.is_finite() && options.depth_thickness > 0.0) {
         return Err(Error::InvalidParameter(format!("depth thickness {}: must be a positive fraction of R", options.depth_thickness)));
@@ -315,11 +358,13 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     let timed = measure_interleaved(&mut frame, &to_time, schedule, &|_| progress.advance(1))?;
     progress.finish();
 
-    // Errors, from one more frame of each configuration.
+    // Errors, from one more frame of each configuration; their spreads from that frame and the
+    // same configuration with its pattern turned to the next `error_frames` − 1 frames.
     let rgb = |image: &[f32]| RgbImage::from_grey(options.width, options.height, image);
     let mesh_rgb = rgb(&mesh_truth.ao);
     let mut rows = Vec::new();
     let mut full_image: Option<(Technique, Vec<f32>)> = None;
+    progress.stage("errors (configurations)", configs.len() as u64);
     for ((params, frames), preset) in configs.iter().zip(&timed).zip(&presets) {
         frame.record_ao(params)?;
         frame.run()?;
@@ -334,6 +379,15 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             _ => return Err(Error::Other("tradeoff: each technique's full form must come first".into())),
         };
         let perceptual = yee(&rgb(full), &rgb(&ao), &YeeOptions::default());
+        let (mut own_errors, mut mesh_errors) = (vec![rmse(&ao, own_reference(params.technique), &mask)], vec![rmse(&ao, &mesh_truth.ao, &mask)]);
+        for index in 1..options.error_frames {
+            frame.set_frame_index(index)?;
+            frame.run()?;
+            let turned = frame.read_ao()?;
+            output::check_finite("ao", &turned, options.width)?;
+            own_errors.push(rmse(&turned, own_reference(params.technique), &mask));
+            mesh_errors.push(rmse(&turned, &mesh_truth.ao, &mask));
+        }
         let times: Vec<f64> = frames.iter().filter_map(|f| f.sum_ms(|p| p != PassId::Gbuffer)).collect();
         rows.push(TradeoffRow {
             technique: params.technique,
@@ -346,17 +400,21 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             psnr_vs_full: psnr(&ao, full, &mask),
             yee_failing_pixels_vs_full: perceptual.failing_pixels,
             yee_visible_vs_full: perceptual.visible,
-            rmse_vs_own_reference: rmse(&ao, own_reference(params.technique), &mask),
+            rmse_vs_own_reference: own_errors[0],
+            rmse_vs_own_reference_mad: Some(Spread::of(&own_errors).mad),
             rmse_vs_depth_truth: rmse(&ao, &depth_truth.ao, &mask),
             rmse_vs_depth_truth_solid: rmse(&ao, &solid_truth.ao, &mask),
-            rmse_vs_mesh_truth: rmse(&ao, &mesh_truth.ao, &mask),
+            rmse_vs_mesh_truth: mesh_errors[0],
+            rmse_vs_mesh_truth_mad: Some(Spread::of(&mesh_errors).mad),
             psnr_vs_mesh_truth: psnr(&ao, &mesh_truth.ao, &mask),
             flip_vs_mesh_truth: flip(&mesh_rgb, &rgb(&ao)),
             pareto_own: false,
             pareto_own_in_technique: false,
             pareto_mesh: false,
         });
+        progress.advance(1);
     }
+    progress.finish();
     mark_pareto(&mut rows);
     Ok(TradeoffReport {
         device: device.info.name.clone(),
@@ -367,6 +425,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         layout: options.layout,
         truth_rays: options.rays,
         schedule,
+        error_frames: Some(options.error_frames),
         mesh_truth_rms_std_error: mesh_truth.rms_std_error(),
         depth_truth_rms_std_error: depth_truth.rms_std_error(),
         screen_space_limit: ScreenSpaceLimit {
@@ -398,7 +457,7 @@ impl TradeoffReport {
              limit — the depth truth against the mesh truth — is RMSE {:.4} with the shell and {:.4} solid.\n\n\
              Pareto frontier by time and RMSE against the own reference: ★ over all configurations, ☆ within the technique; ◆ on the frontier \
              by time and RMSE against the mesh truth. A point is dominated by one at least as accurate and not clearly slower (its time at most \
-             this point's time plus both spreads), and strictly better in one of the two: two times within their spreads count as equal.\n",
+             this point's time plus both spreads), and strictly better in one of the two: two times within their spreads count as equal. {}\n",
             self.device,
             self.scene,
             self.width,
@@ -413,7 +472,8 @@ impl TradeoffReport {
             self.truth_rays,
             self.mesh_truth_rms_std_error,
             limit.rmse_shell,
-            limit.rmse_solid
+            limit.rmse_solid,
+            self.error_rule()
         );
         let mut table = MarkdownTable::new([
             "technique", "variant", "preset", "k", "samples/px", "ms", "RMSE vs full", "Yee px vs full", "RMSE vs own", "RMSE vs depth truth (solid)", "RMSE vs mesh truth", "PSNR vs mesh",
@@ -434,9 +494,9 @@ impl TradeoffReport {
                 format!("{:.1} ± {:.1}", r.ao_blur_ms.median, r.ao_blur_ms.mad),
                 format!("{:.4}", r.rmse_vs_full),
                 format!("{}{}", r.yee_failing_pixels_vs_full, if r.yee_visible_vs_full { " (visible)" } else { "" }),
-                format!("{:.4}", r.rmse_vs_own_reference),
+                error_cell(r.rmse_vs_own_reference, r.rmse_vs_own_reference_mad),
                 format!("{:.4} ({:.4})", r.rmse_vs_depth_truth, r.rmse_vs_depth_truth_solid),
-                format!("{:.4}", r.rmse_vs_mesh_truth),
+                error_cell(r.rmse_vs_mesh_truth, r.rmse_vs_mesh_truth_mad),
                 format!("{:.1}", r.psnr_vs_mesh_truth),
                 format!("{:.4}", r.flip_vs_mesh_truth),
                 marks,
@@ -444,8 +504,12 @@ impl TradeoffReport {
         }
         s.push_str(&table.finish());
         for (title, error, on) in [
-            ("own reference, over all configurations", (|r| r.rmse_vs_own_reference) as fn(&TradeoffRow) -> f64, (|r| r.pareto_own) as fn(&TradeoffRow) -> bool),
-            ("mesh truth, over all configurations", |r| r.rmse_vs_mesh_truth, |r| r.pareto_mesh),
+            (
+                "own reference, over all configurations",
+                (|r| error_cell(r.rmse_vs_own_reference, r.rmse_vs_own_reference_mad)) as fn(&TradeoffRow) -> String,
+                (|r| r.pareto_own) as fn(&TradeoffRow) -> bool,
+            ),
+            ("mesh truth, over all configurations", |r| error_cell(r.rmse_vs_mesh_truth, r.rmse_vs_mesh_truth_mad), |r| r.pareto_mesh),
         ] {
             let _ = writeln!(s, "\n### The frontier against the {title}\n\nFrom the fastest to the most accurate: at a time budget, the last row within it is the most accurate choice.\n");
             let mut table = MarkdownTable::new(["technique", "variant", "preset", "k", "ms", "RMSE"]);
@@ -456,12 +520,25 @@ impl TradeoffReport {
                     preset_name(r.preset).to_string(),
                     r.size.to_string(),
                     format!("{:.1} ± {:.1}", r.ao_blur_ms.median, r.ao_blur_ms.mad),
-                    format!("{:.4}", error(r)),
+                    error(r),
                 ]);
             }
             s.push_str(&table.finish());
         }
         s
+    }
+
+    /// What the frontier does with errors within noise, as the report's header says it.
+    fn error_rule(&self) -> String {
+        match self.error_frames {
+            Some(n) => format!(
+                "Each error is one frame's, ± the median absolute deviation of the same error over the pattern turned to {n} frames \
+                 (frame indices 0 … {}); walking the staircase this leaves from its fastest step, a step stays only when its error is below the \
+                 last kept step's by more than both errors' spreads: two errors within their spreads count as equal, and the faster wins.",
+                n - 1
+            ),
+            None => "This run measured no spread of its errors (it predates that): errors are compared exactly.".to_string(),
+        }
     }
 
     /// The rows `on` marks, by time.

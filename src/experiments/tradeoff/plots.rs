@@ -7,22 +7,29 @@ use crate::experiments::plot::{draw_legend, panels_png, pixel_marker, plot_err, 
 use plotters::prelude::*;
 use std::path::Path;
 
-/// What one panel draws: its axis label, a row's error and whether the row is on the frontier.
+/// What one panel draws: its axis label, a row's error and that error's spread (where the run
+/// measured one), and whether the row is on the frontier.
 struct View {
     y_label: &'static str,
     error: fn(&TradeoffRow) -> f64,
+    error_spread: fn(&TradeoffRow) -> Option<f64>,
     on_frontier: fn(&TradeoffRow) -> bool,
 }
 
 /// `tradeoff.png`: RMSE over GPU time, both on log axes, one marker per configuration (colour:
-/// technique, shape: variant) with its timing spread, in two panels: against each technique's
+/// technique, shape: variant) with its timing spread and its error's, in two panels: against each technique's
 /// own reference and against the mesh truth, each with its frontier drawn as a staircase, its
 /// points labelled.
 pub fn tradeoff(report: &TradeoffReport, path: &Path) -> Result<()> {
     let caption = format!("Error against time — {} at {}×{}, scene {}", report.device, report.width, report.height, report.scene);
     let views = [
-        View { y_label: "RMSE against the technique's own reference", error: |r| r.rmse_vs_own_reference, on_frontier: |r| r.pareto_own },
-        View { y_label: "RMSE against the mesh truth", error: |r| r.rmse_vs_mesh_truth, on_frontier: |r| r.pareto_mesh },
+        View {
+            y_label: "RMSE against the technique's own reference",
+            error: |r| r.rmse_vs_own_reference,
+            error_spread: |r| r.rmse_vs_own_reference_mad,
+            on_frontier: |r| r.pareto_own,
+        },
+        View { y_label: "RMSE against the mesh truth", error: |r| r.rmse_vs_mesh_truth, error_spread: |r| r.rmse_vs_mesh_truth_mad, on_frontier: |r| r.pareto_mesh },
     ];
     panels_png(path, (1800, 820), &caption, views.len(), |panel, i| tradeoff_panel(panel, report, &views[i]))
 }
@@ -127,14 +134,23 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
     chart
         .draw_series(LineSeries::new(steps, BLACK.stroke_width(2)))
         .map_err(plot_err)?
-        .label("Pareto frontier (times within both spreads count as equal)")
+        .label(if report.error_frames.is_some() {
+            "Pareto frontier (times, and errors, within both spreads count as equal)"
+        } else {
+            "Pareto frontier (times within both spreads count as equal)"
+        })
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-    // Each point's timing spread (± its median absolute deviation), faint: two points whose
-    // bars overlap have times the frontier counts as equal.
+    // Each point's timing spread and error spread (± their median absolute deviations), faint:
+    // two points whose bars overlap have times, or errors, the frontier counts as equal. A bar
+    // reaching below zero stops short of it, for the log axis.
     for r in rows {
         let (t, e) = point(r);
         let colour = technique_colour(r.technique).mix(0.35);
         chart.draw_series(std::iter::once(PathElement::new(vec![(t - r.ao_blur_ms.mad, e), (t + r.ao_blur_ms.mad, e)], colour.stroke_width(1)))).map_err(plot_err)?;
+        if let Some(d) = (view.error_spread)(r).filter(|&d| d > 0.0) {
+            let low = if e - d > 0.0 { e - d } else { e * 0.5 };
+            chart.draw_series(std::iter::once(PathElement::new(vec![(t, low), (t, e + d)], colour.stroke_width(1)))).map_err(plot_err)?;
+        }
     }
     // Markers are pixel shapes placed at data coordinates, so they stay inside the plot.
     for r in rows {
