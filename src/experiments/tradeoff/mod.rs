@@ -575,3 +575,53 @@ impl crate::experiments::report::Report for TradeoffReport {
         Ok(files)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A row with the same error against the own reference and the mesh truth.
+    fn row(variant: Variant, ms: f64, ms_mad: f64, error: f64, error_mad: Option<f64>) -> TradeoffRow {
+        TradeoffRow {
+            technique: Technique::Vo,
+            variant,
+            size: 5,
+            preset: None,
+            samples_per_pixel: 8,
+            ao_blur_ms: Spread { median: ms, min: ms - ms_mad, max: ms + ms_mad, mad: ms_mad },
+            rmse_vs_full: 0.0,
+            psnr_vs_full: f64::INFINITY,
+            yee_failing_pixels_vs_full: 0,
+            yee_visible_vs_full: false,
+            rmse_vs_own_reference: error,
+            rmse_vs_own_reference_mad: error_mad,
+            rmse_vs_depth_truth: error,
+            rmse_vs_depth_truth_solid: error,
+            rmse_vs_mesh_truth: error,
+            rmse_vs_mesh_truth_mad: error_mad,
+            psnr_vs_mesh_truth: 20.0,
+            flip_vs_mesh_truth: 0.1,
+            pareto_own: false,
+            pareto_own_in_technique: false,
+            pareto_mesh: false,
+        }
+    }
+
+    fn marks(rows: &[TradeoffRow]) -> Vec<[bool; 3]> {
+        rows.iter().map(|r| [r.pareto_own, r.pareto_own_in_technique, r.pareto_mesh]).collect()
+    }
+
+    #[test]
+    fn every_frontier_allows_for_each_rows_error_spread() {
+        // The default-scene error-noise run's VO cross-polar k = 5 (0.015143 ± 0.000076) beside a
+        // clearly slower form "more accurate" by 5e-6 (VO separable's spread, 0.000050).
+        let pair = |mads: [Option<f64>; 2]| [row(Variant::SeparablePolar, 18.36, 1.85, 0.015143, mads[0]), row(Variant::Separable, 24.5, 1.0, 0.015138, mads[1])];
+        let mut measured = pair([Some(0.000076), Some(0.000050)]);
+        mark_pareto(&mut measured);
+        assert_eq!(marks(&measured), [[true; 3], [false; 3]]);
+        // A report stored before the spreads compares its errors exactly: both stand.
+        let mut stored = pair([None, None]);
+        mark_pareto(&mut stored);
+        assert_eq!(marks(&stored), [[true; 3], [true; 3]]);
+    }
+}
