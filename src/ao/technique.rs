@@ -427,7 +427,6 @@ mod tests {
         assert_eq!(TapDepth::ALL, TapDepth::VARIANTS);
         assert_eq!(BlurKind::ALL, BlurKind::VARIANTS);
         assert_eq!(crate::ao::temporal::BlurOrder::ALL, crate::ao::temporal::BlurOrder::VARIANTS);
-        assert_eq!(crate::scene::Effect::ALL, crate::scene::Effect::VARIANTS);
         // the names, as the command line, scene files and reports spell them
         let names = |all: &[Variant]| all.iter().map(|v| v.name()).collect::<Vec<_>>().join(" ");
         assert_eq!(names(&Variant::ALL), "full separable separable-global cross-naive cross-polar separable-whole-lines single-axis single-axis-2k");

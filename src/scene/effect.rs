@@ -45,3 +45,18 @@ impl Effect {
 
 crate::ao::technique::impl_name_traits!(Effect, "effect");
 
+
+#[cfg(test)]
+mod tests {
+    use super::Effect;
+
+    /// `ALL` holds every effect once, in the declaration's order (strum's `VARIANTS`), and the
+    /// names are the ones scene files and `--effects` spell.
+    #[test]
+    fn all_lists_every_effect_by_its_name() {
+        use strum::VariantArray;
+        assert_eq!(Effect::ALL, Effect::VARIANTS);
+        assert_eq!(Effect::ALL.map(Effect::name), ["ao", "blur", "shading", "direct", "shadows"]);
+        assert_eq!("shadows".parse::<Effect>().ok(), Some(Effect::Shadows));
+    }
+}
