@@ -2,7 +2,7 @@
 //! that both reach the frames the same way ([`Settings::changes`] says what a change asks of
 //! them).
 
-use crate::ao::overrides::{check_power, AoOverrides};
+use crate::ao::overrides::{check_power, AoChoice, AoOverrides};
 use crate::ao::technique::{AoParams, Preset, Variant};
 use crate::error::{Error, Result};
 use crate::scene::Effect;
@@ -203,7 +203,9 @@ impl Settings {
         if name == "preset" && value == "none" {
             next.preset = None;
         } else if let Some(ao) = AoOverrides::parse_one(name, value)? {
-            ao.choice.apply(&mut next.params);
+            // the preset stays beside the size (`variant_params` applies it), so that `preset
+            // none` goes back to the size the panel had
+            AoChoice { preset: None, ..ao.choice }.apply(&mut next.params);
             ao.run.apply(&mut next.params);
             // the size follows the preset while one is set; a size replaces it
             if ao.choice.size.is_some() {
@@ -390,6 +392,10 @@ mod tests {
         assert_eq!(s.full_params().size, k);
         assert_eq!(s.full_params().variant, Variant::Full);
         s.set("size", "5").unwrap();
+        assert_eq!((s.preset, s.variant_params().size), (None, 5));
+        // `preset none` goes back to the size set before the preset
+        s.set("preset", "ultra").unwrap();
+        s.set("preset", "none").unwrap();
         assert_eq!((s.preset, s.variant_params().size), (None, 5));
     }
 }
