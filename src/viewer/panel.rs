@@ -51,17 +51,27 @@ fn window_id() -> egui::Id {
 /// and scrolls, and each section folds, so the timings at the bottom are always in reach.
 pub fn draw(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) -> Vec<Action> {
     let mut actions = Vec::new();
-    egui::Window::new("sepao view").id(window_id()).default_pos([8.0, 8.0]).resizable(false).vscroll(true).show(ui.ctx(), |ui| {
-        section(ui, "AO", |ui| ao_controls(ui, settings, info));
-        section(ui, "picture", |ui| picture_controls(ui, settings));
-        section(ui, "camera", |ui| camera_controls(ui, info, &mut actions));
-        if let Some(refused) = &info.refused {
-            ui.colored_label(egui::Color32::from_rgb(255, 120, 100), refused);
-        }
-        section(ui, "timings", |ui| timings(ui, settings, info, &mut actions));
+    egui::Window::new("sepao view").id(window_id()).default_pos([8.0, 8.0]).default_height(f32::INFINITY).resizable(false).show(ui.ctx(), |ui| {
+        // As tall as its contents, down to the window's bottom edge at most; the rest scrolls.
+        let room = ui.ctx().content_rect().bottom() - ui.cursor().top() - BOTTOM_GAP;
+        egui::ScrollArea::vertical().max_height(room.max(MIN_HEIGHT)).show(ui, |ui| {
+            section(ui, "AO", |ui| ao_controls(ui, settings, info));
+            section(ui, "picture", |ui| picture_controls(ui, settings));
+            section(ui, "camera", |ui| camera_controls(ui, info, &mut actions));
+            if let Some(refused) = &info.refused {
+                ui.colored_label(egui::Color32::from_rgb(255, 120, 100), refused);
+            }
+            section(ui, "timings", |ui| timings(ui, settings, info, &mut actions));
+        });
     });
     actions
 }
+
+/// Points between the panel's contents and the window's bottom edge: the panel's own margin
+/// and a little air.
+const BOTTOM_GAP: f32 = 16.0;
+/// The least height of the scrolled part, however small the window.
+const MIN_HEIGHT: f32 = 64.0;
 
 /// A section that folds under its heading, open at first.
 fn section(ui: &mut egui::Ui, heading: &str, contents: impl FnOnce(&mut egui::Ui)) {
@@ -298,8 +308,9 @@ mod tests {
     }
 
     /// An 800 × 600 window, as a person opens the viewer on a small screen: the panel, every
-    /// section open, stays inside it, its timings (the last section) hidden below the fold until
-    /// the wheel scrolls the panel, or a section above them is folded.
+    /// section open, reaches down to its bottom edge and no further, its timings (the last
+    /// section) hidden below the fold until the wheel scrolls the panel, or the sections above
+    /// them are folded.
     #[test]
     fn in_an_800_by_600_window_the_panel_fits_and_scrolls_or_folds_to_the_timings() {
         let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0));
@@ -313,11 +324,13 @@ mod tests {
         for _ in 0..3 {
             frame(Vec::new());
         }
-        // The timings' table heading drawn whole, inside the window and its clip rectangle.
-        let shown = |shapes: &[ClippedShape]| text_at(shapes, |t| t.starts_with("GPU ms")).is_some_and(|(text, clip)| clip.intersect(screen).contains_rect(text));
+        // The timings to their last row, the Yee map button, drawn whole inside the window and
+        // its clip rectangle.
+        let shown = |shapes: &[ClippedShape]| text_at(shapes, |t| t == "Yee map").is_some_and(|(text, clip)| clip.intersect(screen).contains_rect(text));
         let output = frame(Vec::new());
         let panel = ctx.memory(|m| m.area_rect(window_id())).expect("the panel is drawn");
         assert!(screen.contains_rect(panel), "the panel {panel:?} runs past the 800 × 600 window");
+        assert!(panel.bottom() >= screen.bottom() - 2.0 * BOTTOM_GAP, "the panel {panel:?} stops short of the window's bottom while its contents scroll");
         assert!(!shown(&output.shapes), "all open, the timings are below the fold (else this test shows nothing)");
 
         // The wheel over the panel scrolls it (egui animates a scroll over a few frames).
@@ -327,19 +340,22 @@ mod tests {
         let scrolled = (0..30).map(|_| frame(Vec::new())).last().unwrap();
         assert!(shown(&scrolled.shapes), "scrolled to the bottom, the timings show");
 
-        // Folding the AO section instead, from the top: a click on its heading.
+        // Folding the sections above instead, from the top: a click on each heading.
         let ctx_top = egui::Context::default();
         let mut settings = Settings::new(&[Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows], AoParams::default(), None, 2.2);
         let mut frame = |events: Vec<egui::Event>| ctx_top.run_ui(egui::RawInput { screen_rect: Some(screen), events, ..Default::default() }, |ui| {
             draw(ui, &mut settings, &info);
         });
-        let output = (0..3).map(|_| frame(Vec::new())).last().unwrap();
-        let (heading, _) = text_at(&output.shapes, |t| t == "AO").expect("the AO section's heading");
-        let click = |pressed| egui::Event::PointerButton { pos: heading.center(), button: egui::PointerButton::Primary, pressed, modifiers: egui::Modifiers::NONE };
-        frame(vec![egui::Event::PointerMoved(heading.center())]);
-        frame(vec![click(true)]);
-        frame(vec![click(false)]);
-        let folded = (0..30).map(|_| frame(Vec::new())).last().unwrap();
-        assert!(shown(&folded.shapes), "with the AO section folded, the timings show");
+        let mut output = (0..3).map(|_| frame(Vec::new())).last().unwrap();
+        for section in ["AO", "picture"] {
+            let (heading, _) = text_at(&output.shapes, |t| t == section).expect("the section's heading");
+            let click = |pressed| egui::Event::PointerButton { pos: heading.center(), button: egui::PointerButton::Primary, pressed, modifiers: egui::Modifiers::NONE };
+            frame(vec![egui::Event::PointerMoved(heading.center())]);
+            frame(vec![click(true)]);
+            frame(vec![click(false)]);
+            output = (0..30).map(|_| frame(Vec::new())).last().unwrap();
+        }
+        assert!(text_at(&output.shapes, |t| t == "technique").is_none(), "the AO section folded");
+        assert!(shown(&output.shapes), "with the AO and picture sections folded, the timings show");
     }
 }
