@@ -50,8 +50,7 @@ fn mean_occlusion(image: &[f32], mask: &[bool]) -> f64 {
 /// residual is pattern noise alone.
 ///
 /// Bounds, from the measurement (default scene, 256 × 192, k = 9, the default blur, the
-/// separable one; with the bilateral blur, when the bounds were first set, 1.97 × and 0.8 %):
-/// the block RMSE was at most 2.67 × naive's for every technique and variant (HBAO
+/// separable one): the block RMSE was at most 2.67 × naive's for every technique and variant (HBAO
 /// single-axis-2k the most), and the mean occlusions of the two differed by at most 0.78 %. With
 /// the frames of every line-based variant spread over [0, π/2) only, as before #11, the
 /// single-axis, whole-lines and separable variants of HBAO and GTAO (and whole-lines of Crytek
@@ -125,8 +124,7 @@ fn mirror_mask(mask: &[bool], w: u32) -> Vec<bool> {
 /// diagonally across the screen), the transport changes the image: `separable` differs from the
 /// same form without transport (the polar cross for VO, the naive cross for HBAO and GTAO).
 /// Bounds: half the RMSE measured (128 × 96, k = 9, the default separable blur): VO 0.0026
-/// unblurred and 0.0011 blurred, HBAO 0.021 and 0.0090, GTAO 0.033 and 0.013 (the bilateral
-/// blur, when they were set, gave the same to two digits). For Crytek the transport is all but inert, and this is
+/// unblurred and 0.0011 blurred, HBAO 0.021 and 0.0090, GTAO 0.033 and 0.013. For Crytek the transport is all but inert, and this is
 /// asserted too: its neighbours' middle taps are point samples that a crease almost never
 /// occludes (1 pixel in 12k on this scene), so its `separable` equals `separable-polar` within
 /// 1e-4 RMSE (measured 0).
@@ -159,9 +157,8 @@ fn the_transport_changes_the_image_at_creases() {
 
 /// On the default scene (256 × 192, k = 9), against `full`, blur off and on (the default
 /// separable blur): `separable` stays within its measured RMSE plus 25 % (measured: Crytek
-/// 0.0255 and 0.0051, VO 0.0202 and 0.0038, HBAO 0.0201 and 0.0078, GTAO 0.0432 and 0.0193;
-/// with the bilateral blur the blurred ones were 0.0047, 0.0036, 0.0077 and 0.0192), and the
-/// orderings docs/findings.md reports hold: `separable` is
+/// 0.0255 and 0.0051, VO 0.0202 and 0.0038, HBAO 0.0201 and 0.0078, GTAO 0.0432 and 0.0193),
+/// and the orderings docs/findings.md reports hold: `separable` is
 /// closer than `single-axis-2k` for every technique, and with the blur `separable-polar` is
 /// closer than `separable-naive` for Crytek and VO.
 #[test]
