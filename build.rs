@@ -102,6 +102,8 @@ const TECHNIQUES: &[(&str, EstimatorKind)] = &[
     ("vo", EstimatorKind { center_tap: true, star_layout: false, weighted_sums: true }),
     ("hbao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false }),
     ("gtao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false }),
+    // the bitmask is an OR over the taps, not a sum: a horizon estimator's shape, GTAO's
+    ("vb", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false }),
 ];
 
 /// The tap layout's fixed-point constants (ao_common.glsl's header), as (name, GLSL type, value):

@@ -150,6 +150,8 @@ fn the_transport_changes_the_image_at_creases() {
                 (Technique::Hbao, true) => assert!(moved >= 0.0045, "hbao blurred: {moved}"),
                 (Technique::Gtao, false) => assert!(moved >= 0.0167, "gtao unblurred: {moved}"),
                 (Technique::Gtao, true) => assert!(moved >= 0.0066, "gtao blurred: {moved}"),
+                (Technique::Vb, false) => assert!(moved >= 0.0167, "vb unblurred: {moved}"),
+                (Technique::Vb, true) => assert!(moved >= 0.0066, "vb blurred: {moved}"),
             }
         }
     }
@@ -182,6 +184,8 @@ fn separable_stays_as_close_to_full_as_measured() {
                 (Technique::Hbao, true) => 0.0078,
                 (Technique::Gtao, false) => 0.0432,
                 (Technique::Gtao, true) => 0.0193,
+                (Technique::Vb, false) => 0.0432,
+                (Technique::Vb, true) => 0.0193,
             };
             eprintln!("{technique}, blur {blur}: RMSE against full: separable {separable:.5} (measured {measured}), single-axis-2k {two_k:.5}");
             assert!(separable <= 1.25 * measured, "{technique}, blur {blur}: separable RMSE {separable} against the measured {measured}");

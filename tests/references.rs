@@ -14,7 +14,7 @@ mod common;
 use sepao::cpu::{dense_reference_at, GBuffer};
 use sepao::scene::{self, grid, Camera, Intrinsics, Mesh};
 use sepao::cpu::truth::{depth_traced_ao_at, ray_traced_ao, Thickness, TruthParams};
-use sepao::Technique;
+use sepao::{AoParams, Technique};
 use std::f64::consts::PI;
 
 const R: f32 = 1.0;
@@ -198,7 +198,7 @@ fn the_own_references_next_to_a_plateau_are_their_quadratures() {
         / m as f64
         / 0.9;
     for (technique, occlusion) in [(Technique::Vo, vo / den), (Technique::Crytek, crytek / den), (Technique::Hbao, hbao)] {
-        let ao = dense_reference_at(&gbuffer, technique, R, p) as f64;
+        let ao = dense_reference_at(&gbuffer, technique, R, AoParams::default().thickness, p) as f64;
         eprintln!("{technique} own reference next to a plateau: OCC {:.5} against the quadrature's {occlusion:.5}", 1.0 - ao);
         assert!(occlusion > 0.01, "{technique}: the configuration occludes");
         assert!(((1.0 - ao) - occlusion).abs() < 0.03 * occlusion + 0.002, "{technique}: OCC {} against {occlusion}", 1.0 - ao);
@@ -337,4 +337,39 @@ fn gtao_full_reaches_the_cosine_weighted_visibility_of_a_corner_and_a_wedge() {
         eprintln!("GTAO full k = 63, wedge {beta_deg}°: AO {ao:.5} against {expected:.5} (on the crease: {:.5})", (1.0 - (beta as f64).cos()) / 2.0);
         assert!((ao - expected).abs() < 0.005, "wedge {beta_deg}°: AO {ao} against {expected}");
     }
+}
+
+/// The bitmask technique's thickness is the depth truth's shell: next to the floating slab of
+/// `the_depth_truth_under_a_floating_slab_shows_the_thickness_assumption` (seen from straight
+/// above, so P's view ray is the floor's normal and a tap's back face lies t0 below its front),
+/// `vb` full at k = 63 with T = t0 reaches the quadrature of the slab [a, a + t0], and with
+/// T = 10⁶ the solid one [0, a + t0], GTAO's. Its error has two parts: the sectors' rounding
+/// (each end of an interval within half a sector, 1/64 of a slice's weight) and the star's taps
+/// on the pixel grid, which meet the plateau's edge at steps of 1.5 px: GTAO full on the same
+/// G-buffer is as far from the solid quadrature. Measured when this was written: vb 0.0030 from
+/// the slab's quadrature and 0.0137 from the solid one, GTAO 0.0137 from the solid one too. The
+/// bound, 0.02, is the larger plus half; vb at T = 10⁶ is also GTAO within one sector (1/32).
+#[test]
+fn vb_full_reaches_the_slab_quadrature_with_its_thickness_and_the_solid_one_without() {
+    use sepao::ao::plan::Plan;
+    use sepao::cpu::run_plan;
+    use sepao::Variant;
+    let (delta, a, t0) = (0.3f64, 0.3f64, 0.25f64);
+    let (gbuffer, p, delta) = plateau_gbuffer((delta * R as f64) as f32, ((a + t0) * R as f64) as f32);
+    let thin = 1.0 - slab_occlusion(delta, a, a + t0);
+    let solid = 1.0 - slab_occlusion(delta, 0.0, a + t0);
+    let ao_of = |technique: Technique, thickness: f32| {
+        let params = AoParams { technique, variant: Variant::Full, size: 63, radius: R, pattern: 1, blur: false, thickness, ..AoParams::default() };
+        let plan = Plan::new(&params, gbuffer.intrinsics, gbuffer.width, gbuffer.height);
+        run_plan(&gbuffer, &plan).ao_raw[(p.1 * gbuffer.width + p.0) as usize] as f64
+    };
+    let gtao = ao_of(Technique::Gtao, 1.0);
+    eprintln!("GTAO full k = 63 next to a floating slab: AO {gtao:.5} against the solid quadrature's {solid:.5}");
+    for (thickness, expected, what) in [((t0 * R as f64) as f32, thin, "T = t0"), (1e6, solid, "T = 10^6")] {
+        let ao = ao_of(Technique::Vb, thickness);
+        eprintln!("vb full k = 63 next to a floating slab, {what}: AO {ao:.5} against the quadrature's {expected:.5}");
+        assert!((ao - expected).abs() < 0.02, "{what}: AO {ao} against {expected}");
+    }
+    assert!((ao_of(Technique::Vb, 1e6) - gtao).abs() <= 1.0 / 32.0, "vb at T = 10^6 is GTAO within a sector");
+    assert!(solid < thin - 0.03, "the slab separates the two thicknesses");
 }

@@ -76,6 +76,7 @@ struct AoPush {
     float step_scale;    // R · f / h: tap step in pixels is step_scale / z_p
     float weight_sigma;  // geometric weight tolerance, as a fraction of R (transport and blur)
     int   tap_layout;    // TAP_LAYOUT_WORLD or TAP_LAYOUT_PIXEL (tap_step)
+    float thickness;     // T, the bitmask estimator's slab thickness (estimator_vb.glsl)
 };
 layout(push_constant) uniform AoPushBlock { AoPush params; } u_push;
 AoPush pc;

@@ -1,5 +1,5 @@
 // estimator.glsl — picks the technique's estimator at build time (build.rs defines one of
-// ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO per compiled kernel).
+// ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO, ESTIMATOR_VB per compiled kernel).
 //
 // The estimator's shape comes with it, as defines of 0 or 1 that build.rs writes from its
 // TECHNIQUES table (the same table gives Rust's `Technique::kind()`, which the CPU twin reads):
@@ -34,10 +34,12 @@
 #include "estimator_hbao.glsl"
 #elif defined(ESTIMATOR_GTAO)
 #include "estimator_gtao.glsl"
+#elif defined(ESTIMATOR_VB)
+#include "estimator_vb.glsl"
 #elif defined(ESTIMATOR_FLOOR)
 // The benchmark's floor twin of a technique (build.rs builds each kernel with it too, with the
 // technique's shape defines): the same taps, none of the estimator's maths.
 #include "estimator_floor.glsl"
 #else
-#error "define one of ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO (or ESTIMATOR_FLOOR)"
+#error "define one of ESTIMATOR_CRYTEK, ESTIMATOR_VO, ESTIMATOR_HBAO, ESTIMATOR_GTAO, ESTIMATOR_VB (or ESTIMATOR_FLOOR)"
 #endif

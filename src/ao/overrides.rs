@@ -24,7 +24,7 @@ use std::str::FromStr;
 /// What chooses the AO: the estimator, its form, and its size (k, or a preset that picks k).
 #[derive(Clone, Copy, Debug, Default, PartialEq, clap::Args, Deserialize)]
 pub struct AoChoice {
-    /// crytek, vo, hbao or gtao (default: the scene file's, else crytek).
+    /// crytek, vo, hbao, gtao or vb (alias vbao) (default: the scene file's, else crytek).
     #[arg(long)]
     #[serde(default, deserialize_with = "by_name")]
     pub technique: Option<Technique>,
@@ -79,6 +79,11 @@ pub struct AoRun {
     #[arg(long)]
     #[serde(default, deserialize_with = "by_name")]
     pub blur: Option<BlurKind>,
+    /// The bitmask technique's (vb) thickness T in scene units: every surface is taken to be a
+    /// slab this thick, and light passes behind it (default: the scene file's, else 0.25, bevy's
+    /// constant). The other techniques have none: `render` refuses it with them.
+    #[arg(long, value_parser = positive_finite)]
+    pub thickness: Option<f32>,
 }
 
 /// Every AO parameter a user may set; `None` leaves it to the layer below. Its doc comments are
@@ -132,18 +137,20 @@ impl AoRun {
             depth_mip: self.depth_mip.or(base.depth_mip),
             tap_depth: self.tap_depth.or(base.tap_depth),
             blur: self.blur.or(base.blur),
+            thickness: self.thickness.or(base.thickness),
         }
     }
 
     /// Sets in `params` what this layer sets.
     pub fn apply(&self, params: &mut AoParams) {
-        let AoRun { radius, pattern, layout, depth_mip, tap_depth, blur } = *self;
+        let AoRun { radius, pattern, layout, depth_mip, tap_depth, blur, thickness } = *self;
         params.radius = radius.unwrap_or(params.radius);
         params.pattern = pattern.unwrap_or(params.pattern);
         params.layout = layout.unwrap_or(params.layout);
         params.depth_mip = depth_mip.unwrap_or(params.depth_mip);
         params.tap_depth = tap_depth.unwrap_or(params.tap_depth);
         params.blur_kind = blur.unwrap_or(params.blur_kind);
+        params.thickness = thickness.unwrap_or(params.thickness);
     }
 
     /// The parameters: each one set here, else [`AoParams::default`]'s, the radius else
@@ -169,6 +176,18 @@ impl AoOverrides {
         let mut params = self.run.resolve(suggested_radius);
         self.choice.apply(&mut params);
         params
+    }
+
+    /// Refuses a thickness given with a technique that has none (the command line's or a scene
+    /// file's), naming where it came from: a thickness that changes nothing is a mistake.
+    pub fn check_thickness(&self, params: &AoParams) -> Result<()> {
+        match self.run.thickness {
+            Some(t) if !params.technique.has_thickness() => Err(Error::InvalidParameter(format!(
+                "thickness {t}: --thickness (a scene file's [ao] thickness) is the bitmask technique's (vb); {} has none",
+                params.technique
+            ))),
+            _ => Ok(()),
+        }
     }
 
     /// The display power: AO^power in the shading and the AO picture.
@@ -367,16 +386,20 @@ mod tests {
     #[test]
     fn a_bad_value_in_a_scene_file_is_the_same_clear_error_as_on_the_command_line() {
         for (toml, says) in [
-            ("technique = \"ssdo\"", "unknown technique \"ssdo\"; expected one of: crytek, vo, hbao, gtao"),
+            ("technique = \"ssdo\"", "unknown technique \"ssdo\"; expected one of: crytek, vo, hbao, gtao, vb"),
             ("variant = \"fast\"", "unknown variant \"fast\""),
             ("blur = \"gauss\"", "unknown blur \"gauss\"; expected one of: bilateral, separable, box"),
             ("power = 0.0", "[ao] power 0: must be a positive, finite number"),
             ("radius = \"big\"", "invalid type"),
-            ("kernel = 3", "unknown field `kernel`, expected one of technique, variant, size, preset, radius, pattern, layout, depth_mip, tap_depth, blur, power"),
+            ("kernel = 3", "unknown field `kernel`, expected one of technique, variant, size, preset, radius, pattern, layout, depth_mip, tap_depth, blur, thickness, power"),
         ] {
             let error = toml::from_str::<AoOverrides>(toml).map(|_| ()).unwrap_err();
             assert!(error.message().contains(says), "{toml}: {}", error.message());
         }
+        // a scene file's thickness is checked with the parameters, as the command line's is by clap
+        let thin = toml::from_str::<AoOverrides>("technique = \"vb\"\nthickness = -0.5").expect("a number");
+        let bad = thin.resolve(1.0).validate().unwrap_err().to_string();
+        assert!(bad.contains("thickness -0.5"), "{bad}");
         let even = AoOverrides { choice: AoChoice { size: Some(4), ..AoChoice::default() }, ..AoOverrides::default() };
         let bad = even.resolve(1.0).validate().unwrap_err().to_string();
         assert!(bad.contains("size 4") && bad.contains("odd"), "{bad}");

@@ -24,6 +24,9 @@ pub struct AoPush {
     pub weight_sigma: f32,
     /// [`TAP_LAYOUT_WORLD`] or [`TAP_LAYOUT_PIXEL`].
     pub tap_layout: i32,
+    /// T: the slab thickness of the visibility-bitmask estimator (estimator_vb.glsl), in
+    /// view-space units; the other estimators do not read it.
+    pub thickness: f32,
 }
 
 // The kernels' mode values: build.rs's `MODES` table, shared with the GLSL through
@@ -56,6 +59,7 @@ impl AoPush {
             ("step_scale", offset_of!(AoPush, step_scale), "float", format!("{:?}", self.step_scale)),
             ("weight_sigma", offset_of!(AoPush, weight_sigma), "float", format!("{:?}", self.weight_sigma)),
             ("tap_layout", offset_of!(AoPush, tap_layout), "int", self.tap_layout.to_string()),
+            ("thickness", offset_of!(AoPush, thickness), "float", format!("{:?}", self.thickness)),
         ]
     }
 }
@@ -594,6 +598,7 @@ impl Plan {
                 TapLayout::World => TAP_LAYOUT_WORLD,
                 TapLayout::Pixel => TAP_LAYOUT_PIXEL,
             },
+            thickness: params.thickness,
         };
         let mip_levels = if params.depth_mip { DEPTH_MIP_LEVELS } else { 0 };
         let spec_for = |mode: Mode, half_taps: u32, tap_depth: TapDepth| {

@@ -17,10 +17,15 @@ pub enum Technique {
     /// Ground-truth-based AO \[JWPJ16\]: cosine-weighted visibility between two horizons per
     /// slice, integrated in closed form.
     Gtao,
+    /// Visibility-bitmask AO \[TLG23\] with GTAO's cosine weights: each tap a slab of thickness
+    /// T, its slice's directions kept as 32 sectors of equal weight, so light passes behind thin
+    /// objects. `vbao` is its other name.
+    #[strum(to_string = "vb", serialize = "vbao")]
+    Vb,
 }
 
 impl Technique {
-    pub const ALL: [Technique; 4] = [Technique::Crytek, Technique::Vo, Technique::Hbao, Technique::Gtao];
+    pub const ALL: [Technique; 5] = [Technique::Crytek, Technique::Vo, Technique::Hbao, Technique::Gtao, Technique::Vb];
 
 
     /// The name with its reference, for tables.
@@ -30,6 +35,7 @@ impl Technique {
             Technique::Vo => "Vol. Obs. [LS10]",
             Technique::Hbao => "HBAO [BSD08]",
             Technique::Gtao => "GTAO [JWPJ16]",
+            Technique::Vb => "VB [TLG23]",
         }
     }
 
@@ -49,6 +55,11 @@ impl Technique {
     /// estimators it is; a horizon starts at P.
     pub fn center_tap(self) -> bool {
         self.kind().center_tap
+    }
+
+    /// Whether the estimator reads a thickness ([`AoParams::thickness`]): the bitmask's slabs.
+    pub fn has_thickness(self) -> bool {
+        self == Technique::Vb
     }
 
     /// Whether the estimator's OCC is a ratio of sums over its taps (`EST_WEIGHTED_SUMS`): its
@@ -325,6 +336,9 @@ pub struct AoParams {
     /// Run the cross variants (`cross-naive`, `cross-polar`) as two passes, pass 1's line
     /// through an image: kept to measure the one-pass kernel against.
     pub two_pass_cross: bool,
+    /// T: how thick the visibility-bitmask technique ([`Technique::Vb`]) takes every surface to
+    /// be, in view-space (scene) units; the other techniques have no thickness.
+    pub thickness: f32,
 }
 
 impl Default for AoParams {
@@ -346,6 +360,8 @@ impl Default for AoParams {
             // the bilateral blur's accuracy against `full` in less time (docs/findings.md, "The blurs")
             blur_kind: BlurKind::Separable,
             two_pass_cross: false,
+            // bevy's `constant_object_thickness`, the default of its SSAO since bevy 0.15 made it a bitmask
+            thickness: 0.25,
         }
     }
 }
@@ -375,6 +391,12 @@ impl AoParams {
             return Err(Error::InvalidParameter(format!(
                 "pattern {}: the interleaved pattern size must be one of {PATTERN_SIZES:?}",
                 self.pattern
+            )));
+        }
+        if !(self.thickness.is_finite() && self.thickness > 0.0) {
+            return Err(Error::InvalidParameter(format!(
+                "thickness {}: the bitmask AO's thickness must be a positive, finite number (scene units)",
+                self.thickness
             )));
         }
         if !(self.weight_sigma.is_finite() && self.weight_sigma > 0.0) {
@@ -431,7 +453,8 @@ mod tests {
         let names = |all: &[Variant]| all.iter().map(|v| v.name()).collect::<Vec<_>>().join(" ");
         assert_eq!(names(&Variant::ALL), "full separable separable-global cross-naive cross-polar separable-whole-lines single-axis single-axis-2k");
         assert_eq!(TapDepth::ALL.map(TapDepth::name), ["gbuffer", "r32f", "r16f"]);
-        assert_eq!(Technique::ALL.map(Technique::name), ["crytek", "vo", "hbao", "gtao"]);
+        assert_eq!(Technique::ALL.map(Technique::name), ["crytek", "vo", "hbao", "gtao", "vb"]);
+        assert_eq!("vbao".parse::<Technique>().ok(), Some(Technique::Vb), "vb's other name");
     }
 
     #[test]

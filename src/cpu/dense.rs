@@ -8,10 +8,11 @@
 //!   r exceeds 48 px the window is sampled every ⌈r / 48⌉ pixels (at most 97² taps).
 //!   For VO this is the occupied fraction of the hemisphere's volume below the depth buffer;
 //!   for Crytek, its mid-chord comparison summed over all those columns.
-//! - HBAO, GTAO: 64 half-lines at evenly spaced angles, each marched at every pixel out to r (at
+//! - HBAO, GTAO, VB: 64 half-lines at evenly spaced angles, each marched at every pixel out to r (at
 //!   most 64 taps: every ⌈r / 64⌉ px beyond), combined as the estimator combines its lines: for
 //!   HBAO its solid-angle horizon integral with its falloff, for GTAO its cosine-weighted
-//!   visibility, taken over all directions.
+//!   visibility, taken over all directions, for VB the same visibility with its bitmask of slabs
+//!   of thickness T (so at T → ∞ GTAO's, up to the sectors' rounding).
 //!
 //! Taps are clamped to the image like the kernels' (`tap_pixel`), and the estimators are the CPU
 //! twins of the kernels', so this is the limit the full form tends to as k grows.
@@ -30,16 +31,27 @@ const HALF_LINES: usize = 64;
 const MAX_LINE_TAPS: i32 = 64;
 
 /// The technique's own quantity at every pixel of `gbuffer`: AO = 1 − OCC, 1 for background.
-pub fn dense_reference(gbuffer: &GBuffer, technique: Technique, radius: f32) -> Vec<f32> {
+/// `thickness` is the bitmask technique's T (the others do not read it).
+pub fn dense_reference(gbuffer: &GBuffer, technique: Technique, radius: f32, thickness: f32) -> Vec<f32> {
     let frames = unrotated();
-    let ctx = context(gbuffer, &frames, radius);
+    let ctx = context(gbuffer, &frames, radius, thickness);
     per_pixel(gbuffer.width, gbuffer.height, |p| at_pixel(&ctx, technique, p))
 }
 
 /// [`dense_reference`] at one pixel.
-pub fn dense_reference_at(gbuffer: &GBuffer, technique: Technique, radius: f32, pixel: (u32, u32)) -> f32 {
+pub fn dense_reference_at(gbuffer: &GBuffer, technique: Technique, radius: f32, thickness: f32, pixel: (u32, u32)) -> f32 {
     let frames = unrotated();
-    at_pixel(&context(gbuffer, &frames, radius), technique, IVec2::new(pixel.0 as i32, pixel.1 as i32))
+    at_pixel(&context(gbuffer, &frames, radius, thickness), technique, IVec2::new(pixel.0 as i32, pixel.1 as i32))
+}
+
+/// What a cache calls [`dense_reference`]'s image: the technique, R, and T where it reads one
+/// (so that the other techniques' cached references keep their names).
+pub fn dense_reference_name(technique: Technique, radius: f32, thickness: f32) -> String {
+    if technique.has_thickness() {
+        format!("dense {technique} {radius} thickness {thickness}")
+    } else {
+        format!("dense {technique} {radius}")
+    }
 }
 
 /// The dense integration needs no frames; the context wants a table all the same.
@@ -47,12 +59,13 @@ fn unrotated() -> FrameTable {
     FrameTable { pattern: 1, dir_count: 1, dirs: vec![[DIR_ONE as i32, 0]] }
 }
 
-fn context<'a>(gbuffer: &'a GBuffer, frames: &'a FrameTable, radius: f32) -> KernelContext<'a> {
+fn context<'a>(gbuffer: &'a GBuffer, frames: &'a FrameTable, radius: f32, thickness: f32) -> KernelContext<'a> {
     let push = AoPush {
         size: [gbuffer.width as i32, gbuffer.height as i32],
         principal: gbuffer.intrinsics.principal,
         inv_focal: 1.0 / gbuffer.intrinsics.focal,
         radius,
+        thickness,
         ..AoPush::default()
     };
     // the G-buffer's own taps, the one-cell table above; the estimators read only R from these

@@ -181,26 +181,27 @@ impl Estimator for Hbao {
     }
 }
 
-pub struct Gtao;
-
-/// `Acc` of estimator_gtao.glsl.
+/// `Slice` of slice.glsl: one GTAO slice's geometry, shared by GTAO and VB.
 #[derive(Clone, Copy, Debug)]
-pub struct SliceAcc {
-    inv_projected: f32,
+pub struct Slice {
     projected: f32,
+    inv_projected: f32,
     cos_gamma: f32,
     sin_gamma: f32,
-    sin_horizon: [f32; 2],
+    gamma: f32,
+    view: Vec3,
 }
 
-/// `gtao_asin` of estimator_gtao.glsl: Abramowitz & Stegun 4.4.46, the same operations.
+const SLICE_HALF_PI: f32 = 1.57079632679;
+
+/// `gtao_asin` of slice.glsl: Abramowitz & Stegun 4.4.46, the same operations.
 pub fn gtao_asin(x: f32) -> f32 {
     let a = x.abs().min(1.0);
     let mut p = -0.0012624911f32;
     for coefficient in [0.0066700901f32, -0.0170881256, 0.0308918810, -0.0501743046, 0.0889789874, -0.2145988016, 1.5707963050] {
         p = p * a + coefficient;
     }
-    let r = 1.57079632679f32 - (1.0 - a).sqrt() * p;
+    let r = SLICE_HALF_PI - (1.0 - a).sqrt() * p;
     if x < 0.0 {
         -r
     } else {
@@ -208,10 +209,9 @@ pub fn gtao_asin(x: f32) -> f32 {
     }
 }
 
-impl Estimator for Gtao {
-    type Acc = SliceAcc;
-    const KIND: EstimatorKind = Technique::Gtao.kind();
-    fn begin(c: &Surface, e: IVec2) -> SliceAcc {
+impl Slice {
+    /// `slice_begin` of slice.glsl.
+    pub fn new(c: &Surface, e: IVec2) -> Slice {
         let view = (-c.pos).normalize();
         let d = Vec3::new(e.x as f32, -(e.y as f32), 0.0);
         let t = d - view * d.dot(view);
@@ -221,7 +221,74 @@ impl Estimator for Gtao {
         let n_p = c.normal - a * c.normal.dot(a);
         let projected = n_p.length();
         let inv_projected = if projected > 0.0 { 1.0 / projected } else { 0.0 };
-        SliceAcc { inv_projected, projected, cos_gamma: n_p.dot(view) * inv_projected, sin_gamma: n_p.dot(t) * inv_projected, sin_horizon: [0.0; 2] }
+        let sin_gamma = n_p.dot(t) * inv_projected;
+        Slice { projected, inv_projected, cos_gamma: n_p.dot(view) * inv_projected, sin_gamma, gamma: gtao_asin(sin_gamma), view }
+    }
+
+    /// `slice_open`: â_open = |n_p| (cos γ + γ sin γ).
+    pub fn open(&self) -> f32 {
+        self.projected * (self.cos_gamma + self.gamma * self.sin_gamma)
+    }
+}
+
+/// `SLICE_MEAN_DIR` of slice.glsl: jπ/8 on the screen, y down.
+const SLICE_MEAN_DIR: [[f32; 2]; 8] = [
+    [1.0, 0.0],
+    [0.92387953, 0.38268343],
+    [0.70710678, 0.70710678],
+    [0.38268343, 0.92387953],
+    [0.0, 1.0],
+    [-0.38268343, 0.92387953],
+    [-0.70710678, 0.70710678],
+    [-0.92387953, 0.38268343],
+];
+
+/// â_open in the slice of the view-space direction `d` (z = 0), as `slice_mean_open` computes it.
+fn open_towards(normal: Vec3, view: Vec3, d: Vec3) -> f32 {
+    let nv = normal.dot(view);
+    let dv = d.dot(view);
+    let nt = (normal.dot(d) - nv * dv) / (1.0 - dv * dv).max(1e-30).sqrt();
+    let p = (nv * nv + nt * nt).sqrt();
+    let gamma = gtao_asin(if p > 0.0 { nt / p } else { 0.0 });
+    nv + gamma * nt
+}
+
+/// `slice_mean_open` of slice.glsl: D(P), the mean open visibility over 8 screen directions.
+pub fn slice_mean_open(normal: Vec3, view: Vec3) -> f32 {
+    let sum: f32 = SLICE_MEAN_DIR.iter().map(|d| open_towards(normal, view, Vec3::new(d[0], -d[1], 0.0))).sum();
+    sum * (1.0 / SLICE_MEAN_DIR.len() as f32)
+}
+
+/// `slice_occlusion` of slice.glsl: a line's OCC, its occluded visibility over D(P).
+fn slice_occlusion(line_sums: Vec2, mean_open: f32) -> f32 {
+    if mean_open > 0.0 {
+        (line_sums.x / mean_open).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// GTAO's and VB's falloff: 1 up to 0.95 R, 0 from R.
+fn slice_falloff(ctx: &KernelContext, d: f32) -> f32 {
+    ((ctx.push.radius - d) * (1.0 / (0.05 * ctx.push.radius))).clamp(0.0, 1.0)
+}
+
+pub struct Gtao;
+
+/// `Acc` of estimator_gtao.glsl.
+#[derive(Clone, Copy, Debug)]
+pub struct SliceAcc {
+    slice: Slice,
+    mean_open: f32,
+    sin_horizon: [f32; 2],
+}
+
+impl Estimator for Gtao {
+    type Acc = SliceAcc;
+    const KIND: EstimatorKind = Technique::Gtao.kind();
+    fn begin(c: &Surface, e: IVec2) -> SliceAcc {
+        let slice = Slice::new(c, e);
+        SliceAcc { slice, mean_open: slice_mean_open(c.normal, slice.view), sin_horizon: [0.0; 2] }
     }
     fn tap(acc: &mut SliceAcc, ctx: &KernelContext, c: &Surface, _q: IVec2, tap: &Surface, side: usize) {
         let v = tap.pos - c.pos;
@@ -229,29 +296,108 @@ impl Estimator for Gtao {
         if tap.is_background() || !(d > 0.0) {
             return;
         }
-        let sin_e = (v.dot(c.normal) / d.max(1e-30) * acc.inv_projected).min(1.0);
-        let falloff = ((ctx.push.radius - d) * (1.0 / (0.05 * ctx.push.radius))).clamp(0.0, 1.0);
-        acc.sin_horizon[side] = acc.sin_horizon[side].max(sin_e * falloff);
+        let sin_e = (v.dot(c.normal) / d.max(1e-30) * acc.slice.inv_projected).min(1.0);
+        acc.sin_horizon[side] = acc.sin_horizon[side].max(sin_e * slice_falloff(ctx, d));
     }
     fn line_sums(acc: &SliceAcc) -> Vec2 {
-        let (cg, sg) = (acc.cos_gamma, acc.sin_gamma);
-        let gamma = gtao_asin(sg);
+        let sl = &acc.slice;
+        let (cg, sg, gamma) = (sl.cos_gamma, sl.sin_gamma, sl.gamma);
         let [s0, s1] = acc.sin_horizon;
         let (c0, c1) = ((1.0 - s0 * s0).max(0.0).sqrt(), (1.0 - s1 * s1).max(0.0).sqrt());
         let (e0, e1) = (gtao_asin(s0), gtao_asin(s1));
         let arc0 = cg * (1.0 - 2.0 * s0 * s0) + sg * (2.0 * s0 * c0);
         let arc1 = cg * (1.0 - 2.0 * s1 * s1) - sg * (2.0 * s1 * c1);
-        let visible = acc.projected * 0.25 * (arc0 + arc1 + 2.0 * cg + (4.0 * gamma - 2.0 * e0 + 2.0 * e1) * sg);
-        let open = acc.projected * (cg + gamma * sg);
+        let visible = sl.projected * 0.25 * (arc0 + arc1 + 2.0 * cg + (4.0 * gamma - 2.0 * e0 + 2.0 * e1) * sg);
+        let open = sl.open();
         Vec2::new((open - visible).max(0.0), open)
     }
     fn occlusion(acc: &SliceAcc) -> f32 {
-        let s = Self::line_sums(acc);
-        if s.y > 0.0 {
-            (s.x / s.y).clamp(0.0, 1.0)
-        } else {
-            0.0
+        slice_occlusion(Self::line_sums(acc), acc.mean_open)
+    }
+}
+
+/// Visibility-bitmask AO with GTAO's weights (estimator_vb.glsl): its sector count.
+pub const VB_SECTORS: i32 = 32;
+
+pub struct Vb;
+
+/// `Acc` of estimator_vb.glsl.
+#[derive(Clone, Copy, Debug)]
+pub struct BitmaskAcc {
+    slice: Slice,
+    mean_open: f32,
+    k_top: f32,
+    inv_k_open: f32,
+    occupied: u32,
+}
+
+/// `vb_cumulative` of estimator_vb.glsl: K(θ) at elevation asin(s) above `side`'s tangent.
+fn vb_cumulative(sl: &Slice, s: f32, side: usize) -> f32 {
+    let sigma = if side == 0 { 1.0 } else { -1.0 };
+    let c = (1.0 - s * s).max(0.0).sqrt();
+    let theta = sl.gamma + sigma * (SLICE_HALF_PI - gtao_asin(s));
+    let f = 0.25 * (sl.cos_gamma * (1.0 - 2.0 * s * s) + sigma * sl.sin_gamma * (2.0 * s * c)) + 0.5 * theta * sl.sin_gamma;
+    let f0 = -0.25 * sl.cos_gamma;
+    if theta >= 0.0 {
+        f - f0
+    } else {
+        f0 - f
+    }
+}
+
+/// `vb_bits_below`: the bits below sector n.
+fn vb_bits_below(n: i32) -> u32 {
+    if n >= VB_SECTORS {
+        u32::MAX
+    } else {
+        (1u32 << n.max(0)) - 1
+    }
+}
+
+impl BitmaskAcc {
+    /// `vb_share`: the share of the open visibility between side 0's tangent and the direction.
+    fn share(&self, s: f32, side: usize) -> f32 {
+        (self.k_top - vb_cumulative(&self.slice, s, side)) * self.inv_k_open
+    }
+
+    /// The sectors set so far.
+    pub fn occupied(&self) -> u32 {
+        self.occupied
+    }
+}
+
+impl Estimator for Vb {
+    type Acc = BitmaskAcc;
+    const KIND: EstimatorKind = Technique::Vb.kind();
+    fn begin(c: &Surface, e: IVec2) -> BitmaskAcc {
+        let slice = Slice::new(c, e);
+        let k_top = vb_cumulative(&slice, 0.0, 0);
+        let k_open = k_top - vb_cumulative(&slice, 0.0, 1);
+        let inv_k_open = if k_open > 0.0 { 1.0 / k_open } else { 0.0 };
+        BitmaskAcc { slice, mean_open: slice_mean_open(c.normal, slice.view), k_top, inv_k_open, occupied: 0 }
+    }
+    fn tap(acc: &mut BitmaskAcc, ctx: &KernelContext, c: &Surface, _q: IVec2, tap: &Surface, side: usize) {
+        let front = tap.pos - c.pos;
+        let d = front.length();
+        if tap.is_background() || !(d > 0.0) {
+            return;
         }
+        let back = front - ctx.push.thickness * acc.slice.view;
+        let falloff = slice_falloff(ctx, d);
+        let sine = |v: Vec3, len: f32| (v.dot(c.normal) / len.max(1e-30) * acc.slice.inv_projected).clamp(0.0, 1.0) * falloff;
+        let u_front = acc.share(sine(front, d), side);
+        let u_back = acc.share(sine(back, back.length()).min(sine(front, d)), side);
+        let sectors = VB_SECTORS as f32;
+        let lo = (sectors * u_front.min(u_back) + 0.5).floor() as i32;
+        let hi = (sectors * u_front.max(u_back) + 0.5).floor() as i32;
+        acc.occupied |= vb_bits_below(hi) & !vb_bits_below(lo);
+    }
+    fn line_sums(acc: &BitmaskAcc) -> Vec2 {
+        let open = acc.slice.open();
+        Vec2::new(open * acc.occupied.count_ones() as f32 * (1.0 / VB_SECTORS as f32), open)
+    }
+    fn occlusion(acc: &BitmaskAcc) -> f32 {
+        slice_occlusion(Self::line_sums(acc), acc.mean_open)
     }
 }
 
@@ -296,6 +442,7 @@ macro_rules! with_estimator {
             crate::Technique::Vo => $f::<$crate::cpu::Vo>($($args),*),
             crate::Technique::Hbao => $f::<$crate::cpu::Hbao>($($args),*),
             crate::Technique::Gtao => $f::<$crate::cpu::Gtao>($($args),*),
+            crate::Technique::Vb => $f::<$crate::cpu::Vb>($($args),*),
         }
     };
 }
@@ -303,8 +450,52 @@ pub(crate) use with_estimator;
 
 #[cfg(test)]
 mod tests {
-    use super::{Estimator, Floor};
+    use super::{open_towards, slice_mean_open, Estimator, Floor};
     use crate::ao::technique::{EstimatorKind, Technique};
+    use glam::Vec3;
+
+    /// D(P), the mean open visibility a GTAO or VB line's OCC is divided by (slice.glsl), from 8
+    /// screen directions, against the mean over 4096 (what the star's slices tend to), at normals
+    /// facing the camera tilted 0 … 88° from V and at pixels out to 45° off the axis (a 90° field
+    /// of view's corners). On the axis D is 1 (the open hemisphere's visibility); off it the
+    /// screen's directions are not the slices' uniform angles and D is not 1 — by up to 12 % at
+    /// 45°, which is why D is computed, not taken as 1. Measured when written (worst relative
+    /// error of the 8 directions, by tilt): 0 at 0°, 1.3e-6 at 30°, 3.8e-5 at 60°, 2.7e-3 at 80°,
+    /// 9.1e-3 at 88° (the open visibility has a kink there, where n·V → 0). Bounds: 1.5 × those
+    /// (1e-6 at 0°).
+    #[test]
+    fn the_mean_open_visibility_of_eight_directions_is_the_dense_one() {
+        for (tilt_deg, bound) in [(0.0f32, 1e-6f64), (30.0, 2e-6), (60.0, 5.7e-5), (80.0, 4.1e-3), (88.0, 1.4e-2)] {
+            let (mut worst, mut off_one) = (0.0f64, 0.0f64);
+            for off_axis_deg in [0.0f32, 20.0, 45.0] {
+                for azimuth_deg in [0.0f32, 30.0, 75.0] {
+                    let (oa, az) = (off_axis_deg.to_radians(), azimuth_deg.to_radians());
+                    let view = Vec3::new(oa.sin() * az.cos(), oa.sin() * az.sin(), oa.cos());
+                    for turn_deg in [0.0f32, 45.0, 100.0, 200.0] {
+                        // the normal tilted from V by `tilt` towards a direction turned by `turn`
+                        let (tilt, turn) = (tilt_deg.to_radians(), turn_deg.to_radians());
+                        let across = view.any_orthonormal_pair();
+                        let normal = (view * tilt.cos() + (across.0 * turn.cos() + across.1 * turn.sin()) * tilt.sin()).normalize();
+                        let n = 4096;
+                        let dense = (0..n)
+                            .map(|j| {
+                                let a = std::f64::consts::PI * (j as f64 + 0.5) / n as f64;
+                                open_towards(normal, view, Vec3::new(a.cos() as f32, -(a.sin() as f32), 0.0)) as f64
+                            })
+                            .sum::<f64>()
+                            / n as f64;
+                        if off_axis_deg == 0.0 {
+                            assert!((dense - 1.0).abs() < 1e-4, "on the axis D is 1: {dense} (tilt {tilt_deg}°)");
+                        }
+                        off_one = off_one.max((dense - 1.0).abs());
+                        worst = worst.max(((slice_mean_open(normal, view) as f64 - dense) / dense).abs());
+                    }
+                }
+            }
+            eprintln!("normal {tilt_deg}° from V: D from 8 directions within {worst:.1e} (relative) of 4096's; D differs from 1 by up to {off_one:.3}");
+            assert!(worst < bound, "tilt {tilt_deg}°: D from 8 directions off by {worst} relative (bound {bound})");
+        }
+    }
 
     fn kind_of<E: Estimator>() -> EstimatorKind {
         assert_eq!(Floor::<E>::KIND, E::KIND, "a floor twin keeps its technique's shape");

@@ -11,8 +11,8 @@ pub mod reference_cache;
 pub mod temporal;
 pub mod truth;
 
-pub use dense::{dense_reference, dense_reference_at};
-pub use estimators::{Crytek, Estimator, Floor, Gtao, Hbao, Vo};
+pub use dense::{dense_reference, dense_reference_at, dense_reference_name};
+pub use estimators::{Crytek, Estimator, Floor, Gtao, Hbao, Vb, Vo};
 pub(crate) use estimators::with_estimator;
 
 pub use crate::ao::GBuffer;

@@ -296,6 +296,18 @@ pub fn thin_object_scene() -> Scene {
     Scene::new("thin-object", m, camera, 0.8)
 }
 
+/// A thin square pole (0.1 thick, a tenth of the suggested radius) standing on a floor 0.3 in
+/// front of a wall: the case where thickness matters. Light reaches the wall and the floor behind
+/// and beside the pole around it, which a ray tracer sees; a horizon method takes the pole for a
+/// solid height field and darkens a halo behind it (docs/findings.md, "Visibility bitmask AO").
+pub fn pole_before_wall_scene() -> Scene {
+    let mut m = grid(Vec3::new(-4.0, 0.0, 4.0), Vec3::X * 8.0, Vec3::NEG_Z * 4.0, 32, 16);
+    m.append(&grid(Vec3::new(-4.0, 0.0, 0.0), Vec3::X * 8.0, Vec3::Y * 4.0, 32, 16));
+    m.append(&cuboid(Vec3::new(0.0, 1.2, 0.35), Vec3::new(0.05, 1.2, 0.05), 8));
+    let camera = Camera { eye: [0.9, 1.5, 3.0], target: [0.0, 0.9, 0.0], up: [0.0, 1.0, 0.0], fov_y_deg: 50.0, near: 0.05, far: 50.0 };
+    Scene::new("pole-before-wall", m, camera, 1.0)
+}
+
 /// A sphere alone in empty space: convex, with a silhouette against the background all around.
 pub fn floating_sphere_scene() -> Scene {
     let m = sphere(Vec3::ZERO, 1.0, 64, 40);
@@ -319,6 +331,7 @@ pub fn builtin_descriptions() -> Vec<(&'static str, &'static str)> {
         ("box-corner", "a floor and two walls meeting in a corner"),
         ("sphere-on-plane", "a sphere resting on a plane: a contact area"),
         ("thin-object", "a thin L-shaped bracket far in front of a wall: silhouettes"),
+        ("pole-before-wall", "a pole a tenth of R thick, 0.3 R before a wall, on a floor: where a thickness matters"),
         ("floating-sphere", "a lone sphere against empty background"),
         ("closed-box", "the camera inside a closed box"),
         ("interior", "about 60k triangles: a hall with colonnades, arches, crates and a floor; the camera inside"),
@@ -338,6 +351,7 @@ pub fn builtin_scene(name: &str) -> Option<Scene> {
         "box-corner" => Some(box_corner_scene()),
         "sphere-on-plane" => Some(sphere_on_plane_scene()),
         "thin-object" => Some(thin_object_scene()),
+        "pole-before-wall" => Some(pole_before_wall_scene()),
         "floating-sphere" => Some(floating_sphere_scene()),
         "closed-box" => Some(closed_box_scene()),
         "interior" => Some(interior_scene()),

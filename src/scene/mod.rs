@@ -9,7 +9,7 @@ mod normals;
 mod obj;
 
 pub use builtin::{
-    arch, box_corner_scene, builtin_descriptions, cuboid, grid, builtin_mesh_plane_and_sphere, builtin_names, builtin_scene, closed_box_scene, default_scene, floating_sphere_scene, interior_scene, plane_scene, sphere_on_plane_scene,
+    arch, box_corner_scene, builtin_descriptions, cuboid, grid, builtin_mesh_plane_and_sphere, builtin_names, builtin_scene, closed_box_scene, default_scene, floating_sphere_scene, interior_scene, plane_scene, pole_before_wall_scene, sphere_on_plane_scene,
     thin_object_scene,
 };
 pub use crate::ao::Intrinsics;

@@ -122,6 +122,11 @@ fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
             let hint = info.radius_hint.max(1e-3);
             ui.add(egui::Slider::new(&mut params.radius, hint * 0.05..=hint * 10.0).logarithmic(true).clamping(egui::SliderClamping::Edits));
             ui.end_row();
+            // the bitmask's slab thickness: only vb reads it, so the slider is live only for vb
+            ui.label("thickness T");
+            let vb = params.technique.has_thickness();
+            ui.add_enabled(vb, egui::Slider::new(&mut params.thickness, hint * 0.01..=hint * 10.0).logarithmic(true).clamping(egui::SliderClamping::Edits));
+            ui.end_row();
             ui.label("AO power");
             ui.add(egui::Slider::new(&mut settings.power, 0.5..=4.0).clamping(egui::SliderClamping::Edits));
             ui.end_row();

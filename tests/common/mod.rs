@@ -150,7 +150,7 @@ pub fn compare(frame: &mut Frame, params: &AoParams) -> Compared {
 /// nearly equal integrals. The bounds leave a margin of about four and three.
 pub fn pixel_tolerance(technique: Technique) -> f32 {
     match technique {
-        Technique::Gtao => 3e-5,
+        Technique::Gtao | Technique::Vb => 3e-5,
         _ => 1e-6,
     }
 }

@@ -27,7 +27,7 @@ use crate::ao::temporal::{BlurOrder, Temporal, FRAME_SEQUENCE_PERIOD};
 use crate::ao::overrides::AoRun;
 use crate::ao::technique::{AoParams, BlurKind, TapDepth, TapLayout, Technique, Variant};
 use crate::ao::{GBuffer, PassId};
-use crate::cpu::dense_reference;
+use crate::cpu::{dense_reference, dense_reference_name};
 use crate::cpu::reference_cache::ReferenceCache;
 use crate::cpu::truth::TruthImage;
 use crate::error::{Error, Result};
@@ -354,8 +354,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
     // The own references: on the still camera's G-buffer, or on each sampled frame's (below).
     let own_reference = |gbuffer: &GBuffer, technique: Technique| -> Result<Vec<f32>> {
         let cache = ReferenceCache::new(&options.cache, scene, gbuffer);
-        let image = cache.get_or_compute("own-reference", &format!("dense {technique} {radius}"), || {
-            let ao = dense_reference(gbuffer, technique, radius);
+        let image = cache.get_or_compute("own-reference", &dense_reference_name(technique, radius, base.thickness), || {
+            let ao = dense_reference(gbuffer, technique, radius, base.thickness);
             TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
         })?;
         Ok(image.ao)

@@ -26,7 +26,7 @@ pub mod plots;
 use crate::error::{Error, Result};
 use crate::eval::metrics::{flip, psnr, rmse, yee, RgbImage, YeeOptions};
 use crate::output;
-use crate::cpu::dense_reference;
+use crate::cpu::{dense_reference, dense_reference_name};
 use crate::cpu::reference_cache::ReferenceCache;
 use crate::gpu::Frame;
 use crate::ao::PassId;
@@ -56,6 +56,9 @@ pub struct TradeoffOptions {
     /// compare at equal samples per pixel.
     #[arg(long, value_delimiter = ',', num_args = 0.., default_missing_value = "low,medium,high,ultra")]
     pub presets: Vec<Preset>,
+    /// Techniques, comma-separated (default: every one).
+    #[arg(long, value_delimiter = ',', default_values_t = TradeoffOptions::default().techniques)]
+    pub techniques: Vec<Technique>,
     #[arg(long, default_value_t = TradeoffOptions::default().width)]
     pub width: u32,
     #[arg(long, default_value_t = TradeoffOptions::default().height)]
@@ -66,6 +69,9 @@ pub struct TradeoffOptions {
     /// Where the taps lie, for every configuration: world or pixel (see `render --help`).
     #[arg(long, default_value_t = TradeoffOptions::default().layout)]
     pub layout: TapLayout,
+    /// The bitmask technique's (vb) thickness T, in scene units (the other techniques have none).
+    #[arg(long, default_value_t = TradeoffOptions::default().thickness)]
+    pub thickness: f32,
     #[command(flatten)]
     pub schedule: Schedule,
     /// Rays per pixel of the ray-traced truths.
@@ -92,10 +98,12 @@ impl Default for TradeoffOptions {
         TradeoffOptions {
             sizes: vec![5, 11, 21],
             presets: Vec::new(),
+            techniques: Technique::ALL.to_vec(),
             width: 512,
             height: 384,
             radius: None,
             layout: TapLayout::World,
+            thickness: AoParams::default().thickness,
             schedule: Schedule::default(),
             rays: 1024,
             seed: 1,
@@ -282,8 +290,8 @@ pub fn mark_pareto(rows: &mut [TradeoffRow]) {
 
 pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progress: &dyn Progress) -> Result<TradeoffReport> {
     let schedule = options.schedule;
-    if (options.sizes.is_empty() && options.presets.is_empty()) || schedule.rounds == 0 || schedule.frames == 0 || options.rays == 0 {
-        return Err(Error::InvalidParameter("tradeoff needs at least one size, one round, one frame and one truth ray".into()));
+    if (options.sizes.is_empty() && options.presets.is_empty()) || options.techniques.is_empty() || schedule.rounds == 0 || schedule.frames == 0 || options.rays == 0 {
+        return Err(Error::InvalidParameter("tradeoff needs at least one size, one technique, one round, one frame and one truth ray".into()));
     }
     if options.error_frames == 0 || options.error_frames > crate::ao::temporal::FRAME_SEQUENCE_PERIOD {
         return Err(Error::InvalidParameter(format!(
@@ -297,7 +305,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     }
     let radius = options.radius.unwrap_or(scene.suggested_radius);
     let mut frame = Frame::ao_only(device, scene, options.width, options.height)?;
-    let base = AoParams { radius, layout: options.layout, ..AoParams::default() };
+    let base = AoParams { radius, layout: options.layout, thickness: options.thickness, ..AoParams::default() };
+    base.validate()?;
+    let base_thickness = base.thickness;
     // Groups of configurations: one per size, or per preset; each technique's full form first.
     let groups: Vec<(Option<Preset>, Option<u32>)> = if options.presets.is_empty() {
         options.sizes.iter().map(|&k| (None, Some(k))).collect()
@@ -307,7 +317,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     let configs: Vec<(Option<Preset>, AoParams)> = groups
         .iter()
         .flat_map(|&(preset, size)| {
-            Technique::ALL.into_iter().flat_map(move |technique| {
+            options.techniques.iter().flat_map(move |&technique| {
                 Variant::all_for(technique).map(move |variant| {
                     let size = size.unwrap_or_else(|| preset.map_or(3, |p| p.size_for(technique, variant)));
                     (preset, AoParams { technique, variant, size, ..base })
@@ -341,16 +351,17 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     };
     let depth_truth = depth_truth_of(Thickness::Fixed(options.depth_thickness * radius))?;
     let solid_truth = depth_truth_of(Thickness::Infinite)?;
-    let own_references: Vec<TruthImage> = Technique::ALL
+    let own_references: Vec<TruthImage> = options
+        .techniques
         .iter()
         .map(|&technique| {
-            cache.get_or_compute("own-reference", &format!("dense {technique} {radius}"), || {
-                let ao = dense_reference(&gbuffer, technique, radius);
+            cache.get_or_compute("own-reference", &dense_reference_name(technique, radius, base_thickness), || {
+                let ao = dense_reference(&gbuffer, technique, radius, base_thickness);
                 TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
             })
         })
         .collect::<Result<_>>()?;
-    let own_reference = |t: Technique| &own_references[Technique::ALL.iter().position(|&x| x == t).unwrap_or(0)].ao;
+    let own_reference = |t: Technique| &own_references[options.techniques.iter().position(|&x| x == t).unwrap_or(0)].ao;
 
     // Times, interleaved over every configuration.
     progress.stage("timing (frames)", configs.len() as u64 * schedule.total_frames());

@@ -1,0 +1,118 @@
+// estimator_vb.glsl — visibility-bitmask AO [TLG23] with GTAO's cosine weights ("GT-VBAO"):
+// Therrien, Levesque, Gilet, "Screen Space Indirect Lighting with Visibility Bitmasks", 2023.
+//
+// GTAO (estimator_gtao.glsl) keeps one horizon a side and assumes everything below it is solid:
+// a height field, so a thin pole darkens the wall behind it as a wall would. Here each tap is a
+// slab of thickness T: its front face Q and its back face Q - T V (moved away from the camera
+// along P's view ray V, which lies in the slice, so the back stays in it), and light passes
+// behind the slab. The slice's hemisphere (the half-circle above the tangent line, from side 0's
+// tangent to side 1's) is cut into N = 32 sectors, one bit each; a tap sets the bits of the
+// directions between its front and its back; the slice's visibility is what the unset bits
+// leave.
+//
+// The sectors are equal shares of GTAO's cosine-weighted integral, not equal angles: sector i
+// covers u ∈ [i/32, (i+1)/32] of the slice's open visibility, where a direction at angle θ from
+// V has
+//     u(θ) = (K(θ_0) - K(θ)) / (K(θ_0) - K(θ_1)),   K(θ) = ∫_0^θ cos(φ - γ) |sin φ| dφ
+// (θ_0 = γ + π/2 and θ_1 = γ - π/2 the two tangents), the projected-normal integral of
+// [JWPJ16] Eq. (10) up to θ: K(θ) = sgn(θ) (F(θ) - F(0)), F(θ) = -cos(2θ - γ)/4 + θ sin γ / 2.
+// So each bit weighs â_open / 32, and the slice's visibility is
+//     â = â_open (1 - popcount(mask) / 32).
+// With T → ∞ every back face is below the tangent, each tap's interval reaches the tangent of its
+// side, the union of a side's intervals is GTAO's occluded arc from its horizon down, and the
+// estimator is GTAO up to the sectors' rounding (below). A tap's ends are measured as GTAO
+// measures its horizon, as elevations above the tangent of the tap's side with
+// sin ε = (X - P)·n / (|X - P| |n_p|), so that limit is GTAO's own. It shares GTAO's fold: a tap
+// past the normal's zenith counts as its mirror image below it, and its slab reaches down from
+// there (a back face is never taken above its front), so a thicker slab covers at least what a
+// thinner one does. cos(2θ - γ) comes from sin ε
+// and cos ε by double angles; θ itself (for θ sin γ) is the one inverse a tap end needs
+// (`gtao_asin`, the polynomial GTAO uses; no acos).
+//
+// Rounding: a sector is set when the direction through its middle lies in a tap's interval: the
+// interval's ends u_lo ≤ u_hi become sector boundaries by rounding to the nearest,
+// bits [⌊32 u_lo + 1/2⌋, ⌊32 u_hi + 1/2⌋). Rounding to the nearest moves each end by at most half
+// a sector and neither darkens nor lightens on average; the paper's rule (floor the start, ceil
+// the width) never loses an interval thinner than a sector but darkens every interval by one
+// sector on average, which against GTAO (T → ∞) is a bias of up to 1/32 a side. With the rule
+// here, at T → ∞, a side's horizon moves the slice's occluded share by at most 1/64, so a star
+// of slices is GTAO's within 1/32 (tests/bitmask.rs measures it).
+//
+// Falloff: as GTAO's, a tap counts fully up to 0.95 R and not at all beyond R, both its ends'
+// elevations blended towards the tangent in between.
+//
+// Lines combine as GTAO's: the star as Σ (â_open - â) / Σ â_open, a line's OCC as
+// (â_open - â) / D(P) (slice.glsl). What the separable form transports: the two adjacent
+// neighbours' lines' OCC, as for GTAO (ao_transport.comp): a neighbour's mask is of another
+// slice, at another apex, and its sectors do not map onto P's.
+
+// Shape (build.rs's TECHNIQUES): GTAO's, a star of slices through P, no weighted sums.
+#include "slice.glsl"
+
+const int VB_SECTORS = 32;
+
+struct Acc {
+    Slice slice;
+    float mean_open;     // D(P) (slice.glsl); the star does not read it
+    float k_top;         // K(θ_0), side 0's tangent
+    float inv_k_open;    // 1 / (K(θ_0) - K(θ_1))
+    uint  occupied;      // bit i: sector i is behind some tap's slab
+};
+
+// K(θ) (see the header) at the direction of elevation ε above the tangent of `side`
+// (sin ε = s ∈ [0, 1]): θ = γ + π/2 - ε on side 0, γ - π/2 + ε on side 1.
+float vb_cumulative(Slice sl, float s, int side) {
+    float sigma = side == 0 ? 1.0 : -1.0;
+    float c = sqrt(max(1.0 - s * s, 0.0));
+    float theta = sl.gamma + sigma * (SLICE_HALF_PI - gtao_asin(s));
+    // -cos(2θ - γ) = cos(γ - 2σε) = cos γ cos 2ε + σ sin γ sin 2ε, by double angles
+    float f = 0.25 * (sl.cos_gamma * (1.0 - 2.0 * s * s) + sigma * sl.sin_gamma * (2.0 * s * c)) + 0.5 * theta * sl.sin_gamma;
+    float f0 = -0.25 * sl.cos_gamma;   // F(0)
+    return theta >= 0.0 ? f - f0 : f0 - f;
+}
+
+// The share u ∈ [0, 1] of the slice's open visibility between side 0's tangent and that direction.
+float vb_share(Acc acc, float s, int side) { return (acc.k_top - vb_cumulative(acc.slice, s, side)) * acc.inv_k_open; }
+
+// The bits below sector n (n ∈ [0, 32]).
+uint vb_bits_below(int n) { return n >= VB_SECTORS ? 0xFFFFFFFFu : (1u << uint(max(n, 0))) - 1u; }
+
+Acc est_begin(Surface c, ivec2 e) {
+    Acc acc;
+    acc.slice = slice_begin(c, e);
+    acc.mean_open = slice_mean_open(c, acc.slice.view);
+    acc.k_top = vb_cumulative(acc.slice, 0.0, 0);
+    float k_open = acc.k_top - vb_cumulative(acc.slice, 0.0, 1);
+    acc.inv_k_open = k_open > 0.0 ? 1.0 / k_open : 0.0;
+    acc.occupied = 0u;
+    return acc;
+}
+
+void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
+    vec3 front = tap.pos - c.pos;
+    vec3 back = front - pc.thickness * acc.slice.view;
+    float d = length(front);
+    float falloff = clamp((pc.radius - d) * (1.0 / (0.05 * pc.radius)), 0.0, 1.0);
+    // sin ε of both faces, as GTAO's horizon, blended towards the tangent by the falloff
+    float s_front = clamp(dot(front, c.normal) / max(d, 1e-30) * acc.slice.inv_projected, 0.0, 1.0) * falloff;
+    // the slab reaches from its front down to its back, never above the front: a front past the
+    // normal's zenith is folded below it (as GTAO's horizon is), and its back, crossing the
+    // zenith, would otherwise rise above the fold
+    float s_back = min(clamp(dot(back, c.normal) / max(length(back), 1e-30) * acc.slice.inv_projected, 0.0, 1.0) * falloff, s_front);
+    float u_front = vb_share(acc, s_front, side);
+    float u_back = vb_share(acc, s_back, side);
+    int lo = int(floor(float(VB_SECTORS) * min(u_front, u_back) + 0.5));
+    int hi = int(floor(float(VB_SECTORS) * max(u_front, u_back) + 0.5));
+    uint bits = vb_bits_below(hi) & ~vb_bits_below(lo);
+    // selects, not early returns (see estimator_hbao.glsl): background and P itself mark nothing
+    bool counts = !is_background(tap) && d > 0.0;
+    acc.occupied |= counts ? bits : 0u;
+}
+
+// (occluded, open) visibility: â_open - â = â_open · popcount / 32
+vec2 est_line_sums(Acc acc) {
+    float open = slice_open(acc.slice);
+    return vec2(open * float(bitCount(acc.occupied)) * (1.0 / float(VB_SECTORS)), open);
+}
+
+float est_occlusion(Acc acc) { return slice_occlusion(est_line_sums(acc), acc.mean_open); }
