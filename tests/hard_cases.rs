@@ -29,8 +29,10 @@ fn run_all(device: &std::sync::Arc<sepao::vk::Device>, scene: &Scene, w: u32, h:
     out
 }
 
+/// The scene's radius, and a thickness (vb's) that is a world size too: half of R, so that it
+/// scales with the scene as R does.
 fn base(scene: &Scene) -> AoParams {
-    AoParams { size: 9, radius: scene.suggested_radius, ..AoParams::default() }
+    AoParams { size: 9, radius: scene.suggested_radius, thickness: 0.5 * scene.suggested_radius, ..AoParams::default() }
 }
 
 #[test]

@@ -124,7 +124,9 @@ fn mirror_mask(mask: &[bool], w: u32) -> Vec<bool> {
 /// diagonally across the screen), the transport changes the image: `separable` differs from the
 /// same form without transport (the polar cross for VO, the naive cross for HBAO and GTAO).
 /// Bounds: half the RMSE measured (128 × 96, k = 9, the default separable blur): VO 0.0026
-/// unblurred and 0.0011 blurred, HBAO 0.021 and 0.0090, GTAO 0.033 and 0.013. For Crytek the transport is all but inert, and this is
+/// unblurred and 0.0011 blurred, HBAO 0.021 and 0.0090, GTAO 0.0383 and 0.0148, VB 0.0384 and
+/// 0.0148 (GTAO's and VB's since their lines are divided by D(P), slice.glsl; GTAO's were 0.033
+/// and 0.013 before). For Crytek the transport is all but inert, and this is
 /// asserted too: its neighbours' middle taps are point samples that a crease almost never
 /// occludes (1 pixel in 12k on this scene), so its `separable` equals `separable-polar` within
 /// 1e-4 RMSE (measured 0).
@@ -148,10 +150,10 @@ fn the_transport_changes_the_image_at_creases() {
                 (Technique::Vo, true) => assert!(moved >= 0.0005, "vo blurred: {moved}"),
                 (Technique::Hbao, false) => assert!(moved >= 0.0105, "hbao unblurred: {moved}"),
                 (Technique::Hbao, true) => assert!(moved >= 0.0045, "hbao blurred: {moved}"),
-                (Technique::Gtao, false) => assert!(moved >= 0.0167, "gtao unblurred: {moved}"),
-                (Technique::Gtao, true) => assert!(moved >= 0.0066, "gtao blurred: {moved}"),
-                (Technique::Vb, false) => assert!(moved >= 0.0167, "vb unblurred: {moved}"),
-                (Technique::Vb, true) => assert!(moved >= 0.0066, "vb blurred: {moved}"),
+                (Technique::Gtao, false) => assert!(moved >= 0.0192, "gtao unblurred: {moved}"),
+                (Technique::Gtao, true) => assert!(moved >= 0.0074, "gtao blurred: {moved}"),
+                (Technique::Vb, false) => assert!(moved >= 0.0192, "vb unblurred: {moved}"),
+                (Technique::Vb, true) => assert!(moved >= 0.0074, "vb blurred: {moved}"),
             }
         }
     }
@@ -159,7 +161,9 @@ fn the_transport_changes_the_image_at_creases() {
 
 /// On the default scene (256 × 192, k = 9), against `full`, blur off and on (the default
 /// separable blur): `separable` stays within its measured RMSE plus 25 % (measured: Crytek
-/// 0.0255 and 0.0051, VO 0.0202 and 0.0038, HBAO 0.0201 and 0.0078, GTAO 0.0432 and 0.0193),
+/// 0.0255 and 0.0051, VO 0.0202 and 0.0038, HBAO 0.0201 and 0.0078, GTAO 0.0424 and 0.0150,
+/// VB at T = 0.25 0.0294 and 0.0110; GTAO's were 0.0432 and 0.0193 before its lines were divided
+/// by D(P)),
 /// and the orderings docs/findings.md reports hold: `separable` is
 /// closer than `single-axis-2k` for every technique, and with the blur `separable-polar` is
 /// closer than `separable-naive` for Crytek and VO.
@@ -182,10 +186,10 @@ fn separable_stays_as_close_to_full_as_measured() {
                 (Technique::Vo, true) => 0.0038,
                 (Technique::Hbao, false) => 0.0201,
                 (Technique::Hbao, true) => 0.0078,
-                (Technique::Gtao, false) => 0.0432,
-                (Technique::Gtao, true) => 0.0193,
-                (Technique::Vb, false) => 0.0432,
-                (Technique::Vb, true) => 0.0193,
+                (Technique::Gtao, false) => 0.0424,
+                (Technique::Gtao, true) => 0.0150,
+                (Technique::Vb, false) => 0.0294,
+                (Technique::Vb, true) => 0.0110,
             };
             eprintln!("{technique}, blur {blur}: RMSE against full: separable {separable:.5} (measured {measured}), single-axis-2k {two_k:.5}");
             assert!(separable <= 1.25 * measured, "{technique}, blur {blur}: separable RMSE {separable} against the measured {measured}");

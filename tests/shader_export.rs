@@ -244,7 +244,7 @@ fn spec_ids_by_hand(kernel: Kernel, weighted_sums: bool) -> Vec<u32> {
 #[test]
 fn each_header_states_what_its_spirv_declares() {
     let spec_names = ["MODE", "HALF_TAPS", "DIR_COUNT", "PATTERN", "WORKGROUP_X", "WORKGROUP_Y", "MIP_LEVELS", "TAP_DEPTH"];
-    let push_fields = [(0, "ivec2", "size"), (8, "vec2", "principal"), (16, "float", "inv_focal"), (20, "float", "radius"), (24, "float", "step_scale"), (28, "float", "weight_sigma"), (32, "int", "tap_layout")];
+    let push_fields = [(0, "ivec2", "size"), (8, "vec2", "principal"), (16, "float", "inv_focal"), (20, "float", "radius"), (24, "float", "step_scale"), (28, "float", "weight_sigma"), (32, "int", "tap_layout"), (36, "float", "thickness")];
     // 1024 × 768 over 16 × 16: ⌈1024/16⌉ × ⌈768/16⌉; the depth MIP's level 1 is 512 × 384 (⌈1024/32⌉ · 16),
     // each level half the one before, rounded up in workgroups; the chain's level 0 is 1024 × 768.
     let image = [64, 48];
@@ -275,7 +275,7 @@ fn each_header_states_what_its_spirv_declares() {
             let workgroup: Vec<i32> = header.spec.iter().filter(|c| c.1.starts_with("WORKGROUP")).map(|c| c.2).collect();
             assert_eq!(workgroup, [16, 16], "{what}: the workgroup constants");
             // the push block
-            assert_eq!(header.push_size, 36, "{what}: AoPush is 9 four-byte fields");
+            assert_eq!(header.push_size, 40, "{what}: AoPush is 10 four-byte fields");
             let fields: Vec<(usize, &str, &str)> = header.push.iter().map(|(o, t, n, _)| (*o, t.as_str(), n.as_str())).collect();
             assert_eq!(fields, push_fields, "{what}: the push fields");
             assert_eq!(declared.push_offsets, push_fields.map(|f| f.0 as u32), "{what}: the SPIR-V's push offsets");

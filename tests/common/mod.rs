@@ -145,9 +145,13 @@ pub fn compare(frame: &mut Frame, params: &AoParams) -> Compared {
 /// Per-pixel bound of |GPU − CPU|, by technique. The largest differences measured over the
 /// suite's comparisons on lavapipe (docs/results/lavapipe/test_log/) are 2.4e-7 for Crytek, VO
 /// and HBAO (float rounding in a different order of operations: the tap positions are integer
-/// arithmetic on both sides) and 1.06e-5 for GTAO (one pixel of `single-axis-2k` through the
-/// depth MIP; 3.5e-6 without the MIP), presumably because its OCC is the difference of two
-/// nearly equal integrals. The bounds leave a margin of about four and three.
+/// arithmetic on both sides), 1.21e-5 for GTAO (one pixel of `single-axis-2k` through the
+/// depth MIP; 5.4e-6 without the MIP), presumably because its OCC is the difference of two
+/// nearly equal integrals, and 7.8e-7 for VB, whose OCC is a count of sectors times â_open
+/// (no such difference). The bounds leave a margin of about four and two; VB keeps GTAO's. On a
+/// driver whose float differs from the CPU's, a sector's end can round the other way: that is
+/// one sector of one slice, within [`STEP_FLIP_MAX`], and counted in [`STEP_FLIP_BUDGET`] (none
+/// on lavapipe).
 pub fn pixel_tolerance(technique: Technique) -> f32 {
     match technique {
         Technique::Gtao | Technique::Vb => 3e-5,
