@@ -465,6 +465,10 @@ mod tests {
         assert_eq!(Preset::High.size_for(Technique::Gtao, Variant::Full), 5); // 20 for 18
         assert_eq!(Preset::Low.size_for(Technique::Hbao, Variant::SeparableNaive), 3); // 4 for 4
         assert_eq!(Preset::Ultra.size_for(Technique::Hbao, Variant::SeparableNaive), 27); // 52 for 54
+        // vb's star and cross take GTAO's taps: the same k at every preset
+        assert_eq!(Preset::High.size_for(Technique::Vb, Variant::Full), 5); // 20 for 18
+        assert_eq!(Preset::Medium.size_for(Technique::Vb, Variant::SeparableNaive), 5); // 8 for 8
+        assert_eq!(Preset::Ultra.size_for(Technique::Vb, Variant::SeparableNaive), 27); // 52 for 54
         for technique in Technique::ALL {
             for variant in Variant::all_for(technique) {
                 let mut last = 0;

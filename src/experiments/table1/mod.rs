@@ -41,7 +41,7 @@ pub struct Table1Options {
     /// Kernel sizes, comma-separated (odd, 3 … 63).
     #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().sizes)]
     pub sizes: Vec<u32>,
-    /// Techniques, comma-separated (the paper's three and GTAO).
+    /// Techniques, comma-separated (the paper's three, GTAO and vb).
     #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().techniques)]
     pub techniques: Vec<Technique>,
     /// Variants, comma-separated (Table 1 compares full and separable).

@@ -109,7 +109,9 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
     let rows = &report.rows;
     let point = |r: &TradeoffRow| (r.ao_blur_ms.median, (view.error)(r));
     // Wide enough for every spread bar.
+    // (and, to the right, for the last point's label)
     let x_range = log_range(rows.iter().flat_map(|r| [r.ao_blur_ms.median - r.ao_blur_ms.mad, r.ao_blur_ms.median + r.ao_blur_ms.mad]), 1.08);
+    let x_range = x_range.start..x_range.end * 1.35;
     // Room above the points for the legend.
     let y_range = log_range(rows.iter().map(|r| (view.error)(r)), 1.25);
     let y_range = y_range.start..y_range.end * 2.2;
@@ -166,14 +168,15 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
         placed.push(label_rect(&label, at, offset));
         chart.draw_series(std::iter::once(EmptyElement::at(point(r)) + Text::new(label, offset, font.clone()))).map_err(plot_err)?;
     }
-    for variant in Variant::ALL {
+    // the legend names what the report measured (a run may leave techniques out: --techniques)
+    for variant in Variant::ALL.into_iter().filter(|v| rows.iter().any(|r| r.variant == *v)) {
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
             .map_err(plot_err)?
             .label(variant.name())
             .legend(move |(x, y)| pixel_marker(variant, (x + 10, y), BLACK));
     }
-    for t in Technique::ALL {
+    for t in Technique::ALL.into_iter().filter(|t| rows.iter().any(|r| r.technique == *t)) {
         let c = technique_colour(t);
         chart
             .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
