@@ -38,8 +38,20 @@
 // here, at T → ∞, a side's horizon moves the slice's occluded share by at most 1/64, so a star
 // of slices is GTAO's within 1/32 (tests/bitmask.rs measures it).
 //
+// Bridges: the taps sample a surface every R/h, and a slab thinner than that spacing leaves the
+// directions between two neighbouring taps of one wall uncovered, so light leaks through walls
+// between the taps. Two neighbouring taps of a side whose slabs overlap in depth (their distances
+// along -V within T) are taken as one object, and the directions between them are covered too:
+// the tap marks the hull of its own interval and the previous tap's (the quadrilateral of their
+// fronts and backs, seen from P). A gap deeper than T between them (a pole before a wall) is not
+// bridged. It brings vb closer to both truths on every scene measured, most where T is thin
+// against the taps' spacing (docs/findings.md, "Visibility bitmask AO"). At T → ∞ every interval reaches the tangent
+// already, so the bridges change nothing there, and a thicker slab still covers at least what a
+// thinner one does.
+//
 // Falloff: as GTAO's, a tap counts fully up to 0.95 R and not at all beyond R, both its ends'
-// elevations blended towards the tangent in between.
+// elevations blended towards the tangent in between; a tap in the blend neither bridges nor is
+// bridged to (its faded interval would bridge down to the tangent).
 //
 // Lines combine as GTAO's: the star as Σ (â_open - â) / Σ â_open, a line's OCC as
 // (â_open - â) / D(P) (slice.glsl). What the separable form transports: the two adjacent
@@ -57,7 +69,11 @@ struct Acc {
     float k_top;         // K(θ_0), side 0's tangent
     float inv_k_open;    // 1 / (K(θ_0) - K(θ_1))
     uint  occupied;      // bit i: sector i is behind some tap's slab
+    vec3  prev[2];       // per side, the previous tap's own (u_lo, u_hi) and its distance along -V
+                         // (the bridge); a negative distance: none
 };
+
+const vec3 VB_NO_PREVIOUS = vec3(0.0, 0.0, -1.0);
 
 // K(θ) (see the header) at the direction of elevation ε above the tangent of `side`
 // (sin ε = s ∈ [0, 1]): θ = γ + π/2 - ε on side 0, γ - π/2 + ε on side 1.
@@ -85,6 +101,8 @@ Acc est_begin(Surface c, ivec2 e) {
     float k_open = acc.k_top - vb_cumulative(acc.slice, 0.0, 1);
     acc.inv_k_open = k_open > 0.0 ? 1.0 / k_open : 0.0;
     acc.occupied = 0u;
+    acc.prev[0] = VB_NO_PREVIOUS;
+    acc.prev[1] = VB_NO_PREVIOUS;
     return acc;
 }
 
@@ -101,11 +119,20 @@ void est_tap(inout Acc acc, Surface c, ivec2 q, Surface tap, int side) {
     float s_back = min(clamp(dot(back, c.normal) / max(length(back), 1e-30) * acc.slice.inv_projected, 0.0, 1.0) * falloff, s_front);
     float u_front = vb_share(acc, s_front, side);
     float u_back = vb_share(acc, s_back, side);
-    int lo = int(floor(float(VB_SECTORS) * min(u_front, u_back) + 0.5));
-    int hi = int(floor(float(VB_SECTORS) * max(u_front, u_back) + 0.5));
-    uint bits = vb_bits_below(hi) & ~vb_bits_below(lo);
+    vec2 own = vec2(min(u_front, u_back), max(u_front, u_back));
     // selects, not early returns (see estimator_hbao.glsl): background and P itself mark nothing
     bool counts = !is_background(tap) && d > 0.0;
+    // the bridge (see the header): to the previous tap of this side, where both count fully and
+    // their slabs overlap in depth, the directions between them are covered too
+    float along = -dot(tap.pos, acc.slice.view);
+    vec3 prev = acc.prev[side];
+    bool whole = counts && falloff >= 1.0;
+    bool bridged = whole && prev.z >= 0.0 && abs(along - prev.z) <= pc.thickness;
+    vec2 u = bridged ? vec2(min(own.x, prev.x), max(own.y, prev.y)) : own;
+    acc.prev[side] = whole ? vec3(own, along) : VB_NO_PREVIOUS;
+    int lo = int(floor(float(VB_SECTORS) * u.x + 0.5));
+    int hi = int(floor(float(VB_SECTORS) * u.y + 0.5));
+    uint bits = vb_bits_below(hi) & ~vb_bits_below(lo);
     acc.occupied |= counts ? bits : 0u;
 }
 

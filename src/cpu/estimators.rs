@@ -329,6 +329,9 @@ pub struct BitmaskAcc {
     k_top: f32,
     inv_k_open: f32,
     occupied: u32,
+    /// per side, the previous tap's own interval and its distance along −V: (u_lo, u_hi, along),
+    /// along < 0 where there is none to bridge to
+    prev: [[f32; 3]; 2],
 }
 
 /// `vb_cumulative` of estimator_vb.glsl: K(θ) at elevation asin(s) above `side`'s tangent.
@@ -344,6 +347,9 @@ fn vb_cumulative(sl: &Slice, s: f32, side: usize) -> f32 {
         f0 - f
     }
 }
+
+/// `VB_NO_PREVIOUS`: no tap to bridge to.
+const VB_NO_PREVIOUS: [f32; 3] = [0.0, 0.0, -1.0];
 
 /// `vb_bits_below`: the bits below sector n.
 fn vb_bits_below(n: i32) -> u32 {
@@ -374,12 +380,13 @@ impl Estimator for Vb {
         let k_top = vb_cumulative(&slice, 0.0, 0);
         let k_open = k_top - vb_cumulative(&slice, 0.0, 1);
         let inv_k_open = if k_open > 0.0 { 1.0 / k_open } else { 0.0 };
-        BitmaskAcc { slice, mean_open: slice_mean_open(c.normal, slice.view), k_top, inv_k_open, occupied: 0 }
+        BitmaskAcc { slice, mean_open: slice_mean_open(c.normal, slice.view), k_top, inv_k_open, occupied: 0, prev: [VB_NO_PREVIOUS; 2] }
     }
     fn tap(acc: &mut BitmaskAcc, ctx: &KernelContext, c: &Surface, _q: IVec2, tap: &Surface, side: usize) {
         let front = tap.pos - c.pos;
         let d = front.length();
         if tap.is_background() || !(d > 0.0) {
+            acc.prev[side] = VB_NO_PREVIOUS;
             return;
         }
         let back = front - ctx.push.thickness * acc.slice.view;
@@ -387,9 +394,17 @@ impl Estimator for Vb {
         let sine = |v: Vec3, len: f32| (v.dot(c.normal) / len.max(1e-30) * acc.slice.inv_projected).clamp(0.0, 1.0) * falloff;
         let u_front = acc.share(sine(front, d), side);
         let u_back = acc.share(sine(back, back.length()).min(sine(front, d)), side);
+        let own = [u_front.min(u_back), u_front.max(u_back)];
+        // the bridge to the previous tap of this side, where both slabs overlap in depth
+        let along = -tap.pos.dot(acc.slice.view);
+        let [p_lo, p_hi, p_along] = acc.prev[side];
+        let whole = falloff >= 1.0;
+        let bridged = whole && p_along >= 0.0 && (along - p_along).abs() <= ctx.push.thickness;
+        let (u_lo, u_hi) = if bridged { (own[0].min(p_lo), own[1].max(p_hi)) } else { (own[0], own[1]) };
+        acc.prev[side] = if whole { [own[0], own[1], along] } else { VB_NO_PREVIOUS };
         let sectors = VB_SECTORS as f32;
-        let lo = (sectors * u_front.min(u_back) + 0.5).floor() as i32;
-        let hi = (sectors * u_front.max(u_back) + 0.5).floor() as i32;
+        let lo = (sectors * u_lo + 0.5).floor() as i32;
+        let hi = (sectors * u_hi + 0.5).floor() as i32;
         acc.occupied |= vb_bits_below(hi) & !vb_bits_below(lo);
     }
     fn line_sums(acc: &BitmaskAcc) -> Vec2 {
