@@ -102,3 +102,65 @@ fn a_bad_thickness_or_one_for_a_technique_without_one_is_a_clear_error() {
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
 }
+
+/// The hard case thickness is for (the built-in `pole-before-wall`: a pole a tenth of R thick,
+/// 0.3 R before a wall): against the ray-traced mesh truth, `vb` full at its default thickness is
+/// closer than GTAO full, which takes the pole for a solid height field and darkens the wall
+/// behind it, and its naive cross keeps most of that. Measured when this was written (128 × 96,
+/// k = 21, the blur on, 256 rays): RMSE GTAO 0.0739, vb 0.0449 (0.61 ×), vb's cross 0.0453. Bounds: vb
+/// at most 0.75 × GTAO's error, its cross at most 0.8 ×.
+#[test]
+fn behind_a_thin_pole_vb_is_closer_to_the_mesh_truth_than_gtao() {
+    use sepao::cpu::truth::{ray_traced_ao, TruthParams};
+    let device = Gpu::new();
+    let scene = Scene::load("pole-before-wall").expect("the built-in hard case");
+    let mut frame = Frame::ao_only(&device, &scene, 128, 96).unwrap();
+    let r = scene.suggested_radius;
+    let base = AoParams { variant: Variant::Full, size: 21, radius: r, ..AoParams::default() };
+    let gtao = compare(&mut frame, &AoParams { technique: Technique::Gtao, ..base });
+    let vb = compare(&mut frame, &AoParams { technique: Technique::Vb, ..base });
+    let cross = compare(&mut frame, &AoParams { technique: Technique::Vb, variant: Variant::SeparableNaive, ..base });
+    let truth = ray_traced_ao(&scene.mesh, &scene.camera, &gtao.gbuffer, &TruthParams { radius: r, rays: 256, seed: 1 }).ao;
+    let mask: Vec<bool> = gtao.gbuffer.texels.iter().map(|t| t[3] > 0.0).collect();
+    let error = |ao: &[f32]| sepao::eval::metrics::rmse(ao, &truth, &mask);
+    let (e_gtao, e_vb, e_cross) = (error(&gtao.gpu), error(&vb.gpu), error(&cross.gpu));
+    eprintln!("pole before a wall, k = 21, against the mesh truth: GTAO {e_gtao:.4}, vb {e_vb:.4}, vb cross-naive {e_cross:.4}");
+    assert!(e_vb <= 0.75 * e_gtao, "vb {e_vb} against GTAO {e_gtao}");
+    assert!(e_cross <= 0.8 * e_gtao, "vb's cross {e_cross} against GTAO {e_gtao}");
+}
+
+/// GTAO's and vb's lines are divided by D(P), the pixel's mean open visibility (slice.glsl), so
+/// that a line is linear in its slice and the mean of the naive cross over turned frames tends to
+/// the star's ratio: accumulated, the two-line form converges to `full` instead of stopping at a
+/// bias (docs/findings.md, "Accuracy across frames"). The mean of 16 turned frames of each
+/// (default scene, 128 × 96, k = 11, no blur), RMSE of the cross's against `full`'s: measured when
+/// this was written GTAO 0.0036, vb 0.0025; with a line divided by its own open visibility (the
+/// former rule) GTAO read 0.0130. Bound: 0.007, twice the larger measured.
+#[test]
+fn averaged_over_turned_frames_the_naive_cross_of_gtao_and_vb_tends_to_full() {
+    let device = Gpu::new();
+    let scene = default_scene();
+    let mut frame = Frame::ao_only(&device, &scene, 128, 96).unwrap();
+    let mean_of = |frame: &mut Frame, params: AoParams| {
+        let n = 16;
+        let mut sum = vec![0.0f64; 128 * 96];
+        for i in 0..n {
+            frame.record_ao(&AoParams { frame_index: i, ..params }).expect("record");
+            frame.run().expect("run");
+            for (s, a) in sum.iter_mut().zip(frame.read_ao_raw().expect("read")) {
+                *s += a as f64 / n as f64;
+            }
+        }
+        sum.into_iter().map(|s| s as f32).collect::<Vec<f32>>()
+    };
+    frame.run_gbuffer().unwrap();
+    let mask: Vec<bool> = frame.read_gbuffer().unwrap().texels.iter().map(|t| t[3] > 0.0).collect();
+    for technique in [Technique::Gtao, Technique::Vb] {
+        let base = AoParams { technique, size: 11, radius: scene.suggested_radius, blur: false, ..AoParams::default() };
+        let full = mean_of(&mut frame, AoParams { variant: Variant::Full, ..base });
+        let cross = mean_of(&mut frame, AoParams { variant: Variant::SeparableNaive, ..base });
+        let error = sepao::eval::metrics::rmse(&cross, &full, &mask);
+        eprintln!("{technique}: the naive cross's mean of 16 turned frames against full's: RMSE {error:.4}");
+        assert!(error < 0.007, "{technique}: {error}");
+    }
+}
