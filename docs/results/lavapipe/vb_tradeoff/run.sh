@@ -10,3 +10,5 @@ run() { local dir=$1; shift; echo "== $dir"; /usr/bin/time -f "$dir: %e s" "$SEP
 run default_T0.25 --sizes 5,11,21 --thickness 0.25
 run default_T0.5 --sizes 5,11,21 --thickness 0.5
 run interior_T0.25 --scene interior --sizes 11,21 --thickness 0.25
+# at equal samples a pixel: the presets (every technique and variant at the k its preset maps it to)
+run default_presets --presets low,medium,high,ultra --thickness 0.25
