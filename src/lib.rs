@@ -1,8 +1,9 @@
 //! # sepao — Separable Approximation of Ambient Occlusion, on Vulkan
 //!
 //! A reference implementation of Huang, Boubekeur, Ritschel, Holländer and Eisemann,
-//! *Separable Approximation of Ambient Occlusion* (Eurographics 2011 short paper), for three
-//! screen-space AO techniques (Crytek SSAO, volumetric obscurance, HBAO), each in full (≈k²
+//! *Separable Approximation of Ambient Occlusion* (Eurographics 2011 short paper), for the
+//! paper's three screen-space AO techniques (Crytek SSAO, volumetric obscurance, HBAO) and two
+//! after it (GTAO, and the visibility bitmask with GTAO's weights, `vb`), each in full (≈k²
 //! taps) and separable (≈2k taps) form, plus the paper's ablations.
 //!
 //! The layout follows the architecture; each module depends only on those below it in this

@@ -25,15 +25,14 @@
 // sin ε = (X - P)·n / (|X - P| |n_p|), so that limit is GTAO's own. It shares GTAO's fold: a tap
 // past the normal's zenith counts as its mirror image below it, and its slab reaches down from
 // there (a back face is never taken above its front), so a thicker slab covers at least what a
-// thinner one does. cos(2θ - γ) comes from sin ε
-// and cos ε by double angles; θ itself (for θ sin γ) is the one inverse a tap end needs
-// (`gtao_asin`, the polynomial GTAO uses; no acos).
+// thinner one does. cos(2θ - γ) comes from sin ε and cos ε by double angles; θ itself (for
+// θ sin γ) is the one inverse a tap end needs (`gtao_asin`, the polynomial GTAO uses; no acos).
 //
 // Rounding: a sector is set when the direction through its middle lies in a tap's interval: the
 // interval's ends u_lo ≤ u_hi become sector boundaries by rounding to the nearest,
 // bits [⌊32 u_lo + 1/2⌋, ⌊32 u_hi + 1/2⌋). Rounding to the nearest moves each end by at most half
 // a sector and neither darkens nor lightens on average; the paper's rule (floor the start, ceil
-// the width) never loses an interval thinner than a sector but darkens every interval by one
+// the width) never loses an interval thinner than a sector but widens every interval by half a
 // sector on average, which against GTAO (T → ∞) is a bias of up to 1/32 a side. With the rule
 // here, at T → ∞, a side's horizon moves the slice's occluded share by at most 1/64, so a star
 // of slices is GTAO's within 1/32 (tests/bitmask.rs measures it).
@@ -45,9 +44,9 @@
 // the tap marks the hull of its own interval and the previous tap's (the quadrilateral of their
 // fronts and backs, seen from P). A gap deeper than T between them (a pole before a wall) is not
 // bridged. It brings vb closer to both truths on every scene measured, most where T is thin
-// against the taps' spacing (docs/findings.md, "Visibility bitmask AO"). At T → ∞ every interval reaches the tangent
-// already, so the bridges change nothing there, and a thicker slab still covers at least what a
-// thinner one does.
+// against the taps' spacing (docs/findings.md, "Visibility bitmask AO"). At T → ∞ every interval
+// reaches the tangent already, so the bridges change nothing there, and a thicker slab still
+// covers at least what a thinner one does.
 //
 // Falloff: as GTAO's, a tap counts fully up to 0.95 R and not at all beyond R, both its ends'
 // elevations blended towards the tangent in between; a tap in the blend neither bridges nor is
