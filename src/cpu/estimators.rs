@@ -365,11 +365,6 @@ impl BitmaskAcc {
     fn share(&self, s: f32, side: usize) -> f32 {
         (self.k_top - vb_cumulative(&self.slice, s, side)) * self.inv_k_open
     }
-
-    /// The sectors set so far.
-    pub fn occupied(&self) -> u32 {
-        self.occupied
-    }
 }
 
 impl Estimator for Vb {
