@@ -252,6 +252,10 @@ pub struct TradeoffReport {
     /// Reports written before the layout was an option have none: they are the world layout's.
     #[serde(default = "world_layout")]
     pub layout: TapLayout,
+    /// The bitmask technique's thickness T, for its rows; none in the reports written before it
+    /// existed.
+    #[serde(default)]
+    pub thickness: Option<f32>,
     pub truth_rays: u32,
     pub schedule: Schedule,
     /// The frames of the pattern each error's spread was measured over; none in the reports
@@ -434,6 +438,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         height: options.height,
         radius,
         layout: options.layout,
+        thickness: Some(base_thickness),
         truth_rays: options.rays,
         schedule,
         error_frames: Some(options.error_frames),
@@ -460,7 +465,7 @@ impl TradeoffReport {
         let limit = &self.screen_space_limit;
         let _ = writeln!(
             s,
-            "## Accuracy against time — {}\n\nScene `{}`, {}×{}, R = {}, {} layout. Time: AO passes + blur, median over {} rounds × {} timed frame(s) \
+            "## Accuracy against time — {}\n\nScene `{}`, {}×{}, R = {}, {} layout{}. Time: AO passes + blur, median over {} rounds × {} timed frame(s) \
              (after {} warm-up frame(s) a round), every configuration interleaved with the others; ± the median absolute deviation.\n\n\
              References: `full` at the same k; the technique's own quantity integrated densely (own); cosine-weighted visibility marched \
              through the depth buffer, a shell {} R thick behind every surface (depth truth; RMS standard error {:.4}), and solid behind every \
@@ -475,6 +480,10 @@ impl TradeoffReport {
             self.height,
             self.radius,
             self.layout,
+            match self.thickness {
+                Some(t) if self.rows.iter().any(|r| r.technique.has_thickness()) => format!(", vb's thickness T = {t}"),
+                _ => String::new(),
+            },
             sch.rounds,
             sch.frames,
             sch.warmup,

@@ -3,6 +3,8 @@
 # pole-before-wall scene (a pole 0.1 thick, 0.3 before a wall, R = 1) for HBAO, GTAO and vb at
 # k = 11 and 21, vb's thickness T swept (0.1 is the pole's own). From the repository's root:
 #   cargo build --release && tools/quiet.sh bash docs/results/lavapipe/vb_pole/run.sh
+# The stored reports were written before a report recorded T: it was added to their tradeoff.json
+# from the settings below, and their tradeoff.md rewritten from it (sepao tradeoff --from).
 set -euo pipefail
 SEPAO=${SEPAO:-target/release/sepao}
 OUT=docs/results/lavapipe/vb_pole

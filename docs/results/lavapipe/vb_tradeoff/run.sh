@@ -3,6 +3,8 @@
 # the default scene and the interior, k = 5, 11, 21 (interior 11, 21), 256×192, vb at bevy's
 # T = 0.25 and (default scene) at T = 0.5 R, the depth truth's shell. From the repository's root:
 #   cargo build --release && tools/quiet.sh bash docs/results/lavapipe/vb_tradeoff/run.sh
+# The stored reports were written before a report recorded T: it was added to their tradeoff.json
+# from the settings below, and their tradeoff.md rewritten from it (sepao tradeoff --from).
 set -euo pipefail
 SEPAO=${SEPAO:-target/release/sepao}
 OUT=docs/results/lavapipe/vb_tradeoff
