@@ -107,8 +107,10 @@ fn a_bad_thickness_or_one_for_a_technique_without_one_is_a_clear_error() {
 /// 0.3 R before a wall): against the ray-traced mesh truth, `vb` full at its default thickness is
 /// closer than GTAO full, which takes the pole for a solid height field and darkens the wall
 /// behind it, and its naive cross keeps most of that. Measured when this was written (128 × 96,
-/// k = 21, the blur on, 256 rays): RMSE GTAO 0.0739, vb 0.0449 (0.61 ×), vb's cross 0.0453. Bounds: vb
-/// at most 0.75 × GTAO's error, its cross at most 0.8 ×.
+/// k = 21, the blur on, 256 rays): RMSE GTAO 0.0739, vb 0.0449 (0.61 ×), vb's cross 0.0453; over
+/// the halo alone (the wall and the floor within R of the pole's axis, 5502 px) GTAO 0.1043, vb
+/// 0.0562 (0.54 ×). Bounds: vb at most 0.75 × GTAO's error, its cross at most 0.8 ×, vb over the
+/// halo at most 0.7 ×.
 #[test]
 fn behind_a_thin_pole_vb_is_closer_to_the_mesh_truth_than_gtao() {
     use sepao::cpu::truth::{ray_traced_ao, TruthParams};
@@ -125,6 +127,32 @@ fn behind_a_thin_pole_vb_is_closer_to_the_mesh_truth_than_gtao() {
     let error = |ao: &[f32]| sepao::eval::metrics::rmse(ao, &truth, &mask);
     let (e_gtao, e_vb, e_cross) = (error(&gtao.gpu), error(&vb.gpu), error(&cross.gpu));
     eprintln!("pole before a wall, k = 21, against the mesh truth: GTAO {e_gtao:.4}, vb {e_vb:.4}, vb cross-naive {e_cross:.4}");
+    // The halo alone: the wall and the floor within R of the pole's axis (world x = 0, z = 0.35),
+    // the pole itself left out.
+    let to_world = scene.camera.view().inverse();
+    let g = &gtao.gbuffer;
+    let halo: Vec<bool> = (0..g.texels.len())
+        .map(|i| {
+            let t = g.texels[i];
+            if !(t[3] > 0.0) {
+                return false;
+            }
+            let (x, y) = ((i as u32 % g.width) as f32 + 0.5, (i as u32 / g.width) as f32 + 0.5);
+            let ray = glam::Vec3::new((x - g.intrinsics.principal[0]) / g.intrinsics.focal, -(y - g.intrinsics.principal[1]) / g.intrinsics.focal, -1.0);
+            let w = to_world.transform_point3(ray * t[3]);
+            let on_pole = w.x.abs() < 0.06 && (w.z - 0.35).abs() < 0.06;
+            !on_pole && (w.x * w.x + (w.z - 0.35) * (w.z - 0.35)).sqrt() < r
+        })
+        .collect();
+    let halo_error = |ao: &[f32]| sepao::eval::metrics::rmse(ao, &truth, &halo);
+    eprintln!(
+        "  over the wall and floor within R of the pole ({} px): GTAO {:.4}, vb {:.4}, vb cross-naive {:.4}",
+        halo.iter().filter(|&&h| h).count(),
+        halo_error(&gtao.gpu),
+        halo_error(&vb.gpu),
+        halo_error(&cross.gpu)
+    );
+    assert!(halo_error(&vb.gpu) <= 0.7 * halo_error(&gtao.gpu), "over the halo: vb against GTAO");
     assert!(e_vb <= 0.75 * e_gtao, "vb {e_vb} against GTAO {e_gtao}");
     assert!(e_cross <= 0.8 * e_gtao, "vb's cross {e_cross} against GTAO {e_gtao}");
 }
