@@ -79,7 +79,8 @@ fn vb_brightens_pixel_by_pixel_as_the_thickness_falls() {
 }
 
 /// A thickness is refused where it is wrong: 0, negative, NaN or infinite, by the parameters'
-/// check; and `render` refuses a thickness given to a technique that has none, naming the flag.
+/// check; and `render` and `shaders` refuse a thickness given to a technique that has none,
+/// naming the flag.
 #[test]
 fn a_bad_thickness_or_one_for_a_technique_without_one_is_a_clear_error() {
     for t in [0.0, -1.0, f32::NAN, f32::INFINITY] {
@@ -88,12 +89,16 @@ fn a_bad_thickness_or_one_for_a_technique_without_one_is_a_clear_error() {
         assert!(message.contains("thickness"), "{t}: {message}");
     }
     let out = Scratch::new("thickness-cli");
-    for (args, says) in [
-        (vec!["--technique", "gtao", "--thickness", "0.3"], "gtao has none"),
-        (vec!["--technique", "vb", "--thickness", "0"], "--thickness"),
-        (vec!["--technique", "vb", "--thickness", "nan"], "--thickness"),
+    for (command, args, says) in [
+        ("render", vec!["--technique", "gtao", "--thickness", "0.3"], "gtao has none"),
+        ("shaders", vec!["--technique", "hbao", "--thickness", "0.3"], "hbao has none"),
+        ("render", vec!["--technique", "vb", "--thickness", "0"], "--thickness"),
+        ("render", vec!["--technique", "vb", "--thickness", "nan"], "--thickness"),
     ] {
-        let mut all = vec!["render", "--width", "32", "--height", "24", "--out", out.arg()];
+        let mut all = vec![command, "--out", out.arg()];
+        if command == "render" {
+            all.extend(["--width", "32", "--height", "24"]);
+        }
         all.extend(args.iter().copied());
         let run = sepao(&all);
         assert!(!run.status.success(), "{args:?} was accepted");

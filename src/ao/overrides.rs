@@ -81,7 +81,7 @@ pub struct AoRun {
     pub blur: Option<BlurKind>,
     /// The bitmask technique's (vb) thickness T in scene units: every surface is taken to be a
     /// slab this thick, and light passes behind it (default: the scene file's, else 0.25, bevy's
-    /// constant). The other techniques have none: `render` refuses it with them.
+    /// constant). The other techniques have none: `render`, `view` and `shaders` refuse it with them.
     #[arg(long, value_parser = positive_finite)]
     pub thickness: Option<f32>,
 }
