@@ -114,7 +114,7 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
     let x_range = x_range.start..x_range.end * 1.35;
     // Room above the points for the legend.
     let y_range = log_range(rows.iter().map(|r| (view.error)(r)), 1.25);
-    let y_range = y_range.start..y_range.end * 2.2;
+    let y_range = y_range.start..y_range.end * 3.2;
     let x_end = x_range.end;
     let mut chart = ChartBuilder::on(area)
         .margin(16)
