@@ -146,6 +146,10 @@ pub struct TradeoffRow {
     #[serde(deserialize_with = "psnr_from_json")]
     pub psnr_vs_mesh_truth: f64,
     pub flip_vs_mesh_truth: f64,
+    /// Yee 2004 against the mesh truth: failing pixels (the truth's ray noise counts too, alike
+    /// for every row); none in the reports written before it was measured.
+    #[serde(default)]
+    pub yee_failing_pixels_vs_mesh_truth: Option<usize>,
     /// On the frontier (by time and RMSE against the own reference), over all configurations.
     pub pareto_own: bool,
     /// The same, among the configurations of this row's technique.
@@ -176,6 +180,7 @@ pub struct CsvRow {
     pub rmse_vs_mesh_truth_mad: Option<Fixed<6>>,
     pub psnr_vs_mesh_truth: Fixed<2>,
     pub flip_vs_mesh_truth: Fixed<5>,
+    pub yee_failing_pixels_vs_mesh_truth: Option<usize>,
     pub pareto_own: bool,
     pub pareto_own_in_technique: bool,
     pub pareto_mesh: bool,
@@ -203,6 +208,7 @@ impl CsvRow {
             rmse_vs_mesh_truth_mad: r.rmse_vs_mesh_truth_mad.map(Fixed),
             psnr_vs_mesh_truth: Fixed(r.psnr_vs_mesh_truth),
             flip_vs_mesh_truth: Fixed(r.flip_vs_mesh_truth),
+            yee_failing_pixels_vs_mesh_truth: r.yee_failing_pixels_vs_mesh_truth,
             pareto_own: r.pareto_own,
             pareto_own_in_technique: r.pareto_own_in_technique,
             pareto_mesh: r.pareto_mesh,
@@ -423,6 +429,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             rmse_vs_mesh_truth_mad: Some(Spread::of(&mesh_errors).mad),
             psnr_vs_mesh_truth: psnr(&ao, &mesh_truth.ao, &mask),
             flip_vs_mesh_truth: flip(&mesh_rgb, &rgb(&ao)),
+            yee_failing_pixels_vs_mesh_truth: Some(yee(&mesh_rgb, &rgb(&ao), &YeeOptions::default()).failing_pixels),
             pareto_own: false,
             pareto_own_in_technique: false,
             pareto_mesh: false,
@@ -497,7 +504,7 @@ impl TradeoffReport {
         );
         let mut table = MarkdownTable::new([
             "technique", "variant", "preset", "k", "samples/px", "ms", "RMSE vs full", "Yee px vs full", "RMSE vs own", "RMSE vs depth truth (solid)", "RMSE vs mesh truth", "PSNR vs mesh",
-            "FLIP vs mesh", "",
+            "FLIP vs mesh", "Yee px vs mesh", "",
         ]);
         for r in &self.rows {
             let marks = format!(
@@ -519,6 +526,7 @@ impl TradeoffReport {
                 error_cell(r.rmse_vs_mesh_truth, r.rmse_vs_mesh_truth_mad),
                 format!("{:.1}", r.psnr_vs_mesh_truth),
                 format!("{:.4}", r.flip_vs_mesh_truth),
+                r.yee_failing_pixels_vs_mesh_truth.map_or("–".to_string(), |n| n.to_string()),
                 marks,
             ]);
         }
@@ -621,6 +629,7 @@ mod tests {
             rmse_vs_mesh_truth_mad: error_mad,
             psnr_vs_mesh_truth: 20.0,
             flip_vs_mesh_truth: 0.1,
+            yee_failing_pixels_vs_mesh_truth: None,
             pareto_own: false,
             pareto_own_in_technique: false,
             pareto_mesh: false,
