@@ -125,8 +125,7 @@ fn mirror_mask(mask: &[bool], w: u32) -> Vec<bool> {
 /// same form without transport (the polar cross for VO, the naive cross for HBAO and GTAO).
 /// Bounds: half the RMSE measured (128 × 96, k = 9, the default separable blur): VO 0.0026
 /// unblurred and 0.0011 blurred, HBAO 0.021 and 0.0090, GTAO 0.0383 and 0.0148, VB 0.0384 and
-/// 0.0148 (GTAO's and VB's since their lines are divided by D(P), slice.glsl; GTAO's were 0.033
-/// and 0.013 before). For Crytek the transport is all but inert, and this is
+/// 0.0148. For Crytek the transport is all but inert, and this is
 /// asserted too: its neighbours' middle taps are point samples that a crease almost never
 /// occludes (1 pixel in 12k on this scene), so its `separable` equals `separable-polar` within
 /// 1e-4 RMSE (measured 0).
@@ -162,9 +161,7 @@ fn the_transport_changes_the_image_at_creases() {
 /// On the default scene (256 × 192, k = 9), against `full`, blur off and on (the default
 /// separable blur): `separable` stays within its measured RMSE plus 25 % (measured: Crytek
 /// 0.0255 and 0.0051, VO 0.0202 and 0.0038, HBAO 0.0201 and 0.0078, GTAO 0.0424 and 0.0150,
-/// VB at T = 0.25 0.0294 and 0.0110; GTAO's were 0.0432 and 0.0193 before its lines were divided
-/// by D(P)),
-/// and the orderings docs/findings.md reports hold: `separable` is
+/// VB at T = 0.25 0.0294 and 0.0110), and the orderings docs/findings.md reports hold: `separable` is
 /// closer than `single-axis-2k` for every technique, and with the blur `separable-polar` is
 /// closer than `separable-naive` for Crytek and VO.
 #[test]

@@ -317,7 +317,6 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     let mut frame = Frame::ao_only(device, scene, options.width, options.height)?;
     let base = AoParams { radius, layout: options.layout, thickness: options.thickness, ..AoParams::default() };
     base.validate()?;
-    let base_thickness = base.thickness;
     // Groups of configurations: one per size, or per preset; each technique's full form first.
     let groups: Vec<(Option<Preset>, Option<u32>)> = if options.presets.is_empty() {
         options.sizes.iter().map(|&k| (None, Some(k))).collect()
@@ -365,8 +364,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         .techniques
         .iter()
         .map(|&technique| {
-            cache.get_or_compute("own-reference", &dense_reference_name(technique, radius, base_thickness), || {
-                let ao = dense_reference(&gbuffer, technique, radius, base_thickness);
+            cache.get_or_compute("own-reference", &dense_reference_name(technique, radius, base.thickness), || {
+                let ao = dense_reference(&gbuffer, technique, radius, base.thickness);
                 TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
             })
         })
@@ -445,7 +444,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         height: options.height,
         radius,
         layout: options.layout,
-        thickness: Some(base_thickness),
+        thickness: Some(base.thickness),
         truth_rays: options.rays,
         schedule,
         error_frames: Some(options.error_frames),
