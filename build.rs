@@ -38,6 +38,9 @@ const AO_BINDINGS: &[(&str, u32)] = &[
     ("TAP_DEPTH", 13),
     ("TAP_DEPTH_LEVELS", 14),
     ("AO_BLUR_X", 15),
+    ("GBUFFER_FULL", 16),
+    ("AO_UPSAMPLED", 17),
+    ("GBUFFER_HALF", 18),
 ];
 /// The shading's set (shading.comp), and the sizes of its arrays.
 const SHADING_BINDINGS: &[(&str, u32)] = &[("GBUFFER", 0), ("ALBEDO", 1), ("FINAL", 2), ("LIGHTS", 3), ("AO", 4), ("SHADOW_MAPS", 5)];
@@ -74,6 +77,11 @@ const MODES: &[(&str, i32, &str)] = &[
     ("BLUR_X", 1, "ao_blur.comp mode: the geometry-aware blur along x, into AO_BLUR_X"),
     ("BLUR_Y", 2, "ao_blur.comp mode: the geometry-aware blur along y, from AO_BLUR_X"),
     ("BLUR_BOX", 3, "ao_blur.comp mode: the window's box weights alone, background excluded"),
+    ("DOWNSAMPLE_NEAREST", 0, "ao_downsample.comp mode: each 2 x 2 block's nearest texel (least depth)"),
+    ("DOWNSAMPLE_FARTHEST", 1, "ao_downsample.comp mode: each 2 x 2 block's farthest texel (greatest depth)"),
+    ("DOWNSAMPLE_CHECKER", 2, "ao_downsample.comp mode: nearest and farthest alternating in a checkerboard over the half-size pixels"),
+    ("UPSAMPLE_JOINT", 1, "ao_upsample.comp mode bit: bilinear weights times the geometric weight against the full-size pixel; without it bilinear alone"),
+    ("UPSAMPLE_READS_BLURRED", 2, "ao_upsample.comp mode bit: upsample the blurred half-size AO (AO); without it the unblurred (AO_RAW)"),
     ("VIEW_MODE_ONE", 0, "view_compose.comp mode: the variant's picture"),
     ("VIEW_MODE_SPLIT", 1, "view_compose.comp mode: the full form left of the divider, the variant right of it"),
     ("VIEW_MODE_DIFFERENCE", 2, "view_compose.comp mode: |variant − full| × gain"),
@@ -126,6 +134,8 @@ const SHARED: &[(&str, &str, &[&str])] = &[
     ("depth_mip.comp", "", &[]),
     ("tap_depth.comp", "", &[]),
     ("tap_depth.comp", "R16F", &["TAP_CHAIN_R16F"]),
+    ("ao_downsample.comp", "", &[]),
+    ("ao_upsample.comp", "", &[]),
     ("gbuffer.vert", "", &[]),
     ("gbuffer.vert", "ALBEDO", &["GBUFFER_ALBEDO"]),
     ("gbuffer.frag", "", &[]),

@@ -42,7 +42,7 @@ pub mod viewer;
 pub mod vk;
 
 pub use error::{Error, Result};
-pub use ao::technique::{AoParams, BlurKind, Preset, TapDepth, TapLayout, Technique, Variant};
+pub use ao::technique::{AoParams, AoScale, BlurKind, Downsample, Preset, TapDepth, TapLayout, Technique, Upsample, Variant};
 
 use std::sync::Arc;
 

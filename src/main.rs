@@ -341,7 +341,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Shaders { choice, run, no_blur, width, height, fov, out } => {
             let ao = sepao::ao::overrides::AoOverrides { choice, run, power: None };
             let params = sepao::AoParams { blur: !no_blur, ..ao.resolve(sepao::AoParams::default().radius) };
-            ao.check_thickness(&params)?;
+            ao.check_applicable(&params)?;
             let options = sepao::experiments::shader_export::ShaderExportOptions { params, width, height, fov_y_deg: fov, ..Default::default() };
             for path in sepao::experiments::shader_export::export(&options)?.write(&out)? {
                 println!("wrote {}", path.display());

@@ -31,6 +31,8 @@ pub fn kernel_file(kernel: Kernel) -> &'static str {
         Kernel::Transport => "ao_transport.comp",
         Kernel::Cross => "ao_cross.comp",
         Kernel::TapDepth => "tap_depth.comp",
+        Kernel::Downsample => "ao_downsample.comp",
+        Kernel::Upsample => "ao_upsample.comp",
     }
 }
 
@@ -59,6 +61,8 @@ pub fn kernel(spec: &KernelSpec) -> Result<(String, &'static [u32])> {
         Kernel::Accumulate => return Ok(("ao_accumulate".to_string(), AO_ACCUMULATE_COMP)),
         Kernel::TapDepth if spec.tap_depth == TapDepth::R16f => return Ok(("tap_depth r16f".to_string(), TAP_DEPTH_COMP_R16F)),
         Kernel::TapDepth => return Ok(("tap_depth r32f".to_string(), TAP_DEPTH_COMP)),
+        Kernel::Downsample => return Ok(("ao_downsample".to_string(), AO_DOWNSAMPLE_COMP)),
+        Kernel::Upsample => return Ok(("ao_upsample".to_string(), AO_UPSAMPLE_COMP)),
         Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => kernel_file(kernel),
     };
     let (technique, floor) = (spec.technique.ok_or_else(|| Error::Other(format!("{file}: a per-technique kernel with no technique")))?, spec.floor);

@@ -27,6 +27,10 @@ fn plans() -> Vec<AoParams> {
         let compact = AoParams { technique, variant: cross, size: 7, radius: 2.0, depth_mip: true, ..AoParams::default() };
         all.push(AoParams { tap_depth: sepao::TapDepth::R16f, blur_kind: sepao::BlurKind::Separable, ..compact });
         all.push(AoParams { tap_depth: sepao::TapDepth::R32f, blur_kind: sepao::BlurKind::Box, depth_mip: false, ..compact });
+        // at half resolution: the downsample and the upsample around the passes, each rule and filter
+        let rule = sepao::Downsample::ALL[all.len() % 3];
+        all.push(AoParams { ao_scale: sepao::AoScale::Half, downsample: rule, ..compact });
+        all.push(AoParams { variant: sepao::Variant::Full, ao_scale: sepao::AoScale::Half, upsample: sepao::Upsample::Bilinear, blur: false, ..compact });
     }
     all
 }
@@ -216,6 +220,16 @@ fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, tap_format: &str) -> Ve
         Kernel::DepthMip => vec![gbuffer, storage(7, "GBUFFER_LEVELS", "rgba32f", "writeonly", "u_gbuffer_levels[5]")],
         Kernel::TapDepth => vec![gbuffer, storage(14, "TAP_DEPTH_LEVELS", tap_format, "writeonly", "u_tap_levels[6]")],
         Kernel::Accumulate => unreachable!("no plan here accumulates"),
+        // --ao-scale 1/2: the frame's G-buffer in, one texel of each block out
+        Kernel::Downsample => vec![storage(16, "GBUFFER_FULL", "rgba32f", "readonly", "u_gbuffer_full"), storage(18, "GBUFFER_HALF", "rgba32f", "writeonly", "u_gbuffer_half")],
+        // both G-buffers, the half-size AO blurred or not (a mode bit picks which), the full-size AO out
+        Kernel::Upsample => vec![
+            gbuffer,
+            storage(3, "AO_RAW", "r32f", "readonly", "u_ao_raw"),
+            storage(4, "AO", "r32f", "readonly", "u_ao"),
+            storage(16, "GBUFFER_FULL", "rgba32f", "readonly", "u_gbuffer_full"),
+            storage(17, "AO_UPSAMPLED", "r32f", "writeonly", "u_ao_upsampled"),
+        ],
     };
     all.sort_by_key(|b| b.0);
     all
@@ -232,7 +246,7 @@ fn spec_ids_by_hand(kernel: Kernel, weighted_sums: bool) -> Vec<u32> {
         Kernel::Cross if !weighted_sums => vec![1, 2, 3, 4, 5, 6, 7],
         Kernel::Line | Kernel::Transport | Kernel::Cross => (0..8).collect(),
         Kernel::Blur => vec![0, 3, 4, 5],
-        Kernel::DepthMip | Kernel::TapDepth => vec![0, 4, 5],
+        Kernel::DepthMip | Kernel::TapDepth | Kernel::Downsample | Kernel::Upsample => vec![0, 4, 5],
         Kernel::Accumulate => unreachable!("no plan here accumulates"),
     }
 }
@@ -250,6 +264,11 @@ fn each_header_states_what_its_spirv_declares() {
     let image = [64, 48];
     let mip = [[32, 24], [16, 12], [8, 6], [4, 3], [2, 2]];
     let chain = [[64, 48], [32, 24], [16, 12], [8, 6], [4, 3], [2, 2]];
+    // at --ao-scale 1/2 every pass but the upsample runs over 512 × 384: the MIP's level 1 is
+    // 256 × 192 (⌈512/32⌉ · 16), the chain's level 0 512 × 384
+    let half_image = [32, 24];
+    let half_mip = [[16, 12], [8, 6], [4, 3], [2, 2], [1, 1]];
+    let half_chain = [[32, 24], [16, 12], [8, 6], [4, 3], [2, 2], [1, 1]];
     let scratch = Scratch::new("shaders-header");
     for (i, params) in plans().into_iter().enumerate() {
         let dir = scratch.join(format!("plan{i}"));
@@ -279,11 +298,15 @@ fn each_header_states_what_its_spirv_declares() {
             let fields: Vec<(usize, &str, &str)> = header.push.iter().map(|(o, t, n, _)| (*o, t.as_str(), n.as_str())).collect();
             assert_eq!(fields, push_fields, "{what}: the push fields");
             assert_eq!(declared.push_offsets, push_fields.map(|f| f.0 as u32), "{what}: the SPIR-V's push offsets");
-            assert_eq!(header.push[0].3, "(1024, 768)", "{what}: the pushed size");
+            let half = params.ao_scale == sepao::AoScale::Half && kernel != Kernel::Upsample;
+            assert_eq!(header.push[0].3, if half { "(512, 384)" } else { "(1024, 768)" }, "{what}: the pushed size");
             // the dispatch
             let expected: Vec<[u32; 2]> = match kernel {
+                Kernel::DepthMip if half => half_mip.to_vec(),
                 Kernel::DepthMip => mip.to_vec(),
+                Kernel::TapDepth if params.depth_mip && half => half_chain.to_vec(),
                 Kernel::TapDepth if params.depth_mip => chain.to_vec(),
+                _ if half => vec![half_image],
                 _ => vec![image],
             };
             assert_eq!(header.dispatch, expected, "{what}: the dispatch");

@@ -66,6 +66,8 @@ pub enum PassId {
     AoAccumulate,
     AoBlurX,
     AoBlurY,
+    AoDownsample,
+    AoUpsample,
     ShadowMap,
     Shading,
 }
@@ -89,14 +91,17 @@ impl PassId {
             PassId::AoAccumulate => "ao_accumulate",
             PassId::AoBlurX => "ao_blur_x",
             PassId::AoBlurY => "ao_blur_y",
+            PassId::AoDownsample => "ao_downsample",
+            PassId::AoUpsample => "ao_upsample",
             PassId::ShadowMap => "shadow_map",
             PassId::Shading => "shading",
         }
     }
 
     /// The AO passes proper, what Table 1 times: the estimator's passes, the depth MIP's
-    /// prefilter and the compact taps' one; not the G-buffer, the blur, the accumulation, the
-    /// shadow maps or the shading.
+    /// prefilter, the compact taps' one and, at half resolution, the downsample and the upsample
+    /// (without which there is no full-size AO); not the G-buffer, the blur, the accumulation,
+    /// the shadow maps or the shading.
     pub fn is_ao(self) -> bool {
         !matches!(self, PassId::Gbuffer | PassId::AoAccumulate | PassId::ShadowMap | PassId::Shading) && !self.is_blur()
     }

@@ -15,7 +15,7 @@
 //! The precedence, highest first: the command line, the scene file, the defaults
 //! (`cli.over(&scene_file).resolve(suggested_radius)`).
 
-use super::technique::{AoParams, BlurKind, Preset, TapDepth, TapLayout, Technique, Variant};
+use super::technique::{AoParams, AoScale, BlurKind, Downsample, Preset, TapDepth, TapLayout, Technique, Upsample, Variant};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Deserializer};
 use std::fmt::Display;
@@ -84,6 +84,21 @@ pub struct AoRun {
     /// constant). The other techniques have none: `render`, `view` and `shaders` refuse it with them.
     #[arg(long, value_parser = positive_finite)]
     pub thickness: Option<f32>,
+    /// The AO's resolution against the G-buffer's: 1 (the default) or 1/2 (the AO and its blur
+    /// at half width and height from a downsampled G-buffer, then upsampled to full size).
+    #[arg(long)]
+    #[serde(default, deserialize_with = "by_name")]
+    pub ao_scale: Option<AoScale>,
+    /// At --ao-scale 1/2, which texel of each 2 × 2 block the AO sees: nearest (the default),
+    /// farthest, or checker (the two alternating).
+    #[arg(long)]
+    #[serde(default, deserialize_with = "by_name")]
+    pub downsample: Option<Downsample>,
+    /// At --ao-scale 1/2, how the AO returns to full size: joint (bilinear weights times the
+    /// geometric weight against the full-size pixel; the default) or bilinear (the control).
+    #[arg(long)]
+    #[serde(default, deserialize_with = "by_name")]
+    pub upsample: Option<Upsample>,
 }
 
 /// Every AO parameter a user may set; `None` leaves it to the layer below. Its doc comments are
@@ -138,12 +153,15 @@ impl AoRun {
             tap_depth: self.tap_depth.or(base.tap_depth),
             blur: self.blur.or(base.blur),
             thickness: self.thickness.or(base.thickness),
+            ao_scale: self.ao_scale.or(base.ao_scale),
+            downsample: self.downsample.or(base.downsample),
+            upsample: self.upsample.or(base.upsample),
         }
     }
 
     /// Sets in `params` what this layer sets.
     pub fn apply(&self, params: &mut AoParams) {
-        let AoRun { radius, pattern, layout, depth_mip, tap_depth, blur, thickness } = *self;
+        let AoRun { radius, pattern, layout, depth_mip, tap_depth, blur, thickness, ao_scale, downsample, upsample } = *self;
         params.radius = radius.unwrap_or(params.radius);
         params.pattern = pattern.unwrap_or(params.pattern);
         params.layout = layout.unwrap_or(params.layout);
@@ -151,6 +169,9 @@ impl AoRun {
         params.tap_depth = tap_depth.unwrap_or(params.tap_depth);
         params.blur_kind = blur.unwrap_or(params.blur_kind);
         params.thickness = thickness.unwrap_or(params.thickness);
+        params.ao_scale = ao_scale.unwrap_or(params.ao_scale);
+        params.downsample = downsample.unwrap_or(params.downsample);
+        params.upsample = upsample.unwrap_or(params.upsample);
     }
 
     /// The parameters: each one set here, else [`AoParams::default`]'s, the radius else
@@ -178,16 +199,26 @@ impl AoOverrides {
         params
     }
 
-    /// Refuses a thickness given with a technique that has none (the command line's or a scene
-    /// file's), naming where it came from: a thickness that changes nothing is a mistake.
-    pub fn check_thickness(&self, params: &AoParams) -> Result<()> {
-        match self.run.thickness {
-            Some(t) if !params.technique.has_thickness() => Err(Error::InvalidParameter(format!(
+    /// Refuses a parameter given where it changes nothing (the command line's or a scene file's),
+    /// naming where it came from: a thickness with a technique that has none, a downsample rule or
+    /// an upsample filter at full resolution. A setting that changes nothing is a mistake.
+    pub fn check_applicable(&self, params: &AoParams) -> Result<()> {
+        if let Some(t) = self.run.thickness.filter(|_| !params.technique.has_thickness()) {
+            return Err(Error::InvalidParameter(format!(
                 "thickness {t}: --thickness (a scene file's [ao] thickness) is the bitmask technique's (vb); {} has none",
                 params.technique
-            ))),
-            _ => Ok(()),
+            )));
         }
+        if params.ao_scale == AoScale::Full {
+            let resampling = [("--downsample", self.run.downsample.map(|d| d.name())), ("--upsample", self.run.upsample.map(|u| u.name()))];
+            if let Some((flag, Some(value))) = resampling.into_iter().find(|(_, v)| v.is_some()) {
+                return Err(Error::InvalidParameter(format!(
+                    "{flag} {value}: it applies at --ao-scale 1/2 only (a scene file's [ao] {}), and the AO runs at full resolution",
+                    &flag[2..]
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// The display power: AO^power in the shading and the AO picture.
@@ -391,7 +422,9 @@ mod tests {
             ("blur = \"gauss\"", "unknown blur \"gauss\"; expected one of: bilateral, separable, box"),
             ("power = 0.0", "[ao] power 0: must be a positive, finite number"),
             ("radius = \"big\"", "invalid type"),
-            ("kernel = 3", "unknown field `kernel`, expected one of technique, variant, size, preset, radius, pattern, layout, depth_mip, tap_depth, blur, thickness, power"),
+            ("kernel = 3", "unknown field `kernel`, expected one of technique, variant, size, preset, radius, pattern, layout, depth_mip, tap_depth, blur, thickness, ao_scale, downsample, upsample, power"),
+            ("ao_scale = \"1/3\"", "unknown AO scale \"1/3\"; expected one of: 1, 1/2"),
+            ("downsample = \"mean\"", "unknown downsample rule \"mean\"; expected one of: nearest, farthest, checker"),
         ] {
             let error = toml::from_str::<AoOverrides>(toml).map(|_| ()).unwrap_err();
             assert!(error.message().contains(says), "{toml}: {}", error.message());
@@ -400,6 +433,12 @@ mod tests {
         let thin = toml::from_str::<AoOverrides>("technique = \"vb\"\nthickness = -0.5").expect("a number");
         let bad = thin.resolve(1.0).validate().unwrap_err().to_string();
         assert!(bad.contains("thickness -0.5"), "{bad}");
+        // the resampling settings at full resolution change nothing, and a scene file's are refused as the flags are
+        let stray = toml::from_str::<AoOverrides>("upsample = \"bilinear\"").expect("a filter");
+        let bad = stray.check_applicable(&stray.resolve(1.0)).unwrap_err().to_string();
+        assert!(bad.contains("--upsample bilinear") && bad.contains("--ao-scale 1/2") && bad.contains("[ao] upsample"), "{bad}");
+        let half = toml::from_str::<AoOverrides>("ao_scale = \"1/2\"\ndownsample = \"checker\"").expect("a scale and a rule");
+        assert!(half.check_applicable(&half.resolve(1.0)).is_ok());
         let even = AoOverrides { choice: AoChoice { size: Some(4), ..AoChoice::default() }, ..AoOverrides::default() };
         let bad = even.resolve(1.0).validate().unwrap_err().to_string();
         assert!(bad.contains("size 4") && bad.contains("odd"), "{bad}");

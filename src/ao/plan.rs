@@ -7,7 +7,7 @@
 //! arithmetic.
 
 use super::pattern::FrameTable;
-use super::technique::{AoParams, BlurKind, EstimatorKind, TapDepth, TapLayout, Technique, Variant};
+use super::technique::{AoParams, AoScale, BlurKind, Downsample, EstimatorKind, TapDepth, TapLayout, Technique, Upsample, Variant};
 use super::{Intrinsics, PassId};
 
 /// The push constants of every AO kernel (`AoPush` in glsl/include/ao_common.glsl): what varies
@@ -32,7 +32,8 @@ pub struct AoPush {
 // The kernels' mode values: build.rs's `MODES` table, shared with the GLSL through
 // ao_layout.glsl. Only `Mode::value` and `TapDepth`'s value below read them.
 use super::layout::{
-    ACCUMULATE_CLAMP, ACCUMULATE_READS_BLURRED, BLUR_BILATERAL, BLUR_BOX, BLUR_X, BLUR_Y, CROSS_NAIVE, CROSS_POLAR, LINE_AO, LINE_OCC, LINE_SUMS,
+    ACCUMULATE_CLAMP, ACCUMULATE_READS_BLURRED, BLUR_BILATERAL, BLUR_BOX, BLUR_X, BLUR_Y, CROSS_NAIVE, CROSS_POLAR, DOWNSAMPLE_CHECKER, DOWNSAMPLE_FARTHEST,
+    DOWNSAMPLE_NEAREST, LINE_AO, LINE_OCC, LINE_SUMS, UPSAMPLE_JOINT, UPSAMPLE_READS_BLURRED,
     LINE_SUMS_AND_NEAR, TAP_DEPTH_GBUFFER, TAP_DEPTH_R16F, TAP_DEPTH_R32F, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR,
     TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
 };
@@ -84,13 +85,17 @@ pub enum Kernel {
     /// tap_depth.comp: the compact taps' depth chain, a dispatch for level 0 and each MIP level,
     /// r32f or r16f.
     TapDepth,
+    /// ao_downsample.comp: the half-size G-buffer (`--ao-scale 1/2`).
+    Downsample,
+    /// ao_upsample.comp: the half-size AO to full size.
+    Upsample,
 }
 
 impl Kernel {
     /// The blur, the prefilters and the accumulation serve every technique: one SPIR-V each,
     /// and no floor twin.
     pub fn is_shared(self) -> bool {
-        matches!(self, Kernel::Blur | Kernel::DepthMip | Kernel::Accumulate | Kernel::TapDepth)
+        matches!(self, Kernel::Blur | Kernel::DepthMip | Kernel::Accumulate | Kernel::TapDepth | Kernel::Downsample | Kernel::Upsample)
     }
 
     /// The per-technique kernels, each built also as its floor twin (`ESTIMATOR_FLOOR`).
@@ -169,6 +174,11 @@ pub enum Mode {
     /// The accumulation; it reads the blurred AO (the blur runs before it) or the unblurred, and
     /// clamps the history or not.
     Accumulate { blurred_input: bool, clamp: bool },
+    /// The half-size G-buffer, by its rule.
+    Downsample(Downsample),
+    /// The half-size AO to full size: the blurred or the unblurred, by the joint weights or the
+    /// bilinear alone.
+    Upsample { blurred_input: bool, filter: Upsample },
 }
 
 impl Mode {
@@ -182,6 +192,8 @@ impl Mode {
             Mode::DepthMip { .. } => Kernel::DepthMip,
             Mode::TapDepth { .. } => Kernel::TapDepth,
             Mode::Accumulate { .. } => Kernel::Accumulate,
+            Mode::Downsample(_) => Kernel::Downsample,
+            Mode::Upsample { .. } => Kernel::Upsample,
         }
     }
 
@@ -207,6 +219,10 @@ impl Mode {
             Mode::Blur(BlurStep::Box) => BLUR_BOX,
             Mode::DepthMip { level } | Mode::TapDepth { level } => level as i32,
             Mode::Accumulate { blurred_input, clamp } => bit(blurred_input, ACCUMULATE_READS_BLURRED) | bit(clamp, ACCUMULATE_CLAMP),
+            Mode::Downsample(Downsample::Nearest) => DOWNSAMPLE_NEAREST,
+            Mode::Downsample(Downsample::Farthest) => DOWNSAMPLE_FARTHEST,
+            Mode::Downsample(Downsample::Checker) => DOWNSAMPLE_CHECKER,
+            Mode::Upsample { blurred_input, filter } => bit(blurred_input, UPSAMPLE_READS_BLURRED) | bit(filter == Upsample::Joint, UPSAMPLE_JOINT),
         }
     }
 }
@@ -280,7 +296,7 @@ impl KernelSpec {
             Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => self,
             Kernel::Blur => KernelSpec { pattern: self.pattern, ..shared },
             Kernel::TapDepth => KernelSpec { tap_depth: self.tap_depth, ..shared },
-            Kernel::DepthMip | Kernel::Accumulate => shared,
+            Kernel::DepthMip | Kernel::Accumulate | Kernel::Downsample | Kernel::Upsample => shared,
         }
     }
 
@@ -342,6 +358,8 @@ impl KernelSpec {
             Mode::Accumulate { blurred_input, .. } => {
                 (Images::of(&[if blurred_input { Ao } else { AoRaw }, History, PrevGbuffer]), Images::of(&[AoTemporal, History]))
             }
+            Mode::Downsample(_) => (Images::of(&[]), Images::of(&[HalfGbuffer])),
+            Mode::Upsample { blurred_input, .. } => (Images::of(&[if blurred_input { Ao } else { AoRaw }, HalfGbuffer]), Images::of(&[AoUpsampled])),
         };
         if self.kernel().walks_taps() && self.tap_depth != super::technique::TapDepth::Gbuffer {
             reads.push(TapDepth);
@@ -378,10 +396,15 @@ pub enum PassImage {
     PrevGbuffer,
     /// `TAP_DEPTH` / `TAP_DEPTH_LEVELS`: the compact taps' depth chain.
     TapDepth,
+    /// `GBUFFER_HALF` / `GBUFFER` at `--ao-scale 1/2`: the half-size G-buffer the downsample
+    /// writes, which every later AO pass reads where it reads its G-buffer.
+    HalfGbuffer,
+    /// `AO_UPSAMPLED`: the half-size AO brought to full size.
+    AoUpsampled,
 }
 
 impl PassImage {
-    pub const ALL: [PassImage; 10] = [
+    pub const ALL: [PassImage; 12] = [
         PassImage::OccLine,
         PassImage::LineSums,
         PassImage::AoRaw,
@@ -392,6 +415,8 @@ impl PassImage {
         PassImage::History,
         PassImage::PrevGbuffer,
         PassImage::TapDepth,
+        PassImage::HalfGbuffer,
+        PassImage::AoUpsampled,
     ];
 
     /// The binding's name in build.rs's table, where the image is written or read (the depth
@@ -411,6 +436,9 @@ impl PassImage {
             PassImage::PrevGbuffer => "PREV_GBUFFER",
             PassImage::TapDepth if written => "TAP_DEPTH_LEVELS",
             PassImage::TapDepth => "TAP_DEPTH",
+            PassImage::HalfGbuffer if written => "GBUFFER_HALF",
+            PassImage::HalfGbuffer => "GBUFFER",
+            PassImage::AoUpsampled => "AO_UPSAMPLED",
         }
     }
 }
@@ -496,6 +524,16 @@ impl Pass {
         self.reads.as_slice()
     }
 
+    /// The pass at half resolution reads the half-size G-buffer where it reads its G-buffer: a
+    /// read its kernel does not declare (every kernel reads a G-buffer), made explicit so the
+    /// barrier after the downsample follows from the declarations.
+    fn reading_the_half_gbuffer(mut self) -> Pass {
+        if !self.reads.contains(PassImage::HalfGbuffer) {
+            self.reads.push(PassImage::HalfGbuffer);
+        }
+        self
+    }
+
     /// The pipelines of the pass's dispatches: one for an AO pass, one a level for a prefilter
     /// (the depth MIP's levels 1 … L, the compact chain's 0 … L), each its level as its mode.
     pub fn dispatch_specs(&self) -> Vec<KernelSpec> {
@@ -510,11 +548,13 @@ impl Pass {
         self.last_level
     }
 
-    /// Each dispatch of the pass over a `width × height` image ([`Pass::dispatch_specs`]), with
-    /// its grid of `workgroup`-sized workgroups: an AO pass covers the image; a prefilter's
-    /// level l covers that level (the depth MIP's [`depth_mip_base`] >> (l − 1), the compact
-    /// chain's [`tap_depth_base`] >> l). What the GPU records and `sepao shaders` writes.
-    pub fn dispatch_grid(&self, (width, height): (u32, u32), workgroup: [u32; 2]) -> Vec<(KernelSpec, [u32; 2])> {
+    /// Each dispatch of the pass ([`Pass::dispatch_specs`]) over the image it writes, of the
+    /// push block's size (at `--ao-scale 1/2` the half size, but the upsample's), with its grid
+    /// of `workgroup`-sized workgroups: an AO pass covers the image; a prefilter's level l covers
+    /// that level (the depth MIP's [`depth_mip_base`] >> (l − 1), the compact chain's
+    /// [`tap_depth_base`] >> l). What the GPU records and `sepao shaders` writes.
+    pub fn dispatch_grid(&self, workgroup: [u32; 2]) -> Vec<(KernelSpec, [u32; 2])> {
+        let (width, height) = (self.push.size[0] as u32, self.push.size[1] as u32);
         let levels = self.mip_levels() > 0;
         self.dispatch_specs()
             .into_iter()
@@ -565,6 +605,15 @@ impl ImageSet {
     }
 }
 
+/// Where an image of a plan lies: at the AO's resolution, or at the G-buffer's.
+impl PassImage {
+    /// Whether the image is at the G-buffer's resolution whatever the AO's scale: the upsampled
+    /// AO. Every other image of a plan is at the AO's ([`Plan::ao_size`]).
+    pub fn is_full_size(self) -> bool {
+        self == PassImage::AoUpsampled
+    }
+}
+
 impl std::fmt::Debug for ImageSet {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_set().entries(PassImage::ALL.into_iter().filter(|&i| self.contains(i))).finish()
@@ -582,11 +631,21 @@ pub struct Plan {
     /// the estimator's maths (glsl/include/estimator_floor.glsl). The blur and the depth MIP's
     /// prefilter stay as they are.
     pub floor: bool,
+    /// The G-buffer's size, which the plan's output has.
+    pub size: (u32, u32),
 }
 
 impl Plan {
-    pub fn new(params: &AoParams, intrinsics: Intrinsics, width: u32, height: u32) -> Plan {
+    pub fn new(params: &AoParams, full_intrinsics: Intrinsics, full_width: u32, full_height: u32) -> Plan {
         let frames = FrameTable::new(params);
+        // At half resolution every pass but the upsample runs on the half-size G-buffer: its
+        // pixels are the full-size ones' 2 × 2 blocks, so the focal length and the principal
+        // point halve (pixel units) and R keeps its world size.
+        let (width, height) = (params.ao_scale.side(full_width), params.ao_scale.side(full_height));
+        let intrinsics = match params.ao_scale {
+            AoScale::Full => full_intrinsics,
+            AoScale::Half => Intrinsics { focal: full_intrinsics.focal * 0.5, principal: full_intrinsics.principal.map(|c| c * 0.5) },
+        };
         let push_for = |half_taps: u32| AoPush {
             size: [width as i32, height as i32],
             principal: intrinsics.principal,
@@ -669,7 +728,31 @@ impl Plan {
                 passes.push(accumulate(true, t));
             }
         }
-        Plan { params: *params, passes, frames, floor: false }
+        if params.ao_scale == AoScale::Half {
+            let half = passes.len();
+            passes = passes.into_iter().map(Pass::reading_the_half_gbuffer).collect();
+            passes.insert(0, Pass::new(PassId::AoDownsample, spec_for(Mode::Downsample(params.downsample), h, TapDepth::Gbuffer), push_for(h)));
+            let blurred_input = passes[half].writes().contains(&PassImage::Ao);
+            let full = AoPush { size: [full_width as i32, full_height as i32], principal: full_intrinsics.principal, inv_focal: 1.0 / full_intrinsics.focal, ..push_for(h) };
+            let upsample = Mode::Upsample { blurred_input, filter: params.upsample };
+            passes.push(Pass::new(PassId::AoUpsample, spec_for(upsample, h, TapDepth::Gbuffer), full).reading_the_half_gbuffer());
+        }
+        Plan { params: *params, passes, frames, floor: false, size: (full_width, full_height) }
+    }
+
+    /// The size the AO passes and their images run at: the G-buffer's at `--ao-scale 1`, half
+    /// of it (rounded up) at 1/2.
+    pub fn ao_size(&self) -> (u32, u32) {
+        (self.params.ao_scale.side(self.size.0), self.params.ao_scale.side(self.size.1))
+    }
+
+    /// The size of one of the plan's images ([`PassImage::is_full_size`]).
+    pub fn image_size(&self, image: PassImage) -> (u32, u32) {
+        if image.is_full_size() {
+            self.size
+        } else {
+            self.ao_size()
+        }
     }
 
     /// The same passes with the AO kernels' floor twins.
@@ -753,7 +836,9 @@ impl Plan {
             Mode::Line(_) | Mode::Transport(_) => line,
             Mode::Cross(_) => 2 * line,
             // a copy, or the history, not an estimator: no taps
-            Mode::DepthMip { .. } | Mode::TapDepth { .. } | Mode::Accumulate { .. } => 0,
+            Mode::DepthMip { .. } | Mode::TapDepth { .. } | Mode::Accumulate { .. } | Mode::Downsample(_) => 0,
+            // the four half-size texels around the pixel, as the blur counts its window
+            Mode::Upsample { .. } => 4,
             Mode::Blur(step) => {
                 let r = u64::from(spec.pattern / 2);
                 if matches!(step, BlurStep::X | BlurStep::Y) {
@@ -939,19 +1024,59 @@ mod tests {
     /// the compact chain's level l over (128 × 96) >> l with the MIP's levels, 100 × 75 without.
     #[test]
     fn the_dispatch_grid_covers_each_level_of_each_pass() {
-        let mip = plan_of(AoParams { tap_depth: TapDepth::R32f, depth_mip: true, variant: Variant::Separable, technique: Technique::Crytek, ..one_pass_blur() });
+        let at_100_by_75 = |params: AoParams| Plan::new(&params, Intrinsics { focal: 100.0, principal: [50.0, 37.5] }, 100, 75);
+        let mip = at_100_by_75(AoParams { tap_depth: TapDepth::R32f, depth_mip: true, variant: Variant::Separable, technique: Technique::Crytek, ..one_pass_blur() });
         let grid = |plan: &Plan, id: PassId| {
             let pass = plan.passes.iter().find(|p| p.id == id).unwrap();
-            pass.dispatch_grid((100, 75), [8, 8]).into_iter().map(|(spec, groups)| (spec.mode, groups)).collect::<Vec<_>>()
+            pass.dispatch_grid([8, 8]).into_iter().map(|(spec, groups)| (spec.mode, groups)).collect::<Vec<_>>()
         };
         let tap_levels = [[16, 12], [8, 6], [4, 3], [2, 2], [1, 1], [1, 1]];
         assert_eq!(grid(&mip, PassId::TapDepth), tap_levels.iter().enumerate().map(|(l, &g)| (Mode::TapDepth { level: l as u32 }, g)).collect::<Vec<_>>());
         let mip_levels = [[8, 6], [4, 3], [2, 2], [1, 1], [1, 1]];
         assert_eq!(grid(&mip, PassId::DepthMip), mip_levels.iter().enumerate().map(|(l, &g)| (Mode::DepthMip { level: l as u32 + 1 }, g)).collect::<Vec<_>>());
         assert_eq!(grid(&mip, PassId::AoBlur), [(Mode::Blur(BlurStep::Bilateral), [13, 10])]);
-        let flat = plan_of(AoParams { tap_depth: TapDepth::R16f, variant: Variant::SeparablePolar, ..one_pass_blur() });
+        let flat = at_100_by_75(AoParams { tap_depth: TapDepth::R16f, variant: Variant::SeparablePolar, ..one_pass_blur() });
         assert_eq!(grid(&flat, PassId::TapDepth), [(Mode::TapDepth { level: 0 }, [13, 10])]);
         assert_eq!(grid(&flat, PassId::AoCross), [(Mode::Cross(CrossMode::Polar), [13, 10])]);
+    }
+
+    /// At half resolution the downsample comes first and the upsample last; every pass between
+    /// runs over the half-size image (⌈100/2⌉ × ⌈75/2⌉ = 50 × 38, with f and the principal point
+    /// halved) and reads the half-size G-buffer, so each waits for the downsample; the upsample
+    /// reads the blurred AO (or the raw one without the blur) and writes the full-size output.
+    /// Worked out by hand for two plans.
+    #[test]
+    fn a_half_resolution_plan_runs_between_its_downsample_and_upsample() {
+        use PassImage::*;
+        let full = Intrinsics { focal: 100.0, principal: [50.0, 37.5] };
+        let half = |params: AoParams| Plan::new(&AoParams { ao_scale: AoScale::Half, ..params }, full, 100, 75);
+        let cross = half(AoParams { variant: Variant::SeparablePolar, tap_depth: super::TapDepth::R32f, ..one_pass_blur() });
+        let ids: Vec<PassId> = cross.passes.iter().map(|p| p.id).collect();
+        assert_eq!(ids, [PassId::AoDownsample, PassId::TapDepth, PassId::AoCross, PassId::AoBlur, PassId::AoUpsample]);
+        assert_eq!(cross.passes[0].writes(), [HalfGbuffer]);
+        assert_eq!(cross.passes[1].reads(), [HalfGbuffer]);
+        assert_eq!(cross.passes[2].reads(), [TapDepth, HalfGbuffer]);
+        assert_eq!(cross.passes[3].reads(), [AoRaw, HalfGbuffer]);
+        assert_eq!((cross.passes[4].reads().to_vec(), cross.passes[4].writes().to_vec()), (vec![Ao, HalfGbuffer], vec![AoUpsampled]));
+        assert_eq!(cross.passes[4].spec.mode, Mode::Upsample { blurred_input: true, filter: Upsample::Joint });
+        // downsample, tap depth (waits for the half G-buffer), cross, blur, upsample
+        assert_eq!(cross.barriers(), [false, true, true, true, true]);
+        assert_eq!((cross.output(), cross.ao_size(), cross.image_size(AoRaw), cross.image_size(AoUpsampled)), (AoUpsampled, (50, 38), (50, 38), (100, 75)));
+        for pass in &cross.passes[..4] {
+            assert_eq!((pass.push.size, pass.push.principal, pass.push.inv_focal), ([50, 38], [25.0, 18.75], 1.0 / 50.0), "{:?}", pass.id);
+        }
+        assert_eq!((cross.passes[4].push.size, cross.passes[4].push.principal, cross.passes[4].push.inv_focal), ([100, 75], [50.0, 37.5], 1.0 / 100.0));
+        // R keeps its world size: the step scale R f / h halves with f
+        let full_cross = plan_of(AoParams { variant: Variant::SeparablePolar, tap_depth: super::TapDepth::R32f, ..one_pass_blur() });
+        assert_eq!(cross.passes[2].push.step_scale, 0.5 * full_cross.passes[1].push.step_scale);
+        assert_eq!(cross.passes[4].dispatch_grid([8, 8]), [(cross.passes[4].spec, [13, 10])]);
+        assert_eq!(cross.passes[2].dispatch_grid([8, 8]), [(cross.passes[2].spec, [7, 5])]);
+        let bare = half(AoParams { technique: Technique::Gtao, variant: Variant::Full, blur: false, tap_depth: super::TapDepth::Gbuffer, downsample: Downsample::Farthest, upsample: Upsample::Bilinear, ..AoParams::default() });
+        assert_eq!(bare.passes.iter().map(|p| p.id).collect::<Vec<_>>(), [PassId::AoDownsample, PassId::AoFull, PassId::AoUpsample]);
+        assert_eq!(bare.passes[0].spec.mode, Mode::Downsample(Downsample::Farthest));
+        assert_eq!(bare.passes[2].spec.mode, Mode::Upsample { blurred_input: false, filter: Upsample::Bilinear });
+        assert_eq!(bare.images(), ImageSet::of(&[AoRaw, HalfGbuffer, AoUpsampled]));
+        assert_eq!(bare.barriers(), [false, true, true]);
     }
 
     /// The taps per pixel come from the pass's spec and its technique's shape: the k × k grid,

@@ -290,7 +290,73 @@ impl BlurKind {
 
 }
 
+/// The resolution the AO runs at, against the G-buffer's (`--ao-scale`). At 1/2 a downsample
+/// pass picks one G-buffer texel of each 2 × 2 block ([`Downsample`]), every AO pass and the blur
+/// run on that half-size G-buffer (⌈w/2⌉ × ⌈h/2⌉), and an upsample pass ([`Upsample`]) writes the
+/// full-size AO that the shading and every metric read. R keeps its world size, so a tap step
+/// counts half as many (half-size) pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+pub enum AoScale {
+    /// The AO at the G-buffer's resolution.
+    #[strum(to_string = "1")]
+    Full,
+    /// The AO at half the width and height: a quarter of the pixels.
+    #[strum(to_string = "1/2", serialize = "0.5")]
+    Half,
+}
+
+impl AoScale {
+    pub const ALL: [AoScale; 2] = [AoScale::Full, AoScale::Half];
+
+    /// The AO's image side for a G-buffer side `n` (odd sides round up: the last half-size
+    /// column or row stands for one full-size column or row).
+    pub fn side(self, n: u32) -> u32 {
+        match self {
+            AoScale::Full => n,
+            AoScale::Half => n.div_ceil(2),
+        }
+    }
+}
+
+/// Which G-buffer texel of a 2 × 2 block stands for it at half resolution (ao_downsample.comp):
+/// one real texel, its depth and normal together, never an average (an averaged depth lies on no
+/// surface). Background texels are never picked while the block holds geometry.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
+pub enum Downsample {
+    /// The nearest texel (least depth): thin foreground features survive.
+    Nearest,
+    /// The farthest texel (greatest depth): the background behind a silhouette survives.
+    Farthest,
+    /// Nearest and farthest alternating in a checkerboard over the half-size pixels, so both
+    /// sides of an edge are represented among neighbours.
+    Checker,
+}
+
+impl Downsample {
+    pub const ALL: [Downsample; 3] = [Downsample::Nearest, Downsample::Farthest, Downsample::Checker];
+}
+
+/// How the half-size AO becomes full size (ao_upsample.comp).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
+pub enum Upsample {
+    /// The four nearest half-size texels, each its bilinear weight times the geometric weight of
+    /// its surface against the full-size pixel's (the blur's plane-distance and normal weight),
+    /// the nearest depth alone where all four weigh nothing.
+    Joint,
+    /// The bilinear weights alone: the control, which blends across silhouettes.
+    Bilinear,
+}
+
+impl Upsample {
+    pub const ALL: [Upsample; 2] = [Upsample::Joint, Upsample::Bilinear];
+}
+
 impl_name_traits!(TapDepth, "tap depth");
+impl_name_traits!(AoScale, "AO scale");
+impl_name_traits!(Downsample, "downsample rule");
+impl_name_traits!(Upsample, "upsample filter");
 impl_name_traits!(BlurKind, "blur");
 impl_name_traits!(Technique, "technique");
 impl_name_traits!(Variant, "variant");
@@ -339,6 +405,12 @@ pub struct AoParams {
     /// T: how thick the visibility-bitmask technique ([`Technique::Vb`]) takes every surface to
     /// be, in view-space (scene) units; the other techniques have no thickness.
     pub thickness: f32,
+    /// The AO's resolution against the G-buffer's.
+    pub ao_scale: AoScale,
+    /// At half resolution: which texel of each 2 × 2 block the AO sees.
+    pub downsample: Downsample,
+    /// At half resolution: how the AO is brought back to full size.
+    pub upsample: Upsample,
 }
 
 impl Default for AoParams {
@@ -362,6 +434,9 @@ impl Default for AoParams {
             two_pass_cross: false,
             // bevy's `constant_object_thickness`, the default of its SSAO since bevy 0.15 made it a bitmask
             thickness: 0.25,
+            ao_scale: AoScale::Full,
+            downsample: Downsample::Nearest,
+            upsample: Upsample::Joint,
         }
     }
 }
@@ -408,6 +483,12 @@ impl AoParams {
         super::temporal::check_frame_index(self.frame_index)?;
         if let Some(t) = &self.temporal {
             t.validate()?;
+            if self.ao_scale != AoScale::Full {
+                return Err(Error::InvalidParameter(format!(
+                    "--ao-scale {}: accumulation over frames runs at full resolution only (the history would be reprojected through the half-size G-buffer, which is not built)",
+                    self.ao_scale
+                )));
+            }
         }
         Ok(())
     }
@@ -448,6 +529,9 @@ mod tests {
         assert_eq!(TapLayout::ALL, TapLayout::VARIANTS);
         assert_eq!(TapDepth::ALL, TapDepth::VARIANTS);
         assert_eq!(BlurKind::ALL, BlurKind::VARIANTS);
+        assert_eq!(AoScale::ALL, AoScale::VARIANTS);
+        assert_eq!(Downsample::ALL, Downsample::VARIANTS);
+        assert_eq!(Upsample::ALL, Upsample::VARIANTS);
         assert_eq!(crate::ao::temporal::BlurOrder::ALL, crate::ao::temporal::BlurOrder::VARIANTS);
         // the names, as the command line, scene files and reports spell them
         let names = |all: &[Variant]| all.iter().map(|v| v.name()).collect::<Vec<_>>().join(" ");

@@ -19,7 +19,7 @@ pub use crate::ao::GBuffer;
 use crate::ao::pattern::FrameTable;
 use crate::ao::layout::{CELL_COS_LIMIT, DEPTH_MIP_LOG_OFFSET, MAX_STEP_PX, STEP_SUBPIXEL, TAP_LAYOUT_PIXEL, TAP_SHIFT};
 use crate::ao::plan::{AoPush, BlurStep, KernelSpec, LineOutput, Mode, PassImage, Plan, TransportMode};
-use crate::ao::technique::TapDepth;
+use crate::ao::technique::{Downsample, TapDepth, Upsample};
 use crate::ao::temporal::ReprojectionBlock;
 use glam::{IVec2, Vec2, Vec3};
 use rayon::prelude::*;
@@ -384,6 +384,95 @@ fn blur_pixel(ctx: &KernelContext, step: BlurStep, input: &[f32], p: IVec2) -> f
     sum / weight
 }
 
+/// ao_downsample.comp over the whole image: the half-size G-buffer, each texel one G-buffer
+/// texel of its 2 × 2 block by `rule`, with the half-size intrinsics (focal length and principal
+/// point halved).
+pub fn downsample(gbuffer: &GBuffer, rule: Downsample) -> GBuffer {
+    let (w, h) = (gbuffer.width.div_ceil(2), gbuffer.height.div_ceil(2));
+    let last = IVec2::new(gbuffer.width as i32 - 1, gbuffer.height as i32 - 1);
+    let at = |q: IVec2| gbuffer.texels[(q.y * gbuffer.width as i32 + q.x) as usize];
+    let texels = per_pixel(w, h, |x| {
+        let nearest = rule == Downsample::Nearest || (rule == Downsample::Checker && (x.x + x.y) & 1 == 0);
+        let mut picked = at((2 * x).min(last));
+        let mut found = picked[3] > 0.0;
+        for i in 1..4 {
+            let g = at((2 * x + IVec2::new(i & 1, i >> 1)).min(last));
+            if !(g[3] > 0.0) {
+                continue;
+            }
+            if !found || (if nearest { g[3] < picked[3] } else { g[3] > picked[3] }) {
+                picked = g;
+            }
+            found = true;
+        }
+        picked
+    });
+    let intrinsics = crate::ao::Intrinsics { focal: gbuffer.intrinsics.focal * 0.5, principal: gbuffer.intrinsics.principal.map(|c| c * 0.5) };
+    GBuffer { width: w, height: h, intrinsics, texels }
+}
+
+/// ao_upsample.comp at full-size pixel p: `ctx` is the upsample pass's (the full-size G-buffer
+/// and push block), `half` the half-size G-buffer and `input` the half-size AO.
+fn upsample_pixel(ctx: &KernelContext, half: &GBuffer, input: &[f32], filter: Upsample, p: IVec2) -> f32 {
+    let c = ctx.fetch_surface(p);
+    if c.is_background() {
+        return 1.0;
+    }
+    let half_size: IVec2 = (ctx.size() + 1) >> 1;
+    let b: IVec2 = (p - 1) >> 1;
+    let f = Vec2::new(if p.x & 1 == 1 { 0.25 } else { 0.75 }, if p.y & 1 == 1 { 0.25 } else { 0.75 });
+    let (principal, inv_focal) = (Vec2::from(ctx.push.principal) * 0.5, ctx.push.inv_focal * 2.0);
+    let fetch_half = |q: IVec2| {
+        let g = half.texels[(q.y * half_size.x + q.x) as usize];
+        let r = (Vec2::new(q.x as f32 + 0.5, q.y as f32 + 0.5) - principal) * inv_focal;
+        Surface { depth: g[3], normal: Vec3::new(g[0], g[1], g[2]), pos: g[3] * Vec3::new(r.x, -r.y, -1.0) }
+    };
+    let (mut sum, mut weight) = (0.0f32, 0.0f32);
+    let (mut nearest_ao, mut nearest_dz) = (1.0f32, 3.0e38f32);
+    for j in 0..2 {
+        for i in 0..2 {
+            let q = (b + IVec2::new(i, j)).clamp(IVec2::ZERO, half_size - 1);
+            let mut beta = (if i == 1 { f.x } else { 1.0 - f.x }) * (if j == 1 { f.y } else { 1.0 - f.y });
+            let ao = input[(q.y * half_size.x + q.x) as usize];
+            if filter == Upsample::Joint {
+                let s = fetch_half(q);
+                beta *= ctx.geometric_weight(&c, &s);
+                let dz = (s.depth - c.depth).abs();
+                if !s.is_background() && dz < nearest_dz {
+                    nearest_dz = dz;
+                    nearest_ao = ao;
+                }
+            }
+            sum += beta * ao;
+            weight += beta;
+        }
+    }
+    if weight > 0.0 {
+        sum / weight
+    } else {
+        nearest_ao
+    }
+}
+
+/// ao_upsample.comp over the whole image, outside a plan: `half_ao` (of `half`'s size, the
+/// G-buffer [`downsample`] made from `gbuffer`) to `gbuffer`'s size, the joint weights' σR
+/// from `radius` and `weight_sigma` as a plan's.
+pub fn upsample(gbuffer: &GBuffer, half: &GBuffer, half_ao: &[f32], filter: Upsample, radius: f32, weight_sigma: f32) -> Vec<f32> {
+    let params = crate::ao::technique::AoParams { radius, weight_sigma, ..Default::default() };
+    let frames = FrameTable::new(&params);
+    let push = AoPush {
+        size: [gbuffer.width as i32, gbuffer.height as i32],
+        principal: gbuffer.intrinsics.principal,
+        inv_focal: 1.0 / gbuffer.intrinsics.focal,
+        radius,
+        weight_sigma,
+        ..AoPush::default()
+    };
+    let spec = KernelSpec { mode: Mode::Upsample { blurred_input: false, filter }, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer };
+    let ctx = KernelContext { gbuffer, frames: &frames, spec, push, floor: false };
+    per_pixel(gbuffer.width, gbuffer.height, |p| upsample_pixel(&ctx, half, half_ao, filter, p))
+}
+
 /// Every image the plan produced.
 #[derive(Clone, Debug, Default)]
 pub struct ReferenceOutput {
@@ -397,6 +486,9 @@ pub struct ReferenceOutput {
     pub history: Vec<[f32; 2]>,
     /// The separable blur's x pass (empty unless the plan runs it).
     pub ao_blur_x: Vec<f32>,
+    /// At half resolution: the half-size G-buffer the AO ran on, and the upsampled AO.
+    pub gbuffer_half: Option<GBuffer>,
+    pub ao_upsampled: Vec<f32>,
     /// The image that holds the plan's final AO ([`Plan::output`]).
     output: PassImage,
 }
@@ -416,7 +508,8 @@ impl ReferenceOutput {
             PassImage::Ao => &self.ao_blurred,
             PassImage::AoBlurX => &self.ao_blur_x,
             PassImage::AoTemporal => &self.ao_temporal,
-            PassImage::LineSums | PassImage::DepthMip | PassImage::History | PassImage::PrevGbuffer | PassImage::TapDepth => &[],
+            PassImage::AoUpsampled => &self.ao_upsampled,
+            PassImage::LineSums | PassImage::DepthMip | PassImage::History | PassImage::PrevGbuffer | PassImage::TapDepth | PassImage::HalfGbuffer => &[],
         }
     }
 
@@ -426,6 +519,7 @@ impl ReferenceOutput {
             PassImage::Ao => &mut self.ao_blurred,
             PassImage::AoBlurX => &mut self.ao_blur_x,
             PassImage::AoTemporal => &mut self.ao_temporal,
+            PassImage::AoUpsampled => &mut self.ao_upsampled,
             // (only the one-value images are routed here)
             _ => &mut self.ao_raw,
         }
@@ -439,10 +533,14 @@ fn per_pixel<T: Send>(width: u32, height: u32, f: impl Fn(IVec2) -> T + Sync) ->
 
 /// Runs each pass's twin, reading the images the pass declares it reads and storing into those
 /// it declares it writes ([`crate::ao::plan::Pass::reads`], [`crate::ao::plan::Pass::writes`]).
-fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan, temporal: (&ReprojectionBlock, Option<&temporal::History>)) -> ReferenceOutput {
-    let (w, h) = (gbuffer.width, gbuffer.height);
+fn run_plan_with<E: Estimator>(full_gbuffer: &GBuffer, plan: &Plan, temporal: (&ReprojectionBlock, Option<&temporal::History>)) -> ReferenceOutput {
     let mut out = ReferenceOutput { output: plan.output(), ..ReferenceOutput::default() };
     for pass in &plan.passes {
+        // each pass over the image it writes; those that read the half-size G-buffer read it
+        // where they read their G-buffer, but the upsample, which reads both
+        let (w, h) = (pass.push.size[0] as u32, pass.push.size[1] as u32);
+        let half = out.gbuffer_half.as_ref().filter(|_| pass.reads().contains(&PassImage::HalfGbuffer) && pass.kernel() != crate::ao::plan::Kernel::Upsample);
+        let gbuffer = half.unwrap_or(full_gbuffer);
         let ctx = KernelContext { gbuffer, frames: &plan.frames, spec: pass.spec, push: pass.push, floor: pass.spec.floor };
         // the one-value image the pass reads first, if any
         let input = pass.reads().first().copied();
@@ -478,6 +576,15 @@ fn run_plan_with<E: Estimator>(gbuffer: &GBuffer, plan: &Plan, temporal: (&Repro
             Mode::Blur(step) => {
                 let from = out.image(input.unwrap_or(PassImage::AoRaw));
                 per_pixel(w, h, |p| blur_pixel(&ctx, step, from, p))
+            }
+            Mode::Downsample(rule) => {
+                out.gbuffer_half = Some(downsample(full_gbuffer, rule));
+                continue;
+            }
+            Mode::Upsample { filter, .. } => {
+                let half = out.gbuffer_half.as_ref().expect("a plan's upsample follows its downsample");
+                let from = out.image(input.unwrap_or(PassImage::AoRaw));
+                per_pixel(w, h, |p| upsample_pixel(&ctx, half, from, filter, p))
             }
         };
         // the pass's one-value image: the first it writes that is not its sums

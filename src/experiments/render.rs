@@ -134,7 +134,7 @@ impl Still {
         crate::ao::temporal::check_frame_index(options.frame_index)?;
         if effects.contains(&Effect::Ao) {
             params.validate()?;
-            ao.check_thickness(&params)?;
+            ao.check_applicable(&params)?;
         }
         if let Some(p) = options.ao.power {
             check_power(p).map_err(|e| invalid(format!("--power {e}")))?;

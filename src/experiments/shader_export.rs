@@ -403,7 +403,8 @@ fn set_spec_defaults(source: &str, spec: &[(u32, &'static str, i32)], workgroup:
 
 fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass, file: &str, spec: &[(u32, &str, i32)], interface: &Interface) -> Result<String> {
     let p = &plan.params;
-    let (w, h) = (options.width, options.height);
+    // the image the pass writes: the AO's size, but the upsample's (--ao-scale 1/2)
+    let (w, h) = (pass.push.size[0] as u32, pass.push.size[1] as u32);
     let wg = options.workgroup;
     let mut s = String::new();
     let _ = writeln!(s, "// Emitted by `sepao shaders` from glsl/{file}: pass {} of {} ({}) of {} {} at k = {}, R = {}, {} layout{}.", index + 1, plan.passes.len(), pass.id.name(), p.technique, p.variant, p.size, p.radius, p.layout, if p.depth_mip { ", depth MIP" } else { "" });
@@ -415,7 +416,7 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
         let _ = writeln!(s, "//   {id}  {name:<12} {value}");
     }
     let _ = writeln!(s, "// Workgroup {}×{}×1.", wg[0], wg[1]);
-    let grid = pass.dispatch_grid((w, h), wg);
+    let grid = pass.dispatch_grid(wg);
     let level = |spec: &crate::ao::plan::KernelSpec| match spec.mode {
         Mode::DepthMip { level } | Mode::TapDepth { level } => level,
         _ => 0,

@@ -36,7 +36,7 @@ const FRAME_TABLE_CAPACITY: u64 = 64 * 63 * 8;
 
 /// The images between the AO passes, each at its binding of the AO set; the discriminant is
 /// its slot in `AoPasses::images`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum AoImage {
     /// Pass 1's OCC_x, or its near occupancy (`BINDING_OCC_LINE`).
     OccLine,
@@ -56,10 +56,15 @@ enum AoImage {
     PrevGbuffer,
     /// The separable blur's x pass (`BINDING_AO_BLUR_X`).
     BlurX,
+    /// The half-size G-buffer (`BINDING_GBUFFER_HALF`, where the downsample writes it, and
+    /// `BINDING_GBUFFER` in a plan at half resolution, where the frame's is otherwise bound).
+    HalfGbuffer,
+    /// The upsampled AO (`BINDING_AO_UPSAMPLED`).
+    Upsampled,
 }
 
 impl AoImage {
-    const ALL: [AoImage; 9] = [
+    const ALL: [AoImage; 11] = [
         AoImage::OccLine,
         AoImage::LineSums,
         AoImage::Raw,
@@ -69,6 +74,8 @@ impl AoImage {
         AoImage::HistoryOut,
         AoImage::PrevGbuffer,
         AoImage::BlurX,
+        AoImage::HalfGbuffer,
+        AoImage::Upsampled,
     ];
 
     fn binding(self) -> u32 {
@@ -82,13 +89,15 @@ impl AoImage {
             AoImage::HistoryOut => layout::BINDING_HISTORY_OUT,
             AoImage::PrevGbuffer => layout::BINDING_PREV_GBUFFER,
             AoImage::BlurX => layout::BINDING_AO_BLUR_X,
+            AoImage::HalfGbuffer => layout::BINDING_GBUFFER_HALF,
+            AoImage::Upsampled => layout::BINDING_AO_UPSAMPLED,
         }
     }
 
     fn format(self) -> vk::Format {
         match self {
             AoImage::LineSums | AoImage::History | AoImage::HistoryOut => vk::Format::R32G32_SFLOAT,
-            AoImage::PrevGbuffer => super::gbuffer::GBUFFER_FORMAT,
+            AoImage::PrevGbuffer | AoImage::HalfGbuffer => super::gbuffer::GBUFFER_FORMAT,
             _ => AO_FORMAT,
         }
     }
@@ -104,6 +113,8 @@ impl AoImage {
             AoImage::HistoryOut => "ao history (this frame)",
             AoImage::PrevGbuffer => "gbuffer (previous frame)",
             AoImage::BlurX => "ao blurred along x",
+            AoImage::HalfGbuffer => "gbuffer (half size)",
+            AoImage::Upsampled => "ao upsampled",
         }
     }
 
@@ -124,6 +135,8 @@ impl AoImage {
             AoImage::History | AoImage::HistoryOut => PassImage::History,
             AoImage::PrevGbuffer => PassImage::PrevGbuffer,
             AoImage::BlurX => PassImage::AoBlurX,
+            AoImage::HalfGbuffer => PassImage::HalfGbuffer,
+            AoImage::Upsampled => PassImage::AoUpsampled,
         }
     }
 
@@ -187,14 +200,17 @@ pub struct AoPasses {
     layout: PipelineLayout,
     _set_layout: DescriptorSetLayout,
     frame_table: TexelBuffer,
-    /// The images between the passes, allocated the first time a plan uses them (indexed by
-    /// `AoImage`).
-    images: [Option<Image>; 9],
+    /// The images between the passes by what they are and their size (a plan at half
+    /// resolution has its own), allocated the first time a plan uses them and bound by each
+    /// plan prepared.
+    images: HashMap<(AoImage, (u32, u32)), Image>,
     /// The accumulation's per-frame block (`BINDING_REPROJECTION`), host-visible.
     reprojection: std::cell::RefCell<Buffer>,
     /// The G-buffer the set reads (owned by the frame, which outlives every recording), copied
     /// into the previous G-buffer after the accumulation.
     gbuffer: vk::Image,
+    /// Its view, bound at `BINDING_GBUFFER` again after a plan at half resolution bound its own.
+    gbuffer_view: vk::ImageView,
     /// The depth MIP, allocated the first time a plan uses it.
     depth_mip: Option<Image>,
     /// The compact taps' chains by (format, with the MIP's levels), allocated the first time a
@@ -222,6 +238,7 @@ impl AoPasses {
         bindings.push((layout::BINDING_TAP_DEPTH, vk::DescriptorType::SAMPLED_IMAGE, 1));
         bindings.push((layout::BINDING_TAP_DEPTH_LEVELS, vk::DescriptorType::STORAGE_IMAGE, TAP_DEPTH_VIEWS as u32));
         bindings.extend(AoImage::ALL.map(|i| (i.binding(), vk::DescriptorType::STORAGE_IMAGE, 1)));
+        bindings.push((layout::BINDING_GBUFFER_FULL, vk::DescriptorType::STORAGE_IMAGE, 1));
         bindings.push((layout::BINDING_REPROJECTION, vk::DescriptorType::UNIFORM_BUFFER, 1));
         let set_layout = DescriptorSetLayout::with_counts(device, "ao set layout", &bindings, vk::ShaderStageFlags::COMPUTE)?;
         let push = vk::PushConstantRange {
@@ -235,6 +252,7 @@ impl AoPasses {
         let reprojection = Buffer::with_data(device, "reprojection", vk::BufferUsageFlags::UNIFORM_BUFFER, std::slice::from_ref(&no_history))?;
         set.write(&[
             (layout::BINDING_GBUFFER, Binding::StorageImage(gbuffer)),
+            (layout::BINDING_GBUFFER_FULL, Binding::StorageImage(gbuffer)),
             (layout::BINDING_FRAMES, Binding::UniformTexelBuffer(&frame_table)),
             (layout::BINDING_REPROJECTION, Binding::UniformBuffer(&reprojection)),
         ]);
@@ -261,9 +279,10 @@ impl AoPasses {
             layout,
             _set_layout: set_layout,
             frame_table,
-            images: [None, None, None, None, None, None, None, None, None],
+            images: HashMap::new(),
             reprojection: std::cell::RefCell::new(reprojection),
             gbuffer: gbuffer.raw,
+            gbuffer_view: gbuffer.view(),
             depth_mip: None,
             tap_depth: HashMap::new(),
             placeholders,
@@ -279,15 +298,22 @@ impl AoPasses {
         // blur after it) the unblurred AO.
         let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC | vk::ImageUsageFlags::TRANSFER_DST;
         let mut new_kept = Vec::new();
-        for which in AoImage::ALL {
-            if which.used_by(plan) && self.images[which as usize].is_none() {
-                let image = Image::new(&self.device, which.name(), self.size.0, self.size.1, which.format(), storage)?;
-                self.set.write(&[(which.binding(), Binding::StorageImage(&image))]);
-                self.images[which as usize] = Some(image);
+        for which in AoImage::ALL.into_iter().filter(|i| i.used_by(plan)) {
+            let key = (which, plan.image_size(which.holds()));
+            if !self.images.contains_key(&key) {
+                let name = format!("{} {}×{}", which.name(), key.1 .0, key.1 .1);
+                self.images.insert(key, Image::new(&self.device, &name, key.1 .0, key.1 .1, which.format(), storage)?);
                 if which.kept() {
                     new_kept.push(which);
                 }
             }
+            // Rebound for every plan: a plan at another scale binds its own images.
+            self.set.write(&[(which.binding(), Binding::StorageImage(&self.images[&key]))]);
+        }
+        // the G-buffer the AO passes read: the half-size one in a plan at half resolution
+        match self.images.get(&(AoImage::HalfGbuffer, plan.ao_size())).filter(|_| AoImage::HalfGbuffer.used_by(plan)) {
+            Some(half) => self.set.write(&[(layout::BINDING_GBUFFER, Binding::StorageImage(half))]),
+            None => self.set.write(&[(layout::BINDING_GBUFFER, Binding::StorageImageViews(&[self.gbuffer_view]))]),
         }
         // The frame's recording never discards what carries over (the history), so its first
         // layout is set here, once; nothing reads it before a frame writes it (the block says
@@ -296,7 +322,7 @@ impl AoPasses {
             let cmd = self.device.command_buffer("history layout")?;
             cmd.begin()?;
             for which in new_kept {
-                self.image(which)?.discard(&cmd, ImageUse::ComputeAndTransferRead, ImageUse::ComputeStorage);
+                self.image(which, plan)?.discard(&cmd, ImageUse::ComputeAndTransferRead, ImageUse::ComputeStorage);
             }
             cmd.end()?;
             self.device.submit_and_wait(&cmd)?;
@@ -328,8 +354,9 @@ impl AoPasses {
         Ok(())
     }
 
-    fn image(&self, which: AoImage) -> Result<&Image> {
-        self.images[which as usize].as_ref().ok_or_else(|| Error::Other(format!("{}: no plan that uses it was recorded", which.name())))
+    /// `plan`'s image `which`, at the size the plan has it.
+    fn image(&self, which: AoImage, plan: &Plan) -> Result<&Image> {
+        self.images.get(&(which, plan.image_size(which.holds()))).ok_or_else(|| Error::Other(format!("{}: no plan that uses it was recorded", which.name())))
     }
 
     /// The pipeline of `spec`: its kernel's SPIR-V with the spec's constants (read as `KERNEL_*`
@@ -365,7 +392,7 @@ impl AoPasses {
     /// The dispatches of a pass ([`Pass::dispatch_grid`]): one over the image for an AO pass;
     /// one a level for the prefilters, over that level.
     fn dispatches(&mut self, pass: &Pass) -> Result<Vec<Dispatch>> {
-        pass.dispatch_grid(self.size, self.workgroup)
+        pass.dispatch_grid(self.workgroup)
             .into_iter()
             .map(|(spec, groups)| Ok(Dispatch { pipeline: self.pipeline(spec)?, push: pass.push, groups }))
             .collect()
@@ -393,10 +420,10 @@ impl AoPasses {
     /// its mode reads.
     fn record_layouts(&self, cmd: &CommandBuffer, plan: &Plan) -> Result<()> {
         for which in AoImage::ALL.into_iter().filter(|i| i.used_by(plan)) {
-            self.image(which)?;
+            self.image(which, plan)?;
         }
-        // every bound image but the history, which carries over from frame to frame
-        let used: Vec<&Image> = AoImage::ALL.into_iter().filter(|i| !i.kept()).filter_map(|i| self.images[i as usize].as_ref()).collect();
+        // every image but the history, which carries over from frame to frame
+        let used: Vec<&Image> = self.images.iter().filter(|((which, _), _)| !which.kept()).map(|(_, image)| image).collect();
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().contains(PassImage::DepthMip));
         // every chain: the set binds the last one prepared, whether this plan reads it or not
         let taps = self.tap_depth.values();
@@ -443,9 +470,10 @@ impl AoPasses {
     fn record_history_copies(&self, cmd: &CommandBuffer, plan: &Plan) -> Result<()> {
         use crate::vk::{copy_image, transition_raw};
         use ImageUse::{ComputeAndTransferRead, ComputeRead, ComputeStorage, TransferDst, TransferSrc, Written};
-        let (history_out, history, previous) = (self.image(AoImage::HistoryOut)?, self.image(AoImage::History)?, self.image(AoImage::PrevGbuffer)?);
+        let image = |which| self.image(which, plan);
+        let (history_out, history, previous) = (image(AoImage::HistoryOut)?, image(AoImage::History)?, image(AoImage::PrevGbuffer)?);
         let blur_follows = plan.output() == PassImage::Ao;
-        let (temporal, raw) = (self.image(AoImage::Temporal)?, self.image(AoImage::Raw)?);
+        let (temporal, raw) = (image(AoImage::Temporal)?, image(AoImage::Raw)?);
         // The accumulation wrote these and read the history and the previous G-buffer, which the
         // copies overwrite whole.
         history_out.transition(cmd, Written, TransferSrc);
@@ -480,9 +508,9 @@ impl AoPasses {
         self.frame_table.buffer.write(&frames.dirs)
     }
 
-    /// The accumulated (A, c) of the last run frame.
-    pub fn history(&self) -> Result<&Image> {
-        self.image(AoImage::HistoryOut)
+    /// The accumulated (A, c) of the last run frame of `plan`.
+    pub fn history(&self, plan: &Plan) -> Result<&Image> {
+        self.image(AoImage::HistoryOut, plan)
     }
 
     /// Runs the plan's passes (after a G-buffer pass that has run) as submissions of their own,
@@ -538,24 +566,31 @@ impl AoPasses {
         Ok(timings)
     }
 
-    /// The plan's final AO image: blurred where it blurs.
+    /// The plan's final AO image: blurred where it blurs, upsampled at half resolution.
     pub fn output(&self, plan: &Plan) -> Result<&Image> {
-        self.image(match plan.output() {
+        let which = match plan.output() {
             PassImage::Ao => AoImage::Blurred,
             PassImage::AoTemporal => AoImage::Temporal,
+            PassImage::AoUpsampled => AoImage::Upsampled,
             _ => AoImage::Raw,
-        })
+        };
+        self.image(which, plan)
     }
 
-    /// The unblurred AO of the last recorded plan.
-    pub fn raw(&self) -> Result<&Image> {
-        self.image(AoImage::Raw)
+    /// The half-size G-buffer of a plan at `--ao-scale 1/2` (ao_downsample.comp's).
+    pub fn half_gbuffer(&self, plan: &Plan) -> Result<&Image> {
+        self.image(AoImage::HalfGbuffer, plan)
+    }
+
+    /// The unblurred AO of `plan` (at the AO's size: half the G-buffer's at `--ao-scale 1/2`).
+    pub fn raw(&self, plan: &Plan) -> Result<&Image> {
+        self.image(AoImage::Raw, plan)
     }
 
     /// Device memory a plan's AO passes use: the images it reads and writes, and its frame table.
     pub fn plan_memory_bytes(&self, plan: &Plan) -> u64 {
         let table = (plan.frames.dirs.len() * 8) as u64;
-        let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
+        let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i, plan).ok()).map(|i| i.memory_bytes).sum();
         let mip = self.depth_mip.as_ref().filter(|_| plan.images().contains(PassImage::DepthMip)).map_or(0, |m| m.memory_bytes);
         let block = if plan.accumulates() { std::mem::size_of::<ReprojectionBlock>() as u64 } else { 0 };
         let taps = plan.tap_chain().and_then(|key| self.tap_depth.get(&key)).map_or(0, |t| t.memory_bytes);
@@ -568,7 +603,7 @@ impl AoPasses {
         if !plan.accumulates() {
             return 0;
         }
-        let images: u64 = [AoImage::Temporal, AoImage::History, AoImage::HistoryOut, AoImage::PrevGbuffer].into_iter().filter_map(|i| self.image(i).ok()).map(|i| i.memory_bytes).sum();
+        let images: u64 = [AoImage::Temporal, AoImage::History, AoImage::HistoryOut, AoImage::PrevGbuffer].into_iter().filter_map(|i| self.image(i, plan).ok()).map(|i| i.memory_bytes).sum();
         images + std::mem::size_of::<ReprojectionBlock>() as u64
     }
 }

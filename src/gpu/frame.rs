@@ -252,7 +252,7 @@ impl Frame {
         if !plan.accumulates() {
             return Err(Error::Other("read_history: the plan does not accumulate".into()));
         }
-        ao.history()?.read_back(&self.readback, self.pixels())
+        ao.history(plan)?.read_back(&self.readback, self.pixels())
     }
 
     /// The accumulation's per-frame block for the next frame: from the history's camera to the
@@ -413,6 +413,19 @@ impl Frame {
         self.gbuffer.read(&self.readback, self.intrinsics)
     }
 
+    /// The G-buffer the AO of the last run frame ran on: the frame's, or at `--ao-scale 1/2` the
+    /// half-size one the downsample wrote (with the half-size intrinsics).
+    pub fn read_ao_gbuffer(&self) -> Result<GBuffer> {
+        let (ao, plan) = self.ran_ao()?;
+        if plan.params.ao_scale == crate::ao::technique::AoScale::Full {
+            return self.read_gbuffer();
+        }
+        let (width, height) = plan.ao_size();
+        let raw: Vec<f32> = ao.half_gbuffer(plan)?.read_back(&self.readback, width as usize * height as usize * 4)?;
+        let intrinsics = Intrinsics { focal: self.intrinsics.focal * 0.5, principal: self.intrinsics.principal.map(|c| c * 0.5) };
+        Ok(GBuffer { width, height, intrinsics, texels: raw.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect() })
+    }
+
     /// The AO passes and the plan of the last run frame.
     fn ran_ao(&self) -> Result<(&AoPasses, &Plan)> {
         match (&self.ao, &self.plan) {
@@ -428,10 +441,12 @@ impl Frame {
         ao.output(plan)?.read_back(&self.readback, self.pixels())
     }
 
-    /// The unblurred AO of the last run frame.
+    /// The unblurred AO of the last run frame, at the AO's size ([`Plan::ao_size`]: half the
+    /// frame's, rounded up, at `--ao-scale 1/2`).
     pub fn read_ao_raw(&self) -> Result<Vec<f32>> {
-        let (ao, _) = self.ran_ao()?;
-        ao.raw()?.read_back(&self.readback, self.pixels())
+        let (ao, plan) = self.ran_ao()?;
+        let (w, h) = plan.ao_size();
+        ao.raw(plan)?.read_back(&self.readback, w as usize * h as usize)
     }
 
     /// The final shading of the last run frame, RGBA8 sRGB, row-major.
