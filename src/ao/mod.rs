@@ -44,7 +44,48 @@ impl GBuffer {
     pub fn coverage_mask(&self) -> Vec<bool> {
         self.texels.iter().map(is_covered).collect()
     }
+
+    /// For each pixel, whether it holds geometry within `reach` pixels (Chebyshev distance) of a
+    /// depth discontinuity: a pair of 4-neighbours of which one is background and the other not,
+    /// or whose linear depths differ by more than [`EDGE_DEPTH_JUMP`] of the nearer. Where a
+    /// half-resolution AO or a blur can read across a silhouette: the metrics report its error
+    /// apart from the rest's.
+    pub fn edge_mask(&self, reach: u32) -> Vec<bool> {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let depth = |x: usize, y: usize| self.texels[y * w + x][3];
+        let jump = |a: f32, b: f32| (a > 0.0) != (b > 0.0) || (a > 0.0 && (a - b).abs() > EDGE_DEPTH_JUMP * a.min(b));
+        let mut discontinuity = vec![false; w * h];
+        for y in 0..h {
+            for x in 0..w {
+                let z = depth(x, y);
+                let right = x + 1 < w && jump(z, depth(x + 1, y));
+                let down = y + 1 < h && jump(z, depth(x, y + 1));
+                if right {
+                    discontinuity[y * w + x] = true;
+                    discontinuity[y * w + x + 1] = true;
+                }
+                if down {
+                    discontinuity[y * w + x] = true;
+                    discontinuity[(y + 1) * w + x] = true;
+                }
+            }
+        }
+        let r = reach as usize;
+        (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                is_covered(&self.texels[y * w + x])
+                    && (y.saturating_sub(r)..(y + r + 1).min(h)).any(|qy| (x.saturating_sub(r)..(x + r + 1).min(w)).any(|qx| discontinuity[qy * w + qx]))
+            })
+            .collect()
+    }
 }
+
+/// The relative jump in linear depth between 4-neighbours that [`GBuffer::edge_mask`] calls a
+/// discontinuity: 5 % of the nearer depth. A plane whose normal is α from the view ray changes
+/// depth by about tan α / f a pixel near the image's centre (1.2 % at α = 80° for f = 463 px,
+/// 384 rows at a 45° field of view), so only planes beyond about 87° count as edges there.
+pub const EDGE_DEPTH_JUMP: f32 = 0.05;
 
 /// Which pass a timestamp closes: what timings, reports and tests look a pass up by (its
 /// `name` is what reports print and JSON carries).

@@ -295,9 +295,10 @@ impl BlurKind {
 /// run on that half-size G-buffer (⌈w/2⌉ × ⌈h/2⌉), and an upsample pass ([`Upsample`]) writes the
 /// full-size AO that the shading and every metric read. R keeps its world size, so a tap step
 /// counts half as many (half-size) pixels.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, strum::IntoStaticStr, strum::EnumMessage, strum::VariantArray)]
 pub enum AoScale {
     /// The AO at the G-buffer's resolution.
+    #[default]
     #[strum(to_string = "1")]
     Full,
     /// The AO at half the width and height: a quarter of the pixels.

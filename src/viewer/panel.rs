@@ -6,7 +6,7 @@
 
 use super::navigation::Navigation;
 use super::settings::{Compare, Picture, RenderScale, Settings};
-use crate::ao::technique::{BlurKind, Preset, TapDepth, TapLayout, Technique, Variant, MAX_KERNEL_SIZE, PATTERN_SIZES};
+use crate::ao::technique::{AoScale, BlurKind, Downsample, Preset, TapDepth, TapLayout, Technique, Upsample, Variant, MAX_KERNEL_SIZE, PATTERN_SIZES};
 use crate::scene::Effect;
 
 /// What the panel shows besides the settings.
@@ -161,10 +161,26 @@ fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
                 }
             });
             ui.end_row();
+            // half resolution and accumulation exclude each other (AoParams::validate)
+            ui.label("AO resolution");
+            ui.horizontal(|ui| {
+                for scale in AoScale::ALL {
+                    ui.add_enabled_ui(params.temporal.is_none() || scale == AoScale::Full, |ui| ui.radio_value(&mut params.ao_scale, scale, scale.name()));
+                }
+                let half = params.ao_scale == AoScale::Half;
+                for rule in Downsample::ALL {
+                    ui.add_enabled_ui(half, |ui| ui.radio_value(&mut params.downsample, rule, rule.name()));
+                }
+                ui.separator();
+                for filter in Upsample::ALL {
+                    ui.add_enabled_ui(half, |ui| ui.radio_value(&mut params.upsample, filter, filter.name()));
+                }
+            });
+            ui.end_row();
             ui.label("over frames");
             ui.horizontal(|ui| {
                 let mut on = params.temporal.is_some();
-                if ui.checkbox(&mut on, "accumulate").changed() {
+                if ui.add_enabled(params.ao_scale == AoScale::Full, egui::Checkbox::new(&mut on, "accumulate")).changed() {
                     params.temporal = on.then(|| params.temporal.unwrap_or_default());
                 }
                 if let Some(temporal) = &mut params.temporal {

@@ -173,9 +173,10 @@ impl Settings {
     }
 
     /// The full form's AO: the variant's with `variant = full`, at the same k (the paper's
-    /// comparison), not the preset's k for the full form.
+    /// comparison), not the preset's k for the full form, and at full resolution (what the half
+    /// resolution gives up shows against it).
     pub fn full_params(&self) -> AoParams {
-        AoParams { variant: Variant::Full, ..self.variant_params() }
+        AoParams { variant: Variant::Full, ao_scale: crate::ao::technique::AoScale::Full, ..self.variant_params() }
     }
 
     /// Whether the frames must have AO for the settings' picture and comparison.

@@ -23,7 +23,7 @@ use crate::gpu::{Frame, FrameTimings};
 use crate::ao::PassId;
 use crate::ao::plan::Plan;
 use crate::scene::Scene;
-use crate::ao::technique::{AoParams, BlurKind, TapDepth, TapLayout, Technique, Variant};
+use crate::ao::technique::{AoParams, AoScale, BlurKind, TapDepth, TapLayout, Technique, Variant};
 use crate::experiments::timing::Spread;
 use crate::experiments::timing::{measure_interleaved, Schedule};
 use crate::vk::{Device, DeviceInfo};
@@ -94,6 +94,11 @@ pub struct Table1Options {
     /// Also write time_vs_size.png, or time_vs_radius.png (into --out, or the current folder).
     #[arg(long)]
     pub plot: bool,
+    /// The AO's resolutions to time each configuration at, against the G-buffer's (`1`, `1/2`;
+    /// `--ao-scales 1,1/2` adds the half-resolution table): at 1/2 the downsample and the upsample
+    /// are AO passes.
+    #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().ao_scales)]
+    pub ao_scales: Vec<AoScale>,
 }
 
 impl Default for Table1Options {
@@ -117,6 +122,7 @@ impl Default for Table1Options {
             two_pass_cross: false,
             pattern: 4,
             plot: false,
+            ao_scales: vec![AoScale::Full],
         }
     }
 }
@@ -177,6 +183,8 @@ pub struct ConfigResult {
     pub blur: BlurKind,
     /// A cross form run as two passes.
     pub two_pass_cross: bool,
+    /// The AO's resolution against the G-buffer's.
+    pub ao_scale: AoScale,
     /// With the MIP: the final AO against the same configuration's without it.
     pub mip_error: Option<MipError>,
     /// The AO passes alone (no G-buffer, no blur).
@@ -317,8 +325,8 @@ impl Table1Options {
         if self.radius.is_some() && !self.radius_px.is_empty() {
             return Err(Error::InvalidParameter("--radius and --radius-px: give one (a radius sweep sets R itself)".into()));
         }
-        if self.tap_depths.is_empty() || self.blurs.is_empty() {
-            return Err(Error::InvalidParameter("--tap-depths and --blurs: give at least one of each".into()));
+        if self.tap_depths.is_empty() || self.blurs.is_empty() || self.ao_scales.is_empty() {
+            return Err(Error::InvalidParameter("--tap-depths, --blurs and --ao-scales: give at least one of each".into()));
         }
         if self.radius_px.iter().any(|&px| !(px.is_finite() && px > 0.0)) {
             return Err(Error::InvalidParameter(format!("--radius-px {:?}: every radius must be a positive number of pixels", self.radius_px)));
@@ -346,8 +354,8 @@ impl Table1Options {
                             let two_pass: &[bool] = if self.two_pass_cross && variant.is_cross() { &[false, true] } else { &[false] };
                             for &tap_depth in &self.tap_depths {
                                 for &blur_kind in &self.blurs {
-                                    for &two_pass_cross in two_pass {
-                                        let params = AoParams { tap_depth, blur_kind, two_pass_cross, ..base };
+                                    for (&two_pass_cross, &ao_scale) in two_pass.iter().flat_map(|t| self.ao_scales.iter().map(move |s| (t, s))) {
+                                        let params = AoParams { tap_depth, blur_kind, two_pass_cross, ao_scale, ..base };
                                         configs.push((params, radius_px));
                                         if self.depth_mip {
                                             configs.push((AoParams { depth_mip: true, ..params }, radius_px));
@@ -398,7 +406,6 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
     progress.finish();
     let timed: Vec<(Vec<FrameTimings>, Option<Vec<FrameTimings>>)> =
         configs.iter().map(|_| (timed.next().unwrap_or_default(), if options.floors { timed.next() } else { None })).collect();
-    let pixels = options.width as f64 * options.height as f64;
     let mut results = Vec::new();
     for (((params, plan), (frames, floor_frames)), &radius_px) in configs.iter().zip(&plans).zip(&timed).zip(&radii_px) {
         let series = |keep: &dyn Fn(PassId) -> bool| -> Vec<f64> { frames.iter().filter_map(|f| f.sum_ms(keep)).collect() };
@@ -411,10 +418,12 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
             let ms = pass_ms(frames, id);
             let pass = plan.passes.iter().find(|p| p.id == id);
             let taps = pass.map_or(0, |p| Plan::taps_per_pixel(p));
+            // each pass's pixels: at half resolution a quarter of the frame's, but the upsample's
+            let pixels = pass.map_or(0.0, |p| f64::from(p.push.size[0]) * f64::from(p.push.size[1]));
             let ns_per_tap = if taps > 0 { ms.median * 1e6 / (taps as f64 * pixels) } else { f64::NAN };
             let has_floor = pass.is_some_and(|p| p.kernel().has_floor_twin());
             let floor_ms = floor_frames.as_deref().filter(|_| has_floor).map(|f| pass_ms(f, id).median);
-            let tap_bytes = pass.map_or(0, |p| tap_image_bytes(p, options.width, options.height));
+            let tap_bytes = pass.map_or(0, |p| tap_image_bytes(p, p.push.size[0] as u32, p.push.size[1] as u32));
             passes.push(PassStats { pass: id, ms, taps_per_pixel: taps, ns_per_tap, floor_ms, over_floor: floor_ms.map(|f| ms.median / f), tap_image_bytes: tap_bytes });
         }
         let ao = series(&PassId::is_ao);
@@ -431,6 +440,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
             tap_depth: params.tap_depth,
             blur: params.blur_kind,
             two_pass_cross: params.two_pass_cross,
+            ao_scale: params.ao_scale,
             mip_error: if params.depth_mip { Some(mip_error(&mut frame, params, &covered)?) } else { None },
             ao_ms: Spread::of(&ao),
             ao_blur_ms: Spread::of(&ao_blur),

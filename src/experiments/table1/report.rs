@@ -4,7 +4,7 @@
 
 use super::{plots, ConfigResult, Table1Options, Table1Report};
 use crate::ao::PassId;
-use crate::ao::technique::{BlurKind, TapDepth, TapLayout, Technique, Variant};
+use crate::ao::technique::{AoScale, BlurKind, TapDepth, TapLayout, Technique, Variant};
 use crate::error::Result;
 use crate::experiments::report::{csv_text, write_text, Fixed, MarkdownTable, Report, Shown};
 use crate::experiments::timing::Spread;
@@ -78,9 +78,9 @@ impl Report for Table1Report {
     }
 }
 
-/// One configuration of a run, by all that tells it apart.
+/// One configuration of a run at full resolution, by all that tells it apart.
 fn find_config(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, radius_px: Option<f32>, depth_mip: bool) -> Option<&ConfigResult> {
-    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && c.radius_px == radius_px && c.depth_mip == depth_mip)
+    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && c.radius_px == radius_px && c.depth_mip == depth_mip && c.ao_scale == AoScale::Full)
 }
 
 /// A configuration of Table 1 proper (without the depth MIP; the first tap depth and blur, the
@@ -89,8 +89,14 @@ fn find(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32) -
     find_config(r, layout, t, v, k, None, false)
 }
 
-/// A configuration without the MIP, by its taps, blur and passes too.
+/// A configuration without the MIP at full resolution, by its taps, blur and passes too.
 fn find_exact(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, tap: TapDepth, blur: BlurKind, two_pass: bool) -> Option<&ConfigResult> {
+    find_at_scale(r, layout, t, v, k, tap, blur, two_pass, AoScale::Full)
+}
+
+/// [`find_exact`] at the AO scale `scale`.
+#[allow(clippy::too_many_arguments)]
+fn find_at_scale(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, tap: TapDepth, blur: BlurKind, two_pass: bool, scale: AoScale) -> Option<&ConfigResult> {
     r.results.iter().find(|c| {
         c.layout == layout
             && c.technique == t
@@ -101,6 +107,7 @@ fn find_exact(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: 
             && c.tap_depth == tap
             && c.blur == blur
             && c.two_pass_cross == two_pass
+            && c.ao_scale == scale
     })
 }
 
@@ -118,6 +125,9 @@ fn config_label(c: &ConfigResult, options: &Table1Options) -> String {
     }
     if options.blurs.len() > 1 {
         label.push_str(&format!(", blur {}", c.blur));
+    }
+    if c.ao_scale != AoScale::Full {
+        label.push_str(&format!(", AO at {}", c.ao_scale));
     }
     label
 }
@@ -434,6 +444,39 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
         }
         s.push_str(&table.finish());
     }
+    if options.ao_scales.len() > 1 {
+        let _ = writeln!(
+            s,
+            "\n### Half resolution\n\nEach configuration timed with its AO at the G-buffer's resolution and at half its width and height (`--ao-scale 1/2`) \
+             in the same rounds (taps: {tap0}, blur: {blur0}): at half resolution a downsample pass picks one G-buffer texel of each 2 × 2 block, \
+             the AO passes and the blur run over a quarter of the pixels, and an upsample pass writes the full-size AO; the downsample and the \
+             upsample count as AO passes (without them there is no full-size AO). AO ms and AO + blur ms: median (minimum); full / half: the \
+             ratio of the minima · the median of the per-round ratios.\n"
+        );
+        let mut table = MarkdownTable::new(["layout", "technique", "variant", "k", "AO ms at 1", "AO ms at 1/2", "downsample · upsample ms", "AO 1 / 1/2", "AO + blur ms at 1 · 1/2", "AO + blur 1 / 1/2", "AO memory 1 · 1/2"]);
+        let pass_ms = |c: &ConfigResult, id: PassId| c.passes.iter().find(|p| p.pass == id).map_or(f64::NAN, |p| p.ms.median);
+        for (layout, t, v, k) in rows() {
+            let Some(full) = find_exact(r, layout, t, v, k, tap0, blur0, false) else { continue };
+            for &scale in options.ao_scales.iter().filter(|&&s| s != AoScale::Full) {
+                let Some(half) = find_at_scale(r, layout, t, v, k, tap0, blur0, false, scale) else { continue };
+                let (ao, blurred) = (speed_up(full, half, false), speed_up(full, half, true));
+                table.row([
+                    layout.to_string(),
+                    t.to_string(),
+                    v.to_string(),
+                    k.to_string(),
+                    ms(full),
+                    ms(half),
+                    format!("{:.2} · {:.2}", pass_ms(half, PassId::AoDownsample), pass_ms(half, PassId::AoUpsample)),
+                    format!("{:.2}× · {:.2}×", ao.of_minima, ao.per_round.median),
+                    format!("{:.1} · {:.1}", full.ao_blur_ms.median, half.ao_blur_ms.median),
+                    format!("{:.2}× · {:.2}×", blurred.of_minima, blurred.per_round.median),
+                    format!("{:.1} · {:.1} MiB", mib(full.ao_memory_bytes), mib(half.ao_memory_bytes)),
+                ]);
+            }
+        }
+        s.push_str(&table.finish());
+    }
     if options.two_pass_cross {
         let _ = writeln!(
             s,
@@ -486,6 +529,7 @@ pub struct CsvRow {
     pub tap_depth: TapDepth,
     pub blur: BlurKind,
     pub two_pass_cross: bool,
+    pub ao_scale: AoScale,
     pub ao_ms_median: Fixed<4>,
     pub ao_ms_min: Fixed<4>,
     pub ao_ms_max: Fixed<4>,
@@ -507,6 +551,7 @@ impl CsvRow {
             tap_depth: c.tap_depth,
             blur: c.blur,
             two_pass_cross: c.two_pass_cross,
+            ao_scale: c.ao_scale,
             ao_ms_median: Fixed(c.ao_ms.median),
             ao_ms_min: Fixed(c.ao_ms.min),
             ao_ms_max: Fixed(c.ao_ms.max),

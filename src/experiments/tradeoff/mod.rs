@@ -32,7 +32,7 @@ use crate::gpu::Frame;
 use crate::ao::PassId;
 use crate::scene::Scene;
 use crate::ao::plan::Plan;
-use crate::ao::technique::{AoParams, Preset, TapLayout, Technique, Variant};
+use crate::ao::technique::{AoParams, AoScale, Downsample, Preset, TapLayout, Technique, Upsample, Variant};
 use crate::progress::Progress;
 use crate::experiments::report::{csv_text, Fixed, MarkdownTable};
 use crate::experiments::timing::{measure_interleaved, Schedule, Spread};
@@ -88,6 +88,16 @@ pub struct TradeoffOptions {
     /// The depth truth's shell behind every visible surface, as a fraction of R.
     #[arg(long, default_value_t = TradeoffOptions::default().depth_thickness)]
     pub depth_thickness: f32,
+    /// The AO's resolutions, comma-separated (`1`, `1/2`): every configuration at each; the
+    /// errors against `full` are against full-resolution `full`.
+    #[arg(long, value_delimiter = ',', default_values_t = TradeoffOptions::default().ao_scales)]
+    pub ao_scales: Vec<AoScale>,
+    /// At half resolution: the downsample rule (see `render --help`).
+    #[arg(long, default_value_t = AoParams::default().downsample)]
+    pub downsample: Downsample,
+    /// At half resolution: the upsample filter (see `render --help`).
+    #[arg(long, default_value_t = AoParams::default().upsample)]
+    pub upsample: Upsample,
     /// Where the references are cached (keyed by everything they depend on).
     #[arg(long, default_value_os_t = TradeoffOptions::default().cache)]
     pub cache: PathBuf,
@@ -110,6 +120,9 @@ impl Default for TradeoffOptions {
             error_frames: 8,
             depth_thickness: 0.5,
             cache: PathBuf::from(super::DEFAULT_CACHE),
+            ao_scales: vec![AoScale::Full],
+            downsample: AoParams::default().downsample,
+            upsample: AoParams::default().upsample,
         }
     }
 }
@@ -121,6 +134,9 @@ pub struct TradeoffRow {
     pub size: u32,
     /// The preset this row ran at, when the run was by presets.
     pub preset: Option<Preset>,
+    /// The AO's resolution (the reports written before it existed ran at 1).
+    #[serde(default)]
+    pub ao_scale: AoScale,
     /// Taps per pixel of the AO passes.
     pub samples_per_pixel: u64,
     /// GPU time of the AO passes and the blur (the image the errors are measured on).
@@ -131,6 +147,13 @@ pub struct TradeoffRow {
     /// Yee 2004 against `full`: failing pixels and the verdict (visible above 100).
     pub yee_failing_pixels_vs_full: usize,
     pub yee_visible_vs_full: bool,
+    /// RMSE against full-resolution `full` over the covered pixels within 2 px of a depth
+    /// discontinuity ([`GBuffer::edge_mask`](crate::ao::GBuffer::edge_mask)), and over the
+    /// others; none in the reports written before it was measured.
+    #[serde(default)]
+    pub rmse_vs_full_at_edges: Option<f64>,
+    #[serde(default)]
+    pub rmse_vs_full_off_edges: Option<f64>,
     pub rmse_vs_own_reference: f64,
     /// The median absolute deviation of `rmse_vs_own_reference` over the pattern turned to the
     /// report's `error_frames` frames; none in the reports written before it was measured.
@@ -158,6 +181,16 @@ pub struct TradeoffRow {
     pub pareto_mesh: bool,
 }
 
+impl TradeoffRow {
+    /// The variant, and "at 1/2" where the AO ran at half resolution.
+    pub fn variant_label(&self) -> String {
+        match self.ao_scale {
+            AoScale::Full => self.variant.to_string(),
+            scale => format!("{} at {scale}", self.variant),
+        }
+    }
+}
+
 /// A row of tradeoff.csv: a configuration's measurements, rounded as the columns have them.
 #[derive(Serialize)]
 pub struct CsvRow {
@@ -165,6 +198,7 @@ pub struct CsvRow {
     pub variant: Variant,
     pub size: u32,
     pub preset: Option<Preset>,
+    pub ao_scale: AoScale,
     pub samples_per_pixel: u64,
     pub ao_blur_ms: Fixed<3>,
     pub ao_blur_ms_mad: Fixed<3>,
@@ -172,6 +206,8 @@ pub struct CsvRow {
     pub psnr_vs_full: Fixed<2>,
     pub yee_failing_pixels_vs_full: usize,
     pub yee_visible_vs_full: bool,
+    pub rmse_vs_full_at_edges: Option<Fixed<5>>,
+    pub rmse_vs_full_off_edges: Option<Fixed<5>>,
     pub rmse_vs_own_reference: Fixed<5>,
     pub rmse_vs_own_reference_mad: Option<Fixed<6>>,
     pub rmse_vs_depth_truth: Fixed<5>,
@@ -193,6 +229,7 @@ impl CsvRow {
             variant: r.variant,
             size: r.size,
             preset: r.preset,
+            ao_scale: r.ao_scale,
             samples_per_pixel: r.samples_per_pixel,
             ao_blur_ms: Fixed(r.ao_blur_ms.median),
             ao_blur_ms_mad: Fixed(r.ao_blur_ms.mad),
@@ -200,6 +237,8 @@ impl CsvRow {
             psnr_vs_full: Fixed(r.psnr_vs_full),
             yee_failing_pixels_vs_full: r.yee_failing_pixels_vs_full,
             yee_visible_vs_full: r.yee_visible_vs_full,
+            rmse_vs_full_at_edges: r.rmse_vs_full_at_edges.map(Fixed),
+            rmse_vs_full_off_edges: r.rmse_vs_full_off_edges.map(Fixed),
             rmse_vs_own_reference: Fixed(r.rmse_vs_own_reference),
             rmse_vs_own_reference_mad: r.rmse_vs_own_reference_mad.map(Fixed),
             rmse_vs_depth_truth: Fixed(r.rmse_vs_depth_truth),
@@ -315,7 +354,10 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     }
     let radius = options.radius.unwrap_or(scene.suggested_radius);
     let mut frame = Frame::ao_only(device, scene, options.width, options.height)?;
-    let base = AoParams { radius, layout: options.layout, thickness: options.thickness, ..AoParams::default() };
+    let base = AoParams { radius, layout: options.layout, thickness: options.thickness, downsample: options.downsample, upsample: options.upsample, ..AoParams::default() };
+    if options.ao_scales.first() != Some(&AoScale::Full) {
+        return Err(Error::InvalidParameter(format!("--ao-scales {:?}: the first must be 1 (every error against `full` is against full-resolution `full`)", options.ao_scales.iter().map(|s| s.name()).collect::<Vec<_>>())));
+    }
     base.validate()?;
     // Groups of configurations: one per size, or per preset; each technique's full form first.
     let groups: Vec<(Option<Preset>, Option<u32>)> = if options.presets.is_empty() {
@@ -327,9 +369,9 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         .iter()
         .flat_map(|&(preset, size)| {
             options.techniques.iter().flat_map(move |&technique| {
-                Variant::all_for(technique).map(move |variant| {
+                Variant::all_for(technique).flat_map(move |variant| {
                     let size = size.unwrap_or_else(|| preset.map_or(3, |p| p.size_for(technique, variant)));
-                    (preset, AoParams { technique, variant, size, ..base })
+                    options.ao_scales.iter().map(move |&ao_scale| (preset, AoParams { technique, variant, size, ao_scale, ..base }))
                 })
             })
         })
@@ -344,6 +386,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
     frame.run_gbuffer()?;
     let gbuffer = frame.read_gbuffer()?;
     let mask: Vec<bool> = gbuffer.coverage_mask();
+    let at_edges = gbuffer.edge_mask(2);
+    let off_edges: Vec<bool> = mask.iter().zip(&at_edges).map(|(&covered, &edge)| covered && !edge).collect();
     let truth_params = TruthParams { radius, rays: options.rays, seed: options.seed };
     progress.message(&format!("references: {}×{}, truths with {} rays a pixel (cached in {})", options.width, options.height, options.rays, options.cache.display()));
     let cache = ReferenceCache::new(&options.cache, scene, &gbuffer);
@@ -390,7 +434,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         frame.run()?;
         let ao = frame.read_ao()?;
         output::check_finite("ao", &ao, options.width)?;
-        if params.variant == Variant::Full {
+        if params.variant == Variant::Full && params.ao_scale == AoScale::Full {
             full_image = Some((params.technique, ao.clone()));
         }
         // `full` at the same size, or at the same preset
@@ -414,12 +458,15 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             variant: params.variant,
             size: params.size,
             preset: *preset,
+            ao_scale: params.ao_scale,
             samples_per_pixel: Plan::ao_taps_per_pixel(params.technique, params.variant, params.size),
             ao_blur_ms: Spread::of(&times),
             rmse_vs_full: rmse(&ao, full, &mask),
             psnr_vs_full: psnr(&ao, full, &mask),
             yee_failing_pixels_vs_full: perceptual.failing_pixels,
             yee_visible_vs_full: perceptual.visible,
+            rmse_vs_full_at_edges: Some(rmse(&ao, full, &at_edges)),
+            rmse_vs_full_off_edges: Some(rmse(&ao, full, &off_edges)),
             rmse_vs_own_reference: own_errors[0],
             rmse_vs_own_reference_mad: Some(Spread::of(&own_errors).mad),
             rmse_vs_depth_truth: rmse(&ao, &depth_truth.ao, &mask),
@@ -502,7 +549,7 @@ impl TradeoffReport {
             self.error_rule()
         );
         let mut table = MarkdownTable::new([
-            "technique", "variant", "preset", "k", "samples/px", "ms", "RMSE vs full", "Yee px vs full", "RMSE vs own", "RMSE vs depth truth (solid)", "RMSE vs mesh truth", "PSNR vs mesh",
+            "technique", "variant", "preset", "k", "samples/px", "ms", "RMSE vs full", "at · off edges", "Yee px vs full", "RMSE vs own", "RMSE vs depth truth (solid)", "RMSE vs mesh truth", "PSNR vs mesh",
             "FLIP vs mesh", "Yee px vs mesh", "",
         ]);
         for r in &self.rows {
@@ -513,12 +560,16 @@ impl TradeoffReport {
             );
             table.row([
                 r.technique.to_string(),
-                r.variant.to_string(),
+                r.variant_label(),
                 preset_name(r.preset).to_string(),
                 r.size.to_string(),
                 r.samples_per_pixel.to_string(),
                 format!("{:.1} ± {:.1}", r.ao_blur_ms.median, r.ao_blur_ms.mad),
                 format!("{:.4}", r.rmse_vs_full),
+                match (r.rmse_vs_full_at_edges, r.rmse_vs_full_off_edges) {
+                    (Some(at), Some(off)) => format!("{at:.4} · {off:.4}"),
+                    _ => "–".into(),
+                },
                 format!("{}{}", r.yee_failing_pixels_vs_full, if r.yee_visible_vs_full { " (visible)" } else { "" }),
                 error_cell(r.rmse_vs_own_reference, r.rmse_vs_own_reference_mad),
                 format!("{:.4} ({:.4})", r.rmse_vs_depth_truth, r.rmse_vs_depth_truth_solid),
@@ -543,7 +594,7 @@ impl TradeoffReport {
             for r in self.frontier(on) {
                 table.row([
                     r.technique.to_string(),
-                    r.variant.to_string(),
+                    r.variant_label(),
                     preset_name(r.preset).to_string(),
                     r.size.to_string(),
                     format!("{:.1} ± {:.1}", r.ao_blur_ms.median, r.ao_blur_ms.mad),
@@ -614,12 +665,15 @@ mod tests {
             variant,
             size: 5,
             preset: None,
+            ao_scale: AoScale::Full,
             samples_per_pixel: 8,
             ao_blur_ms: Spread { median: ms, min: ms - ms_mad, max: ms + ms_mad, mad: ms_mad },
             rmse_vs_full: 0.0,
             psnr_vs_full: f64::INFINITY,
             yee_failing_pixels_vs_full: 0,
             yee_visible_vs_full: false,
+            rmse_vs_full_at_edges: None,
+            rmse_vs_full_off_edges: None,
             rmse_vs_own_reference: error,
             rmse_vs_own_reference_mad: error_mad,
             rmse_vs_depth_truth: error,

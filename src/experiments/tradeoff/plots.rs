@@ -1,7 +1,7 @@
 //! The trade-off's plot: error against time, with its frontiers.
 
 use super::{TradeoffReport, TradeoffRow};
-use crate::ao::technique::{Technique, Variant};
+use crate::ao::technique::{AoScale, Technique, Variant};
 use crate::error::Result;
 use crate::experiments::plot::{draw_legend, panels_png, pixel_marker, plot_err, technique_colour, Panel};
 use plotters::prelude::*;
@@ -157,12 +157,16 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
     // Markers are pixel shapes placed at data coordinates, so they stay inside the plot.
     for r in rows {
         chart.draw_series(std::iter::once(EmptyElement::at(point(r)) + pixel_marker(r.variant, (0, 0), technique_colour(r.technique)))).map_err(plot_err)?;
+        // the AO at half resolution: the same marker, ringed
+        if r.ao_scale != AoScale::Full {
+            chart.draw_series(std::iter::once(EmptyElement::at(point(r)) + Circle::new((0, 0), 10, BLACK.stroke_width(1)))).map_err(plot_err)?;
+        }
     }
     // Each frontier point labelled where its label overlaps no label placed before it.
     let font = ("sans-serif", 14).into_font();
     let mut placed: Vec<Rect> = Vec::new();
     for r in &frontier {
-        let label = format!("{} {} k={}", r.technique, r.variant, r.size);
+        let label = format!("{} {} k={}", r.technique, r.variant_label(), r.size);
         let at = chart.backend_coord(&point(r));
         let offset = label_offset(&label, at, &placed);
         placed.push(label_rect(&label, at, offset));
@@ -175,6 +179,13 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
             .map_err(plot_err)?
             .label(variant.name())
             .legend(move |(x, y)| pixel_marker(variant, (x + 10, y), BLACK));
+    }
+    if rows.iter().any(|r| r.ao_scale != AoScale::Full) {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(plot_err)?
+            .label("ringed: the AO at half resolution")
+            .legend(|(x, y)| Circle::new((x + 10, y), 10, BLACK.stroke_width(1)));
     }
     for t in Technique::ALL.into_iter().filter(|t| rows.iter().any(|r| r.technique == *t)) {
         let c = technique_colour(t);
