@@ -212,10 +212,10 @@ pub struct AoPasses {
     /// Its view, bound at `BINDING_GBUFFER` again after a plan at half resolution bound its own.
     gbuffer_view: vk::ImageView,
     /// The depth MIP, allocated the first time a plan uses it.
-    depth_mip: Option<Image>,
+    depth_mip: HashMap<(u32, u32), Image>,
     /// The compact taps' chains by (format, with the MIP's levels), allocated the first time a
     /// plan uses one; the plan being prepared binds its own.
-    tap_depth: HashMap<(TapDepth, bool), Image>,
+    tap_depth: HashMap<(TapDepth, bool, (u32, u32)), Image>,
     /// 1×1 images of the three formats, bound where no plan recorded so far needed an image: a
     /// kernel's SPIR-V names every binding whatever its mode, so each must hold a valid
     /// descriptor, but none of these is ever read or written.
@@ -283,7 +283,7 @@ impl AoPasses {
             reprojection: std::cell::RefCell::new(reprojection),
             gbuffer: gbuffer.raw,
             gbuffer_view: gbuffer.view(),
-            depth_mip: None,
+            depth_mip: HashMap::new(),
             tap_depth: HashMap::new(),
             placeholders,
             size: (gbuffer.width, gbuffer.height),
@@ -327,24 +327,30 @@ impl AoPasses {
             cmd.end()?;
             self.device.submit_and_wait(&cmd)?;
         }
-        if plan.images().contains(PassImage::DepthMip) && self.depth_mip.is_none() {
-            let (w, h) = (depth_mip_base(self.size.0), depth_mip_base(self.size.1));
-            let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
-            let mip = Image::with_mips(&self.device, "depth mip", w, h, DEPTH_MIP_FORMAT, usage, DEPTH_MIP_LEVELS)?;
+        // The prefilters' images at the AO's size (a plan at half resolution has its own), rebound
+        // for every plan: several may exist, and the set holds one of each.
+        let ao_size = plan.ao_size();
+        if plan.images().contains(PassImage::DepthMip) {
+            if !self.depth_mip.contains_key(&ao_size) {
+                let (w, h) = (depth_mip_base(ao_size.0), depth_mip_base(ao_size.1));
+                let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+                let name = format!("depth mip for {}×{}", ao_size.0, ao_size.1);
+                self.depth_mip.insert(ao_size, Image::with_mips(&self.device, &name, w, h, DEPTH_MIP_FORMAT, usage, DEPTH_MIP_LEVELS)?);
+            }
+            let mip = &self.depth_mip[&ao_size];
             let views: Vec<vk::ImageView> = (0..DEPTH_MIP_LEVELS).map(|l| mip.level_view(l)).collect();
-            self.set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(&mip)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&views))]);
-            self.depth_mip = Some(mip);
+            self.set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(mip)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&views))]);
         }
-        if let Some(key @ (format, levels)) = plan.tap_chain() {
+        if let Some((format, levels)) = plan.tap_chain() {
+            let key = (format, levels, ao_size);
             if !self.tap_depth.contains_key(&key) {
-                let (w, h) = (tap_depth_base(self.size.0, levels), tap_depth_base(self.size.1, levels));
+                let (w, h) = (tap_depth_base(ao_size.0, levels), tap_depth_base(ao_size.1, levels));
                 let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
                 let count = if levels { TAP_DEPTH_VIEWS as u32 } else { 1 };
-                let name = format!("tap depth {format}{}", if levels { " with MIP levels" } else { "" });
+                let name = format!("tap depth {format}{} for {}×{}", if levels { " with MIP levels" } else { "" }, ao_size.0, ao_size.1);
                 let chain = Image::with_mips(&self.device, &name, w, h, tap_depth_format(format), usage, count)?;
                 self.tap_depth.insert(key, chain);
             }
-            // Rebound for every plan: several chains may exist, and the set holds one.
             let chain = &self.tap_depth[&key];
             let count = if levels { TAP_DEPTH_VIEWS as u32 } else { 1 };
             // the views past the chain's levels are never written (no dispatch for them)
@@ -424,9 +430,8 @@ impl AoPasses {
         }
         // every image but the history, which carries over from frame to frame
         let used: Vec<&Image> = self.images.iter().filter(|((which, _), _)| !which.kept()).map(|(_, image)| image).collect();
-        let mip = self.depth_mip.as_ref().filter(|_| plan.images().contains(PassImage::DepthMip));
-        // every chain: the set binds the last one prepared, whether this plan reads it or not
-        let taps = self.tap_depth.values();
+        // every MIP and chain: the set binds the last one prepared, whether this plan reads it or not
+        let (mip, taps) = (self.depth_mip.values(), self.tap_depth.values());
         for img in used.into_iter().chain(mip).chain(taps).chain(&self.placeholders) {
             // the previous frame's passes and readbacks may still read it
             img.discard(cmd, ImageUse::ComputeAndTransferRead, ImageUse::ComputeStorage);
@@ -591,9 +596,9 @@ impl AoPasses {
     pub fn plan_memory_bytes(&self, plan: &Plan) -> u64 {
         let table = (plan.frames.dirs.len() * 8) as u64;
         let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i, plan).ok()).map(|i| i.memory_bytes).sum();
-        let mip = self.depth_mip.as_ref().filter(|_| plan.images().contains(PassImage::DepthMip)).map_or(0, |m| m.memory_bytes);
+        let mip = self.depth_mip.get(&plan.ao_size()).filter(|_| plan.images().contains(PassImage::DepthMip)).map_or(0, |m| m.memory_bytes);
         let block = if plan.accumulates() { std::mem::size_of::<ReprojectionBlock>() as u64 } else { 0 };
-        let taps = plan.tap_chain().and_then(|key| self.tap_depth.get(&key)).map_or(0, |t| t.memory_bytes);
+        let taps = plan.tap_chain().and_then(|(format, levels)| self.tap_depth.get(&(format, levels, plan.ao_size()))).map_or(0, |t| t.memory_bytes);
         table + images + mip + block + taps
     }
 
