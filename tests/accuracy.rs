@@ -24,7 +24,8 @@ fn tradeoff_writes_table_csv_and_plot() {
     let header = lines.next().unwrap();
     for column in [
         "technique", "variant", "size", "ao_blur_ms", "ao_blur_ms_mad", "rmse_vs_full", "yee_failing_pixels_vs_full", "rmse_vs_own_reference", "rmse_vs_own_reference_mad",
-        "rmse_vs_depth_truth", "rmse_vs_mesh_truth", "rmse_vs_mesh_truth_mad", "flip_vs_mesh_truth", "pareto_own", "pareto_mesh",
+        "rmse_vs_depth_truth", "rmse_vs_mesh_truth", "rmse_vs_mesh_truth_mad", "flip_vs_mesh_truth", "pareto_own", "pareto_mesh", "ao_scale",
+        "rmse_vs_full_at_edges", "rmse_vs_full_off_edges",
     ] {
         assert!(header.split(',').any(|c| c == column), "missing column {column}: {header}");
     }
@@ -193,4 +194,31 @@ fn ablation_writes_its_table_json_and_every_variants_image() {
         let png = image::open(dir.join(format!("{t}_{v}.png"))).unwrap_or_else(|e| panic!("{t}_{v}.png: {e}"));
         assert_eq!((png.width(), png.height()), (48, 36));
     }
+}
+
+/// `--ao-scales 1,1/2` runs every configuration at both resolutions, the errors against
+/// full-resolution `full`: its own row at 1 reads 0, at 1/2 more than 0, and every row has its
+/// error at and off the edges.
+#[test]
+fn tradeoff_sweeps_the_ao_scale_against_full_resolution_full() {
+    let dir = Scratch::new("tradeoff-scales");
+    let cache = dir.join("cache");
+    let args = [
+        "tradeoff", "--sizes", "3", "--techniques", "crytek", "--ao-scales", "1,1/2", "--width", "40", "--height", "30", "--rounds", "1", "--frames", "1", "--warmup", "0",
+        "--rays", "16", "--error-frames", "1", "--quiet", "--validation", "--cache", cache.to_str().unwrap(), "--out", dir.to_str().unwrap(),
+    ];
+    let o = sepao(&args);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("tradeoff.json")).unwrap()).unwrap();
+    let rows = json["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2 * Variant::all_for(Technique::Crytek).count());
+    let full = |scale: &str| rows.iter().find(|r| r["variant"] == "full" && r["ao_scale"] == scale).unwrap_or_else(|| panic!("full at {scale}"));
+    assert_eq!(full("1")["rmse_vs_full"].as_f64(), Some(0.0));
+    assert!(full("1/2")["rmse_vs_full"].as_f64().unwrap() > 0.0, "half resolution equals full resolution: {}", full("1/2"));
+    for r in rows {
+        assert!(r["rmse_vs_full_at_edges"].is_f64() && r["rmse_vs_full_off_edges"].is_f64(), "{r}");
+    }
+    let markdown = std::fs::read_to_string(dir.join("tradeoff.md")).unwrap();
+    assert!(markdown.contains("| full at 1/2 |"), "the half-resolution rows are not named so:\n{markdown}");
 }

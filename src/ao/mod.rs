@@ -166,3 +166,29 @@ impl std::fmt::Display for PassId {
     }
 }
 
+#[cfg(test)]
+mod tests {
+    use super::{GBuffer, Intrinsics};
+
+    /// A face-on plane at z = 2 left of column 5 and z = 4 from it on (a jump of 100 %), row 0
+    /// background: the discontinuities are columns 4 and 5 and the row pair 0–1; within 2 px of
+    /// them lie columns 2 … 7 and rows 1 … 3 (the covered ones: row 0 is background). A 3 % step (below 5 %)
+    /// is no edge.
+    #[test]
+    fn the_edge_mask_marks_the_covered_pixels_within_reach_of_a_jump() {
+        let (w, h) = (12u32, 6u32);
+        let gbuffer = |far: f32| {
+            let texels = (0..w * h).map(|i| (i % w, i / w)).map(|(x, y)| if y == 0 { [0.0; 4] } else { [0.0, 0.0, 1.0, if x < 5 { 2.0 } else { far }] }).collect();
+            GBuffer { width: w, height: h, intrinsics: Intrinsics { focal: 10.0, principal: [6.0, 3.0] }, texels }
+        };
+        let mask = gbuffer(4.0).edge_mask(2);
+        for y in 0..h {
+            for x in 0..w {
+                let expected = y > 0 && ((2..=7).contains(&x) || y <= 3);
+                assert_eq!(mask[(y * w + x) as usize], expected, "({x}, {y})");
+            }
+        }
+        let gentle = gbuffer(2.06).edge_mask(2);
+        assert!((0..w * h).all(|i| gentle[i as usize] == (i / w > 0 && i / w <= 3)), "a 3 % step counted as an edge");
+    }
+}
