@@ -125,11 +125,13 @@ fn on_a_constant_depth_plane_the_joint_upsample_is_the_bilinear_one() {
         let half = downsample(&full, rule);
         assert_eq!((half.width, half.height), (16, 9));
         let ramp: Vec<f32> = (0..half.texels.len()).map(|i| ((i * 37) % 101) as f32 / 100.0).collect();
-        let joint = upsample(&full, &half, &ramp, Upsample::Joint, 1.0, 0.5);
-        let bilinear = upsample(&full, &half, &ramp, Upsample::Bilinear, 1.0, 0.5);
+        let joint = upsample(&full, &half, &ramp, Upsample::Joint, 1.0, 0.5).unwrap();
+        let bilinear = upsample(&full, &half, &ramp, Upsample::Bilinear, 1.0, 0.5).unwrap();
         let (worst, at) = max_abs_diff(&joint, &bilinear, full.width);
         assert!(worst <= 1e-6, "{rule}: joint and bilinear differ by {worst} at {at:?}");
-        let constant = upsample(&full, &half, &vec![0.37; half.texels.len()], Upsample::Joint, 1.0, 0.5);
+        let constant = upsample(&full, &half, &vec![0.37; half.texels.len()], Upsample::Joint, 1.0, 0.5).unwrap();
+        let short = upsample(&full, &half, &ramp[1..], Upsample::Joint, 1.0, 0.5).unwrap_err().to_string();
+        assert!(short.contains("16×9") && short.contains("143 values"), "{short}");
         let (worst, at) = max_abs_diff(&constant, &vec![0.37; constant.len()], full.width);
         assert!(worst <= 1e-6, "{rule}: a constant half-size AO upsampled is off by {worst} at {at:?}");
     }
@@ -147,10 +149,10 @@ fn at_a_step_edge_each_side_reads_its_own_side_alone() {
             let half = downsample(&full, rule);
             let half_ao: Vec<f32> = half.texels.iter().map(|t| if t[3] < 4.0 { 0.3 } else { 0.9 }).collect();
             let side = |i: usize| if full.texels[i][3] < 4.0 { 0.3 } else { 0.9 };
-            let joint = upsample(&full, &half, &half_ao, Upsample::Joint, 1.0, 0.5);
+            let joint = upsample(&full, &half, &half_ao, Upsample::Joint, 1.0, 0.5).unwrap();
             let worst = joint.iter().enumerate().map(|(i, v)| (v - side(i)).abs()).fold(0.0f32, f32::max);
             assert!(worst <= 1e-6, "edge at {edge}, {rule}: a pixel reads the other side by {worst}");
-            let bilinear = upsample(&full, &half, &half_ao, Upsample::Bilinear, 1.0, 0.5);
+            let bilinear = upsample(&full, &half, &half_ao, Upsample::Bilinear, 1.0, 0.5).unwrap();
             let blended = bilinear.iter().enumerate().filter(|&(i, v)| (v - side(i)).abs() > 0.1).count();
             assert!(blended > 0, "edge at {edge}, {rule}: the bilinear control blends nothing, so this edge tests nothing");
         }

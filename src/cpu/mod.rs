@@ -456,8 +456,15 @@ fn upsample_pixel(ctx: &KernelContext, half: &GBuffer, input: &[f32], filter: Up
 
 /// ao_upsample.comp over the whole image, outside a plan: `half_ao` (of `half`'s size, the
 /// G-buffer [`downsample`] made from `gbuffer`) to `gbuffer`'s size, the joint weights' σR
-/// from `radius` and `weight_sigma` as a plan's.
-pub fn upsample(gbuffer: &GBuffer, half: &GBuffer, half_ao: &[f32], filter: Upsample, radius: f32, weight_sigma: f32) -> Vec<f32> {
+/// from `radius` and `weight_sigma` as a plan's. Sizes that do not fit together are an error.
+pub fn upsample(gbuffer: &GBuffer, half: &GBuffer, half_ao: &[f32], filter: Upsample, radius: f32, weight_sigma: f32) -> crate::Result<Vec<f32>> {
+    let half_size = (gbuffer.width.div_ceil(2), gbuffer.height.div_ceil(2));
+    if (half.width, half.height) != half_size || half.texels.len() != half_ao.len() || half_ao.len() != (half_size.0 * half_size.1) as usize {
+        return Err(crate::Error::InvalidParameter(format!(
+            "upsample: a {}×{} G-buffer needs a {}×{} half-size G-buffer and AO, given {}×{} and {} values",
+            gbuffer.width, gbuffer.height, half_size.0, half_size.1, half.width, half.height, half_ao.len()
+        )));
+    }
     let params = crate::ao::technique::AoParams { radius, weight_sigma, ..Default::default() };
     let frames = FrameTable::new(&params);
     let push = AoPush {
@@ -470,7 +477,7 @@ pub fn upsample(gbuffer: &GBuffer, half: &GBuffer, half_ao: &[f32], filter: Upsa
     };
     let spec = KernelSpec { mode: Mode::Upsample { blurred_input: false, filter }, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer };
     let ctx = KernelContext { gbuffer, frames: &frames, spec, push, floor: false };
-    per_pixel(gbuffer.width, gbuffer.height, |p| upsample_pixel(&ctx, half, half_ao, filter, p))
+    Ok(per_pixel(gbuffer.width, gbuffer.height, |p| upsample_pixel(&ctx, half, half_ao, filter, p)))
 }
 
 /// Every image the plan produced.

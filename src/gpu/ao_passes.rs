@@ -34,8 +34,7 @@ pub fn workgroup_size(info: &DeviceInfo) -> [u32; 2] {
 /// Frame table capacity: 8 × 8 cells × 63 directions.
 const FRAME_TABLE_CAPACITY: u64 = 64 * 63 * 8;
 
-/// The images between the AO passes, each at its binding of the AO set; the discriminant is
-/// its slot in `AoPasses::images`.
+/// The images between the AO passes, each at its binding of the AO set.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum AoImage {
     /// Pass 1's OCC_x, or its near occupancy (`BINDING_OCC_LINE`).
@@ -211,10 +210,11 @@ pub struct AoPasses {
     gbuffer: vk::Image,
     /// Its view, bound at `BINDING_GBUFFER` again after a plan at half resolution bound its own.
     gbuffer_view: vk::ImageView,
-    /// The depth MIP, allocated the first time a plan uses it.
+    /// The depth MIPs by the AO's size, allocated the first time a plan uses one; the plan
+    /// being prepared binds its own.
     depth_mip: HashMap<(u32, u32), Image>,
-    /// The compact taps' chains by (format, with the MIP's levels), allocated the first time a
-    /// plan uses one; the plan being prepared binds its own.
+    /// The compact taps' chains by (format, with the MIP's levels, the AO's size), allocated the
+    /// first time a plan uses one; the plan being prepared binds its own.
     tap_depth: HashMap<(TapDepth, bool, (u32, u32)), Image>,
     /// 1×1 images of the three formats, bound where no plan recorded so far needed an image: a
     /// kernel's SPIR-V names every binding whatever its mode, so each must hold a valid
