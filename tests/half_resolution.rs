@@ -159,6 +159,19 @@ fn at_a_step_edge_each_side_reads_its_own_side_alone() {
     }
 }
 
+/// A frame refuses a plan that accumulates at half resolution even when it skipped
+/// `AoParams::validate` (the history would be copied from the full-size G-buffer into half-size
+/// images).
+#[test]
+fn a_frame_refuses_a_plan_that_accumulates_at_half_resolution() {
+    let device = Gpu::new();
+    let scene = default_scene();
+    let mut frame = Frame::ao_only(&device, &scene, 16, 12).unwrap();
+    let params = AoParams { ao_scale: AoScale::Half, temporal: Some(Default::default()), ..AoParams::default() };
+    let message = frame.set_plan(Plan::new(&params, frame.intrinsics, 16, 12)).unwrap_err().to_string();
+    assert!(message.contains("--ao-scale 1/2") && message.contains("accumulation"), "{message}");
+}
+
 /// Bad settings are clear errors naming the flag: a scale other than 1 and 1/2, a downsample
 /// rule or upsample filter at full resolution, and half resolution with accumulation.
 #[test]

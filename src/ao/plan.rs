@@ -811,6 +811,17 @@ impl Plan {
         self.passes.last().and_then(|p| p.writes().first().copied()).unwrap_or(PassImage::AoRaw)
     }
 
+    /// Taps per full-size pixel of the AO passes of `params`' technique, variant and size (the
+    /// blur and the upsample excluded): [`Plan::ao_taps_per_pixel`], and at `--ao-scale 1/2` a
+    /// quarter of it (rounded to the nearest), the AO's pixels being a quarter of the image's.
+    pub fn ao_taps_per_output_pixel(params: &AoParams) -> u64 {
+        let taps = Plan::ao_taps_per_pixel(params.technique, params.variant, params.size);
+        match params.ao_scale {
+            AoScale::Full => taps,
+            AoScale::Half => (taps + 2) / 4,
+        }
+    }
+
     /// Taps per pixel of the AO passes of `technique`'s `variant` at size k (the blur excluded):
     /// the depth samples a pixel's AO takes.
     pub fn ao_taps_per_pixel(technique: Technique, variant: Variant, size: u32) -> u64 {
@@ -1077,6 +1088,10 @@ mod tests {
         assert_eq!(bare.passes[2].spec.mode, Mode::Upsample { blurred_input: false, filter: Upsample::Bilinear });
         assert_eq!(bare.images(), ImageSet::of(&[AoRaw, HalfGbuffer, AoUpsampled]));
         assert_eq!(bare.barriers(), [false, true, true]);
+        // a quarter of the pixels take the taps: per full-size pixel a quarter of them, rounded
+        let grid = AoParams { technique: Technique::Crytek, variant: Variant::Full, size: 11, ..AoParams::default() };
+        assert_eq!(Plan::ao_taps_per_output_pixel(&grid), 121);
+        assert_eq!(Plan::ao_taps_per_output_pixel(&AoParams { ao_scale: AoScale::Half, ..grid }), 30);
     }
 
     /// The taps per pixel come from the pass's spec and its technique's shape: the k × k grid,

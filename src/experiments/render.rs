@@ -213,7 +213,7 @@ impl Still {
             variant: ao_params.map(|p| p.variant),
             params: ao_params,
             preset: self.preset,
-            samples_per_pixel: ao_params.map(|p| Plan::ao_taps_per_pixel(p.technique, p.variant, p.size)),
+            samples_per_pixel: ao_params.map(|p| Plan::ao_taps_per_output_pixel(&p)),
             ao_power,
             passes: timings.passes,
             image_memory_bytes: frame.image_memory_bytes(),

@@ -483,7 +483,7 @@ impl ShaderExport {
         let _ = writeln!(s, "# {} `{}` at k = {}: the kernels of one plan\n", p.technique, p.variant, p.size);
         let _ = writeln!(
             s,
-            "Emitted by `sepao shaders --technique {} --variant {} --size {} --radius {} --pattern {} --layout {}{}{} --width {} --height {} --fov {}`: \
+            "Emitted by `sepao shaders --technique {} --variant {} --size {} --radius {} --pattern {} --layout {}{}{}{} --width {} --height {} --fov {}`: \
              {}×{} workgroups. Each `.comp` is self-contained (no include path), its header lists its specialisation constants, bindings, push \
              constants with their offsets and values, and its dispatch; each `.spv` is that file compiled (shaderc, Vulkan 1.1).\n",
             p.technique,
@@ -494,6 +494,10 @@ impl ShaderExport {
             p.layout,
             if p.depth_mip { " --depth-mip" } else { "" },
             if p.blur { "" } else { " --no-blur" },
+            match p.ao_scale {
+                crate::ao::technique::AoScale::Full => String::new(),
+                scale => format!(" --ao-scale {scale} --downsample {} --upsample {}", p.downsample, p.upsample),
+            },
             o.width,
             o.height,
             o.fov_y_deg,
@@ -505,12 +509,18 @@ impl ShaderExport {
         let _ = writeln!(s, "| # | file | pass | reads | writes | declares |\n|---|---|---|---|---|---|");
         for (i, (k, pass)) in self.kernels.iter().zip(&self.plan.passes).enumerate() {
             let names = |images: &[crate::ao::plan::PassImage]| images.iter().map(|m| format!("`{}`", m.binding_name(true))).collect::<Vec<_>>().join(", ");
-            // Every pass reads the G-buffer; the AO kernels also their frames.
-            let mut reads = vec!["`GBUFFER`".to_string()];
+            // Every pass reads the G-buffer at binding 0 (at half resolution the half-size one), but
+            // the downsample, which reads the frame's; the AO kernels also their frames; the
+            // upsample both G-buffers.
+            use crate::ao::plan::{Kernel, PassImage};
+            let mut reads = vec![if pass.kernel() == Kernel::Downsample { "`GBUFFER_FULL`" } else { "`GBUFFER`" }.to_string()];
             if pass.kernel().walks_taps() {
                 reads.push("`FRAMES`".to_string());
             }
-            reads.extend(pass.reads().iter().map(|m| format!("`{}`", m.binding_name(false))));
+            reads.extend(pass.reads().iter().filter(|&&m| m != PassImage::HalfGbuffer).map(|m| format!("`{}`", m.binding_name(false))));
+            if pass.kernel() == Kernel::Upsample {
+                reads.push("`GBUFFER_FULL`".to_string());
+            }
             let declared = k.interface.bindings.iter().map(|b| format!("{} {}", b.binding, b.name)).collect::<Vec<_>>().join(", ");
             let _ = writeln!(s, "| {} | `{}` | {} | {} | {} | {declared} |", i + 1, k.file_name, k.pass.name(), reads.join(", "), names(pass.writes()));
         }
@@ -533,6 +543,19 @@ impl ShaderExport {
              surface point P = z · D, with the push constants' `principal` (c) and `inv_focal` (1/f). docs/shaders.md in the repository \
              has the units and conventions of every kernel.\n"
         );
+        if p.ao_scale != crate::ao::technique::AoScale::Full {
+            let (hw, hh) = self.plan.ao_size();
+            let _ = writeln!(
+                s,
+                "At half resolution (`--ao-scale {}`): bind the frame's G-buffer ({}×{}) at `BINDING_GBUFFER_FULL`, and a {hw}×{hh} `rgba32f` image \
+                 at both `BINDING_GBUFFER_HALF`, which the downsample writes, and `BINDING_GBUFFER`, which every later pass reads as its G-buffer \
+                 (the same image at two bindings). Every pass but the upsample pushes the half-size image's size, principal point (halved) and \
+                 1/f (doubled); the upsample pushes the frame's and writes the full-size AO at `BINDING_AO_UPSAMPLED`.\n",
+                p.ao_scale,
+                o.width,
+                o.height
+            );
+        }
         let _ = writeln!(s, "## The frame table\n");
         let f = self.frames();
         let _ = writeln!(

@@ -277,6 +277,9 @@ impl Frame {
     /// only while no submission of an earlier recording is pending.
     pub fn set_plan(&mut self, plan: Plan) -> Result<()> {
         let passes = self.ao.as_mut().ok_or_else(|| Error::InvalidParameter("an AO plan for a frame built without the ao effect".into()))?;
+        if plan.accumulates() && plan.params.ao_scale != crate::ao::technique::AoScale::Full {
+            return Err(Error::InvalidParameter(format!("--ao-scale {}: accumulation over frames runs at full resolution only", plan.params.ao_scale)));
+        }
         if plan.images().contains(PassImage::Ao) && !self.effects.contains(&Effect::Blur) {
             return Err(Error::InvalidParameter("a plan that blurs, for a frame built without the blur effect".into()));
         }

@@ -137,7 +137,7 @@ pub struct TradeoffRow {
     /// The AO's resolution (the reports written before it existed ran at 1).
     #[serde(default)]
     pub ao_scale: AoScale,
-    /// Taps per pixel of the AO passes.
+    /// Taps per full-size pixel of the AO passes (at half resolution a quarter of the AO pixels').
     pub samples_per_pixel: u64,
     /// GPU time of the AO passes and the blur (the image the errors are measured on).
     pub ao_blur_ms: Spread,
@@ -459,7 +459,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             size: params.size,
             preset: *preset,
             ao_scale: params.ao_scale,
-            samples_per_pixel: Plan::ao_taps_per_pixel(params.technique, params.variant, params.size),
+            samples_per_pixel: Plan::ao_taps_per_output_pixel(params),
             ao_blur_ms: Spread::of(&times),
             rmse_vs_full: rmse(&ao, full, &mask),
             psnr_vs_full: psnr(&ao, full, &mask),
