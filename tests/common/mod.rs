@@ -146,9 +146,11 @@ pub fn compare(frame: &mut Frame, params: &AoParams) -> Compared {
 /// suite's comparisons on lavapipe (docs/results/lavapipe/test_log/) are 2.4e-7 for Crytek, VO
 /// and HBAO (float rounding in a different order of operations: the tap positions are integer
 /// arithmetic on both sides), 1.21e-5 for GTAO (one pixel of `single-axis-2k` through the
-/// depth MIP; 5.4e-6 without the MIP), presumably because its OCC is the difference of two
-/// nearly equal integrals, and 7.8e-7 for VB, whose OCC is a count of sectors times â_open
-/// (no such difference). The bounds leave a margin of about four and two; VB keeps GTAO's. On a
+/// depth MIP; 5.4e-6 without the MIP; and one pixel of 196,608 at 2.69e-5 at half resolution
+/// with the checker downsample through the MIP, tests/half_resolution.rs, the next under 1e-5),
+/// presumably because its OCC is the difference of two nearly equal integrals, and 9.5e-7 for
+/// VB, whose OCC is a count of sectors times â_open (no such difference). The bounds leave a
+/// margin of about four and two (1.1 over that one pixel); VB keeps GTAO's. On a
 /// driver whose float differs from the CPU's, a sector's end can round the other way: that is
 /// one sector of one slice, within [`STEP_FLIP_MAX`], and counted in [`STEP_FLIP_BUDGET`] (none
 /// on lavapipe).
