@@ -73,6 +73,7 @@ const MODES: &[(&str, i32, &str)] = &[
     ("TAP_DEPTH_GBUFFER", 0, "`KernelSpec::tap_depth` (SPEC_TAP_DEPTH): the taps read the G-buffer"),
     ("TAP_DEPTH_R32F", 1, "`KernelSpec::tap_depth` (SPEC_TAP_DEPTH): the taps read the r32f depth image"),
     ("TAP_DEPTH_R16F", 2, "`KernelSpec::tap_depth` (SPEC_TAP_DEPTH): the taps read the r16f depth image"),
+    ("TAP_DEPTH_LAYERS", 4, "bit of SPEC_TAP_DEPTH (`KernelSpec::deinterleave`): the taps are deinterleaved, each on its pixel's layer of the m x m pattern, read from the depth image's layers"),
     ("BLUR_BILATERAL", 0, "ao_blur.comp mode: the geometry-aware blur over the whole window"),
     ("BLUR_X", 1, "ao_blur.comp mode: the geometry-aware blur along x, into AO_BLUR_X"),
     ("BLUR_Y", 2, "ao_blur.comp mode: the geometry-aware blur along y, from AO_BLUR_X"),

@@ -28,7 +28,7 @@ void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {}
 
 void main() {
     load_params();
-    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 p = invocation_pixel();
     if (!in_image(p)) return;
     Surface c = fetch_surface(p);
     if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); return; }

@@ -29,7 +29,7 @@ void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {}
 
 void main() {
     load_params();
-    ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 p = invocation_pixel();
     if (!in_image(p)) return;
     Surface c = fetch_surface(p);
     Acc acc = est_begin(c, ivec2(0));

@@ -5,7 +5,8 @@
 //
 // Input:  u_gbuffer (its linear depth z, the texel's w).
 // Output: u_tap_levels[l] (mip level l of the chain).
-// Level 0 texel c holds z at pixel c; level l ≥ 1 texel c holds z at the depth MIP's source
+// Level 0 texel c holds z at pixel c (deinterleaved, at the pixel of layer ⌊c / tile⌋ at texel
+// c mod tile of it: the layers side by side, ao_common.glsl's header); level l ≥ 1 texel c holds z at the depth MIP's source
 // pixel src_l(c) = min(c·2^l + 2^(l-1), size - 1), as depth_mip.comp's levels do, so the taps
 // that read level l read the same surface as through the depth MIP. Every level is sampled
 // from the G-buffer, so the dispatches need no barrier between them. Texels past the image
@@ -38,7 +39,10 @@ void main() {
     const int level = KERNEL_MODE;
     ivec2 c = ivec2(gl_GlobalInvocationID.xy);
     if (any(greaterThanEqual(c, imageSize(u_tap_levels[level])))) return;
-    float z = imageLoad(u_gbuffer, min(mip_snap(c << level, level), pc.size - 1)).w;
+    // deinterleaved (level 0 only): texel c of the layers' tiles holds the pixel invocation_pixel
+    // maps it to, the nearest edge pixel where that lies past the image
+    ivec2 source = DEINTERLEAVED ? invocation_pixel() : mip_snap(c << level, level);
+    float z = imageLoad(u_gbuffer, min(source, pc.size - 1)).w;
 #if defined(TAP_CHAIN_R16F)
     z = half_round(z);
 #endif

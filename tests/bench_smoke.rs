@@ -49,7 +49,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
 
     let csv = std::fs::read_to_string(out.join("table1.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("layout,technique,variant,size,radius,radius_px,depth_mip,tap_depth,blur,two_pass_cross,ao_scale,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median,ao_blur_ms_min,ao_memory_bytes"));
+    assert_eq!(lines.next(), Some("layout,technique,variant,size,radius,radius_px,depth_mip,tap_depth,blur,two_pass_cross,ao_scale,deinterleave,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median,ao_blur_ms_min,ao_memory_bytes"));
     assert_eq!(lines.count(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
     let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
     assert!(md.contains("| 5 | 5×5 / no |") && md.contains("| 5 | 5×2 / yes |"), "{md}");

@@ -32,6 +32,16 @@
 // to the level's grid. What the chain buys is memory traffic: the far taps, spread over the
 // screen, read a small image.
 //
+// Deinterleaved taps (Bavoil 2014; HBAO+, ASSAO, CACAO), when KERNEL_TAP_DEPTH has the
+// TAP_DEPTH_LAYERS bit: the pixels of one cell of the m × m pattern (one frame) form a layer, the
+// image's pixels p ≡ (a, b) mod m, and the compact depth image holds the layers side by side, each
+// a tile of ⌈size / m⌉ texels (tap_depth.comp). A dispatch walks the layers one after the other
+// (invocation_pixel), so neighbouring invocations share a frame and read neighbouring texels of
+// one tile. A tap stays on its pixel's layer: its offset d is rounded to the nearest multiple of
+// m, d' = m ⌊(d + m/2) / m⌋, and clamped to the layer's pixels inside the image (tap_pixel). So the
+// taps sample other positions than the interleaved ones, by at most m/2 px a side: the accuracy
+// cost. With m = 1 every tap is where it was. Results are stored at the image's own pixel p.
+//
 // Compact taps, when KERNEL_TAP_DEPTH ≠ TAP_DEPTH_GBUFFER: every estimator reads only a tap's
 // depth (its position is depth × view ray), so the taps may read a depth image of 4 bytes
 // (r32f) or 2 (r16f) a texel instead of the G-buffer's 16 (tap_depth.comp writes it). The
@@ -90,7 +100,8 @@ layout(constant_id = SPEC_HALF_TAPS) const int KERNEL_HALF_TAPS = 1;   // h: ste
 layout(constant_id = SPEC_DIR_COUNT) const int KERNEL_DIR_COUNT = 1;   // directions per pattern cell in the frame table
 layout(constant_id = SPEC_PATTERN) const int KERNEL_PATTERN = 4;       // m: the interleaved pattern is m × m pixels
 layout(constant_id = SPEC_MIP_LEVELS) const int KERNEL_MIP_LEVELS = 0; // L: depth MIP levels the taps may read, 0 = none
-layout(constant_id = SPEC_TAP_DEPTH) const int KERNEL_TAP_DEPTH = 0;   // TAP_DEPTH_GBUFFER, _R32F or _R16F (fetch_tap)
+layout(constant_id = SPEC_TAP_DEPTH) const int KERNEL_TAP_DEPTH = 0;   // TAP_DEPTH_GBUFFER, _R32F or _R16F (fetch_tap), and the TAP_DEPTH_LAYERS bit
+const bool DEINTERLEAVED = (KERNEL_TAP_DEPTH & TAP_DEPTH_LAYERS) != 0;
 
 // One G-buffer sample: the surface point and its normal.
 struct Surface {
@@ -138,10 +149,33 @@ int tap_step(float depth) {
     return int(min(pc.step_scale / depth, MAX_STEP_PX) * float(STEP_SUBPIXEL));
 }
 
-// The pixel t steps along direction e (1/4096 units) from p, for a step of s4 quarter-pixels.
+// log2 m (m is a power of two; the compiler folds it once the pattern is specialised).
+int pattern_shift() { return findMSB(KERNEL_PATTERN); }
+
+// Deinterleaved: the side of a layer's tile, ⌈size / m⌉.
+ivec2 layer_tile() { return (pc.size + (KERNEL_PATTERN - 1)) >> pattern_shift(); }
+
+// The image pixel this invocation computes: its own invocation id, or deinterleaved the pixel
+// of layer ⌊g / tile⌋ at texel g mod tile of it (a dispatch covers m · tile a side; pixels past
+// the image are skipped by in_image).
+ivec2 invocation_pixel() {
+    ivec2 g = ivec2(gl_GlobalInvocationID.xy);
+    if (!DEINTERLEAVED) return g;
+    ivec2 tile = layer_tile();
+    ivec2 layer = g / tile;
+    return ((g - layer * tile) << pattern_shift()) + layer;
+}
+
+// The pixel t steps along direction e (1/4096 units) from p, for a step of s4 quarter-pixels;
+// deinterleaved, the nearest pixel of p's own layer (see the header).
 ivec2 tap_pixel(ivec2 p, ivec2 offset_fixed) {
-    ivec2 q = p + ((offset_fixed + (1 << (TAP_SHIFT - 1))) >> TAP_SHIFT);
-    return clamp(q, ivec2(0), pc.size - 1);
+    ivec2 d = (offset_fixed + (1 << (TAP_SHIFT - 1))) >> TAP_SHIFT;
+    if (DEINTERLEAVED) {
+        d = (d + (KERNEL_PATTERN >> 1)) & ~(KERNEL_PATTERN - 1);
+        ivec2 phase = p & (KERNEL_PATTERN - 1);
+        return clamp(p + d, phase, phase + ((pc.size - 1 - phase) & ~(KERNEL_PATTERN - 1)));
+    }
+    return clamp(p + d, ivec2(0), pc.size - 1);
 }
 ivec2 line_tap(ivec2 p, int s4, ivec2 e, int t) { return tap_pixel(p, t * s4 * e); }
 
@@ -172,7 +206,12 @@ Surface fetch_level(ivec2 q, int level) {
 Surface fetch_tap(ivec2 q, int level) {
     if (KERNEL_TAP_DEPTH == TAP_DEPTH_GBUFFER) return fetch_level(q, level);
     Surface s;
-    s.depth = texelFetch(u_tap_depth, q >> level, level).x;
+    if (DEINTERLEAVED) {
+        // q's layer's tile, and q's texel in it (no depth MIP with layers)
+        s.depth = texelFetch(u_tap_depth, (q & (KERNEL_PATTERN - 1)) * layer_tile() + (q >> pattern_shift()), 0).x;
+    } else {
+        s.depth = texelFetch(u_tap_depth, q >> level, level).x;
+    }
     s.normal = vec3(0.0);
     s.pos = s.depth * view_ray(q);
     return s;

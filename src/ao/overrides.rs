@@ -99,6 +99,13 @@ pub struct AoRun {
     #[arg(long)]
     #[serde(default, deserialize_with = "by_name")]
     pub upsample: Option<Upsample>,
+    /// Deinterleaved taps (HBAO+'s interleaved rendering): every pixel's taps on its own layer of
+    /// the m × m pattern, read from the compact depth image split into its m² layers, so
+    /// neighbouring invocations read neighbouring texels (default: off). Needs --tap-depth r32f
+    /// or r16f, and no --depth-mip.
+    // A flag on the command line (`--deinterleave`, `--deinterleave=off`), a bool in a scene file.
+    #[arg(long, num_args = 0..=1, require_equals = true, default_missing_value = "true", value_parser = clap::builder::BoolishValueParser::new())]
+    pub deinterleave: Option<bool>,
 }
 
 /// Every AO parameter a user may set; `None` leaves it to the layer below. Its doc comments are
@@ -156,12 +163,13 @@ impl AoRun {
             ao_scale: self.ao_scale.or(base.ao_scale),
             downsample: self.downsample.or(base.downsample),
             upsample: self.upsample.or(base.upsample),
+            deinterleave: self.deinterleave.or(base.deinterleave),
         }
     }
 
     /// Sets in `params` what this layer sets.
     pub fn apply(&self, params: &mut AoParams) {
-        let AoRun { radius, pattern, layout, depth_mip, tap_depth, blur, thickness, ao_scale, downsample, upsample } = *self;
+        let AoRun { radius, pattern, layout, depth_mip, tap_depth, blur, thickness, ao_scale, downsample, upsample, deinterleave } = *self;
         params.radius = radius.unwrap_or(params.radius);
         params.pattern = pattern.unwrap_or(params.pattern);
         params.layout = layout.unwrap_or(params.layout);
@@ -172,6 +180,7 @@ impl AoRun {
         params.ao_scale = ao_scale.unwrap_or(params.ao_scale);
         params.downsample = downsample.unwrap_or(params.downsample);
         params.upsample = upsample.unwrap_or(params.upsample);
+        params.deinterleave = deinterleave.unwrap_or(params.deinterleave);
     }
 
     /// The parameters: each one set here, else [`AoParams::default`]'s, the radius else
@@ -422,7 +431,7 @@ mod tests {
             ("blur = \"gauss\"", "unknown blur \"gauss\"; expected one of: bilateral, separable, box"),
             ("power = 0.0", "[ao] power 0: must be a positive, finite number"),
             ("radius = \"big\"", "invalid type"),
-            ("kernel = 3", "unknown field `kernel`, expected one of technique, variant, size, preset, radius, pattern, layout, depth_mip, tap_depth, blur, thickness, ao_scale, downsample, upsample, power"),
+            ("kernel = 3", "unknown field `kernel`, expected one of technique, variant, size, preset, radius, pattern, layout, depth_mip, tap_depth, blur, thickness, ao_scale, downsample, upsample, deinterleave, power"),
             ("ao_scale = \"1/3\"", "unknown AO scale \"1/3\"; expected one of: 1, 1/2"),
             ("downsample = \"mean\"", "unknown downsample rule \"mean\"; expected one of: nearest, farthest, checker"),
         ] {

@@ -283,6 +283,9 @@ pub struct KernelSpec {
     pub mip_levels: u32,
     /// What the taps read (an AO kernel), or which chain the compact prefilter writes.
     pub tap_depth: TapDepth,
+    /// The taps deinterleaved: each on its pixel's layer of the pattern, read from the compact
+    /// chain's layers (`TAP_DEPTH_LAYERS`, ao_common.glsl); the prefilter writes the layers.
+    pub deinterleave: bool,
 }
 
 impl KernelSpec {
@@ -291,10 +294,12 @@ impl KernelSpec {
     /// prefilter its mode and format; the AO kernels everything (a spec is written with every
     /// field named, then trimmed by this).
     pub fn keeping_what_its_kernel_reads(self) -> KernelSpec {
-        let shared = KernelSpec { mode: self.mode, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer };
+        let shared = KernelSpec { mode: self.mode, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false };
         match self.kernel() {
             Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => self,
             Kernel::Blur => KernelSpec { pattern: self.pattern, ..shared },
+            // the layers' tiles depend on the pattern
+            Kernel::TapDepth if self.deinterleave => KernelSpec { tap_depth: self.tap_depth, deinterleave: true, pattern: self.pattern, ..shared },
             Kernel::TapDepth => KernelSpec { tap_depth: self.tap_depth, ..shared },
             Kernel::DepthMip | Kernel::Accumulate | Kernel::Downsample | Kernel::Upsample => shared,
         }
@@ -327,7 +332,7 @@ impl KernelSpec {
             c(SPEC_WORKGROUP_X, "WORKGROUP_X", workgroup[0]),
             c(SPEC_WORKGROUP_Y, "WORKGROUP_Y", workgroup[1]),
             c(SPEC_MIP_LEVELS, "MIP_LEVELS", self.mip_levels),
-            SpecConstant { id: SPEC_TAP_DEPTH, name: "TAP_DEPTH", value: self.tap_depth.value() },
+            SpecConstant { id: SPEC_TAP_DEPTH, name: "TAP_DEPTH", value: self.tap_depth.value() | if self.deinterleave { TAP_DEPTH_LAYERS } else { 0 } },
         ];
         all.sort_by_key(|s| s.id);
         all
@@ -560,6 +565,7 @@ impl Pass {
             .into_iter()
             .map(|spec| {
                 let side = |n: u32| match spec.mode {
+                    _ if spec.deinterleave => layers_side(n, spec.pattern),
                     Mode::DepthMip { level } => depth_mip_base(n) >> (level - 1),
                     Mode::TapDepth { level } => tap_depth_base(n, levels) >> level,
                     _ => n,
@@ -585,6 +591,12 @@ pub fn tap_depth_base(n: u32, levels: bool) -> u32 {
     } else {
         n
     }
+}
+
+/// Deinterleaved: the side of the layers' image (and of a deinterleaved pass's dispatch) for an
+/// image side `n` and a pattern of side `m`: m tiles of ⌈n / m⌉.
+pub fn layers_side(n: u32, m: u32) -> u32 {
+    n.div_ceil(m) * m
 }
 
 /// A set of [`PassImage`]s: what [`Plan::images`] says a plan allocates.
@@ -661,7 +673,9 @@ impl Plan {
         };
         let mip_levels = if params.depth_mip { DEPTH_MIP_LEVELS } else { 0 };
         let spec_for = |mode: Mode, half_taps: u32, tap_depth: TapDepth| {
-            let spec = KernelSpec { mode, technique: Some(params.technique), floor: false, half_taps, dir_count: frames.dir_count, pattern: params.pattern, mip_levels, tap_depth };
+            // the passes whose taps read the G-buffer (their normals) keep the interleaved taps
+            let deinterleave = params.deinterleave && tap_depth != TapDepth::Gbuffer;
+            let spec = KernelSpec { mode, technique: Some(params.technique), floor: false, half_taps, dir_count: frames.dir_count, pattern: params.pattern, mip_levels, tap_depth, deinterleave };
             spec.keeping_what_its_kernel_reads()
         };
         let h = params.half_taps();
@@ -775,6 +789,11 @@ impl Plan {
     /// [`TapDepth::R16f`]) and whether it holds the depth MIP's levels.
     pub fn tap_chain(&self) -> Option<(TapDepth, bool)> {
         self.images().contains(PassImage::TapDepth).then_some((self.params.tap_depth, self.params.depth_mip))
+    }
+
+    /// Whether the compact chain holds the pattern's layers (deinterleaved taps) instead.
+    pub fn tap_layers(&self) -> bool {
+        self.tap_chain().is_some() && self.params.deinterleave
     }
 
     /// Whether the plan accumulates over frames (its images carry a history).
@@ -963,7 +982,7 @@ mod tests {
     fn a_kernel_spec_names_its_constants_and_keeps_only_what_its_kernel_reads() {
         use crate::ao::layout::*;
         let every = |mode, technique| {
-            KernelSpec { mode, technique: Some(technique), floor: false, half_taps: 5, dir_count: 3, pattern: 4, mip_levels: 2, tap_depth: TapDepth::R16f }.keeping_what_its_kernel_reads()
+            KernelSpec { mode, technique: Some(technique), floor: false, half_taps: 5, dir_count: 3, pattern: 4, mip_levels: 2, tap_depth: TapDepth::R16f, deinterleave: false }.keeping_what_its_kernel_reads()
         };
         let spec = every(Mode::Line(LineOutput::SumsAndNear), Technique::Vo);
         let constants = spec.constants([32, 8]);

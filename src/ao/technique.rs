@@ -412,6 +412,9 @@ pub struct AoParams {
     pub downsample: Downsample,
     /// At half resolution: how the AO is brought back to full size.
     pub upsample: Upsample,
+    /// Deinterleaved taps: each pixel's taps on its own layer of the m × m pattern, read from the
+    /// compact depth image's layers (ao_common.glsl).
+    pub deinterleave: bool,
 }
 
 impl Default for AoParams {
@@ -438,6 +441,7 @@ impl Default for AoParams {
             ao_scale: AoScale::Full,
             downsample: Downsample::Nearest,
             upsample: Upsample::Joint,
+            deinterleave: false,
         }
     }
 }
@@ -480,6 +484,14 @@ impl AoParams {
                 "weight sigma {}: must be a positive, finite number",
                 self.weight_sigma
             )));
+        }
+        if self.deinterleave && self.tap_depth == TapDepth::Gbuffer {
+            return Err(Error::InvalidParameter(
+                "--deinterleave with --tap-depth gbuffer: the layers are a compact depth image's; take r32f (the same depths) or r16f".into(),
+            ));
+        }
+        if self.deinterleave && self.depth_mip {
+            return Err(Error::InvalidParameter("--deinterleave with --depth-mip: a depth MIP of each layer is not built".into()));
         }
         super::temporal::check_frame_index(self.frame_index)?;
         if let Some(t) = &self.temporal {

@@ -104,10 +104,18 @@ impl KernelContext<'_> {
         tap_step(&self.push, depth)
     }
 
+    /// `tap_pixel` of ao_common.glsl: deinterleaved, the nearest pixel of p's own layer.
     fn tap_pixel(&self, p: IVec2, offset_fixed: IVec2) -> IVec2 {
         let half = 1 << (TAP_SHIFT - 1);
-        let q = p + IVec2::new((offset_fixed.x + half) >> TAP_SHIFT, (offset_fixed.y + half) >> TAP_SHIFT);
-        q.clamp(IVec2::ZERO, self.size() - 1)
+        let d = IVec2::new((offset_fixed.x + half) >> TAP_SHIFT, (offset_fixed.y + half) >> TAP_SHIFT);
+        if self.spec.deinterleave {
+            let m = self.spec.pattern as i32;
+            let snap = |v: IVec2| IVec2::new(v.x & !(m - 1), v.y & !(m - 1));
+            let d = snap(d + m / 2);
+            let phase = IVec2::new(p.x & (m - 1), p.y & (m - 1));
+            return (p + d).clamp(phase, phase + snap(self.size() - 1 - phase));
+        }
+        (p + d).clamp(IVec2::ZERO, self.size() - 1)
     }
 
     fn line_tap(&self, p: IVec2, s4: i32, e: IVec2, t: i32) -> IVec2 {
@@ -475,7 +483,7 @@ pub fn upsample(gbuffer: &GBuffer, half: &GBuffer, half_ao: &[f32], filter: Upsa
         weight_sigma,
         ..AoPush::default()
     };
-    let spec = KernelSpec { mode: Mode::Upsample { blurred_input: false, filter }, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer };
+    let spec = KernelSpec { mode: Mode::Upsample { blurred_input: false, filter }, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false };
     let ctx = KernelContext { gbuffer, frames: &frames, spec, push, floor: false };
     Ok(per_pixel(gbuffer.width, gbuffer.height, |p| upsample_pixel(&ctx, half, half_ao, filter, p)))
 }

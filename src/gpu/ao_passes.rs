@@ -215,7 +215,7 @@ pub struct AoPasses {
     depth_mip: HashMap<(u32, u32), Image>,
     /// The compact taps' chains by (format, with the MIP's levels, the AO's size), allocated the
     /// first time a plan uses one; the plan being prepared binds its own.
-    tap_depth: HashMap<(TapDepth, bool, (u32, u32)), Image>,
+    tap_depth: HashMap<(TapDepth, bool, (u32, u32), bool), Image>,
     /// 1×1 images of the three formats, bound where no plan recorded so far needed an image: a
     /// kernel's SPIR-V names every binding whatever its mode, so each must hold a valid
     /// descriptor, but none of these is ever read or written.
@@ -342,12 +342,14 @@ impl AoPasses {
             self.set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(mip)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&views))]);
         }
         if let Some((format, levels)) = plan.tap_chain() {
-            let key = (format, levels, ao_size);
+            let layers = plan.tap_layers();
+            let key = (format, levels, ao_size, layers);
             if !self.tap_depth.contains_key(&key) {
-                let (w, h) = (tap_depth_base(ao_size.0, levels), tap_depth_base(ao_size.1, levels));
+                let side = |n| if layers { crate::ao::plan::layers_side(n, plan.params.pattern) } else { tap_depth_base(n, levels) };
+                let (w, h) = (side(ao_size.0), side(ao_size.1));
                 let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
                 let count = if levels { TAP_DEPTH_VIEWS as u32 } else { 1 };
-                let name = format!("tap depth {format}{} for {}×{}", if levels { " with MIP levels" } else { "" }, ao_size.0, ao_size.1);
+                let name = format!("tap depth {format}{}{} for {}×{}", if levels { " with MIP levels" } else { "" }, if layers { " in layers" } else { "" }, ao_size.0, ao_size.1);
                 let chain = Image::with_mips(&self.device, &name, w, h, tap_depth_format(format), usage, count)?;
                 self.tap_depth.insert(key, chain);
             }
@@ -598,7 +600,7 @@ impl AoPasses {
         let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i, plan).ok()).map(|i| i.memory_bytes).sum();
         let mip = self.depth_mip.get(&plan.ao_size()).filter(|_| plan.images().contains(PassImage::DepthMip)).map_or(0, |m| m.memory_bytes);
         let block = if plan.accumulates() { std::mem::size_of::<ReprojectionBlock>() as u64 } else { 0 };
-        let taps = plan.tap_chain().and_then(|(format, levels)| self.tap_depth.get(&(format, levels, plan.ao_size()))).map_or(0, |t| t.memory_bytes);
+        let taps = plan.tap_chain().and_then(|(format, levels)| self.tap_depth.get(&(format, levels, plan.ao_size(), plan.tap_layers()))).map_or(0, |t| t.memory_bytes);
         table + images + mip + block + taps
     }
 

@@ -99,6 +99,10 @@ pub struct Table1Options {
     /// are AO passes.
     #[arg(long, value_delimiter = ',', default_values_t = Table1Options::default().ao_scales)]
     pub ao_scales: Vec<AoScale>,
+    /// Also time every configuration with deinterleaved taps (`--deinterleave`), side by side
+    /// with it interleaved, and report each AO pass's ns a tap both ways.
+    #[arg(long)]
+    pub deinterleave: bool,
 }
 
 impl Default for Table1Options {
@@ -123,6 +127,7 @@ impl Default for Table1Options {
             pattern: 4,
             plot: false,
             ao_scales: vec![AoScale::Full],
+            deinterleave: false,
         }
     }
 }
@@ -185,6 +190,8 @@ pub struct ConfigResult {
     pub two_pass_cross: bool,
     /// The AO's resolution against the G-buffer's.
     pub ao_scale: AoScale,
+    /// Deinterleaved taps.
+    pub deinterleave: bool,
     /// With the MIP: the final AO against the same configuration's without it.
     pub mip_error: Option<MipError>,
     /// The AO passes alone (no G-buffer, no blur).
@@ -360,6 +367,9 @@ impl Table1Options {
                                         if self.depth_mip {
                                             configs.push((AoParams { depth_mip: true, ..params }, radius_px));
                                         }
+                                        if self.deinterleave && params.tap_depth != TapDepth::Gbuffer {
+                                            configs.push((AoParams { deinterleave: true, ..params }, radius_px));
+                                        }
                                     }
                                 }
                             }
@@ -441,6 +451,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
             blur: params.blur_kind,
             two_pass_cross: params.two_pass_cross,
             ao_scale: params.ao_scale,
+            deinterleave: params.deinterleave,
             mip_error: if params.depth_mip { Some(mip_error(&mut frame, params, &covered)?) } else { None },
             ao_ms: Spread::of(&ao),
             ao_blur_ms: Spread::of(&ao_blur),

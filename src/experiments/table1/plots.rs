@@ -18,7 +18,7 @@ pub fn time_vs_size(report: &Table1Report, path: &Path) -> Result<()> {
             let mut v: Vec<(f64, f64)> = report
                 .results
                 .iter()
-                .filter(|r| r.technique == *technique && r.variant == variant && r.layout == layout && !r.depth_mip && r.ao_scale == crate::ao::technique::AoScale::Full)
+                .filter(|r| r.technique == *technique && r.variant == variant && r.layout == layout && !r.depth_mip && r.ao_scale == crate::ao::technique::AoScale::Full && !r.deinterleave)
                 .map(|r| (r.size as f64, r.ao_ms.median))
                 .collect();
             v.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -62,7 +62,7 @@ fn techniques_of(report: &Table1Report) -> Vec<Technique> {
 pub fn time_vs_radius(report: &Table1Report, path: &Path) -> Result<()> {
     let caption = format!("AO passes' time vs radius (world layout) — {} at {}×{}", report.device.name, report.width, report.height);
     let techniques = techniques_of(report);
-    let swept: Vec<_> = report.results.iter().filter(|r| r.radius_px.is_some() && r.ao_scale == crate::ao::technique::AoScale::Full).collect();
+    let swept: Vec<_> = report.results.iter().filter(|r| r.radius_px.is_some() && r.ao_scale == crate::ao::technique::AoScale::Full && !r.deinterleave).collect();
     let px_range = swept.iter().filter_map(|r| r.radius_px).fold((f32::INFINITY, 0.0f32), |(lo, hi), p| (lo.min(p), hi.max(p)));
     // The radius axis is log2(px), labelled in pixels.
     let (lo, hi) = if px_range.0.is_finite() { ((px_range.0 as f64).log2() - 0.5, (px_range.1 as f64).log2() + 0.5) } else { (0.0, 1.0) };

@@ -80,7 +80,7 @@ impl Report for Table1Report {
 
 /// One configuration of a run at full resolution, by all that tells it apart.
 fn find_config(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, radius_px: Option<f32>, depth_mip: bool) -> Option<&ConfigResult> {
-    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && c.radius_px == radius_px && c.depth_mip == depth_mip && c.ao_scale == AoScale::Full)
+    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && c.radius_px == radius_px && c.depth_mip == depth_mip && c.ao_scale == AoScale::Full && !c.deinterleave)
 }
 
 /// A configuration of Table 1 proper (without the depth MIP; the first tap depth and blur, the
@@ -91,12 +91,12 @@ fn find(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32) -
 
 /// A configuration without the MIP at full resolution, by its taps, blur and passes too.
 fn find_exact(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, tap: TapDepth, blur: BlurKind, two_pass: bool) -> Option<&ConfigResult> {
-    find_at_scale(r, layout, t, v, k, tap, blur, two_pass, AoScale::Full)
+    find_at_scale(r, layout, t, v, k, tap, blur, two_pass, AoScale::Full, false)
 }
 
 /// [`find_exact`] at the AO scale `scale`.
 #[allow(clippy::too_many_arguments)]
-fn find_at_scale(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, tap: TapDepth, blur: BlurKind, two_pass: bool, scale: AoScale) -> Option<&ConfigResult> {
+fn find_at_scale(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, tap: TapDepth, blur: BlurKind, two_pass: bool, scale: AoScale, deinterleave: bool) -> Option<&ConfigResult> {
     r.results.iter().find(|c| {
         c.layout == layout
             && c.technique == t
@@ -108,6 +108,7 @@ fn find_at_scale(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, 
             && c.blur == blur
             && c.two_pass_cross == two_pass
             && c.ao_scale == scale
+            && c.deinterleave == deinterleave
     })
 }
 
@@ -128,6 +129,9 @@ fn config_label(c: &ConfigResult, options: &Table1Options) -> String {
     }
     if c.ao_scale != AoScale::Full {
         label.push_str(&format!(", AO at {}", c.ao_scale));
+    }
+    if c.deinterleave {
+        label.push_str(", deinterleaved");
     }
     label
 }
@@ -458,7 +462,7 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
         for (layout, t, v, k) in rows() {
             let Some(full) = find_exact(r, layout, t, v, k, tap0, blur0, false) else { continue };
             for &scale in options.ao_scales.iter().filter(|&&s| s != AoScale::Full) {
-                let Some(half) = find_at_scale(r, layout, t, v, k, tap0, blur0, false, scale) else { continue };
+                let Some(half) = find_at_scale(r, layout, t, v, k, tap0, blur0, false, scale, false) else { continue };
                 let (ao, blurred) = (speed_up(full, half, false), speed_up(full, half, true));
                 table.row([
                     layout.to_string(),
@@ -474,6 +478,41 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
                     format!("{:.1} · {:.1} MiB", mib(full.ao_memory_bytes), mib(half.ao_memory_bytes)),
                 ]);
             }
+        }
+        s.push_str(&table.finish());
+    }
+    if options.deinterleave {
+        let _ = writeln!(
+            s,
+            "\n### Deinterleaved taps\n\nEach configuration timed with its taps interleaved and deinterleaved (`--deinterleave`: each pixel's taps on \
+             its own layer of the {m}×{m} pattern, read from the compact depth image split into its layers by the `tap_depth` pass, which counts as an \
+             AO pass) in the same rounds (taps: {tap0}, blur: {blur0}). ns/tap: the estimator passes' median time per tap per pixel (the prefilter \
+             left out), interleaved → deinterleaved; AO ms: median (minimum); interleaved / deinterleaved: the ratio of the minima · the median \
+             of the per-round ratios; speed-up over `full`: AO + blur, `full` interleaved against this form, ratio of minima.\n",
+            m = r.pattern
+        );
+        let mut table = MarkdownTable::new(["layout", "technique", "variant", "k", "ns/tap", "AO ms", "interleaved / deinterleaved", "AO + blur over `full`: interleaved · deinterleaved"]);
+        let ns = |c: &ConfigResult| {
+            let passes: Vec<_> = c.passes.iter().filter(|p| p.pass.is_ao() && p.taps_per_pixel > 0 && p.pass != PassId::TapDepth).collect();
+            passes.iter().map(|p| p.ns_per_tap * p.taps_per_pixel as f64).sum::<f64>() / passes.iter().map(|p| p.taps_per_pixel as f64).sum::<f64>()
+        };
+        for (layout, t, v, k) in rows() {
+            let (Some(il), Some(di)) = (find_exact(r, layout, t, v, k, tap0, blur0, false), find_at_scale(r, layout, t, v, k, tap0, blur0, false, AoScale::Full, true)) else { continue };
+            let x = speed_up(il, di, false);
+            let over_full = match find_exact(r, layout, t, Variant::Full, k, tap0, blur0, false) {
+                Some(f) if v != Variant::Full => format!("{:.2}× · {:.2}×", speed_up(f, il, true).of_minima, speed_up(f, di, true).of_minima),
+                _ => "–".into(),
+            };
+            table.row([
+                layout.to_string(),
+                t.to_string(),
+                v.to_string(),
+                k.to_string(),
+                format!("{:.3} → {:.3}", ns(il), ns(di)),
+                format!("{} → {}", ms(il), ms(di)),
+                format!("{:.2}× · {:.2}×", x.of_minima, x.per_round.median),
+                over_full,
+            ]);
         }
         s.push_str(&table.finish());
     }
@@ -530,6 +569,7 @@ pub struct CsvRow {
     pub blur: BlurKind,
     pub two_pass_cross: bool,
     pub ao_scale: AoScale,
+    pub deinterleave: bool,
     pub ao_ms_median: Fixed<4>,
     pub ao_ms_min: Fixed<4>,
     pub ao_ms_max: Fixed<4>,
@@ -552,6 +592,7 @@ impl CsvRow {
             blur: c.blur,
             two_pass_cross: c.two_pass_cross,
             ao_scale: c.ao_scale,
+            deinterleave: c.deinterleave,
             ao_ms_median: Fixed(c.ao_ms.median),
             ao_ms_min: Fixed(c.ao_ms.min),
             ao_ms_max: Fixed(c.ao_ms.max),

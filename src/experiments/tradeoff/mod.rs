@@ -98,6 +98,9 @@ pub struct TradeoffOptions {
     /// At half resolution: the upsample filter (see `render --help`).
     #[arg(long, default_value_t = AoParams::default().upsample)]
     pub upsample: Upsample,
+    /// Also run every configuration with deinterleaved taps (`render --deinterleave`).
+    #[arg(long)]
+    pub deinterleave: bool,
     /// Where the references are cached (keyed by everything they depend on).
     #[arg(long, default_value_os_t = TradeoffOptions::default().cache)]
     pub cache: PathBuf,
@@ -123,6 +126,7 @@ impl Default for TradeoffOptions {
             ao_scales: vec![AoScale::Full],
             downsample: AoParams::default().downsample,
             upsample: AoParams::default().upsample,
+            deinterleave: false,
         }
     }
 }
@@ -137,6 +141,9 @@ pub struct TradeoffRow {
     /// The AO's resolution (the reports written before it existed ran at 1).
     #[serde(default)]
     pub ao_scale: AoScale,
+    /// Deinterleaved taps (none in the reports written before they existed).
+    #[serde(default)]
+    pub deinterleave: bool,
     /// Taps per full-size pixel of the AO passes (at half resolution a quarter of the AO pixels').
     pub samples_per_pixel: u64,
     /// GPU time of the AO passes and the blur (the image the errors are measured on).
@@ -182,12 +189,13 @@ pub struct TradeoffRow {
 }
 
 impl TradeoffRow {
-    /// The variant, and "at 1/2" where the AO ran at half resolution.
+    /// The variant, "at 1/2" where the AO ran at half resolution, and "deinterleaved".
     pub fn variant_label(&self) -> String {
-        match self.ao_scale {
-            AoScale::Full => self.variant.to_string(),
-            scale => format!("{} at {scale}", self.variant),
-        }
+        let scale = match self.ao_scale {
+            AoScale::Full => String::new(),
+            scale => format!(" at {scale}"),
+        };
+        format!("{}{scale}{}", self.variant, if self.deinterleave { " deinterleaved" } else { "" })
     }
 }
 
@@ -199,6 +207,7 @@ pub struct CsvRow {
     pub size: u32,
     pub preset: Option<Preset>,
     pub ao_scale: AoScale,
+    pub deinterleave: bool,
     pub samples_per_pixel: u64,
     pub ao_blur_ms: Fixed<3>,
     pub ao_blur_ms_mad: Fixed<3>,
@@ -230,6 +239,7 @@ impl CsvRow {
             size: r.size,
             preset: r.preset,
             ao_scale: r.ao_scale,
+            deinterleave: r.deinterleave,
             samples_per_pixel: r.samples_per_pixel,
             ao_blur_ms: Fixed(r.ao_blur_ms.median),
             ao_blur_ms_mad: Fixed(r.ao_blur_ms.mad),
@@ -371,7 +381,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             options.techniques.iter().flat_map(move |&technique| {
                 Variant::all_for(technique).flat_map(move |variant| {
                     let size = size.unwrap_or_else(|| preset.map_or(3, |p| p.size_for(technique, variant)));
-                    options.ao_scales.iter().map(move |&ao_scale| (preset, AoParams { technique, variant, size, ao_scale, ..base }))
+                    let deinterleaved: &[bool] = if options.deinterleave { &[false, true] } else { &[false] };
+                    options.ao_scales.iter().flat_map(move |&ao_scale| deinterleaved.iter().map(move |&deinterleave| (preset, AoParams { technique, variant, size, ao_scale, deinterleave, ..base })))
                 })
             })
         })
@@ -434,7 +445,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         frame.run()?;
         let ao = frame.read_ao()?;
         output::check_finite("ao", &ao, options.width)?;
-        if params.variant == Variant::Full && params.ao_scale == AoScale::Full {
+        if params.variant == Variant::Full && params.ao_scale == AoScale::Full && !params.deinterleave {
             full_image = Some((params.technique, ao.clone()));
         }
         // `full` at the same size, or at the same preset
@@ -459,6 +470,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             size: params.size,
             preset: *preset,
             ao_scale: params.ao_scale,
+            deinterleave: params.deinterleave,
             samples_per_pixel: Plan::ao_taps_per_output_pixel(params),
             ao_blur_ms: Spread::of(&times),
             rmse_vs_full: rmse(&ao, full, &mask),
@@ -666,6 +678,7 @@ mod tests {
             size: 5,
             preset: None,
             ao_scale: AoScale::Full,
+            deinterleave: false,
             samples_per_pixel: 8,
             ao_blur_ms: Spread { median: ms, min: ms - ms_mad, max: ms + ms_mad, mad: ms_mad },
             rmse_vs_full: 0.0,
