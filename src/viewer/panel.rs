@@ -151,6 +151,10 @@ fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
                     ui.radio_value(&mut params.tap_depth, t, t.name());
                 }
                 ui.checkbox(&mut params.depth_mip, "depth MIP");
+                // deinterleaved taps read a compact image's layers, and no MIP (AoParams::validate)
+                let can_deinterleave = params.tap_depth != TapDepth::Gbuffer && !params.depth_mip;
+                params.deinterleave &= can_deinterleave;
+                ui.add_enabled(can_deinterleave, egui::Checkbox::new(&mut params.deinterleave, "deinterleave"));
             });
             ui.end_row();
             ui.label("blur");
