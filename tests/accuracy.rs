@@ -196,15 +196,15 @@ fn ablation_writes_its_table_json_and_every_variants_image() {
     }
 }
 
-/// `--ao-scales 1,1/2` runs every configuration at both resolutions, the errors against
-/// full-resolution `full`: its own row at 1 reads 0, at 1/2 more than 0, and every row has its
-/// error at and off the edges.
+/// `--ao-scales 1,1/2 --deinterleave` runs every configuration at both resolutions, each also
+/// deinterleaved, the errors against full-resolution interleaved `full`: its own row reads 0, at
+/// 1/2 or deinterleaved more than 0, and every row has its error at and off the edges.
 #[test]
 fn tradeoff_sweeps_the_ao_scale_against_full_resolution_full() {
     let dir = Scratch::new("tradeoff-scales");
     let cache = dir.join("cache");
     let args = [
-        "tradeoff", "--sizes", "3", "--techniques", "crytek", "--ao-scales", "1,1/2", "--width", "40", "--height", "30", "--rounds", "1", "--frames", "1", "--warmup", "0",
+        "tradeoff", "--sizes", "3", "--techniques", "crytek", "--ao-scales", "1,1/2", "--deinterleave", "--width", "40", "--height", "30", "--rounds", "1", "--frames", "1", "--warmup", "0",
         "--rays", "16", "--error-frames", "1", "--quiet", "--validation", "--cache", cache.to_str().unwrap(), "--out", dir.to_str().unwrap(),
     ];
     let o = sepao(&args);
@@ -212,13 +212,17 @@ fn tradeoff_sweeps_the_ao_scale_against_full_resolution_full() {
     assert!(o.status.success(), "{stderr}");
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("tradeoff.json")).unwrap()).unwrap();
     let rows = json["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 2 * Variant::all_for(Technique::Crytek).count());
-    let full = |scale: &str| rows.iter().find(|r| r["variant"] == "full" && r["ao_scale"] == scale).unwrap_or_else(|| panic!("full at {scale}"));
-    assert_eq!(full("1")["rmse_vs_full"].as_f64(), Some(0.0));
-    assert!(full("1/2")["rmse_vs_full"].as_f64().unwrap() > 0.0, "half resolution equals full resolution: {}", full("1/2"));
+    assert_eq!(rows.len(), 4 * Variant::all_for(Technique::Crytek).count());
+    let full = |scale: &str, deinterleave: bool| {
+        rows.iter().find(|r| r["variant"] == "full" && r["ao_scale"] == scale && r["deinterleave"] == deinterleave).unwrap_or_else(|| panic!("full at {scale}"))
+    };
+    assert_eq!(full("1", false)["rmse_vs_full"].as_f64(), Some(0.0));
+    for (scale, deinterleave) in [("1/2", false), ("1", true), ("1/2", true)] {
+        assert!(full(scale, deinterleave)["rmse_vs_full"].as_f64().unwrap() > 0.0, "equals interleaved full resolution: {}", full(scale, deinterleave));
+    }
     for r in rows {
         assert!(r["rmse_vs_full_at_edges"].is_f64() && r["rmse_vs_full_off_edges"].is_f64(), "{r}");
     }
     let markdown = std::fs::read_to_string(dir.join("tradeoff.md")).unwrap();
-    assert!(markdown.contains("| full at 1/2 |"), "the half-resolution rows are not named so:\n{markdown}");
+    assert!(markdown.contains("| full at 1/2 |") && markdown.contains("| full at 1/2 deinterleaved |"), "the rows are not named so:\n{markdown}");
 }
