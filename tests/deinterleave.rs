@@ -9,19 +9,20 @@ mod common;
 use common::*;
 use sepao::gpu::Frame;
 use sepao::scene::plane_scene;
-use sepao::{AoParams, AoScale, TapDepth};
+use sepao::{AoParams, AoScale, TapDepth, TapLayout};
 
-/// Every technique × variant deinterleaved, r32f and r16f, on the default scene at 97 × 71 (4
-/// divides neither side: the layers' tiles are 25 × 18 and the last ones partly past the image),
-/// then the default cross forms at m = 2 and 8, and at half resolution.
+/// Every technique × variant deinterleaved, r32f and r16f in the world layout and r32f in the
+/// pixel layout, on the default scene at 97 × 71 (4 divides neither side: the layers' tiles are
+/// 25 × 18 and the last ones partly past the image), then the default cross forms at m = 2 and 8,
+/// and at half resolution.
 #[test]
 fn deinterleaved_taps_match_the_cpu_twin_for_every_technique_and_variant() {
     let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 97, 71).unwrap();
     for (technique, variant) in configs() {
-        for tap_depth in [TapDepth::R32f, TapDepth::R16f] {
-            let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, deinterleave: true, tap_depth, ..AoParams::default() };
+        for (tap_depth, layout) in [(TapDepth::R32f, TapLayout::World), (TapDepth::R16f, TapLayout::World), (TapDepth::R32f, TapLayout::Pixel)] {
+            let params = AoParams { technique, variant, size: 7, radius: scene.suggested_radius, deinterleave: true, tap_depth, layout, ..AoParams::default() };
             assert_matches_reference(&mut frame, &params);
         }
     }

@@ -156,13 +156,15 @@ int pattern_shift() { return findMSB(KERNEL_PATTERN); }
 ivec2 layer_tile() { return (pc.size + (KERNEL_PATTERN - 1)) >> pattern_shift(); }
 
 // The image pixel this invocation computes: its own invocation id, or deinterleaved the pixel
-// of layer ⌊g / tile⌋ at texel g mod tile of it (a dispatch covers m · tile a side; pixels past
-// the image are skipped by in_image).
+// of layer ⌊g / tile⌋ at texel g mod tile of it (a dispatch covers m · tile a side, rounded up
+// to whole workgroups: the invocations past m · tile, and the layers' texels past the image, get
+// a pixel in_image refuses).
 ivec2 invocation_pixel() {
     ivec2 g = ivec2(gl_GlobalInvocationID.xy);
     if (!DEINTERLEAVED) return g;
     ivec2 tile = layer_tile();
     ivec2 layer = g / tile;
+    if (any(greaterThanEqual(layer, ivec2(KERNEL_PATTERN)))) return ivec2(-1);
     return ((g - layer * tile) << pattern_shift()) + layer;
 }
 

@@ -427,6 +427,12 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
         for (spec, g) in &grid {
             let _ = writeln!(s, "//   level {}: {} × {} × 1 workgroups", level(spec), g[0], g[1]);
         }
+    } else if pass.kernel() == Kernel::TapDepth && pass.spec.deinterleave {
+        let m = pass.spec.pattern;
+        let [(_, g)] = grid.as_slice() else {
+            return Err(Error::Other(format!("{file}: {} dispatches, where the layers' prefilter has one", grid.len())));
+        };
+        let _ = writeln!(s, "// Dispatch: over the layers' image, m · ⌈n / m⌉ a side for an image side n (m = {m}, layers_side): ⌈m ⌈W/m⌉ / {}⌉ × ⌈m ⌈H/m⌉ / {}⌉ × 1 workgroups; for {w}×{h}: {} × {} × 1.", wg[0], wg[1], g[0], g[1]);
     } else if pass.kernel() == Kernel::TapDepth {
         let _ = writeln!(s, "// Dispatch: once a level l = 0 … {}, each a pipeline with MODE = l, over that level of side base >> l,", pass.mip_levels());
         let _ = writeln!(s, "//   base = n for an image side n without MIP levels, ⌈n / 32⌉ · 32 with them (tap_depth_base); for {w}×{h}:");
@@ -437,7 +443,12 @@ fn header(options: &ShaderExportOptions, plan: &Plan, index: usize, pass: &Pass,
         let [(_, g)] = grid.as_slice() else {
             return Err(Error::Other(format!("{file}: {} dispatches, where a pass over the image has one", grid.len())));
         };
-        let _ = writeln!(s, "// Dispatch: ⌈W / {}⌉ × ⌈H / {}⌉ × 1 workgroups; for {w}×{h}: {} × {} × 1.", wg[0], wg[1], g[0], g[1]);
+        if pass.spec.deinterleave {
+            let m = pass.spec.pattern;
+            let _ = writeln!(s, "// Dispatch (deinterleaved, the layers one after another, m = {m}): ⌈m ⌈W/m⌉ / {}⌉ × ⌈m ⌈H/m⌉ / {}⌉ × 1 workgroups; for {w}×{h}: {} × {} × 1.", wg[0], wg[1], g[0], g[1]);
+        } else {
+            let _ = writeln!(s, "// Dispatch: ⌈W / {}⌉ × ⌈H / {}⌉ × 1 workgroups; for {w}×{h}: {} × {} × 1.", wg[0], wg[1], g[0], g[1]);
+        }
     }
     let _ = writeln!(s, "//");
     if let Some(b) = interface.bindings.iter().find(|b| b.set != 0) {
@@ -497,7 +508,7 @@ impl ShaderExport {
             match p.ao_scale {
                 crate::ao::technique::AoScale::Full => String::new(),
                 scale => format!(" --ao-scale {scale} --downsample {} --upsample {}", p.downsample, p.upsample),
-            },
+            } + if p.deinterleave { " --deinterleave" } else { "" },
             o.width,
             o.height,
             o.fov_y_deg,

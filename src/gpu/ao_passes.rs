@@ -166,6 +166,20 @@ fn placeholder_of(placeholders: &[Image; 3], format: vk::Format) -> &Image {
     &placeholders[i]
 }
 
+/// A compact tap chain by what it holds: its format, whether it holds the depth MIP's levels or
+/// the pattern's layers, and its level 0's size (which the AO's size and, for layers, the pattern
+/// decide).
+type TapChainKey = (TapDepth, bool, bool, (u32, u32));
+
+/// The chain `plan` reads, if any, and its key.
+fn tap_chain_key(plan: &Plan) -> Option<TapChainKey> {
+    let (format, levels) = plan.tap_chain()?;
+    let layers = plan.tap_layers();
+    let side = |n| if layers { crate::ao::plan::layers_side(n, plan.params.pattern) } else { tap_depth_base(n, levels) };
+    let (w, h) = plan.ao_size();
+    Some((format, levels, layers, (side(w), side(h))))
+}
+
 /// A plan made ready by [`AoPasses::prepare`]: the plan, and each pass's dispatches.
 pub struct PreparedPlan {
     pub plan: Plan,
@@ -215,7 +229,7 @@ pub struct AoPasses {
     depth_mip: HashMap<(u32, u32), Image>,
     /// The compact taps' chains by (format, with the MIP's levels, the AO's size), allocated the
     /// first time a plan uses one; the plan being prepared binds its own.
-    tap_depth: HashMap<(TapDepth, bool, (u32, u32), bool), Image>,
+    tap_depth: HashMap<TapChainKey, Image>,
     /// 1×1 images of the three formats, bound where no plan recorded so far needed an image: a
     /// kernel's SPIR-V names every binding whatever its mode, so each must hold a valid
     /// descriptor, but none of these is ever read or written.
@@ -341,12 +355,8 @@ impl AoPasses {
             let views: Vec<vk::ImageView> = (0..DEPTH_MIP_LEVELS).map(|l| mip.level_view(l)).collect();
             self.set.write(&[(layout::BINDING_GBUFFER_MIP, Binding::SampledImage(mip)), (layout::BINDING_GBUFFER_LEVELS, Binding::StorageImageViews(&views))]);
         }
-        if let Some((format, levels)) = plan.tap_chain() {
-            let layers = plan.tap_layers();
-            let key = (format, levels, ao_size, layers);
+        if let Some(key @ (format, levels, layers, (w, h))) = tap_chain_key(plan) {
             if !self.tap_depth.contains_key(&key) {
-                let side = |n| if layers { crate::ao::plan::layers_side(n, plan.params.pattern) } else { tap_depth_base(n, levels) };
-                let (w, h) = (side(ao_size.0), side(ao_size.1));
                 let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
                 let count = if levels { TAP_DEPTH_VIEWS as u32 } else { 1 };
                 let name = format!("tap depth {format}{}{} for {}×{}", if levels { " with MIP levels" } else { "" }, if layers { " in layers" } else { "" }, ao_size.0, ao_size.1);
@@ -600,7 +610,7 @@ impl AoPasses {
         let images: u64 = AoImage::ALL.into_iter().filter(|i| i.used_by(plan)).filter_map(|i| self.image(i, plan).ok()).map(|i| i.memory_bytes).sum();
         let mip = self.depth_mip.get(&plan.ao_size()).filter(|_| plan.images().contains(PassImage::DepthMip)).map_or(0, |m| m.memory_bytes);
         let block = if plan.accumulates() { std::mem::size_of::<ReprojectionBlock>() as u64 } else { 0 };
-        let taps = plan.tap_chain().and_then(|(format, levels)| self.tap_depth.get(&(format, levels, plan.ao_size(), plan.tap_layers()))).map_or(0, |t| t.memory_bytes);
+        let taps = tap_chain_key(plan).and_then(|key| self.tap_depth.get(&key)).map_or(0, |t| t.memory_bytes);
         table + images + mip + block + taps
     }
 

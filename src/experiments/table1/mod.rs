@@ -164,7 +164,8 @@ fn tap_image_bytes(pass: &crate::ao::plan::Pass, width: u32, height: u32) -> u64
         }
         format => {
             let bytes = if format == TapDepth::R16f { 2 } else { 4 };
-            let (w, h) = (crate::gpu::tap_depth_base(width, levels > 0), crate::gpu::tap_depth_base(height, levels > 0));
+            let side = |n| if pass.spec.deinterleave { crate::ao::plan::layers_side(n, pass.spec.pattern) } else { crate::gpu::tap_depth_base(n, levels > 0) };
+            let (w, h) = (side(width), side(height));
             bytes * texels(w, h, 0)
         }
     }
