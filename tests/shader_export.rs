@@ -238,15 +238,18 @@ fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, tap_format: &str) -> Ve
 /// The specialisation constants each kernel's SPIR-V declares, by hand from glsl/: the
 /// tap-walking kernels read all of ao_common.glsl's but their mode where it selects nothing —
 /// ao_full.comp has one mode, and ao_cross.comp's one switch (`POLAR`) is false without weighted
-/// sums; the blur its mode and window (PATTERN); the prefilters their level (MODE); every kernel
-/// its workgroup (`local_size_x_id`).
+/// sums; the blur its mode and window (PATTERN); the prefilters their level (MODE), the compact
+/// one also the pattern and its format's layers bit (TAP_DEPTH); every kernel its workgroup
+/// (`local_size_x_id`).
 fn spec_ids_by_hand(kernel: Kernel, weighted_sums: bool) -> Vec<u32> {
     match kernel {
         Kernel::Full => vec![1, 2, 3, 4, 5, 6, 7],
         Kernel::Cross if !weighted_sums => vec![1, 2, 3, 4, 5, 6, 7],
         Kernel::Line | Kernel::Transport | Kernel::Cross => (0..8).collect(),
         Kernel::Blur => vec![0, 3, 4, 5],
-        Kernel::DepthMip | Kernel::TapDepth | Kernel::Downsample | Kernel::Upsample => vec![0, 4, 5],
+        // the compact prefilter also its pattern and format (the deinterleaved layers' bit, whether set or not)
+        Kernel::TapDepth => vec![0, 3, 4, 5, 7],
+        Kernel::DepthMip | Kernel::Downsample | Kernel::Upsample => vec![0, 4, 5],
         Kernel::Accumulate => unreachable!("no plan here accumulates"),
     }
 }
