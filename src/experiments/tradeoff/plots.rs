@@ -161,6 +161,10 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
         if r.ao_scale != AoScale::Full {
             chart.draw_series(std::iter::once(EmptyElement::at(point(r)) + Circle::new((0, 0), 10, BLACK.stroke_width(1)))).map_err(plot_err)?;
         }
+        // deinterleaved taps: the same marker, boxed
+        if r.deinterleave {
+            chart.draw_series(std::iter::once(EmptyElement::at(point(r)) + Rectangle::new([(-9, -9), (9, 9)], BLACK.stroke_width(1)))).map_err(plot_err)?;
+        }
     }
     // Each frontier point labelled where its label overlaps no label placed before it.
     let font = ("sans-serif", 14).into_font();
@@ -186,6 +190,13 @@ fn tradeoff_panel(area: &Panel, report: &TradeoffReport, view: &View) -> Result<
             .map_err(plot_err)?
             .label("ringed: the AO at half resolution")
             .legend(|(x, y)| Circle::new((x + 10, y), 10, BLACK.stroke_width(1)));
+    }
+    if rows.iter().any(|r| r.deinterleave) {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(plot_err)?
+            .label("boxed: deinterleaved taps")
+            .legend(|(x, y)| Rectangle::new([(x + 1, y - 9), (x + 19, y + 9)], BLACK.stroke_width(1)));
     }
     for t in Technique::ALL.into_iter().filter(|t| rows.iter().any(|r| r.technique == *t)) {
         let c = technique_colour(t);
