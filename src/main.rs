@@ -421,6 +421,12 @@ fn run(cli: Cli) -> Result<()> {
             options.check()?;
             let scene = Scene::load(&scene)?;
             let device = device.open()?;
+            if options.sources {
+                let report = temporal::sources::run(&device, &scene, &options, &Bar::new(quiet))?;
+                report.write(&out)?;
+                print!("{}", report.markdown());
+                return Ok(());
+            }
             let report = temporal::run(&device, &scene, &options, &Bar::new(quiet))?;
             report.write(&out)?;
             print!("{}", report.markdown());

@@ -9,7 +9,7 @@ mod common;
 use common::*;
 use glam::{IVec2, Vec3};
 use sepao::ao::plan::Plan;
-use sepao::ao::temporal::{BlurOrder, ReprojectionBlock, Temporal, FRAME_SEQUENCE_PERIOD};
+use sepao::ao::temporal::{Accumulator, BlurOrder, HistoryBlend, HistoryClip, HistoryFilter, Rejection, ReprojectionBlock, Temporal, FRAME_SEQUENCE_PERIOD};
 use sepao::cpu::temporal::{reproject, reprojected_history, History};
 use sepao::cpu::{run_plan_accumulating, GBuffer, KernelContext};
 use sepao::experiments::temporal::CameraPath;
@@ -124,7 +124,8 @@ fn an_object_moved_aside_rejects_the_history_where_it_was() {
     for p in covered_pixels(&g1) {
         let i = (p.y * g1.width as i32 + p.x) as usize;
         let (was, is, floor) = (g0.texels[i], g1.texels[i], bare.texels[i]);
-        let h = reprojected_history(&block, Some(&history), &surface(&g1, p));
+        let h = reprojected_history(&block, Some(&history), &surface(&g1, p), p, Temporal::default().accumulator());
+        let h = glam::Vec2::new(h.value, h.count);
         if was != floor && is == floor {
             // the box stood here, the floor shows now
             assert_eq!(h.y, 0.0, "pixel {p:?}: the floor where the box was kept its history");
@@ -138,14 +139,19 @@ fn an_object_moved_aside_rejects_the_history_where_it_was() {
     assert!(rejected > 100 && kept > 1000, "{rejected} rejected, {kept} kept: the test sees too few of either");
 }
 
-/// The accumulation settings each GPU = CPU case runs with.
+/// The accumulation settings each GPU = CPU case runs with: the engine accumulator (the
+/// default), the classic one, and between them each option in some case.
 fn cases() -> Vec<AoParams> {
     let t = Temporal::default();
+    let classic = t.choosing(Accumulator::CLASSIC);
     vec![
         AoParams { technique: Technique::Crytek, variant: Variant::SeparablePolar, temporal: Some(t), ..AoParams::default() },
-        AoParams { technique: Technique::Hbao, variant: Variant::SeparableNaive, temporal: Some(Temporal { blur: BlurOrder::After, clamp: true, ..t }), ..AoParams::default() },
+        AoParams { technique: Technique::Crytek, variant: Variant::SeparablePolar, temporal: Some(classic), ..AoParams::default() },
+        AoParams { technique: Technique::Vo, variant: Variant::SeparableNaive, temporal: Some(Temporal { filter: HistoryFilter::CatmullRom, rejection: Rejection::Footprint, ..classic }), ..AoParams::default() },
+        AoParams { technique: Technique::Hbao, variant: Variant::Full, temporal: Some(Temporal { clip: HistoryClip::Variance, blend: HistoryBlend::Adaptive, moving_history: 3, gamma: 0.5, ..classic }), ..AoParams::default() },
+        AoParams { technique: Technique::Hbao, variant: Variant::SeparableNaive, temporal: Some(Temporal { blur: BlurOrder::After, clip: HistoryClip::Minmax, ..t.choosing(Accumulator::CLASSIC) }), ..AoParams::default() },
         AoParams { technique: Technique::Vo, variant: Variant::Full, blur: false, temporal: Some(Temporal { history: 3, ..t }), ..AoParams::default() },
-        AoParams { technique: Technique::Gtao, variant: Variant::Separable, temporal: Some(Temporal { clamp: true, ..t }), ..AoParams::default() },
+        AoParams { technique: Technique::Gtao, variant: Variant::Separable, temporal: Some(Temporal { clip: HistoryClip::Minmax, ..t }), ..AoParams::default() },
     ]
 }
 
@@ -187,7 +193,9 @@ fn the_accumulation_equals_its_cpu_twin_still_and_moving() {
                 assert!(beyond as f64 <= 1e-3 * a.len() as f64, "{label}: {what}: {beyond} pixels differ beyond {tol} (max {worst} at {at:?})");
             }
             if n >= 3 {
-                assert!(counts_gpu.iter().zip(&g.coverage_mask()).any(|(&c, &m)| m && c < (n + 1).min(params.temporal.unwrap().history) as f32), "{label}: the orbit rejected no history");
+                // a rejected pixel starts again at c' = 1 (a count the clip cut stays above 1 unless
+                // the box had no width)
+                assert!(counts_gpu.iter().zip(&g.coverage_mask()).any(|(&c, &m)| m && c == 1.0), "{label}: the orbit rejected no history");
             }
             previous = Some(History { values: gpu_history, gbuffer: g });
         }

@@ -32,7 +32,7 @@ pub struct AoPush {
 // The kernels' mode values: build.rs's `MODES` table, shared with the GLSL through
 // ao_layout.glsl. Only `Mode::value` and `TapDepth`'s value below read them.
 use super::layout::{
-    ACCUMULATE_CLAMP, ACCUMULATE_READS_BLURRED, BLUR_BILATERAL, BLUR_BOX, BLUR_X, BLUR_Y, CROSS_NAIVE, CROSS_POLAR, DOWNSAMPLE_CHECKER, DOWNSAMPLE_FARTHEST,
+    ACCUMULATE_ADAPTIVE, ACCUMULATE_CATMULL_ROM, ACCUMULATE_CLAMP, ACCUMULATE_FOOTPRINT, ACCUMULATE_READS_BLURRED, ACCUMULATE_VARIANCE_CLIP, BLUR_BILATERAL, BLUR_BOX, BLUR_X, BLUR_Y, CROSS_NAIVE, CROSS_POLAR, DOWNSAMPLE_CHECKER, DOWNSAMPLE_FARTHEST,
     DOWNSAMPLE_NEAREST, LINE_AO, LINE_OCC, LINE_SUMS, UPSAMPLE_JOINT, UPSAMPLE_READS_BLURRED,
     LINE_SUMS_AND_NEAR, TAP_DEPTH_GBUFFER, TAP_DEPTH_R16F, TAP_DEPTH_R32F, TAP_LAYOUT_PIXEL, TAP_LAYOUT_WORLD, TRANSPORT_NAIVE, TRANSPORT_POLAR,
     TRANSPORT_SEPARABLE, TRANSPORT_WHOLE_LINES,
@@ -172,8 +172,8 @@ pub enum Mode {
     /// The compact chain's level `level` (0 … L).
     TapDepth { level: u32 },
     /// The accumulation; it reads the blurred AO (the blur runs before it) or the unblurred, and
-    /// clamps the history or not.
-    Accumulate { blurred_input: bool, clamp: bool },
+    /// reads, bounds, rejects and weighs the history as its accumulator chooses.
+    Accumulate { blurred_input: bool, accumulator: super::temporal::Accumulator },
     /// The half-size G-buffer, by its rule.
     Downsample(Downsample),
     /// The half-size AO to full size: the blurred or the unblurred, by the joint weights or the
@@ -218,7 +218,15 @@ impl Mode {
             Mode::Blur(BlurStep::Y) => BLUR_Y,
             Mode::Blur(BlurStep::Box) => BLUR_BOX,
             Mode::DepthMip { level } | Mode::TapDepth { level } => level as i32,
-            Mode::Accumulate { blurred_input, clamp } => bit(blurred_input, ACCUMULATE_READS_BLURRED) | bit(clamp, ACCUMULATE_CLAMP),
+            Mode::Accumulate { blurred_input, accumulator: a } => {
+                use super::temporal::{HistoryBlend, HistoryClip, HistoryFilter, Rejection};
+                bit(blurred_input, ACCUMULATE_READS_BLURRED)
+                    | bit(a.clip == HistoryClip::Minmax, ACCUMULATE_CLAMP)
+                    | bit(a.clip == HistoryClip::Variance, ACCUMULATE_VARIANCE_CLIP)
+                    | bit(a.filter == HistoryFilter::CatmullRom, ACCUMULATE_CATMULL_ROM)
+                    | bit(a.rejection == Rejection::Footprint, ACCUMULATE_FOOTPRINT)
+                    | bit(a.blend == HistoryBlend::Adaptive, ACCUMULATE_ADAPTIVE)
+            }
             Mode::Downsample(Downsample::Nearest) => DOWNSAMPLE_NEAREST,
             Mode::Downsample(Downsample::Farthest) => DOWNSAMPLE_FARTHEST,
             Mode::Downsample(Downsample::Checker) => DOWNSAMPLE_CHECKER,
@@ -1004,8 +1012,13 @@ mod tests {
         assert_eq!(blur(Technique::Crytek, 3), blur(Technique::Gtao, 7), "one blur pipeline for every technique and k");
         let b = blur(Technique::Crytek, 3);
         assert_eq!((b.technique, b.half_taps, b.pattern, b.tap_depth), (None, 0, 4, TapDepth::Gbuffer));
-        let accumulate = every(Mode::Accumulate { blurred_input: true, clamp: true }, Technique::Hbao);
+        use super::super::temporal::{Accumulator, HistoryClip};
+        let accumulate = every(Mode::Accumulate { blurred_input: true, accumulator: Accumulator { clip: HistoryClip::Minmax, ..Accumulator::CLASSIC } }, Technique::Hbao);
         assert_eq!(accumulate.constants([1, 1])[0].value, ACCUMULATE_READS_BLURRED | ACCUMULATE_CLAMP);
+        let engine = every(Mode::Accumulate { blurred_input: false, accumulator: Accumulator::ENGINE }, Technique::Hbao);
+        assert_eq!(engine.constants([1, 1])[0].value, ACCUMULATE_VARIANCE_CLIP | ACCUMULATE_FOOTPRINT | ACCUMULATE_ADAPTIVE);
+        let catmull_rom = every(Mode::Accumulate { blurred_input: true, accumulator: Accumulator { filter: super::super::temporal::HistoryFilter::CatmullRom, ..Accumulator::CLASSIC } }, Technique::Hbao);
+        assert_eq!(catmull_rom.constants([1, 1])[0].value, ACCUMULATE_READS_BLURRED | ACCUMULATE_CATMULL_ROM);
         assert_eq!((accumulate.pattern, accumulate.mip_levels), (0, 0));
     }
 

@@ -73,9 +73,10 @@ pub struct ViewOutcome {
 
 /// How long a script's `resize` waits for frames at the new size.
 const RESIZE_TIMEOUT: Duration = Duration::from_secs(30);
-/// The history N while the camera moves (when the chosen N is longer): a short history follows
-/// a moving view, a long one converges while it stands still (docs/findings.md, "Accuracy
-/// across frames": N = 8 kept a moving camera near one frame's error, N = 64 did not).
+/// The classic accumulator's history N while the camera moves (when the chosen N is longer): a
+/// short history follows a moving view, a long one converges while it stands still
+/// (docs/findings.md, "Accuracy across frames": N = 8 kept a moving camera near one frame's
+/// error, N = 64 did not). The adaptive blend (the default) shortens it per pixel itself.
 const MOVING_HISTORY: u32 = 8;
 /// The longest step a held key moves the camera by in one frame: after a stall (a rebuild, a
 /// Yee map) the camera does not jump.
@@ -589,7 +590,8 @@ impl Viewer {
         let Some(temporal) = self.settings.variant_params().temporal else { return Ok(()) };
         let index = self.frame_count % crate::ao::temporal::FRAME_SEQUENCE_PERIOD;
         self.frame_count = self.frame_count.wrapping_add(1);
-        let history = if moving { temporal.history.min(MOVING_HISTORY) } else { temporal.history };
+        let fixed = temporal.blend == crate::ao::temporal::HistoryBlend::Fixed;
+        let history = if moving && fixed { temporal.history.min(MOVING_HISTORY) } else { temporal.history };
         for frame in std::iter::once(&mut self.variant).chain(self.full.as_mut()) {
             frame.set_frame_index(index)?;
             frame.set_history_length(history)?;

@@ -189,7 +189,15 @@ fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
                 }
                 if let Some(temporal) = &mut params.temporal {
                     ui.add(egui::Slider::new(&mut temporal.history, 1..=256).logarithmic(true).clamping(egui::SliderClamping::Edits).text("N"));
-                    ui.checkbox(&mut temporal.clamp, "clamp");
+                    egui::ComboBox::from_id_salt("clip").selected_text(format!("clip {}", temporal.clip)).show_ui(ui, |ui| {
+                        for clip in <crate::ao::temporal::HistoryClip as strum::VariantArray>::VARIANTS {
+                            ui.selectable_value(&mut temporal.clip, *clip, clip.name());
+                        }
+                    });
+                    let mut classic = temporal.accumulator() == crate::ao::temporal::Accumulator::CLASSIC;
+                    if ui.checkbox(&mut classic, "classic").on_hover_text("the first accumulator: bilinear history, no clip, fixed rejection and N").changed() {
+                        *temporal = temporal.choosing(if classic { crate::ao::temporal::Accumulator::CLASSIC } else { crate::ao::temporal::Accumulator::ENGINE });
+                    }
                 }
             });
             ui.end_row();

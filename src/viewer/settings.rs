@@ -226,10 +226,19 @@ impl Settings {
                 let temporal = next.params.temporal.as_mut().ok_or_else(|| invalid("needs `accumulate on` first"))?;
                 temporal.history = history;
             }
-            "clamp" => {
-                let clamp = on_off()?;
+            "clip" => {
+                let clip: crate::ao::temporal::HistoryClip = value.parse()?;
                 let temporal = next.params.temporal.as_mut().ok_or_else(|| invalid("needs `accumulate on` first"))?;
-                temporal.clamp = clamp;
+                temporal.clip = clip;
+            }
+            "accumulator" => {
+                let choices = match value {
+                    "classic" => crate::ao::temporal::Accumulator::CLASSIC,
+                    "engine" => crate::ao::temporal::Accumulator::ENGINE,
+                    _ => return Err(invalid("classic or engine")),
+                };
+                let temporal = next.params.temporal.as_mut().ok_or_else(|| invalid("needs `accumulate on` first"))?;
+                *temporal = temporal.choosing(choices);
             }
             "picture" => {
                 next.picture = match value {
@@ -248,7 +257,7 @@ impl Settings {
             _ => {
                 let Some(effect) = name.strip_prefix("effect.") else {
                     return Err(Error::InvalidParameter(format!(
-                        "no setting {name:?}: {} (as their flags), accumulate, history, clamp, picture, compare, split, gain, scale, panel, \
+                        "no setting {name:?}: {} (as their flags), accumulate, history, clip, accumulator, picture, compare, split, gain, scale, panel, \
                          or effect.<ao|blur|shading|direct|shadows>",
                         AoOverrides::keys().iter().map(|k| k.replace('_', "-")).collect::<Vec<_>>().join(", ")
                     )));

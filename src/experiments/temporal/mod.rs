@@ -20,10 +20,11 @@
 
 pub mod path;
 pub mod plots;
+pub mod sources;
 
 pub use path::CameraPath;
 
-use crate::ao::temporal::{BlurOrder, Temporal, FRAME_SEQUENCE_PERIOD};
+use crate::ao::temporal::{Accumulator, BlurOrder, Temporal, FRAME_SEQUENCE_PERIOD};
 use crate::ao::overrides::AoRun;
 use crate::ao::technique::{AoParams, BlurKind, TapDepth, TapLayout, Technique, Variant};
 use crate::ao::{GBuffer, PassId};
@@ -74,9 +75,19 @@ pub struct TemporalOptions {
     /// No blur at all.
     #[arg(long = "no-blur", id = "no_blur", action = clap::ArgAction::SetFalse)]
     pub blur: bool,
-    /// The accumulation's settings: its history N, where the blur runs, the clamp.
+    /// The accumulation's settings: its history N, where the blur runs, how it reads, clips,
+    /// rejects and weighs the history.
     #[command(flatten)]
     pub temporal: Temporal,
+    /// Take a moving camera's error apart instead (lag, resampling, rejection and their shares,
+    /// for the first technique and size, on converged `full` at every camera of the path):
+    /// DIR/sources.{md,json}.
+    #[arg(long)]
+    pub sources: bool,
+    /// The first accumulator (bilinear history, no clip, fixed rejection, one N for the frame),
+    /// as the stored runs before #34 ran it; a choice given by its own flag still holds.
+    #[arg(long)]
+    pub classic: bool,
     /// Converged full: doubling its frames changes it by less than this RMSE.
     #[arg(long, default_value_t = TemporalOptions::default().converge_tolerance)]
     pub converge_tolerance: f64,
@@ -101,6 +112,8 @@ impl Default for TemporalOptions {
             ao: AoRun::default(),
             blur: true,
             temporal: Temporal::default(),
+            classic: false,
+            sources: false,
             converge_tolerance: 2e-4,
             converge_max: 256,
             cache: PathBuf::from(super::DEFAULT_CACHE),
@@ -306,7 +319,7 @@ pub const CONVERGE_FIRST_INDEX: u32 = FRAME_SEQUENCE_PERIOD / 2;
 /// frames.
 fn converge(frame: &mut Frame, params: &AoParams, camera: &Camera, tolerance: f64, max: u32, tick: &dyn Fn()) -> Result<(Vec<f32>, u32, Option<f64>)> {
     frame.set_camera(*camera)?;
-    frame.set_ao(&AoParams { variant: Variant::Full, temporal: Some(Temporal { history: max, clamp: false, ..params.temporal.unwrap_or_default() }), ..*params })?;
+    frame.set_ao(&AoParams { variant: Variant::Full, temporal: Some(Temporal { history: max, ..params.temporal.unwrap_or_default().choosing(Accumulator::CLASSIC) }), ..*params })?;
     frame.record()?;
     let mut checkpoint: Option<Vec<f32>> = None;
     let mut mask: Option<Vec<bool>> = None;
@@ -438,7 +451,11 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
             let (full, mask) = converged_full.get(&(params.technique, params.size, camera_frame)).ok_or_else(|| Error::Other("temporal: converged full missing".into()))?;
             let perceptual = yee(&rgb(full), &rgb(ao), &YeeOptions::default());
             let (disoccluded_fraction, rmse_disoccluded) = if options.path.moves() {
-                let expected = (*done).min(options.temporal.history) as f32;
+                // The frames an unbroken history holds: the adaptive blend caps a moving pixel's
+                // at the moving N (and cuts a clipped one's count, which this counts too).
+                let t = &options.temporal;
+                let cap = if t.blend == crate::ao::temporal::HistoryBlend::Adaptive { t.moving_history.min(t.history) } else { t.history };
+                let expected = (*done).min(cap) as f32;
                 let rejected: Vec<bool> = history.iter().zip(mask).map(|(h, &m)| m && h[1] < expected - 0.5).collect();
                 let count = rejected.iter().filter(|&&r| r).count();
                 let covered = mask.iter().filter(|&&m| m).count().max(1);
@@ -543,7 +560,7 @@ impl TemporalReport {
         let _ = writeln!(
             s,
             "## Accuracy across frames — {}\n\nScene `{}`, {}×{}, R = {}, camera path `{}`; {}; history N = {} (a running mean for N frames, then weight 1/N), \
-             clamp {}, rejection beyond {} R from the tangent plane or below a normal cosine of {}. Frame n runs with frame index n (the interleaved \
+             {}. Frame n runs with frame index n (the interleaved \
              frames turned by the golden-ratio sequence). Errors over the covered pixels against converged `full` (the full form of the same technique and k, \
              accumulated at the same camera, over frames {}… of the sequence, until doubling its frames changes it by less than RMSE {:e}){}. Accumulation memory: {:.2} MiB \
              (AO passes with it: {:.2} MiB).\n",
@@ -570,12 +587,10 @@ impl TemporalReport {
                 if self.blur { format!("{blur} {} the accumulation, {taps}{rest}", if t.blur == BlurOrder::Before { "before" } else { "after" }) } else { format!("no blur, {taps}{rest}") }
             },
             t.history,
-            if t.clamp { "on" } else { "off" },
-            t.depth_tolerance,
-            t.normal_cos,
+            t.describe(),
             CONVERGE_FIRST_INDEX,
             self.converge_tolerance,
-            if self.path.moves() { "; disoccluded: the covered pixels whose frame count is below the frames run (their history was rejected on the way)" } else { "; own: the technique's own dense reference" },
+            if self.path.moves() { if self.temporal.blend == crate::ao::temporal::HistoryBlend::Adaptive { "; disoccluded: the covered pixels whose frame count is below what an unbroken history holds (the frames run, at most the moving N): their history was rejected on the way, or its count cut by the clip" } else { "; disoccluded: the covered pixels whose frame count is below the frames run (their history was rejected on the way)" } } else { "; own: the technique's own dense reference" },
             self.temporal_memory_bytes as f64 / (1 << 20) as f64,
             self.ao_memory_bytes as f64 / (1 << 20) as f64,
         );
@@ -685,6 +700,27 @@ impl crate::experiments::report::Report for TemporalReport {
 #[cfg(test)]
 mod tests {
     use super::fit_bias_variance;
+    use crate::ao::temporal::{Accumulator, HistoryClip, HistoryFilter};
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Command {
+        #[command(flatten)]
+        options: super::TemporalOptions,
+    }
+
+    /// The flags as `sepao temporal` reads them: the engine accumulator by default, `--classic`
+    /// the first one, and a choice given by its own flag holds against `--classic`.
+    #[test]
+    fn classic_sets_the_first_accumulator_and_a_flag_given_still_holds() {
+        let parse = |args: &[&str]| Command::try_parse_from(std::iter::once("temporal").chain(args.iter().copied())).unwrap().options.temporal;
+        assert_eq!(parse(&[]).accumulator(), Accumulator::ENGINE);
+        assert_eq!(parse(&["--classic"]).accumulator(), Accumulator::CLASSIC);
+        let mixed = parse(&["--classic", "--clip", "variance", "--history-filter", "catmull-rom", "--history", "8"]);
+        assert_eq!(mixed.accumulator(), Accumulator { clip: HistoryClip::Variance, filter: HistoryFilter::CatmullRom, ..Accumulator::CLASSIC });
+        assert_eq!(mixed.history, 8);
+        assert_eq!(parse(&["--clip", "off"]).accumulator(), Accumulator { clip: HistoryClip::Off, ..Accumulator::ENGINE });
+    }
 
     #[test]
     fn the_fit_separates_a_known_bias_from_a_known_variance() {

@@ -7,5 +7,5 @@
 set -euo pipefail
 SEPAO=${SEPAO:-target/release/sepao}
 OUT=docs/results/lavapipe/temporal
-/usr/bin/time -f "gtao_vb_static_no_blur: %e s" "$SEPAO" temporal --quiet --blur bilateral --sizes 11,21 --no-blur \
+/usr/bin/time -f "gtao_vb_static_no_blur: %e s" "$SEPAO" temporal --quiet --classic --blur bilateral --sizes 11,21 --no-blur \
   --techniques gtao,vb --out "$OUT/gtao_vb_static_no_blur" > /dev/null
