@@ -1,6 +1,6 @@
 //! ao_accumulate.comp on the CPU: the reprojection of the history, its filters, clips and
-//! rejections, and the accumulation, line for line, and [`Sequence`], which carries the history from one frame to the next as the GPU
-//! frame does.
+//! rejections, and the accumulation, line for line, and [`Sequence`], which carries the history
+//! from one frame to the next as the GPU frame does.
 
 use super::{GBuffer, KernelContext, Surface};
 use crate::ao::plan::{Mode, Plan};
