@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Prints the tables of docs/findings.md's "Accumulation while the camera moves (#34)" from the
 stored runs beside this script: for each scene and path, each accumulator, every technique's
-full form and recommended two-line form (cross-polar for Crytek and VO, cross-naive for HBAO and
-GTAO), the RMSE against converged `full` after 1, 8 and 32 frames and the 32-frame error as a
+full form and recommended two-line form (cross-polar for Crytek and VO, cross-naive for HBAO,
+GTAO and vb), the RMSE against converged `full` after 1, 8 and 32 frames and the 32-frame error as a
 multiple of the single frame's; then the accumulation pass's median time a frame per accumulator.
 Run: python3 docs/results/lavapipe/temporal_motion/tables.py"""
 import json, os, statistics
@@ -10,14 +10,20 @@ import json, os, statistics
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = ["default_orbit", "default_dolly", "interior_orbit", "interior_dolly"]
 ACCUMULATORS = ["classic", "classic_history8_minmax", "catmull_rom", "variance_clip", "footprint", "adaptive", "engine", "engine_catmull_rom", "engine_moving_history4", "engine_moving_history8"]
-FORMS = [("crytek", "full"), ("crytek", "cross-polar"), ("vo", "full"), ("vo", "cross-polar"), ("hbao", "full"), ("hbao", "cross-naive"), ("gtao", "full"), ("gtao", "cross-naive")]
+FORMS = [("crytek", "full"), ("crytek", "cross-polar"), ("vo", "full"), ("vo", "cross-polar"), ("hbao", "full"), ("hbao", "cross-naive"), ("gtao", "full"), ("gtao", "cross-naive"), ("vb", "full"), ("vb", "cross-naive")]
 
 def load(case, acc):
+    """The run of the paper's techniques and GTAO, with vb's run (its own folder) joined in."""
     path = os.path.join(HERE, case, acc, "temporal.json")
     if not os.path.exists(path):
         return None
     with open(path) as f:
-        return json.load(f)
+        report = json.load(f)
+    vb = os.path.join(HERE, case, "vb", acc, "temporal.json")
+    if os.path.exists(vb):
+        with open(vb) as f:
+            report["rows"] += json.load(f)["rows"]
+    return report
 
 def sample(row, frames):
     return next(s for s in row["samples"] if s["frames"] == frames)["rmse_vs_full"]
