@@ -23,11 +23,11 @@
 //     (H, c) = Σ_valid b_q (A_q, c_q) / Σ_valid b_q,      none valid (or z' ≤ 0): c = 0
 // With ACCUMULATE_CATMULL_ROM, H is the Catmull-Rom interpolation over the 4 × 4 around s
 // (Karis 2014), held to the AO's range [0, 1], where s is off a pixel centre and every texel of
-// nonzero weight is valid (else the bilinear H; c is always the bilinear one). Holding it to the 2 × 2's range instead would
-// cut the peaks the filter is there to keep (tests/temporal_motion.rs measures it); the clip
-// bounds its ringing where a clip is on. A fraction
-// within 1/1024 of a pixel centre snaps to it, so a still camera and a shift by whole pixels read
-// each history texel alone, unfiltered, with either filter.
+// nonzero weight is valid (else the bilinear H; c is always the bilinear one). Not held to the
+// 2 × 2's range: that would cut the peaks the filter is there to keep (tests/temporal_motion.rs
+// measures it); the clip bounds its ringing where a clip is on. A fraction within 1/1024 of a
+// pixel centre snaps to it, so a still camera and a shift by whole pixels read each history
+// texel alone, unfiltered, with either filter.
 // The history is then bounded by this frame's input over p's covered 3 × 3 neighbourhood N(p):
 //     ACCUMULATE_CLAMP:          H ← clamp(H, min N(p), max N(p))              (every pixel)
 //     ACCUMULATE_VARIANCE_CLIP:  H ← clamp(H, μ − γσ, μ + γσ)   where p moved (Salvi 2016)
