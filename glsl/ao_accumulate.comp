@@ -24,8 +24,8 @@
 // With ACCUMULATE_CATMULL_ROM, H is the Catmull-Rom interpolation over the 4 × 4 around s
 // (Karis 2014), held to the AO's range [0, 1], where s is off a pixel centre and every texel of
 // nonzero weight is valid (else the bilinear H; c is always the bilinear one). Not held to the
-// 2 × 2's range: that would cut the peaks the filter is there to keep (tests/temporal_motion.rs
-// measures it); the clip bounds its ringing where a clip is on. A fraction within 1/1024 of a
+// 2 × 2's range: that would cut the peaks the filter is there to keep (docs/findings.md); the
+// clip bounds its ringing where a clip is on. A fraction within 1/1024 of a
 // pixel centre snaps to it, so a still camera and a shift by whole pixels read each history
 // texel alone, unfiltered, with either filter.
 // The history is then bounded by this frame's input over p's covered 3 × 3 neighbourhood N(p):

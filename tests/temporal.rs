@@ -317,13 +317,7 @@ fn bad_temporal_input_is_a_clear_error() {
             "sees only unoccluded surface (converged `full` has no covered pixel below 0.9961) after frame(s) 64",
         ),
     ];
-    for (args, expected) in cases {
-        let out = sepao(args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success(), "{args:?} succeeded");
-        assert!(stderr.contains(expected), "{args:?}: expected {expected:?} in:\n{stderr}");
-        assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
-    }
+    assert_clear_errors(&cases);
 }
 
 /// `sepao temporal` end to end, on a still camera and on the orbit: it writes its table, CSV,

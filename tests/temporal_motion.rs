@@ -114,8 +114,8 @@ fn history_of(g: &GBuffer, value: impl Fn(IVec2) -> f32) -> History {
 }
 
 /// A step of 0.37 px: the Catmull-Rom read of a constant history returns the constant (measured
-/// within 6.0e-8; bound 1e-6), and of a ramp along x returns the ramp at the reprojected place
-/// (measured within 1.2e-7; bound 1e-5, f32 rounding of values near 0.2), wherever its 4 × 4
+/// within 6.0e-8), and of a ramp along x returns the ramp at the reprojected place (measured
+/// within 1.2e-7); bound 1e-6 for both, 8× the larger, wherever its 4 × 4
 /// lies inside the image; the bilinear read reproduces both as well, so the ramp shows the
 /// Catmull-Rom weights are right, not that they are better (the round trip below does).
 #[test]
@@ -141,8 +141,7 @@ fn the_catmull_rom_read_returns_a_constant_and_a_ramp() {
             }
         }
         eprintln!("{what}: Catmull-Rom read {step} px over, {checked} pixels, max error {worst:.2e}");
-        let bound = if what == "constant" { 1e-6 } else { 1e-5 };
-        assert!(checked > 1000 && worst <= bound, "{what}: the Catmull-Rom read is {worst} off");
+        assert!(checked > 1000 && worst <= 1e-6, "{what}: the Catmull-Rom read is {worst} off");
     }
 }
 
@@ -150,8 +149,8 @@ fn the_catmull_rom_read_returns_a_constant_and_a_ramp() {
 /// round trip): the bilinear reads keep 0.1001 of its amplitude (measured; a round trip of two-tap
 /// means multiplies it by (1 + cos(π/3)) / 2 = 0.75, eight of them by 0.100), the Catmull-Rom
 /// reads 0.6591 (their response at half a pixel, 9/8 cos(π/6) − 1/8 cos(π/2) = 0.974 a read,
-/// 0.657 for sixteen). Held to the 2 × 2's range, as a first version was, they kept 0.3418.
-/// Bound: Catmull-Rom keeps at least 5× what bilinear keeps, and at least 0.6 of the wave.
+/// 0.657 for sixteen). Bound: Catmull-Rom keeps at least 5× what bilinear keeps, and at least
+/// 0.6 of the wave.
 #[test]
 fn the_catmull_rom_read_blurs_a_round_trip_less_than_the_bilinear_read() {
     let device = Gpu::new();
@@ -286,7 +285,7 @@ fn the_sources_command_takes_an_orbits_error_apart() {
     assert_eq!(lags, [1, 2, 4, 8]);
     assert_eq!(json["resampling"].as_array().unwrap().len(), 2 * 2 * 2, "two filters × two N × two sample frames");
     // The resampling study on the CPU twin: Catmull-Rom drifts less than bilinear at every N and
-    // frame count (measured here 0.0028–0.0066 against 0.0033–0.0084 on the stored scenes).
+    // frame count (measured at this size 0.0101–0.0106 against 0.0103–0.0109, 2–3 % less).
     let resampling = json["resampling"].as_array().unwrap();
     for r in resampling.iter().filter(|r| r["filter"] == "catmull-rom") {
         let bilinear = resampling.iter().find(|b| b["filter"] == "bilinear" && b["history"] == r["history"] && b["frames"] == r["frames"]).unwrap();
@@ -317,11 +316,5 @@ fn bad_accumulator_input_is_a_clear_error() {
         (&["temporal", "--clip", "box"], "unknown history clip \"box\"; expected one of: off, minmax, variance"),
         (&["temporal", "--moving-history", "0"], "moving history 0"),
     ];
-    for (args, expected) in cases {
-        let out = sepao(args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success(), "{args:?} succeeded");
-        assert!(stderr.contains(expected), "{args:?}: expected {expected:?} in:\n{stderr}");
-        assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
-    }
+    assert_clear_errors(&cases);
 }

@@ -152,10 +152,9 @@ pub struct Accumulator {
 impl Accumulator {
     /// The first accumulator (#21), which the stored runs of docs/findings.md before #34 used.
     pub const CLASSIC: Accumulator = Accumulator { filter: HistoryFilter::Bilinear, clip: HistoryClip::Off, rejection: Rejection::Fixed, blend: HistoryBlend::Fixed };
-    /// The default: the combination that measured best on a moving camera (docs/findings.md,
-    /// "Accumulation while the camera moves"). The Catmull-Rom read is not in it: with the
-    /// adaptive blend's short moving history it changed no error by more than 0.0001 and took
-    /// 2.5× the pass's time.
+    /// The default: the combination that measured best on a moving camera, without the
+    /// Catmull-Rom read, which the adaptive blend's short moving history leaves nothing to gain
+    /// from at its cost (docs/findings.md, "Accumulation while the camera moves").
     pub const ENGINE: Accumulator = Accumulator { filter: HistoryFilter::Bilinear, clip: HistoryClip::Variance, rejection: Rejection::Footprint, blend: HistoryBlend::Adaptive };
 }
 

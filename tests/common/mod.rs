@@ -208,6 +208,18 @@ pub fn sepao(args: &[&str]) -> std::process::Output {
     sepao_command().args(args).output().expect("run the sepao binary")
 }
 
+/// Each command line (arguments, a text its message must hold) exits non-zero with that text on
+/// standard error, and without a panic.
+pub fn assert_clear_errors(cases: &[(&[&str], &str)]) {
+    for &(args, expected) in cases {
+        let out = sepao(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        assert!(stderr.contains(expected), "{args:?}: expected {expected:?} in:\n{stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
+    }
+}
+
 /// The `sepao` binary as a `Command`, on the device `SEPAO_TEST_DEVICE` names.
 pub fn sepao_command() -> std::process::Command {
     let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_sepao"));

@@ -29,6 +29,7 @@ use crate::ao::GBuffer;
 use crate::cpu::temporal::{bilinear_verdicts, reproject, reprojected_history, reprojected_history_shifted, surface_at, History, Verdict};
 use crate::cpu::truth::view_space_bvh;
 use crate::error::{Error, Result};
+use crate::eval::metrics::rmse;
 use crate::experiments::report::MarkdownTable;
 use crate::gpu::Frame;
 use crate::progress::Progress;
@@ -141,9 +142,11 @@ struct Still {
     camera: Camera,
 }
 
+/// `metrics::rmse` over the pixels `mask` takes, with their count (NaN over none).
 fn rmse_where(a: &[f32], b: &[f32], mask: impl Fn(usize) -> bool) -> (f64, usize) {
-    let (sum, n) = a.iter().zip(b).enumerate().filter(|(i, _)| mask(*i)).fold((0.0f64, 0usize), |(s, n), (_, (x, y))| (s + ((x - y) as f64).powi(2), n + 1));
-    (if n > 0 { (sum / n as f64).sqrt() } else { f64::NAN }, n)
+    let mask: Vec<bool> = (0..a.len()).map(mask).collect();
+    let n = mask.iter().filter(|&&m| m).count();
+    (if n > 0 { rmse(a, b, &mask) } else { f64::NAN }, n)
 }
 
 fn pixels(g: &GBuffer) -> impl Iterator<Item = (usize, IVec2)> + '_ {
@@ -168,6 +171,36 @@ fn reprojected(from: &Still, image: &[f32], to: &Still, temporal: &Temporal, rad
             (read.count > 0.0).then_some(read.value)
         })
         .collect()
+}
+
+/// The lag between two stills: `from`'s F reprojected once to `to` against `to`'s F, both
+/// filters, split at and off `to`'s depth edges; and |difference| per pixel (Catmull-Rom; 0 where
+/// the history is rejected), for lag_d1.png.
+fn lag_row(from: &Still, to: &Still, frames_apart: u32, temporal: &Temporal, radius: f32) -> (LagRow, Vec<f32>) {
+    let edges = to.gbuffer.edge_mask(EDGE_REACH);
+    let covered_count = (0..to.full.len()).filter(|&i| covered(&to.gbuffer, i)).count().max(1);
+    let measure = |filter| {
+        let read = reprojected(from, &from.full, to, temporal, radius, filter);
+        let values: Vec<f32> = read.iter().map(|v| v.unwrap_or(0.0)).collect();
+        (read, values)
+    };
+    let (read, values) = measure(HistoryFilter::CatmullRom);
+    let (e, kept) = rmse_where(&values, &to.full, |i| read[i].is_some());
+    let (at, n_at) = rmse_where(&values, &to.full, |i| read[i].is_some() && edges[i]);
+    let (off, _) = rmse_where(&values, &to.full, |i| read[i].is_some() && !edges[i]);
+    let (read_bilinear, values_bilinear) = measure(HistoryFilter::Bilinear);
+    let (e_bilinear, _) = rmse_where(&values_bilinear, &to.full, |i| read_bilinear[i].is_some());
+    let difference = values.iter().zip(&to.full).zip(&read).map(|((v, f), r)| if r.is_some() { (v - f).abs() } else { 0.0 }).collect();
+    let row = LagRow {
+        frames_apart,
+        rmse_catmull_rom: e,
+        rmse_bilinear: e_bilinear,
+        kept_fraction: kept as f64 / covered_count as f64,
+        rmse_at_edges: at,
+        rmse_off_edges: off,
+        edge_share: if e > 0.0 && n_at > 0 { at * at * n_at as f64 / (e * e * kept as f64) } else { 0.0 },
+    };
+    (row, difference)
 }
 
 /// The path's stills, its lag, resampling, rejection and shares.
@@ -202,29 +235,10 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
     // Lag: F_{n−1−d} reprojected once to n − 1.
     let mut lag = Vec::new();
     let mut lag_d1 = Vec::new();
-    let edges = last.gbuffer.edge_mask(EDGE_REACH);
     for d in [1u32, 2, 4, 8, 16, 32].into_iter().filter(|&d| d < n) {
-        let from = &stills[(n - 1 - d) as usize];
-        let mut row = LagRow { frames_apart: d, rmse_catmull_rom: f64::NAN, rmse_bilinear: f64::NAN, kept_fraction: 0.0, rmse_at_edges: f64::NAN, rmse_off_edges: f64::NAN, edge_share: f64::NAN };
-        for filter in [HistoryFilter::CatmullRom, HistoryFilter::Bilinear] {
-            let read = reprojected(from, &from.full, last, &temporal, radius, filter);
-            let values: Vec<f32> = read.iter().map(|v| v.unwrap_or(0.0)).collect();
-            let (e, kept) = rmse_where(&values, &last.full, |i| read[i].is_some());
-            if filter == HistoryFilter::CatmullRom {
-                let (at, n_at) = rmse_where(&values, &last.full, |i| read[i].is_some() && edges[i]);
-                let (off, _) = rmse_where(&values, &last.full, |i| read[i].is_some() && !edges[i]);
-                row.rmse_at_edges = at;
-                row.rmse_off_edges = off;
-                row.edge_share = if e > 0.0 && n_at > 0 { at * at * n_at as f64 / (e * e * kept as f64) } else { 0.0 };
-            }
-            if d == 1 && filter == HistoryFilter::CatmullRom {
-                lag_d1 = values.iter().zip(&last.full).zip(&read).map(|((v, f), r)| if r.is_some() { (v - f).abs() } else { 0.0 }).collect();
-            }
-            match filter {
-                HistoryFilter::CatmullRom => row.rmse_catmull_rom = e,
-                HistoryFilter::Bilinear => row.rmse_bilinear = e,
-            }
-            row.kept_fraction = kept as f64 / (0..read.len()).filter(|&i| last_mask(i)).count().max(1) as f64;
+        let (row, difference) = lag_row(&stills[(n - 1 - d) as usize], last, d, &temporal, radius);
+        if d == 1 {
+            lag_d1 = difference;
         }
         lag.push(row);
     }
@@ -239,25 +253,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
         let camera = Camera { eye: (eye + right * step).into(), target: (target + right * step).into(), ..start.camera };
         let (full, _, _) = converge(&mut frame, &base, &camera, options.converge_tolerance, options.converge_max, &|| {})?;
         let shifted = Still { full, gbuffer: frame.read_gbuffer()?, camera };
-        let read = reprojected(&shifted, &shifted.full, start, &temporal, radius, HistoryFilter::CatmullRom);
-        let values: Vec<f32> = read.iter().map(|v| v.unwrap_or(0.0)).collect();
-        let (e, kept) = rmse_where(&values, &start.full, |i| read[i].is_some());
-        let edges = start.gbuffer.edge_mask(EDGE_REACH);
-        let (at, n_at) = rmse_where(&values, &start.full, |i| read[i].is_some() && edges[i]);
-        let (off, _) = rmse_where(&values, &start.full, |i| read[i].is_some() && !edges[i]);
-        let read_bilinear = reprojected(&shifted, &shifted.full, start, &temporal, radius, HistoryFilter::Bilinear);
-        let values_bilinear: Vec<f32> = read_bilinear.iter().map(|v| v.unwrap_or(0.0)).collect();
-        let (e_bilinear, _) = rmse_where(&values_bilinear, &start.full, |i| read_bilinear[i].is_some());
-        let covered_count = (0..read.len()).filter(|&i| covered(&start.gbuffer, i)).count().max(1);
-        LagRow {
-            frames_apart: 0,
-            rmse_catmull_rom: e,
-            rmse_bilinear: e_bilinear,
-            kept_fraction: kept as f64 / covered_count as f64,
-            rmse_at_edges: at,
-            rmse_off_edges: off,
-            edge_share: if e > 0.0 && n_at > 0 { at * at * n_at as f64 / (e * e * kept as f64) } else { 0.0 },
-        }
+        lag_row(&shifted, start, 0, &temporal, radius).0
     };
 
     // Resampling: the first camera's F accumulated against itself, its history read ½ px off
@@ -461,27 +457,21 @@ impl SourcesReport {
         );
         let _ = writeln!(s, "### Lag\n\nRMSE between F_n and F_(n−d) reprojected once to camera n (n = {}), over the pixels whose history is kept; at edges: within {EDGE_REACH} px of a depth discontinuity of frame n.\n", self.frames - 1);
         let mut t = MarkdownTable::new(["d (frames)", "Catmull-Rom", "bilinear", "kept", "at edges", "off edges", "edges' share"]);
-        for r in &self.lag {
-            t.row([
-                r.frames_apart.to_string(),
+        let cells = |label: String, r: &LagRow| {
+            [
+                label,
                 format!("{:.4}", r.rmse_catmull_rom),
                 format!("{:.4}", r.rmse_bilinear),
                 format!("{:.1} %", 100.0 * r.kept_fraction),
                 format!("{:.4}", r.rmse_at_edges),
                 format!("{:.4}", r.rmse_off_edges),
                 format!("{:.0} %", 100.0 * r.edge_share),
-            ]);
+            ]
+        };
+        for r in &self.lag {
+            t.row(cells(r.frames_apart.to_string(), r));
         }
-        let r = &self.half_pixel_shift;
-        t.row([
-            "½ px sideways, no turn".to_string(),
-            format!("{:.4}", r.rmse_catmull_rom),
-            format!("{:.4}", r.rmse_bilinear),
-            format!("{:.1} %", 100.0 * r.kept_fraction),
-            format!("{:.4}", r.rmse_at_edges),
-            format!("{:.4}", r.rmse_off_edges),
-            format!("{:.0} %", 100.0 * r.edge_share),
-        ]);
+        t.row(cells("½ px sideways, no turn".to_string(), &self.half_pixel_shift));
         s.push_str(&t.finish());
         let _ = writeln!(s, "\n### Resampling\n\nThe first camera's F accumulated against itself, its history read half a pixel off and back each frame: RMSE against F.\n");
         let mut t = MarkdownTable::new(["filter", "N", "frames", "RMSE"]);

@@ -46,18 +46,19 @@ for case in CASES:
             cells.append(f"{one:.4f} / {eight:.4f} / {last:.4f} ({last / one:.2f}×)")
         print(f"| {acc} | " + " | ".join(cells) + " |")
 
-print("\n## The accumulation pass, ms a frame (median over the rows' medians), per run: the runs\n## were not interleaved and a slow spell of the machine fell on some; compare costs in cost.txt\n")
-print("| accumulator | " + " | ".join(CASES) + " |")
-print("|---|" + "---|" * len(CASES))
-for acc in ACCUMULATORS:
-    cells = []
-    for case in CASES:
-        report = load(case, acc)
-        if report is None:
-            cells.append("–")
-            continue
-        cells.append(f"{statistics.median(r['accumulate_ms']['median'] for r in report['rows']):.2f}")
-    print(f"| {acc} | " + " | ".join(cells) + " |")
+def accumulator_by_case(title, cell):
+    """A table of a row per accumulator and a column per case, `cell(report)` in each."""
+    print(title)
+    print("| accumulator | " + " | ".join(CASES) + " |")
+    print("|---|" + "---|" * len(CASES))
+    for acc in ACCUMULATORS:
+        reports = [load(case, acc) for case in CASES]
+        print(f"| {acc} | " + " | ".join("–" if r is None else cell(r) for r in reports) + " |")
+
+accumulator_by_case(
+    "\n## The accumulation pass, ms a frame (median over the rows' medians), per run: the runs\n## were not interleaved and a slow spell of the machine fell on some; compare costs in cost.txt\n",
+    lambda report: f"{statistics.median(r['accumulate_ms']['median'] for r in report['rows']):.2f}",
+)
 
 # The summary of findings.md: per case and accumulator, the range of the 32-frame ÷ 1-frame
 # ratio over the two-line forms and over the full forms; engine against the old advice; each
@@ -72,15 +73,10 @@ def ratio_range(report, forms):
     ratios = [sample(r, 32) / sample(r, 1) for r in rows(report, forms)]
     return f"{min(ratios):.2f}–{max(ratios):.2f}"
 
-print("\n## Summary: 32 frames ÷ 1 frame, two-line forms / full\n")
-print("| accumulator | " + " | ".join(CASES) + " |")
-print("|---|" + "---|" * len(CASES))
-for acc in ACCUMULATORS:
-    cells = []
-    for case in CASES:
-        report = load(case, acc)
-        cells.append("–" if report is None else f"{ratio_range(report, TWO_LINE)} / {ratio_range(report, FULL)}")
-    print(f"| {acc} | " + " | ".join(cells) + " |")
+accumulator_by_case(
+    "\n## Summary: 32 frames ÷ 1 frame, two-line forms / full\n",
+    lambda report: f"{ratio_range(report, TWO_LINE)} / {ratio_range(report, FULL)}",
+)
 
 print("\n## engine against classic_history8_minmax (the old advice): RMSE after 32 frames, old ÷ engine\n")
 for case in CASES:
