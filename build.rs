@@ -41,14 +41,18 @@ const AO_BINDINGS: &[(&str, u32)] = &[
     ("GBUFFER_FULL", 16),
     ("AO_UPSAMPLED", 17),
     ("GBUFFER_HALF", 18),
+    ("BENT_LINE", 19),
+    ("BENT_RAW", 20),
+    ("BENT", 21),
+    ("BENT_BLUR_X", 22),
 ];
 /// The shading's set (shading.comp), and the sizes of its arrays.
-const SHADING_BINDINGS: &[(&str, u32)] = &[("GBUFFER", 0), ("ALBEDO", 1), ("FINAL", 2), ("LIGHTS", 3), ("AO", 4), ("SHADOW_MAPS", 5)];
+const SHADING_BINDINGS: &[(&str, u32)] = &[("GBUFFER", 0), ("ALBEDO", 1), ("FINAL", 2), ("LIGHTS", 3), ("AO", 4), ("SHADOW_MAPS", 5), ("BENT", 6)];
 const SHADING_LIMITS: &[(&str, u32)] = &[("LIGHTS", 8), ("SHADOW_MAPS", 4)];
 /// The viewer's picture (view_compose.comp): the two frames' images it reads, the Yee map, and
 /// what it writes.
 const VIEW_BINDINGS: &[(&str, u32)] = &[("FINAL_VARIANT", 0), ("AO_VARIANT", 1), ("FINAL_FULL", 2), ("AO_FULL", 3), ("YEE", 4), ("OUT", 5)];
-const SPEC_IDS: &[(&str, u32)] = &[("MODE", 0), ("HALF_TAPS", 1), ("DIR_COUNT", 2), ("PATTERN", 3), ("WORKGROUP_X", 4), ("WORKGROUP_Y", 5), ("MIP_LEVELS", 6), ("TAP_DEPTH", 7)];
+const SPEC_IDS: &[(&str, u32)] = &[("MODE", 0), ("HALF_TAPS", 1), ("DIR_COUNT", 2), ("PATTERN", 3), ("WORKGROUP_X", 4), ("WORKGROUP_Y", 5), ("MIP_LEVELS", 6), ("TAP_DEPTH", 7), ("BENT", 8)];
 /// The depth MIP: its levels beyond the G-buffer, and the offset of the level rule — a tap d px
 /// out reads level ⌊log2 d⌋ − LOG_OFFSET, so taps within 2^(LOG_OFFSET + 1) px read the G-buffer.
 const DEPTH_MIP: &[(&str, u32)] = &[("LEVELS", 5), ("LOG_OFFSET", 3)];
@@ -87,6 +91,9 @@ const MODES: &[(&str, i32, &str)] = &[
     ("DOWNSAMPLE_CHECKER", 2, "ao_downsample.comp mode: nearest and farthest alternating in a checkerboard over the half-size pixels"),
     ("UPSAMPLE_JOINT", 1, "ao_upsample.comp mode bit: bilinear weights times the geometric weight against the full-size pixel; without it bilinear alone"),
     ("UPSAMPLE_READS_BLURRED", 2, "ao_upsample.comp mode bit: upsample the blurred half-size AO (AO); without it the unblurred (AO_RAW)"),
+    ("SHADING_SKY_GRADIENT", 1, "shading.comp push bit: the ambient light is the sky's gradient looked up along a direction (else the constant ambient)"),
+    ("SHADING_ALONG_BENT", 2, "shading.comp push bit (with HAS_BENT): the gradient is looked up along the bent normal (else along the shading normal)"),
+    ("SHADING_MULTIBOUNCE", 4, "shading.comp push bit: the AO through the multi-bounce fit of [JWPJ16] with the albedo (else the AO alone)"),
     ("VIEW_MODE_ONE", 0, "view_compose.comp mode: the variant's picture"),
     ("VIEW_MODE_SPLIT", 1, "view_compose.comp mode: the full form left of the divider, the variant right of it"),
     ("VIEW_MODE_DIFFERENCE", 2, "view_compose.comp mode: |variant − full| × gain"),
@@ -105,18 +112,24 @@ struct EstimatorKind {
     /// OCC is a ratio of sums over the taps, Σ w num / Σ w den, so taps can carry weights and
     /// lines' sums can be added; otherwise (a horizon's running maximum) each line has its OCC.
     weighted_sums: bool,
+    /// The estimator integrates over directions and gives each line's bent normal
+    /// (`est_line_bent`): the cosine-weighted sum of its unoccluded directions.
+    bent_normal: bool,
 }
 
 /// Techniques, each an `estimator_<name>.glsl` selected by `ESTIMATOR_<NAME>`, and its shape.
 /// A star is summed as lines (`est_line_sums`, ao_full.comp), which only the estimators without
 /// weighted sums define: `main` refuses a weighted star.
 const TECHNIQUES: &[(&str, EstimatorKind)] = &[
-    ("crytek", EstimatorKind { center_tap: true, star_layout: false, weighted_sums: true }),
-    ("vo", EstimatorKind { center_tap: true, star_layout: false, weighted_sums: true }),
-    ("hbao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false }),
-    ("gtao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false }),
+    // a weighted sum keeps no directions: no bent normal
+    ("crytek", EstimatorKind { center_tap: true, star_layout: false, weighted_sums: true, bent_normal: false }),
+    ("vo", EstimatorKind { center_tap: true, star_layout: false, weighted_sums: true, bent_normal: false }),
+    // HBAO's horizons are GTAO's taps' maxima with another falloff, its visibility not
+    // cosine-weighted: GTAO's bent normal is the one those horizons give (docs/shaders.md)
+    ("hbao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false, bent_normal: false }),
+    ("gtao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false, bent_normal: true }),
     // the bitmask is an OR over the taps, not a sum: a horizon estimator's shape, GTAO's
-    ("vb", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false }),
+    ("vb", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false, bent_normal: false }),
 ];
 
 /// The tap layout's fixed-point constants (ao_common.glsl's header), as (name, GLSL type, value):
@@ -150,6 +163,8 @@ const SHARED: &[(&str, &str, &[&str])] = &[
     ("shading.comp", "AO", &["HAS_AO"]),
     ("shading.comp", "SHADOWS", &["HAS_SHADOWS"]),
     ("shading.comp", "AO_SHADOWS", &["HAS_AO", "HAS_SHADOWS"]),
+    ("shading.comp", "AO_BENT", &["HAS_AO", "HAS_BENT"]),
+    ("shading.comp", "AO_BENT_SHADOWS", &["HAS_AO", "HAS_BENT", "HAS_SHADOWS"]),
     ("view_compose.comp", "", &[]),
     ("view_compose.comp", "LINEAR", &["PICTURE_LINEAR"]),
 ];
@@ -213,8 +228,8 @@ fn main() -> Result<()> {
         if kind.star_layout && kind.weighted_sums {
             bail!("build.rs TECHNIQUES: {name}: a star layout sums its lines with est_line_sums, which a weighted-sum estimator does not define (ao_full.comp)");
         }
-        let EstimatorKind { center_tap, star_layout, weighted_sums } = kind;
-        writeln!(layout_rs, "        Technique::{} => EstimatorKind {{ center_tap: {center_tap}, star_layout: {star_layout}, weighted_sums: {weighted_sums} }},", capitalised(name))?;
+        let EstimatorKind { center_tap, star_layout, weighted_sums, bent_normal } = kind;
+        writeln!(layout_rs, "        Technique::{} => EstimatorKind {{ center_tap: {center_tap}, star_layout: {star_layout}, weighted_sums: {weighted_sums}, bent_normal: {bent_normal} }},", capitalised(name))?;
     }
     writeln!(layout_rs, "    }}\n}}")?;
     // and as the defines each technique's kernels are compiled with
@@ -316,6 +331,7 @@ fn estimator_defines(technique: &str, kind: &EstimatorKind) -> Vec<(String, &'st
         ("EST_CENTER_TAP".to_string(), flag(kind.center_tap)),
         ("EST_STAR_LAYOUT".to_string(), flag(kind.star_layout)),
         ("EST_WEIGHTED_SUMS".to_string(), flag(kind.weighted_sums)),
+        ("EST_BENT_NORMAL".to_string(), flag(kind.bent_normal)),
     ]
 }
 

@@ -14,9 +14,12 @@
 //     OCC(p) = (N_x + N_y) / (D_x + D_y),   (N, D) = Σ_t |t| (num_t, den_t) over each line
 // The sums are those of the two-pass form (ao_line.comp then ao_transport.comp's modes 1 and
 // 2), added in the same order, so the two images agree to float rounding.
+// With KERNEL_BENT (EST_BENT_NORMAL), also u_bent_raw = the two slices' bent normal, from
+// (o_x + o_y) / 2 (bent.glsl).
 // Background pixels read AO = 1.
 #include "ao_common.glsl"
 #include "estimator.glsl"
+#include "bent.glsl"
 
 layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 
@@ -31,7 +34,7 @@ void main() {
     ivec2 p = invocation_pixel();
     if (!in_image(p)) return;
     Surface c = fetch_surface(p);
-    if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); return; }
+    if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); store_no_bent(p); return; }
     ivec2 ex = frame_dir(p, 0);
     int s4 = tap_step(c.depth);
     Acc x_line = walk_line(p, c, ex, s4, KERNEL_HALF_TAPS, POLAR);
@@ -45,6 +48,9 @@ void main() {
 #endif
     {
         occ = (est_occlusion(x_line) + est_occlusion(y_line)) / 2.0;
+#if EST_BENT_NORMAL
+        store_bent(p, 0.5 * (est_line_occluded(x_line) + est_line_occluded(y_line)), c.normal);
+#endif
     }
     imageStore(u_ao_raw, p, vec4(1.0 - occ));
 }

@@ -10,9 +10,12 @@
 //       combined as the estimator says (est_line_sums: HBAO the mean of their OCC, GTAO their
 //       occluded share of the cosine-weighted visibility, Σ occluded / Σ open):
 //       AO(p) = 1 - Σ_j num(e_j) / Σ_j weight(e_j)
+// With KERNEL_BENT (a star estimator with EST_BENT_NORMAL), also u_bent_raw = the bent normal
+// of the star, from the mean of its lines' occluded directions (bent.glsl).
 // Background pixels read AO = 1.
 #include "ao_common.glsl"
 #include "estimator.glsl"
+#include "bent.glsl"
 // The star sums its lines with est_line_sums, which only the estimators without weighted sums
 // define; build.rs's TECHNIQUES refuses a weighted star, and so does this.
 #if EST_STAR_LAYOUT && EST_WEIGHTED_SUMS
@@ -29,17 +32,23 @@ void main() {
     ivec2 p = invocation_pixel();
     if (!in_image(p)) return;
     Surface c = fetch_surface(p);
-    if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); return; }
+    if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); store_no_bent(p); return; }
 
     int s4 = tap_step(c.depth);
     const int h = KERNEL_HALF_TAPS;
     float occ;
 #if EST_STAR_LAYOUT
     vec2 sums = vec2(0.0);   // the lines' (numerator, weight): est_line_sums
+    vec3 occluded = vec3(0.0);   // Σ_j o(e_j)
     for (int j = 0; j < KERNEL_DIR_COUNT; ++j) {
-        sums += est_line_sums(walk_line(p, c, frame_dir(p, j), s4, h, false));
+        Acc line = walk_line(p, c, frame_dir(p, j), s4, h, false);
+        sums += est_line_sums(line);
+#if EST_BENT_NORMAL
+        if (KERNEL_BENT != 0) occluded += est_line_occluded(line);
+#endif
     }
     occ = sums.y > 0.0 ? sums.x / sums.y : 0.0;
+    store_bent(p, occluded * (1.0 / float(KERNEL_DIR_COUNT)), c.normal);
 #else
     ivec2 ex = s4 * frame_dir(p, 0);
     ivec2 ey = perp(ex);

@@ -12,12 +12,16 @@
 //     (Σ |t| num_t, Σ |t| den_t), t ≠ 0                           (the two-pass cross-polar)
 //   LINE_SUMS_AND_NEAR: those sums, and u_occ_line = the occupancy of the line's three middle
 //     taps, (Σ num_t / Σ den_t, t = -1, 0, 1): what a neighbour reads in pass 2 (separable)
+// With KERNEL_BENT (EST_BENT_NORMAL; bent.glsl): LINE_AO also writes u_bent_raw = the line's
+// bent normal, LINE_OCC u_bent_line = its occluded directions o_x (pass 2 averages it with its own).
 #include "ao_common.glsl"
 #include "estimator.glsl"
+#include "bent.glsl"
 
 layout(set = 0, binding = BINDING_OCC_LINE, r32f) uniform writeonly image2D u_occ_line;
 layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 layout(set = 0, binding = BINDING_LINE_SUMS, rg32f) uniform writeonly image2D u_line_sums;
+layout(set = 0, binding = BINDING_BENT_LINE, rgba32f) uniform writeonly image2D u_bent_line;
 
 // LINE_*: the modes, from build.rs's MODES table (ao_layout.glsl).
 const bool WRITES_SUMS = KERNEL_MODE == LINE_SUMS || KERNEL_MODE == LINE_SUMS_AND_NEAR;
@@ -43,6 +47,14 @@ void main() {
     float occ = is_background(c) ? 0.0 : est_occlusion(acc);
     if (KERNEL_MODE == LINE_AO) imageStore(u_ao_raw, p, vec4(1.0 - occ));
     if (KERNEL_MODE == LINE_OCC) imageStore(u_occ_line, p, vec4(occ));
+#if EST_BENT_NORMAL
+    vec3 occluded = is_background(c) ? vec3(0.0) : est_line_occluded(acc);
+    if (KERNEL_MODE == LINE_AO) {
+        if (is_background(c)) store_no_bent(p);
+        else store_bent(p, occluded, c.normal);
+    }
+    if (KERNEL_BENT != 0 && KERNEL_MODE == LINE_OCC) imageStore(u_bent_line, p, vec4(occluded, 0.0));
+#endif
 #if EST_WEIGHTED_SUMS
     if (WRITES_SUMS) imageStore(u_line_sums, p, vec4(acc.sums, 0.0, 0.0));
     if (KERNEL_MODE == LINE_SUMS_AND_NEAR) imageStore(u_occ_line, p, vec4(est_occlusion(near)));

@@ -37,12 +37,18 @@
 //     w_t = geometric_weight(p, q_t) · (1 - β_t²),   β_t = t / (h + 1)
 // w = geometric_weight (ao_common.glsl) throughout. docs/shaders.md gives the measurements
 // behind each choice.
+// With KERNEL_BENT (EST_BENT_NORMAL, horizon estimators): u_bent_raw = the bent normal of the
+// same lines with the same weights as the OCC, from their occluded directions (bent.glsl):
+// (o_x(p) + o_y(p) + Σ w_t o_x(q_t)) / (2 + Σ w_t) (modes 0 and 3; mode 1 without the
+// neighbours), pass 1's o_x read from u_bent_line.
 #include "ao_common.glsl"
 #include "estimator.glsl"
+#include "bent.glsl"
 
 layout(set = 0, binding = BINDING_OCC_LINE, r32f) uniform readonly image2D u_occ_line;
 layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 layout(set = 0, binding = BINDING_LINE_SUMS, rg32f) uniform readonly image2D u_line_sums;
+layout(set = 0, binding = BINDING_BENT_LINE, rgba32f) uniform readonly image2D u_bent_line;
 
 // TRANSPORT_*: the modes, from build.rs's MODES table (ao_layout.glsl).
 
@@ -54,6 +60,7 @@ ivec2 g_ey;                  // ey(p), in the frame table's 1/4096 units
 float g_moved = 0.0;         // the transport's numerator term
 float g_moved_weight = 0.0;  // the transport's weights (modes 0 for HBAO, 3)
 float g_inv_rows = 0.0;      // 1 / (h + 1)
+vec3 g_moved_occluded = vec3(0.0);   // Σ w_t o_x(q_t): the neighbours' lines' occluded directions (KERNEL_BENT)
 
 void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {
     if (t == 0) return;
@@ -72,12 +79,14 @@ void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {
             float w = geometric_weight(g_centre, tap);
             g_moved += w * imageLoad(u_occ_line, q).x;
             g_moved_weight += w;
+            if (KERNEL_BENT != 0) g_moved_occluded += w * imageLoad(u_bent_line, q).xyz;
         }
     } else if (KERNEL_MODE == TRANSPORT_WHOLE_LINES) {
         float beta = float(t) * g_inv_rows;
         float w = geometric_weight(g_centre, tap) * (1.0 - beta * beta);   // row t's share
         g_moved += w * imageLoad(u_occ_line, q).x;
         g_moved_weight += w;
+        if (KERNEL_BENT != 0) g_moved_occluded += w * imageLoad(u_bent_line, q).xyz;
     }
 }
 #include "line_walk.glsl"
@@ -87,7 +96,7 @@ void main() {
     ivec2 p = invocation_pixel();
     if (!in_image(p)) return;
     Surface c = fetch_surface(p);
-    if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); return; }
+    if (is_background(c)) { imageStore(u_ao_raw, p, vec4(1.0)); store_no_bent(p); return; }
     g_centre = c;
     g_inv_rows = 1.0 / float(KERNEL_HALF_TAPS + 1);
     ivec2 ey = perp(frame_dir(p, 0));
@@ -105,6 +114,9 @@ void main() {
         float occ_x = imageLoad(u_occ_line, p).x;
         float occ_y = est_occlusion(y_line);
         occ = (occ_x + occ_y + g_moved) / (2.0 + g_moved_weight);
+#if EST_BENT_NORMAL
+        store_bent(p, (imageLoad(u_bent_line, p).xyz + est_line_occluded(y_line) + g_moved_occluded) / (2.0 + g_moved_weight), c.normal);
+#endif
     }
     imageStore(u_ao_raw, p, vec4(1.0 - occ));
 }

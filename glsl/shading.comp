@@ -2,9 +2,10 @@
 // shading.comp — the final shading of the paper's Fig. 4 (last row): direct light from the
 // scene's lights, ambient light scaled by the AO, tone mapping, sRGB encoding.
 //
-// Built in four forms by build.rs: with or without HAS_AO (an AO image to scale the ambient
-// term by) and with or without HAS_SHADOWS (shadow maps for the lights that ask for them), so
-// a frame binds, and allocates, only what its scene calls for.
+// Built in six forms by build.rs: with or without HAS_AO (an AO image to scale the ambient
+// term by), with or without HAS_SHADOWS (shadow maps for the lights that ask for them), and with
+// AO, with or without HAS_BENT (the AO passes' bent normal, the `bent` effect), so a frame
+// binds, and allocates, only what its scene calls for.
 //
 // Inputs: u_gbuffer (normal, linear depth; view space), u_albedo (diffuse albedo), u_ao (AO,
 // 1 = open), u_shadow[i] (depth maps, compared with a sampler), u_lights (the lights, in view
@@ -14,9 +15,20 @@
 // Per pixel, with v the unit vector to the eye, and for each light i its unit direction l_i,
 // its irradiance E_i (colour × intensity, divided by d² for a point light), its shadow-map
 // visibility vis_i (1 without shadows) and the half vector h_i = normalize(l_i + v):
-//     L = albedo · ambient · AO^power + Σ_i vis_i · E_i · max(0, n·l_i) · (albedo + k_s (n·h_i)^s)
+//     L = albedo · E_amb · G(AO^power) + Σ_i vis_i · E_i · max(0, n·l_i) · (albedo + k_s (n·h_i)^s)
 // (Lambert plus Blinn-Phong with shininess s; AO = 1 without AO), then Reinhard tone mapping
-// per channel, L / (1 + L), and the sRGB transfer function.
+// per channel, L / (1 + L), and the sRGB transfer function. The ambient term, by the push
+// constant's mode bits (build.rs's SHADING_* modes; the CPU twin is src/cpu/shading.rs):
+//   E_amb = ambient, the constant of the paper's Fig. 4 (no bit), or with SHADING_SKY_GRADIENT
+//     the irradiance of a sky whose radiance rises linearly with height, L(ω) = ambient ·
+//     (1 + g ω·up) (g = up.w): for a surface facing d, E(d) = ambient · (1 + (2/3) g d·up)
+//     (the cosine-weighted mean of a linear function over the hemisphere around d), looked up
+//     along the bent normal with SHADING_ALONG_BENT, else along n;
+//   G(V) = V, or with SHADING_MULTIBOUNCE the multi-bounce fit of [JWPJ16] (its cubic fit of
+//     the light the occluders bounce back, per channel with the albedo ρ):
+//     G(V) = max(V, ((a V + b) V + c) V),
+//     a = 2.0404 ρ - 0.3324, b = -4.7951 ρ + 0.6417, c = 2.7552 ρ + 0.6903,
+//     which lifts V = 0.3 to 0.71 at ρ = 1 and leaves V where ρ = 0 (the cubic stays below V).
 // Workgroup: specialisation constants SPEC_WORKGROUP_X/Y, the AO kernels' choice
 // (src/gpu/ao_passes.rs, workgroup_size); 16 × 16 unless set.
 layout(local_size_x = 16, local_size_y = 16, local_size_z = 1) in;
@@ -39,10 +51,14 @@ layout(set = 0, binding = SHADING_BINDING_LIGHTS, std140) uniform Lights {
     vec4 sky;            // rgb: background colour
     vec4 specular;       // rgb: k_s; w: shininess
     ivec4 counts;        // x: number of lights
+    vec4 up;             // xyz: the world's up in view space; w: the sky gradient g
     Light lights[MAX_LIGHTS];
 } u_lights;
 #ifdef HAS_AO
 layout(set = 0, binding = SHADING_BINDING_AO, r32f) uniform readonly image2D u_ao;
+#endif
+#ifdef HAS_BENT
+layout(set = 0, binding = SHADING_BINDING_BENT, rgba16f) uniform readonly image2D u_bent;
 #endif
 #ifdef HAS_SHADOWS
 layout(set = 0, binding = SHADING_BINDING_SHADOW_MAPS) uniform sampler2DShadow u_shadow[MAX_SHADOW_MAPS];
@@ -54,7 +70,24 @@ layout(push_constant) uniform ShadingPush {
     float inv_focal;
     float shadow_bias;   // in the light's normalised depth
     float ao_power;      // the AO's strength: ambient × AO^power (1 = the AO as estimated)
+    int   mode;          // SHADING_* bits: the ambient term's lookup and the multi-bounce fit
 } pc;
+
+// E_amb: the constant ambient, or the sky gradient's irradiance facing d
+vec3 ambient_irradiance(vec3 d) {
+    vec3 ambient = u_lights.ambient.rgb;
+    if ((pc.mode & SHADING_SKY_GRADIENT) == 0) return ambient;
+    return ambient * (1.0 + (2.0 / 3.0) * u_lights.up.w * dot(d, u_lights.up.xyz));
+}
+
+// G(V): the AO, or the multi-bounce fit with the albedo
+vec3 ambient_visibility(float v, vec3 albedo) {
+    if ((pc.mode & SHADING_MULTIBOUNCE) == 0) return vec3(v);
+    vec3 a = 2.0404 * albedo - 0.3324;
+    vec3 b = -4.7951 * albedo + 0.6417;
+    vec3 c = 2.7552 * albedo + 0.6903;
+    return max(vec3(v), ((a * v + b) * v + c) * v);
+}
 
 vec3 srgb_encode(vec3 linear) {
     vec3 lo = linear * 12.92;
@@ -100,7 +133,11 @@ void main() {
 #ifdef HAS_AO
     ao = pow(max(imageLoad(u_ao, p).x, 0.0), pc.ao_power);
 #endif
-    vec3 radiance = albedo * u_lights.ambient.rgb * ao;
+    vec3 lookup = n;
+#ifdef HAS_BENT
+    if ((pc.mode & SHADING_ALONG_BENT) != 0) lookup = imageLoad(u_bent, p).xyz;
+#endif
+    vec3 radiance = albedo * ambient_irradiance(lookup) * ambient_visibility(ao, albedo);
     for (int i = 0; i < u_lights.counts.x; ++i) {
         Light light = u_lights.lights[i];
         vec3 l;

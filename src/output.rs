@@ -77,6 +77,25 @@ pub fn write_normals_png(path: &Path, g: &GBuffer) -> Result<()> {
     img.save(path).map_err(write_err(path))
 }
 
+/// The bent normal in `normals.png`'s encoding (view space, b · 0.5 + 0.5 per channel, 8 bits;
+/// background, where b is 0, black), so the two compare pixel for pixel.
+pub fn write_bent_png(path: &Path, bent: &[glam::Vec3], width: u32, height: u32) -> Result<()> {
+    let pixels: Vec<u8> = bent
+        .iter()
+        .flat_map(|b| if *b == glam::Vec3::ZERO { [0, 0, 0] } else { b.to_array().map(|c| ((c * 0.5 + 0.5).clamp(0.0, 1.0) * 255.0).round() as u8) })
+        .collect();
+    let img: ImageBuffer<Rgb<u8>, _> = ImageBuffer::from_raw(width, height, pixels).ok_or_else(|| Error::Other("bent normal size".into()))?;
+    img.save(path).map_err(write_err(path))
+}
+
+/// The bent normal's raw view-space vectors as a float RGB EXR (x, y, z; background 0).
+pub fn write_bent_exr(path: &Path, bent: &[glam::Vec3], width: u32, height: u32) -> Result<()> {
+    let flat: Vec<f32> = bent.iter().flat_map(|b| b.to_array()).collect();
+    check_finite("bent normal", &flat, width * 3)?;
+    let img: ImageBuffer<Rgb<f32>, _> = ImageBuffer::from_raw(width, height, flat).ok_or_else(|| Error::Other("bent normal size".into()))?;
+    img.save(path).map_err(write_err(path))
+}
+
 /// Linear depth as a 16-bit grey PNG: near white, far dark, background black.
 pub fn write_depth_png(path: &Path, g: &GBuffer) -> Result<()> {
     let (lo, hi) = g.texels.iter().filter(|t| is_covered(t)).fold((f32::INFINITY, 0.0f32), |(lo, hi), t| (lo.min(t[3]), hi.max(t[3])));

@@ -103,7 +103,7 @@ mod tests {
         for technique in Technique::ALL {
             for mode in [Mode::Full, Mode::Line(LineOutput::Occ), Mode::Transport(TransportMode::Naive), Mode::Cross(CrossMode::Naive)] {
                 for floor in [false, true] {
-                    let spec = KernelSpec { mode, technique: Some(technique), floor, half_taps: 1, dir_count: 1, pattern: 4, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false };
+                    let spec = KernelSpec { mode, technique: Some(technique), floor, half_taps: 1, dir_count: 1, pattern: 4, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false, bent: false };
                     let k = spec.kernel();
                     let (name, words) = kernel(&spec).unwrap_or_else(|e| panic!("{technique} {k:?}: {e}"));
                     assert_eq!(words[0], 0x0723_0203, "{name}: not SPIR-V");

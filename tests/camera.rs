@@ -36,6 +36,7 @@ fn options(scene: &Path) -> StillOptions {
         ao: sepao::ao::overrides::AoOverrides { run: sepao::ao::overrides::AoRun { blur: Some(sepao::BlurKind::Bilateral), ..Default::default() }, ..Default::default() },
         effects: None,
         no_blur: false,
+        multibounce: false,
         camera: 1,
         eye: None,
         target: None,

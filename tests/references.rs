@@ -90,7 +90,8 @@ fn plateau_gbuffer(edge: f32, height: f32) -> (GBuffer, (u32, u32), f64) {
 fn the_depth_truth_next_to_an_infinitely_thick_wall_is_the_closed_form() {
     for delta in [0.5f32, 0.75] {
         let (gbuffer, p, edge) = plateau_gbuffer(delta * R, 2.0 * R);
-        let (ao, se) = depth_traced_ao_at(&gbuffer, p, &TruthParams { radius: R, rays: 100_000, seed: 9 }, Thickness::Infinite);
+        let traced = depth_traced_ao_at(&gbuffer, p, &TruthParams { radius: R, rays: 100_000, seed: 9 }, Thickness::Infinite);
+        let (ao, se) = (traced.ao, traced.std_error);
         let expected = 1.0 - wall_occlusion(edge);
         eprintln!("depth truth, wall at {edge:.4} R: {ao} against {expected:.5} (σ {se})");
         // Four σ, plus the perspective (the wall 0.2 % off at the rays' farthest) and the march
@@ -135,8 +136,9 @@ fn the_depth_truth_under_a_floating_slab_shows_the_thickness_assumption() {
     let epsilon = R as f64 / 64.0;
     let (gbuffer, p, delta) = plateau_gbuffer((delta * R as f64) as f32, ((a + t0) * R as f64) as f32);
     let params = TruthParams { radius: R, rays: 100_000, seed: 11 };
-    let (thin, se_thin) = depth_traced_ao_at(&gbuffer, p, &params, Thickness::Fixed((t0 * R as f64) as f32));
-    let (solid, se_solid) = depth_traced_ao_at(&gbuffer, p, &params, Thickness::Infinite);
+    let thin_traced = depth_traced_ao_at(&gbuffer, p, &params, Thickness::Fixed((t0 * R as f64) as f32));
+    let solid_traced = depth_traced_ao_at(&gbuffer, p, &params, Thickness::Infinite);
+    let (thin, se_thin, solid, se_solid) = (thin_traced.ao, thin_traced.std_error, solid_traced.ao, solid_traced.std_error);
     let expected_thin = 1.0 - slab_occlusion(delta, a, a + t0 - epsilon);
     let expected_solid = 1.0 - slab_occlusion(delta, 0.0, a + t0 - epsilon);
     eprintln!("depth truth under a slab: fixed {thin} against {expected_thin:.5}, infinite {solid} against {expected_solid:.5}");

@@ -27,7 +27,7 @@ fn surface(gbuffer: &GBuffer, p: IVec2) -> sepao::cpu::Surface {
         ..Default::default()
     };
     use sepao::ao::plan::{KernelSpec, Mode};
-    let spec = KernelSpec { mode: Mode::Full, technique: Some(Technique::Crytek), floor: false, half_taps: 0, dir_count: 1, pattern: 1, mip_levels: 0, tap_depth: sepao::TapDepth::Gbuffer, deinterleave: false };
+    let spec = KernelSpec { mode: Mode::Full, technique: Some(Technique::Crytek), floor: false, half_taps: 0, dir_count: 1, pattern: 1, mip_levels: 0, tap_depth: sepao::TapDepth::Gbuffer, deinterleave: false, bent: false };
     KernelContext { gbuffer, frames: &frames, spec, push, floor: false }.fetch_surface(p)
 }
 

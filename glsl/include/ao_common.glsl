@@ -102,6 +102,7 @@ layout(constant_id = SPEC_PATTERN) const int KERNEL_PATTERN = 4;       // m: the
 layout(constant_id = SPEC_MIP_LEVELS) const int KERNEL_MIP_LEVELS = 0; // L: depth MIP levels the taps may read, 0 = none
 layout(constant_id = SPEC_TAP_DEPTH) const int KERNEL_TAP_DEPTH = 0;   // TAP_DEPTH_GBUFFER, _R32F or _R16F (fetch_tap), and the TAP_DEPTH_LAYERS bit
 const bool DEINTERLEAVED = (KERNEL_TAP_DEPTH & TAP_DEPTH_LAYERS) != 0;
+layout(constant_id = SPEC_BENT) const int KERNEL_BENT = 0;             // 1: the AO kernels write the bent normal too (bent.glsl), the blur filters it
 
 // One G-buffer sample: the surface point and its normal.
 struct Surface {

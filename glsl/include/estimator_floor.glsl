@@ -25,6 +25,10 @@ float est_occlusion(Acc acc) {
 
 vec2 est_line_sums(Acc acc) { return vec2(est_occlusion(acc), 1.0); }
 
+// A technique with a bent normal (EST_BENT_NORMAL): the least that keeps the kernels' bent
+// stores alive, none of its maths.
+vec3 est_line_occluded(Acc acc) { return vec3(0.0, 0.0, 1e-3 * acc.sums.x); }
+
 // The transport's geometric weight, as the floor computes it: the neighbour's fetch kept, its
 // maths dropped. The kernels call it after including this file, so the name is redirected here
 // and ao_common.glsl's reference weight stays as a reader copies it.

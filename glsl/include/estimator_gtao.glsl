@@ -71,3 +71,7 @@ vec2 est_line_sums(Acc acc) {
 }
 
 float est_occlusion(Acc acc) { return slice_occlusion(est_line_sums(acc), acc.mean_open); }
+
+// The line's occluded directions (bent.glsl): the cosine-weighted sum of the directions the
+// horizons hide, o = b(open) - b(horizons) in slice.glsl's closed form.
+vec3 est_line_occluded(Acc acc) { return slice_bent(acc.slice, vec2(0.0)) - slice_bent(acc.slice, acc.sin_horizon); }

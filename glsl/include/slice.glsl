@@ -35,6 +35,7 @@ struct Slice {
     float sin_gamma;
     float gamma;
     vec3  view;            // V
+    vec3  tangent;         // t: the slice's direction towards side 0, orthogonal to V
 };
 
 // asin(x) for x in [-1, 1]: π/2 - sqrt(1 - |x|) P(|x|), with P the 7th-order polynomial of
@@ -70,6 +71,7 @@ Slice slice_begin(Surface c, ivec2 e) {
     s.sin_gamma = dot(n_p, t) * s.inv_projected;
     s.gamma = gtao_asin(s.sin_gamma);
     s.view = view;
+    s.tangent = t;
     return s;
 }
 
@@ -106,6 +108,40 @@ float slice_mean_open(Surface c, vec3 view) {
 // over D(P), clamped to [0, 1] (a grazing slice's â_open exceeds D by up to π/2).
 float slice_occlusion(vec2 line_sums, float mean_open) {
     return mean_open > 0.0 ? clamp(line_sums.x / mean_open, 0.0, 1.0) : 0.0;
+}
+
+// The slice's bent normal (XeGTAO's, [JWPJ16] Algorithm 2, here in closed form): the
+// cosine-weighted sum of its unoccluded directions, a vector in view space. A direction at angle
+// θ from V in the slice is ω(θ) = V cos θ + t sin θ; the 3D integral over the hemisphere in
+// slices has the element |sin θ| dθ dφ, and n·ω = |n_p| cos(θ - γ) within the slice, so
+//     b = |n_p| ∫_{h1}^{h0} ω(θ) cos(θ - γ) |sin θ| dθ,
+// the same integrand as â (Eq. (10)) with ω beside it: b's length is not â, but the sum of b
+// over slices points along the star's mean unoccluded direction. Per side σ (+1 for side 0,
+// -1 for side 1), with the horizon's elevation ε above the tangent, the arc from V to the
+// horizon is a = σγ + π/2 - ε (θ = σa), and
+//     b = |n_p| Σ_σ [ V Iv(a_σ, σγ) + σ t It(a_σ, σγ) ],
+//     Iv(a, g) = ∫_0^a cos θ cos(θ - g) sin θ dθ = (cos g (1 - cos³a) + sin g sin³a) / 3,
+//     It(a, g) = ∫_0^a sin θ cos(θ - g) sin θ dθ = (cos g sin³a + sin g (2 - 3 cos a + cos³a)) / 3,
+// each side measured from V as Eq. (10) measures its horizons (so a slice whose side-1 horizon
+// rises past V counts as Eq. (10) counts it). sin a and cos a come from γ's and ε's sines and
+// cosines: sin a = cos γ cos ε + σ sin γ sin ε, cos a = cos γ sin ε - σ sin γ cos ε; no inverse.
+// An open slice facing the camera (γ = 0, ε = 0) gives b = (2/3) V, along its normal.
+vec3 slice_bent_side(Slice s, float sin_e, float sigma) {
+    float cos_e = sqrt(max(1.0 - sin_e * sin_e, 0.0));
+    float sg = sigma * s.sin_gamma;   // sin(σγ)
+    float cg = s.cos_gamma;
+    float sin_a = cg * cos_e + sg * sin_e;
+    float cos_a = cg * sin_e - sg * cos_e;
+    float sin3 = sin_a * sin_a * sin_a;
+    float cos3 = cos_a * cos_a * cos_a;
+    float iv = (cg * (1.0 - cos3) + sg * sin3) * (1.0 / 3.0);
+    float it = (cg * sin3 + sg * (2.0 - 3.0 * cos_a + cos3)) * (1.0 / 3.0);
+    return s.view * iv + (sigma * it) * s.tangent;
+}
+
+// b of a slice whose sides' horizons have elevations with sines sin_e (side 0, side 1).
+vec3 slice_bent(Slice s, vec2 sin_e) {
+    return s.projected * (slice_bent_side(s, sin_e.x, 1.0) + slice_bent_side(s, sin_e.y, -1.0));
 }
 
 #endif

@@ -294,6 +294,9 @@ pub struct KernelSpec {
     /// The taps deinterleaved: each on its pixel's layer of the pattern, read from the compact
     /// chain's layers (`TAP_DEPTH_LAYERS`, ao_common.glsl); the prefilter writes the layers.
     pub deinterleave: bool,
+    /// The AO kernels write the bent normal beside the AO and the blur filters it
+    /// (`SPEC_BENT`, glsl/include/bent.glsl): only for an estimator with a bent normal.
+    pub bent: bool,
 }
 
 impl KernelSpec {
@@ -302,10 +305,10 @@ impl KernelSpec {
     /// prefilter its mode and format; the AO kernels everything (a spec is written with every
     /// field named, then trimmed by this).
     pub fn keeping_what_its_kernel_reads(self) -> KernelSpec {
-        let shared = KernelSpec { mode: self.mode, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false };
+        let shared = KernelSpec { mode: self.mode, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false, bent: false };
         match self.kernel() {
             Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross => self,
-            Kernel::Blur => KernelSpec { pattern: self.pattern, ..shared },
+            Kernel::Blur => KernelSpec { pattern: self.pattern, bent: self.bent, ..shared },
             // the layers' tiles depend on the pattern
             Kernel::TapDepth if self.deinterleave => KernelSpec { tap_depth: self.tap_depth, deinterleave: true, pattern: self.pattern, ..shared },
             Kernel::TapDepth => KernelSpec { tap_depth: self.tap_depth, ..shared },
@@ -341,6 +344,7 @@ impl KernelSpec {
             c(SPEC_WORKGROUP_Y, "WORKGROUP_Y", workgroup[1]),
             c(SPEC_MIP_LEVELS, "MIP_LEVELS", self.mip_levels),
             SpecConstant { id: SPEC_TAP_DEPTH, name: "TAP_DEPTH", value: self.tap_depth.value() | if self.deinterleave { TAP_DEPTH_LAYERS } else { 0 } },
+            c(SPEC_BENT, "BENT", u32::from(self.bent)),
         ];
         all.sort_by_key(|s| s.id);
         all
@@ -374,6 +378,32 @@ impl KernelSpec {
             Mode::Downsample(_) => (Images::of(&[]), Images::of(&[HalfGbuffer])),
             Mode::Upsample { blurred_input, .. } => (Images::of(&[if blurred_input { Ao } else { AoRaw }, HalfGbuffer]), Images::of(&[AoUpsampled])),
         };
+        // the bent normal beside the AO (bent.glsl): pass 1's line vector where it writes its
+        // OCC, the normalised one where a pass writes the AO, the blur's as the AO's
+        let mut writes = writes;
+        if self.bent {
+            match self.mode {
+                Mode::Line(LineOutput::Occ) => writes.push(BentLine),
+                Mode::Full | Mode::Cross(_) | Mode::Line(LineOutput::Ao) => writes.push(BentRaw),
+                Mode::Transport(_) => {
+                    reads.push(BentLine);
+                    writes.push(BentRaw);
+                }
+                Mode::Blur(BlurStep::X) => {
+                    reads.push(BentRaw);
+                    writes.push(BentBlurX);
+                }
+                Mode::Blur(BlurStep::Y) => {
+                    reads.push(BentBlurX);
+                    writes.push(Bent);
+                }
+                Mode::Blur(_) => {
+                    reads.push(BentRaw);
+                    writes.push(Bent);
+                }
+                _ => {}
+            }
+        }
         if self.kernel().walks_taps() && self.tap_depth != super::technique::TapDepth::Gbuffer {
             reads.push(TapDepth);
         } else if self.kernel().walks_taps() && self.mip_levels > 0 {
@@ -414,10 +444,18 @@ pub enum PassImage {
     HalfGbuffer,
     /// `AO_UPSAMPLED`: the half-size AO brought to full size.
     AoUpsampled,
+    /// `BENT_LINE`: pass 1's line's bent normal, unnormalised (rgba32f).
+    BentLine,
+    /// `BENT_RAW`: the unblurred bent normal, view space, unit (rgba16f).
+    BentRaw,
+    /// `BENT`: the blurred bent normal (rgba16f).
+    Bent,
+    /// `BENT_BLUR_X`: the separable blur's x pass of the bent normal (rgba16f).
+    BentBlurX,
 }
 
 impl PassImage {
-    pub const ALL: [PassImage; 12] = [
+    pub const ALL: [PassImage; 16] = [
         PassImage::OccLine,
         PassImage::LineSums,
         PassImage::AoRaw,
@@ -430,6 +468,10 @@ impl PassImage {
         PassImage::TapDepth,
         PassImage::HalfGbuffer,
         PassImage::AoUpsampled,
+        PassImage::BentLine,
+        PassImage::BentRaw,
+        PassImage::Bent,
+        PassImage::BentBlurX,
     ];
 
     /// The binding's name in build.rs's table, where the image is written or read (the depth
@@ -452,6 +494,10 @@ impl PassImage {
             PassImage::HalfGbuffer if written => "GBUFFER_HALF",
             PassImage::HalfGbuffer => "GBUFFER",
             PassImage::AoUpsampled => "AO_UPSAMPLED",
+            PassImage::BentLine => "BENT_LINE",
+            PassImage::BentRaw => "BENT_RAW",
+            PassImage::Bent => "BENT",
+            PassImage::BentBlurX => "BENT_BLUR_X",
         }
     }
 }
@@ -459,13 +505,13 @@ impl PassImage {
 /// A short list of images, in the order declared (a pass touches at most four).
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub struct Images {
-    list: [PassImage; 4],
+    list: [PassImage; 5],
     len: usize,
 }
 
 impl Images {
     fn of(images: &[PassImage]) -> Images {
-        let mut list = Images { list: [PassImage::AoRaw; 4], len: 0 };
+        let mut list = Images { list: [PassImage::AoRaw; 5], len: 0 };
         for &image in images {
             list.push(image);
         }
@@ -683,7 +729,9 @@ impl Plan {
         let spec_for = |mode: Mode, half_taps: u32, tap_depth: TapDepth| {
             // the passes whose taps read the G-buffer (their normals) keep the interleaved taps
             let deinterleave = params.deinterleave && tap_depth != TapDepth::Gbuffer;
-            let spec = KernelSpec { mode, technique: Some(params.technique), floor: false, half_taps, dir_count: frames.dir_count, pattern: params.pattern, mip_levels, tap_depth, deinterleave };
+            // the bent normal in the AO kernels and the blur (validate refuses it elsewhere)
+            let bent = params.bent_normals && matches!(mode.kernel(), Kernel::Full | Kernel::Line | Kernel::Transport | Kernel::Cross | Kernel::Blur);
+            let spec = KernelSpec { mode, technique: Some(params.technique), floor: false, half_taps, dir_count: frames.dir_count, pattern: params.pattern, mip_levels, tap_depth, deinterleave, bent };
             spec.keeping_what_its_kernel_reads()
         };
         let h = params.half_taps();
@@ -802,6 +850,13 @@ impl Plan {
     /// Whether the compact chain holds the pattern's layers (deinterleaved taps) instead.
     pub fn tap_layers(&self) -> bool {
         self.tap_chain().is_some() && self.params.deinterleave
+    }
+
+    /// The image that holds the plan's final bent normal, when it computes one: the blurred one
+    /// where it blurs.
+    pub fn bent_output(&self) -> Option<PassImage> {
+        let images = self.images();
+        [PassImage::Bent, PassImage::BentRaw].into_iter().find(|&i| images.contains(i))
     }
 
     /// Whether the plan accumulates over frames (its images carry a history).
@@ -990,7 +1045,7 @@ mod tests {
     fn a_kernel_spec_names_its_constants_and_keeps_only_what_its_kernel_reads() {
         use crate::ao::layout::*;
         let every = |mode, technique| {
-            KernelSpec { mode, technique: Some(technique), floor: false, half_taps: 5, dir_count: 3, pattern: 4, mip_levels: 2, tap_depth: TapDepth::R16f, deinterleave: false }.keeping_what_its_kernel_reads()
+            KernelSpec { mode, technique: Some(technique), floor: false, half_taps: 5, dir_count: 3, pattern: 4, mip_levels: 2, tap_depth: TapDepth::R16f, deinterleave: false, bent: false }.keeping_what_its_kernel_reads()
         };
         let spec = every(Mode::Line(LineOutput::SumsAndNear), Technique::Vo);
         let constants = spec.constants([32, 8]);
@@ -998,7 +1053,7 @@ mod tests {
         let mut unique = ids.clone();
         unique.dedup();
         assert_eq!(ids, unique, "each id once, in id order");
-        assert_eq!(ids.len(), 8);
+        assert_eq!(ids.len(), 9);
         let by_name = |name: &str| constants.iter().find(|c| c.name == name).map(|c| (c.id, c.value));
         assert_eq!(by_name("MODE"), Some((SPEC_MODE, LINE_SUMS_AND_NEAR)));
         assert_eq!(by_name("HALF_TAPS"), Some((SPEC_HALF_TAPS, 5)));
@@ -1008,10 +1063,16 @@ mod tests {
         assert_eq!(by_name("TAP_DEPTH"), Some((SPEC_TAP_DEPTH, TAP_DEPTH_R16F)));
         assert_eq!(by_name("WORKGROUP_X"), Some((SPEC_WORKGROUP_X, 32)));
         assert_eq!(by_name("WORKGROUP_Y"), Some((SPEC_WORKGROUP_Y, 8)));
+        assert_eq!(by_name("BENT"), Some((SPEC_BENT, 0)));
+        let bent = KernelSpec { bent: true, ..every(Mode::Full, Technique::Gtao) };
+        assert_eq!(bent.constants([1, 1]).iter().find(|c| c.name == "BENT").map(|c| c.value), Some(1));
         let blur = |technique, half_taps| KernelSpec { half_taps, ..every(Mode::Blur(BlurStep::X), technique) }.keeping_what_its_kernel_reads();
         assert_eq!(blur(Technique::Crytek, 3), blur(Technique::Gtao, 7), "one blur pipeline for every technique and k");
         let b = blur(Technique::Crytek, 3);
         assert_eq!((b.technique, b.half_taps, b.pattern, b.tap_depth), (None, 0, 4, TapDepth::Gbuffer));
+        // the blur of a bent normal is its own pipeline, the accumulation has none
+        let bent_blur = KernelSpec { bent: true, ..every(Mode::Blur(BlurStep::X), Technique::Gtao) }.keeping_what_its_kernel_reads();
+        assert!(bent_blur.bent && bent_blur != b);
         use super::super::temporal::{Accumulator, HistoryClip};
         let accumulate = every(Mode::Accumulate { blurred_input: true, accumulator: Accumulator { clip: HistoryClip::Minmax, ..Accumulator::CLASSIC } }, Technique::Hbao);
         assert_eq!(accumulate.constants([1, 1])[0].value, ACCUMULATE_READS_BLURRED | ACCUMULATE_CLAMP);
@@ -1020,6 +1081,33 @@ mod tests {
         let catmull_rom = every(Mode::Accumulate { blurred_input: true, accumulator: Accumulator { filter: super::super::temporal::HistoryFilter::CatmullRom, ..Accumulator::CLASSIC } }, Technique::Hbao);
         assert_eq!(catmull_rom.constants([1, 1])[0].value, ACCUMULATE_READS_BLURRED | ACCUMULATE_CATMULL_ROM);
         assert_eq!((accumulate.pattern, accumulate.mip_levels), (0, 0));
+    }
+
+    /// The bent normal travels beside the AO through the passes that make it, worked out from the
+    /// kernels' GLSL: GTAO's separable form, pass 1 writing its line's occluded directions, pass 2
+    /// reading them and writing the bent normal, the separable blur filtering it in its two
+    /// passes; the star writes it at once. Without `bent_normals` none of it is there.
+    #[test]
+    fn the_bent_normal_goes_beside_the_ao_through_its_passes() {
+        use PassImage::*;
+        let params = AoParams { technique: Technique::Gtao, variant: Variant::Separable, blur_kind: BlurKind::Separable, tap_depth: super::TapDepth::Gbuffer, bent_normals: true, ..AoParams::default() };
+        let plan = plan_of(params);
+        let io: Vec<(&[PassImage], &[PassImage])> = plan.passes.iter().map(|p| (p.reads(), p.writes())).collect();
+        let expected: Vec<(&[PassImage], &[PassImage])> = vec![
+            (&[], &[OccLine, BentLine]),
+            (&[OccLine, BentLine], &[AoRaw, BentRaw]),
+            (&[AoRaw, BentRaw], &[AoBlurX, BentBlurX]),
+            (&[AoBlurX, BentBlurX], &[Ao, Bent]),
+        ];
+        assert_eq!(io, expected);
+        assert_eq!((plan.output(), plan.bent_output()), (Ao, Some(Bent)));
+        assert_eq!(plan.barriers(), [false, true, true, true]);
+        assert!(plan.passes.iter().all(|p| p.spec.bent));
+        let full = plan_of(AoParams { variant: Variant::Full, blur: false, ..params });
+        assert_eq!((full.passes[0].writes(), full.bent_output()), (&[AoRaw, BentRaw][..], Some(BentRaw)));
+        let plain = plan_of(AoParams { bent_normals: false, ..params });
+        assert!(plain.bent_output().is_none() && plain.passes.iter().all(|p| !p.spec.bent));
+        assert!(![BentLine, BentRaw, Bent, BentBlurX].iter().any(|&i| plain.images().contains(i)));
     }
 
     /// A plan's images, the CPU's routing and the barriers all read the passes' declarations: a

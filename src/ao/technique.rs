@@ -81,6 +81,9 @@ pub struct EstimatorKind {
     /// OCC is Σ w num / Σ w den over the taps (`EST_WEIGHTED_SUMS`). Never with a star: the star
     /// combines its lines with `est_line_sums`, the unweighted estimators' (build.rs checks).
     pub weighted_sums: bool,
+    /// Each line gives a bent normal (`EST_BENT_NORMAL`, `est_line_bent`): the estimator
+    /// integrates the cosine-weighted visibility over directions (GTAO, vb).
+    pub bent_normal: bool,
 }
 
 /// Which evaluation of the AO integral: the reference, the paper's method, or an ablation.
@@ -415,6 +418,9 @@ pub struct AoParams {
     /// Deinterleaved taps: each pixel's taps on its own layer of the m × m pattern, read from the
     /// compact depth image's layers (ao_common.glsl).
     pub deinterleave: bool,
+    /// The bent normal beside the AO (glsl/include/bent.glsl): the cosine-weighted mean
+    /// unoccluded direction, for the techniques whose estimator gives one (GTAO).
+    pub bent_normals: bool,
 }
 
 impl Default for AoParams {
@@ -442,6 +448,7 @@ impl Default for AoParams {
             downsample: Downsample::Nearest,
             upsample: Upsample::Joint,
             deinterleave: false,
+            bent_normals: false,
         }
     }
 }
@@ -492,6 +499,22 @@ impl AoParams {
         }
         if self.deinterleave && self.depth_mip {
             return Err(Error::InvalidParameter("--deinterleave with --depth-mip: a depth MIP of each layer is not built".into()));
+        }
+        if self.bent_normals {
+            let with_bent: Vec<&str> = Technique::ALL.into_iter().filter(|t| t.kind().bent_normal).map(Technique::name).collect();
+            if !self.technique.kind().bent_normal {
+                return Err(Error::InvalidParameter(format!(
+                    "--bent-normals with {}: its estimator keeps no directions to average; the techniques with a bent normal: {}",
+                    self.technique,
+                    with_bent.join(", ")
+                )));
+            }
+            if self.temporal.is_some() {
+                return Err(Error::InvalidParameter("--bent-normals with accumulation over frames: the bent normal is not accumulated (its history is not built)".into()));
+            }
+            if self.ao_scale != AoScale::Full {
+                return Err(Error::InvalidParameter(format!("--bent-normals with --ao-scale {}: the bent normal is not upsampled (it runs at full resolution only)", self.ao_scale)));
+            }
         }
         super::temporal::check_frame_index(self.frame_index)?;
         if let Some(t) = &self.temporal {

@@ -69,7 +69,7 @@ fn context<'a>(gbuffer: &'a GBuffer, frames: &'a FrameTable, radius: f32, thickn
         ..AoPush::default()
     };
     // the G-buffer's own taps, the one-cell table above; the estimators read only R from these
-    let spec = KernelSpec { mode: Mode::Full, technique: Some(Technique::Crytek), floor: false, half_taps: 0, dir_count: 1, pattern: 1, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false };
+    let spec = KernelSpec { mode: Mode::Full, technique: Some(Technique::Crytek), floor: false, half_taps: 0, dir_count: 1, pattern: 1, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false, bent: false };
     KernelContext { gbuffer, frames, spec, push, floor: false }
 }
 

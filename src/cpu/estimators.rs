@@ -28,6 +28,11 @@ pub trait Estimator {
     fn line_sums(acc: &Self::Acc) -> Vec2 {
         Vec2::new(Self::occlusion(acc), 1.0)
     }
+    /// The line's occluded directions o (`est_line_occluded`, bent.glsl), for an estimator with
+    /// a bent normal (`KIND.bent_normal`); zero for the others.
+    fn line_occluded(_acc: &Self::Acc) -> Vec3 {
+        Vec3::ZERO
+    }
 }
 
 /// `hemisphere_chord` of hemisphere_chord.glsl: (λ_enter, λ_exit).
@@ -190,6 +195,7 @@ pub struct Slice {
     sin_gamma: f32,
     gamma: f32,
     view: Vec3,
+    tangent: Vec3,
 }
 
 const SLICE_HALF_PI: f32 = 1.57079632679;
@@ -222,7 +228,27 @@ impl Slice {
         let projected = n_p.length();
         let inv_projected = if projected > 0.0 { 1.0 / projected } else { 0.0 };
         let sin_gamma = n_p.dot(t) * inv_projected;
-        Slice { projected, inv_projected, cos_gamma: n_p.dot(view) * inv_projected, sin_gamma, gamma: gtao_asin(sin_gamma), view }
+        Slice { projected, inv_projected, cos_gamma: n_p.dot(view) * inv_projected, sin_gamma, gamma: gtao_asin(sin_gamma), view, tangent: t }
+    }
+
+    /// `slice_bent_side` of slice.glsl: one side's share of the slice's bent normal, from V to
+    /// the horizon of elevation sin ε = `sin_e`, side σ = `sigma`.
+    fn bent_side(&self, sin_e: f32, sigma: f32) -> Vec3 {
+        let cos_e = (1.0 - sin_e * sin_e).max(0.0).sqrt();
+        let sg = sigma * self.sin_gamma;
+        let cg = self.cos_gamma;
+        let sin_a = cg * cos_e + sg * sin_e;
+        let cos_a = cg * sin_e - sg * cos_e;
+        let sin3 = sin_a * sin_a * sin_a;
+        let cos3 = cos_a * cos_a * cos_a;
+        let iv = (cg * (1.0 - cos3) + sg * sin3) * (1.0 / 3.0);
+        let it = (cg * sin3 + sg * (2.0 - 3.0 * cos_a + cos3)) * (1.0 / 3.0);
+        self.view * iv + (sigma * it) * self.tangent
+    }
+
+    /// `slice_bent` of slice.glsl: the slice's bent normal b between its two horizons.
+    pub fn bent(&self, sin_e: [f32; 2]) -> Vec3 {
+        self.projected * (self.bent_side(sin_e[0], 1.0) + self.bent_side(sin_e[1], -1.0))
     }
 
     /// `slice_open`: â_open = |n_p| (cos γ + γ sin γ).
@@ -313,6 +339,9 @@ impl Estimator for Gtao {
     }
     fn occlusion(acc: &SliceAcc) -> f32 {
         slice_occlusion(Self::line_sums(acc), acc.mean_open)
+    }
+    fn line_occluded(acc: &SliceAcc) -> Vec3 {
+        acc.slice.bent([0.0; 2]) - acc.slice.bent(acc.sin_horizon)
     }
 }
 
@@ -436,6 +465,13 @@ impl<E: Estimator> Estimator for Floor<E> {
     }
     fn add_sums(acc: &mut RatioAcc, sums: Vec2) {
         acc.sums += sums;
+    }
+    fn line_occluded(acc: &RatioAcc) -> Vec3 {
+        if E::KIND.bent_normal {
+            Vec3::new(0.0, 0.0, 1e-3 * acc.sums.x)
+        } else {
+            Vec3::ZERO
+        }
     }
 }
 

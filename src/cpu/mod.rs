@@ -2,12 +2,13 @@
 //! line, with the same G-buffer in, the same frame table and the same plan of passes; the tests
 //! check the GPU against it. The tap positions are integer arithmetic on both sides and every
 //! estimator is continuous in its inputs, so the two agree to float rounding (see
-//! ao_common.glsl). Beside it: each technique's own quantity integrated densely ([`dense_reference`]) and
+//! ao_common.glsl), and the shading's ambient term ([`shading`]). Beside it: each technique's own quantity integrated densely ([`dense_reference`]) and
 //! the ray-traced truths ([`truth`]), the references the estimates are judged against.
 
 mod dense;
 mod estimators;
 pub mod reference_cache;
+pub mod shading;
 pub mod temporal;
 pub mod truth;
 
@@ -203,11 +204,28 @@ pub fn half_round(z: f32) -> f32 {
     f32::from_bits(b & !0x1FFF)
 }
 
-/// ao_cross.comp at pixel p.
-fn cross_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
+/// `bent_direction` of bent.glsl: B = normalize(n - (3/2) mean(o)) from the lines' mean
+/// occluded directions (the shading normal where B vanishes).
+fn bent_direction(mean_occluded: Vec3, normal: Vec3) -> Vec3 {
+    let b = normal - 1.5 * mean_occluded;
+    let len = b.length();
+    if len > 1e-20 {
+        b / len
+    } else {
+        normal
+    }
+}
+
+/// A value as an rgba16f image stores it (round to nearest even, as the GPU's conversion).
+fn to_half(v: Vec3) -> Vec3 {
+    v.to_array().map(|x| half::f16::from_f32(x).to_f32()).into()
+}
+
+/// ao_cross.comp at pixel p: the AO, and the bent normal it stores (0 on background).
+fn cross_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> (f32, Vec3) {
     let c = ctx.fetch_surface(p);
     if c.is_background() {
-        return 1.0;
+        return (1.0, Vec3::ZERO);
     }
     let polar = ctx.spec.mode.walks_polar(E::KIND);
     let ex = ctx.frame_dir(p, 0);
@@ -225,21 +243,24 @@ fn cross_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
     } else {
         (E::occlusion(&x_line) + E::occlusion(&y_line)) / 2.0
     };
-    1.0 - occ
+    (1.0 - occ, bent_direction(0.5 * (E::line_occluded(&x_line) + E::line_occluded(&y_line)), c.normal))
 }
 
-/// ao_full.comp at pixel p.
-fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
+/// ao_full.comp at pixel p: the AO, and the bent normal it stores (0 on background).
+fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> (f32, Vec3) {
     let c = ctx.fetch_surface(p);
     if c.is_background() {
-        return 1.0;
+        return (1.0, Vec3::ZERO);
     }
     let s4 = ctx.tap_step(c.depth);
     let h = ctx.spec.half_taps as i32;
+    let mut occluded = Vec3::ZERO;
     let occ = if E::KIND.star_layout {
         let mut sums = Vec2::ZERO;
         for j in 0..ctx.spec.dir_count as i32 {
-            sums += E::line_sums(&ctx.walk_line::<E>(p, &c, ctx.frame_dir(p, j), s4, h, false, |_, _, _, _| {}));
+            let line = ctx.walk_line::<E>(p, &c, ctx.frame_dir(p, j), s4, h, false, |_, _, _, _| {});
+            sums += E::line_sums(&line);
+            occluded += E::line_occluded(&line);
         }
         if sums.y > 0.0 {
             sums.x / sums.y
@@ -259,15 +280,18 @@ fn full_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> f32 {
         }
         E::occlusion(&acc)
     };
-    1.0 - occ
+    (1.0 - occ, bent_direction(occluded * (1.0 / ctx.spec.dir_count as f32), c.normal))
 }
 
 /// What ao_line.comp writes at one pixel: the value of `BINDING_OCC_LINE` (OCC or the near
-/// occupancy) or `BINDING_AO_RAW` (AO), and the polar sums of `BINDING_LINE_SUMS`.
+/// occupancy) or `BINDING_AO_RAW` (AO), the polar sums of `BINDING_LINE_SUMS`, and the line's
+/// occluded directions (`BINDING_BENT_LINE`) and bent normal (`BINDING_BENT_RAW`).
 #[derive(Clone, Copy, Default)]
 struct LineOut {
     value: f32,
     sums: Vec2,
+    bent_line: Vec3,
+    bent: Vec3,
 }
 
 /// ao_line.comp at pixel p.
@@ -289,15 +313,21 @@ fn line_pixel<E: Estimator>(ctx: &KernelContext, output: LineOutput, p: IVec2) -
         LineOutput::SumsAndNear => E::occlusion(&near),
         LineOutput::Occ | LineOutput::Sums => occ,
     };
-    LineOut { value, sums: E::sums(&acc) }
+    let bent_line = if c.is_background() { Vec3::ZERO } else { E::line_occluded(&acc) };
+    let bent = if c.is_background() { Vec3::ZERO } else { bent_direction(bent_line, c.normal) };
+    LineOut { value, sums: E::sums(&acc), bent_line, bent }
 }
 
-/// ao_transport.comp at pixel p, given pass 1's images.
-fn transport_pixel<E: Estimator>(ctx: &KernelContext, mode: TransportMode, occ_line: &[f32], line_sums: &[Vec2], p: IVec2) -> f32 {
+/// ao_transport.comp at pixel p, given pass 1's images (`bent_line`, its lines' occluded
+/// directions, empty unless it wrote them): the AO, and the bent normal it stores (0 on
+/// background).
+fn transport_pixel<E: Estimator>(ctx: &KernelContext, mode: TransportMode, occ_line: &[f32], line_sums: &[Vec2], bent_line: &[Vec3], p: IVec2) -> (f32, Vec3) {
     let c = ctx.fetch_surface(p);
     if c.is_background() {
-        return 1.0;
+        return (1.0, Vec3::ZERO);
     }
+    let bent_at = |q: IVec2| bent_line.get((q.y * ctx.push.size[0] + q.x) as usize).copied().unwrap_or(Vec3::ZERO);
+    let mut moved_occluded = Vec3::ZERO;
     let polar = Mode::Transport(mode).walks_polar(E::KIND);
     let width = ctx.push.size[0];
     let at = |q: IVec2| (q.y * width + q.x) as usize;
@@ -322,6 +352,7 @@ fn transport_pixel<E: Estimator>(ctx: &KernelContext, mode: TransportMode, occ_l
                     let w = ctx.geometric_weight(&c, tap);
                     moved += w * occ_line[at(q)];
                     moved_weight += w;
+                    moved_occluded += w * bent_at(q);
                 }
             }
             TransportMode::WholeLines => {
@@ -329,6 +360,7 @@ fn transport_pixel<E: Estimator>(ctx: &KernelContext, mode: TransportMode, occ_l
                 let w = ctx.geometric_weight(&c, tap) * (1.0 - beta * beta);
                 moved += w * occ_line[at(q)];
                 moved_weight += w;
+                moved_occluded += w * bent_at(q);
             }
             TransportMode::Naive | TransportMode::Polar => {}
         }
@@ -343,22 +375,25 @@ fn transport_pixel<E: Estimator>(ctx: &KernelContext, mode: TransportMode, occ_l
     } else {
         (occ_line[at(p)] + E::occlusion(&acc) + moved) / (2.0 + moved_weight)
     };
-    1.0 - occ
+    (1.0 - occ, bent_direction((bent_at(p) + E::line_occluded(&acc) + moved_occluded) / (2.0 + moved_weight), c.normal))
 }
 
 /// ao_blur.comp at pixel p: `input` is the image the pass reads (the raw AO, or the x pass's
-/// output for [`BlurStep::Y`]).
-fn blur_pixel(ctx: &KernelContext, step: BlurStep, input: &[f32], p: IVec2) -> f32 {
+/// output for [`BlurStep::Y`]), `bent_input` the bent normal it reads (empty without one). The
+/// blurred AO, and the bent normal filtered with the same weights, normalised (0 on background).
+fn blur_pixel(ctx: &KernelContext, step: BlurStep, input: &[f32], bent_input: &[Vec3], p: IVec2) -> (f32, Vec3) {
     let c = ctx.fetch_surface(p);
     if c.is_background() {
-        return 1.0;
+        return (1.0, Vec3::ZERO);
     }
+    let mut bent = Vec3::ZERO;
     let r = ctx.spec.pattern as i32 / 2;
     let even = ctx.spec.pattern % 2 == 0;
     let box_weight = |o: i32| if even && o.abs() == r && r > 0 { 0.5 } else { 1.0 };
     let size = ctx.size();
     let inside = |q: IVec2| q.x >= 0 && q.y >= 0 && q.x < size.x && q.y < size.y;
     let at = |q: IVec2| input[(q.y * size.x + q.x) as usize];
+    let bent_at = |q: IVec2| bent_input.get((q.y * size.x + q.x) as usize).copied().unwrap_or(Vec3::ZERO);
     let (mut sum, mut weight) = (0.0f32, 0.0f32);
     if let BlurStep::X | BlurStep::Y = step {
         let axis = if step == BlurStep::X { IVec2::X } else { IVec2::Y };
@@ -370,6 +405,7 @@ fn blur_pixel(ctx: &KernelContext, step: BlurStep, input: &[f32], p: IVec2) -> f
             let w = box_weight(o) * ctx.geometric_weight(&c, &ctx.fetch_surface(q));
             sum += w * at(q);
             weight += w;
+            bent += w * bent_at(q);
         }
     } else {
         for dy in -r..=r {
@@ -386,10 +422,12 @@ fn blur_pixel(ctx: &KernelContext, step: BlurStep, input: &[f32], p: IVec2) -> f
                 let w = box_weight(dx) * box_weight(dy) * g;
                 sum += w * at(q);
                 weight += w;
+                bent += w * bent_at(q);
             }
         }
     }
-    sum / weight
+    let len = bent.length();
+    (sum / weight, if len > 1e-20 { bent / len } else { c.normal })
 }
 
 /// ao_downsample.comp over the whole image: the half-size G-buffer, each texel one G-buffer
@@ -483,7 +521,7 @@ pub fn upsample(gbuffer: &GBuffer, half: &GBuffer, half_ao: &[f32], filter: Upsa
         weight_sigma,
         ..AoPush::default()
     };
-    let spec = KernelSpec { mode: Mode::Upsample { blurred_input: false, filter }, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false };
+    let spec = KernelSpec { mode: Mode::Upsample { blurred_input: false, filter }, technique: None, floor: false, half_taps: 0, dir_count: 0, pattern: 0, mip_levels: 0, tap_depth: TapDepth::Gbuffer, deinterleave: false, bent: false };
     let ctx = KernelContext { gbuffer, frames: &frames, spec, push, floor: false };
     Ok(per_pixel(gbuffer.width, gbuffer.height, |p| upsample_pixel(&ctx, half, half_ao, filter, p)))
 }
@@ -504,14 +542,39 @@ pub struct ReferenceOutput {
     /// At half resolution: the half-size G-buffer the AO ran on, and the upsampled AO.
     pub gbuffer_half: Option<GBuffer>,
     pub ao_upsampled: Vec<f32>,
+    /// The bent normal's images, where the plan computes it (`AoParams::bent_normals`): pass
+    /// 1's line vectors, the unblurred and the blurred bent normal (rounded to half floats, as
+    /// their rgba16f images hold them), the separable blur's x pass.
+    pub bent_line: Vec<Vec3>,
+    pub bent_raw: Vec<Vec3>,
+    pub bent_blurred: Vec<Vec3>,
+    pub bent_blur_x: Vec<Vec3>,
     /// The image that holds the plan's final AO ([`Plan::output`]).
     output: PassImage,
+    /// And its bent normal ([`Plan::bent_output`]).
+    bent_output: Option<PassImage>,
 }
 
 impl ReferenceOutput {
     /// The plan's final AO image (blurred where it blurs).
     pub fn ao(&self) -> &[f32] {
         self.image(self.output)
+    }
+
+    /// The plan's final bent normal (blurred where it blurs), when it computes one.
+    pub fn bent(&self) -> Option<&[Vec3]> {
+        Some(self.bent_image(self.bent_output?))
+    }
+
+    /// One of the bent normal's images by its name; the others give none.
+    pub fn bent_image(&self, image: PassImage) -> &[Vec3] {
+        match image {
+            PassImage::BentLine => &self.bent_line,
+            PassImage::BentRaw => &self.bent_raw,
+            PassImage::Bent => &self.bent_blurred,
+            PassImage::BentBlurX => &self.bent_blur_x,
+            _ => &[],
+        }
     }
 
     /// One of the AO images (one value a pixel) by the name the passes declare it with; the
@@ -525,6 +588,7 @@ impl ReferenceOutput {
             PassImage::AoTemporal => &self.ao_temporal,
             PassImage::AoUpsampled => &self.ao_upsampled,
             PassImage::LineSums | PassImage::DepthMip | PassImage::History | PassImage::PrevGbuffer | PassImage::TapDepth | PassImage::HalfGbuffer => &[],
+            PassImage::BentLine | PassImage::BentRaw | PassImage::Bent | PassImage::BentBlurX => &[],
         }
     }
 
@@ -549,7 +613,7 @@ fn per_pixel<T: Send>(width: u32, height: u32, f: impl Fn(IVec2) -> T + Sync) ->
 /// Runs each pass's twin, reading the images the pass declares it reads and storing into those
 /// it declares it writes ([`crate::ao::plan::Pass::reads`], [`crate::ao::plan::Pass::writes`]).
 fn run_plan_with<E: Estimator>(full_gbuffer: &GBuffer, plan: &Plan, temporal: (&ReprojectionBlock, Option<&temporal::History>)) -> ReferenceOutput {
-    let mut out = ReferenceOutput { output: plan.output(), ..ReferenceOutput::default() };
+    let mut out = ReferenceOutput { output: plan.output(), bent_output: plan.bent_output(), ..ReferenceOutput::default() };
     for pass in &plan.passes {
         // each pass over the image it writes; those that read the half-size G-buffer read it
         // where they read their G-buffer, but the upsample, which reads both
@@ -559,18 +623,22 @@ fn run_plan_with<E: Estimator>(full_gbuffer: &GBuffer, plan: &Plan, temporal: (&
         let ctx = KernelContext { gbuffer, frames: &plan.frames, spec: pass.spec, push: pass.push, floor: pass.spec.floor };
         // the one-value image the pass reads first, if any
         let input = pass.reads().first().copied();
-        let values: Vec<f32> = match pass.spec.mode {
+        // (value, bent normal) a pixel; the bent normal is stored where the pass writes one
+        let values: Vec<(f32, Vec3)> = match pass.spec.mode {
             Mode::Full => per_pixel(w, h, |p| full_pixel::<E>(&ctx, p)),
             Mode::Line(output) => {
                 let line = per_pixel(w, h, |p| line_pixel::<E>(&ctx, output, p));
                 if pass.writes().contains(&PassImage::LineSums) {
                     out.line_sums = line.iter().map(|l| l.sums).collect();
                 }
-                line.iter().map(|l| l.value).collect()
+                if pass.writes().contains(&PassImage::BentLine) {
+                    out.bent_line = line.iter().map(|l| l.bent_line).collect();
+                }
+                line.iter().map(|l| (l.value, l.bent)).collect()
             }
             Mode::Transport(mode) => {
-                let (occ_line, line_sums) = (&out.occ_line, &out.line_sums);
-                per_pixel(w, h, |p| transport_pixel::<E>(&ctx, mode, occ_line, line_sums, p))
+                let (occ_line, line_sums, bent_line) = (&out.occ_line, &out.line_sums, &out.bent_line);
+                per_pixel(w, h, |p| transport_pixel::<E>(&ctx, mode, occ_line, line_sums, bent_line, p))
             }
             Mode::Cross(_) => per_pixel(w, h, |p| cross_pixel::<E>(&ctx, p)),
             // The levels (and the compact chain) are copies of G-buffer texels (depths), which
@@ -590,7 +658,8 @@ fn run_plan_with<E: Estimator>(full_gbuffer: &GBuffer, plan: &Plan, temporal: (&
             }
             Mode::Blur(step) => {
                 let from = out.image(input.unwrap_or(PassImage::AoRaw));
-                per_pixel(w, h, |p| blur_pixel(&ctx, step, from, p))
+                let bent_from = pass.reads().iter().find_map(|&i| Some(out.bent_image(i)).filter(|b| !b.is_empty())).unwrap_or(&[]);
+                per_pixel(w, h, |p| blur_pixel(&ctx, step, from, bent_from, p))
             }
             Mode::Downsample(rule) => {
                 out.gbuffer_half = Some(downsample(full_gbuffer, rule));
@@ -599,12 +668,19 @@ fn run_plan_with<E: Estimator>(full_gbuffer: &GBuffer, plan: &Plan, temporal: (&
             Mode::Upsample { filter, .. } => {
                 let half = out.gbuffer_half.as_ref().expect("a plan's upsample follows its downsample");
                 let from = out.image(input.unwrap_or(PassImage::AoRaw));
-                per_pixel(w, h, |p| upsample_pixel(&ctx, half, from, filter, p))
+                per_pixel(w, h, |p| (upsample_pixel(&ctx, half, from, filter, p), Vec3::ZERO))
             }
         };
+        // the pass's bent normal, where it writes one (a half-float image)
+        for (image, slot) in [(PassImage::BentRaw, &mut out.bent_raw), (PassImage::Bent, &mut out.bent_blurred), (PassImage::BentBlurX, &mut out.bent_blur_x)] {
+            if pass.writes().contains(&image) {
+                *slot = values.iter().map(|&(_, b)| to_half(b)).collect();
+            }
+        }
         // the pass's one-value image: the first it writes that is not its sums
-        if let Some(&target) = pass.writes().iter().find(|&&m| m != PassImage::LineSums) {
-            *out.image_mut(target) = values;
+        let vector_images = [PassImage::LineSums, PassImage::BentLine, PassImage::BentRaw, PassImage::Bent, PassImage::BentBlurX];
+        if let Some(&target) = pass.writes().iter().find(|m| !vector_images.contains(m)) {
+            *out.image_mut(target) = values.into_iter().map(|(v, _)| v).collect();
         }
     }
     out
@@ -679,5 +755,101 @@ mod tests {
             assert_eq!(out.ao().len(), (w * h) as usize, "{what}");
             assert_eq!(out.ao(), out.image(plan.output()), "{what}");
         }
+    }
+
+    /// A plane through (0, 0, -4) with unit normal `n` (facing the camera), ray-cast at the
+    /// pixel centres: its depth at each pixel in closed form.
+    fn tilted_plane(width: u32, height: u32, n: glam::Vec3) -> GBuffer {
+        let intrinsics = Intrinsics { focal: 20.0, principal: [width as f32 / 2.0, height as f32 / 2.0] };
+        let p0 = glam::Vec3::new(0.0, 0.0, -4.0);
+        let texels = (0..width * height)
+            .map(|i| {
+                let d = glam::Vec3::new(((i % width) as f32 + 0.5 - intrinsics.principal[0]) / intrinsics.focal, -(((i / width) as f32 + 0.5 - intrinsics.principal[1]) / intrinsics.focal), -1.0);
+                let t = n.dot(p0) / n.dot(d);
+                if t > 0.0 { [n.x, n.y, n.z, t] } else { [0.0; 4] }
+            })
+            .collect();
+        GBuffer { width, height, intrinsics, texels }
+    }
+
+    /// The bent normal's maths on an open plane, before its half-float store: every line of
+    /// every variant (the star, the crosses, one line, pass 1's line vector through the
+    /// transports, the blur) gives the normal, within 1e-4, face-on and tilted up to 80° from
+    /// the view axis. (The GPU's image, rounded to half floats: tests/bent.rs.) Beside it, what
+    /// XeGTAO's form (the slices' own open bent vectors summed, normalised) gives on an open
+    /// plane where the slices are not spread evenly around V: one slice on the 40° plane at the
+    /// image's centre, and the star of 9 screen directions at a pixel 25° off the axis on a plane
+    /// facing the camera (bent.glsl says why it is not used).
+    #[test]
+    fn an_open_planes_bent_normal_is_its_normal_before_the_store() {
+        use super::{blur_pixel, cross_pixel, full_pixel, line_pixel, transport_pixel, Gtao, KernelContext};
+        use crate::ao::plan::{LineOutput, Mode};
+        use glam::{IVec2, Vec3};
+        let (w, h) = (24, 20);
+        let mut worst = 0.0f32;
+        let mut single_slice = 0.0f32;
+        for (case, (tilt, turn)) in [(0.0f32, 0.0f32), (40.0, 30.0), (70.0, 100.0), (80.0, 200.0)].into_iter().enumerate() {
+            let (tilt, turn) = (tilt.to_radians(), turn.to_radians());
+            let n = Vec3::new(tilt.sin() * turn.cos(), tilt.sin() * turn.sin(), tilt.cos());
+            let gbuffer = tilted_plane(w, h, n);
+            if case == 1 {
+                // XeGTAO's form, one open slice at the image's centre
+                let c = super::Surface { pos: Vec3::new(0.0, 0.0, -4.0), normal: n, depth: 4.0 };
+                for turn_deg in (0..180).step_by(15) {
+                    let a = (turn_deg as f32).to_radians();
+                    let e = IVec2::new((4096.0 * a.cos()) as i32, (4096.0 * a.sin()) as i32);
+                    let b = super::estimators::Slice::new(&c, e).bent([0.0; 2]);
+                    single_slice = single_slice.max(b.normalize().dot(n).clamp(-1.0, 1.0).acos().to_degrees());
+                }
+            }
+            for variant in Variant::all_for(Technique::Gtao) {
+                let params = AoParams { technique: Technique::Gtao, variant, size: 7, radius: 0.5, bent_normals: true, tap_depth: crate::TapDepth::Gbuffer, ..AoParams::default() };
+                let plan = Plan::new(&params, gbuffer.intrinsics, w, h);
+                let mut bent_line = Vec::new();
+                for pass in &plan.passes {
+                    let ctx = KernelContext { gbuffer: &gbuffer, frames: &plan.frames, spec: pass.spec, push: pass.push, floor: false };
+                    for y in 2..h as i32 - 2 {
+                        for x in 3..w as i32 - 3 {
+                            let p = IVec2::new(x, y);
+                            let i = (y as u32 * w + x as u32) as usize;
+                            if gbuffer.texels[i][3] == 0.0 {
+                                continue;
+                            }
+                            let bent = match pass.spec.mode {
+                                Mode::Full => full_pixel::<Gtao>(&ctx, p).1,
+                                Mode::Cross(_) => cross_pixel::<Gtao>(&ctx, p).1,
+                                Mode::Line(output) => {
+                                    let line = line_pixel::<Gtao>(&ctx, output, p);
+                                    if output == LineOutput::Ao { line.bent } else { super::bent_direction(line.bent_line, n) }
+                                }
+                                Mode::Transport(mode) => {
+                                    if bent_line.is_empty() {
+                                        bent_line = (0..w * h).map(|j| line_pixel::<Gtao>(&ctx, LineOutput::Occ, IVec2::new((j % w) as i32, (j / w) as i32)).bent_line).collect();
+                                    }
+                                    transport_pixel::<Gtao>(&ctx, mode, &vec![0.0; (w * h) as usize], &[], &bent_line, p).1
+                                }
+                                Mode::Blur(step) => blur_pixel(&ctx, step, &vec![1.0; (w * h) as usize], &vec![n; (w * h) as usize], p).1,
+                                _ => continue,
+                            };
+                            let off = (bent - n).abs().max_element();
+                            worst = worst.max(off);
+                            assert!(off < 1e-4, "{variant} {:?} at {p}: bent {bent} against n {n}", pass.spec.mode);
+                        }
+                    }
+                }
+            }
+        }
+        // XeGTAO's form, the star of 9 screen directions at a pixel 25° off the axis, face-on
+        let off_axis = Vec3::new(25f32.to_radians().tan(), 0.0, -1.0) * 4.0;
+        let c = super::Surface { pos: off_axis, normal: Vec3::Z, depth: 4.0 };
+        let star: Vec3 = (0..9)
+            .map(|j| {
+                let a = std::f32::consts::PI * j as f32 / 9.0;
+                super::estimators::Slice::new(&c, IVec2::new((4096.0 * a.cos()) as i32, (4096.0 * a.sin()) as i32)).bent([0.0; 2])
+            })
+            .sum();
+        let star_off = star.normalize().dot(Vec3::Z).clamp(-1.0, 1.0).acos().to_degrees();
+        eprintln!("open plane: the bent normal's maths at most {worst:.2e} off the normal; XeGTAO's form: one slice on the 40° plane up to {single_slice:.2}° off n, the star 25° off the axis {star_off:.2}°");
+        assert!(single_slice > 0.5 && star_off > 0.5, "XeGTAO's form leans off n where the slices are uneven: {single_slice}°, {star_off}°");
     }
 }

@@ -65,20 +65,27 @@ impl<'a> ReferenceCache<'a> {
     }
 }
 
-/// A reference image from the cache, or computed and cached.
+/// A reference image from the cache, or computed and cached. A file holds the AO, the standard
+/// errors and the bent normal (x, y, z) as little-endian f32, 5 a pixel; one of another length (a
+/// reference without its bent normal, cached before it had one) is computed again.
 fn cached(cache: &Path, kind: &str, key: u64, (width, height): (u32, u32), compute: impl FnOnce() -> TruthImage) -> Result<TruthImage> {
     let path = cache.join(format!("{kind}-{key:016x}.bin"));
     let n = width as usize * height as usize;
     if let Ok(bytes) = std::fs::read(&path) {
-        if bytes.len() == n * 8 {
+        if bytes.len() == n * 20 {
             let floats: Vec<f32> = bytes.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
-            let (ao, std_error) = floats.split_at(n);
-            return Ok(TruthImage { width, height, ao: ao.to_vec(), std_error: std_error.to_vec() });
+            let (ao, rest) = floats.split_at(n);
+            let (std_error, bent) = rest.split_at(n);
+            let bent = bent.chunks_exact(3).map(|b| glam::Vec3::new(b[0], b[1], b[2])).collect();
+            return Ok(TruthImage { width, height, ao: ao.to_vec(), std_error: std_error.to_vec(), bent });
         }
     }
-    let image = compute();
+    let mut image = compute();
+    // a reference without a bent normal (the dense one) stores zeros in its place
+    image.bent.resize(n, glam::Vec3::ZERO);
     output::create_dir(cache)?;
-    let bytes: Vec<u8> = image.ao.iter().chain(&image.std_error).flat_map(|f| f.to_le_bytes()).collect();
+    let bent = image.bent.iter().flat_map(|b| b.to_array());
+    let bytes: Vec<u8> = image.ao.iter().copied().chain(image.std_error.iter().copied()).chain(bent).flat_map(|f| f.to_le_bytes()).collect();
     std::fs::write(&path, bytes).map_err(|source| Error::Io { path: path.clone(), source })?;
     Ok(image)
 }

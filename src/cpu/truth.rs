@@ -12,7 +12,10 @@
 //! For each G-buffer pixel, N cosine-weighted rays leave the surface point P into the hemisphere
 //! around n:
 //!     AO(P) = 1 - (1/N) Σ_i V_R(P, ω_i),   ω_i ~ cos θ / π.
-//! Each pixel's standard error is sqrt(AO (1 - AO) / N). Rays are generated per pixel from one
+//! Each pixel's standard error is sqrt(AO (1 - AO) / N). The same rays give the bent normal, the
+//! cosine-weighted mean of the unoccluded directions: the rays are cosine-distributed already, so
+//!     B(P) = normalize(Σ_i (1 - V_R(P, ω_i)) ω_i)
+//! (the shading normal where every ray is blocked). Rays are generated per pixel from one
 //! deterministic stream (PCG32 seeded by seed and pixel index), so a run is reproducible
 //! whatever the thread count, and both truths trace the same rays. Work is spread over rows
 //! with `rayon`; the mesh truth traces against a CWBVH (`obvhs`) in view space.
@@ -49,6 +52,9 @@ pub struct TruthImage {
     pub ao: Vec<f32>,
     /// Monte Carlo standard error per pixel (0 for background).
     pub std_error: Vec<f32>,
+    /// The bent normal per pixel, view space, unit (0 for background); empty for a reference
+    /// that traces no rays (the dense reference).
+    pub bent: Vec<Vec3>,
 }
 
 impl TruthImage {
@@ -84,27 +90,38 @@ fn basis(n: Vec3) -> (Vec3, Vec3) {
     (Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x), Vec3::new(b, sign + n.y * n.y * a, -n.y))
 }
 
-/// AO and its standard error at one G-buffer pixel: `params.rays` cosine-weighted rays from its
-/// surface point, lifted along n by `lift` × |P|; `blocked(origin, direction)` says whether a
-/// ray hits within R.
-fn trace_pixel(gbuffer: &GBuffer, index: usize, params: &TruthParams, lift: f32, blocked: &impl Fn(Vec3, Vec3) -> bool) -> (f32, f32) {
+/// One pixel of a truth: AO, its standard error and the bent normal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TracedPixel {
+    pub ao: f32,
+    pub std_error: f32,
+    pub bent: Vec3,
+}
+
+const BACKGROUND: TracedPixel = TracedPixel { ao: 1.0, std_error: 0.0, bent: Vec3::ZERO };
+
+/// AO, its standard error and the bent normal at one G-buffer pixel: `params.rays`
+/// cosine-weighted rays from its surface point, lifted along n by `lift` × |P|;
+/// `blocked(origin, direction)` says whether a ray hits within R.
+fn trace_pixel(gbuffer: &GBuffer, index: usize, params: &TruthParams, lift: f32, blocked: &impl Fn(Vec3, Vec3) -> bool) -> TracedPixel {
     let (x, y) = (index as u32 % gbuffer.width, index as u32 / gbuffer.width);
     let intr = gbuffer.intrinsics;
     let rays = params.rays.max(1); // `tradeoff` rejects 0 rays; a library caller passing 0 gets 1
     let t = gbuffer.texels[index];
     if !is_covered(&t) {
-        return (1.0, 0.0);
+        return BACKGROUND;
     }
     let ray_dir = Vec3::new(((x as f32 + 0.5) - intr.principal[0]) / intr.focal, -((y as f32 + 0.5) - intr.principal[1]) / intr.focal, -1.0);
     let n = Vec3::new(t[0], t[1], t[2]).normalize_or_zero();
     if n == Vec3::ZERO {
-        return (1.0, 0.0);
+        return BACKGROUND;
     }
     let p = t[3] * ray_dir;
     let origin = p + n * (lift * p.length());
     let (tx, ty) = basis(n);
     let mut rng = Pcg32::seed_from_u64(params.seed ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let mut hits = 0u32;
+    let mut open = Vec3::ZERO;
     for _ in 0..rays {
         // Malley's method: a uniform point on the disc, lifted to the hemisphere.
         let (u1, u2): (f32, f32) = (rng.random(), rng.random());
@@ -113,16 +130,19 @@ fn trace_pixel(gbuffer: &GBuffer, index: usize, params: &TruthParams, lift: f32,
         let d = tx * (r * phi.cos()) + ty * (r * phi.sin()) + n * (1.0 - u1).max(0.0).sqrt();
         if blocked(origin, d) {
             hits += 1;
+        } else {
+            open += d;
         }
     }
     let ao = 1.0 - hits as f32 / rays as f32;
-    (ao, (ao * (1.0 - ao) / rays as f32).sqrt())
+    let bent = open.try_normalize().unwrap_or(n);
+    TracedPixel { ao, std_error: (ao * (1.0 - ao) / rays as f32).sqrt(), bent }
 }
 
 /// [`trace_pixel`] at every pixel, in parallel over rows; `progress` is called once per row.
 fn trace_cosine_rays(gbuffer: &GBuffer, params: &TruthParams, lift: f32, progress: &(dyn Fn() + Sync), blocked: impl Fn(Vec3, Vec3) -> bool + Sync) -> TruthImage {
     let (w, h) = (gbuffer.width, gbuffer.height);
-    let per_pixel: Vec<(f32, f32)> = (0..h)
+    let per_pixel: Vec<TracedPixel> = (0..h)
         .into_par_iter()
         .flat_map_iter(|y| {
             progress();
@@ -130,7 +150,13 @@ fn trace_cosine_rays(gbuffer: &GBuffer, params: &TruthParams, lift: f32, progres
         })
         .map(|index| trace_pixel(gbuffer, index, params, lift, &blocked))
         .collect();
-    TruthImage { width: w, height: h, ao: per_pixel.iter().map(|p| p.0).collect(), std_error: per_pixel.iter().map(|p| p.1).collect() }
+    TruthImage {
+        width: w,
+        height: h,
+        ao: per_pixel.iter().map(|p| p.ao).collect(),
+        std_error: per_pixel.iter().map(|p| p.std_error).collect(),
+        bent: per_pixel.iter().map(|p| p.bent).collect(),
+    }
 }
 
 /// The mesh's triangles in `camera`'s view space and the BVH the mesh truth traces them through.
@@ -172,8 +198,8 @@ pub fn depth_traced_ao(gbuffer: &GBuffer, params: &TruthParams, thickness: Thick
     trace_cosine_rays(gbuffer, params, 0.0, progress, height_field_blocks(gbuffer, params.radius, thickness))
 }
 
-/// [`depth_traced_ao`] at one pixel: (AO, standard error).
-pub fn depth_traced_ao_at(gbuffer: &GBuffer, pixel: (u32, u32), params: &TruthParams, thickness: Thickness) -> (f32, f32) {
+/// [`depth_traced_ao`] at one pixel.
+pub fn depth_traced_ao_at(gbuffer: &GBuffer, pixel: (u32, u32), params: &TruthParams, thickness: Thickness) -> TracedPixel {
     let index = (pixel.1 * gbuffer.width + pixel.0) as usize;
     trace_pixel(gbuffer, index, params, 0.0, &height_field_blocks(gbuffer, params.radius, thickness))
 }

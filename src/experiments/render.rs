@@ -37,10 +37,16 @@ pub struct StillOptions {
     /// The AO parameters, over the scene file's `[ao]`.
     #[command(flatten)]
     pub ao: AoOverrides,
-    /// The effects, comma-separated: ao, blur, shading, direct, shadows (default: the scene
-    /// file's, else ao,blur).
+    /// The effects, comma-separated: ao, blur, shading, direct, shadows, bent (default: the
+    /// scene file's, else ao,blur). `bent` computes the bent normal beside the AO (gtao) and
+    /// writes bent.png and bent.exr; with shading, the ambient light is the sky's gradient
+    /// looked up along it.
     #[arg(long, value_delimiter = ',')]
     pub effects: Option<Vec<Effect>>,
+    /// With shading: the AO through the multi-bounce fit with the albedo ([JWPJ16]), the light
+    /// the occluders bounce back (default: off).
+    #[arg(long)]
+    pub multibounce: bool,
     /// Leave the blur out of the default effects.
     #[arg(long)]
     pub no_blur: bool,
@@ -82,6 +88,7 @@ pub struct Still {
     params: AoParams,
     preset: Option<Preset>,
     submit: Duration,
+    multibounce: bool,
 }
 
 impl Still {
@@ -130,7 +137,7 @@ impl Still {
         });
         // The command line's parameters over the scene file's, over the defaults.
         let ao = options.ao.over(&settings.ao);
-        let params = AoParams { blur: effects.contains(&Effect::Blur), frame_index: options.frame_index, ..ao.resolve(scene.suggested_radius) };
+        let params = AoParams { blur: effects.contains(&Effect::Blur), bent_normals: effects.contains(&Effect::Bent), frame_index: options.frame_index, ..ao.resolve(scene.suggested_radius) };
         crate::ao::temporal::check_frame_index(options.frame_index)?;
         if effects.contains(&Effect::Ao) {
             params.validate()?;
@@ -144,7 +151,11 @@ impl Still {
         if !(ms.is_finite() && ms > 0.0) {
             return Err(invalid(format!("--submit-ms {ms}: must be a positive number of milliseconds")));
         }
-        Ok(Still { scene, width, height, effects, params, preset: ao.choice.preset, submit: Duration::from_secs_f64(ms / 1e3) })
+        let multibounce = options.multibounce;
+        if multibounce && !effects.contains(&Effect::Shading) {
+            return Err(invalid("--multibounce: it changes the final shading, and the effects have no shading (add shading to --effects)".into()));
+        }
+        Ok(Still { scene, width, height, effects, params, preset: ao.choice.preset, submit: Duration::from_secs_f64(ms / 1e3), multibounce })
     }
 
     /// The scene, with the camera the options chose.
@@ -175,6 +186,7 @@ impl Still {
     pub fn render(&self, device: &Arc<Device>, progress: &dyn Progress) -> Result<StillReport> {
         let (width, height) = (self.width, self.height);
         let mut frame = Frame::new(device, &self.scene, width, height, &self.effects, &self.params)?;
+        frame.set_multibounce(self.multibounce);
         let mut current: Option<(PassId, u32)> = None;
         let timings = frame.run_tiled(self.submit, &mut |pass, done, rows| {
             let before = match current {
@@ -215,6 +227,7 @@ impl Still {
             preset: self.preset,
             samples_per_pixel: ao_params.map(|p| Plan::ao_taps_per_output_pixel(&p)),
             ao_power,
+            multibounce: self.multibounce,
             passes: timings.passes,
             image_memory_bytes: frame.image_memory_bytes(),
             ao_min,
@@ -249,6 +262,8 @@ pub struct StillSummary {
     pub samples_per_pixel: Option<u64>,
     /// The power ao.png and the shading raise the AO to (the stats below are of the raw AO).
     pub ao_power: f32,
+    /// The shading's AO went through the multi-bounce fit.
+    pub multibounce: bool,
     /// Each pass's GPU time in this one frame (a single frame, not a benchmark).
     pub passes: Vec<PassTiming>,
     /// Device memory of the frame's images.
@@ -308,7 +323,8 @@ pub struct StillReport {
 
 impl Report for StillReport {
     /// ao.png (16-bit grey, raised to the display power) and ao.exr (the raw AO) with AO,
-    /// final.png with shading, normals.png, depth.png and report.json.
+    /// bent.png (normals.png's encoding) and bent.exr with the bent normal, final.png with
+    /// shading, normals.png, depth.png and report.json.
     fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
         output::create_dir(dir)?;
         let (w, h) = (self.summary.width, self.summary.height);
@@ -318,6 +334,12 @@ impl Report for StillReport {
             output::write_ao_png(&dir.join("ao.png"), ao, w, h, self.summary.ao_power)?;
             files.push(dir.join("ao.exr"));
             output::write_ao_exr(&dir.join("ao.exr"), ao, w, h)?;
+        }
+        if let Some(bent) = &self.outputs.bent {
+            files.push(dir.join("bent.png"));
+            output::write_bent_png(&dir.join("bent.png"), bent, w, h)?;
+            files.push(dir.join("bent.exr"));
+            output::write_bent_exr(&dir.join("bent.exr"), bent, w, h)?;
         }
         if let Some(rgba) = &self.outputs.final_rgba {
             files.push(dir.join("final.png"));

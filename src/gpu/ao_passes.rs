@@ -60,10 +60,18 @@ enum AoImage {
     HalfGbuffer,
     /// The upsampled AO (`BINDING_AO_UPSAMPLED`).
     Upsampled,
+    /// Pass 1's line bent normal (`BINDING_BENT_LINE`).
+    BentLine,
+    /// The unblurred bent normal (`BINDING_BENT_RAW`).
+    BentRaw,
+    /// The blurred bent normal (`BINDING_BENT`).
+    Bent,
+    /// The separable blur's x pass of the bent normal (`BINDING_BENT_BLUR_X`).
+    BentBlurX,
 }
 
 impl AoImage {
-    const ALL: [AoImage; 11] = [
+    const ALL: [AoImage; 15] = [
         AoImage::OccLine,
         AoImage::LineSums,
         AoImage::Raw,
@@ -75,6 +83,10 @@ impl AoImage {
         AoImage::BlurX,
         AoImage::HalfGbuffer,
         AoImage::Upsampled,
+        AoImage::BentLine,
+        AoImage::BentRaw,
+        AoImage::Bent,
+        AoImage::BentBlurX,
     ];
 
     fn binding(self) -> u32 {
@@ -90,6 +102,10 @@ impl AoImage {
             AoImage::BlurX => layout::BINDING_AO_BLUR_X,
             AoImage::HalfGbuffer => layout::BINDING_GBUFFER_HALF,
             AoImage::Upsampled => layout::BINDING_AO_UPSAMPLED,
+            AoImage::BentLine => layout::BINDING_BENT_LINE,
+            AoImage::BentRaw => layout::BINDING_BENT_RAW,
+            AoImage::Bent => layout::BINDING_BENT,
+            AoImage::BentBlurX => layout::BINDING_BENT_BLUR_X,
         }
     }
 
@@ -97,6 +113,8 @@ impl AoImage {
         match self {
             AoImage::LineSums | AoImage::History | AoImage::HistoryOut => vk::Format::R32G32_SFLOAT,
             AoImage::PrevGbuffer | AoImage::HalfGbuffer => super::gbuffer::GBUFFER_FORMAT,
+            AoImage::BentLine => DEPTH_MIP_FORMAT,
+            AoImage::BentRaw | AoImage::Bent | AoImage::BentBlurX => BENT_FORMAT,
             _ => AO_FORMAT,
         }
     }
@@ -114,6 +132,10 @@ impl AoImage {
             AoImage::BlurX => "ao blurred along x",
             AoImage::HalfGbuffer => "gbuffer (half size)",
             AoImage::Upsampled => "ao upsampled",
+            AoImage::BentLine => "bent normal of the line (pass 1)",
+            AoImage::BentRaw => "bent normal raw",
+            AoImage::Bent => "bent normal blurred",
+            AoImage::BentBlurX => "bent normal blurred along x",
         }
     }
 
@@ -136,6 +158,10 @@ impl AoImage {
             AoImage::BlurX => PassImage::AoBlurX,
             AoImage::HalfGbuffer => PassImage::HalfGbuffer,
             AoImage::Upsampled => PassImage::AoUpsampled,
+            AoImage::BentLine => PassImage::BentLine,
+            AoImage::BentRaw => PassImage::BentRaw,
+            AoImage::Bent => PassImage::Bent,
+            AoImage::BentBlurX => PassImage::BentBlurX,
         }
     }
 
@@ -145,9 +171,12 @@ impl AoImage {
 }
 
 const DEPTH_MIP_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+/// The bent normal's images (a unit vector: half floats keep it within 2^-11 a component).
+pub const BENT_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
-/// The formats of the AO set's images, one placeholder each (the compact chain's r32f is the AO's).
-const PLACEHOLDER_FORMATS: [vk::Format; 3] = [AO_FORMAT, vk::Format::R32G32_SFLOAT, DEPTH_MIP_FORMAT];
+/// The formats of the AO set's images, one placeholder each (the compact chain's r32f is the
+/// AO's, pass 1's bent vector the depth MIP's rgba32f).
+const PLACEHOLDER_FORMATS: [vk::Format; 4] = [AO_FORMAT, vk::Format::R32G32_SFLOAT, DEPTH_MIP_FORMAT, BENT_FORMAT];
 
 /// The compact taps' chain: level 0 and the depth MIP's levels, as storage views one a level.
 const TAP_DEPTH_VIEWS: usize = DEPTH_MIP_LEVELS as usize + 1;
@@ -161,7 +190,7 @@ fn tap_depth_format(tap_depth: TapDepth) -> vk::Format {
 }
 
 /// The placeholder of `format` (one of `PLACEHOLDER_FORMATS`, in that order).
-fn placeholder_of(placeholders: &[Image; 3], format: vk::Format) -> &Image {
+fn placeholder_of(placeholders: &[Image; 4], format: vk::Format) -> &Image {
     let i = PLACEHOLDER_FORMATS.iter().position(|&f| f == format).expect("every AO image's format has a placeholder");
     &placeholders[i]
 }
@@ -233,7 +262,7 @@ pub struct AoPasses {
     /// 1×1 images of the three formats, bound where no plan recorded so far needed an image: a
     /// kernel's SPIR-V names every binding whatever its mode, so each must hold a valid
     /// descriptor, but none of these is ever read or written.
-    placeholders: [Image; 3],
+    placeholders: [Image; 4],
     size: (u32, u32),
     device: Arc<Device>,
 }
@@ -274,8 +303,8 @@ impl AoPasses {
             Image::new(device, "ao placeholder (never read)", 1, 1, format, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED)
         };
         let placeholders = PLACEHOLDER_FORMATS.map(placeholder);
-        let [r32, rg32, rgba32] = placeholders;
-        let placeholders = [r32?, rg32?, rgba32?];
+        let [r32, rg32, rgba32, rgba16] = placeholders;
+        let placeholders = [r32?, rg32?, rgba32?, rgba16?];
         for which in AoImage::ALL {
             set.write(&[(which.binding(), Binding::StorageImage(placeholder_of(&placeholders, which.format())))]);
         }
@@ -590,6 +619,16 @@ impl AoPasses {
             PassImage::AoTemporal => AoImage::Temporal,
             PassImage::AoUpsampled => AoImage::Upsampled,
             _ => AoImage::Raw,
+        };
+        self.image(which, plan)
+    }
+
+    /// The plan's final bent normal image (blurred where it blurs), when it computes one.
+    pub fn bent(&self, plan: &Plan) -> Result<&Image> {
+        let which = match plan.bent_output() {
+            Some(PassImage::Bent) => AoImage::Bent,
+            Some(_) => AoImage::BentRaw,
+            None => return Err(Error::Other("the plan computes no bent normal (--bent-normals)".into())),
         };
         self.image(which, plan)
     }

@@ -43,6 +43,8 @@ pub struct FrameOutputs {
     pub ao: Option<Vec<f32>>,
     /// The final shading, RGBA8 sRGB, when `shading` ran.
     pub final_rgba: Option<Vec<u8>>,
+    /// The bent normal (view space, unit, 0 on background), when `bent` ran.
+    pub bent: Option<Vec<glam::Vec3>>,
 }
 
 pub struct Frame {
@@ -105,16 +107,16 @@ impl Frame {
         let has = |e| effects.contains(&e);
         let mut frame = Frame::build(device, scene, width, height, effects)?;
         if has(Effect::Ao) {
-            frame.set_ao(&AoParams { blur: has(Effect::Blur), ..*params })?;
+            frame.set_ao(&AoParams { blur: has(Effect::Blur), bent_normals: has(Effect::Bent), ..*params })?;
         }
         if has(Effect::Shading) {
             // Without `direct`, the shading has no lights: ambient (× AO) alone.
             let lights: &[Light] = if has(Effect::Direct) { &scene.lights } else { &[] };
-            let ao_image = match (&frame.ao, &frame.plan) {
-                (Some(passes), Some(prepared)) => Some(passes.output(&prepared.plan)?),
-                _ => None,
+            let (ao_image, bent_image) = match (&frame.ao, &frame.plan) {
+                (Some(passes), Some(prepared)) => (Some(passes.output(&prepared.plan)?), passes.bent(&prepared.plan).ok()),
+                _ => (None, None),
             };
-            let shading = ShadingPass::new(device, scene, lights, &frame.gbuffer, ao_image, frame.shadows.as_ref())?;
+            let shading = ShadingPass::new(device, scene, lights, &frame.gbuffer, ao_image, bent_image, frame.shadows.as_ref())?;
             frame.shading = Some(shading);
         }
         Ok(frame)
@@ -291,7 +293,7 @@ impl Frame {
         self.history.set(None);
         let prepared = passes.prepare(plan)?;
         if let Some(shading) = &self.shading {
-            shading.bind_ao(passes.output(&prepared.plan)?)?;
+            shading.bind_ao(passes.output(&prepared.plan)?, passes.bent(&prepared.plan).ok())?;
         }
         self.plan = Some(prepared);
         Ok(())
@@ -452,6 +454,14 @@ impl Frame {
         ao.raw(plan)?.read_back(&self.readback, w as usize * h as usize)
     }
 
+    /// The bent normal of the last run frame (blurred where the plan blurs), view space, unit
+    /// (0 on background), row-major: the plan must compute one (`AoParams::bent_normals`).
+    pub fn read_bent(&self) -> Result<Vec<glam::Vec3>> {
+        let (ao, plan) = self.ran_ao()?;
+        let halves: Vec<half::f16> = ao.bent(plan)?.read_back(&self.readback, self.pixels() * 4)?;
+        Ok(halves.chunks_exact(4).map(|c| glam::Vec3::new(c[0].to_f32(), c[1].to_f32(), c[2].to_f32())).collect())
+    }
+
     /// The final shading of the last run frame, RGBA8 sRGB, row-major.
     pub fn read_final(&self) -> Result<Vec<u8>> {
         let shading = self.shading.as_ref().ok_or_else(|| Error::Other("no final shading: the frame was built without the shading effect".into()))?;
@@ -463,7 +473,9 @@ impl Frame {
         let gbuffer = self.read_gbuffer()?;
         let ao = if self.ao.is_some() { Some(self.read_ao()?) } else { None };
         let final_rgba = if self.shading.is_some() { Some(self.read_final()?) } else { None };
-        Ok(FrameOutputs { gbuffer, ao, final_rgba })
+        let bent_planned = self.plan.as_ref().is_some_and(|p| p.plan.bent_output().is_some());
+        let bent = if bent_planned { Some(self.read_bent()?) } else { None };
+        Ok(FrameOutputs { gbuffer, ao, final_rgba, bent })
     }
 
     /// The final shading's image (RGBA8, sRGB-encoded), when the frame shades: for a pass
@@ -478,6 +490,31 @@ impl Frame {
             (Some(ao), Some(prepared)) => ao.output(&prepared.plan).ok(),
             _ => None,
         }
+    }
+
+    /// Whether the shading passes the AO through the multi-bounce fit with the albedo
+    /// (`--multibounce`), from the next recording on.
+    pub fn set_multibounce(&mut self, on: bool) {
+        if let Some(shading) = &mut self.shading {
+            shading.set_multibounce(on);
+            self.recorded.clear();
+        }
+    }
+
+    /// How the shading looks its ambient light up, from the next recording on (the bent normal
+    /// only in a frame with the `bent` effect).
+    pub fn set_ambient(&mut self, lookup: super::shading::AmbientLookup) -> Result<()> {
+        let shading = self.shading.as_mut().ok_or_else(|| Error::InvalidParameter("an ambient lookup for a frame without the shading effect".into()))?;
+        shading.set_ambient(lookup)?;
+        self.recorded.clear();
+        Ok(())
+    }
+
+    /// The G-buffer's albedo of the last run frame (RGBA8, linear), row-major: a frame with the
+    /// shading effect.
+    pub fn read_albedo(&self) -> Result<Vec<[u8; 4]>> {
+        let albedo = self.gbuffer.albedo.as_ref().ok_or_else(|| Error::Other("no albedo: the frame was built without the shading effect".into()))?;
+        albedo.read_back(&self.readback, self.pixels())
     }
 
     /// The strength of the AO in the shading (ambient × AO^power), from the next recording on.

@@ -13,4 +13,5 @@ mod stamps;
 
 pub use ao_passes::{depth_mip_base, tap_depth_base, workgroup_size};
 pub use frame::{Frame, FrameOutputs};
+pub use shading::AmbientLookup;
 pub use stamps::{FrameTimings, PassTiming};

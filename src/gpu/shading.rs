@@ -28,6 +28,8 @@ struct LightsBlock {
     sky: [f32; 4],
     specular: [f32; 4],
     counts: [i32; 4],
+    /// xyz: the world's up in view space; w: the sky gradient g.
+    up: [f32; 4],
     lights: [LightEntry; MAX_LIGHTS],
 }
 
@@ -47,6 +49,28 @@ struct ShadingPush {
     inv_focal: f32,
     shadow_bias: f32,
     ao_power: f32,
+    /// `SHADING_*` bits (build.rs's modes): [`AmbientLookup::mode`].
+    mode: i32,
+}
+
+/// How the shading's ambient term is looked up (shading.comp's header; the CPU twin is
+/// `cpu::shading`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct AmbientLookup {
+    /// The sky's gradient (else the constant ambient of the paper's Fig. 4).
+    pub sky_gradient: bool,
+    /// Looked up along the bent normal (else along the shading normal): needs the bent normal.
+    pub along_bent: bool,
+    /// The AO through the multi-bounce fit with the albedo.
+    pub multibounce: bool,
+}
+
+impl AmbientLookup {
+    /// The shading's push-constant bits.
+    pub fn mode(self) -> i32 {
+        let bit = |on: bool, bit: i32| if on { bit } else { 0 };
+        bit(self.sky_gradient, layout::SHADING_SKY_GRADIENT) | bit(self.along_bent, layout::SHADING_ALONG_BENT) | bit(self.multibounce, layout::SHADING_MULTIBOUNCE)
+    }
 }
 
 /// What the `Lights` block is computed from, in world space.
@@ -68,6 +92,7 @@ impl LightSources {
             sky: [self.sky[0], self.sky[1], self.sky[2], 0.0],
             specular: [0.04, 0.04, 0.04, 32.0],
             counts: [self.lights.len() as i32, 0, 0, 0],
+            up: (view * glam::Vec4::new(0.0, 1.0, 0.0, 0.0)).truncate().normalize_or_zero().extend(crate::cpu::shading::SKY_GRADIENT).to_array(),
             lights: [LightEntry::default(); MAX_LIGHTS],
         };
         for (i, light) in self.lights.iter().enumerate() {
@@ -104,6 +129,8 @@ pub struct ShadingPass {
     workgroup: [u32; 2],
     /// Built to scale the ambient light by an AO image (`SHADING_BINDING_AO`).
     reads_ao: bool,
+    /// Built to read the bent normal (`SHADING_BINDING_BENT`).
+    reads_bent: bool,
 }
 
 impl ShadingPass {
@@ -114,8 +141,12 @@ impl ShadingPass {
         lights: &[Light],
         gbuffer: &GbufferPass,
         ao: Option<&Image>,
+        bent: Option<&Image>,
         shadows: Option<&ShadowMaps>,
     ) -> Result<ShadingPass> {
+        if bent.is_some() && ao.is_none() {
+            return Err(Error::Other("the shading reads a bent normal only beside the AO".into()));
+        }
         let (width, height) = (gbuffer.gbuffer.width, gbuffer.gbuffer.height);
         let albedo = gbuffer.albedo.as_ref().ok_or_else(|| Error::Other("the shading needs the G-buffer's albedo".into()))?;
         if lights.len() > MAX_LIGHTS {
@@ -141,6 +172,9 @@ impl ShadingPass {
         if ao.is_some() {
             bindings.push((layout::SHADING_BINDING_AO, vk::DescriptorType::STORAGE_IMAGE, 1));
         }
+        if bent.is_some() {
+            bindings.push((layout::SHADING_BINDING_BENT, vk::DescriptorType::STORAGE_IMAGE, 1));
+        }
         let with_shadows = shadows.is_some_and(|s| !s.maps.is_empty());
         if with_shadows {
             bindings.push((layout::SHADING_BINDING_SHADOW_MAPS, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, MAX_SHADOW_MAPS as u32));
@@ -148,11 +182,13 @@ impl ShadingPass {
         let set_layout = DescriptorSetLayout::with_counts(device, "shading set layout", &bindings, vk::ShaderStageFlags::COMPUTE)?;
         let push_range = vk::PushConstantRange { stage_flags: vk::ShaderStageFlags::COMPUTE, offset: 0, size: std::mem::size_of::<ShadingPush>() as u32 };
         let layout = PipelineLayout::new(device, "shading layout", &[&set_layout], Some(push_range))?;
-        let words = match (ao.is_some(), with_shadows) {
-            (false, false) => shaders::SHADING_COMP,
-            (true, false) => shaders::SHADING_COMP_AO,
-            (false, true) => shaders::SHADING_COMP_SHADOWS,
-            (true, true) => shaders::SHADING_COMP_AO_SHADOWS,
+        let words = match (ao.is_some(), bent.is_some(), with_shadows) {
+            (false, _, false) => shaders::SHADING_COMP,
+            (true, false, false) => shaders::SHADING_COMP_AO,
+            (false, _, true) => shaders::SHADING_COMP_SHADOWS,
+            (true, false, true) => shaders::SHADING_COMP_AO_SHADOWS,
+            (true, true, false) => shaders::SHADING_COMP_AO_BENT,
+            (true, true, true) => shaders::SHADING_COMP_AO_BENT_SHADOWS,
         };
         let workgroup = super::workgroup_size(&device.info);
         let constants = [(layout::SPEC_WORKGROUP_X, workgroup[0] as i32), (layout::SPEC_WORKGROUP_Y, workgroup[1] as i32)];
@@ -173,6 +209,9 @@ impl ShadingPass {
         if let Some(ao) = ao {
             writes.push((layout::SHADING_BINDING_AO, Binding::StorageImage(ao)));
         }
+        if let Some(bent) = bent {
+            writes.push((layout::SHADING_BINDING_BENT, Binding::StorageImage(bent)));
+        }
         if let Some(sampler) = &sampler {
             writes.push((layout::SHADING_BINDING_SHADOW_MAPS, Binding::ShadowMaps(&maps, sampler)));
         }
@@ -184,6 +223,8 @@ impl ShadingPass {
             inv_focal: 1.0 / intrinsics.focal,
             shadow_bias: SHADOW_BIAS,
             ao_power: scene.settings.ao_power(),
+            // with the bent normal, the sky's gradient along it: what the bent normal is for
+            mode: AmbientLookup { sky_gradient: bent.is_some(), along_bent: bent.is_some(), multibounce: false }.mode(),
         };
         Ok(ShadingPass {
             pipeline,
@@ -197,6 +238,7 @@ impl ShadingPass {
             push,
             workgroup,
             reads_ao: ao.is_some(),
+            reads_bent: bent.is_some(),
         })
     }
 
@@ -215,14 +257,33 @@ impl ShadingPass {
         self.push.ao_power = power;
     }
 
-    /// Points the ambient term at another AO image (the frame's AO was re-planned, and its
-    /// final image may be another). Call only while no submission of an earlier recording is
-    /// pending: it rewrites the set.
-    pub fn bind_ao(&self, ao: &Image) -> Result<()> {
+    /// Whether the AO goes through the multi-bounce fit with the albedo.
+    pub fn set_multibounce(&mut self, on: bool) {
+        self.push.mode = (self.push.mode & !layout::SHADING_MULTIBOUNCE) | if on { layout::SHADING_MULTIBOUNCE } else { 0 };
+    }
+
+    /// How the ambient term is looked up; the bent normal only where the pass was built with one.
+    pub fn set_ambient(&mut self, lookup: AmbientLookup) -> Result<()> {
+        if lookup.along_bent && !self.reads_bent {
+            return Err(Error::InvalidParameter("the ambient light along the bent normal, in a frame without the bent effect".into()));
+        }
+        self.push.mode = lookup.mode();
+        Ok(())
+    }
+
+    /// Points the ambient term at another AO image and bent normal (the frame's AO was
+    /// re-planned, and its final images may be others). Call only while no submission of an
+    /// earlier recording is pending: it rewrites the set.
+    pub fn bind_ao(&self, ao: &Image, bent: Option<&Image>) -> Result<()> {
         if !self.reads_ao {
             return Err(Error::Other("the shading was built without AO: it has no AO image to rebind".into()));
         }
         self.set.write(&[(layout::SHADING_BINDING_AO, Binding::StorageImage(ao))]);
+        match (self.reads_bent, bent) {
+            (true, Some(bent)) => self.set.write(&[(layout::SHADING_BINDING_BENT, Binding::StorageImage(bent))]),
+            (true, None) => return Err(Error::InvalidParameter("a plan without the bent normal, for a shading that reads one (the bent effect)".into())),
+            (false, _) => {}
+        }
         Ok(())
     }
 

@@ -14,16 +14,19 @@ pub enum Effect {
     Direct,
     /// Shadow maps for the lights that ask for them.
     Shadows,
+    /// The bent normal beside the AO (GTAO's estimator gives one), `bent.png` and `bent.exr`;
+    /// with `shading`, the ambient light is the sky's gradient looked up along it.
+    Bent,
 }
 
 impl Effect {
-    pub const ALL: [Effect; 5] = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows];
+    pub const ALL: [Effect; 6] = [Effect::Ao, Effect::Blur, Effect::Shading, Effect::Direct, Effect::Shadows, Effect::Bent];
 
 
     /// The effect this one needs, if any.
     pub fn needs(self) -> Option<Effect> {
         match self {
-            Effect::Blur => Some(Effect::Ao),
+            Effect::Blur | Effect::Bent => Some(Effect::Ao),
             Effect::Direct => Some(Effect::Shading),
             Effect::Shadows => Some(Effect::Direct),
             Effect::Ao | Effect::Shading => None,
@@ -56,7 +59,7 @@ mod tests {
     fn all_lists_every_effect_by_its_name() {
         use strum::VariantArray;
         assert_eq!(Effect::ALL, Effect::VARIANTS);
-        assert_eq!(Effect::ALL.map(Effect::name), ["ao", "blur", "shading", "direct", "shadows"]);
+        assert_eq!(Effect::ALL.map(Effect::name), ["ao", "blur", "shading", "direct", "shadows", "bent"]);
         assert_eq!("shadows".parse::<Effect>().ok(), Some(Effect::Shadows));
     }
 }

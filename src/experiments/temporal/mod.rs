@@ -369,7 +369,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TemporalOptions, progr
         let cache = ReferenceCache::new(&options.cache, scene, gbuffer);
         let image = cache.get_or_compute("own-reference", &dense_reference_name(technique, radius, base.thickness), || {
             let ao = dense_reference(gbuffer, technique, radius, base.thickness);
-            TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
+            TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao, bent: Vec::new() }
         })?;
         Ok(image.ao)
     };

@@ -421,7 +421,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         .map(|&technique| {
             cache.get_or_compute("own-reference", &dense_reference_name(technique, radius, base.thickness), || {
                 let ao = dense_reference(&gbuffer, technique, radius, base.thickness);
-                TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao }
+                TruthImage { width: gbuffer.width, height: gbuffer.height, std_error: vec![0.0; ao.len()], ao, bent: Vec::new() }
             })
         })
         .collect::<Result<_>>()?;
