@@ -49,9 +49,9 @@ const AO_BINDINGS: &[(&str, u32)] = &[
 /// The shading's set (shading.comp), and the sizes of its arrays.
 const SHADING_BINDINGS: &[(&str, u32)] = &[("GBUFFER", 0), ("ALBEDO", 1), ("FINAL", 2), ("LIGHTS", 3), ("AO", 4), ("SHADOW_MAPS", 5), ("BENT", 6)];
 const SHADING_LIMITS: &[(&str, u32)] = &[("LIGHTS", 8), ("SHADOW_MAPS", 4)];
-/// The viewer's picture (view_compose.comp): the two frames' images it reads, the Yee map, and
-/// what it writes.
-const VIEW_BINDINGS: &[(&str, u32)] = &[("FINAL_VARIANT", 0), ("AO_VARIANT", 1), ("FINAL_FULL", 2), ("AO_FULL", 3), ("YEE", 4), ("OUT", 5)];
+/// The viewer's picture (view_compose.comp): the two frames' images it reads (final, AO, bent
+/// normal), the Yee map, and what it writes.
+const VIEW_BINDINGS: &[(&str, u32)] = &[("FINAL_VARIANT", 0), ("AO_VARIANT", 1), ("FINAL_FULL", 2), ("AO_FULL", 3), ("YEE", 4), ("OUT", 5), ("BENT_VARIANT", 6), ("BENT_FULL", 7)];
 const SPEC_IDS: &[(&str, u32)] = &[("MODE", 0), ("HALF_TAPS", 1), ("DIR_COUNT", 2), ("PATTERN", 3), ("WORKGROUP_X", 4), ("WORKGROUP_Y", 5), ("MIP_LEVELS", 6), ("TAP_DEPTH", 7), ("BENT", 8)];
 /// The depth MIP: its levels beyond the G-buffer, and the offset of the level rule — a tap d px
 /// out reads level ⌊log2 d⌋ − LOG_OFFSET, so taps within 2^(LOG_OFFSET + 1) px read the G-buffer.
@@ -129,7 +129,7 @@ const TECHNIQUES: &[(&str, EstimatorKind)] = &[
     ("hbao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false, bent_normal: false }),
     ("gtao", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false, bent_normal: true }),
     // the bitmask is an OR over the taps, not a sum: a horizon estimator's shape, GTAO's
-    ("vb", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false, bent_normal: false }),
+    ("vb", EstimatorKind { center_tap: false, star_layout: true, weighted_sums: false, bent_normal: true }),
 ];
 
 /// The tap layout's fixed-point constants (ao_common.glsl's header), as (name, GLSL type, value):

@@ -21,7 +21,9 @@
 layout(set = 0, binding = BINDING_OCC_LINE, r32f) uniform writeonly image2D u_occ_line;
 layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 layout(set = 0, binding = BINDING_LINE_SUMS, rg32f) uniform writeonly image2D u_line_sums;
+#if EST_BENT_NORMAL
 layout(set = 0, binding = BINDING_BENT_LINE, rgba32f) uniform writeonly image2D u_bent_line;
+#endif
 
 // LINE_*: the modes, from build.rs's MODES table (ao_layout.glsl).
 const bool WRITES_SUMS = KERNEL_MODE == LINE_SUMS || KERNEL_MODE == LINE_SUMS_AND_NEAR;

@@ -48,7 +48,9 @@
 layout(set = 0, binding = BINDING_OCC_LINE, r32f) uniform readonly image2D u_occ_line;
 layout(set = 0, binding = BINDING_AO_RAW, r32f) uniform writeonly image2D u_ao_raw;
 layout(set = 0, binding = BINDING_LINE_SUMS, rg32f) uniform readonly image2D u_line_sums;
+#if EST_BENT_NORMAL
 layout(set = 0, binding = BINDING_BENT_LINE, rgba32f) uniform readonly image2D u_bent_line;
+#endif
 
 // TRANSPORT_*: the modes, from build.rs's MODES table (ao_layout.glsl).
 
@@ -79,14 +81,18 @@ void on_tap(ivec2 q, Surface tap, int t, vec2 tap_sums) {
             float w = geometric_weight(g_centre, tap);
             g_moved += w * imageLoad(u_occ_line, q).x;
             g_moved_weight += w;
+#if EST_BENT_NORMAL
             if (KERNEL_BENT != 0) g_moved_occluded += w * imageLoad(u_bent_line, q).xyz;
+#endif
         }
     } else if (KERNEL_MODE == TRANSPORT_WHOLE_LINES) {
         float beta = float(t) * g_inv_rows;
         float w = geometric_weight(g_centre, tap) * (1.0 - beta * beta);   // row t's share
         g_moved += w * imageLoad(u_occ_line, q).x;
         g_moved_weight += w;
+#if EST_BENT_NORMAL
         if (KERNEL_BENT != 0) g_moved_occluded += w * imageLoad(u_bent_line, q).xyz;
+#endif
     }
 }
 #include "line_walk.glsl"

@@ -4,8 +4,8 @@
 // from the render resolution to the window.
 //
 // Inputs, each at the render resolution src_size: the variant's and the full form's final
-// shading (rgba8, sRGB-encoded, as final.png) and AO (r32f, 1 = open), and the Yee map (r32f,
-// 1 where the difference is visible). Output: u_out at the window's size, holding the values to
+// shading (rgba8, sRGB-encoded, as final.png), AO (r32f, 1 = open) and bent normal (rgba16f, view
+// space, 0 on background), and the Yee map (r32f, 1 where the difference is visible). Output: u_out at the window's size, holding the values to
 // display. Built twice (build.rs): for an 8-bit UNORM swapchain u_out is rgba8 and holds the
 // sRGB-encoded values final.png and ao.png store, so the blit onto the swapchain only swizzles
 // and the presented bytes are the files' bytes; with PICTURE_LINEAR (an _SRGB swapchain, which
@@ -13,8 +13,9 @@
 // encodes back (exact on lavapipe; a GPU's sRGB encoding may round an 8-bit value by one).
 //
 // Per window pixel q, the render pixel read is p = ⌊q · src_size / out_size⌋ (nearest: at a
-// render scale of 1 the window shows the render's pixels exactly). A pixel's value c(p) is its
-// final colour, or AO(p)^power as grey (what ao.png stores) when pc.show_ao is set. Then, by mode:
+// render scale of 1 the window shows the render's pixels exactly). A pixel's value c(p) is, by
+// pc.show: its final colour (0), AO(p)^power as grey (1, what ao.png stores), or the bent normal
+// as bent.png encodes it (2: b · 0.5 + 0.5, background black). Then, by mode:
 //     VIEW_MODE_ONE:         c_variant(p)
 //     VIEW_MODE_SPLIT:       c_full(p) left of the divider x = pc.split_x, c_variant(p) right of it,
 //                            and a 2-pixel orange divider line (seen on white AO and on dark shading alike)
@@ -28,6 +29,8 @@ layout(set = 0, binding = VIEW_BINDING_AO_VARIANT, r32f) uniform readonly image2
 layout(set = 0, binding = VIEW_BINDING_FINAL_FULL, rgba8) uniform readonly image2D u_final_full;
 layout(set = 0, binding = VIEW_BINDING_AO_FULL, r32f) uniform readonly image2D u_ao_full;
 layout(set = 0, binding = VIEW_BINDING_YEE, r32f) uniform readonly image2D u_yee;
+layout(set = 0, binding = VIEW_BINDING_BENT_VARIANT, rgba16f) uniform readonly image2D u_bent_variant;
+layout(set = 0, binding = VIEW_BINDING_BENT_FULL, rgba16f) uniform readonly image2D u_bent_full;
 #ifdef PICTURE_LINEAR
 layout(set = 0, binding = VIEW_BINDING_OUT, rgba16f) uniform writeonly image2D u_out;
 #else
@@ -38,7 +41,7 @@ layout(push_constant) uniform ComposePush {
     ivec2 out_size;
     ivec2 src_size;
     int mode;        // VIEW_MODE_*
-    int show_ao;     // 1: the AO as grey; 0: the final shading
+    int show;        // 0: the final shading; 1: the AO as grey; 2: the bent normal
     int pad;
     float split_x;   // the divider, in window pixels
     float gain;      // the difference's gain
@@ -52,7 +55,11 @@ vec3 srgb_decode(vec3 encoded) {
 }
 
 vec3 picture(bool full, ivec2 p) {
-    if (pc.show_ao != 0) {
+    if (pc.show == 2) {
+        vec3 b = full ? imageLoad(u_bent_full, p).xyz : imageLoad(u_bent_variant, p).xyz;
+        return b == vec3(0.0) ? vec3(0.0) : clamp(b * 0.5 + 0.5, 0.0, 1.0);
+    }
+    if (pc.show == 1) {
         float ao = full ? imageLoad(u_ao_full, p).r : imageLoad(u_ao_variant, p).r;
         return vec3(pow(clamp(ao, 0.0, 1.0), pc.ao_power));
     }

@@ -27,13 +27,21 @@ const HALF_ULP: f32 = 1.0 / 2048.0;
 
 /// The bent normal of `params` on the GPU (blurred where it blurs) and the CPU twin's.
 fn gpu_and_cpu_bent(frame: &mut Frame, params: &AoParams) -> (Vec<Vec3>, Vec<Vec3>, GBuffer) {
+    let (gpu, cpu, gbuffer, _) = gpu_and_cpu(frame, params);
+    (gpu, cpu, gbuffer)
+}
+
+/// [`gpu_and_cpu_bent`], and the unblurred AO of both sides.
+fn gpu_and_cpu(frame: &mut Frame, params: &AoParams) -> (Vec<Vec3>, Vec<Vec3>, GBuffer, (Vec<f32>, Vec<f32>)) {
     frame.record_ao(params).expect("record");
     frame.run().expect("run");
     let gbuffer = frame.read_gbuffer().expect("gbuffer");
     let gpu = frame.read_bent().expect("bent");
     let plan = Plan::new(params, frame.intrinsics, frame.width, frame.height);
-    let cpu = run_plan(&gbuffer, &plan).bent().expect("the twin's bent normal").to_vec();
-    (gpu, cpu, gbuffer)
+    let reference = run_plan(&gbuffer, &plan);
+    let cpu = reference.bent().expect("the twin's bent normal").to_vec();
+    let ao = (frame.read_ao_raw().expect("ao raw"), reference.ao_raw.clone());
+    (gpu, cpu, gbuffer, ao)
 }
 
 /// The largest component difference between two bent normal images, and where.
@@ -41,8 +49,9 @@ fn max_component_diff(a: &[Vec3], b: &[Vec3]) -> (f32, usize) {
     a.iter().zip(b).enumerate().map(|(i, (x, y))| ((*x - *y).abs().max_element(), i)).fold((0.0, 0), |m, d| if d.0 > m.0 { d } else { m })
 }
 
-fn every_gtao_variant() -> impl Iterator<Item = Variant> {
-    Variant::all_for(Technique::Gtao)
+/// The techniques with a bent normal, and each one's variants.
+fn with_bent() -> impl Iterator<Item = (Technique, Variant)> {
+    Technique::ALL.into_iter().filter(|t| t.kind().bent_normal).flat_map(|t| Variant::all_for(t).map(move |v| (t, v)))
 }
 
 /// GPU = CPU for the bent normal of every GTAO variant, unblurred and through each blur, the
@@ -51,28 +60,42 @@ fn every_gtao_variant() -> impl Iterator<Item = Variant> {
 /// differ by the half floats' rounding. Measured (default scene, 128 × 96, k = 9): in most
 /// pixels (10,100–11,000 of 12,288) a component is one half-float step (4.9e-4 at [0.5, 1))
 /// apart, never more unblurred, two steps (9.8e-4) at most after the separable blur and through
-/// the MIP. Bound: two steps.
+/// the MIP. Bound: two steps, but where a sector of vb's mask ends on the other side of its
+/// rounding on the two sides (the AO then differs too: `common::pixel_tolerance` says why, and
+/// allows [`STEP_FLIP_BUDGET`] of the pixels): one pixel, vb `full` unblurred, 3.3e-3 apart, its
+/// AO 2.7e-3. A pixel beyond the bound unblurred must be one whose AO differs beyond its own
+/// tolerance; blurred (the blur spreads a flip to its window) at most the budget's pixels,
+/// within [`STEP_FLIP_MAX`].
 #[test]
 fn every_variants_bent_normal_matches_the_cpu_twin() {
     let device = Gpu::new();
     let scene = default_scene();
     let mut frame = Frame::ao_only(&device, &scene, 128, 96).unwrap();
-    let base = AoParams { technique: Technique::Gtao, size: 9, radius: scene.suggested_radius, bent_normals: true, ..AoParams::default() };
+    let base = AoParams { size: 9, radius: scene.suggested_radius, bent_normals: true, ..AoParams::default() };
     let mut cases: Vec<(String, AoParams)> = Vec::new();
-    for variant in every_gtao_variant() {
-        cases.push((format!("{variant} unblurred"), AoParams { variant, blur: false, ..base }));
+    for (technique, variant) in with_bent() {
+        cases.push((format!("{technique} {variant} unblurred"), AoParams { technique, variant, blur: false, ..base }));
         for blur_kind in BlurKind::ALL {
-            cases.push((format!("{variant} {blur_kind} blur"), AoParams { variant, blur_kind, ..base }));
+            cases.push((format!("{technique} {variant} {blur_kind} blur"), AoParams { technique, variant, blur_kind, ..base }));
         }
     }
-    cases.push(("cross-naive in two passes".into(), AoParams { variant: Variant::SeparableNaive, two_pass_cross: true, ..base }));
-    cases.push(("full through the depth MIP".into(), AoParams { variant: Variant::Full, depth_mip: true, radius: 4.0 * base.radius, ..base }));
+    for technique in [Technique::Gtao, Technique::Vb] {
+        cases.push((format!("{technique} cross-naive in two passes"), AoParams { technique, variant: Variant::SeparableNaive, two_pass_cross: true, ..base }));
+        cases.push((format!("{technique} full through the depth MIP"), AoParams { technique, variant: Variant::Full, depth_mip: true, radius: 4.0 * base.radius, ..base }));
+    }
     for (what, params) in cases {
-        let (gpu, cpu, gbuffer) = gpu_and_cpu_bent(&mut frame, &params);
+        let (gpu, cpu, gbuffer, (gpu_ao, cpu_ao)) = gpu_and_cpu(&mut frame, &params);
         let (worst, at) = max_component_diff(&gpu, &cpu);
         let differing = gpu.iter().zip(&cpu).filter(|(a, b)| a != b).count();
-        eprintln!("{what}: GPU - CPU max {worst:.2e} at pixel {at}, {differing} pixel(s) differ");
-        assert!(worst <= 2.0 * HALF_ULP, "{what}: the bent normals differ by {worst} at pixel {at}: {} against {}", gpu[at], cpu[at]);
+        let beyond: Vec<usize> = (0..gpu.len()).filter(|&i| (gpu[i] - cpu[i]).abs().max_element() > 2.0 * HALF_ULP).collect();
+        eprintln!("{what}: GPU - CPU max {worst:.2e} at pixel {at}, {differing} pixel(s) differ, {} beyond two half-float steps", beyond.len());
+        assert!(beyond.len() as f64 <= STEP_FLIP_BUDGET * gpu.len() as f64 && worst <= STEP_FLIP_MAX, "{what}: the bent normals differ by {worst} at pixel {at}: {} against {}", gpu[at], cpu[at]);
+        if !params.blur {
+            let tolerance = pixel_tolerance(params.technique);
+            for &i in &beyond {
+                assert!((gpu_ao[i] - cpu_ao[i]).abs() > tolerance, "{what}: pixel {i}'s bent normals differ by {:.2e} where its AO agrees ({} against {})", (gpu[i] - cpu[i]).abs().max_element(), gpu_ao[i], cpu_ao[i]);
+            }
+        }
         // unit vectors where there is geometry, zero on background
         for (i, (b, t)) in gpu.iter().zip(&gbuffer.texels).enumerate() {
             if is_covered(t) {
@@ -93,9 +116,9 @@ fn an_open_planes_bent_normal_is_its_normal() {
     for angle in [0.0f32, 30.0, 60.0, 85.0] {
         let scene = scene::plane_scene(angle);
         let mut frame = Frame::ao_only(&device, &scene, 64, 48).unwrap();
-        for variant in every_gtao_variant() {
+        for (technique, variant) in with_bent() {
             for blur in [false, true] {
-                let params = AoParams { technique: Technique::Gtao, variant, size: 9, radius: 0.5, blur, bent_normals: true, ..AoParams::default() };
+                let params = AoParams { technique, variant, size: 9, radius: 0.5, blur, bent_normals: true, ..AoParams::default() };
                 let (gpu, cpu, gbuffer) = gpu_and_cpu_bent(&mut frame, &params);
                 let mut worst = (0.0f32, 0usize);
                 for (i, t) in gbuffer.texels.iter().enumerate().filter(|(_, t)| is_covered(t)) {
@@ -107,8 +130,8 @@ fn an_open_planes_bent_normal_is_its_normal() {
                         }
                     }
                 }
-                eprintln!("{angle}° {variant} blur {blur}: |B - n| max {:.2e} (pixel {})", worst.0, worst.1);
-                assert!(worst.0 <= HALF_ULP, "{angle}° {variant} blur {blur}: the bent normal is {:.2e} off the normal at pixel {}", worst.0, worst.1);
+                eprintln!("{angle}° {technique} {variant} blur {blur}: |B - n| max {:.2e} (pixel {})", worst.0, worst.1);
+                assert!(worst.0 <= HALF_ULP, "{angle}° {technique} {variant} blur {blur}: the bent normal is {:.2e} off the normal at pixel {}", worst.0, worst.1);
             }
         }
     }
@@ -190,25 +213,28 @@ fn wall_occlusion(delta: f64) -> f64 {
     (phi0 - delta * delta * phi0.tan()) / std::f64::consts::PI
 }
 
-/// GTAO's `full` at k = 41 beside the wall, on a G-buffer that draws the floor and the wall's
-/// face. Each slice's horizon is the wall's highest point within reach (the wall is a height
+/// GTAO's `full` at k = 41 beside the wall, and vb's with a slab far thicker than R (every tap's
+/// interval then reaches down to the tangent: GTAO's horizon, in 32 sectors), on a G-buffer that
+/// draws the floor and the wall's face. Each slice's horizon is the wall's highest point within reach (the wall is a height
 /// field), so the star's AO and bent normal are the closed forms' at the radius R' its taps
 /// reach: a tap counts fully to 0.95 R and fades out by R, and the last one lies up to a tap's
 /// spacing short. So the test takes R' from the AO (the closed form's visibility at δR/R' equal
 /// to GTAO's) and asks the bent normal for τ(δR/R'): the bent normal and the AO of the same
-/// slices agree, and both are the closed form's. Measured (129 × 129, P at the centre): R' =
+/// slices agree, and both are the closed form's. Measured (129 × 129, P at the centre): GTAO R' =
 /// 0.932 R and 0.939 R at δ = 0.5 and 0.75, the tilts 12.497° and 4.080° against τ(δR/R') =
 /// 12.498° and 4.090° (τ at R: 13.768° and 5.498°), 0.028° and 0.017° off the plane of
-/// symmetry. Bounds: R' within 0.9 … 1 R, the tilt within 0.05° of τ(δR/R') (five times the
-/// larger difference), 0.1° off the plane.
+/// symmetry; vb 12.565° against 12.554° and 4.043° against 4.056°, 0.010° and 0.003° off it.
+/// Bounds: R' within 0.9 … 1 R, the tilt within 0.05° of τ(δR/R') (four times the largest
+/// difference), 0.1° off the plane.
 #[test]
 fn gtaos_full_bent_normal_beside_a_wall_reaches_the_closed_form() {
     let (w, h) = (129, 129);
-    for delta in [0.5f64, 0.75] {
+    for (technique, delta) in [Technique::Gtao, Technique::Vb].into_iter().flat_map(|t| [0.5f64, 0.75].map(|d| (t, d))) {
         // P at the origin, at the image's centre, seen from the open side at 40° elevation
         let camera = Camera { eye: [-2.3, 2.0, 0.6], target: [0.0, 0.0, 0.0], up: [0.0, 1.0, 0.0], fov_y_deg: 40.0, near: 0.05, far: 100.0 };
         let gbuffer = floor_and_wall_gbuffer(&camera, delta as f32, w, h);
-        let params = AoParams { technique: Technique::Gtao, variant: Variant::Full, size: 41, radius: 1.0, blur: false, bent_normals: true, tap_depth: sepao::TapDepth::Gbuffer, ..AoParams::default() };
+        // vb with a slab far thicker than R: every tap's interval reaches the tangent, GTAO's horizon
+        let params = AoParams { technique, variant: Variant::Full, size: 41, radius: 1.0, blur: false, bent_normals: true, tap_depth: sepao::TapDepth::Gbuffer, thickness: 1e3, ..AoParams::default() };
         let plan = Plan::new(&params, gbuffer.intrinsics, w, h);
         let out = run_plan(&gbuffer, &plan);
         let centre = ((h / 2) * w + w / 2) as usize;
@@ -225,7 +251,7 @@ fn gtaos_full_bent_normal_beside_a_wall_reaches_the_closed_form() {
         let off_plane = (bent_world.z as f64).asin().to_degrees().abs();
         let expected = wall_tilt_deg(delta / reach);
         eprintln!(
-            "GTAO full k = 41, wall at {delta} R: AO {ao:.4} (closed form {:.4}), so R' = {reach:.3} R; tilt {tilt:.3}° against τ(δR/R') = {expected:.3}° (τ at R: {:.3}°), {off_plane:.3}° off the plane",
+            "{technique} full k = 41, wall at {delta} R: AO {ao:.4} (closed form {:.4}), so R' = {reach:.3} R; tilt {tilt:.3}° against τ(δR/R') = {expected:.3}° (τ at R: {:.3}°), {off_plane:.3}° off the plane",
             1.0 - wall_occlusion(delta),
             wall_tilt_deg(delta)
         );
@@ -267,8 +293,8 @@ fn the_bent_normal_of_a_mirrored_scene_is_the_mirrored_bent_normal() {
     let (w, h) = (256, 192);
     let mut original = Frame::ao_only(&device, &scene, w, h).unwrap();
     let mut mirror = Frame::ao_only(&device, &scene.mirrored_x(), w, h).unwrap();
-    for variant in every_gtao_variant() {
-        let params = AoParams { technique: Technique::Gtao, variant, size: 9, radius: scene.suggested_radius, bent_normals: true, ..AoParams::default() };
+    for (technique, variant) in with_bent() {
+        let params = AoParams { technique, variant, size: 9, radius: scene.suggested_radius, bent_normals: true, ..AoParams::default() };
         let (a, _, gbuffer) = gpu_and_cpu_bent(&mut original, &params);
         let (b, _, _) = gpu_and_cpu_bent(&mut mirror, &params);
         let mask = gbuffer.coverage_mask();
@@ -281,9 +307,9 @@ fn the_bent_normal_of_a_mirrored_scene_is_the_mirrored_bent_normal() {
         let mirrored_back = mirrored(&b, w);
         let flipped_only: Vec<Vec3> = b.chunks_exact(w as usize).flat_map(|row| row.iter().rev().copied()).collect();
         let (right, wrong) = (mean_angle(&mirrored_back), mean_angle(&flipped_only));
-        eprintln!("{variant}: blocks {right:.3}° apart mirrored with x negated, {wrong:.3}° without negating x");
-        assert!(right < 1.5, "{variant}: the mirrored scene's bent normal is {right}° from the mirror image");
-        assert!(wrong > 3.0 * right, "{variant}: negating x should matter: {wrong}° against {right}°");
+        eprintln!("{technique} {variant}: blocks {right:.3}° apart mirrored with x negated, {wrong:.3}° without negating x");
+        assert!(right < 1.5, "{technique} {variant}: the mirrored scene's bent normal is {right}° from the mirror image");
+        assert!(wrong > 3.0 * right, "{technique} {variant}: negating x should matter: {wrong}° against {right}°");
     }
 }
 
@@ -370,7 +396,7 @@ fn bent_normal_bad_input_is_a_clear_error() {
     let dir = Scratch::new("bent-bad-input");
     let out = dir.arg();
     assert_clear_errors(&[
-        (&["render", "--technique", "crytek", "--effects", "ao,bent", "--width", "32", "--height", "24", "--out", out], "the techniques with a bent normal: gtao"),
+        (&["render", "--technique", "crytek", "--effects", "ao,bent", "--width", "32", "--height", "24", "--out", out], "the techniques with a bent normal: gtao, vb"),
         (&["render", "--technique", "hbao", "--effects", "ao,bent", "--width", "32", "--height", "24", "--out", out], "keeps no directions"),
         (&["render", "--technique", "gtao", "--effects", "ao,bent", "--ao-scale", "1/2", "--width", "32", "--height", "24", "--out", out], "not upsampled"),
         (&["render", "--technique", "gtao", "--effects", "shading,bent", "--width", "32", "--height", "24", "--out", out], "needs"),

@@ -175,7 +175,10 @@ fn scan_spirv(words: &[u32]) -> Declared {
 /// optimiser drops a declaration no code uses, e.g. ao_common.glsl's frame table in the blur, or
 /// pass 1's sums, used only under `#if EST_WEIGHTED_SUMS`, for HBAO and GTAO):
 /// (binding, name, descriptor, format, access, GLSL name), by binding.
-fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, tap_format: &str) -> Vec<(u32, &'static str, &'static str, String, &'static str, String)> {
+/// A technique with a bent normal (GTAO, vb) declares its images too (glsl/include/bent.glsl):
+/// written where the bent normal is made, pass 1's line vectors read by pass 2, whether the
+/// plan computes it or not (the KERNEL_BENT constant decides at pipeline creation).
+fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, bent: bool, tap_format: &str) -> Vec<(u32, &'static str, &'static str, String, &'static str, String)> {
     let storage = |n, name, format: &str, access, glsl: &str| (n, name, "storage image", format.to_string(), access, glsl.to_string());
     let gbuffer = storage(0, "GBUFFER", "rgba32f", "readonly", "u_gbuffer");
     // what every tap-walking kernel reads: the G-buffer, the frame table, and the taps' depth
@@ -189,8 +192,18 @@ fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, tap_format: &str) -> Ve
         ]
     };
     let sums = |binding| if weighted_sums { vec![binding] } else { Vec::new() };
+    let bent_images = |line: Option<&'static str>| {
+        let mut images = Vec::new();
+        if bent {
+            if let Some(access) = line {
+                images.push(storage(19, "BENT_LINE", "rgba32f", access, "u_bent_line"));
+            }
+            images.push(storage(20, "BENT_RAW", "rgba16f", "writeonly", "u_bent_raw"));
+        }
+        images
+    };
     let mut all = match kernel {
-        Kernel::Full | Kernel::Cross => [taps(), vec![storage(3, "AO_RAW", "r32f", "writeonly", "u_ao_raw")]].concat(),
+        Kernel::Full | Kernel::Cross => [taps(), vec![storage(3, "AO_RAW", "r32f", "writeonly", "u_ao_raw")], bent_images(None)].concat(),
         Kernel::Line => [
             taps(),
             vec![
@@ -198,6 +211,7 @@ fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, tap_format: &str) -> Ve
                 storage(3, "AO_RAW", "r32f", "writeonly", "u_ao_raw"),
             ],
             sums(storage(5, "LINE_SUMS", "rg32f", "writeonly", "u_line_sums")),
+            bent_images(Some("writeonly")),
         ]
         .concat(),
         Kernel::Transport => [
@@ -207,6 +221,7 @@ fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, tap_format: &str) -> Ve
                 storage(3, "AO_RAW", "r32f", "writeonly", "u_ao_raw"),
             ],
             sums(storage(5, "LINE_SUMS", "rg32f", "readonly", "u_line_sums")),
+            bent_images(Some("readonly")),
         ]
         .concat(),
         // the normals and depths of the window; the x pass's image is written by one mode and read by another
@@ -215,6 +230,10 @@ fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, tap_format: &str) -> Ve
             storage(3, "AO_RAW", "r32f", "readonly", "u_ao_raw"),
             storage(4, "AO", "r32f", "writeonly", "u_ao"),
             storage(15, "AO_BLUR_X", "r32f", "read-write", "u_ao_blur_x"),
+            // and the bent normal's, filtered with the same weights where a plan has one
+            storage(20, "BENT_RAW", "rgba16f", "readonly", "u_bent_raw"),
+            storage(21, "BENT", "rgba16f", "writeonly", "u_bent"),
+            storage(22, "BENT_BLUR_X", "rgba16f", "read-write", "u_bent_blur_x"),
         ],
         // DEPTH_MIP_LEVELS = 5 storage views; the chain has its level 0 besides
         Kernel::DepthMip => vec![gbuffer, storage(7, "GBUFFER_LEVELS", "rgba32f", "writeonly", "u_gbuffer_levels[5]")],
@@ -241,12 +260,19 @@ fn bindings_by_hand(kernel: Kernel, weighted_sums: bool, tap_format: &str) -> Ve
 /// sums; the blur its mode and window (PATTERN); the prefilters their level (MODE), the compact
 /// one also the pattern and its format's layers bit (TAP_DEPTH); every kernel its workgroup
 /// (`local_size_x_id`).
-fn spec_ids_by_hand(kernel: Kernel, weighted_sums: bool) -> Vec<u32> {
+fn spec_ids_by_hand(kernel: Kernel, weighted_sums: bool, bent: bool) -> Vec<u32> {
+    // a technique with a bent normal reads BENT (8) in its AO kernels
+    let with_bent = |mut ids: Vec<u32>| {
+        if bent {
+            ids.push(8);
+        }
+        ids
+    };
     match kernel {
-        Kernel::Full => vec![1, 2, 3, 4, 5, 6, 7],
-        Kernel::Cross if !weighted_sums => vec![1, 2, 3, 4, 5, 6, 7],
-        Kernel::Line | Kernel::Transport | Kernel::Cross => (0..8).collect(),
-        Kernel::Blur => vec![0, 3, 4, 5],
+        Kernel::Full => with_bent(vec![1, 2, 3, 4, 5, 6, 7]),
+        Kernel::Cross if !weighted_sums => with_bent(vec![1, 2, 3, 4, 5, 6, 7]),
+        Kernel::Line | Kernel::Transport | Kernel::Cross => with_bent((0..8).collect()),
+        Kernel::Blur => vec![0, 3, 4, 5, 8],
         // the compact prefilter also its pattern and format (the deinterleaved layers' bit, whether set or not)
         Kernel::TapDepth => vec![0, 3, 4, 5, 7],
         Kernel::DepthMip | Kernel::Downsample | Kernel::Upsample => vec![0, 4, 5],
@@ -260,7 +286,7 @@ fn spec_ids_by_hand(kernel: Kernel, weighted_sums: bool) -> Vec<u32> {
 /// bytes at AoPush's offsets, and the dispatch for 1024 × 768 in 16 × 16 workgroups.
 #[test]
 fn each_header_states_what_its_spirv_declares() {
-    let spec_names = ["MODE", "HALF_TAPS", "DIR_COUNT", "PATTERN", "WORKGROUP_X", "WORKGROUP_Y", "MIP_LEVELS", "TAP_DEPTH"];
+    let spec_names = ["MODE", "HALF_TAPS", "DIR_COUNT", "PATTERN", "WORKGROUP_X", "WORKGROUP_Y", "MIP_LEVELS", "TAP_DEPTH", "BENT"];
     let push_fields = [(0, "ivec2", "size"), (8, "vec2", "principal"), (16, "float", "inv_focal"), (20, "float", "radius"), (24, "float", "step_scale"), (28, "float", "weight_sigma"), (32, "int", "tap_layout"), (36, "float", "thickness")];
     // 1024 × 768 over 16 × 16: ⌈1024/16⌉ × ⌈768/16⌉; the depth MIP's level 1 is 512 × 384 (⌈1024/32⌉ · 16),
     // each level half the one before, rounded up in workgroups; the chain's level 0 is 1024 × 768.
@@ -285,12 +311,13 @@ fn each_header_states_what_its_spirv_declares() {
             let tap_format = if params.tap_depth == sepao::TapDepth::R16f { "r16f" } else { "r32f" };
             // Crytek's and VO's estimators sum weights (build.rs's TECHNIQUES)
             let weighted_sums = matches!(params.technique, sepao::Technique::Crytek | sepao::Technique::Vo);
-            let by_hand: Vec<_> = bindings_by_hand(kernel, weighted_sums, tap_format).into_iter().map(|(n, name, d, f, a, g)| (n, name.to_string(), d.to_string(), f, a.to_string(), g)).collect();
+            let bent = params.technique.kind().bent_normal;
+            let by_hand: Vec<_> = bindings_by_hand(kernel, weighted_sums, bent, tap_format).into_iter().map(|(n, name, d, f, a, g)| (n, name.to_string(), d.to_string(), f, a.to_string(), g)).collect();
             assert_eq!(header.bindings, by_hand, "{what}: the bindings");
             // the specialisation constants: the SPIR-V's ids, each under build.rs's name
             let ids: Vec<u32> = header.spec.iter().map(|c| c.0).collect();
             assert_eq!(ids, declared.spec_ids, "{what}: the header's constants are not the SPIR-V's");
-            assert_eq!(ids, spec_ids_by_hand(kernel, weighted_sums), "{what}: the constants");
+            assert_eq!(ids, spec_ids_by_hand(kernel, weighted_sums, bent), "{what}: the constants");
             for (id, name, _) in &header.spec {
                 assert_eq!(name, spec_names[*id as usize], "{what}: constant {id}");
             }

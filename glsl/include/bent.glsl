@@ -31,7 +31,10 @@
 #ifndef BENT_GLSL
 #define BENT_GLSL
 
+// (an estimator without a bent normal declares nothing of it: the stores are empty)
+#if EST_BENT_NORMAL
 layout(set = 0, binding = BINDING_BENT_RAW, rgba16f) uniform writeonly image2D u_bent_raw;
+#endif
 
 // B from the lines' mean occluded vector
 vec3 bent_direction(vec3 mean_occluded, vec3 normal) {
@@ -41,11 +44,15 @@ vec3 bent_direction(vec3 mean_occluded, vec3 normal) {
 }
 
 void store_bent(ivec2 p, vec3 mean_occluded, vec3 normal) {
+#if EST_BENT_NORMAL
     if (KERNEL_BENT != 0) imageStore(u_bent_raw, p, vec4(bent_direction(mean_occluded, normal), 0.0));
+#endif
 }
 
 void store_no_bent(ivec2 p) {
+#if EST_BENT_NORMAL
     if (KERNEL_BENT != 0) imageStore(u_bent_raw, p, vec4(0.0));
+#endif
 }
 
 #endif

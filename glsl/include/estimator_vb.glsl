@@ -142,3 +142,59 @@ vec2 est_line_sums(Acc acc) {
 }
 
 float est_occlusion(Acc acc) { return slice_occlusion(est_line_sums(acc), acc.mean_open); }
+
+// The bent normal (bent.glsl) wants the line's occluded directions, o = |n_p| ∫ ω dK over the
+// set sectors (ω(θ) = V cos θ + t sin θ, dK = cos(θ - γ) |sin θ| dθ, the sectors' own measure).
+// Over a run of set sectors [a, b) that is |n_p| (Φ(θ_a) - Φ(θ_b)), θ_i the direction at share
+// u = i/32, and
+//     Φ(θ) = ∫_0^θ ω dK = sgn θ (V Iv(θ) + t It(θ)),
+//     Iv(θ) = (cos γ (1 - cos³θ) + sin γ sin³θ) / 3,   It(θ) = (cos γ sin³θ + sin γ (2 - 3 cos θ + cos³θ)) / 3
+// (slice.glsl's integrals, here with |sin θ|, as K has it). θ_i is found on its side by bisection
+// of vb_share over the elevation's sine s (16 halvings: s within 2^-16; no trigonometry), and
+// sin θ, cos θ follow from s: θ = γ + σ(π/2 - ε), so cos θ = cos γ s - σ sin γ c,
+// sin θ = sin γ s + σ cos γ c (c = cos ε). An open slice sets no sector: o = 0.
+const int VB_BISECTIONS = 16;
+
+// Φ(θ) at the direction of elevation sin ε = s above the tangent of side σ.
+vec3 vb_direction_integral(Slice sl, float s, float sigma) {
+    float c = sqrt(max(1.0 - s * s, 0.0));
+    float cos_t = sl.cos_gamma * s - sigma * sl.sin_gamma * c;
+    float sin_t = sl.sin_gamma * s + sigma * sl.cos_gamma * c;
+    float sin3 = sin_t * sin_t * sin_t;
+    float cos3 = cos_t * cos_t * cos_t;
+    float iv = (sl.cos_gamma * (1.0 - cos3) + sl.sin_gamma * sin3) * (1.0 / 3.0);
+    float it = (sl.cos_gamma * sin3 + sl.sin_gamma * (2.0 - 3.0 * cos_t + cos3)) * (1.0 / 3.0);
+    return (sin_t < 0.0 ? -1.0 : 1.0) * (sl.view * iv + it * sl.tangent);
+}
+
+// Φ at the boundary of sector i (i ∈ [0, 32]): the share u = i/32, on side 0 up to the normal's
+// zenith (s = 1), where vb_share rises with s, on side 1 beyond it, where it falls with s.
+vec3 vb_boundary_integral(Acc acc, int i) {
+    float u = float(i) * (1.0 / float(VB_SECTORS));
+    int side = u <= vb_share(acc, 1.0, 0) ? 0 : 1;
+    float lo = 0.0;
+    float hi = 1.0;
+    [[unroll]] for (int k = 0; k < VB_BISECTIONS; ++k) {
+        float mid = 0.5 * (lo + hi);
+        // below u (side 0) or beyond it (side 1): the boundary lies higher
+        bool higher = side == 0 ? vb_share(acc, mid, 0) < u : vb_share(acc, mid, 1) > u;
+        lo = higher ? mid : lo;
+        hi = higher ? hi : mid;
+    }
+    float s = i == 0 || i == VB_SECTORS ? 0.0 : 0.5 * (lo + hi);
+    return vb_direction_integral(acc.slice, s, side == 0 ? 1.0 : -1.0);
+}
+
+vec3 est_line_occluded(Acc acc) {
+    vec3 o = vec3(0.0);
+    uint m = acc.occupied;
+    // one run of set sectors [a, b) a turn; at most 16 runs in 32 bits
+    for (int run = 0; run < VB_SECTORS / 2 && m != 0u; ++run) {
+        int a = findLSB(m);
+        uint unset_above = ~m & ~vb_bits_below(a);
+        int b = unset_above == 0u ? VB_SECTORS : findLSB(unset_above);
+        o += vb_boundary_integral(acc, a) - vb_boundary_integral(acc, b);
+        m &= ~vb_bits_below(b);
+    }
+    return acc.slice.projected * o;
+}

@@ -394,6 +394,39 @@ impl BitmaskAcc {
     fn share(&self, s: f32, side: usize) -> f32 {
         (self.k_top - vb_cumulative(&self.slice, s, side)) * self.inv_k_open
     }
+
+    /// `vb_boundary_integral` of estimator_vb.glsl: Φ at the boundary of sector `i`.
+    fn boundary_integral(&self, i: i32) -> Vec3 {
+        let u = i as f32 * (1.0 / VB_SECTORS as f32);
+        let side = if u <= self.share(1.0, 0) { 0 } else { 1 };
+        let (mut lo, mut hi) = (0.0f32, 1.0f32);
+        for _ in 0..VB_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            let higher = if side == 0 { self.share(mid, 0) < u } else { self.share(mid, 1) > u };
+            if higher {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let s = if i == 0 || i == VB_SECTORS { 0.0 } else { 0.5 * (lo + hi) };
+        vb_direction_integral(&self.slice, s, if side == 0 { 1.0 } else { -1.0 })
+    }
+}
+
+/// `VB_BISECTIONS` of estimator_vb.glsl.
+const VB_BISECTIONS: usize = 16;
+
+/// `vb_direction_integral` of estimator_vb.glsl: Φ(θ) at elevation sin ε = `s` on side σ.
+fn vb_direction_integral(sl: &Slice, s: f32, sigma: f32) -> Vec3 {
+    let c = (1.0 - s * s).max(0.0).sqrt();
+    let cos_t = sl.cos_gamma * s - sigma * sl.sin_gamma * c;
+    let sin_t = sl.sin_gamma * s + sigma * sl.cos_gamma * c;
+    let sin3 = sin_t * sin_t * sin_t;
+    let cos3 = cos_t * cos_t * cos_t;
+    let iv = (sl.cos_gamma * (1.0 - cos3) + sl.sin_gamma * sin3) * (1.0 / 3.0);
+    let it = (sl.cos_gamma * sin3 + sl.sin_gamma * (2.0 - 3.0 * cos_t + cos3)) * (1.0 / 3.0);
+    (if sin_t < 0.0 { -1.0 } else { 1.0 }) * (sl.view * iv + it * sl.tangent)
 }
 
 impl Estimator for Vb {
@@ -437,6 +470,21 @@ impl Estimator for Vb {
     }
     fn occlusion(acc: &BitmaskAcc) -> f32 {
         slice_occlusion(Self::line_sums(acc), acc.mean_open)
+    }
+    /// `est_line_occluded` of estimator_vb.glsl: Φ over each run of set sectors.
+    fn line_occluded(acc: &BitmaskAcc) -> Vec3 {
+        let mut o = Vec3::ZERO;
+        let mut m = acc.occupied;
+        let mut run = 0;
+        while run < VB_SECTORS / 2 && m != 0 {
+            let a = m.trailing_zeros() as i32;
+            let unset_above = !m & !vb_bits_below(a);
+            let b = if unset_above == 0 { VB_SECTORS } else { unset_above.trailing_zeros() as i32 };
+            o += acc.boundary_integral(a) - acc.boundary_integral(b);
+            m &= !vb_bits_below(b);
+            run += 1;
+        }
+        acc.slice.projected * o
     }
 }
 

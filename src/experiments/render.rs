@@ -172,6 +172,11 @@ impl Still {
         &self.effects
     }
 
+    /// The shading's AO through the multi-bounce fit (`--multibounce`).
+    pub fn multibounce(&self) -> bool {
+        self.multibounce
+    }
+
     /// The AO parameters (its size the preset's, when a preset was given).
     pub fn params(&self) -> AoParams {
         self.params

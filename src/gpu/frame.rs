@@ -517,6 +517,14 @@ impl Frame {
         albedo.read_back(&self.readback, self.pixels())
     }
 
+    /// The current plan's bent normal image (blurred where the plan blurs), when it computes one.
+    pub fn bent_image(&self) -> Option<&Image> {
+        match (&self.ao, &self.plan) {
+            (Some(ao), Some(prepared)) => ao.bent(&prepared.plan).ok(),
+            _ => None,
+        }
+    }
+
     /// The strength of the AO in the shading (ambient × AO^power), from the next recording on.
     pub fn set_ao_power(&mut self, power: f32) -> Result<()> {
         if !(power.is_finite() && power > 0.0) {

@@ -11,7 +11,7 @@ mod shading;
 mod shadow_maps;
 mod stamps;
 
-pub use ao_passes::{depth_mip_base, tap_depth_base, workgroup_size};
+pub use ao_passes::{depth_mip_base, tap_depth_base, workgroup_size, BENT_FORMAT};
 pub use frame::{Frame, FrameOutputs};
 pub use shading::AmbientLookup;
 pub use stamps::{FrameTimings, PassTiming};

@@ -24,7 +24,7 @@ struct ComposePush {
     out_size: [i32; 2],
     src_size: [i32; 2],
     mode: i32,
-    show_ao: i32,
+    show: i32,
     pad: i32,
     split_x: f32,
     gain: f32,
@@ -41,6 +41,7 @@ pub struct ComposePass {
     /// 1×1 stand-ins bound where a frame has no such image (no shading, no full form, no map).
     blank_rgba: Image,
     blank_grey: Image,
+    blank_bent: Image,
     device: Arc<Device>,
 }
 
@@ -61,6 +62,8 @@ impl ComposePass {
             layout::VIEW_BINDING_AO_FULL,
             layout::VIEW_BINDING_YEE,
             layout::VIEW_BINDING_OUT,
+            layout::VIEW_BINDING_BENT_VARIANT,
+            layout::VIEW_BINDING_BENT_FULL,
         ]
         .into_iter()
         .map(|b| (b, storage, 1))
@@ -75,7 +78,9 @@ impl ComposePass {
         blank_rgba.upload(&[0u8; 4])?;
         let blank_grey = Image::new(device, "blank grey", 1, 1, vk::Format::R32_SFLOAT, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST)?;
         blank_grey.upload(&[0f32])?;
-        Ok(ComposePass { pipeline, linear_pipeline, layout, set, _set_layout: set_layout, blank_rgba, blank_grey, device: device.clone() })
+        let blank_bent = Image::new(device, "blank bent normal", 1, 1, crate::gpu::BENT_FORMAT, vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST)?;
+        blank_bent.upload(&[0u16; 4])?;
+        Ok(ComposePass { pipeline, linear_pipeline, layout, set, _set_layout: set_layout, blank_rgba, blank_grey, blank_bent, device: device.clone() })
     }
 
     /// Records the picture of `settings` from `sources` into `out` (window-sized, in
@@ -89,6 +94,8 @@ impl ComposePass {
         let (variant_final, variant_ao) = (variant.final_image().unwrap_or(&self.blank_rgba), variant.ao_image().unwrap_or(&self.blank_grey));
         let full_final = sources.full.and_then(Frame::final_image).unwrap_or(&self.blank_rgba);
         let full_ao = sources.full.and_then(Frame::ao_image).unwrap_or(&self.blank_grey);
+        let variant_bent = variant.bent_image().unwrap_or(&self.blank_bent);
+        let full_bent = sources.full.and_then(Frame::bent_image).unwrap_or(&self.blank_bent);
         self.set.write(&[
             (layout::VIEW_BINDING_FINAL_VARIANT, Binding::StorageImage(variant_final)),
             (layout::VIEW_BINDING_AO_VARIANT, Binding::StorageImage(variant_ao)),
@@ -96,6 +103,8 @@ impl ComposePass {
             (layout::VIEW_BINDING_AO_FULL, Binding::StorageImage(full_ao)),
             (layout::VIEW_BINDING_YEE, Binding::StorageImage(yee.unwrap_or(&self.blank_grey))),
             (layout::VIEW_BINDING_OUT, Binding::StorageImage(out)),
+            (layout::VIEW_BINDING_BENT_VARIANT, Binding::StorageImage(variant_bent)),
+            (layout::VIEW_BINDING_BENT_FULL, Binding::StorageImage(full_bent)),
         ]);
         let mode = match (settings.compare, sources.full.is_some(), yee.is_some()) {
             (Compare::Split, true, _) => layout::VIEW_MODE_SPLIT,
@@ -107,7 +116,11 @@ impl ComposePass {
             out_size: [out.width as i32, out.height as i32],
             src_size: [variant.width as i32, variant.height as i32],
             mode,
-            show_ao: (settings.picture == Picture::Ao) as i32,
+            show: match settings.picture {
+                Picture::Final => 0,
+                Picture::Ao => 1,
+                Picture::Bent => 2,
+            },
             pad: 0,
             split_x: settings.split * out.width as f32,
             gain: settings.gain,

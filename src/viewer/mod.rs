@@ -279,6 +279,7 @@ impl Viewer {
         let screen = Screen::new(&device, surface, (size.width, size.height), options.vsync)?;
         let scene = still.scene().clone();
         let mut settings = Settings::new(still.effects(), still.params(), still.preset(), scene.settings.ao_power());
+        settings.multibounce = still.multibounce();
         settings.scale = options.scale;
         settings.check()?;
         let cameras: Vec<Camera> = std::iter::once(scene.camera).chain(scene.extra_cameras.iter().copied()).collect();
@@ -630,6 +631,12 @@ impl Viewer {
             Ok(match self.settings.picture {
                 Picture::Ao => RgbImage::from_grey(w, h, &frame.read_ao()?),
                 Picture::Final => RgbImage::from_rgba8(w, h, &frame.read_final()?),
+                // as the picture shows it (bent.png's encoding)
+                Picture::Bent => RgbImage {
+                    width: w,
+                    height: h,
+                    pixels: frame.read_bent()?.iter().map(|b| if *b == glam::Vec3::ZERO { [0.0; 3] } else { (*b * 0.5 + glam::Vec3::splat(0.5)).to_array() }).collect(),
+                },
             })
         };
         let (variant, reference) = (picture(&self.variant)?, picture(full)?);
@@ -747,6 +754,7 @@ fn build_frame(device: &Arc<Device>, scene: &Scene, settings: &Settings, window:
         frame.set_ao(&params)?;
     }
     frame.set_ao_power(settings.power)?;
+    frame.set_multibounce(settings.multibounce);
     Ok(frame)
 }
 

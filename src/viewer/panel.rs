@@ -205,7 +205,7 @@ fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
     });
     ui.horizontal(|ui| {
         ui.label("effects");
-        for effect in [Effect::Ao, Effect::Shading, Effect::Direct, Effect::Shadows] {
+        for effect in [Effect::Ao, Effect::Shading, Effect::Direct, Effect::Shadows, Effect::Bent] {
             let mut on = settings.has(effect);
             if ui.checkbox(&mut on, effect.name()).changed() {
                 settings.effects.retain(|&e| e != effect);
@@ -215,6 +215,8 @@ fn ao_controls(ui: &mut egui::Ui, settings: &mut Settings, info: &PanelInfo) {
                 }
             }
         }
+        let shading = settings.has(Effect::Shading);
+        ui.add_enabled(shading, egui::Checkbox::new(&mut settings.multibounce, "multi-bounce")).on_hover_text("the AO through the multi-bounce fit with the albedo [JWPJ16]");
     });
 }
 
@@ -223,6 +225,9 @@ fn picture_controls(ui: &mut egui::Ui, settings: &mut Settings) {
         ui.label("picture");
         ui.radio_value(&mut settings.picture, Picture::Final, "final");
         ui.radio_value(&mut settings.picture, Picture::Ao, "AO");
+        if settings.has(Effect::Bent) {
+            ui.radio_value(&mut settings.picture, Picture::Bent, "bent normal");
+        }
     });
     ui.horizontal(|ui| {
         ui.label("against full");

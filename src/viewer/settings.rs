@@ -14,6 +14,8 @@ pub enum Picture {
     Final,
     /// The AO alone, raised to the display power (ao.png).
     Ao,
+    /// The bent normal, as bent.png encodes it (the `bent` effect).
+    Bent,
 }
 
 /// How the variant's picture is shown.
@@ -97,8 +99,10 @@ pub struct Settings {
     pub preset: Option<Preset>,
     /// The AO's strength: ambient × AO^power, and the grey of the AO picture.
     pub power: f32,
-    /// The frame's effects other than the blur (ao, shading, direct, shadows).
+    /// The frame's effects other than the blur (ao, shading, direct, shadows, bent).
     pub effects: Vec<Effect>,
+    /// The shading's AO through the multi-bounce fit (`--multibounce`).
+    pub multibounce: bool,
     pub picture: Picture,
     pub compare: Compare,
     /// The divider, as a fraction of the window's width from its left.
@@ -141,6 +145,7 @@ impl Settings {
             preset,
             power,
             effects,
+            multibounce: false,
             picture: if has_shading { Picture::Final } else { Picture::Ao },
             compare: Compare::One,
             split: 0.5,
@@ -165,7 +170,7 @@ impl Settings {
 
     /// The variant's AO, its size the preset's where one is set.
     pub fn variant_params(&self) -> AoParams {
-        let mut params = self.params;
+        let mut params = AoParams { bent_normals: self.has(Effect::Bent), ..self.params };
         if let Some(preset) = self.preset {
             params.size = preset.size_for(params.technique, params.variant);
         }
@@ -184,6 +189,7 @@ impl Settings {
         match self.picture {
             Picture::Final => self.has(Effect::Shading),
             Picture::Ao => self.has(Effect::Ao),
+            Picture::Bent => self.has(Effect::Bent),
         }
     }
 
@@ -244,7 +250,8 @@ impl Settings {
                 next.picture = match value {
                     "final" => Picture::Final,
                     "ao" => Picture::Ao,
-                    _ => return Err(invalid("final or ao")),
+                    "bent" => Picture::Bent,
+                    _ => return Err(invalid("final, ao or bent")),
                 }
             }
             "compare" => next.compare = Compare::ALL.into_iter().find(|c| c.name() == value).ok_or_else(|| invalid("one, split, difference or yee"))?,
@@ -252,13 +259,14 @@ impl Settings {
             "gain" => next.gain = number()?,
             "scale" => next.scale = RenderScale::parse(value)?,
             "panel" => next.panel = on_off()?,
+            "multibounce" => next.multibounce = on_off()?,
             // the blur pass is an effect, as in render's --effects (which blur: the `blur` setting)
             "effect.blur" => next.params.blur = on_off()?,
             _ => {
                 let Some(effect) = name.strip_prefix("effect.") else {
                     return Err(Error::InvalidParameter(format!(
-                        "no setting {name:?}: {} (as their flags), accumulate, history, clip, accumulator, picture, compare, split, gain, scale, panel, \
-                         or effect.<ao|blur|shading|direct|shadows>",
+                        "no setting {name:?}: {} (as their flags), accumulate, history, clip, accumulator, picture, compare, split, gain, scale, panel, multibounce, \
+                         or effect.<ao|blur|shading|direct|shadows|bent>",
                         AoOverrides::keys().iter().map(|k| k.replace('_', "-")).collect::<Vec<_>>().join(", ")
                     )));
                 };
@@ -288,16 +296,20 @@ impl Settings {
             self.variant_params().validate()?;
         }
         if !self.picture_available() {
-            return Err(Error::InvalidParameter(format!(
-                "the {} picture needs the {} effect",
-                if self.picture == Picture::Final { "final" } else { "AO" },
-                if self.picture == Picture::Final { "shading" } else { "ao" }
-            )));
+            let (picture, effect) = match self.picture {
+                Picture::Final => ("final", "shading"),
+                Picture::Ao => ("AO", "ao"),
+                Picture::Bent => ("bent normal", "bent"),
+            };
+            return Err(Error::InvalidParameter(format!("the {picture} picture needs the {effect} effect")));
         }
         if self.compare.needs_full() && !self.has(Effect::Ao) {
             return Err(Error::InvalidParameter(format!("comparing ({}) against the full form needs the ao effect", self.compare.name())));
         }
         check_power(self.power).map_err(|e| Error::InvalidParameter(format!("power {e}")))?;
+        if self.multibounce && !self.has(Effect::Shading) {
+            return Err(Error::InvalidParameter("multibounce: it changes the final shading, and the effects have no shading".into()));
+        }
         if !(0.0..=1.0).contains(&self.split) {
             return Err(Error::InvalidParameter(format!("split {}: a fraction of the width, 0 … 1", self.split)));
         }
@@ -310,7 +322,7 @@ impl Settings {
     /// What going from `self` to `next` asks of the frames.
     pub fn changes(&self, next: &Settings) -> Changes {
         Changes {
-            rebuild: self.effects != next.effects || self.scale != next.scale,
+            rebuild: self.effects != next.effects || self.scale != next.scale || self.multibounce != next.multibounce,
             replan: self.variant_params() != next.variant_params(),
             power: self.power != next.power,
             compose: self.picture != next.picture
@@ -369,7 +381,9 @@ mod tests {
             ("variant", "separable-polar-x", "variant"),
             ("split", "1.5", "split"),
             ("effect.shading", "off", "final"),
-            ("picture", "normals", "final or ao"),
+            ("picture", "normals", "final, ao or bent"),
+            ("picture", "bent", "needs the bent effect"),
+            ("multibounce", "maybe", "multibounce"),
             ("wobble", "1", "no setting"),
             ("power", "inf", "positive, finite"),
             ("power", "0", "positive, finite"),

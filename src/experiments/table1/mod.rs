@@ -103,6 +103,11 @@ pub struct Table1Options {
     /// with it interleaved, and report each AO pass's ns a tap both ways.
     #[arg(long)]
     pub deinterleave: bool,
+    /// Also time every configuration of a technique with a bent normal (gtao) computing it
+    /// (`render --effects ...,bent`), side by side with it without, at full resolution; table1.md
+    /// gains the bent normal's cost.
+    #[arg(long)]
+    pub bent_normals: bool,
 }
 
 impl Default for Table1Options {
@@ -128,6 +133,7 @@ impl Default for Table1Options {
             plot: false,
             ao_scales: vec![AoScale::Full],
             deinterleave: false,
+            bent_normals: false,
         }
     }
 }
@@ -193,6 +199,8 @@ pub struct ConfigResult {
     pub ao_scale: AoScale,
     /// Deinterleaved taps.
     pub deinterleave: bool,
+    /// The AO passes compute the bent normal too, and the blur filters it.
+    pub bent_normals: bool,
     /// With the MIP: the final AO against the same configuration's without it.
     pub mip_error: Option<MipError>,
     /// The AO passes alone (no G-buffer, no blur).
@@ -371,6 +379,9 @@ impl Table1Options {
                                         if self.deinterleave && params.tap_depth != TapDepth::Gbuffer {
                                             configs.push((AoParams { deinterleave: true, ..params }, radius_px));
                                         }
+                                        if self.bent_normals && technique.kind().bent_normal && ao_scale == AoScale::Full {
+                                            configs.push((AoParams { bent_normals: true, ..params }, radius_px));
+                                        }
                                     }
                                 }
                             }
@@ -453,6 +464,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &Table1Options, progres
             two_pass_cross: params.two_pass_cross,
             ao_scale: params.ao_scale,
             deinterleave: params.deinterleave,
+            bent_normals: params.bent_normals,
             mip_error: if params.depth_mip { Some(mip_error(&mut frame, params, &covered)?) } else { None },
             ao_ms: Spread::of(&ao),
             ao_blur_ms: Spread::of(&ao_blur),

@@ -80,7 +80,7 @@ impl Report for Table1Report {
 
 /// One configuration of a run at full resolution, by all that tells it apart.
 fn find_config(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, k: u32, radius_px: Option<f32>, depth_mip: bool) -> Option<&ConfigResult> {
-    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && c.radius_px == radius_px && c.depth_mip == depth_mip && c.ao_scale == AoScale::Full && !c.deinterleave)
+    r.results.iter().find(|c| c.layout == layout && c.technique == t && c.variant == v && c.size == k && c.radius_px == radius_px && c.depth_mip == depth_mip && c.ao_scale == AoScale::Full && !c.deinterleave && !c.bent_normals)
 }
 
 /// A configuration of Table 1 proper (without the depth MIP; the first tap depth and blur, the
@@ -109,6 +109,7 @@ fn find_at_scale(r: &Table1Report, layout: TapLayout, t: Technique, v: Variant, 
             && c.two_pass_cross == two_pass
             && c.ao_scale == scale
             && c.deinterleave == deinterleave
+            && !c.bent_normals
     })
 }
 
@@ -132,6 +133,9 @@ fn config_label(c: &ConfigResult, options: &Table1Options) -> String {
     }
     if c.deinterleave {
         label.push_str(", deinterleaved");
+    }
+    if c.bent_normals {
+        label.push_str(", bent normal");
     }
     label
 }
@@ -516,6 +520,37 @@ fn variants_markdown(r: &Table1Report, options: &Table1Options) -> String {
         }
         s.push_str(&table.finish());
     }
+    if options.bent_normals {
+        let _ = writeln!(
+            s,
+            "\n### The bent normal's cost\n\nEach configuration of a technique with a bent normal timed computing it and without, in the same \
+             rounds (taps: {tap0}, blur: {blur0}): the AO passes write the bent normal beside the AO (glsl/include/bent.glsl) and the blur \
+             filters it too. ms: median (minimum), without → with; with / without: the ratio of the minima · the median of the per-round \
+             ratios; memory: the AO passes' images, without → with.\n"
+        );
+        let mut table = MarkdownTable::new(["layout", "technique", "variant", "k", "AO ms", "AO: with / without", "AO + blur ms", "AO + blur: with / without", "memory"]);
+        for (layout, t, v, k) in rows().filter(|row| row.1.kind().bent_normal) {
+            let Some(plain) = find_exact(r, layout, t, v, k, tap0, blur0, false) else { continue };
+            let Some(bent) = r.results.iter().find(|c| {
+                c.bent_normals && c.layout == layout && c.technique == t && c.variant == v && c.size == k && c.radius_px.is_none() && !c.depth_mip && c.tap_depth == tap0 && c.blur == blur0 && !c.two_pass_cross && !c.deinterleave
+            }) else {
+                continue;
+            };
+            let (ao, blurred) = (speed_up(bent, plain, false), speed_up(bent, plain, true));
+            table.row([
+                layout.to_string(),
+                t.to_string(),
+                v.to_string(),
+                k.to_string(),
+                format!("{} → {}", ms(plain), ms(bent)),
+                format!("{:.2}× · {:.2}×", ao.of_minima, ao.per_round.median),
+                format!("{:.1} → {:.1} (min {:.1} → {:.1})", plain.ao_blur_ms.median, bent.ao_blur_ms.median, plain.ao_blur_ms.min, bent.ao_blur_ms.min),
+                format!("{:.2}× · {:.2}×", blurred.of_minima, blurred.per_round.median),
+                format!("{:.1} → {:.1} MiB", mib(plain.ao_memory_bytes), mib(bent.ao_memory_bytes)),
+            ]);
+        }
+        s.push_str(&table.finish());
+    }
     if options.two_pass_cross {
         let _ = writeln!(
             s,
@@ -570,6 +605,7 @@ pub struct CsvRow {
     pub two_pass_cross: bool,
     pub ao_scale: AoScale,
     pub deinterleave: bool,
+    pub bent_normals: bool,
     pub ao_ms_median: Fixed<4>,
     pub ao_ms_min: Fixed<4>,
     pub ao_ms_max: Fixed<4>,
@@ -593,6 +629,7 @@ impl CsvRow {
             two_pass_cross: c.two_pass_cross,
             ao_scale: c.ao_scale,
             deinterleave: c.deinterleave,
+            bent_normals: c.bent_normals,
             ao_ms_median: Fixed(c.ao_ms.median),
             ao_ms_min: Fixed(c.ao_ms.min),
             ao_ms_max: Fixed(c.ao_ms.max),

@@ -20,6 +20,7 @@
 //! pattern turned to other frames (`error_frames`); the frontier treats two times, and two
 //! errors, within their spreads as equal (`frontier`).
 
+pub mod bent;
 pub mod frontier;
 pub mod plots;
 
@@ -101,6 +102,11 @@ pub struct TradeoffOptions {
     /// Also run every configuration with deinterleaved taps (`render --deinterleave`).
     #[arg(long)]
     pub deinterleave: bool,
+    /// The bent normal too, for the techniques that have one (gtao): their configurations
+    /// compute it (their times include it), and tradeoff.md gains its angular error against the
+    /// mesh truth's and the final image's error with it.
+    #[arg(long)]
+    pub bent_normals: bool,
     /// Where the references are cached (keyed by everything they depend on).
     #[arg(long, default_value_os_t = TradeoffOptions::default().cache)]
     pub cache: PathBuf,
@@ -127,6 +133,7 @@ impl Default for TradeoffOptions {
             downsample: AoParams::default().downsample,
             upsample: AoParams::default().upsample,
             deinterleave: false,
+            bent_normals: false,
         }
     }
 }
@@ -186,6 +193,10 @@ pub struct TradeoffRow {
     pub pareto_own_in_technique: bool,
     /// Not dominated by time and RMSE against the mesh truth, over all configurations.
     pub pareto_mesh: bool,
+    /// The bent normal's errors, where the run measured them (`--bent-normals`) and the
+    /// technique has one.
+    #[serde(default)]
+    pub bent: Option<bent::BentRow>,
 }
 
 impl TradeoffRow {
@@ -321,6 +332,10 @@ pub struct TradeoffReport {
     pub mesh_truth_rms_std_error: f64,
     pub depth_truth_rms_std_error: f64,
     pub screen_space_limit: ScreenSpaceLimit,
+    /// With `--bent-normals`: what the bent normal's rows share (the shading normal's error, the
+    /// truth's noise).
+    #[serde(default)]
+    pub bent: Option<bent::BentContext>,
     pub rows: Vec<TradeoffRow>,
 }
 
@@ -382,7 +397,8 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
                 Variant::all_for(technique).flat_map(move |variant| {
                     let size = size.unwrap_or_else(|| preset.map_or(3, |p| p.size_for(technique, variant)));
                     let deinterleaved: &[bool] = if options.deinterleave { &[false, true] } else { &[false] };
-                    options.ao_scales.iter().flat_map(move |&ao_scale| deinterleaved.iter().map(move |&deinterleave| (preset, AoParams { technique, variant, size, ao_scale, deinterleave, ..base })))
+                    let bent_normals = options.bent_normals && technique.kind().bent_normal;
+                    options.ao_scales.iter().flat_map(move |&ao_scale| deinterleaved.iter().map(move |&deinterleave| (preset, AoParams { technique, variant, size, ao_scale, deinterleave, bent_normals, ..base })))
                 })
             })
         })
@@ -426,6 +442,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
         })
         .collect::<Result<_>>()?;
     let own_reference = |t: Technique| &own_references[options.techniques.iter().position(|&x| x == t).unwrap_or(0)].ao;
+    let bent_shading = if configs.iter().any(|c| c.bent_normals) { Some(BentInputs::new(device, scene, &gbuffer, &mesh_truth, &cache, &truth_params, progress)?) } else { None };
 
     // Times, interleaved over every configuration.
     progress.stage("timing (frames)", configs.len() as u64 * schedule.total_frames());
@@ -463,6 +480,16 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             own_errors.push(rmse(&turned, own_reference(params.technique), &mask));
             mesh_errors.push(rmse(&turned, &mesh_truth.ao, &mask));
         }
+        let bent_row = match &bent_shading {
+            Some(inputs) if params.bent_normals => {
+                // frame 0's bent normal: the pattern turned back to it
+                frame.set_frame_index(0)?;
+                frame.run()?;
+                let (ao0, bent0) = (frame.read_ao()?, frame.read_bent()?);
+                Some(inputs.shading().row(&ao0, &bent0, &mesh_truth.ao, &mesh_truth.bent, &inputs.measured))
+            }
+            _ => None,
+        };
         let times: Vec<f64> = frames.iter().filter_map(|f| f.sum_ms(|p| p != PassId::Gbuffer)).collect();
         rows.push(TradeoffRow {
             technique: params.technique,
@@ -491,6 +518,7 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             pareto_own: false,
             pareto_own_in_technique: false,
             pareto_mesh: false,
+            bent: bent_row,
         });
         progress.advance(1);
     }
@@ -514,8 +542,63 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
             rmse_shell: rmse(&depth_truth.ao, &mesh_truth.ao, &mask),
             rmse_solid: rmse(&solid_truth.ao, &mesh_truth.ao, &mask),
         },
+        bent: bent_shading.map(|inputs| inputs.context),
         rows,
     })
+}
+
+/// What the bent normal's measurements need beside the references: the albedo (a frame with the
+/// shading's G-buffer), the normals, the pixels measured, and the truth's noise floor (a second
+/// mesh truth of other rays, cached like the first).
+struct BentInputs {
+    width: u32,
+    height: u32,
+    ambient: glam::Vec3,
+    up: glam::Vec3,
+    albedo: Vec<glam::Vec3>,
+    normals: Vec<glam::Vec3>,
+    covered: Vec<bool>,
+    measured: Vec<bool>,
+    context: bent::BentContext,
+}
+
+impl BentInputs {
+    fn new(device: &Arc<Device>, scene: &Scene, gbuffer: &crate::ao::GBuffer, truth: &TruthImage, cache: &ReferenceCache, params: &TruthParams, progress: &dyn Progress) -> Result<BentInputs> {
+        let mut shaded = Frame::new(device, scene, gbuffer.width, gbuffer.height, &[crate::scene::Effect::Shading], &AoParams::default())?;
+        shaded.record()?;
+        shaded.run()?;
+        let albedo = shaded.read_albedo()?.iter().map(|a| glam::Vec3::new(a[0] as f32, a[1] as f32, a[2] as f32) / 255.0).collect();
+        let normals: Vec<glam::Vec3> = gbuffer.texels.iter().map(|t| glam::Vec3::new(t[0], t[1], t[2])).collect();
+        let covered = gbuffer.coverage_mask();
+        let measured: Vec<bool> = covered.iter().zip(&truth.ao).map(|(&c, &ao)| c && ao < bent::OCCLUDED_BELOW).collect();
+        let other = TruthParams { seed: params.seed + 1, ..*params };
+        progress.stage("mesh truth, other rays (rows)", gbuffer.height as u64);
+        let second = cache.get_or_compute("truth", &format!("{other:?}"), || {
+            crate::cpu::truth::ray_traced_ao_with_progress(&scene.mesh, &scene.camera, gbuffer, &other, &|| progress.advance(1))
+        })?;
+        progress.finish();
+        let between = bent::angular_error(&truth.bent, &second.bent, &measured);
+        let context = bent::BentContext {
+            pixels: measured.iter().filter(|&&m| m).count(),
+            shading_normal: bent::angular_error(&normals, &truth.bent, &measured),
+            truth_noise: bent::AngularError { mean_deg: between.mean_deg / 2f64.sqrt(), p95_deg: between.p95_deg / 2f64.sqrt() },
+        };
+        Ok(BentInputs {
+            width: gbuffer.width,
+            height: gbuffer.height,
+            ambient: glam::Vec3::from(scene.ambient),
+            up: scene.camera.view().transform_vector3(glam::Vec3::Y).normalize(),
+            albedo,
+            normals,
+            covered,
+            measured,
+            context,
+        })
+    }
+
+    fn shading(&self) -> bent::Shading<'_> {
+        bent::Shading { width: self.width, height: self.height, ambient: self.ambient, up: self.up, albedo: &self.albedo, normals: &self.normals, covered: &self.covered }
+    }
 }
 
 impl TradeoffReport {
@@ -593,6 +676,9 @@ impl TradeoffReport {
             ]);
         }
         s.push_str(&table.finish());
+        if let Some(context) = &self.bent {
+            s.push_str(&self.bent_markdown(context));
+        }
         for (title, error, on) in [
             (
                 "own reference, over all configurations",
@@ -615,6 +701,40 @@ impl TradeoffReport {
             }
             s.push_str(&table.finish());
         }
+        s
+    }
+
+    /// The bent normal's table (`--bent-normals`).
+    fn bent_markdown(&self, context: &bent::BentContext) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "\n### The bent normal\n\nAgainst the mesh truth's bent normal (the mean of its rays' open directions), over the {} covered pixels \
+             whose truth visibility is below {}: the angle, mean and 95th percentile, in degrees. The shading normal n is {:.2}° (95th \
+             percentile {:.2}°) from it; the truth's own noise (two truths of independent rays, over √2) is {:.2}° ({:.2}°). Final image: \
+             the ambient term (albedo × sky × AO, tone-mapped, sRGB) with the estimate's AO and bent normal against the same with the \
+             truth's, RMSE over the covered pixels' channels (Yee's failing pixels): the constant ambient; the sky's gradient along n \
+             (against the truth's along its bent normal: no bent normal); along the bent normal; and with the multi-bounce fit. The AO \
+             enters raw (power 1). The configurations' times include the bent normal.\n",
+            context.pixels, bent::OCCLUDED_BELOW, context.shading_normal.mean_deg, context.shading_normal.p95_deg, context.truth_noise.mean_deg, context.truth_noise.p95_deg
+        );
+        let mut table = MarkdownTable::new(["technique", "variant", "k", "ms", "angle mean · p95", "final: constant", "along n", "along bent", "multi-bounce"]);
+        let cell = |e: &bent::FinalImageError| format!("{:.4} ({})", e.rmse, e.yee_failing_pixels);
+        for r in self.rows.iter() {
+            let Some(b) = &r.bent else { continue };
+            table.row([
+                r.technique.to_string(),
+                r.variant_label(),
+                r.size.to_string(),
+                format!("{:.1} ± {:.1}", r.ao_blur_ms.median, r.ao_blur_ms.mad),
+                format!("{:.2}° · {:.2}°", b.angular.mean_deg, b.angular.p95_deg),
+                cell(&b.constant),
+                cell(&b.along_normal),
+                cell(&b.along_bent),
+                cell(&b.multibounce),
+            ]);
+        }
+        s.push_str(&table.finish());
         s
     }
 
@@ -699,6 +819,7 @@ mod tests {
             pareto_own: false,
             pareto_own_in_technique: false,
             pareto_mesh: false,
+            bent: None,
         }
     }
 
