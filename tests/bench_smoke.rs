@@ -49,7 +49,7 @@ fn table1_runs_end_to_end_and_writes_its_three_files() {
 
     let csv = std::fs::read_to_string(out.join("table1.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("layout,technique,variant,size,radius,radius_px,depth_mip,tap_depth,blur,two_pass_cross,ao_scale,deinterleave,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median,ao_blur_ms_min,ao_memory_bytes"));
+    assert_eq!(lines.next(), Some("layout,technique,variant,size,radius,radius_px,depth_mip,tap_depth,blur,two_pass_cross,ao_scale,deinterleave,bent_normals,ao_ms_median,ao_ms_min,ao_ms_max,ao_blur_ms_median,ao_blur_ms_min,ao_memory_bytes"));
     assert_eq!(lines.count(), 2 * Technique::ALL.len() * 2 * TapLayout::ALL.len());
     let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
     assert!(md.contains("| 5 | 5×5 / no |") && md.contains("| 5 | 5×2 / yes |"), "{md}");
@@ -191,4 +191,38 @@ fn table1_with_floors_times_each_ao_pass_beside_its_floor() {
     }
     let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
     assert!(md.contains("| floor ms | ÷ floor |"), "{md}");
+}
+
+/// `--bent-normals` times each configuration of a technique with a bent normal twice, without
+/// and with it, in the same rounds, the others once; table1.md gains the bent normal's cost, one
+/// row per pair, and the bent normal's images add to the AO's memory.
+#[test]
+fn table1_times_the_bent_normal_beside_each_configuration() {
+    let out = Scratch::new("bench-bent");
+    let options = Table1Options {
+        width: 40,
+        height: 30,
+        sizes: vec![5],
+        techniques: vec![Technique::Hbao, Technique::Gtao],
+        variants: vec![Variant::Full, Variant::SeparableNaive],
+        layouts: vec![TapLayout::World],
+        rounds: 2,
+        frames: 1,
+        warmup: 0,
+        bent_normals: true,
+        ..Table1Options::default()
+    };
+    let report = table1(&options, &out);
+    let count = |t: Technique, bent: bool| report.results.iter().filter(|r| r.technique == t && r.bent_normals == bent).count();
+    assert_eq!((count(Technique::Hbao, false), count(Technique::Hbao, true)), (2, 0));
+    assert_eq!((count(Technique::Gtao, false), count(Technique::Gtao, true)), (2, 2));
+    for variant in [Variant::Full, Variant::SeparableNaive] {
+        let memory = |bent| report.results.iter().find(|r| r.technique == Technique::Gtao && r.variant == variant && r.bent_normals == bent).unwrap().ao_memory_bytes;
+        assert!(memory(true) > memory(false), "{variant}: the bent normal's images");
+    }
+    let md = std::fs::read_to_string(out.join("table1.md")).unwrap();
+    let section = &md[md.find("### The bent normal's cost").expect("the bent normal's section")..];
+    let rows = section.lines().filter(|l| l.starts_with("| world | gtao |")).count();
+    assert_eq!(rows, 2, "{section}");
+    assert!(!section.contains("| hbao |"), "{section}");
 }

@@ -403,3 +403,41 @@ fn bent_normal_bad_input_is_a_clear_error() {
         (&["render", "--technique", "gtao", "--multibounce", "--width", "32", "--height", "24", "--out", out], "--multibounce"),
     ]);
 }
+
+/// `tradeoff --bent-normals` measures the bent normal of the techniques that have one and no
+/// other: their rows carry its angle and the four final images' errors, the report the shading
+/// normal's error and the truth's noise, and tradeoff.md the table. A tiny run: the numbers are
+/// `docs/results/lavapipe/bent/`'s to give, this says they are there and sane.
+#[test]
+fn the_tradeoff_measures_the_bent_normal_where_there_is_one() {
+    let dir = Scratch::new("tradeoff-bent");
+    let cache = dir.join("cache");
+    let args = [
+        "tradeoff", "--techniques", "hbao,gtao", "--sizes", "5", "--bent-normals", "--width", "32", "--height", "24", "--rounds", "1", "--frames", "1", "--warmup", "0",
+        "--rays", "64", "--error-frames", "1", "--quiet", "--validation", "--cache", cache.to_str().unwrap(), "--out", dir.to_str().unwrap(),
+    ];
+    let o = sepao(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("tradeoff.json")).unwrap()).unwrap();
+    let context = &json["bent"];
+    assert!(context["pixels"].as_u64().is_some_and(|n| n > 0), "{context}");
+    assert!(context["shading_normal"]["mean_deg"].as_f64().is_some_and(|a| a > 0.0 && a < 90.0), "{context}");
+    assert!(context["truth_noise"]["mean_deg"].as_f64().is_some_and(|a| a > 0.0), "{context}");
+    for row in json["rows"].as_array().unwrap() {
+        let bent = &row["bent"];
+        if row["technique"] == "gtao" {
+            let angle = bent["angular"]["mean_deg"].as_f64().unwrap();
+            assert!(angle > 0.0 && angle < 90.0, "{row}");
+            for image in ["constant", "along_normal", "along_bent", "multibounce"] {
+                let e = bent[image]["rmse"].as_f64().unwrap();
+                assert!(e > 0.0 && e < 1.0, "{image}: {row}");
+            }
+        } else {
+            assert!(bent.is_null(), "hbao has no bent normal: {row}");
+        }
+    }
+    let md = std::fs::read_to_string(dir.join("tradeoff.md")).unwrap();
+    let section = &md[md.find("### The bent normal").expect("the bent normal's table")..];
+    let section = &section[..section[3..].find("\n### ").map_or(section.len(), |end| end + 3)];
+    assert_eq!(section.lines().filter(|l| l.starts_with("| gtao |")).count(), Variant::all_for(Technique::Gtao).count(), "{section}");
+}
