@@ -283,9 +283,10 @@ fn block_means(bent: &[Vec3], mask: &[bool], w: u32, h: u32) -> Vec<Vec3> {
 /// The bent normal of a mirrored scene is the mirror image of the bent normal with x negated.
 /// The interleaved pattern is not mirrored with the scene (tests/method.rs says why), so the two
 /// differ pixel by pixel by pattern noise; averaged over 8 × 8 blocks, the mean angle between
-/// them measured 0.20–0.64° over the variants (default scene, 256 × 192, k = 9, blurred),
-/// against 9.6–9.8° when x is not negated (what the test would see if the kernels mixed up a
-/// side). Bound: 1.5°.
+/// them measured 0.020–0.376° over GTAO's and vb's variants (default scene, 256 × 192, k = 9,
+/// blurred), against 34.6–35.5° when x is not negated. A handed error, the slices' t turned by
+/// 17° about V in slice.glsl, raised GTAO's to 0.89–1.43°. Bound: 0.75° (twice the largest
+/// measured).
 #[test]
 fn the_bent_normal_of_a_mirrored_scene_is_the_mirrored_bent_normal() {
     let device = Gpu::new();
@@ -308,7 +309,7 @@ fn the_bent_normal_of_a_mirrored_scene_is_the_mirrored_bent_normal() {
         let flipped_only: Vec<Vec3> = b.chunks_exact(w as usize).flat_map(|row| row.iter().rev().copied()).collect();
         let (right, wrong) = (mean_angle(&mirrored_back), mean_angle(&flipped_only));
         eprintln!("{technique} {variant}: blocks {right:.3}° apart mirrored with x negated, {wrong:.3}° without negating x");
-        assert!(right < 1.5, "{technique} {variant}: the mirrored scene's bent normal is {right}° from the mirror image");
+        assert!(right < 0.75, "{technique} {variant}: the mirrored scene's bent normal is {right}° from the mirror image");
         assert!(wrong > 3.0 * right, "{technique} {variant}: negating x should matter: {wrong}° against {right}°");
     }
 }
