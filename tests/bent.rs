@@ -429,7 +429,7 @@ fn the_tradeoff_measures_the_bent_normal_where_there_is_one() {
         if row["technique"] == "gtao" {
             let angle = bent["angular"]["mean_deg"].as_f64().unwrap();
             assert!(angle > 0.0 && angle < 90.0, "{row}");
-            for image in ["constant", "along_normal", "along_bent", "multibounce"] {
+            for image in ["constant", "along_normal", "along_bent", "multibounce", "direction_along_normal", "direction_along_bent"] {
                 let e = bent[image]["rmse"].as_f64().unwrap();
                 assert!(e > 0.0 && e < 1.0, "{image}: {row}");
             }

@@ -15,7 +15,10 @@
 //!   `along n` (the sky's gradient along n × AO, against the truth's along its bent normal: the
 //!   final image without a bent normal), `along bent` (the gradient along the bent normal × AO),
 //!   `multibounce` (that, with the multi-bounce fit on both sides). The AO enters raw (power 1):
-//!   the visibility the estimate claims, not the display's exaggeration.
+//!   the visibility the estimate claims, not the display's exaggeration. And the direction
+//!   alone: the truth's AO looked up along n (`direction along n`) or along the estimate's bent
+//!   normal (`direction along bent`), against the truth's image: what the bent normal does to
+//!   the final image where the AO is right.
 //!
 //! The truth's own noise (its rays are finite) is a floor under every angle: the report gives it
 //! as the angle between the truth and a second truth traced with other rays, over √2.
@@ -68,6 +71,12 @@ pub struct BentRow {
     pub along_normal: FinalImageError,
     pub along_bent: FinalImageError,
     pub multibounce: FinalImageError,
+    /// The truth's AO with the sky along n, and along the estimate's bent normal: the direction's
+    /// own error in the final image (none in the runs before it was measured).
+    #[serde(default)]
+    pub direction_along_normal: Option<FinalImageError>,
+    #[serde(default)]
+    pub direction_along_bent: Option<FinalImageError>,
 }
 
 /// What every configuration of a run shares: the pixels measured, the shading normal's error,
@@ -138,6 +147,8 @@ impl Shading<'_> {
             along_normal: self.error(&self.image(ao, bent, Lookup::AlongNormal, false), &truth_bent_image),
             along_bent: self.error(&self.image(ao, bent, Lookup::AlongBent, false), &truth_bent_image),
             multibounce: self.error(&self.image(ao, bent, Lookup::AlongBent, true), &truth(Lookup::AlongBent, true)),
+            direction_along_normal: Some(self.error(&self.image(truth_ao, bent, Lookup::AlongNormal, false), &truth_bent_image)),
+            direction_along_bent: Some(self.error(&self.image(truth_ao, bent, Lookup::AlongBent, false), &truth_bent_image)),
         }
     }
 }

@@ -715,10 +715,11 @@ impl TradeoffReport {
              the ambient term (albedo × sky × AO, tone-mapped, sRGB) with the estimate's AO and bent normal against the same with the \
              truth's, RMSE over the covered pixels' channels (Yee's failing pixels): the constant ambient; the sky's gradient along n \
              (against the truth's along its bent normal: no bent normal); along the bent normal; and with the multi-bounce fit. The AO \
-             enters raw (power 1). The configurations' times include the bent normal.\n",
+             enters raw (power 1). Direction alone: the truth's AO, the sky along n · along the estimate's bent normal, against the \
+             truth's image. The configurations' times include the bent normal.\n",
             context.pixels, bent::OCCLUDED_BELOW, context.shading_normal.mean_deg, context.shading_normal.p95_deg, context.truth_noise.mean_deg, context.truth_noise.p95_deg
         );
-        let mut table = MarkdownTable::new(["technique", "variant", "k", "ms", "angle mean · p95", "final: constant", "along n", "along bent", "multi-bounce"]);
+        let mut table = MarkdownTable::new(["technique", "variant", "k", "ms", "angle mean · p95", "final: constant", "along n", "along bent", "multi-bounce", "direction alone: n · bent"]);
         let cell = |e: &bent::FinalImageError| format!("{:.4} ({})", e.rmse, e.yee_failing_pixels);
         for r in self.rows.iter() {
             let Some(b) = &r.bent else { continue };
@@ -732,6 +733,10 @@ impl TradeoffReport {
                 cell(&b.along_normal),
                 cell(&b.along_bent),
                 cell(&b.multibounce),
+                match (&b.direction_along_normal, &b.direction_along_bent) {
+                    (Some(n), Some(bent)) => format!("{} · {}", cell(n), cell(bent)),
+                    _ => "–".into(),
+                },
             ]);
         }
         s.push_str(&table.finish());

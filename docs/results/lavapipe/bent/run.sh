@@ -32,3 +32,8 @@ if [ "$PART" = all ] || [ "$PART" = pictures ]; then
     still bent --effects ao,blur,shading,direct,bent
     still multibounce --effects ao,blur,shading,direct,bent --multibounce
 fi
+if [ "$PART" = all ] || [ "$PART" = pictures ]; then
+    python3 "$OUT/sheet.py" > /dev/null || echo "sheet.py needs Pillow (python3-pil): the renders are there, the sheet is not"
+    # the raw images stay out of the repository: the sheet and the PNGs it is made of are kept
+    rm -f "$OUT"/pictures/*/*.exr "$OUT"/pictures/*/depth.png
+fi
