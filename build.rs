@@ -112,8 +112,8 @@ struct EstimatorKind {
     /// OCC is a ratio of sums over the taps, Σ w num / Σ w den, so taps can carry weights and
     /// lines' sums can be added; otherwise (a horizon's running maximum) each line has its OCC.
     weighted_sums: bool,
-    /// The estimator integrates over directions and gives each line's bent normal
-    /// (`est_line_bent`): the cosine-weighted sum of its unoccluded directions.
+    /// The estimator integrates over directions and gives each line's occluded directions for the
+    /// bent normal (`est_line_occluded`, glsl/include/bent.glsl).
     bent_normal: bool,
 }
 

@@ -49,7 +49,7 @@ void main() {
     {
         occ = (est_occlusion(x_line) + est_occlusion(y_line)) / 2.0;
 #if EST_BENT_NORMAL
-        store_bent(p, 0.5 * (est_line_occluded(x_line) + est_line_occluded(y_line)), c.normal);
+        if (KERNEL_BENT != 0) store_bent(p, 0.5 * (est_line_occluded(x_line) + est_line_occluded(y_line)), c.normal);
 #endif
     }
     imageStore(u_ao_raw, p, vec4(1.0 - occ));

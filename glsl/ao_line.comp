@@ -50,7 +50,9 @@ void main() {
     if (KERNEL_MODE == LINE_AO) imageStore(u_ao_raw, p, vec4(1.0 - occ));
     if (KERNEL_MODE == LINE_OCC) imageStore(u_occ_line, p, vec4(occ));
 #if EST_BENT_NORMAL
-    vec3 occluded = is_background(c) ? vec3(0.0) : est_line_occluded(acc);
+    // (the guard keeps vb's bisections out of a plan without the bent normal whatever the
+    // pipeline compiler does with dead stores)
+    vec3 occluded = KERNEL_BENT == 0 || is_background(c) ? vec3(0.0) : est_line_occluded(acc);
     if (KERNEL_MODE == LINE_AO) {
         if (is_background(c)) store_no_bent(p);
         else store_bent(p, occluded, c.normal);

@@ -121,7 +121,7 @@ void main() {
         float occ_y = est_occlusion(y_line);
         occ = (occ_x + occ_y + g_moved) / (2.0 + g_moved_weight);
 #if EST_BENT_NORMAL
-        store_bent(p, (imageLoad(u_bent_line, p).xyz + est_line_occluded(y_line) + g_moved_occluded) / (2.0 + g_moved_weight), c.normal);
+        if (KERNEL_BENT != 0) store_bent(p, (imageLoad(u_bent_line, p).xyz + est_line_occluded(y_line) + g_moved_occluded) / (2.0 + g_moved_weight), c.normal);
 #endif
     }
     imageStore(u_ao_raw, p, vec4(1.0 - occ));

@@ -54,18 +54,18 @@ fn with_bent() -> impl Iterator<Item = (Technique, Variant)> {
     Technique::ALL.into_iter().filter(|t| t.kind().bent_normal).flat_map(|t| Variant::all_for(t).map(move |v| (t, v)))
 }
 
-/// GPU = CPU for the bent normal of every GTAO variant, unblurred and through each blur, the
-/// cross in one pass and two, the star through the depth MIP. Both sides store half floats from
-/// the same float maths (no inverse trigonometry in it: slice.glsl's closed form), and they
-/// differ by the half floats' rounding. Measured (default scene, 128 × 96, k = 9): in most
-/// pixels (10,100–11,000 of 12,288) a component is one half-float step (4.9e-4 at [0.5, 1))
-/// apart, never more unblurred, two steps (9.8e-4) at most after the separable blur and through
-/// the MIP. Bound: two steps, but where a sector of vb's mask ends on the other side of its
-/// rounding on the two sides (the AO then differs too: `common::pixel_tolerance` says why, and
-/// allows [`STEP_FLIP_BUDGET`] of the pixels): one pixel, vb `full` unblurred, 3.3e-3 apart, its
-/// AO 2.7e-3. A pixel beyond the bound unblurred must be one whose AO differs beyond its own
-/// tolerance; blurred (the blur spreads a flip to its window) at most the budget's pixels,
-/// within [`STEP_FLIP_MAX`].
+/// GPU = CPU for the bent normal of every GTAO and vb variant, unblurred and through each blur,
+/// the cross in one pass and two, the star through the depth MIP, deinterleaved taps. Both sides
+/// compute the same float maths (no inverse trigonometry in it: slice.glsl's closed form); the
+/// GPU's rgba16f images hold it rounded by the device's own conversion (Vulkan lets it round to
+/// nearest or towards zero; the twin keeps the float). Bound: one half-float step (4.9e-4 at
+/// [0.5, 1)) unblurred, two through a blur (its inputs were rounded too), and nothing beyond for
+/// GTAO; for vb beyond only where a sector of its mask ends on the other side of its rounding on
+/// the two sides — then the AO differs too (`common::pixel_tolerance` says why and allows
+/// [`STEP_FLIP_BUDGET`] of the pixels): unblurred such a pixel's AO must differ beyond its own
+/// tolerance, blurred (the blur spreads a flip to its window) at most the budget's pixels,
+/// within [`STEP_FLIP_MAX`]. Measured (default scene, 128 × 96, k = 9): at most 4.9e-4 unblurred
+/// and 7.8e-4 blurred, beside the one flip, vb `full` unblurred, 3.3e-3 apart (its AO 2.7e-3).
 #[test]
 fn every_variants_bent_normal_matches_the_cpu_twin() {
     let device = Gpu::new();
@@ -82,14 +82,22 @@ fn every_variants_bent_normal_matches_the_cpu_twin() {
     for technique in [Technique::Gtao, Technique::Vb] {
         cases.push((format!("{technique} cross-naive in two passes"), AoParams { technique, variant: Variant::SeparableNaive, two_pass_cross: true, ..base }));
         cases.push((format!("{technique} full through the depth MIP"), AoParams { technique, variant: Variant::Full, depth_mip: true, radius: 4.0 * base.radius, ..base }));
+        cases.push((format!("{technique} cross-naive deinterleaved"), AoParams { technique, variant: Variant::SeparableNaive, deinterleave: true, blur: false, ..base }));
     }
+    let mut worst_of_all = [0.0f32; 2];
     for (what, params) in cases {
         let (gpu, cpu, gbuffer, (gpu_ao, cpu_ao)) = gpu_and_cpu(&mut frame, &params);
         let (worst, at) = max_component_diff(&gpu, &cpu);
-        let differing = gpu.iter().zip(&cpu).filter(|(a, b)| a != b).count();
-        let beyond: Vec<usize> = (0..gpu.len()).filter(|&i| (gpu[i] - cpu[i]).abs().max_element() > 2.0 * HALF_ULP).collect();
-        eprintln!("{what}: GPU - CPU max {worst:.2e} at pixel {at}, {differing} pixel(s) differ, {} beyond two half-float steps", beyond.len());
-        assert!(beyond.len() as f64 <= STEP_FLIP_BUDGET * gpu.len() as f64 && worst <= STEP_FLIP_MAX, "{what}: the bent normals differ by {worst} at pixel {at}: {} against {}", gpu[at], cpu[at]);
+        let steps = if params.blur { 2.0 } else { 1.0 };
+        let bound = steps * HALF_ULP + 1e-6;
+        let beyond: Vec<usize> = (0..gpu.len()).filter(|&i| (gpu[i] - cpu[i]).abs().max_element() > bound).collect();
+        eprintln!("{what}: GPU - CPU max {worst:.2e} at pixel {at}, {} pixel(s) beyond {steps} half-float step(s)", beyond.len());
+        if beyond.is_empty() {
+            let slot = &mut worst_of_all[params.blur as usize];
+            *slot = slot.max(worst);
+        }
+        let budget = if params.technique == Technique::Vb { STEP_FLIP_BUDGET * gpu.len() as f64 } else { 0.0 };
+        assert!(beyond.len() as f64 <= budget && worst <= STEP_FLIP_MAX, "{what}: the bent normals differ by {worst} at pixel {at}: {} against {}", gpu[at], cpu[at]);
         if !params.blur {
             let tolerance = pixel_tolerance(params.technique);
             for &i in &beyond {
@@ -105,11 +113,13 @@ fn every_variants_bent_normal_matches_the_cpu_twin() {
             }
         }
     }
+    eprintln!("largest GPU - CPU difference: {:.2e} unblurred, {:.2e} blurred (beside the flips)", worst_of_all[0], worst_of_all[1]);
 }
 
 /// An open plane, face-on to grazing: nothing occludes, so every direction of the hemisphere is
 /// open and the bent normal is the shading normal, in every variant and through the blur. The
-/// GPU's image holds half floats: each component within one spacing of the normal's (4.9e-4).
+/// GPU's image holds half floats: each component within one step of the normal's (4.9e-4, the
+/// rounding, whichever way the device rounds); the twin's float within 1e-4.
 #[test]
 fn an_open_planes_bent_normal_is_its_normal() {
     let device = Gpu::new();
@@ -123,15 +133,14 @@ fn an_open_planes_bent_normal_is_its_normal() {
                 let mut worst = (0.0f32, 0usize);
                 for (i, t) in gbuffer.texels.iter().enumerate().filter(|(_, t)| is_covered(t)) {
                     let n = Vec3::new(t[0], t[1], t[2]);
-                    for b in [gpu[i], cpu[i]] {
-                        let d = (b - n).abs().max_element();
-                        if d > worst.0 {
-                            worst = (d, i);
-                        }
+                    let d = (gpu[i] - n).abs().max_element();
+                    if d > worst.0 {
+                        worst = (d, i);
                     }
+                    assert!((cpu[i] - n).abs().max_element() < 1e-4, "{angle}° {technique} {variant}: the twin's bent normal {} against n {n}", cpu[i]);
                 }
                 eprintln!("{angle}° {technique} {variant} blur {blur}: |B - n| max {:.2e} (pixel {})", worst.0, worst.1);
-                assert!(worst.0 <= HALF_ULP, "{angle}° {technique} {variant} blur {blur}: the bent normal is {:.2e} off the normal at pixel {}", worst.0, worst.1);
+                assert!(worst.0 <= HALF_ULP + 1e-6, "{angle}° {technique} {variant} blur {blur}: the bent normal is {:.2e} off the normal at pixel {}", worst.0, worst.1);
             }
         }
     }
@@ -159,7 +168,8 @@ fn angle_deg(a: Vec3, b: Vec3) -> f64 {
 }
 
 /// The mesh truth: its rays' mean open direction tilts by τ(δ) away from the wall. 200k rays;
-/// measured within 0.07° of τ at both distances (the rays' noise); bound 0.3°.
+/// measured 0.147° and 0.125° from the closed form at δ = 0.5 and 0.75 (the rays' noise); bound
+/// 0.3°.
 #[test]
 fn the_mesh_truths_bent_normal_beside_a_wall_is_the_closed_form() {
     // the floor point at the origin from 5 units straight above (tests/references.rs's): view x

@@ -655,15 +655,15 @@ pub fn layers_side(n: u32, m: u32) -> u32 {
 
 /// A set of [`PassImage`]s: what [`Plan::images`] says a plan allocates.
 #[derive(Clone, Copy, Default, PartialEq, Eq)]
-pub struct ImageSet(u16);
+pub struct ImageSet(u32);
 
 impl ImageSet {
     pub fn of(images: &[PassImage]) -> ImageSet {
         ImageSet(images.iter().fold(0, |bits, &image| bits | ImageSet::bit(image)))
     }
 
-    fn bit(image: PassImage) -> u16 {
-        1 << image as u16
+    fn bit(image: PassImage) -> u32 {
+        1 << image as u32
     }
 
     pub fn contains(self, image: PassImage) -> bool {

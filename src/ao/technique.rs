@@ -81,8 +81,9 @@ pub struct EstimatorKind {
     /// OCC is Σ w num / Σ w den over the taps (`EST_WEIGHTED_SUMS`). Never with a star: the star
     /// combines its lines with `est_line_sums`, the unweighted estimators' (build.rs checks).
     pub weighted_sums: bool,
-    /// Each line gives a bent normal (`EST_BENT_NORMAL`, `est_line_bent`): the estimator
-    /// integrates the cosine-weighted visibility over directions (GTAO, vb).
+    /// Each line gives its occluded directions for the bent normal (`EST_BENT_NORMAL`,
+    /// `est_line_occluded`): the estimator integrates the cosine-weighted visibility over
+    /// directions (GTAO, vb).
     pub bent_normal: bool,
 }
 
@@ -419,7 +420,7 @@ pub struct AoParams {
     /// compact depth image's layers (ao_common.glsl).
     pub deinterleave: bool,
     /// The bent normal beside the AO (glsl/include/bent.glsl): the cosine-weighted mean
-    /// unoccluded direction, for the techniques whose estimator gives one (GTAO).
+    /// unoccluded direction, for the techniques whose estimator gives one (GTAO, vb).
     pub bent_normals: bool,
 }
 

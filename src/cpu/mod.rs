@@ -216,11 +216,6 @@ fn bent_direction(mean_occluded: Vec3, normal: Vec3) -> Vec3 {
     }
 }
 
-/// A value as an rgba16f image stores it (round to nearest even, as the GPU's conversion).
-fn to_half(v: Vec3) -> Vec3 {
-    v.to_array().map(|x| half::f16::from_f32(x).to_f32()).into()
-}
-
 /// ao_cross.comp at pixel p: the AO, and the bent normal it stores (0 on background).
 fn cross_pixel<E: Estimator>(ctx: &KernelContext, p: IVec2) -> (f32, Vec3) {
     let c = ctx.fetch_surface(p);
@@ -543,8 +538,8 @@ pub struct ReferenceOutput {
     pub gbuffer_half: Option<GBuffer>,
     pub ao_upsampled: Vec<f32>,
     /// The bent normal's images, where the plan computes it (`AoParams::bent_normals`): pass
-    /// 1's line vectors, the unblurred and the blurred bent normal (rounded to half floats, as
-    /// their rgba16f images hold them), the separable blur's x pass.
+    /// 1's line vectors, the unblurred and the blurred bent normal (the floats the GPU's rgba16f
+    /// images hold rounded), the separable blur's x pass.
     pub bent_line: Vec<Vec3>,
     pub bent_raw: Vec<Vec3>,
     pub bent_blurred: Vec<Vec3>,
@@ -671,10 +666,12 @@ fn run_plan_with<E: Estimator>(full_gbuffer: &GBuffer, plan: &Plan, temporal: (&
                 per_pixel(w, h, |p| (upsample_pixel(&ctx, half, from, filter, p), Vec3::ZERO))
             }
         };
-        // the pass's bent normal, where it writes one (a half-float image)
+        // the pass's bent normal, where it writes one: the float value, which the GPU's rgba16f
+        // image holds rounded by the device's own conversion (Vulkan lets it round to nearest or
+        // towards zero), so the twin does not round it
         for (image, slot) in [(PassImage::BentRaw, &mut out.bent_raw), (PassImage::Bent, &mut out.bent_blurred), (PassImage::BentBlurX, &mut out.bent_blur_x)] {
             if pass.writes().contains(&image) {
-                *slot = values.iter().map(|&(_, b)| to_half(b)).collect();
+                *slot = values.iter().map(|&(_, b)| b).collect();
             }
         }
         // the pass's one-value image: the first it writes that is not its sums
@@ -774,7 +771,7 @@ mod tests {
 
     /// The bent normal's maths on an open plane, before its half-float store: every line of
     /// every variant (the star, the crosses, one line, pass 1's line vector through the
-    /// transports, the blur) gives the normal, within 1e-4, face-on and tilted up to 80° from
+    /// transports) gives the normal, within 1e-4, face-on and tilted up to 80° from
     /// the view axis. (The GPU's image, rounded to half floats: tests/bent.rs.) Beside it, what
     /// XeGTAO's form (the slices' own open bent vectors summed, normalised) gives on an open
     /// plane where the slices are not spread evenly around V: one slice on the 40° plane at the
@@ -782,7 +779,7 @@ mod tests {
     /// facing the camera (bent.glsl says why it is not used).
     #[test]
     fn an_open_planes_bent_normal_is_its_normal_before_the_store() {
-        use super::{blur_pixel, cross_pixel, full_pixel, line_pixel, transport_pixel, Gtao, KernelContext};
+        use super::{cross_pixel, full_pixel, line_pixel, transport_pixel, Gtao, KernelContext};
         use crate::ao::plan::{LineOutput, Mode};
         use glam::{IVec2, Vec3};
         let (w, h) = (24, 20);
@@ -828,7 +825,8 @@ mod tests {
                                     }
                                     transport_pixel::<Gtao>(&ctx, mode, &vec![0.0; (w * h) as usize], &[], &bent_line, p).1
                                 }
-                                Mode::Blur(step) => blur_pixel(&ctx, step, &vec![1.0; (w * h) as usize], &vec![n; (w * h) as usize], p).1,
+                                // (the blur of an open plane's bent normals, all n, is n whatever its weights:
+                                // tests/bent.rs checks the blur against the GPU)
                                 _ => continue,
                             };
                             let off = (bent - n).abs().max_element();

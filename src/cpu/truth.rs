@@ -53,7 +53,7 @@ pub struct TruthImage {
     /// Monte Carlo standard error per pixel (0 for background).
     pub std_error: Vec<f32>,
     /// The bent normal per pixel, view space, unit (0 for background); empty for a reference
-    /// that traces no rays (the dense reference).
+    /// that traces no rays (the dense reference; zeros once it has been cached).
     pub bent: Vec<Vec3>,
 }
 

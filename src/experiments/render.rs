@@ -38,7 +38,7 @@ pub struct StillOptions {
     #[command(flatten)]
     pub ao: AoOverrides,
     /// The effects, comma-separated: ao, blur, shading, direct, shadows, bent (default: the
-    /// scene file's, else ao,blur). `bent` computes the bent normal beside the AO (gtao) and
+    /// scene file's, else ao,blur). `bent` computes the bent normal beside the AO (gtao, vb) and
     /// writes bent.png and bent.exr; with shading, the ambient light is the sky's gradient
     /// looked up along it.
     #[arg(long, value_delimiter = ',')]

@@ -282,6 +282,9 @@ impl Frame {
         if plan.accumulates() && plan.params.ao_scale != crate::ao::technique::AoScale::Full {
             return Err(Error::InvalidParameter(format!("--ao-scale {}: accumulation over frames runs at full resolution only", plan.params.ao_scale)));
         }
+        if plan.bent_output().is_some() && plan.params.ao_scale != crate::ao::technique::AoScale::Full {
+            return Err(Error::InvalidParameter(format!("--ao-scale {}: the bent normal runs at full resolution only (it is not upsampled)", plan.params.ao_scale)));
+        }
         if plan.images().contains(PassImage::Ao) && !self.effects.contains(&Effect::Blur) {
             return Err(Error::InvalidParameter("a plan that blurs, for a frame built without the blur effect".into()));
         }

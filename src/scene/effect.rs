@@ -14,7 +14,7 @@ pub enum Effect {
     Direct,
     /// Shadow maps for the lights that ask for them.
     Shadows,
-    /// The bent normal beside the AO (GTAO's estimator gives one), `bent.png` and `bent.exr`;
+    /// The bent normal beside the AO (GTAO's and vb's estimators give one), `bent.png` and `bent.exr`;
     /// with `shading`, the ambient light is the sky's gradient looked up along it.
     Bent,
 }

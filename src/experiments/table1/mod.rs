@@ -103,7 +103,7 @@ pub struct Table1Options {
     /// with it interleaved, and report each AO pass's ns a tap both ways.
     #[arg(long)]
     pub deinterleave: bool,
-    /// Also time every configuration of a technique with a bent normal (gtao) computing it
+    /// Also time every configuration of a technique with a bent normal (gtao, vb) computing it
     /// (`render --effects ...,bent`), side by side with it without, at full resolution; table1.md
     /// gains the bent normal's cost.
     #[arg(long)]

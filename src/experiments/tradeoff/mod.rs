@@ -102,8 +102,8 @@ pub struct TradeoffOptions {
     /// Also run every configuration with deinterleaved taps (`render --deinterleave`).
     #[arg(long)]
     pub deinterleave: bool,
-    /// The bent normal too, for the techniques that have one (gtao): their configurations
-    /// compute it (their times include it), and tradeoff.md gains its angular error against the
+    /// The bent normal too, for the techniques that have one (gtao, vb), at full resolution: their
+    /// configurations compute it (their times include it), and tradeoff.md gains its angular error against the
     /// mesh truth's and the final image's error with it.
     #[arg(long)]
     pub bent_normals: bool,
@@ -397,8 +397,11 @@ pub fn run(device: &Arc<Device>, scene: &Scene, options: &TradeoffOptions, progr
                 Variant::all_for(technique).flat_map(move |variant| {
                     let size = size.unwrap_or_else(|| preset.map_or(3, |p| p.size_for(technique, variant)));
                     let deinterleaved: &[bool] = if options.deinterleave { &[false, true] } else { &[false] };
-                    let bent_normals = options.bent_normals && technique.kind().bent_normal;
-                    options.ao_scales.iter().flat_map(move |&ao_scale| deinterleaved.iter().map(move |&deinterleave| (preset, AoParams { technique, variant, size, ao_scale, deinterleave, bent_normals, ..base })))
+                    // (the bent normal runs at full resolution only)
+                    let bent_normals = move |ao_scale| options.bent_normals && technique.kind().bent_normal && ao_scale == AoScale::Full;
+                    options.ao_scales.iter().flat_map(move |&ao_scale| {
+                        deinterleaved.iter().map(move |&deinterleave| (preset, AoParams { technique, variant, size, ao_scale, deinterleave, bent_normals: bent_normals(ao_scale), ..base }))
+                    })
                 })
             })
         })
