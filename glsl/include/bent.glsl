@@ -1,7 +1,7 @@
 // bent.glsl — the bent normal beside the AO, for the estimators that give one per line
-// (EST_BENT_NORMAL: GTAO), in the kernels specialised with KERNEL_BENT = 1
-// (`AoParams::bent_normals`). Without it the stores below are dead code the pipeline compiler
-// drops, and no bent image is allocated.
+// (EST_BENT_NORMAL: GTAO, vb), in the kernels specialised with KERNEL_BENT = 1
+// (`AoParams::bent_normals`). Without it the kernels skip it (every call is behind a
+// KERNEL_BENT test), and no bent image is allocated.
 //
 // The bent normal is the cosine-weighted mean of the unoccluded directions,
 //     B ∝ ∫_open ω (n·ω) dω = (2π/3) n - O,   O = ∫_occluded ω (n·ω) dω,
