@@ -328,7 +328,7 @@ fn the_bent_normal_of_a_mirrored_scene_is_the_mirrored_bent_normal() {
 /// frame's own AO, bent normal and albedo: the constant ambient, the sky gradient along n and
 /// along the bent normal, each with and without the multi-bounce fit; no direct light, so the
 /// final image is the ambient term alone. Measured: at most one 8-bit level apart (the last
-/// rounding), in under 1 % of the pixels; bound: one level, and the gradient along the bent
+/// rounding; five of the six lookups 0 levels); bound: one level (the 8-bit rounding itself), and the gradient along the bent
 /// normal differs from the one along n somewhere (by more than one level).
 #[test]
 fn the_shadings_ambient_term_matches_its_cpu_twin() {
